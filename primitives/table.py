@@ -1,0 +1,121 @@
+"""The primitive set (SPEC §2), declared once for the converter, simulator and GP engine.
+
+A terminal is a sensor value that the simulator computes per vehicle; a function is one of
+the vector operations in :mod:`primitives.vector`. The named sets are those of the thesis's
+experiments.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from primitives import vector
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """A node type of the GP trees: a name, its arity and what it means."""
+
+    name: str
+    arity: int
+    doc: str
+    fn: Callable[..., np.ndarray] | None = None  # None for terminals: the simulator senses them
+
+    @property
+    def is_terminal(self) -> bool:
+        return self.arity == 0
+
+
+TERMINALS: dict[str, Primitive] = {
+    p.name: p
+    for p in (
+        Primitive("myCurVelocity", 0, "own velocity"),
+        Primitive("myCurPosition", 0, "own absolute position (early tests only)"),
+        Primitive("getAvgVelocity", 0, "mean velocity of the neighbourhood"),
+        Primitive("getCenterNeighbors", 0, "mean neighbour position minus own position"),
+        Primitive("getTargetPosition", 0, "own current target's centre minus own position"),
+        Primitive("myClosestNeighbor", 0, "nearest neighbour's position minus own position"),
+        Primitive("getClosestObstacle", 0, "nearest obstacle point in sensor range minus own"),
+        Primitive("getAwayVector", 0, "mean (own - other) over neighbours closer than r_crowded"),
+        Primitive("getCloserVector", 0, "mean (other - own) over neighbours beyond r_isolated"),
+        Primitive("getAvgHeading", 0, "mean unit velocity of the neighbourhood"),
+        Primitive("unitVector", 0, "the constant (1, 1, 1)"),
+        Primitive("doubleVector", 0, "the constant (2, 2, 2)"),
+    )
+}
+
+FUNCTIONS: dict[str, Primitive] = {
+    p.name: p
+    for p in (
+        Primitive("vAdd", 2, "a + b", vector.vAdd),
+        Primitive("vSub", 2, "a - b", vector.vSub),
+        Primitive("vMult", 2, "a scaled by |b|", vector.vMult),
+        Primitive("vDiv", 2, "a divided by |b|; a when |b| is zero", vector.vDiv),
+        Primitive("vCross", 2, "a x b", vector.vCross),
+        Primitive("normalize", 1, "a / |a|; zero when a is zero", vector.normalize),
+    )
+}
+
+PRIMITIVES: dict[str, Primitive] = {**TERMINALS, **FUNCTIONS}
+
+# Constant terminals: the simulator fills them without sensing anything.
+CONSTANTS: dict[str, tuple[float, float, float]] = {
+    "unitVector": (1.0, 1.0, 1.0),
+    "doubleVector": (2.0, 2.0, 2.0),
+}
+
+_F = ("vAdd", "vSub", "vMult", "vDiv")
+_T0 = (
+    "myCurVelocity",
+    "getCenterNeighbors",
+    "getTargetPosition",
+    "myClosestNeighbor",
+    "getClosestObstacle",
+    "unitVector",
+    "doubleVector",
+    "getAvgVelocity",
+)
+
+
+@dataclass(frozen=True)
+class PrimitiveSet:
+    """The functions and terminals a GP run may use."""
+
+    name: str
+    functions: tuple[str, ...]
+    terminals: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        for n in self.functions:
+            if n not in FUNCTIONS:
+                raise ValueError(f"primitive set {self.name!r}: {n!r} is not a function")
+        for n in self.terminals:
+            if n not in TERMINALS:
+                raise ValueError(f"primitive set {self.name!r}: {n!r} is not a terminal")
+
+
+SETS: dict[str, PrimitiveSet] = {
+    s.name: s
+    for s in (
+        # Test 5: F with T0.
+        PrimitiveSet("T0", _F, _T0),
+        # Test 6: position-only sensing, no communication needed.
+        PrimitiveSet("T1", _F, tuple(t for t in _T0 if t != "getAvgVelocity")),
+        # Initial test 1: T0 and myCurPosition, F and vCross.
+        PrimitiveSet("test1", (*_F, "vCross"), (*_T0, "myCurPosition")),
+        # Everything this project implements.
+        PrimitiveSet("all", tuple(FUNCTIONS), tuple(TERMINALS)),
+    )
+}
+
+
+def primitive_set(name: str) -> PrimitiveSet:
+    """The named primitive set; ValueError naming the known sets otherwise."""
+    try:
+        return SETS[name]
+    except KeyError:
+        known = ", ".join(SETS)
+        raise ValueError(f"unknown primitive set {name!r}; expected one of: {known}") from None
