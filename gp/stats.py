@@ -1,0 +1,115 @@
+"""Statistics of a controller comparison (SPEC §9; the thesis's Tables 11, 12 and Appendix F).
+
+Variances and standard deviations are *sample* statistics (ddof = 1, dividing by n − 1),
+as in the thesis's Appendix F. Differences between two controllers are judged by the
+Smith–Satterthwaite (Welch) two-sample t-test, which does not assume equal variances.
+
+>>> describe([1.0, 2.0, 3.0]).variance
+1.0
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats as scipy_stats
+
+# The per-trial measures a comparison reports, with the names used in reports.
+MEASURES: dict[str, str] = {
+    "fitness": "fitness",
+    "targets_reached": "targets reached",
+    "crashes": "crashes",
+    "target_dist": "target distance D",
+    "center_dist": "centre distance C",
+}
+
+# SPEC §6: mean fitness normalised to the baseline's 20 vehicles, path length and 4 targets.
+BASELINE_VEHICLES = 20
+BASELINE_PATH_LENGTH = 115.58
+BASELINE_TARGETS = 4
+
+ALPHA = 0.05  # significance level of the verdicts: 95 % confidence
+
+
+@dataclass(frozen=True)
+class Description:
+    """Descriptive statistics of one sample; variance and std are sample ones (ddof = 1)."""
+
+    n: int
+    mean: float
+    median: float
+    min: float
+    max: float
+    variance: float
+    std: float
+
+
+@dataclass(frozen=True)
+class Welch:
+    """A Welch t-test of two samples: t, Welch–Satterthwaite degrees of freedom, p."""
+
+    t: float
+    df: float
+    p: float
+
+    @property
+    def significant(self) -> bool:
+        """True when the means differ at the 95 % level (p < 0.05)."""
+        return bool(self.p < ALPHA)
+
+
+def describe(values: Sequence[float]) -> Description:
+    """Mean, median, extremes and sample variance / std (nan for fewer than 2 values)."""
+    sample = np.asarray(values, dtype=float)
+    if sample.size == 0:
+        raise ValueError("describe: expected at least one value, got an empty sample")
+    variance = float(np.var(sample, ddof=1)) if sample.size > 1 else math.nan
+    return Description(
+        n=int(sample.size),
+        mean=float(np.mean(sample)),
+        median=float(np.median(sample)),
+        min=float(np.min(sample)),
+        max=float(np.max(sample)),
+        variance=variance,
+        std=math.sqrt(variance) if not math.isnan(variance) else math.nan,
+    )
+
+
+def welch(a: Sequence[float], b: Sequence[float]) -> Welch:
+    """The Welch t-test of ``a`` against ``b`` (scipy), with constant samples handled.
+
+    Two constant samples (e.g. no crashes at all for either controller) have no spread to
+    judge by: equal means give t = 0, p = 1; different means give t = ±inf, p = 0. Their
+    degrees of freedom are undefined (nan).
+    """
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.size < 2 or y.size < 2:
+        raise ValueError(f"welch: expected two samples of 2 or more, got {x.size} and {y.size}")
+    if np.ptp(x) == 0 and np.ptp(y) == 0:
+        return _constant_samples(float(x[0]), float(y[0]))
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        # Nearly constant samples make scipy warn of precision loss; the result stands.
+        warnings.simplefilter("ignore", RuntimeWarning)
+        result = scipy_stats.ttest_ind(x, y, equal_var=False)
+    return Welch(t=float(result.statistic), df=float(result.df), p=float(result.pvalue))
+
+
+def _constant_samples(mean_a: float, mean_b: float) -> Welch:
+    if mean_a == mean_b:
+        return Welch(t=0.0, df=math.nan, p=1.0)
+    return Welch(t=math.copysign(math.inf, mean_a - mean_b), df=math.nan, p=0.0)
+
+
+def normalised_fitness(mean: float, vehicles: int, path_length: float, targets: int) -> float:
+    """SPEC §6: (20 / n) · (115.58 / L) · (4 / |G|) · mean fitness."""
+    scale = (BASELINE_VEHICLES / vehicles) * (BASELINE_PATH_LENGTH / path_length)
+    return scale * (BASELINE_TARGETS / targets) * mean
+
+
+def target_share(mean_reached: float, vehicles: int, targets: int) -> float:
+    """Mean targets reached as a share of the n · |G| (vehicle, target) pairs available."""
+    return mean_reached / (vehicles * targets)
