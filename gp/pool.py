@@ -1,0 +1,242 @@
+"""Run many command lines of one program (``convert``, ``simulate``) from worker threads.
+
+Two interchangeable pools with the same small API:
+
+- :class:`ServerPool` keeps up to ``workers`` long-lived ``PROGRAM --serve`` processes
+  (the line protocol of :mod:`primitives.serve`) and hands each call to an idle one, so
+  Python, numpy and pybullet start once per worker, not once per call;
+- :class:`ProcessPool` starts ``PROGRAM ARGS...`` afresh for every call (the thesis's
+  pipeline, and the yardstick for what the servers save).
+
+Example::
+
+    with ServerPool("simulate", workers=2, timeout=60) as pool:
+        answer = pool.run(["ind.py", "--map", "baseline", "--out", "ind.json"])
+        if answer.exit != 0:
+            print(answer.stderr)
+
+``run`` may be called from several threads at once and never raises for the program's
+sake: a call that fails has ``exit != 0``; one that takes longer than ``timeout`` seconds
+has ``timed_out``; a server that hangs, dies or answers garbage is killed and replaced by a
+fresh one at the next call.
+"""
+
+from __future__ import annotations
+
+import collections
+import contextlib
+import json
+import queue
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from gp.errors import GPError
+
+__all__ = ["Answer", "ProcessPool", "ServerPool", "make_pool", "program_path"]
+
+DIED = -1  # ``Answer.exit`` when the program died, timed out or did not answer properly
+
+
+@dataclass(frozen=True)
+class Answer:
+    """What one command line gave: its exit status, its output and how long it took."""
+
+    exit: int
+    stdout: str
+    stderr: str
+    timed_out: bool = False
+    seconds: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return self.exit == 0 and not self.timed_out
+
+
+def program_path(program: str) -> str:
+    """The console script ``program`` of this environment (beside the running Python);
+    a name with a ``/`` is taken as a path."""
+    if "/" in program:
+        return program
+    beside = Path(sys.executable).parent / program
+    if beside.exists():
+        return str(beside)
+    found = shutil.which(program)
+    if found is None:
+        raise GPError(f"cannot find the program {program!r} beside {sys.executable} or on PATH")
+    return found
+
+
+class _Server:
+    """One ``PROGRAM --serve`` process, its answers read by a thread into a queue."""
+
+    def __init__(self, path: str) -> None:
+        self.process = subprocess.Popen(
+            [path, "--serve"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            bufsize=1,
+        )
+        self.lines: queue.Queue[str | None] = queue.Queue()
+        self.stderr_tail: collections.deque[str] = collections.deque(maxlen=40)
+        threading.Thread(target=self._read_stdout, daemon=True).start()
+        threading.Thread(target=self._read_stderr, daemon=True).start()
+
+    def _read_stdout(self) -> None:
+        with self.process.stdout:
+            for line in self.process.stdout:
+                self.lines.put(line)
+        self.lines.put(None)
+
+    def _read_stderr(self) -> None:
+        with self.process.stderr:
+            for line in self.process.stderr:
+                self.stderr_tail.append(line)
+
+    def request(self, args: list[str], timeout: float) -> Answer:
+        start = time.monotonic()
+        try:
+            self.process.stdin.write(json.dumps({"args": args}) + "\n")
+            self.process.stdin.flush()
+        except OSError:
+            return self._failed("the server died before the request", start)
+        noise: list[str] = []
+        while (left := timeout - (time.monotonic() - start)) > 0:
+            try:
+                line = self.lines.get(timeout=left)
+            except queue.Empty:
+                break
+            if line is None:
+                return self._failed("the server died", start, noise)
+            answer = _parse_answer(line, time.monotonic() - start)
+            if answer is not None:
+                return answer
+            noise.append(line)  # e.g. a C library printing on the server's stdout
+        return self._failed(f"no answer within {timeout:g} s", start, noise, timed_out=True)
+
+    def _failed(self, why: str, start: float, noise=(), timed_out: bool = False) -> Answer:
+        self.kill()
+        stderr = f"{why}\n" + "".join(noise) + "".join(self.stderr_tail)
+        return Answer(DIED, "", stderr, timed_out, time.monotonic() - start)
+
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+    def kill(self) -> None:
+        if self.alive():
+            self.process.kill()
+        self.process.wait()
+        self._close_stdin()
+
+    def close(self, grace: float = 5.0) -> None:
+        self._close_stdin()  # end of input ends the server
+        try:
+            self.process.wait(timeout=grace)
+        except subprocess.TimeoutExpired:
+            self.kill()
+
+    def _close_stdin(self) -> None:
+        with contextlib.suppress(OSError):
+            self.process.stdin.close()
+
+
+def _parse_answer(line: str, seconds: float) -> Answer | None:
+    try:
+        data = json.loads(line)
+        return Answer(int(data["exit"]), str(data["stdout"]), str(data["stderr"]), False, seconds)
+    except (ValueError, KeyError, TypeError):
+        return None
+
+
+class ServerPool:
+    """Up to ``workers`` ``PROGRAM --serve`` processes, started when first needed."""
+
+    def __init__(self, program: str, workers: int, timeout: float) -> None:
+        self.path = program_path(program)
+        self.timeout = timeout
+        self._idle: queue.Queue[_Server | None] = queue.Queue()
+        self._all: list[_Server] = []
+        self._lock = threading.Lock()
+        for _ in range(max(1, workers)):
+            self._idle.put(None)
+
+    def run(self, args: list[str]) -> Answer:
+        """Run ``PROGRAM ARGS...`` on an idle server; blocks while all are busy."""
+        server = self._idle.get()
+        try:
+            if server is None or not server.alive():
+                server = self._start()
+            answer = server.request(list(args), self.timeout)
+            if not server.alive():
+                server = None
+            return answer
+        finally:
+            self._idle.put(server)
+
+    def _start(self) -> _Server:
+        server = _Server(self.path)
+        with self._lock:
+            self._all.append(server)
+        return server
+
+    def close(self) -> None:
+        with self._lock:
+            servers, self._all = self._all, []
+        for server in servers:
+            server.close()
+
+    def __enter__(self) -> ServerPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class ProcessPool:
+    """The same API, one new process per call, at most ``workers`` at a time."""
+
+    def __init__(self, program: str, workers: int, timeout: float) -> None:
+        self.path = program_path(program)
+        self.timeout = timeout
+        self._slots = threading.BoundedSemaphore(max(1, workers))
+
+    def run(self, args: list[str]) -> Answer:
+        start = time.monotonic()
+        with self._slots:
+            try:
+                done = subprocess.run(
+                    [self.path, *args], capture_output=True, text=True, timeout=self.timeout
+                )
+            except subprocess.TimeoutExpired as exc:
+                stderr = f"no answer within {self.timeout:g} s\n{_text(exc.stderr)}"
+                return Answer(DIED, _text(exc.stdout), stderr, True, time.monotonic() - start)
+        return Answer(done.returncode, done.stdout, done.stderr, False, time.monotonic() - start)
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self) -> ProcessPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _text(data: str | bytes | None) -> str:
+    if isinstance(data, bytes):
+        return data.decode(errors="replace")
+    return data or ""
+
+
+def make_pool(program: str, workers: int, timeout: float, pipeline: str = "serve"):
+    """A :class:`ServerPool` (``pipeline="serve"``) or a :class:`ProcessPool` (``"process"``)."""
+    kinds = {"serve": ServerPool, "process": ProcessPool}
+    if pipeline not in kinds:
+        raise GPError(f"pipeline must be 'serve' or 'process', not {pipeline!r}")
+    return kinds[pipeline](program, workers, timeout)

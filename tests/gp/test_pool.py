@@ -1,0 +1,111 @@
+"""The pools answer like the command line, and survive programs that hang, die or babble."""
+
+import sys
+import textwrap
+import threading
+
+import pytest
+
+from gp.pool import DIED, ProcessPool, ServerPool, make_pool
+
+FAKE = textwrap.dedent(
+    """\
+    #!{python}
+    import os, sys, time
+    import click
+    from primitives.serve import serve
+
+    @click.command()
+    @click.argument("word", required=False)
+    @click.option("--serve", "serving", is_flag=True)
+    def main(word, serving):
+        if serving:
+            serve(main, sys.stdin, sys.stdout)
+            return
+        if word == "hang":
+            time.sleep(60)
+        if word == "die":
+            os._exit(3)
+        if word == "fail":
+            raise click.ClickException("cannot fail")
+        if word == "noise":
+            os.write(1, b"pybullet build time: today\\n")
+        click.echo(f"{{word}} {{os.getpid()}}")
+
+    main()
+    """
+)
+
+
+@pytest.fixture(scope="module")
+def fake(tmp_path_factory):
+    path = tmp_path_factory.mktemp("bin") / "fake"
+    path.write_text(FAKE.format(python=sys.executable))
+    path.chmod(0o755)
+    return str(path)
+
+
+def word_and_pid(answer):
+    word, pid = answer.stdout.split()
+    return word, int(pid)
+
+
+@pytest.mark.parametrize("kind", [ServerPool, ProcessPool])
+@pytest.mark.parametrize(
+    ("args", "exit_code", "text"),
+    [(["hello"], 0, "hello"), (["fail"], 1, "cannot fail")],
+)
+def test_answer_fields_match_the_command_line(fake, kind, args, exit_code, text):
+    with kind(fake, workers=1, timeout=20) as pool:
+        answer = pool.run(args)
+    assert answer.exit == exit_code
+    assert answer.ok == (exit_code == 0)
+    assert not answer.timed_out
+    assert text in answer.stdout + answer.stderr
+    assert answer.seconds > 0
+
+
+def test_a_server_is_reused_between_calls(fake):
+    with ServerPool(fake, workers=1, timeout=20) as pool:
+        pids = {word_and_pid(pool.run([w]))[1] for w in ("a", "b", "c")}
+    assert len(pids) == 1
+
+
+@pytest.mark.parametrize("kind", [ServerPool, ProcessPool])
+def test_a_hung_call_times_out_and_the_next_call_works(fake, kind):
+    with kind(fake, workers=1, timeout=1.5) as pool:
+        hung = pool.run(["hang"])
+        after = pool.run(["after"])
+    assert hung.timed_out and hung.exit == DIED and not hung.ok
+    assert "no answer within 1.5 s" in hung.stderr
+    assert after.ok and word_and_pid(after)[0] == "after"
+
+
+def test_a_dead_server_is_replaced(fake):
+    with ServerPool(fake, workers=1, timeout=20) as pool:
+        before = word_and_pid(pool.run(["before"]))[1]
+        died = pool.run(["die"])
+        after = word_and_pid(pool.run(["after"]))[1]
+    assert died.exit == DIED and not died.timed_out and "died" in died.stderr
+    assert before != after
+
+
+def test_noise_on_a_servers_stdout_is_skipped(fake):
+    with ServerPool(fake, workers=1, timeout=20) as pool:
+        answer = pool.run(["noise"])
+    assert answer.ok and word_and_pid(answer)[0] == "noise"
+
+
+def test_calls_from_threads_use_at_most_workers_servers(fake):
+    results = []
+    with make_pool(fake, workers=2, timeout=20, pipeline="serve") as pool:
+        threads = [
+            threading.Thread(target=lambda i=i: results.append(pool.run([f"w{i}"])))
+            for i in range(6)
+        ]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+    assert sorted(word_and_pid(a)[0] for a in results) == [f"w{i}" for i in range(6)]
+    assert 1 <= len({word_and_pid(a)[1] for a in results}) <= 2
