@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from itertools import combinations
 
 import numpy as np
 from scipy import stats as scipy_stats
+
+from gp.compare import Comparison, Configuration, Trial
 
 # The per-trial measures a comparison reports, with the names used in reports.
 MEASURES: dict[str, str] = {
@@ -113,3 +116,76 @@ def normalised_fitness(mean: float, vehicles: int, path_length: float, targets: 
 def target_share(mean_reached: float, vehicles: int, targets: int) -> float:
     """Mean targets reached as a share of the n · |G| (vehicle, target) pairs available."""
     return mean_reached / (vehicles * targets)
+
+
+# The tables of a comparison: rows of plain values, as the CSV files and the report hold them.
+
+SUMMARY_FIELDS = ("configuration", "controller", "measure", "n", "mean", "median", "min", "max")
+SUMMARY_FIELDS += ("variance", "std", "normalised_mean", "share_of_available")
+TTEST_FIELDS = ("configuration", "measure", "controller_a", "controller_b", "mean_a", "mean_b")
+TTEST_FIELDS += ("t", "df", "p", "significant", "verdict")
+
+
+def samples(trials: Iterable[Trial]) -> dict[tuple[str, str], dict[str, list[float]]]:
+    """Each (controller, configuration) cell's values of every measure, in trial order."""
+    cells: dict[tuple[str, str], dict[str, list[float]]] = {}
+    for trial in sorted(trials, key=lambda t: (t.controller, t.configuration, t.trial)):
+        cell = cells.setdefault((trial.controller, trial.configuration), {m: [] for m in MEASURES})
+        for measure in MEASURES:
+            cell[measure].append(float(getattr(trial, measure)))
+    return cells
+
+
+def summary_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str, object]]:
+    """The descriptive table: one row per configuration × controller × measure."""
+    cells = samples(trials)
+    return [
+        _summary_row(cfg, ctl.label, measure, describe(cells[ctl.label, cfg.name][measure]))
+        for cfg in comparison.configurations
+        for ctl in comparison.controllers
+        for measure in MEASURES
+    ]
+
+
+def _summary_row(cfg: Configuration, label: str, measure: str, d: Description) -> dict:
+    row = {"configuration": cfg.name, "controller": label, "measure": measure, **vars(d)}
+    row["normalised_mean"] = (
+        normalised_fitness(d.mean, cfg.vehicles, cfg.path_length, cfg.targets)
+        if measure == "fitness"
+        else None
+    )
+    row["share_of_available"] = (
+        target_share(d.mean, cfg.vehicles, cfg.targets) if measure == "targets_reached" else None
+    )
+    return row
+
+
+def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str, object]]:
+    """The Welch test of every pair of controllers, for every configuration and measure."""
+    cells = samples(trials)
+    rows = []
+    for cfg in comparison.configurations:
+        for measure in MEASURES:
+            for a, b in combinations([c.label for c in comparison.controllers], 2):
+                x, y = cells[a, cfg.name][measure], cells[b, cfg.name][measure]
+                rows.append(_ttest_row(cfg.name, measure, a, b, x, y))
+    return rows
+
+
+def _ttest_row(config: str, measure: str, a: str, b: str, x: list, y: list) -> dict:
+    test = welch(x, y)
+    mean_a, mean_b = float(np.mean(x)), float(np.mean(y))
+    verdict = f"{a if mean_a < mean_b else b} lower" if test.significant else "not significant"
+    return {
+        "configuration": config,
+        "measure": measure,
+        "controller_a": a,
+        "controller_b": b,
+        "mean_a": mean_a,
+        "mean_b": mean_b,
+        "t": test.t,
+        "df": test.df,
+        "p": test.p,
+        "significant": test.significant,
+        "verdict": verdict,
+    }

@@ -1,0 +1,61 @@
+"""Bar charts of a comparison (the thesis's Figures 18–22): one chart per measure.
+
+Configurations along the x axis, one bar per controller, error bars of one (sample)
+standard deviation. Drawn with matplotlib's Agg backend, so no display is needed, and
+rendered to PNG bytes without a timestamp, so the same numbers give the same file.
+"""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+import numpy as np  # noqa: E402
+
+from gp.compare import Comparison  # noqa: E402
+from gp.stats import MEASURES  # noqa: E402
+
+PNG_METADATA = {"Software": None}  # no version string: files compare equal across installs
+
+
+def bar_charts(comparison: Comparison, summary: list[dict]) -> dict[str, bytes]:
+    """Each measure's chart as PNG bytes, keyed by the measure."""
+    return {measure: bar_chart(comparison, summary, measure) for measure in MEASURES}
+
+
+def bar_chart(comparison: Comparison, summary: list[dict], measure: str) -> bytes:
+    """One measure's means by configuration, a bar per controller with ±1 std."""
+    rows = {(r["controller"], r["configuration"]): r for r in summary if r["measure"] == measure}
+    names = [g.name for g in comparison.configurations]
+    labels = [c.label for c in comparison.controllers]
+    width = 0.8 / len(labels)
+    x = np.arange(len(names))
+    fig, ax = plt.subplots(figsize=(max(6.0, 1.6 * len(names) + 2), 4.5), dpi=100)
+    for i, label in enumerate(labels):
+        means = [rows[label, name]["mean"] for name in names]
+        stds = [np.nan_to_num(rows[label, name]["std"]) for name in names]
+        offset = (i - (len(labels) - 1) / 2) * width
+        ax.bar(x + offset, means, width, yerr=stds, capsize=4, label=label)
+    _decorate(ax, names, measure, comparison.trials)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def _decorate(ax, names: list[str], measure: str, trials: int) -> None:
+    ax.set_xticks(np.arange(len(names)), names)
+    ax.set_ylabel(f"mean {MEASURES[measure]}")
+    ax.set_title(f"{MEASURES[measure].capitalize()} by configuration ({trials} trials, ±1 std)")
+    ax.set_ylim(bottom=0)
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(title="controller")
+
+
+def _png(fig) -> bytes:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", metadata=PNG_METADATA)
+    plt.close(fig)
+    return buffer.getvalue()

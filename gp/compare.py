@@ -1,0 +1,171 @@
+"""Fly several controllers on several configurations, many trials each (SPEC §9).
+
+Trial k of every configuration starts from simulate's seed S + k (contract 2), so every
+controller meets the same starts (common random numbers). The trials of one controller ×
+configuration cell are cut into chunks of a fixed size, ``--seed S+k0 --trials m`` each,
+that run in parallel; the chunks do not depend on the number of workers, so the same seed
+gives the same trials and the same report.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, fields
+from typing import Protocol, TextIO
+
+from gp.errors import GPError
+
+CHUNK_TRIALS = 10  # trials per simulate request; fixed so that results ignore --workers
+
+
+@dataclass(frozen=True)
+class Controller:
+    """A controller to compare: its label, what simulate is given, where it came from."""
+
+    label: str
+    path: str  # a controller module's path, or "handcoded"
+    source: str  # what the user named: an s-expression, module, run directory or name
+    max_speed: float | None = None  # None: the simulator's default
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """A map, a swarm size and a simulation time, with what normalisation needs."""
+
+    name: str
+    map: str  # a map name or path, as simulate's --map takes it
+    vehicles: int
+    time: float
+    targets: int  # |G|
+    path_length: float  # L
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial's result: which cell, which start, and every measure (SPEC §6)."""
+
+    controller: str
+    configuration: str
+    trial: int
+    seed: int
+    fitness: float
+    targets_reached: int
+    crashes: int
+    target_dist: float
+    center_dist: float
+    crash_penalty: float
+
+
+TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """What a comparison flies: controllers × configurations, ``trials`` each from ``seed``."""
+
+    controllers: tuple[Controller, ...]
+    configurations: tuple[Configuration, ...]
+    trials: int
+    seed: int
+
+    def plan(self) -> list[Chunk]:
+        """Every cell's trials in chunks of CHUNK_TRIALS, configuration by configuration."""
+        return [
+            Chunk(ctl, cfg, first, min(CHUNK_TRIALS, self.trials - first))
+            for cfg in self.configurations
+            for ctl in self.controllers
+            for first in range(0, self.trials, CHUNK_TRIALS)
+        ]
+
+
+class Answer(Protocol):
+    exit: int
+    stdout: str
+    stderr: str
+    timed_out: bool
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """One simulate request: trials first .. first + count - 1 of one cell."""
+
+    controller: Controller
+    configuration: Configuration
+    first: int
+    count: int
+
+    def args(self, seed: int) -> list[str]:
+        cfg, ctl = self.configuration, self.controller
+        args = [ctl.path, "--map", cfg.map, "--vehicles", str(cfg.vehicles)]
+        args += ["--time", repr(cfg.time), "--seed", str(seed + self.first)]
+        args += ["--trials", str(self.count), "--json"]
+        if ctl.max_speed is not None:
+            args += ["--max-speed", repr(ctl.max_speed)]
+        return args
+
+
+def parse_chunk(chunk: Chunk, seed: int, answer: Answer) -> list[Trial]:
+    """The trials of a chunk from simulate's answer; GPError if it failed or disagrees."""
+    where = f"{chunk.controller.label} on {chunk.configuration.name}"
+    if answer.timed_out or answer.exit != 0:
+        why = "timed out" if answer.timed_out else f"exit {answer.exit}"
+        raise GPError(f"simulate failed for {where} ({why}): {answer.stderr.strip()}")
+    try:
+        records = json.loads(answer.stdout)["trials"]
+        trials = [_trial(chunk, seed, i, r) for i, r in enumerate(records)]
+    except (ValueError, KeyError, TypeError) as exc:
+        raise GPError(f"simulate answered {where} with unexpected JSON: {exc}") from None
+    if len(trials) != chunk.count:
+        raise GPError(f"simulate gave {len(trials)} trials for {where}, expected {chunk.count}")
+    return trials
+
+
+def _trial(chunk: Chunk, seed: int, index: int, record: dict) -> Trial:
+    k = chunk.first + index
+    if record["seed"] != seed + k:
+        raise ValueError(f"trial {k} has seed {record['seed']}, expected {seed + k}")
+    return Trial(
+        controller=chunk.controller.label,
+        configuration=chunk.configuration.name,
+        trial=k,
+        seed=seed + k,
+        fitness=float(record["fitness"]),
+        targets_reached=int(record["targets_reached"]),
+        crashes=int(record["crashes"]),
+        target_dist=float(record["target_dist"]),
+        center_dist=float(record["center_dist"]),
+        crash_penalty=float(record["crash_penalty"]),
+    )
+
+
+def run_chunks(
+    chunks: list[Chunk],
+    seed: int,
+    simulate: Callable[[list[str]], Answer],
+    workers: int,
+    progress: TextIO | None = None,
+) -> list[Trial]:
+    """Run every chunk through ``simulate`` on ``workers`` threads; trials in plan order."""
+    trials: list[Trial] = []
+    start = time.monotonic()
+    executor = ThreadPoolExecutor(max_workers=max(1, workers))
+    try:
+        answers = executor.map(lambda chunk: simulate(chunk.args(seed)), chunks)
+        for done, (chunk, answer) in enumerate(zip(chunks, answers, strict=True), 1):
+            trials += parse_chunk(chunk, seed, answer)
+            _report(progress, done, len(chunks), time.monotonic() - start)
+    finally:
+        executor.shutdown(wait=True, cancel_futures=True)  # a failure drops queued chunks
+    return trials
+
+
+def _report(progress: TextIO | None, done: int, total: int, elapsed: float) -> None:
+    if progress is None:
+        return
+    left = elapsed / done * (total - done)
+    end = "\n" if done == total else ""
+    progress.write(f"\rcompare: {done}/{total} chunks, {elapsed:.0f} s, ~{left:.0f} s left{end}")
+    progress.flush()

@@ -1,0 +1,184 @@
+"""The output directory of a comparison: CSV tables, a Markdown report and the charts.
+
+``trials.csv`` has one row per trial, ``summary.csv`` the descriptive statistics,
+``ttests.csv`` the Welch tests and ``report.md`` all of it as the thesis's tables (Tables 11
+and 12, Appendix F). Every file is written atomically (a temporary file, then a rename),
+and nothing in them depends on timing, so the same seed gives identical files.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import tempfile
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict
+from pathlib import Path
+
+from gp import charts
+from gp.compare import TRIAL_FIELDS, Comparison, Trial
+from gp.stats import MEASURES, SUMMARY_FIELDS, TTEST_FIELDS, summary_rows, ttest_rows
+
+STATISTICS = ("mean", "median", "min", "max", "variance", "std")
+
+
+def write_atomic(path: Path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same directory."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "wb") as out:
+            out.write(data.encode() if isinstance(data, str) else data)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def csv_text(fieldnames: Sequence[str], rows: Iterable[dict]) -> str:
+    """Rows as CSV; floats in full precision (repr), None as an empty cell."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=fieldnames, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: _csv_cell(row[k]) for k in fieldnames})
+    return buffer.getvalue()
+
+
+def _csv_cell(value: object) -> object:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    return repr(value) if isinstance(value, float) else value
+
+
+def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None:
+    """Every table, the report and the charts of ``trials`` into the directory ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
+    summary, tests = summary_rows(comparison, trials), ttest_rows(comparison, trials)
+    write_atomic(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
+    write_atomic(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
+    write_atomic(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
+    write_atomic(out / "report.md", markdown(comparison, summary, tests))
+    for measure, png in charts.bar_charts(comparison, summary).items():
+        write_atomic(out / f"{measure}.png", png)
+
+
+def num(value: float | None, digits: int = 2) -> str:
+    """A table cell: fixed digits, a dash for a missing value, ±∞ spelled out."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "—"
+    if math.isinf(value):
+        return "∞" if value > 0 else "−∞"
+    return f"{value:.{digits}f}"
+
+
+def _p_value(p: float) -> str:
+    return "< 0.0001" if p < 0.0001 else num(p, 4)
+
+
+def _table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return lines + ["| " + " | ".join(row) + " |" for row in rows] + [""]
+
+
+def markdown(comparison: Comparison, summary: list[dict], tests: list[dict]) -> str:
+    """The report: setup, Tables 11 and 12, the t-tests and Appendix F's statistics."""
+    sections = [_setup(comparison), _table_11(comparison, summary), _table_12(comparison, summary)]
+    sections += [_ttests(tests), _appendix_f(summary)]
+    return "\n".join(line for section in sections for line in section)
+
+
+def _setup(c: Comparison) -> list[str]:
+    lines = ["# Controller comparison", ""]
+    lines += [
+        f"{c.trials} trials per controller and configuration. Trial k of every configuration "
+        f"starts from simulate's seed {c.seed} + k, the same starts for every controller "
+        "(common random numbers). Variances and standard deviations are sample statistics "
+        "(divided by n − 1), as in the thesis's Appendix F. Fitness, distances and crashes: "
+        "lower is better; targets reached: higher is better.",
+        "",
+        "## Controllers",
+        "",
+    ]
+    speed = {
+        ctl.label: num(ctl.max_speed, 1) if ctl.max_speed else "default (2.0)"
+        for ctl in c.controllers
+    }
+    lines += _table(
+        ("controller", "source", "max speed"),
+        ((ctl.label, f"`{ctl.source}`", speed[ctl.label]) for ctl in c.controllers),
+    )
+    lines += ["## Configurations", ""]
+    return lines + _table(
+        ("configuration", "map", "vehicles n", "time T", "targets \\|G\\|", "path length L"),
+        (
+            (g.name, g.map, str(g.vehicles), num(g.time, 0), str(g.targets), num(g.path_length))
+            for g in c.configurations
+        ),
+    )
+
+
+def _cells(summary: list[dict], measure: str) -> dict[tuple[str, str], dict]:
+    return {(r["controller"], r["configuration"]): r for r in summary if r["measure"] == measure}
+
+
+def _by_configuration(c: Comparison, summary: list[dict], measure: str, cell) -> list[str]:
+    rows = _cells(summary, measure)
+    header = ("controller", *(g.name for g in c.configurations))
+    return _table(
+        header,
+        (
+            (ctl.label, *(cell(rows[ctl.label, g.name]) for g in c.configurations))
+            for ctl in c.controllers
+        ),
+    )
+
+
+def _table_11(c: Comparison, summary: list[dict]) -> list[str]:
+    lines = ["## Normalised mean fitness (the thesis's Table 11)", ""]
+    lines += ["Mean fitness × (20 / n) · (115.58 / L) · (4 / |G|) (SPEC §6); lower is better.", ""]
+    return lines + _by_configuration(c, summary, "fitness", lambda r: num(r["normalised_mean"]))
+
+
+def _table_12(c: Comparison, summary: list[dict]) -> list[str]:
+    lines = ["## Targets reached (the thesis's Table 12)", ""]
+    lines += ["Mean (vehicle, target) pairs reached per trial, and their share of the n · |G|"]
+    lines += ["available.", ""]
+
+    def cell(row: dict) -> str:
+        return f"{num(row['mean'])} ({num(100 * row['share_of_available'], 1)} %)"
+
+    return lines + _by_configuration(c, summary, "targets_reached", cell)
+
+
+def _ttests(tests: list[dict]) -> list[str]:
+    lines = ["## Significance of the differences (Welch / Smith–Satterthwaite t-test)", ""]
+    lines += ["Two-sided, at 95 % (p < 0.05); degrees of freedom by Welch–Satterthwaite.", ""]
+    for measure, title in MEASURES.items():
+        rows = [r for r in tests if r["measure"] == measure]
+        lines += [f"### {title}", ""]
+        lines += _table(
+            ("configuration", "A", "B", "mean A", "mean B", "t", "df", "p", "verdict"),
+            (
+                (r["configuration"], r["controller_a"], r["controller_b"], num(r["mean_a"]))
+                + (num(r["mean_b"]), num(r["t"], 3), num(r["df"], 1), _p_value(r["p"]))
+                + (r["verdict"],)
+                for r in rows
+            ),
+        )
+    return lines
+
+
+def _appendix_f(summary: list[dict]) -> list[str]:
+    lines = ["## Descriptive statistics (the thesis's Appendix F)", ""]
+    for measure, title in MEASURES.items():
+        rows = [r for r in summary if r["measure"] == measure]
+        lines += [f"### {title}", ""]
+        lines += _table(
+            ("configuration", "controller", *STATISTICS),
+            ((r["configuration"], r["controller"], *(num(r[s]) for s in STATISTICS)) for r in rows),
+        )
+    return lines

@@ -1,0 +1,187 @@
+"""The report's files against their own per-trial CSV, recomputed here independently."""
+
+import csv
+import math
+import statistics
+
+import numpy as np
+import pytest
+
+from gp.compare import Comparison, Configuration, Controller, Trial
+from gp.report import csv_text, num, write_report
+
+CONTROLLERS = (
+    Controller("handcoded", "handcoded", "handcoded", max_speed=1.0),
+    Controller("evolved", "/tmp/evolved.py", "evolved.sexpr"),
+)
+CONFIGURATIONS = (
+    Configuration("baseline-20", "baseline", 20, 160.0, 4, 115.58),
+    Configuration("map3-40", "map3", 40, 260.0, 6, 167.18),
+)
+
+
+def make_trials(comparison: Comparison, rng: np.random.Generator) -> list[Trial]:
+    """Made-up trials; the evolved controller never crashes (a zero-variance sample)."""
+    trials = []
+    for cfg in comparison.configurations:
+        for i, ctl in enumerate(comparison.controllers):
+            for k in range(comparison.trials):
+                trials.append(
+                    Trial(
+                        controller=ctl.label,
+                        configuration=cfg.name,
+                        trial=k,
+                        seed=comparison.seed + k,
+                        fitness=float(rng.gamma(4.0, 500.0 * (i + 1))),
+                        targets_reached=int(rng.integers(0, cfg.vehicles * cfg.targets + 1)),
+                        crashes=0 if ctl.label == "evolved" else int(rng.integers(0, 5)),
+                        target_dist=float(rng.uniform(1e3, 5e3)),
+                        center_dist=float(rng.uniform(1e2, 9e2)),
+                        crash_penalty=float(rng.uniform(0, 100)),
+                    )
+                )
+    return trials
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    comparison = Comparison(CONTROLLERS, CONFIGURATIONS, trials=12, seed=7)
+    out = tmp_path_factory.mktemp("report")
+    write_report(out, comparison, make_trials(comparison, np.random.default_rng(3)))
+    return comparison, out
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def samples_from_trials_csv(out):
+    cells = {}
+    for row in read_csv(out / "trials.csv"):
+        cell = cells.setdefault((row["controller"], row["configuration"]), {})
+        for measure in ("fitness", "targets_reached", "crashes", "target_dist", "center_dist"):
+            cell.setdefault(measure, []).append(float(row[measure]))
+    return cells
+
+
+def markdown_table(text, heading, after=None):
+    """The rows (lists of cells) of the first table after ``heading`` (after ``after``)."""
+    start = text.index(after) if after else 0
+    lines = text[text.index(heading, start) :].splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    rows = []
+    for line in lines[first + 2 :]:
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in line.strip("|").split("|")])
+    return rows
+
+
+def test_every_file_is_written_and_no_temporary_is_left(written):
+    comparison, out = written
+    names = {"trials.csv", "summary.csv", "ttests.csv", "report.md"}
+    names |= {f"{m}.png" for m in ("fitness", "targets_reached", "crashes")}
+    names |= {"target_dist.png", "center_dist.png"}
+    assert {p.name for p in out.iterdir()} == names
+    assert len(read_csv(out / "trials.csv")) == 2 * 2 * comparison.trials
+
+
+def test_summary_csv_matches_the_trials_recomputed(written):
+    _, out = written
+    cells = samples_from_trials_csv(out)
+    for row in read_csv(out / "summary.csv"):
+        values = cells[row["controller"], row["configuration"]][row["measure"]]
+        assert float(row["mean"]) == pytest.approx(statistics.fmean(values), rel=1e-12)
+        assert float(row["median"]) == pytest.approx(statistics.median(values), rel=1e-12)
+        assert (float(row["min"]), float(row["max"])) == (min(values), max(values))
+        assert float(row["variance"]) == pytest.approx(statistics.variance(values), abs=1e-9)
+        assert float(row["std"]) == pytest.approx(statistics.stdev(values), abs=1e-9)
+
+
+def test_report_appendix_f_numbers_match_the_trials(written):
+    _, out = written
+    cells = samples_from_trials_csv(out)
+    text = (out / "report.md").read_text()
+    rows = markdown_table(text, "### fitness", after="## Descriptive statistics")
+    assert len(rows) == 4
+    for config, controller, mean, median, low, high, variance, std in rows:
+        values = cells[controller, config]["fitness"]
+        expected = (statistics.fmean(values), statistics.median(values), min(values))
+        expected += (max(values), statistics.variance(values), statistics.stdev(values))
+        shown = (mean, median, low, high, variance, std)
+        assert shown == tuple(f"{x:.2f}" for x in expected)
+
+
+def test_report_table_11_normalises_the_mean_fitness(written):
+    comparison, out = written
+    cells = samples_from_trials_csv(out)
+    rows = markdown_table((out / "report.md").read_text(), "## Normalised mean fitness")
+    for label, *shown in rows:
+        for cfg, cell in zip(comparison.configurations, shown, strict=True):
+            scale = (20 / cfg.vehicles) * (115.58 / cfg.path_length) * (4 / cfg.targets)
+            assert cell == f"{scale * statistics.fmean(cells[label, cfg.name]['fitness']):.2f}"
+
+
+def test_report_table_12_gives_the_share_of_targets_available(written):
+    comparison, out = written
+    cells = samples_from_trials_csv(out)
+    rows = markdown_table((out / "report.md").read_text(), "## Targets reached")
+    for label, *shown in rows:
+        for cfg, cell in zip(comparison.configurations, shown, strict=True):
+            mean = statistics.fmean(cells[label, cfg.name]["targets_reached"])
+            share = 100 * mean / (cfg.vehicles * cfg.targets)
+            assert cell == f"{mean:.2f} ({share:.1f} %)"
+
+
+def test_ttests_match_the_welch_formula_on_the_trials(written):
+    _, out = written
+    cells = samples_from_trials_csv(out)
+    rows = read_csv(out / "ttests.csv")
+    assert len(rows) == 2 * 5  # configurations × measures, one pair of controllers
+    for row in rows:
+        x = cells[row["controller_a"], row["configuration"]][row["measure"]]
+        y = cells[row["controller_b"], row["configuration"]][row["measure"]]
+        se2 = statistics.variance(x) / len(x) + statistics.variance(y) / len(y)
+        if se2 == 0:
+            continue
+        t = (statistics.fmean(x) - statistics.fmean(y)) / math.sqrt(se2)
+        assert float(row["t"]) == pytest.approx(t, rel=1e-9)
+        assert row["significant"] == ("yes" if float(row["p"]) < 0.05 else "no")
+
+
+def test_zero_variance_crashes_are_reported_without_nan_verdicts(written):
+    _, out = written
+    text = (out / "report.md").read_text()
+    rows = markdown_table(text, "### crashes", after="## Significance")
+    assert rows and all(
+        row[-1] in ("handcoded lower", "evolved lower", "not significant") for row in rows
+    )
+    summary = read_csv(out / "summary.csv")
+    evolved = [r for r in summary if r["controller"] == "evolved" and r["measure"] == "crashes"]
+    assert all(float(r["std"]) == 0.0 for r in evolved)
+
+
+def test_the_same_trials_give_identical_files(written, tmp_path):
+    comparison, out = written
+    write_report(tmp_path, comparison, make_trials(comparison, np.random.default_rng(3)))
+    for path in out.iterdir():
+        assert (tmp_path / path.name).read_bytes() == path.read_bytes(), path.name
+
+
+def test_charts_are_png_images(written):
+    _, out = written
+    assert (out / "fitness.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("value", "digits", "shown"),
+    [(1234.5678, 2, "1234.57"), (None, 2, "—"), (math.nan, 2, "—"), (math.inf, 2, "∞")],
+)
+def test_num_formats_table_cells(value, digits, shown):
+    assert num(value, digits) == shown
+
+
+def test_csv_keeps_full_precision_and_blanks_none():
+    text = csv_text(("a", "b", "c"), [{"a": 0.1 + 0.2, "b": None, "c": True}])
+    assert text.splitlines()[1] == "0.30000000000000004,,yes"
