@@ -1,0 +1,81 @@
+"""Tree to straight-line code: the in-order traversal with register reuse of SPEC §3.
+
+A node evaluated into ``tVarR`` evaluates its non-terminal arguments into ``tVar(R + j)``,
+j counting the non-terminal arguments before it, and reads terminals directly as
+``s.NAME``; the root's value ends in ``tVar0``. The walk keeps its own stack, so depth is
+no limit. Only names of the primitive set reach the code: every name is checked here,
+whatever built the tree.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from converter.errors import ConvertError
+from converter.tree import Node, preorder
+from primitives import FUNCTIONS, TERMINALS, Primitive
+
+
+@dataclass(frozen=True)
+class Code:
+    """The generated body, the expression that gives the result, and what they use."""
+
+    lines: tuple[str, ...]
+    result: str
+    terminals: tuple[str, ...]  # in the order the code first reads them
+    functions: tuple[str, ...]  # sorted, as an import line should be
+
+
+def generate(root: Node) -> Code:
+    """The straight-line code of the program ``root``; ConvertError for a foreign name."""
+    for node in preorder(root):
+        _check(node, TERMINALS if node.is_terminal else FUNCTIONS)
+    if root.is_terminal:
+        return Code((), f"s.{root.name}", (root.name,), ())
+    calls = _calls_in_order(root)
+    lines = tuple(_line(node, register) for node, register in calls)
+    functions = tuple(sorted({node.name for node, _ in calls}, key=str.lower))
+    return Code(lines, "tVar0", _terminals_read(calls), functions)
+
+
+def _check(node: Node, allowed: Mapping[str, Primitive]) -> None:
+    primitive = allowed.get(node.name)
+    where = {"source": "<tree>", "line": node.line, "column": node.column}
+    if primitive is None or not node.name.isidentifier():
+        kind = "terminal" if node.is_terminal else "function"
+        raise ConvertError(f"expected a {kind} of the primitive set, got {node.name!r}", **where)
+    if len(node.args) != primitive.arity:
+        what = f"{node.name} takes {primitive.arity} arguments, got {len(node.args)}"
+        raise ConvertError(what, **where)
+
+
+def _calls_in_order(root: Node) -> list[tuple[Node, int]]:
+    """Every function node with its register, in the order their lines run."""
+    order: list[tuple[Node, int]] = []
+    stack = [(root, 0)]
+    while stack:  # parents before children, last argument first: reversed, the run order
+        node, register = stack.pop()
+        order.append((node, register))
+        calls = [arg for arg in node.args if not arg.is_terminal]
+        stack.extend((arg, register + j) for j, arg in enumerate(calls))
+    return order[::-1]
+
+
+def _line(node: Node, register: int) -> str:
+    args, j = [], 0
+    for arg in node.args:
+        if arg.is_terminal:
+            args.append(f"s.{arg.name}")
+        else:
+            args.append(f"tVar{register + j}")
+            j += 1
+    return f"tVar{register} = {node.name}({', '.join(args)})"
+
+
+def _terminals_read(calls: list[tuple[Node, int]]) -> tuple[str, ...]:
+    """Terminal names in the order the generated lines first read them."""
+    seen: dict[str, None] = {}
+    for node, _ in calls:
+        seen.update((arg.name, None) for arg in node.args if arg.is_terminal)
+    return tuple(seen)

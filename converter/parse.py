@@ -1,0 +1,92 @@
+"""Text to tree: ECJ's printed form unwrapped, Lark's errors turned into ConvertError."""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Mapping
+
+from lark import Token
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+from converter.errors import ConvertError, line_and_column
+from converter.grammar import ArityError, build_parser
+from converter.tree import Node
+from primitives import PRIMITIVES, Primitive
+
+# ECJ prints an individual as a few lines ("Evaluated: T", "Fitness: ...") and then
+# "Tree 0:" on a line of its own, followed by the s-expression.
+ECJ_TREE_HEADER = re.compile(r"^[ \t]*Tree 0:[ \t]*$", re.MULTILINE)
+
+# How the grammar's token types read in a message, in the order they are listed.
+TOKEN_WORDS = {
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "FUNCTION": "a function name",
+    "TERMINAL": "a terminal name",
+    "$END": "end of input",
+}
+
+
+def parse(
+    text: str, source: str = "<string>", primitives: Mapping[str, Primitive] = PRIMITIVES
+) -> Node:
+    """The program in ``text`` (plain or ECJ's printed form); ConvertError if it is none.
+
+    >>> parse("((vAdd unitVector (doubleVector)))").args
+    (Node(name='unitVector', args=()), Node(name='doubleVector', args=()))
+    """
+    try:
+        return build_parser(primitives).parse(strip_ecj_preamble(text))
+    except ArityError as exc:
+        raise ConvertError(exc.what, source, exc.line, exc.column, text) from None
+    except UnexpectedInput as exc:
+        line, column, what = _describe(exc, text, primitives)
+        raise ConvertError(what, source, line, column, text) from None
+
+
+def strip_ecj_preamble(text: str) -> str:
+    """``text`` with everything up to ECJ's "Tree 0:" blanked, keeping line and column."""
+    header = ECJ_TREE_HEADER.search(text)
+    if header is None:
+        return text
+    preamble = re.sub(r"[^\n]", " ", text[: header.end()])
+    return preamble + text[header.end() :]
+
+
+def _expected(types: set[str]) -> str:
+    words = [word for name, word in TOKEN_WORDS.items() if name in types]
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def _describe(
+    exc: UnexpectedInput, text: str, primitives: Mapping[str, Primitive]
+) -> tuple[int, int, str]:
+    """Line, column and "expected ..., got ..." for one of Lark's errors."""
+    if isinstance(exc, UnexpectedCharacters):
+        word = re.match(r"[^\s()]+", text[exc.pos_in_stream :]).group()
+        what = f"expected {_expected(exc.allowed)}, got {word!r}, which is not a primitive"
+        return exc.line, exc.column, what + _suggestion(word, primitives)
+    assert isinstance(exc, UnexpectedToken)
+    # `accepts` (lark's, which runs the pending reductions) is exact where `expected` is not.
+    expected = f"expected {_expected(exc.accepts or exc.expected)}"
+    token = exc.token
+    if token.type == "$END":
+        line, column = line_and_column(text, len(text.rstrip()))
+        return line, column, f"{expected}, got end of input"
+    return token.line, token.column, f"{expected}, got {_got(token, primitives)}"
+
+
+def _got(token: Token, primitives: Mapping[str, Primitive]) -> str:
+    """How the unexpected token reads: a function, a terminal, a parenthesis, or no primitive."""
+    word = str(token)
+    if word in primitives:  # the lexer of this parser state may have seen it as UNKNOWN
+        return ("terminal " if primitives[word].is_terminal else "function ") + repr(word)
+    if token.type == "UNKNOWN":
+        return f"{word!r}, which is not a primitive" + _suggestion(word, primitives)
+    return repr(word)
+
+
+def _suggestion(word: str, primitives: Mapping[str, Primitive]) -> str:
+    close = difflib.get_close_matches(word, primitives, n=1, cutoff=0.75)
+    return f"; did you mean {close[0]!r}?" if close else ""
