@@ -1,0 +1,90 @@
+"""The parameter options of ``gp evolve``, reusable by other ``gp`` subcommands.
+
+>>> @click.command()
+... @evolve_options
+... def multirun(**options): params = params_from_options(options)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+
+from gp.errors import GPError
+from gp.params import Params, build, preset_names
+
+# Options that map one to one onto a Params field.
+_FIELD_OPTIONS = [
+    click.option("--population", type=click.IntRange(min=2), help="Population size."),
+    click.option("--evaluations", type=click.IntRange(min=2), help="Evaluations in all."),
+    click.option("--trials", type=click.IntRange(min=1), help="Simulation trials per evaluation."),
+    click.option("--map", "map", help="Map name or path, passed to simulate."),
+    click.option("--seed", type=click.IntRange(min=0), help="Run seed (default 4357)."),
+    click.option(
+        "--workers", type=click.IntRange(min=0), help="Parallel evaluations [default: cores]."
+    ),
+    click.option("--breed-ahead", type=click.IntRange(min=1), help="Children bred ahead."),
+    click.option("--timeout", type=click.FloatRange(min=0, min_open=True), help="Seconds/call."),
+    click.option(
+        "--pipeline",
+        type=click.Choice(["serve", "process"]),
+        help="Long-lived servers, or one process per call (the thesis's pipeline).",
+    ),
+]
+FIELDS = ("population", "evaluations", "trials", "map", "seed", "workers", "breed_ahead")
+FIELDS += ("timeout", "pipeline")
+
+_FILE_OPTIONS = [
+    click.option("--preset", type=click.Choice(preset_names()), help="A shipped parameter set."),
+    click.option(
+        "--params",
+        "params_file",
+        type=click.Path(exists=True, dir_okay=False, path_type=Path),
+        help="A TOML parameter file (flat key = value), over the preset.",
+    ),
+    click.option(
+        "--set",
+        "settings",
+        multiple=True,
+        metavar="KEY=VALUE",
+        help="Any parameter (TOML value), over everything else; repeatable.",
+    ),
+]
+
+
+def evolve_options(command: Callable) -> Callable:
+    """Add the parameter options; the command receives them as keyword arguments."""
+    for option in reversed(_FILE_OPTIONS + _FIELD_OPTIONS):
+        command = option(command)
+    return command
+
+
+def params_from_options(options: dict[str, Any]) -> Params:
+    """The Params the options give: defaults < --preset < --params < options < --set."""
+    fields = {name: options.get(name) for name in FIELDS}
+    fields.update(parse_settings(options.get("settings") or ()))
+    return build(options.get("preset"), options.get("params_file"), fields)
+
+
+def parse_settings(settings: tuple[str, ...]) -> dict[str, Any]:
+    import tomllib
+
+    parsed: dict[str, Any] = {}
+    for setting in settings:
+        key, sep, value = setting.partition("=")
+        if not sep:
+            raise GPError(f"--set expects KEY=VALUE, got {setting!r}")
+        try:
+            parsed.update(tomllib.loads(f"{key.strip()} = {value.strip()}"))
+        except tomllib.TOMLDecodeError:
+            parsed[key.strip()] = value.strip()  # a bare word: a string
+    return parsed
+
+
+def given_options(options: dict[str, Any]) -> list[str]:
+    """Names of the parameter options actually given (for refusing them on --resume)."""
+    names = [name for name in (*FIELDS, "preset", "params_file") if options.get(name) is not None]
+    return names + (["set"] if options.get("settings") else [])

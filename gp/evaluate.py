@@ -1,0 +1,141 @@
+"""Evaluating one individual, as the thesis's Figure 11: through files and two programs.
+
+``ind-000123.sexpr`` --convert--> ``ind-000123.py`` --simulate--> ``ind-000123.json``, the
+fitness read back from the JSON file. Anything that goes wrong (a non-zero exit, a time-out,
+no result file, a non-finite fitness) gives the run's worst fitness and a failure message;
+it never raises.
+
+The engine sees only the :class:`Evaluator` protocol, so tests can put an in-process
+function of the tree behind it (:class:`FunctionEvaluator`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from gp.params import Params
+from gp.pool import Answer, make_pool
+from gp.tree import Tree, to_sexpr
+
+SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
+
+
+def evaluation_seed(run_seed: int, evaluation: int) -> int:
+    """The ``simulate --seed`` of evaluation number ``evaluation`` (0-based) of a run:
+    ``SeedSequence([run_seed, evaluation]).generate_state(1)[0] % (2**31 - 2**16)``."""
+    state = np.random.SeedSequence([run_seed, evaluation]).generate_state(1)[0]
+    return int(state) % SEED_RANGE
+
+
+@dataclass(frozen=True)
+class Job:
+    """One evaluation to do: its number in the run, the tree, the simulation seed."""
+
+    evaluation: int
+    tree: Tree
+    seed: int
+    origin: str = "init"  # the operator that bred it
+
+
+@dataclass(frozen=True)
+class Result:
+    fitness: float
+    seconds: float = 0.0  # wall time of the whole evaluation
+    sim_seconds: float = 0.0  # the simulation's own time, when simulate reports it
+    failure: str = ""  # empty when the evaluation worked
+
+    @property
+    def ok(self) -> bool:
+        return not self.failure
+
+
+class Evaluator(Protocol):
+    def evaluate(self, job: Job) -> Result:
+        """Never raises: a failure is a Result with the worst fitness and a message."""
+
+    def close(self) -> None: ...
+
+
+class FunctionEvaluator:
+    """In-process evaluation by ``fitness(tree, seed)``; for tests and experiments."""
+
+    def __init__(self, fitness: Callable[[Tree, int], float]) -> None:
+        self.fitness = fitness
+
+    def evaluate(self, job: Job) -> Result:
+        return Result(float(self.fitness(job.tree, job.seed)))
+
+    def close(self) -> None:
+        pass
+
+
+class FileEvaluator:
+    """Evaluation through the real ``convert`` and ``simulate`` programs and files."""
+
+    def __init__(self, directory: Path, params: Params) -> None:
+        self.directory = directory
+        self.params = params
+        workers, timeout = params.worker_count, params.timeout
+        self.convert = make_pool("convert", workers, timeout, params.pipeline)
+        self.simulate = make_pool("simulate", workers, timeout, params.pipeline)
+
+    def evaluate(self, job: Job) -> Result:
+        start = time.monotonic()
+        stem = self.directory / f"ind-{job.evaluation:06d}"
+        sexpr, controller, report = (stem.with_suffix(s) for s in (".sexpr", ".py", ".json"))
+        sexpr.write_text(to_sexpr(job.tree) + "\n")
+        report.unlink(missing_ok=True)  # a stale report from before a resume must not count
+        converted = self.convert.run([str(sexpr), "-o", str(controller)])
+        if not converted.ok:
+            return self._failed("convert", converted, start)
+        simulated = self.simulate.run(simulate_args(controller, self.params, job.seed, report))
+        if not simulated.ok:
+            return self._failed("simulate", simulated, start)
+        return self._read(report, start)
+
+    def _read(self, report: Path, start: float) -> Result:
+        try:
+            data = json.loads(report.read_text())
+            fitness = float(data["fitness"])
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            return self._failure(f"simulate wrote no usable {report.name}: {exc}", start)
+        if not math.isfinite(fitness):
+            return self._failure(f"simulate reported a non-finite fitness {fitness}", start)
+        seconds = time.monotonic() - start
+        return Result(fitness, seconds, _reported_seconds(data))
+
+    def _failed(self, program: str, answer: Answer, start: float) -> Result:
+        why = "timed out" if answer.timed_out else f"exit {answer.exit}"
+        return self._failure(f"{program} failed ({why}):\n{answer.stderr.rstrip()}", start)
+
+    def _failure(self, message: str, start: float) -> Result:
+        return Result(self.params.worst_fitness, time.monotonic() - start, 0.0, message)
+
+    def close(self) -> None:
+        self.convert.close()
+        self.simulate.close()
+
+
+def simulate_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
+    """The ``simulate`` command line (without the program) of one evaluation."""
+    args = [str(controller), "--map", params.map, "--trials", str(params.trials)]
+    args += ["--seed", str(seed), "--vehicles", str(params.vehicles), "--time", f"{params.time:g}"]
+    if params.max_speed > 0:
+        args += ["--max-speed", f"{params.max_speed:g}"]
+    return args + (["--out", str(out)] if out is not None else [])
+
+
+def _reported_seconds(data: dict) -> float:
+    for key in ("seconds", "elapsed", "elapsed_seconds", "wall_seconds"):
+        value = data.get(key)
+        if isinstance(value, int | float):
+            return float(value)
+    return 0.0

@@ -1,0 +1,152 @@
+"""The steady-state loop (SPEC §8): breed a child, evaluate it, insert it at random.
+
+To keep ``workers`` busy and the run a function of its parameters and seed only, child i
+(the evaluation ``population + i``) is bred from the population as it stands once children
+``0 .. i - breed_ahead`` have been inserted, and results are inserted strictly in
+evaluation order, whatever order the workers finish in. ``breed_ahead = 1`` is the
+thesis's pure steady state. The initial population is evaluated all at once.
+
+All the loop's state is a :class:`State`; :mod:`gp.checkpoint` saves and restores it.
+"""
+
+from __future__ import annotations
+
+import random
+import traceback
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+from gp.evaluate import Evaluator, Job, Result, evaluation_seed
+from gp.init import initial_population
+from gp.operators import breed, replacement
+from gp.params import Params
+from gp.tree import Tree, depth, size
+from primitives import primitive_set
+
+
+@dataclass
+class Member:
+    tree: Tree
+    fitness: float
+    evaluation: int
+    seed: int
+
+
+@dataclass
+class State:
+    """Everything the loop needs to go on: a checkpoint holds exactly this."""
+
+    population: list[Member]
+    pending: list[Job]  # bred, not yet inserted, in evaluation order
+    next_evaluation: int  # the number of the next child to breed
+    inserted: int = 0  # evaluations done and inserted
+    best: Member | None = None  # best of run so far
+    elapsed: float = 0.0  # wall seconds of earlier sessions of this run
+    sim_seconds: float = 0.0
+    eval_seconds: float = 0.0
+    failures: int = 0
+    rng_state: tuple = field(default=())
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of evolution.csv: an evaluation as it was inserted."""
+
+    evaluation: int
+    fitness: float
+    best_so_far: float
+    population_mean: float
+    depth: int
+    size: int
+    seed: int
+    origin: str
+    seconds: float
+    sim_seconds: float
+
+
+def start(params: Params, rng: random.Random) -> State:
+    """The initial population, all pending evaluation."""
+    pset = primitive_set(params.primitive_set)
+    trees = initial_population(
+        pset, params.population, params.init_min_depth, params.init_max_depth, rng,
+        params.init_redraws,
+    )  # fmt: skip
+    jobs = [Job(i, tree, evaluation_seed(params.seed, i)) for i, tree in enumerate(trees)]
+    return State(population=[], pending=jobs, next_evaluation=len(jobs))
+
+
+def run(
+    params: Params,
+    evaluator: Evaluator,
+    rng: random.Random,
+    state: State,
+    on_insert: Callable[[Row, Result, State], None] = lambda row, result, state: None,
+) -> State:
+    """Go on from ``state`` until ``params.evaluations`` evaluations are inserted."""
+    with ThreadPoolExecutor(params.worker_count) as executor:
+        futures = {
+            job.evaluation: executor.submit(evaluator.evaluate, job) for job in state.pending
+        }
+        try:
+            while state.inserted < params.evaluations:
+                for job in breed_allowed(params, rng, state):
+                    futures[job.evaluation] = executor.submit(evaluator.evaluate, job)
+                job = state.pending.pop(0)
+                result = _result(futures.pop(job.evaluation), params)
+                row = insert(params, rng, state, job, result)
+                state.rng_state = rng.getstate()
+                on_insert(row, result, state)
+        finally:
+            for future in futures.values():
+                future.cancel()
+    return state
+
+
+def breed_allowed(params: Params, rng: random.Random, state: State) -> list[Job]:
+    """Breed every child the breed-ahead rule allows now; add them to ``state.pending``."""
+    if state.inserted < params.population:
+        return []
+    pset, rules = primitive_set(params.primitive_set), params.breeding
+    trees = [m.tree for m in state.population]
+    fitnesses = [m.fitness for m in state.population]
+    jobs = []
+    while (
+        state.next_evaluation < params.evaluations
+        and state.next_evaluation - state.inserted < params.breed_ahead
+    ):
+        tree, origin = breed(trees, fitnesses, pset, rules, rng)
+        number = state.next_evaluation
+        jobs.append(Job(number, tree, evaluation_seed(params.seed, number), origin))
+        state.next_evaluation += 1
+    state.pending.extend(jobs)
+    return jobs
+
+
+def insert(params: Params, rng: random.Random, state: State, job: Job, result: Result) -> Row:
+    """Put an evaluated individual into the population; the row that records it."""
+    member = Member(job.tree, result.fitness, job.evaluation, job.seed)
+    if len(state.population) < params.population:
+        state.population.append(member)
+    else:
+        state.population[replacement(params.population, rng)] = member
+    if state.best is None or member.fitness < state.best.fitness:
+        state.best = member
+    state.inserted += 1
+    state.failures += not result.ok
+    state.sim_seconds += result.sim_seconds
+    state.eval_seconds += result.seconds
+    mean = sum(m.fitness for m in state.population) / len(state.population)
+    return Row(
+        job.evaluation, member.fitness, state.best.fitness, mean, depth(job.tree),
+        size(job.tree), job.seed, job.origin, result.seconds, result.sim_seconds,
+    )  # fmt: skip
+
+
+def _result(future: Future, params: Params) -> Result:
+    """The evaluator's result; an exception it should not have raised counts as a failure."""
+    try:
+        return future.result()
+    except Exception as exc:  # noqa: BLE001 - a run must survive a broken evaluation
+        trace = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        return Result(params.worst_fitness, failure=f"the evaluator raised:\n{trace}")
