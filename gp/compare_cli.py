@@ -1,0 +1,108 @@
+"""``gp compare``: fly controllers on configurations and write the comparison's report."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import click
+
+from gp.compare import Comparison, run_chunks
+from gp.compare_setup import load_configurations, parse_inline, resolve_controllers
+from gp.errors import GPError
+from gp.pool import ServerPool
+from gp.report import write_atomic, write_report
+
+
+@click.command("compare")
+@click.argument("controllers", nargs=-1, required=True)
+@click.option(
+    "--label",
+    "labels",
+    multiple=True,
+    help="Label of the controllers in order (default: file stem, run directory name).",
+)
+@click.option(
+    "--configs",
+    default="thesis",
+    show_default=True,
+    help="Configurations file (TOML), or a shipped name: thesis = the thesis's five.",
+)
+@click.option(
+    "--config",
+    "inline",
+    multiple=True,
+    metavar="MAP[:VEHICLES[:TIME]]",
+    help="A configuration instead of --configs (repeatable), e.g. baseline:20 or map3:20:260.",
+)
+@click.option("--trials", type=click.IntRange(min=2), help="Trials per cell [default: 100].")
+@click.option("--seed", type=click.IntRange(min=0), help="Trial k uses seed SEED + k [default: 1].")
+@click.option(
+    "--max-speed",
+    "max_speeds",
+    multiple=True,
+    metavar="LABEL=V",
+    help="Maximum speed of one controller (repeatable); overrides the configurations file.",
+)
+@click.option("--workers", type=click.IntRange(min=1), help="Simulators in parallel [cores].")
+@click.option("--timeout", type=click.FloatRange(min=1), default=900.0, show_default=True,
+              help="Seconds one chunk of trials may take.")  # fmt: skip
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=Path("runs/comparison"),
+    show_default=True,
+    help="Output directory.",
+)
+def compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
+    """Compare CONTROLLERS (s-expression files, controller modules .py, run directories or
+    the name handcoded) on configurations of map, swarm size and simulation time.
+
+    Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (Welch tests
+    of every pair of controllers), report.md and a bar chart PNG per measure. Trial k of
+    every configuration starts from seed SEED + k for every controller, so the same seed
+    gives the same report. Controller modules are Python code and are run as such.
+    """
+    try:
+        _compare(
+            controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out
+        )
+    except GPError as exc:
+        raise click.ClickException(str(exc)) from None
+
+
+def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
+    setup = parse_inline(inline) if inline else load_configurations(configs)
+    speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
+    resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
+    comparison = Comparison(
+        resolved,
+        setup.configurations,
+        trials=trials or setup.trials,
+        seed=setup.seed if seed is None else seed,
+    )
+    workers = workers or os.cpu_count() or 1
+    start = time.monotonic()
+    with ServerPool("simulate", workers, timeout) as pool:
+        results = run_chunks(comparison.plan(), comparison.seed, pool.run, workers, sys.stderr)
+    write_report(out, comparison, results)
+    seconds = time.monotonic() - start
+    timing = {"trials": len(results), "workers": workers, "wall_seconds": round(seconds, 3)}
+    write_atomic(out / "timing.json", json.dumps(timing, indent=2) + "\n")
+    click.echo(f"{len(results)} trials in {seconds:.1f} s; report in {out / 'report.md'}", err=True)
+
+
+def _parse_speeds(options: tuple[str, ...]) -> dict[str, float]:
+    speeds = {}
+    for option in options:
+        label, _, value = option.partition("=")
+        try:
+            speeds[label] = float(value)
+        except ValueError:
+            speeds[label] = 0.0
+        if not label or not speeds[label] > 0:
+            raise GPError(f"--max-speed: expected LABEL=V with a speed V > 0, got {option!r}")
+    return speeds

@@ -1,0 +1,204 @@
+"""Planning and running a comparison, with a stand-in simulate and the real programs."""
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import pytest
+
+from gp.compare import Comparison, Configuration, Controller, parse_chunk, run_chunks
+from gp.compare_setup import load_configurations, parse_inline, resolve_controllers
+from gp.errors import GPError
+from gp.pool import Answer
+
+HANDCODED = Controller("handcoded", "handcoded", "handcoded", max_speed=1.0)
+EVOLVED = Controller("evolved", "/x/evolved.py", "evolved.sexpr")
+BASELINE = Configuration("baseline-20", "baseline", 20, 160.0, 4, 115.58)
+MAP3 = Configuration("map3-40", "map3", 40, 260.0, 6, 167.18)
+
+
+def fake_simulate(args):
+    """A simulate stand-in: each trial's numbers are a function of its seed and controller."""
+    seed, count = int(args[args.index("--seed") + 1]), int(args[args.index("--trials") + 1])
+    bias = len(args[0]) + int(args[args.index("--vehicles") + 1])
+    trials = [
+        {
+            "seed": seed + k,
+            "fitness": (seed + k) * 1.5 + bias,
+            "targets_reached": (seed + k) % 7,
+            "crashes": (seed + k) % 3,
+            "center_dist": 1.0 * k,
+            "target_dist": 2.0 * k,
+            "crash_penalty": 0.0,
+        }
+        for k in range(count)
+    ]
+    return Answer(0, json.dumps({"fitness": 0.0, "trials": trials}), "")
+
+
+def test_plan_cuts_each_cell_into_fixed_chunks():
+    chunks = Comparison((HANDCODED, EVOLVED), (BASELINE, MAP3), trials=25, seed=5).plan()
+    assert len(chunks) == 2 * 2 * 3
+    cell = [
+        (c.first, c.count) for c in chunks if c.controller is EVOLVED and c.configuration is MAP3
+    ]
+    assert cell == [(0, 10), (10, 10), (20, 5)]
+
+
+def test_chunk_args_give_the_seed_of_its_first_trial_and_the_controllers_max_speed():
+    chunk = Comparison((HANDCODED,), (MAP3,), trials=25, seed=5).plan()[2]
+    args = chunk.args(5)
+    assert args[0] == "handcoded"
+    pairs = dict(zip(args[1::2], args[2::2], strict=False))
+    assert pairs["--seed"] == "25" and pairs["--trials"] == "5"
+    assert (pairs["--map"], pairs["--vehicles"], pairs["--time"]) == ("map3", "40", "260.0")
+    assert args[args.index("--max-speed") + 1] == "1.0"
+    assert "--max-speed" not in Comparison((EVOLVED,), (MAP3,), 2, 5).plan()[0].args(5)
+
+
+@pytest.mark.parametrize("workers", [1, 3])
+def test_trials_do_not_depend_on_the_number_of_workers(workers):
+    comparison = Comparison((HANDCODED, EVOLVED), (BASELINE, MAP3), trials=23, seed=100)
+    trials = run_chunks(comparison.plan(), 100, fake_simulate, workers)
+    serial = run_chunks(comparison.plan(), 100, fake_simulate, 1)
+    assert trials == serial
+    cell = [t for t in trials if t.controller == "evolved" and t.configuration == "map3-40"]
+    assert [t.trial for t in cell] == list(range(23))
+    assert [t.seed for t in cell] == [100 + k for k in range(23)]  # common random numbers
+
+
+def test_progress_goes_to_the_given_stream(capsys):
+    import sys
+
+    comparison = Comparison((HANDCODED,), (BASELINE,), trials=20, seed=1)
+    run_chunks(comparison.plan(), 1, fake_simulate, 2, sys.stderr)
+    assert "2/2 chunks" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("answer", "message"),
+    [
+        (Answer(1, "", "Error: controller raised"), "exit 1.*controller raised"),
+        (Answer(-1, "", "no answer", timed_out=True), "timed out"),
+        (Answer(0, "not json", ""), "unexpected JSON"),
+        (Answer(0, json.dumps({"trials": [{"seed": 99}]}), ""), "unexpected JSON.*seed 99"),
+    ],
+)
+def test_a_failed_chunk_is_an_error_naming_the_cell(answer, message):
+    chunk = Comparison((EVOLVED,), (BASELINE,), trials=1, seed=3).plan()[0]
+    with pytest.raises(GPError, match=f"evolved on baseline-20.*{message}"):
+        parse_chunk(chunk, 3, answer)
+
+
+def test_the_thesis_configurations_use_each_maps_default_time():
+    setup = load_configurations("thesis")
+    shown = [(c.name, c.map, c.vehicles, c.time, c.targets) for c in setup.configurations]
+    assert shown == [
+        ("baseline-20", "baseline", 20, 160.0, 4),
+        ("map2-20", "map2", 20, 160.0, 4),
+        ("map3-20", "map3", 20, 260.0, 6),
+        ("baseline-40", "baseline", 40, 160.0, 4),
+        ("baseline-60", "baseline", 60, 160.0, 4),
+    ]
+    assert (setup.trials, setup.max_speed) == (100, {"handcoded": 1.0})
+    # L from the map's geometry (SPEC §4): baseline and map3 agree with the thesis.
+    lengths = [c.path_length for c in setup.configurations[:3]]
+    assert lengths == pytest.approx([115.58, polyline(MAP2), 167.18], abs=0.005)
+
+
+MAP2 = [(-15, 30, -15), (15, 0, 15), (-15, 5, 15), (-15, 0, -15), (15, 15, -15)]  # SPEC §4
+
+
+def polyline(points):
+    return sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))
+
+
+@pytest.mark.parametrize(
+    ("specs", "names"),
+    [
+        (("baseline",), [("baseline-20", 20, 160.0)]),
+        (("map3:40",), [("map3-40", 40, 260.0)]),
+        (("map2:60:80", "baseline:5"), [("map2-60-80", 60, 80.0), ("baseline-5", 5, 160.0)]),
+    ],
+)
+def test_inline_configurations(specs, names):
+    setup = parse_inline(specs)
+    assert [(c.name, c.vehicles, c.time) for c in setup.configurations] == names
+
+
+@pytest.mark.parametrize(
+    ("specs", "message"),
+    [
+        (("baseline:x",), "expected MAP"),
+        (("baseline:20:30:40",), "expected MAP"),
+        (("nowhere",), "nowhere"),
+        (("baseline:0",), "vehicles"),
+        (("baseline", "baseline:20"), "names must differ"),
+    ],
+)
+def test_bad_inline_configurations_are_refused(specs, message):
+    with pytest.raises(GPError, match=message):
+        parse_inline(specs)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("trials = 10\n", "configuration"),
+        ("[[configuration]]\nmap = 'baseline'\nspeed = 2\n", "unknown field 'speed'"),
+        ("[[configuration]]\nvehicles = 20\n", "field 'map'"),
+        ("trials = 1\n[[configuration]]\nmap = 'baseline'\n", "trials >= 2"),
+        ("[max_speed]\nhandcoded = -1\n[[configuration]]\nmap = 'baseline'\n", "max_speed"),
+        ("[[configuration]]\nmap = 'baseline'\ntime = 0\n", "field 'time'"),
+        ("not = [toml", "not valid TOML"),
+    ],
+)
+def test_bad_configurations_files_are_refused(tmp_path, text, message):
+    path = tmp_path / "configs.toml"
+    path.write_text(text)
+    with pytest.raises(GPError, match=message):
+        load_configurations(str(path))
+
+
+def test_a_map_file_is_found_beside_its_configurations_file(tmp_path):
+    shutil.copy(Path("simulator/maps/map3.toml"), tmp_path / "mine.toml")
+    (tmp_path / "c.toml").write_text("[[configuration]]\nmap = 'mine.toml'\ntime = 50\n")
+    (config,) = load_configurations(str(tmp_path / "c.toml")).configurations
+    assert (config.name, config.time, config.targets) == ("mine-20", 50.0, 6)
+
+
+def test_controllers_resolve_from_every_kind_of_source(tmp_path):
+    run = tmp_path / "run7"
+    run.mkdir()
+    (run / "best.sexpr").write_text("(vAdd getTargetPosition unitVector)\n")
+    (tmp_path / "walk.sexpr").write_text("getTargetPosition\n")
+    (tmp_path / "mod.py").write_text("SEXPR = 'x'\n")
+    specs = ("handcoded", str(run), str(tmp_path / "walk.sexpr"), str(tmp_path / "mod.py"))
+    work = tmp_path / "work"
+    controllers = resolve_controllers(specs, (), work, {"handcoded": 1.0})
+    assert [c.label for c in controllers] == ["handcoded", "run7", "walk", "mod"]
+    assert [c.max_speed for c in controllers] == [1.0, None, None, None]
+    assert controllers[0].path == "handcoded"
+    assert "vAdd" in Path(controllers[1].path).read_text()  # converted by the real convert
+    assert Path(controllers[3].path).read_text() == "SEXPR = 'x'\n"  # copied as is
+
+
+@pytest.mark.parametrize(
+    ("files", "specs", "labels", "message"),
+    [
+        ({}, ("missing.sexpr",), (), "missing.sexpr: no such file"),
+        ({"bad.sexpr": "(vAdd unitVector"}, ("bad.sexpr",), (), "bad.sexpr: convert failed"),
+        ({"run/x": ""}, ("run",), (), "needs best.py or best.sexpr"),
+        ({"a/b.py": "", "c/b.py": ""}, ("a/b.py", "c/b.py"), (), "labels must differ"),
+        ({"b.py": ""}, ("b.py",), ("x", "y"), "2 labels for 1"),
+        ({"b.py": ""}, ("b.py",), ("a/b",), "plain name"),
+    ],
+)
+def test_bad_controllers_are_refused(tmp_path, monkeypatch, files, specs, labels, message):
+    for name, text in files.items():
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text(text)
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(GPError, match=message):
+        resolve_controllers(specs, labels, tmp_path / "work", {})
