@@ -75,3 +75,6 @@ def _default_out(options: dict, seed: int) -> Path:
 
 # Subcommands defined in other modules are added here:
 # main.add_command(...)
+from gp.compare_cli import compare  # noqa: E402  (after main, which it joins)
+
+main.add_command(compare)

@@ -19,7 +19,7 @@ from gp.errors import GPError
 from gp.pool import program_path
 
 PRESETS = Path(__file__).parent / "presets"
-SHIPPED = {"thesis": PRESETS / "compare-thesis.toml"}
+SHIPPED = {"thesis": PRESETS / "compare" / "thesis.toml"}  # not in presets/: not evolve presets
 DEFAULT_TRIALS = 100
 DEFAULT_SEED = 1
 HANDCODED = "handcoded"
