@@ -48,7 +48,7 @@ def main(input_path: str | None, output: Path | None, serve: bool) -> None:
 def _read(input_path: str) -> tuple[str, str]:
     """The input's text and the name error messages give it."""
     if input_path == "-":
-        return click.get_text_stream("stdin").read(), "<stdin>"
+        return sys.stdin.read(), "<stdin>"
     try:
         return Path(input_path).read_text(encoding="utf-8"), input_path
     except OSError as exc:

@@ -20,8 +20,8 @@ class Node:
 
     name: str
     args: tuple[Node, ...] = ()
-    line: int = field(default=0, compare=False)
-    column: int = field(default=0, compare=False)
+    line: int = field(default=0, compare=False, repr=False)
+    column: int = field(default=0, compare=False, repr=False)
 
     @property
     def is_terminal(self) -> bool:

@@ -1,0 +1,138 @@
+"""The `convert` command, through click's runner and as the installed program."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from converter.cli import main
+
+GOLDEN = Path(__file__).parent / "golden"
+CONVERT = Path(sys.executable).parent / "convert"  # the console script of this environment
+
+
+def run(*args: str, stdin: str | None = None):
+    return CliRunner().invoke(main, list(args), input=stdin)
+
+
+@pytest.mark.parametrize(
+    ("text", "body_line"),
+    [
+        ("unitVector", "return np.array(s.unitVector, dtype=float)"),
+        ("(vAdd unitVector\n  doubleVector)", "tVar0 = vAdd(s.unitVector, s.doubleVector)"),
+        ("((normalize (myCurVelocity)))", "tVar0 = normalize(s.myCurVelocity)"),
+        ("Evaluated: F\nTree 0:\n (vSub\n  unitVector unitVector)\n", "tVar0 = vSub("),
+    ],
+)
+def test_good_input_from_stdin_gives_a_module_on_stdout(text, body_line):
+    result = run("-", stdin=text)
+    assert result.exit_code == 0, result.output
+    assert "def control(s):" in result.stdout
+    assert body_line in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("", "Error: <stdin>:1:1: expected '(' or a terminal name, got end of input"),
+        ("(vAdd unitVector", "Error: <stdin>:1:17: expected '(', ')' or a terminal name"),
+        ("(vAdd unitVector unitVector))", "Error: <stdin>:1:29: expected end of input, got ')'"),
+        ("(vAdd __import__ os)", "Error: <stdin>:1:7: expected '(' or a terminal name, got '__"),
+        ("(os.system x)", "Error: <stdin>:1:2: expected '(', a function name or a terminal"),
+        ("(normalize unitVector\n unitVector)", "Error: <stdin>:2:2: normalize takes 1 argument"),
+    ],
+)
+def test_bad_input_is_refused_with_exit_1_and_a_pointed_message(text, message):
+    result = run("-", stdin=text)
+    assert result.exit_code == 1
+    assert result.stdout == ""
+    first, _row, caret = result.stderr.splitlines()
+    assert first.startswith(message)
+    assert caret.strip() == "^"
+    assert "Traceback" not in result.stderr
+
+
+def test_input_from_a_file_names_the_file_in_errors(tmp_path):
+    (tmp_path / "bad.sexpr").write_text("(vAdd\n  unitVector nope)")
+    result = run(str(tmp_path / "bad.sexpr"))
+    assert result.exit_code == 1
+    assert result.stderr.startswith(f"Error: {tmp_path / 'bad.sexpr'}:2:14: ")
+
+
+def test_output_file_holds_the_module_and_stdout_stays_empty(tmp_path):
+    out = tmp_path / "controller.py"
+    result = run(str(GOLDEN / "appendix-d.sexpr"), "-o", str(out))
+    assert (result.exit_code, result.stdout) == (0, "")
+    assert (GOLDEN / "appendix-d.tvar").read_text().splitlines()[-1] in out.read_text()
+
+
+def test_a_failed_conversion_leaves_the_output_file_alone(tmp_path):
+    out = tmp_path / "controller.py"
+    out.write_text("previous")
+    assert run("-", "-o", str(out), stdin="(vAdd").exit_code == 1
+    assert out.read_text() == "previous"
+
+
+@pytest.mark.parametrize(
+    ("args", "exit_code", "message"),
+    [
+        (["missing.sexpr"], 1, "Error: cannot read missing.sexpr: No such file or directory"),
+        ([], 2, "Missing argument 'INPUT'"),
+        (["-", "-o", "/nonexistent-dir/c.py"], 1, "Error: cannot write /nonexistent-dir/c.py"),
+    ],
+)
+def test_unusable_paths_are_reported_without_a_traceback(args, exit_code, message):
+    result = run(*args, stdin="unitVector")
+    assert result.exit_code == exit_code
+    assert message in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_undecodable_input_is_refused(tmp_path):
+    (tmp_path / "binary.sexpr").write_bytes(b"(vAdd \xff)")
+    result = run(str(tmp_path / "binary.sexpr"))
+    assert result.exit_code == 1
+    assert "expected UTF-8 text, got byte 0xff at offset 6" in result.stderr
+
+
+def test_the_installed_program_converts_a_file_to_a_file(tmp_path):
+    out = tmp_path / "controller.py"
+    done = subprocess.run(
+        [CONVERT, GOLDEN / "appendix-d.sexpr", "-o", out], capture_output=True, text=True
+    )
+    assert (done.returncode, done.stdout, done.stderr) == (0, "", "")
+    assert "def control(s):" in out.read_text()
+
+
+def test_the_installed_program_reads_stdin_and_fails_with_exit_1():
+    good = subprocess.run([CONVERT, "-"], input="(vAdd unitVector unitVector)", **TEXT)
+    bad = subprocess.run([CONVERT, "-"], input="(vAdd unitVector)", **TEXT)
+    assert good.returncode == 0 and "vAdd(s.unitVector, s.unitVector)" in good.stdout
+    assert bad.returncode == 1
+    assert bad.stderr.splitlines() == [
+        "Error: <stdin>:1:17: vAdd takes 2 arguments, got 1: expected another argument, got ')'",
+        "(vAdd unitVector)",
+        "                ^",
+    ]
+
+
+TEXT = {"capture_output": True, "text": True, "timeout": 60}
+
+
+def test_serve_answers_each_request_line_as_the_command_line_would(tmp_path):
+    out = tmp_path / "c.py"
+    requests = [
+        {"args": [str(GOLDEN / "appendix-d.sexpr"), "-o", str(out)]},
+        {"args": [str(tmp_path / "missing.sexpr")]},
+        {"args": [str(GOLDEN / "appendix-d.sexpr")]},
+    ]
+    stdin = "".join(json.dumps(r) + "\n" for r in requests)
+    done = subprocess.run([CONVERT, "--serve"], input=stdin, **TEXT)
+    assert done.returncode == 0
+    answers = [json.loads(line) for line in done.stdout.splitlines()]
+    assert [a["exit"] for a in answers] == [0, 1, 0]
+    assert out.read_text() == answers[2]["stdout"]
+    assert "cannot read" in answers[1]["stderr"]
