@@ -1,0 +1,20 @@
+"""The simulator: fly a swarm with a controller on a map and return its fitness (SPEC §4–§7)."""
+
+from simulator.config import SimConfig
+from simulator.controllers import Controller, load_controller
+from simulator.errors import SimulationError
+from simulator.fitness import TrialResult
+from simulator.maps import MAP_NAMES, WorldMap, load_map
+from simulator.trial import run_trials
+
+__all__ = [
+    "MAP_NAMES",
+    "Controller",
+    "SimConfig",
+    "SimulationError",
+    "TrialResult",
+    "WorldMap",
+    "load_controller",
+    "load_map",
+    "run_trials",
+]

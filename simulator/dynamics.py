@@ -1,0 +1,74 @@
+"""SPEC §5 step 3, the thesis's ζ: from desired velocity v1 to the velocity actually flown.
+
+a = 2 (v1 − v0), scaled down to ‖a‖ ≤ a_max; v = v0 + a·dt; if the angle between v0 and v
+exceeds the turn limit, v0 is rotated toward v by exactly the limit, keeping ‖v‖; ‖v‖ is
+clamped into [v_min, v_max]. A non-finite or zero v1 keeps v0 (step 2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simulator.config import SimConfig
+
+
+def constrain(v0: np.ndarray, v1: np.ndarray, config: SimConfig) -> np.ndarray:
+    """The (n, 3) velocities flown this step; v0 must be non-zero rows (speed ≥ v_min)."""
+    with np.errstate(all="ignore"):
+        keep = ~(np.isfinite(v1).all(axis=1) & (v1 != 0).any(axis=1))
+        desired = np.where(keep[:, None], v0, v1)
+        v = v0 + _capped_accel(desired - v0, config.max_accel) * config.dt
+        v = _limit_turn(v0, v, config.max_turn)
+        v = np.where((v == 0).all(axis=1)[:, None], v0, v)  # stopped dead: keep the heading
+        return _clamp_speed(v, config.min_speed, config.max_speed)
+
+
+def _row_norm(a: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.einsum("ij,ij->i", a, a))
+
+
+def _capped_accel(change: np.ndarray, a_max: float) -> np.ndarray:
+    accel = 2.0 * change
+    size = _row_norm(accel)
+    huge = ~np.isfinite(size)  # finite but enormous v1: measure it without overflow
+    if huge.any():
+        scale = np.abs(change[huge]).max(axis=1, keepdims=True)
+        unit = change[huge] / scale
+        accel[huge] = unit / _row_norm(unit)[:, None] * a_max
+        size[huge] = a_max
+    factor = np.minimum(1.0, a_max / np.where(size > 0, size, 1.0))
+    return accel * factor[:, None]
+
+
+def _limit_turn(v0: np.ndarray, v: np.ndarray, max_turn: float) -> np.ndarray:
+    # angle(v0, v) > limit  <=>  cos(angle) < cos(limit), without a cross product or arccos
+    cos_limit = np.cos(max_turn) * _row_norm(v0) * _row_norm(v)
+    over = np.einsum("ij,ij->i", v0, v) < cos_limit
+    if not over.any():
+        return v
+    out = v.copy()
+    out[over] = rotate_toward(v0[over], v[over], max_turn)
+    return out
+
+
+def rotate_toward(v0: np.ndarray, v: np.ndarray, angle: float) -> np.ndarray:
+    """v0 turned by exactly ``angle`` toward v, with v's length."""
+    e0 = v0 / _row_norm(v0)[:, None]
+    perp = v - np.einsum("ij,ij->i", v, e0)[:, None] * e0
+    size = _row_norm(perp)
+    opposite = size <= 1e-12 * _row_norm(v)  # v against v0: any perpendicular will do
+    if opposite.any():
+        perp[opposite] = _any_perpendicular(e0[opposite])
+        size[opposite] = _row_norm(perp[opposite])
+    e1 = perp / size[:, None]
+    return _row_norm(v)[:, None] * (np.cos(angle) * e0 + np.sin(angle) * e1)
+
+
+def _any_perpendicular(e: np.ndarray) -> np.ndarray:
+    axis = np.eye(3)[np.argmin(np.abs(e), axis=1)]
+    return np.cross(e, axis)
+
+
+def _clamp_speed(v: np.ndarray, v_min: float, v_max: float) -> np.ndarray:
+    speed = _row_norm(v)
+    return v * (np.clip(speed, v_min, v_max) / speed)[:, None]

@@ -1,0 +1,80 @@
+"""Analytic distances to the map's static solids (the ground box, boxes, spheres) in numpy.
+
+The hot path of every step: nearest points for getClosestObstacle and the swept test of
+SPEC §5 step 5. pybullet answers the same questions in simulator.world (the tests check
+that both agree); these functions answer them for a whole swarm in a few numpy calls.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simulator.maps import WorldMap
+
+
+def closest_static(points: np.ndarray, world: WorldMap) -> tuple[np.ndarray, np.ndarray]:
+    """Nearest point of any solid to each point, and its distance: (n, 3), (n,)."""
+    best = np.clip(points, world.box_min[0], world.box_max[0])
+    best_d = _row_norm(points - best)
+    for lo, hi in zip(world.box_min[1:], world.box_max[1:], strict=True):
+        best, best_d = _keep_nearer(points, best, best_d, np.clip(points, lo, hi))
+    for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True):
+        best, best_d = _keep_nearer(points, best, best_d, _sphere_point(points, centre, radius))
+    return best, best_d
+
+
+def _sphere_point(points: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    offset = points - centre
+    dist = _row_norm(offset)[:, None]
+    unit = np.divide(offset, dist, out=np.zeros_like(offset), where=dist > 0)
+    return np.where(dist <= radius, points, centre + radius * unit)
+
+
+def _keep_nearer(points, best, best_d, candidate):
+    d = _row_norm(points - candidate)
+    nearer = d < best_d
+    return np.where(nearer[:, None], candidate, best), np.where(nearer, d, best_d)
+
+
+def _row_norm(a: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.einsum("ij,ij->i", a, a))
+
+
+def swept_static_distance(p0: np.ndarray, p1: np.ndarray, world: WorldMap) -> np.ndarray:
+    """Least distance from any point of each segment p0→p1 to any solid (exact), (n,)."""
+    delta = p1 - p0
+    best = np.full(len(p0), np.inf)
+    for lo, hi in zip(world.box_min, world.box_max, strict=True):
+        best = np.minimum(best, segment_box_distance(p0, delta, lo, hi))
+    for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True):
+        best = np.minimum(best, segment_sphere_distance(p0, delta, centre, radius))
+    return best
+
+
+def segment_sphere_distance(p0, delta, centre, radius) -> np.ndarray:
+    length2 = np.einsum("ij,ij->i", delta, delta)
+    along = np.einsum("ij,ij->i", centre - p0, delta)
+    t = np.clip(np.divide(along, length2, out=np.zeros_like(along), where=length2 > 0), 0, 1)
+    return np.maximum(_row_norm(p0 + t[:, None] * delta - centre) - radius, 0.0)
+
+
+def segment_box_distance(p0, delta, lo, hi) -> np.ndarray:
+    """Exact: along the segment the squared distance to a box is piecewise quadratic in t,
+    with breaks where a coordinate crosses a face plane; minimise each piece in closed form."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        crossings = np.concatenate([(lo - p0) / delta, (hi - p0) / delta], axis=1)
+    crossings = np.where(np.isfinite(crossings), np.clip(crossings, 0, 1), 1.0)
+    breaks = np.sort(
+        np.concatenate([np.zeros((len(p0), 1)), crossings, np.ones((len(p0), 1))], 1), 1
+    )
+    start, end = breaks[:, :-1], breaks[:, 1:]  # (n, 7) pieces
+    mid = p0[:, None, :] + ((start + end) / 2)[..., None] * delta[:, None, :]
+    bound = np.where(mid < lo, lo, np.where(mid > hi, hi, np.nan))  # face plane per axis or none
+    alpha = np.where(np.isnan(bound), 0.0, p0[:, None, :] - np.nan_to_num(bound))
+    beta = np.where(np.isnan(bound), 0.0, np.broadcast_to(delta[:, None, :], alpha.shape))
+    bb = np.einsum("npk,npk->np", beta, beta)
+    ab = np.einsum("npk,npk->np", alpha, beta)
+    t = np.divide(-ab, bb, out=start.copy(), where=bb > 0)
+    t = np.clip(t, start, end)[..., None]
+    excess = alpha + beta * t
+    return np.sqrt(np.einsum("npk,npk->np", excess, excess).min(axis=1))

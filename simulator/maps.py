@@ -1,0 +1,149 @@
+"""Maps as data files: targets, start origin, default time, optional obstacles (SPEC §4).
+
+A map file is TOML::
+
+    name = "mine"            # optional, defaults to the file's stem
+    time = 160.0             # default simulation time
+    start = [0, 0, 0]        # start origin (centre of the start cube)
+    targets = [[15, 0, 15], [-15, 5, 15]]
+    ground = {min = [-100, -7, -100], max = [100, -3, 100]}   # optional, SPEC's by default
+    [[boxes]]                # optional static obstacles
+    min = [2, -3, 2]
+    max = [4, 10, 4]
+    [[spheres]]
+    center = [0, 10, 0]
+    radius = 2.0
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from simulator.errors import SimulationError
+
+MAP_DIR = Path(__file__).parent / "maps"
+MAP_NAMES = tuple(sorted(p.stem for p in MAP_DIR.glob("*.toml")))
+GROUND_MIN = [-100.0, -7.0, -100.0]
+GROUND_MAX = [100.0, -3.0, 100.0]
+_KNOWN_KEYS = {"name", "time", "start", "targets", "ground", "boxes", "spheres"}
+
+
+@dataclass(frozen=True)
+class WorldMap:
+    name: str
+    time: float
+    start: np.ndarray  # (3,)
+    targets: np.ndarray  # (G, 3)
+    box_min: np.ndarray  # (B, 3); row 0 is the ground
+    box_max: np.ndarray  # (B, 3)
+    sphere_center: np.ndarray  # (S, 3)
+    sphere_radius: np.ndarray  # (S,)
+
+    @property
+    def path_length(self) -> float:
+        """L: the polyline from the start origin through the targets in order."""
+        points = np.vstack([self.start, self.targets])
+        return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "time": self.time, "path_length": self.path_length}
+
+
+def load_map(name_or_path: str | Path) -> WorldMap:
+    """A shipped map by name (baseline, map2, map3) or a map file by path."""
+    text = str(name_or_path)
+    path = MAP_DIR / f"{text}.toml" if text in MAP_NAMES else Path(text)
+    if not path.is_file():
+        raise SimulationError(
+            f"map {text!r}: expected one of {', '.join(MAP_NAMES)} or a map file path; no such file"
+        )
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise SimulationError(f"map file {path}: not valid TOML: {exc}") from None
+    return parse_map(data, path)
+
+
+def parse_map(data: dict, path: Path) -> WorldMap:
+    where = f"map file {path}"
+    unknown = sorted(set(data) - _KNOWN_KEYS)
+    if unknown:
+        raise SimulationError(f"{where}: unknown field {unknown[0]!r}")
+    boxes = [_box(b, f"{where}: boxes[{i}]") for i, b in enumerate(_tables(data, "boxes", where))]
+    ground = _box(data.get("ground", {"min": GROUND_MIN, "max": GROUND_MAX}), f"{where}: ground")
+    spheres = [
+        _sphere(s, f"{where}: spheres[{i}]") for i, s in enumerate(_tables(data, "spheres", where))
+    ]
+    all_boxes = [ground, *boxes]
+    return WorldMap(
+        name=_name(data, path, where),
+        time=_positive(data.get("time"), f"{where}: field 'time'"),
+        start=_vector(data.get("start"), f"{where}: field 'start'"),
+        targets=_targets(data.get("targets"), where),
+        box_min=np.array([b[0] for b in all_boxes]),
+        box_max=np.array([b[1] for b in all_boxes]),
+        sphere_center=np.array([s[0] for s in spheres]).reshape(-1, 3),
+        sphere_radius=np.array([s[1] for s in spheres], dtype=float),
+    )
+
+
+def _name(data: dict, path: Path, where: str) -> str:
+    name = data.get("name", path.stem)
+    if not isinstance(name, str):
+        raise SimulationError(f"{where}: field 'name': expected a string, got {name!r}")
+    return name
+
+
+def _positive(value: object, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise SimulationError(f"{where}: expected a positive number, got {value!r}")
+    if not (math.isfinite(value) and value > 0):
+        raise SimulationError(f"{where}: expected a positive number, got {value!r}")
+    return float(value)
+
+
+def _vector(value: object, where: str) -> np.ndarray:
+    ok = isinstance(value, list) and len(value) == 3
+    ok = ok and all(isinstance(x, int | float) and not isinstance(x, bool) for x in value)
+    if not ok or not all(math.isfinite(x) for x in value):
+        raise SimulationError(f"{where}: expected a list of 3 numbers, got {value!r}")
+    return np.array(value, dtype=float)
+
+
+def _targets(value: object, where: str) -> np.ndarray:
+    if not isinstance(value, list) or not value:
+        raise SimulationError(f"{where}: field 'targets': expected a non-empty list, got {value!r}")
+    rows = [_vector(t, f"{where}: field 'targets[{i}]'") for i, t in enumerate(value)]
+    return np.array(rows)
+
+
+def _tables(data: dict, key: str, where: str) -> list:
+    value = data.get(key, [])
+    if not isinstance(value, list) or not all(isinstance(t, dict) for t in value):
+        raise SimulationError(f"{where}: field '{key}': expected a list of tables, got {value!r}")
+    return value
+
+
+def _box(table: object, where: str) -> tuple[np.ndarray, np.ndarray]:
+    if not isinstance(table, dict) or set(table) != {"min", "max"}:
+        raise SimulationError(f"{where}: expected a table with 'min' and 'max', got {table!r}")
+    lo = _vector(table["min"], f"{where}.min")
+    hi = _vector(table["max"], f"{where}.max")
+    if not np.all(lo < hi):
+        raise SimulationError(f"{where}: expected min < max on every axis, got {table!r}")
+    return lo, hi
+
+
+def _sphere(table: dict, where: str) -> tuple[np.ndarray, float]:
+    if not isinstance(table, dict) or set(table) != {"center", "radius"}:
+        raise SimulationError(
+            f"{where}: expected a table with 'center' and 'radius', got {table!r}"
+        )
+    return _vector(table["center"], f"{where}.center"), _positive(
+        table["radius"], f"{where}.radius"
+    )

@@ -1,0 +1,155 @@
+"""Pictures and records of a flight: --render PNG, --animate GIF, --trace file, --gui.
+
+Matplotlib draws with y up as in the simulator (its vertical axis shows the simulator's y).
+Pictures show trial 0 of the call; the trace holds every trial.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from simulator.config import SimConfig
+from simulator.errors import SimulationError
+from simulator.maps import WorldMap
+
+MAX_FRAMES = 60
+
+
+class Recorder:
+    """Keeps a copy of the state after every step (memory: steps × K × n × 8 numbers)."""
+
+    def __init__(self) -> None:
+        self.steps, self.pos, self.vel, self.alive, self.reached = [], [], [], [], []
+
+    def __call__(self, step: int, state) -> None:
+        self.steps.append(step)
+        self.pos.append(state.pos.copy())
+        self.vel.append(state.vel.copy())
+        self.alive.append(state.alive.copy())
+        self.reached.append(state.reached.copy())
+
+    def trace(self) -> dict[str, np.ndarray]:
+        return {
+            "step": np.array(self.steps),
+            "position": np.array(self.pos),  # (steps + 1, K, n, 3)
+            "velocity": np.array(self.vel),
+            "alive": np.array(self.alive),  # (steps + 1, K, n)
+            "reached": np.array(self.reached),  # targets reached so far
+        }
+
+
+def outputs(trace: dict, world: WorldMap, config: SimConfig, options: dict) -> None:
+    if options.get("trace"):
+        save_trace(options["trace"], trace, config)
+    if options.get("png"):
+        render_png(options["png"], trace, world)
+    if options.get("gif"):
+        animate_gif(options["gif"], trace, world)
+    if options.get("gui"):
+        show_gui(trace, world, config)
+
+
+def save_trace(path: str, trace: dict, config: SimConfig) -> None:
+    """``.csv``: one row per vehicle per step; anything else: numpy .npz arrays."""
+    times = trace["step"] * config.dt
+    if str(path).endswith(".csv"):
+        _save_csv(path, trace, times)
+        return
+    with open(path, "wb") as f:
+        np.savez_compressed(f, time=times, **trace)
+
+
+def _save_csv(path: str, trace: dict, times: np.ndarray) -> None:
+    s, k, n = trace["alive"].shape
+    grid = np.indices((s, k, n)).reshape(3, -1).T
+    cols = [
+        grid[:, 0],
+        times[grid[:, 0]],
+        grid[:, 1],
+        grid[:, 2],
+        *trace["position"].reshape(-1, 3).T,
+        *trace["velocity"].reshape(-1, 3).T,
+        trace["alive"].reshape(-1),
+        trace["reached"].reshape(-1),
+    ]
+    header = "step,time,trial,vehicle,x,y,z,vx,vy,vz,alive,reached"
+    np.savetxt(path, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.10g")
+
+
+def _axes(world: WorldMap, pos: np.ndarray):
+    fig = Figure(figsize=(7, 6), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(projection="3d")
+    points = np.vstack([pos.reshape(-1, 3), world.targets, world.start])
+    lo, hi = points.min(axis=0) - 3, points.max(axis=0) + 3
+    ground_top = world.box_max[0, 1]
+    lo[1] = min(lo[1], ground_top)
+    gx, gz = np.meshgrid([lo[0], hi[0]], [lo[2], hi[2]])
+    ax.plot_surface(gx, gz, np.full_like(gx, ground_top), color="olivedrab", alpha=0.35)
+    for number, t in enumerate(world.targets, start=1):
+        ax.scatter(t[0], t[2], t[1], s=300, color="orange", alpha=0.5)
+        ax.text(t[0], t[2], t[1] + 1.5, str(number), color="darkorange", fontsize=12)
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[2], hi[2]), zlim=(lo[1], hi[1]))
+    ax.set(xlabel="x", ylabel="z", zlabel="y (up)")
+    return fig, ax
+
+
+def render_png(path: str, trace: dict, world: WorldMap) -> None:
+    pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
+    fig, ax = _axes(world, pos)
+    for v in range(pos.shape[1]):
+        last = int(alive[:, v].sum())  # alive until this record, then frozen
+        ax.plot(pos[: last + 1, v, 0], pos[: last + 1, v, 2], pos[: last + 1, v, 1], lw=0.7)
+    dead = ~alive[-1]
+    end = pos[-1]
+    ax.scatter(end[dead, 0], end[dead, 2], end[dead, 1], marker="x", color="red", s=40)
+    live = ~dead
+    head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
+    ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color="navy")
+    ax.set_title(f"trial 0: {int(dead.sum())} crashed (x), {int(live.sum())} flying (arrows)")
+    fig.savefig(path)
+
+
+def animate_gif(path: str, trace: dict, world: WorldMap) -> None:
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    pos, alive = trace["position"][:, 0], trace["alive"][:, 0]
+    frames = np.unique(np.linspace(0, len(pos) - 1, MAX_FRAMES).astype(int))
+    fig, ax = _axes(world, pos)
+    dots = ax.scatter([], [], [], s=12, color="navy")
+
+    def draw(frame: int):
+        here = pos[frame][alive[frame]]
+        dots._offsets3d = (here[:, 0], here[:, 2], here[:, 1])
+        ax.set_title(f"t = {trace['step'][frame]} steps, {len(here)} flying")
+        return (dots,)
+
+    FuncAnimation(fig, draw, frames=frames).save(path, writer=PillowWriter(fps=10), dpi=60)
+
+
+def show_gui(trace: dict, world: WorldMap, config: SimConfig) -> None:
+    if not os.environ.get("DISPLAY"):
+        raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
+    from simulator.world import PybulletWorld
+
+    scene = PybulletWorld(world, config, gui=True, vehicles=trace["alive"].shape[2])
+    try:
+        for frame in range(0, len(trace["step"]), 4):
+            scene.place_cones(
+                trace["position"][frame, 0], trace["velocity"][frame, 0], trace["alive"][frame, 0]
+            )
+            time.sleep(4 * config.dt / 4)
+    finally:
+        scene.close()
+
+
+def check_writable(path: str | Path) -> None:
+    parent = Path(path).resolve().parent
+    if not parent.is_dir():
+        raise SimulationError(f"{path}: expected an existing directory {parent}")

@@ -1,0 +1,64 @@
+"""One call of the simulator as the command line makes it: results as the JSON contract."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from simulator.config import SimConfig
+from simulator.controllers import Controller
+from simulator.fitness import TrialResult
+from simulator.maps import WorldMap
+
+
+def report(
+    results: list[TrialResult], controller: Controller, world: WorldMap, config: SimConfig
+) -> dict:
+    """Contract 2's object: the mean fitness and the trials, with what produced them."""
+    mean = sum(r.fitness for r in results) / len(results)
+    return {
+        "fitness": mean,
+        "trials": [r.to_dict() for r in results],
+        "controller": controller.name,
+        "map": world.to_dict(),
+        "config": config.to_dict(),
+    }
+
+
+def write_atomically(path: str | Path, text: str) -> None:
+    """Readers (the GP process) never see half a file: write beside it, then rename."""
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=target.parent or ".", prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def summary(obj: dict) -> str:
+    """A readable table: one line per trial, then the mean."""
+    cfg, world = obj["config"], obj["map"]
+    end = cfg["time"] if cfg["time"] is not None else world["time"]
+    head = (
+        f"controller {obj['controller']} on map {world['name']}: {len(obj['trials'])} trial(s) "
+        f"of {cfg['vehicles']} vehicles, {end:g} time units, dt {cfg['dt']:g}"
+    )
+    cols = f"{'seed':>6} {'fitness':>12} {'targets':>8} {'crashes':>8} "
+    cols += f"{'center_dist':>12} {'target_dist':>12} {'crash_pen':>12}"
+    lines = [head, cols]
+    for t in obj["trials"]:
+        lines.append(
+            f"{t['seed']:>6} {t['fitness']:>12.2f} {t['targets_reached']:>8} {t['crashes']:>8} "
+            f"{t['center_dist']:>12.2f} {t['target_dist']:>12.2f} {t['crash_penalty']:>12.2f}"
+        )
+    lines.append(f"mean fitness {obj['fitness']:.2f}")
+    return "\n".join(lines)
+
+
+def to_json(obj: dict) -> str:
+    return json.dumps(obj, indent=None) + "\n"

@@ -1,0 +1,140 @@
+"""The world of SPEC §4 in pybullet: ground box, obstacles, targets and cone-shaped vehicles.
+
+pybullet builds the scene, answers closest-point and ray queries (the tests check the numpy
+geometry of simulator.geometry against them) and shows the GUI. The per-step hot path uses
+simulator.geometry instead: one pybullet call per vehicle per step costs more than the
+whole numpy step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from simulator.config import SimConfig
+from simulator.errors import SimulationError
+from simulator.maps import WorldMap
+
+CONE_SIDES = 12
+PROBE_RADIUS = 1e-3
+
+
+def cone_vertices(config: SimConfig) -> np.ndarray:
+    """A cone about its axis midpoint, tip along +x: the tip and a ring at the base."""
+    angles = np.linspace(0, 2 * np.pi, CONE_SIDES, endpoint=False)
+    ring = np.stack(
+        [np.full(CONE_SIDES, -config.cone_height / 2), config.cone_radius * np.cos(angles)]
+        + [config.cone_radius * np.sin(angles)],
+        axis=1,
+    )
+    return np.vstack([[config.cone_height / 2, 0.0, 0.0], ring])
+
+
+def cone_triangles() -> list[int]:
+    """Side triangles from the tip (vertex 0) and a fan over the base ring (1 … CONE_SIDES)."""
+    out = []
+    for k in range(CONE_SIDES):
+        a, b = 1 + k, 1 + (k + 1) % CONE_SIDES
+        out += [0, a, b]
+        if 0 < k < CONE_SIDES - 1:
+            out += [1, b, a]
+    return out
+
+
+def heading_quaternion(direction: np.ndarray) -> tuple[float, float, float, float]:
+    """The rotation taking +x to ``direction`` (a non-zero 3-vector)."""
+    unit = direction / np.linalg.norm(direction)
+    axis = np.cross([1.0, 0.0, 0.0], unit)
+    s = np.linalg.norm(axis)
+    if s < 1e-12:
+        return (0.0, 0.0, 0.0, 1.0) if unit[0] > 0 else (0.0, 0.0, 1.0, 0.0)
+    angle = np.arctan2(s, unit[0])
+    x, y, z = axis / s * np.sin(angle / 2)
+    return (float(x), float(y), float(z), float(np.cos(angle / 2)))
+
+
+class PybulletWorld:
+    """One pybullet client holding the map; ``vehicles`` cone bodies for pictures."""
+
+    def __init__(self, world: WorldMap, config: SimConfig, gui: bool = False, vehicles: int = 0):
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        if self.client < 0:
+            raise SimulationError("pybullet: could not open a client (GUI needs a display)")
+        self.solids = [
+            self._box(lo, hi) for lo, hi in zip(world.box_min, world.box_max, strict=True)
+        ]
+        self.solids += [
+            self._sphere(c, r)
+            for c, r in zip(world.sphere_center, world.sphere_radius, strict=True)
+        ]
+        self.targets = [self._target(t, config.target_radius) for t in world.targets]
+        self.cones = [self._cone(config) for _ in range(vehicles)]
+        probe = p.createCollisionShape(
+            p.GEOM_SPHERE, radius=PROBE_RADIUS, physicsClientId=self.client
+        )
+        self.probe = p.createMultiBody(0, probe, physicsClientId=self.client)
+
+    def _box(self, lo, hi) -> int:
+        half = ((hi - lo) / 2).tolist()
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+        look = p.createVisualShape(
+            p.GEOM_BOX,
+            halfExtents=half,
+            rgbaColor=[0.45, 0.6, 0.35, 1],
+            physicsClientId=self.client,
+        )
+        return p.createMultiBody(
+            0, shape, look, ((hi + lo) / 2).tolist(), physicsClientId=self.client
+        )
+
+    def _sphere(self, centre, radius) -> int:
+        shape = p.createCollisionShape(
+            p.GEOM_SPHERE, radius=float(radius), physicsClientId=self.client
+        )
+        return p.createMultiBody(0, shape, -1, centre.tolist(), physicsClientId=self.client)
+
+    def _target(self, centre, radius) -> int:
+        look = p.createVisualShape(
+            p.GEOM_SPHERE, radius=radius, rgbaColor=[1, 0.6, 0, 0.4], physicsClientId=self.client
+        )
+        return p.createMultiBody(0, -1, look, centre.tolist(), physicsClientId=self.client)
+
+    def _cone(self, config: SimConfig) -> int:
+        verts = cone_vertices(config).tolist()
+        shape = p.createCollisionShape(p.GEOM_MESH, vertices=verts, physicsClientId=self.client)
+        look = p.createVisualShape(
+            p.GEOM_MESH,
+            vertices=verts,
+            indices=cone_triangles(),
+            rgbaColor=[0.2, 0.3, 0.9, 1],
+            physicsClientId=self.client,
+        )
+        return p.createMultiBody(0, shape, look, [0, 0, 0], physicsClientId=self.client)
+
+    def closest_points(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Nearest point of any solid to each point, and the distance (one query per point)."""
+        nearest, dist = np.zeros_like(points), np.full(len(points), np.inf)
+        for row, point in enumerate(points):
+            p.resetBasePositionAndOrientation(
+                self.probe, point.tolist(), [0, 0, 0, 1], physicsClientId=self.client
+            )
+            for body in self.solids:
+                for hit in p.getClosestPoints(self.probe, body, 1e9, physicsClientId=self.client):
+                    if hit[8] + PROBE_RADIUS < dist[row]:
+                        dist[row], nearest[row] = hit[8] + PROBE_RADIUS, hit[6]
+        return nearest, np.maximum(dist, 0.0)
+
+    def ray_hits(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+        """Whether each segment p0→p1 meets a solid (pybullet's rayTestBatch)."""
+        hits = p.rayTestBatch(p0.tolist(), p1.tolist(), physicsClientId=self.client)
+        return np.array([h[0] in self.solids for h in hits])
+
+    def place_cones(self, pos: np.ndarray, vel: np.ndarray, alive: np.ndarray) -> None:
+        for body, x, v, live in zip(self.cones, pos, vel, alive, strict=True):
+            where = x.tolist() if live else [0.0, -1000.0, 0.0]
+            p.resetBasePositionAndOrientation(
+                body, where, heading_quaternion(v), physicsClientId=self.client
+            )
+
+    def close(self) -> None:
+        p.disconnect(physicsClientId=self.client)
