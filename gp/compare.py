@@ -163,9 +163,11 @@ def run_chunks(
 
 
 def _report(progress: TextIO | None, done: int, total: int, elapsed: float) -> None:
-    if progress is None:
+    """A redrawn line on a terminal; otherwise a line at every tenth, so logs stay short."""
+    tty = progress is not None and progress.isatty()
+    if progress is None or not (tty or done * 10 // total > (done - 1) * 10 // total):
         return
     left = elapsed / done * (total - done)
-    end = "\n" if done == total else ""
-    progress.write(f"\rcompare: {done}/{total} chunks, {elapsed:.0f} s, ~{left:.0f} s left{end}")
+    line = f"compare: {done}/{total} chunks, {elapsed:.0f} s, ~{left:.0f} s left"
+    progress.write(("\r" + line + ("\n" if done == total else "")) if tty else line + "\n")
     progress.flush()

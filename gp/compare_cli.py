@@ -27,9 +27,8 @@ from gp.report import write_atomic, write_report
 )
 @click.option(
     "--configs",
-    default="thesis",
-    show_default=True,
-    help="Configurations file (TOML), or a shipped name: thesis = the thesis's five.",
+    help="Configurations file (TOML), or a shipped name: thesis, the thesis's five "
+    "[default: thesis, unless --config is given].",
 )
 @click.option(
     "--config",
@@ -38,8 +37,16 @@ from gp.report import write_atomic, write_report
     metavar="MAP[:VEHICLES[:TIME]]",
     help="A configuration instead of --configs (repeatable), e.g. baseline:20 or map3:20:260.",
 )
-@click.option("--trials", type=click.IntRange(min=2), help="Trials per cell [default: 100].")
-@click.option("--seed", type=click.IntRange(min=0), help="Trial k uses seed SEED + k [default: 1].")
+@click.option(
+    "--trials",
+    type=click.IntRange(min=2),
+    help="Trials per controller and configuration [default: the configurations file's, or 100].",
+)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    help="Trial k uses seed SEED + k [default: the configurations file's, or 1].",
+)
 @click.option(
     "--max-speed",
     "max_speeds",
@@ -75,7 +82,9 @@ def compare(controllers, labels, configs, inline, trials, seed, max_speeds, work
 
 
 def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
-    setup = parse_inline(inline) if inline else load_configurations(configs)
+    if inline and configs:
+        raise GPError("give a configurations file (--configs) or --config options, not both")
+    setup = parse_inline(inline) if inline else load_configurations(configs or "thesis")
     speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
     resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
     comparison = Comparison(

@@ -1,8 +1,12 @@
 """Planning and running a comparison, with a stand-in simulate and the real programs."""
 
+import csv
 import json
 import math
+import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -202,3 +206,74 @@ def test_bad_controllers_are_refused(tmp_path, monkeypatch, files, specs, labels
     monkeypatch.chdir(tmp_path)
     with pytest.raises(GPError, match=message):
         resolve_controllers(specs, labels, tmp_path / "work", {})
+
+
+def run_cli(args):
+    from click.testing import CliRunner
+
+    from gp.cli import main
+
+    return CliRunner().invoke(main, ["compare", *args])
+
+
+@pytest.mark.parametrize(
+    ("files", "args", "message"),
+    [
+        ({}, ["missing.sexpr"], "Error: controller missing.sexpr: no such file"),
+        (
+            {"bad.sexpr": "(vAdd unitVector)"},
+            ["bad.sexpr"],
+            "Error: controller bad.sexpr: convert failed: .*vAdd takes 2 arguments",
+        ),
+        ({"a.py": ""}, ["a.py", "--max-speed", "a=fast"], "Error: --max-speed: expected"),
+        ({"a.py": ""}, ["a.py", "--configs", "x.toml"], "Error: give a configurations file"),
+        ({"a.py": ""}, ["a.py"], "Error: simulate failed for a on baseline-5-5 .*control"),
+    ],
+)
+def test_cli_refuses_bad_input_with_exit_1_and_a_message(
+    tmp_path, monkeypatch, files, args, message
+):
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    monkeypatch.chdir(tmp_path)
+    result = run_cli([*args, "--config", "baseline:5:5", "--trials", "2", "--out", "out"])
+    assert result.exit_code == 1
+    assert re.search(message, result.output), result.output
+    assert "Traceback" not in result.output
+
+
+def test_cli_refuses_a_missing_configurations_file(tmp_path):
+    result = run_cli(["handcoded", "--configs", str(tmp_path / "nope.toml")])
+    assert result.exit_code == 1
+    assert "Error: configurations " in result.output and "No such file" in result.output
+
+
+def gp_compare(out, *extra):
+    gp = Path(sys.executable).parent / "gp"
+    args = [str(gp), "compare", "handcoded", "examples/appendix-d.sexpr", "--label", "hand"]
+    args += ["--config", "baseline:6:15", "--trials", "12", "--seed", "40", "--out", str(out)]
+    done = subprocess.run([*args, *extra], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return done
+
+
+def test_end_to_end_through_the_real_programs_is_deterministic(tmp_path):
+    gp_compare(tmp_path / "a", "--workers", "2")
+    gp_compare(tmp_path / "b", "--workers", "1")
+    a_files = sorted(p.relative_to(tmp_path / "a") for p in (tmp_path / "a").rglob("*"))
+    assert Path("report.md") in a_files and Path("controllers/appendix-d.py") in a_files
+    for name in a_files:
+        if name != Path("timing.json") and (tmp_path / "a" / name).is_file():
+            assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+    # Trial k is simulate's trial with seed 40 + k, alone (contract 2).
+    with open(tmp_path / "a" / "trials.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [r["seed"] for r in rows if r["controller"] == "hand"] == [
+        str(40 + k) for k in range(12)
+    ]
+    simulate = Path(sys.executable).parent / "simulate"
+    args = [str(simulate), str(tmp_path / "a" / "controllers" / "appendix-d.py")]
+    args += ["--map", "baseline", "--vehicles", "6", "--time", "15", "--seed", "51", "--json"]
+    alone = json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout)
+    last = next(r for r in rows if r["controller"] == "appendix-d" and r["trial"] == "11")
+    assert float(last["fitness"]) == alone["trials"][0]["fitness"]
