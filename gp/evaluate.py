@@ -49,7 +49,8 @@ class Job:
 class Result:
     fitness: float
     seconds: float = 0.0  # wall time of the whole evaluation
-    sim_seconds: float = 0.0  # the simulation's own time, when simulate reports it
+    # the simulation's own time if simulate reports it, else the simulate call's wall time
+    sim_seconds: float = 0.0
     failure: str = ""  # empty when the evaluation worked
 
     @property
@@ -99,9 +100,9 @@ class FileEvaluator:
         simulated = self.simulate.run(simulate_args(controller, self.params, job.seed, report))
         if not simulated.ok:
             return self._failed("simulate", simulated, start)
-        return self._read(report, start)
+        return self._read(report, start, simulated.seconds)
 
-    def _read(self, report: Path, start: float) -> Result:
+    def _read(self, report: Path, start: float, call_seconds: float) -> Result:
         try:
             data = json.loads(report.read_text())
             fitness = float(data["fitness"])
@@ -110,7 +111,7 @@ class FileEvaluator:
         if not math.isfinite(fitness):
             return self._failure(f"simulate reported a non-finite fitness {fitness}", start)
         seconds = time.monotonic() - start
-        return Result(fitness, seconds, _reported_seconds(data))
+        return Result(fitness, seconds, _reported_seconds(data) or call_seconds)
 
     def _failed(self, program: str, answer: Answer, start: float) -> Result:
         why = "timed out" if answer.timed_out else f"exit {answer.exit}"

@@ -1,0 +1,39 @@
+"""Shared helpers of the GP engine's tests: small parameters and a fake evaluator."""
+
+import random
+import threading
+import time
+
+from gp.evaluate import FunctionEvaluator, Job, Result
+from gp.params import Params
+from gp.tree import depth, size
+
+
+def toy_fitness(tree, seed):
+    """A fitness landscape with a known optimum: trees of size 21, shallow ones first."""
+    return abs(size(tree) - 21) + depth(tree) / 10 + (seed % 7) / 100
+
+
+class CountingEvaluator(FunctionEvaluator):
+    """toy_fitness, finishing in a scrambled order (random sleeps), counting calls."""
+
+    def __init__(self, jitter=0.0, fail_every=0):
+        super().__init__(toy_fitness)
+        self.calls = []
+        self.lock = threading.Lock()
+        self.jitter = jitter
+        self.fail_every = fail_every
+
+    def evaluate(self, job: Job) -> Result:
+        with self.lock:
+            self.calls.append(job.evaluation)
+        if self.jitter:
+            time.sleep(random.Random(job.evaluation).random() * self.jitter)
+        if self.fail_every and job.evaluation % self.fail_every == 3:
+            raise RuntimeError(f"broken evaluation {job.evaluation}")
+        return super().evaluate(job)
+
+
+def small_params():
+    """A run of a few seconds with the fake evaluator."""
+    return Params(population=20, evaluations=80, trials=1, workers=2)

@@ -1,0 +1,126 @@
+"""The steady-state loop: invariants, determinism whatever the workers, breed_ahead."""
+
+import random
+from dataclasses import astuple
+
+import pytest
+
+from gp.evaluate import Job, evaluation_seed
+from gp.init import initial_population
+from gp.operators import breed, replacement
+from gp.steady_state import run, start
+from primitives import primitive_set
+from tests.gp.fakes import CountingEvaluator, small_params, toy_fitness
+
+
+def evolve(params, evaluator=None):
+    rng = random.Random(params.seed)
+    state = start(params, rng)
+    rows, sizes, next_numbers = [], [], []
+
+    def record(row, result, state):
+        rows.append(row)
+        sizes.append(len(state.population))
+        next_numbers.append((state.inserted, state.next_evaluation))
+
+    final = run(params, evaluator or CountingEvaluator(), rng, state, record)
+    return final, rows, sizes, next_numbers
+
+
+@pytest.fixture
+def small():
+    return small_params()
+
+
+def without_timing(rows):
+    return [astuple(r)[:-2] for r in rows]
+
+
+def test_population_is_constant_once_full_and_evaluations_are_counted_exactly(small):
+    evaluator = CountingEvaluator()
+    state, rows, sizes, _ = evolve(small, evaluator)
+    assert sorted(evaluator.calls) == list(range(small.evaluations))
+    assert [r.evaluation for r in rows] == list(range(small.evaluations))
+    assert sizes == [min(i + 1, small.population) for i in range(small.evaluations)]
+    assert len(state.population) == small.population
+    assert state.inserted == state.next_evaluation == small.evaluations
+
+
+def test_best_so_far_is_never_worse_and_is_the_running_minimum(small):
+    state, rows, _, _ = evolve(small)
+    best = [r.best_so_far for r in rows]
+    assert best == [min(r.fitness for r in rows[: i + 1]) for i in range(len(rows))]
+    assert state.best.fitness == best[-1]
+    assert rows[state.best.evaluation].fitness == state.best.fitness
+
+
+def test_population_mean_is_the_mean_of_the_members(small):
+    state, rows, _, _ = evolve(small)
+    assert rows[-1].population_mean == pytest.approx(
+        sum(m.fitness for m in state.population) / small.population
+    )
+
+
+def test_evolution_improves_the_toy_fitness(small):
+    _, rows, _, _ = evolve(small.replace(evaluations=400))
+    assert rows[-1].population_mean < rows[small.population - 1].population_mean
+
+
+@pytest.mark.parametrize("breed_ahead", [1, 3])
+def test_same_seed_same_run_whatever_the_workers_and_finishing_order(small, breed_ahead):
+    params = small.replace(breed_ahead=breed_ahead)
+    _, one, _, _ = evolve(params.replace(workers=1))
+    _, four, _, _ = evolve(params.replace(workers=4), CountingEvaluator(jitter=0.004))
+    assert without_timing(one) == without_timing(four)
+    _, other_seed, _, _ = evolve(params.replace(seed=1))
+    assert without_timing(other_seed) != without_timing(one)
+
+
+@pytest.mark.parametrize("breed_ahead", [1, 2, 5])
+def test_child_i_is_bred_once_children_up_to_i_minus_breed_ahead_are_in(small, breed_ahead):
+    _, _, _, next_numbers = evolve(small.replace(breed_ahead=breed_ahead))
+    for inserted, next_evaluation in next_numbers:
+        if inserted <= small.population:
+            assert next_evaluation == small.population  # nothing bred before the first is full
+        else:
+            bred_before = inserted - 1  # breeding happened while inserted - 1 were in
+            assert next_evaluation == min(small.evaluations, bred_before + breed_ahead)
+
+
+def test_breed_ahead_one_is_the_plain_steady_state_loop(small):
+    """An independent, sequential reference of SPEC §8's loop gives the same rows."""
+    params = small.replace(breed_ahead=1)
+    _, rows, _, _ = evolve(params)
+    rng = random.Random(params.seed)
+    pset = primitive_set(params.primitive_set)
+    trees = initial_population(pset, params.population, 2, 6, rng)
+    fitness = [toy_fitness(t, evaluation_seed(params.seed, i)) for i, t in enumerate(trees)]
+    expected = list(fitness)
+    for number in range(params.population, params.evaluations):
+        child, _ = breed(trees, fitness, pset, params.breeding, rng)
+        value = toy_fitness(child, evaluation_seed(params.seed, number))
+        index = replacement(params.population, rng)
+        trees[index], fitness[index] = child, value
+        expected.append(value)
+    assert [r.fitness for r in rows] == expected
+
+
+def test_a_raising_evaluator_gives_the_worst_fitness_and_the_run_goes_on(small):
+    state, rows, _, _ = evolve(small, CountingEvaluator(fail_every=10))
+    failed = [r for r in rows if r.evaluation % 10 == 3]
+    assert failed and all(r.fitness == small.worst_fitness for r in failed)
+    assert state.failures == len(failed)
+    assert len(rows) == small.evaluations
+
+
+def test_each_evaluation_has_its_own_recorded_seed(small):
+    _, rows, _, _ = evolve(small)
+    assert [r.seed for r in rows] == [evaluation_seed(small.seed, r.evaluation) for r in rows]
+    assert len({r.seed for r in rows}) == len(rows)
+
+
+def test_evaluation_seeds_depend_on_run_seed_and_number_only():
+    assert evaluation_seed(4357, 5) == evaluation_seed(4357, 5)
+    assert evaluation_seed(4357, 5) != evaluation_seed(4358, 5)
+    assert all(0 <= evaluation_seed(4357, i) < 2**31 - 2**16 for i in range(1000))
+    assert isinstance(Job(0, "unitVector", evaluation_seed(1, 0)).seed, int)
