@@ -50,7 +50,7 @@ def _read(input_path: str) -> tuple[str, str]:
     if input_path == "-":
         return sys.stdin.read(), "<stdin>"
     try:
-        return Path(input_path).read_text(encoding="utf-8"), input_path
+        return Path(input_path).read_text(encoding="utf-8-sig"), input_path
     except OSError as exc:
         raise click.ClickException(f"cannot read {input_path}: {exc.strerror}") from None
     except UnicodeDecodeError as exc:

@@ -64,7 +64,9 @@ def _describe(
 ) -> tuple[int, int, str]:
     """Line, column and "expected ..., got ..." for one of Lark's errors."""
     if isinstance(exc, UnexpectedCharacters):
-        word = re.match(r"[^\s()]+", text[exc.pos_in_stream :]).group()
+        # grammar.lark's UNKNOWN makes this unlikely; kept for a grammar that lacks it.
+        match = re.match(r"[^\s()]+", text[exc.pos_in_stream :])
+        word = match.group() if match else text[exc.pos_in_stream : exc.pos_in_stream + 1]
         what = f"expected {_expected(exc.allowed)}, got {word!r}, which is not a primitive"
         return exc.line, exc.column, what + _suggestion(word, primitives)
     assert isinstance(exc, UnexpectedToken)

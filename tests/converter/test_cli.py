@@ -91,6 +91,12 @@ def test_unusable_paths_are_reported_without_a_traceback(args, exit_code, messag
     assert "Traceback" not in result.stderr
 
 
+def test_a_byte_order_mark_is_not_part_of_the_program(tmp_path):
+    (tmp_path / "bom.sexpr").write_bytes(b"\xef\xbb\xbf(vAdd unitVector unitVector)")
+    result = run(str(tmp_path / "bom.sexpr"))
+    assert result.exit_code == 0, result.stderr
+
+
 def test_undecodable_input_is_refused(tmp_path):
     (tmp_path / "binary.sexpr").write_bytes(b"(vAdd \xff)")
     result = run(str(tmp_path / "binary.sexpr"))

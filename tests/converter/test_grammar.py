@@ -27,6 +27,7 @@ Tree 0:
         ("(vAdd(vSub unitVector unitVector)unitVector)",
          "(vAdd (vSub unitVector unitVector) unitVector)"),
         ("(normalize\n\t  myCurVelocity\r\n)", "(normalize myCurVelocity)"),
+        ("(normalize\u00a0myCurVelocity\u2003)", "(normalize myCurVelocity)"),
         ("(vCross getAwayVector (vDiv getCloserVector getAvgHeading))",
          "(vCross getAwayVector (vDiv getCloserVector getAvgHeading))"),
         ("Tree 0:\n(vMult unitVector unitVector)", "(vMult unitVector unitVector)"),
