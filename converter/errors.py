@@ -31,10 +31,10 @@ class ConvertError(Exception):
 
 def caret_context(text: str, line: int, column: int) -> str:
     """The text's ``line`` (clipped around ``column``) and a caret under ``column``."""
-    lines = text.splitlines() or [""]
+    lines = text.split("\n")  # as Lark counts lines: splitlines() also splits at \f, \x1c, ...
     if not 1 <= line <= len(lines):
         return ""
-    row = lines[line - 1]
+    row = lines[line - 1].rstrip("\r")
     start = max(column - 1 - CONTEXT_SPAN, 0)
     before = row[start : column - 1].expandtabs()
     after = row[column - 1 : column - 1 + CONTEXT_SPAN]

@@ -1,6 +1,8 @@
 """The grammar accepts exactly the programs over the primitive set (SPEC §3)."""
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from converter import ConvertError, parse, to_sexpr
 from converter.tree import Node, depth
@@ -86,6 +88,7 @@ def test_bad_programs_are_refused_with_line_column_and_reason(text, line, column
         ("(vAdd unitVector\n  (vSub q unitVector))", "  (vSub q unitVector))\n        ^"),
         # A tab is shown expanded, so that the caret stands under the spot.
         ("\t(vAdd zz unitVector)", " " * 8 + "(vAdd zz unitVector)\n" + " " * 14 + "^"),
+        ("(vAdd\x0c unitVector\r\n bad)", " bad)\n ^"),  # \x0c is no line break for Lark
     ],
 )
 def test_the_message_shows_the_line_with_a_caret_under_the_spot(text, context):
@@ -149,3 +152,18 @@ def test_nodes_compare_by_structure_not_position():
     assert parse("(vAdd unitVector\n doubleVector)") == Node(
         "vAdd", (Node("unitVector"), Node("doubleVector"))
     )
+
+
+WORDS = [*PRIMITIVES, "(", ")", " ", "\n", "\t", "\u00a0", "Tree 0:\n", "os.system", "é", ";", ""]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from(WORDS) | st.text(max_size=3), max_size=30).map(" ".join))
+def test_any_text_parses_or_is_refused_with_a_convert_error(text):
+    try:
+        root = parse(text)
+    except ConvertError as error:
+        assert error.line >= 1 and error.column >= 1
+        assert str(error).count("\n") == 2  # the message, the line, the caret
+    else:
+        assert parse(to_sexpr(root)) == root
