@@ -82,7 +82,7 @@ class FileEvaluator:
     """Evaluation through the real ``convert`` and ``simulate`` programs and files."""
 
     def __init__(self, directory: Path, params: Params) -> None:
-        self.directory = directory
+        self.directory = directory.absolute()  # the servers may not share our cwd
         self.params = params
         workers, timeout = params.worker_count, params.timeout
         self.convert = make_pool("convert", workers, timeout, params.pipeline)

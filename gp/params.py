@@ -9,6 +9,7 @@ the same run. Files are flat TOML: one ``key = value`` per line.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import tomllib
 from dataclasses import dataclass, fields
@@ -95,12 +96,16 @@ def _check(params: Params) -> None:
         (params.tournament_size >= 1, "tournament_size must be >= 1"),
         (params.breed_ahead >= 1, "breed_ahead must be >= 1"),
         (
+            min(params.crossover_prob, params.reproduction_prob, params.mutation_prob) >= 0,
+            "operator probabilities must be >= 0",
+        ),
+        (
             params.crossover_prob + params.reproduction_prob + params.mutation_prob > 0,
             "operator probabilities must not all be 0",
         ),
         (
-            min(params.crossover_prob, params.reproduction_prob, params.mutation_prob) >= 0,
-            "operator probabilities must be >= 0",
+            math.isfinite(params.worst_fitness),
+            "worst_fitness must be finite (means and CSV files stay numeric)",
         ),
         (
             params.pipeline in ("serve", "process"),
