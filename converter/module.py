@@ -6,7 +6,7 @@ import importlib.resources
 from string import Template
 
 from converter.codegen import Code, generate
-from converter.parse import parse
+from converter.parsing import parse
 from converter.tree import Node, to_sexpr
 
 BODY_INDENT = " " * 8  # inside `def control(s):` and `with np.errstate(...):`

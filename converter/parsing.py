@@ -55,7 +55,7 @@ def strip_ecj_preamble(text: str) -> str:
 
 
 def _expected(types: set[str]) -> str:
-    words = [word for name, word in TOKEN_WORDS.items() if name in types]
+    words = [word for name, word in TOKEN_WORDS.items() if name in types] or ["nothing"]
     return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
 
 
