@@ -59,3 +59,24 @@ def _png(fig) -> bytes:
     fig.savefig(buffer, format="png", metadata=PNG_METADATA)
     plt.close(fig)
     return buffer.getvalue()
+
+
+def runs_chart(curves: dict[int, tuple[list[int], list[float]]]) -> bytes:
+    """Best-so-far fitness against evaluations for every run (thin) and their mean (bold)."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=100)
+    for i, (run, (evaluations, best)) in enumerate(sorted(curves.items())):
+        label = f"run {run}" if len(curves) <= 10 else ("runs" if i == 0 else None)
+        ax.plot(evaluations, best, drawstyle="steps-post", linewidth=0.8, alpha=0.7, label=label)
+    length = min(len(best) for _, best in curves.values())
+    evaluations = next(iter(curves.values()))[0][:length]
+    mean = np.mean([best[:length] for _, best in curves.values()], axis=0)
+    ax.plot(evaluations, mean, drawstyle="steps-post", color="black", linewidth=2, label="mean")
+    if all(min(best) > 0 for _, best in curves.values()):
+        ax.set_yscale("log")  # early best-so-far values can be orders of magnitude worse
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel("best-so-far fitness (lower is better)")
+    ax.set_title(f"Best so far in {len(curves)} independent runs")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    return _png(fig)

@@ -76,5 +76,7 @@ def _default_out(options: dict, seed: int) -> Path:
 # Subcommands defined in other modules are added here:
 # main.add_command(...)
 from gp.compare_cli import compare  # noqa: E402  (after main, which it joins)
+from gp.multirun_cli import multirun  # noqa: E402
 
 main.add_command(compare)
+main.add_command(multirun)

@@ -1,0 +1,77 @@
+"""``gp multirun``: R independent ``gp evolve`` runs in parallel, and their aggregate."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+
+import click
+
+from gp.cli_options import evolve_options, given_options, params_from_options
+from gp.errors import GPError
+from gp.multirun import multirun as run_many
+from gp.params import to_toml
+
+
+@click.command("multirun")
+@click.option("--runs", type=click.IntRange(min=1), help="Independent runs (seeds SEED + r).")
+@evolve_options
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Multirun directory [default: runs/multi-NAME-SEED].",
+)
+@click.option(
+    "--resume",
+    type=click.Path(exists=True, file_okay=False, path_type=Path),
+    help="Go on with the multirun in this directory: finished runs are kept.",
+)
+@click.option("--quiet", is_flag=True, help="No progress on stderr.")
+def multirun(runs: int | None, out: Path | None, resume: Path | None, quiet: bool, **options):
+    """Make RUNS independent gp evolve runs (run r has seed SEED + r, run 0 is the run
+    `gp evolve --seed SEED` makes), up to --workers at once, each a run directory
+    run-RRR/ of the multirun directory; then aggregate them: runs.csv, aggregate.json,
+    report.md, progress.png (best so far against evaluations, every run and the mean) and
+    the best of all runs as best.sexpr and best.py.
+
+    \b
+    Example:  gp multirun --runs 4 --preset quick --out runs/quick-x4
+    """
+    try:
+        multidir, params_toml, seed, count = _setup(runs, out, resume, options)
+        workers = options.get("workers") or os.cpu_count() or 1
+        progress = None if quiet else sys.stderr
+        result = run_many(multidir, params_toml, seed, count, workers, progress)
+    except GPError as exc:
+        raise click.ClickException(str(exc)) from None
+    spread = result["best_of_run_fitness"]
+    click.echo(
+        f"{result['runs']} runs: best-of-run fitness mean {spread['mean']:.6g}, "
+        f"best {spread['min']:.6g} (run {result['best_run']['run']}) in {multidir}"
+    )
+
+
+def _setup(runs, out, resume, options) -> tuple[Path, str, int, int]:
+    if resume is not None:
+        refused = [n for n in given_options(options) if n != "workers"]
+        if out is not None or runs is not None or refused:
+            raise GPError("--resume keeps the multirun's parameters; give only --workers")
+        return (resume, *_reopen(resume))
+    if runs is None:
+        raise GPError("--runs is required (or --resume DIR)")
+    params = params_from_options(options)
+    name = options.get("preset") or (p.stem if (p := options.get("params_file")) else "run")
+    multidir = out or Path("runs") / f"multi-{name}-{params.seed}"
+    if multidir.exists() and any(multidir.iterdir()):
+        raise GPError(f"{multidir} already exists: choose another --out, or --resume {multidir}")
+    return multidir, to_toml(params), params.seed, runs
+
+
+def _reopen(multidir: Path) -> tuple[str, int, int]:
+    try:
+        plan = json.loads((multidir / "multirun.json").read_text())
+        return (multidir / "params.toml").read_text(), int(plan["base_seed"]), int(plan["runs"])
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise GPError(f"{multidir} is not a multirun directory: {exc}") from None

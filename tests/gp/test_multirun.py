@@ -1,0 +1,149 @@
+"""Many runs: seeds, sharing the workers, the aggregate of made-up runs, and a real one."""
+
+import csv
+import json
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from gp.cli import main
+from gp.multirun import aggregate, evolve_args, plan_runs, run_seeds, share_workers
+
+
+def test_run_r_has_the_seed_base_plus_r():
+    assert run_seeds(4357, 4) == [4357, 4358, 4359, 4360]
+
+
+@pytest.mark.parametrize(
+    ("workers", "runs", "expected"),
+    [(2, 10, (2, 1)), (8, 2, (2, 4)), (7, 2, (2, 3)), (1, 5, (1, 1)), (4, 0, (1, 4))],
+)
+def test_workers_are_shared_out_between_runs(workers, runs, expected):
+    assert share_workers(workers, runs) == expected
+
+
+def test_a_new_run_is_evolved_with_its_seed_and_a_started_one_resumed(tmp_path):
+    new, started = plan_runs(tmp_path, 100, 2)
+    started.path.mkdir()
+    args = evolve_args(new, tmp_path / "params.toml", 3)
+    assert args[1:] == ["evolve", "--params", str(tmp_path / "params.toml"), "--seed", "100"] + [
+        "--workers",
+        "3",
+        "--out",
+        str(tmp_path / "run-000"),
+        "--quiet",
+    ]
+    assert evolve_args(started, tmp_path / "params.toml", 1)[1:4] == [
+        "evolve",
+        "--resume",
+        str(tmp_path / "run-001"),
+    ]
+
+
+FITNESSES = [[90.0, 50.0, 50.0, 20.0], [80.0, 80.0, 30.0, 10.0], [70.0, 60.0, 40.0, 40.0]]
+
+
+def make_run(run, best_curve):
+    run.path.mkdir(parents=True)
+    with open(run.path / "evolution.csv", "w", newline="") as out:
+        writer = csv.writer(out)
+        writer.writerow(["evaluation", "fitness", "best_so_far"])
+        writer.writerows([i, f, f] for i, f in enumerate(best_curve))
+    summary = {"best_fitness": best_curve[-1], "best_evaluation": 3, "best_depth": 4}
+    summary |= {"best_size": 9, "failures": 0, "wall_seconds": 1.5}
+    (run.path / "summary.json").write_text(json.dumps(summary))
+    (run.path / "best.sexpr").write_text(f"(run {run.index})\n")
+    (run.path / "best.py").write_text(f"RUN = {run.index}\n")
+
+
+@pytest.fixture
+def made_up(tmp_path):
+    runs = plan_runs(tmp_path, 7, 3)
+    for run, curve in zip(runs, FITNESSES, strict=True):
+        make_run(run, curve)
+    return tmp_path, runs
+
+
+def test_aggregate_of_made_up_runs(made_up):
+    multidir, runs = made_up
+    result = aggregate(multidir, runs)
+    bests = [curve[-1] for curve in FITNESSES]  # 20, 10, 40
+    spread = result["best_of_run_fitness"]
+    assert spread["mean"] == pytest.approx(statistics.fmean(bests))
+    assert spread["std"] == pytest.approx(statistics.stdev(bests))
+    assert (spread["min"], spread["max"], spread["median"]) == (10.0, 40.0, 20.0)
+    assert (result["best_run"]["run"], result["best_run"]["seed"]) == (1, 8)
+    assert (multidir / "best.sexpr").read_text() == "(run 1)\n"
+    assert (multidir / "best.py").read_text() == "RUN = 1\n"
+    assert (multidir / "progress.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_runs_csv_has_a_row_per_run_from_its_summary(made_up):
+    multidir, runs = made_up
+    aggregate(multidir, runs)
+    with open(multidir / "runs.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [(r["run"], r["seed"], r["directory"]) for r in rows] == [
+        ("0", "7", "run-000"),
+        ("1", "8", "run-001"),
+        ("2", "9", "run-002"),
+    ]
+    assert [float(r["best_fitness"]) for r in rows] == [20.0, 10.0, 40.0]
+    report = (multidir / "report.md").read_text()
+    assert "| 23.33 | 15.28 | 20.00 | 10.00 | 40.00 |" in report  # mean, sample std, ...
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--population", "4"], "--runs is required"),
+        (["--runs", "2", "--out", "."], "already exists"),
+        (["--resume", ".", "--runs", "2"], "give only --workers"),
+        (["--resume", "."], "not a multirun directory"),
+    ],
+)
+def test_multirun_cli_refuses_bad_requests(tmp_path, monkeypatch, args, message):
+    (tmp_path / "something").write_text("")
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(main, ["multirun", *args])
+    assert result.exit_code == 1
+    assert message in result.output and "Traceback" not in result.output
+
+
+TINY = ["--population", "4", "--evaluations", "6", "--trials", "1", "--set", "time=8"]
+
+
+def gp_multirun(*args):
+    gp = Path(sys.executable).parent / "gp"
+    done = subprocess.run([str(gp), "multirun", *args], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return done
+
+
+def test_a_small_multirun_through_the_real_programs(tmp_path):
+    gp_multirun("--runs", "2", *TINY, "--seed", "11", "--workers", "2", "--out", str(tmp_path))
+    summaries = [
+        json.loads((tmp_path / d / "summary.json").read_text()) for d in ("run-000", "run-001")
+    ]
+    assert [s["seed"] for s in summaries] == [11, 12]
+    best = min(summaries, key=lambda s: s["best_fitness"])
+    assert (tmp_path / "best.sexpr").read_text().strip() == best["best_sexpr"]
+    result = json.loads((tmp_path / "aggregate.json").read_text())
+    assert result["best_of_run_fitness"]["min"] == best["best_fitness"]
+
+
+@pytest.mark.slow
+def test_a_resumed_multirun_redoes_a_lost_run_identically(tmp_path):
+    gp_multirun("--runs", "2", *TINY, "--workers", "2", "--out", str(tmp_path))
+    before = (tmp_path / "runs.csv").read_text()
+    subprocess.run(["rm", "-r", str(tmp_path / "run-001"), str(tmp_path / "runs.csv")], check=True)
+    gp_multirun("--resume", str(tmp_path), "--workers", "1")
+
+    def untimed(text):
+        return [line.rsplit(",", 2)[0] for line in text.splitlines()]  # drop wall_seconds
+
+    assert untimed((tmp_path / "runs.csv").read_text()) == untimed(before)
