@@ -36,6 +36,7 @@ def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **op
     \b
     Example:  gp evolve --preset quick --out runs/quick
     """
+    run_dir = None
     try:
         if resume is not None:
             run_dir, params, state = _reopen(resume, out, options)
@@ -46,9 +47,8 @@ def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **op
     except GPError as exc:
         raise click.ClickException(str(exc)) from None
     except KeyboardInterrupt:
-        raise click.ClickException(
-            f"interrupted; go on with: gp evolve --resume {run_dir.path}"
-        ) from None
+        where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
+        raise click.ClickException(f"interrupted{where}") from None
     click.echo(
         f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
         f"(depth {summary['best_depth']}, size {summary['best_size']}, "
@@ -63,7 +63,10 @@ def _reopen(resume: Path, out: Path | None, options: dict):
     changes = {name: options[name] for name in given if name in ("workers", "timeout", "pipeline")}
     refused = [name for name in given if name not in changes]
     if refused:
-        raise GPError(f"--resume keeps the run's parameters; it cannot take --{refused[0]}")
+        option = "--" + refused[0].removesuffix("_file").replace("_", "-")
+        raise GPError(
+            f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
+        )
     return reopen_run(resume, changes)
 
 

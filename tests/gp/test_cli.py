@@ -1,0 +1,123 @@
+"""gp evolve on the command line: good and bad options, the run directory, refusals."""
+
+import json
+import tomllib
+
+import pytest
+from click.testing import CliRunner
+
+from gp.cli import main
+
+TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5"]
+
+
+def gp(*args):
+    return CliRunner().invoke(main, list(args))
+
+
+def test_the_group_lists_evolve():
+    result = gp("--help")
+    assert result.exit_code == 0
+    assert "evolve" in result.output
+
+
+def test_evolve_help_lists_the_issues_options():
+    result = gp("evolve", "--help")
+    for option in ("--preset", "--params", "--population", "--evaluations", "--trials",
+                   "--map", "--seed", "--workers", "--out", "--resume", "--force"):  # fmt: skip
+        assert option in result.output
+
+
+@pytest.mark.parametrize(
+    ("args", "exit_code", "message"),
+    [
+        (["--preset", "nope"], 2, "Invalid value for '--preset'"),
+        (["--population", "1"], 2, "Invalid value for '--population'"),
+        (["--workers", "-1"], 2, "Invalid value for '--workers'"),
+        (["--params", "missing.toml"], 2, "does not exist"),
+        (["--set", "populaton=3"], 1, "Error: options: unknown parameter 'populaton'"),
+        (["--population", "50", "--evaluations", "10"], 1, "evaluations must be >= population"),
+        (["--set", "primitive_set=T9"], 1, "unknown primitive set 'T9'"),
+    ],
+)
+def test_bad_options_are_refused_before_anything_runs(tmp_path, args, exit_code, message):
+    result = gp("evolve", *args, "--out", str(tmp_path / "run"))
+    assert result.exit_code == exit_code
+    assert message in result.output
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """One tiny real run, shared by the tests that only read it or are refused."""
+    out = tmp_path_factory.mktemp("cli") / "run"
+    result = gp("evolve", *TINY, "--seed", "11", "--workers", "2", "--out", str(out), "--quiet")
+    assert result.exit_code == 0, result.output
+    assert "best fitness" in result.output
+    return out
+
+
+def test_a_tiny_run_writes_the_run_directory(finished):
+    for name in ("params.toml", "evolution.csv", "best.sexpr", "best.py", "summary.json",
+                 "fitness.png", "checkpoint.json"):  # fmt: skip
+        assert (finished / name).is_file(), name
+    params = tomllib.loads((finished / "params.toml").read_text())
+    assert (params["seed"], params["population"], params["time"]) == (11, 4, 5.0)
+    summary = json.loads((finished / "summary.json").read_text())
+    assert summary["evaluations"] == 8
+    assert len((finished / "evolution.csv").read_text().splitlines()) == 9
+    assert len(list((finished / "individuals").glob("ind-*.sexpr"))) == 8
+
+
+def test_an_existing_run_directory_is_kept_unless_forced(finished):
+    refused = gp("evolve", *TINY, "--out", str(finished), "--quiet")
+    assert refused.exit_code == 1
+    assert f"run directory {finished} already exists" in refused.output
+    assert "--force" in refused.output
+    assert (finished / "summary.json").is_file()
+
+
+def test_force_replaces_a_run_directory(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "params.toml").write_text("population = 4\n")
+    (out / "old.txt").write_text("old")
+    assert gp("evolve", *TINY, "--out", str(out), "--quiet", "--force").exit_code == 0
+    assert not (out / "old.txt").exists()
+    assert (out / "summary.json").is_file()
+
+
+def test_force_does_not_remove_a_directory_that_is_not_a_run(tmp_path):
+    (tmp_path / "precious.txt").write_text("keep me")
+    result = gp("evolve", *TINY, "--out", str(tmp_path), "--force", "--quiet")
+    assert result.exit_code == 1
+    assert "not a run directory" in result.output
+    assert (tmp_path / "precious.txt").exists()
+
+
+def test_the_default_run_directory_is_named_after_the_preset_and_seed(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = gp("evolve", "--preset", "quick", *TINY, "--seed", "5", "--quiet")
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "runs" / "quick-5" / "summary.json").is_file()
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--population", "5"], "cannot take --population"),
+        (["--params", "RUN/params.toml"], "cannot take --params"),
+        (["--out", "elsewhere"], "do not give --out too"),
+    ],
+)
+def test_resume_refuses_options_that_would_change_the_run(finished, args, message):
+    args = [a.replace("RUN", str(finished)) for a in args]
+    result = gp("evolve", "--resume", str(finished), *args)
+    assert result.exit_code == 1
+    assert message in result.output
+
+
+def test_resume_of_a_finished_run_is_allowed_with_other_workers(finished):
+    result = gp("evolve", "--resume", str(finished), "--workers", "1", "--quiet")
+    assert result.exit_code == 0, result.output
