@@ -1,0 +1,5 @@
+TERMINALS = ("myCurVelocity",)
+
+
+def control(s):
+    raise ZeroDivisionError("the program divided by zero")

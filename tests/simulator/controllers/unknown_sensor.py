@@ -1,0 +1,5 @@
+TERMINALS = ("myCurVelocity", "getWeather")
+
+
+def control(s):
+    return s.myCurVelocity

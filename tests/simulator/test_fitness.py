@@ -1,0 +1,78 @@
+"""SPEC §6 on a hand-built trajectory, and target sequencing (SPEC §5 step 6)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from simulator.config import SimConfig
+from simulator.controllers import load_controller
+from simulator.fitness import Tally, fitness_value
+from simulator.trial import run_trials
+from tests.simulator.conftest import controller_path, make_map, swarm
+
+# start (0,0,0) → (3,4,0) → (3,4,12): L = 5 + 12 = 17
+WORLD = make_map([(3, 4, 0), (3, 4, 12)], time=0.1)
+
+
+def test_fitness_of_a_hand_built_two_step_trajectory():
+    tally = Tally((1, 2), WORLD, SimConfig(), end=0.1)
+    # step 1 ends at t = 0.05: vehicle 1 crashed, vehicle 0 alive at the origin
+    state = swarm([[0, 0, 0], [2, 0, 0]], alive=[True, False], n_targets=2)
+    tally.crashed(np.array([[False, True]]), 0.05)
+    tally.add_step(state)
+    # step 2: vehicle 0 reached target 1, now heads for (3, 4, 12), 12 away
+    state = swarm([[3, 4, 0], [2, 0, 0]], alive=[True, False], reached=[1, 0], n_targets=2)
+    tally.add_step(state)
+    (r,) = tally.results(state, [7])
+    c, d = 0.0 + 0.0, 5.0 + 12.0  # a lone vehicle is its own centre
+    cp = 0.1 * 17 * (0.1 - 0.05) / 0.05
+    assert (r.seed, r.targets_reached, r.crashes) == (7, 1, 1)
+    assert r.center_dist == pytest.approx(c)
+    assert r.target_dist == pytest.approx(d)
+    assert r.crash_penalty == pytest.approx(cp)
+    assert r.fitness == pytest.approx((c + d + cp) * (4 - 1) / (4 + 1))
+
+
+def test_distances_average_over_the_live_and_weigh_by_the_step():
+    tally = Tally((1, 2), WORLD, SimConfig(dt=0.1), end=0.1)  # w = 0.1 / 0.05 = 2
+    tally.add_step(swarm([[0, 0, 0], [6, 8, 0]], n_targets=2))
+    # centre (3, 4, 0): both 5 away; targets (3, 4, 0): 5 and 5 away
+    assert tally.center[0] == pytest.approx(2 * 5.0)
+    assert tally.target[0] == pytest.approx(2 * 5.0)
+
+
+@pytest.mark.parametrize(
+    ("c", "d", "cp", "reached", "n", "g", "expected"),
+    [
+        (10, 20, 30, 0, 20, 4, 60 * 80 / 81),
+        (10, 20, 30, 80, 20, 4, 0.0),  # every target by every vehicle: perfect
+        (1, 1, 0, 3, 1, 6, 2 * 3 / 7),
+    ],
+)
+def test_fitness_formula(c, d, cp, reached, n, g, expected):
+    assert fitness_value(c, d, cp, reached, n, g) == pytest.approx(expected)
+
+
+def test_targets_are_reached_in_order_and_counted_once():
+    # one vehicle flying straight along +x at speed 1 from near (0, 5, 0): targets on its
+    # line at x = 4 and x = 8 (reached in order), and one behind it never reached
+    world = make_map([(4, 5, 0), (8, 5, 0), (-30, 5, 0)], start=(0, 5, 0), time=12.0)
+    config = SimConfig(vehicles=1, start_side=1e-9, target_radius=2.5)
+    ctl = load_controller(controller_path("keep_velocity"))
+
+    def flight(seed):
+        return run_trials(ctl, world, config, seed, 1)[0]
+
+    # headings are random: find a seed whose heading is near +x, by the generator itself
+    for seed in range(2000):
+        rng = np.random.default_rng(seed)
+        rng.uniform(-1, 1, (1, 3))
+        h = rng.normal(size=3)
+        if h[0] / np.linalg.norm(h) > math.cos(0.2):  # at x = 8: ≤ 8·tan 0.2 = 1.6 off
+            break
+    else:
+        pytest.fail("no seed with a heading near +x")
+    result = flight(seed)
+    assert result.targets_reached == 2
+    assert result.crashes == 0

@@ -1,0 +1,43 @@
+"""The hand-coded controller of SPEC §7: its formula, and a real share of the targets."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from simulator.config import SimConfig
+from simulator.controllers import load_controller
+from simulator.maps import load_map
+from simulator.trial import run_trials
+from tests.simulator.conftest import controller_path
+
+
+def test_desired_velocity_is_v0_plus_half_the_commanded_acceleration():
+    ctl = load_controller("handcoded")
+    s = SimpleNamespace(
+        myCurVelocity=np.array([[1.0, 0, 0]]),
+        avoidVector=np.array([[0.0, 1, 0]]),
+        centerVector=np.array([[0.0, 0, 2]]),
+        getTargetPosition=np.array([[4.0, 0, 0]]),
+        noise=np.array([[0.5, -0.5, 0]]),
+    )
+    # a = 5·(0,1,0) + (0,0,2) + 3·(4,0,0) + 2·(0.5,−0.5,0) = (13, 4, 2)
+    np.testing.assert_allclose(ctl(s, 1), [[1 + 6.5, 2, 1]])
+    assert set(ctl.terminals) == {"myCurVelocity", "avoidVector", "centerVector"} | {
+        "getTargetPosition",
+        "noise",
+    }
+
+
+@pytest.mark.parametrize("map_name", ["baseline", "map2", "map3"])
+def test_reaches_a_real_share_of_the_targets_on_every_map(map_name):
+    world = load_map(map_name)
+
+    def share(controller: str) -> float:
+        results = run_trials(load_controller(controller), world, SimConfig(), 0, 3)
+        return np.mean([r.targets_reached for r in results]) / (20 * len(world.targets))
+
+    handcoded = share("handcoded")
+    assert handcoded > 0.2  # the 100-trial figures are in the README, "The simulator"
+    # flying straight on from the same starts reaches few: the share is the controller's
+    assert handcoded > share(controller_path("keep_velocity")) + 0.1
