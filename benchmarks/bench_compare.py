@@ -1,0 +1,46 @@
+"""The thesis's full comparison: 3 controllers × 5 configurations × 100 trials = 1,500 trials.
+
+Run: .venv/bin/python benchmarks/bench_compare.py [CONTROLLER ...] [--workers W]
+Controllers default to the hand-coded one and the two evolved controllers of the example
+report (examples/thesis-comparison/); the report is written to runs/bench-compare/.
+Prints the wall time of the whole ``gp compare`` process (start-up, conversion, trials,
+statistics, report and charts) and the trials per second.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "thesis-comparison"
+DEFAULT = ["handcoded", str(EXAMPLE / "test5.sexpr"), str(EXAMPLE / "test6.sexpr")]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("controllers", nargs="*", default=DEFAULT)
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--trials", type=int, default=100)
+    parser.add_argument("--out", type=Path, default=ROOT / "runs" / "bench-compare")
+    args = parser.parse_args()
+    gp = Path(sys.executable).parent / "gp"
+    command = [str(gp), "compare", *args.controllers, "--configs", "thesis"]
+    command += ["--trials", str(args.trials), "--workers", str(args.workers)]
+    command += ["--out", str(args.out)]
+    start = time.perf_counter()
+    subprocess.run(command, check=True)
+    wall = time.perf_counter() - start
+    trials = json.loads((args.out / "timing.json").read_text())["trials"]
+    print(f"gp compare: {len(args.controllers)} controllers × 5 configurations × {args.trials}")
+    rate = trials / wall
+    print(f"  {trials} trials, {args.workers} workers: {wall:.1f} s wall, {rate:.1f} trials/s")
+
+
+if __name__ == "__main__":
+    main()

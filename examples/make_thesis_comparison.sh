@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Regenerate examples/thesis-comparison/: evolve one controller with each of this project's
+# thesis-test5 (T0) and thesis-test6 (T1) presets, then compare both with the hand-coded
+# controller on the thesis's five configurations, 100 trials each (SPEC §9).
+#
+#   examples/make_thesis_comparison.sh            # evolve (or reuse) and compare
+#   WORKERS=2 SEED=4357 examples/make_thesis_comparison.sh
+#
+# A finished run in runs/thesis-test5 or runs/thesis-test6 is reused; an unfinished one is
+# resumed. Each full run takes minutes; the comparison (1,500 trials) a few more.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=.venv/bin
+WORKERS=${WORKERS:-2}
+SEED=${SEED:-4357}
+OUT=examples/thesis-comparison
+
+evolve() {  # evolve PRESET: runs/PRESET, reused when finished, resumed when started
+    local run=runs/$1
+    if [[ -f $run/summary.json ]]; then
+        echo "reusing $run" >&2
+    elif [[ -f $run/checkpoint.json ]]; then
+        "$BIN/gp" evolve --resume "$run" --workers "$WORKERS"
+    else
+        "$BIN/gp" evolve --preset "$1" --seed "$SEED" --workers "$WORKERS" --out "$run"
+    fi
+}
+
+evolve thesis-test5
+evolve thesis-test6
+mkdir -p "$OUT"
+cp runs/thesis-test5/best.sexpr "$OUT/test5.sexpr"
+cp runs/thesis-test5/summary.json "$OUT/test5-summary.json"
+cp runs/thesis-test6/best.sexpr "$OUT/test6.sexpr"
+cp runs/thesis-test6/summary.json "$OUT/test6-summary.json"
+"$BIN/gp" compare handcoded "$OUT/test5.sexpr" "$OUT/test6.sexpr" \
+    --configs thesis --workers "$WORKERS" --out "$OUT"
