@@ -5,6 +5,7 @@ import json
 import math
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +16,7 @@ from gp.compare import Comparison, Configuration, Controller, parse_chunk, run_c
 from gp.compare_setup import load_configurations, parse_inline, resolve_controllers
 from gp.errors import GPError
 from gp.pool import Answer
+from tests.gp.test_report import markdown_table, samples_from_trials_csv
 
 HANDCODED = Controller("handcoded", "handcoded", "handcoded", max_speed=1.0)
 EVOLVED = Controller("evolved", "/x/evolved.py", "evolved.sexpr")
@@ -277,3 +279,18 @@ def test_end_to_end_through_the_real_programs_is_deterministic(tmp_path):
     alone = json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout)
     last = next(r for r in rows if r["controller"] == "appendix-d" and r["trial"] == "11")
     assert float(last["fitness"]) == alone["trials"][0]["fitness"]
+    # The report's statistics are those of its trials.csv.
+    cells = samples_from_trials_csv(tmp_path / "a")
+    text = (tmp_path / "a" / "report.md").read_text()
+    table = markdown_table(text, "### targets reached", after="## Descriptive statistics")
+    for _, controller, mean, median, low, high, variance, std in table:
+        values = cells[controller, "baseline-6-15"]["targets_reached"]
+        assert (mean, median) == (
+            f"{statistics.fmean(values):.2f}",
+            f"{statistics.median(values):.2f}",
+        )
+        assert (low, high) == (f"{min(values):.2f}", f"{max(values):.2f}")
+        assert (variance, std) == (
+            f"{statistics.variance(values):.2f}",
+            f"{statistics.stdev(values):.2f}",
+        )
