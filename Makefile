@@ -12,8 +12,8 @@ $(VENV)/.installed: pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $@
 
-run: setup
-	$(BIN)/convert examples/appendix-d.sexpr
+run: setup  # a small GP run (about a minute); --force: make run twice replaces runs/quick
+	$(BIN)/gp evolve --preset quick --out runs/quick --force
 
 test: setup
 	$(BIN)/ruff check .
