@@ -6,6 +6,8 @@ import random
 import time
 from pathlib import Path
 
+import click
+
 from gp import checkpoint
 from gp.errors import GPError
 from gp.evaluate import Evaluator, FileEvaluator, Result
@@ -73,6 +75,7 @@ class _Recorder:
         self.earlier = state.elapsed
         self.started = self.last_save = time.monotonic()
         self.progress = Progress(params.evaluations, state.inserted) if show else None
+        self.warned = False  # the first failure is shown on stderr, all go to failures.log
 
     def elapsed(self) -> float:
         return self.earlier + time.monotonic() - self.started
@@ -81,12 +84,21 @@ class _Recorder:
         self.run_dir.append(row)
         if not result.ok:
             self.run_dir.log_failure(row, result.failure)
+            self._warn_once(row, result.failure)
         if self.progress:
             self.progress.update(state.inserted, row.best_so_far, row.population_mean)
         if time.monotonic() - self.last_save >= CHECKPOINT_SECONDS:
             state.elapsed = self.elapsed()
             checkpoint.save(self.run_dir.checkpoint, state)
             self.last_save = time.monotonic()
+
+    def _warn_once(self, row: Row, failure: str) -> None:
+        if not self.warned:
+            lines = [line.strip() for line in failure.splitlines() if line.strip()] or ["failed"]
+            gist = lines[0] if len(lines) == 1 else f"{lines[0]} {lines[-1]}"
+            where = self.run_dir.failures
+            click.echo(f"evaluation {row.evaluation}: {gist} (all failures: {where})", err=True)
+            self.warned = True
 
     def close(self) -> None:
         if self.progress:
