@@ -1,0 +1,66 @@
+"""The checkpoint: an exact round trip of the loop's state, written atomically."""
+
+import json
+import random
+
+import pytest
+
+from gp import checkpoint
+from gp.errors import GPError
+from gp.steady_state import run, start
+from tests.gp.fakes import CountingEvaluator, small_params
+
+
+def half_run(params):
+    rng = random.Random(params.seed)
+    state = start(params, rng)
+    stop_at = params.population + 7
+
+    def stop(row, result, state):
+        if state.inserted == stop_at:
+            raise StopIteration
+
+    with pytest.raises(StopIteration):
+        run(params, CountingEvaluator(), rng, state, stop)
+    return state, rng
+
+
+def test_round_trip_keeps_population_pending_counters_best_and_rng(tmp_path):
+    state, rng = half_run(small_params())
+    path = tmp_path / "checkpoint.json"
+    checkpoint.save(path, state)
+    loaded = checkpoint.load(path)
+    assert loaded == state
+    assert loaded.pending  # children bred ahead, not yet inserted
+    again = random.Random()
+    again.setstate(loaded.rng_state)
+    assert [again.random() for _ in range(5)] == [rng.random() for _ in range(5)]
+
+
+def test_writes_leave_no_temporary_files(tmp_path):
+    state, _ = half_run(small_params())
+    for _ in range(3):
+        checkpoint.save(tmp_path / "checkpoint.json", state)
+    assert [p.name for p in tmp_path.iterdir()] == ["checkpoint.json"]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [("{not json", "unreadable checkpoint"), ('{"version": 99}', "version 99, expected 1")],
+)
+def test_a_bad_checkpoint_is_a_gp_error(tmp_path, text, message):
+    path = tmp_path / "checkpoint.json"
+    path.write_text(text)
+    with pytest.raises(GPError, match=message):
+        checkpoint.load(path)
+
+
+def test_a_bad_tree_in_a_checkpoint_is_a_gp_error(tmp_path):
+    state, _ = half_run(small_params())
+    path = tmp_path / "checkpoint.json"
+    checkpoint.save(path, state)
+    data = json.loads(path.read_text())
+    data["population"][0][0] = "(vAdd unitVector)"
+    path.write_text(json.dumps(data))
+    with pytest.raises(GPError, match="unreadable checkpoint"):
+        checkpoint.load(path)
