@@ -34,10 +34,11 @@ class SimConfig:
     d_comfort: float = 3.0  # hand-coded controller: close in beyond this
     neighbour_search: str = "auto"  # "dense", "kdtree" or "auto" (kdtree above kdtree_from)
     kdtree_from: int = 64
+    engine: str = "auto"  # "auto": compiled kernels (numba) for dense swarms; "numpy"
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            if f.name in ("neighbour_search", "time"):
+            if f.name in ("neighbour_search", "engine", "time"):
                 continue
             value = getattr(self, f.name)
             if not (math.isfinite(value) and value > 0):
@@ -49,6 +50,8 @@ class SimConfig:
                 f"config max_speed: expected at least min_speed {self.min_speed}, "
                 f"got {self.max_speed}"
             )
+        if self.engine not in ("auto", "numpy"):
+            raise SimulationError(f"config engine: expected 'auto' or 'numpy', got {self.engine!r}")
         if self.neighbour_search not in ("auto", "dense", "kdtree"):
             raise SimulationError(
                 "config neighbour_search: expected 'auto', 'dense' or 'kdtree', "
@@ -85,7 +88,7 @@ class SimConfig:
             )
         current = getattr(self, key)
         try:
-            if key == "neighbour_search":
+            if key in ("neighbour_search", "engine"):
                 value: object = text
             elif isinstance(current, int) and not isinstance(current, bool):
                 value = int(text)

@@ -38,16 +38,14 @@ def run_trials(
     rngs = [np.random.default_rng(s) for s in seeds]
     state = start_state(rngs, world, config)
     end = config.time if config.time is not None else world.time
-    flight = Flight(controller, world, config, state, rngs)
     tally = Tally(state.alive.shape, world, config, end)
+    flight = _flight_class(config, state)(controller, world, config, state, rngs, tally)
     if recorder:
         recorder(0, state)
     for step in range(round(end / config.dt)):
         if not state.alive.any():
             break
-        newly = flight.step()
-        tally.crashed(newly, (step + 1) * config.dt)
-        tally.add_step(state)
+        flight.advance((step + 1) * config.dt)
         if recorder:
             recorder(step + 1, state)
     return tally.results(state, seeds)
@@ -56,9 +54,9 @@ def run_trials(
 class Flight:
     """One step of SPEC §5 for the whole batch; holds what carries over between steps."""
 
-    def __init__(self, controller, world, config, state, rngs) -> None:
+    def __init__(self, controller, world, config, state, rngs, tally: Tally) -> None:
         self.controller, self.world, self.config = controller, world, config
-        self.state, self.rngs = state, rngs
+        self.state, self.rngs, self.tally = state, rngs, tally
         k, n = state.alive.shape
         self.rows = k * n
         self.dense = _dense(config, n)
@@ -66,6 +64,11 @@ class Flight:
         self.rho = config.contact_radius
         self.reach = 2 * self.rho + 2 * config.max_speed * config.dt
         self.static_dist = closest_static(state.pos.reshape(-1, 3), world)[1]
+
+    def advance(self, time: float) -> None:
+        """One step ending at ``time``, its crashes and objectives tallied."""
+        self.tally.crashed(self.step(), time)
+        self.tally.add_step(self.state)
 
     def step(self) -> np.ndarray:
         """Sense, control, constrain, move, collide, reach targets; the newly crashed."""
@@ -109,6 +112,17 @@ class Flight:
         gap = st.pos - aim
         inside = np.einsum("knc,knc->kn", gap, gap) <= self.config.target_radius**2
         st.reached += inside & st.alive & (st.reached < st.n_targets)
+
+
+def _flight_class(config: SimConfig, state: SwarmState) -> type:
+    """The compiled flight where it applies (dense search, numba present), else numpy's."""
+    if config.engine == "numpy" or not _dense(config, state.alive.shape[1]):
+        return Flight
+    try:
+        from simulator.fast_flight import FastFlight
+    except ImportError:  # numba missing: the numpy flight computes the same
+        return Flight
+    return FastFlight
 
 
 def _dense(config: SimConfig, n: int) -> bool:

@@ -16,10 +16,12 @@ SHORT = SimConfig(time=15.0)
 
 
 @pytest.mark.parametrize("controller", ["handcoded", controller_path("appendix_d")])
-@pytest.mark.parametrize("search", ["dense", "kdtree"])
-def test_a_trial_in_a_batch_equals_the_trial_alone(controller, search):
+@pytest.mark.parametrize(
+    ("search", "engine"), [("dense", "auto"), ("dense", "numpy"), ("kdtree", "auto")]
+)
+def test_a_trial_in_a_batch_equals_the_trial_alone(controller, search, engine):
     ctl, world = load_controller(controller), load_map("baseline")
-    config = SHORT.replace(neighbour_search=search)
+    config = SHORT.replace(neighbour_search=search, engine=engine)
     batch = run_trials(ctl, world, config, 40, 3)
     alone = [run_trials(ctl, world, config, 40 + k, 1)[0] for k in range(3)]
     assert batch == alone
