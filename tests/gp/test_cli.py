@@ -2,11 +2,12 @@
 
 import json
 import tomllib
+from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
 
-from gp.cli import main
+from gp.cli import _default_out, main
 
 TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5"]
 
@@ -96,11 +97,16 @@ def test_force_does_not_remove_a_directory_that_is_not_a_run(tmp_path):
     assert (tmp_path / "precious.txt").exists()
 
 
-def test_the_default_run_directory_is_named_after_the_preset_and_seed(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    result = gp("evolve", "--preset", "quick", *TINY, "--seed", "5", "--quiet")
-    assert result.exit_code == 0, result.output
-    assert (tmp_path / "runs" / "quick-5" / "summary.json").is_file()
+@pytest.mark.parametrize(
+    ("options", "expected"),
+    [
+        ({"preset": "quick"}, "runs/quick-5"),
+        ({"params_file": Path("my/test.toml")}, "runs/test-5"),
+        ({}, "runs/run-5"),
+    ],
+)
+def test_the_default_run_directory_is_named_after_the_preset_and_seed(options, expected):
+    assert _default_out(options, 5) == Path(expected)
 
 
 @pytest.mark.parametrize(

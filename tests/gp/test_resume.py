@@ -54,7 +54,7 @@ def kill_after(run_dir, rows):
 
 
 @pytest.mark.parametrize("checkpoint_seconds", [0.0, 1e9])
-@pytest.mark.parametrize("kill_at", [1, 19, 20, 21, 47, 79])
+@pytest.mark.parametrize("kill_at", [1, 20, 21, 79])  # initial phase, its end, bred, last
 def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, checkpoint_seconds):
     params = small_params()
     whole = uninterrupted(tmp_path, params)
