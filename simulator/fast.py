@@ -28,118 +28,121 @@ SENSE_ROWS = (
 )
 
 
-# Kernels index scalars (pos[k, i, c]) and never make small arrays or views in the loops:
-# an allocation or a view's reference count per vehicle per step costs more than the maths.
+# Kernels index scalars (pos[k, i, c]) and loop inside one call per step (or per trial):
+# numba passes every array argument of a call as a reference-counted struct, so a helper
+# called per vehicle or per pair with arrays costs more than its arithmetic.
 
 
 @njit(cache=True)
-def sense_all(pos, vel, alive, radii, box_min, box_max, sph_c, sph_r, out):
-    """out[s, k, i] for each sense s of SENSE_ROWS (out zeroed by the caller); radii =
-    (sensor, r_crowded, r_isolated, d_min, d_comfort). Dead vehicles see nobody, and nobody
-    sees them."""
+def sense_all(pos, vel, alive, radii, wants, box_min, box_max, sph_c, sph_r, out):
+    """out[s, k, i] for each sense s of SENSE_ROWS with wants[s] (out zeroed by the caller);
+    radii = (sensor, r_crowded, r_isolated, d_min, d_comfort). Dead vehicles see nobody,
+    and nobody sees them. Each pair is measured once and counted for both vehicles."""
     n_trials, n = alive.shape
-    sums = np.zeros((7, 3))  # position, velocity, heading, away, closer, avoid, center
-    counts = np.zeros(4)
+    if wants[8]:
+        _obstacle_offsets(pos, radii[0], box_min, box_max, sph_c, sph_r, out)
+    r2 = radii**2
     for k in range(n_trials):
+        counts = np.zeros((n, 5))  # all, away, closer, avoid, center
+        sums = np.zeros((n, 7, 3))  # position, velocity, heading, away, closer, avoid, center
+        best = np.full(n, np.inf)
+        nearest = np.full(n, -1)
         for i in range(n):
-            _obstacle(pos, k, i, radii[0], box_min, box_max, sph_c, sph_r, out)
-            if alive[k, i]:
-                _neighbourhood(pos, vel, alive, k, i, radii, sums, counts, out)
+            if not alive[k, i]:
+                continue
+            for j in range(i + 1, n):
+                if not alive[k, j]:
+                    continue
+                dx = pos[k, j, 0] - pos[k, i, 0]
+                dy = pos[k, j, 1] - pos[k, i, 1]
+                dz = pos[k, j, 2] - pos[k, i, 2]
+                d2 = dx * dx + dy * dy + dz * dz
+                if d2 > r2[0]:
+                    continue
+                for side in range(2):
+                    me, other = (i, j) if side == 0 else (j, i)
+                    if d2 < best[me]:  # candidates come in index order: lowest index wins ties
+                        best[me] = d2
+                        nearest[me] = other
+                    counts[me, 0] += 1
+                    for c in range(3):
+                        sums[me, 0, c] += pos[k, other, c]
+                        sums[me, 1, c] += vel[k, other, c]
+                    if wants[5]:
+                        v = vel[k, other]
+                        speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                        for c in range(3):
+                            sums[me, 2, c] += vel[k, other, c] / speed
+                    # away: < r_crowded, closer: > r_isolated, avoid: < d_min, center: > d_comfort
+                    for subset, inside in enumerate(
+                        (d2 < r2[1], d2 > r2[2], d2 < r2[3], d2 > r2[4])
+                    ):
+                        if inside:
+                            counts[me, 1 + subset] += 1
+                            for c in range(3):
+                                sums[me, 3 + subset, c] += pos[k, other, c]
+        _finish(pos, k, counts, sums, nearest, out)
 
 
 @njit(cache=True)
-def _neighbourhood(pos, vel, alive, k, i, radii, sums, counts, out):
-    sums[:] = 0.0
-    counts[:] = 0.0
-    r2 = radii[0] ** 2
-    count, best, nearest = 0, np.inf, -1
-    for j in range(alive.shape[1]):
-        if j == i or not alive[k, j]:
+def _finish(pos, k, counts, sums, nearest, out):
+    rows = (3, 4, 6, 7)  # away, closer, avoid, center
+    signs = (-1.0, 1.0, -1.0, 1.0)  # away and avoid point from the others
+    for i in range(counts.shape[0]):
+        count = counts[i, 0]
+        if count == 0:
             continue
-        dx, dy, dz = (
-            pos[k, j, 0] - pos[k, i, 0],
-            pos[k, j, 1] - pos[k, i, 1],
-            pos[k, j, 2] - pos[k, i, 2],
-        )
-        d2 = dx * dx + dy * dy + dz * dz
-        if d2 > r2:
-            continue
-        count += 1
-        if d2 < best:
-            best, nearest = d2, j
-        speed = math.sqrt(vel[k, j, 0] ** 2 + vel[k, j, 1] ** 2 + vel[k, j, 2] ** 2)
         for c in range(3):
-            sums[0, c] += pos[k, j, c]
-            sums[1, c] += vel[k, j, c]
-            sums[2, c] += vel[k, j, c] / speed
-        # subsets: away (< r_crowded), closer (> r_isolated), avoid (< d_min), center (> d_comfort)
-        inside = (d2 < radii[1] ** 2, d2 > radii[2] ** 2, d2 < radii[3] ** 2, d2 > radii[4] ** 2)
+            out[0, k, i, c] = sums[i, 1, c] / count
+            out[1, k, i, c] = sums[i, 0, c] / count - pos[k, i, c]
+            out[2, k, i, c] = pos[k, nearest[i], c] - pos[k, i, c]
+            out[5, k, i, c] = sums[i, 2, c] / count
         for s in range(4):
-            if inside[s]:
-                counts[s] += 1
+            if counts[i, 1 + s] > 0:
                 for c in range(3):
-                    sums[3 + s, c] += pos[k, j, c]
-    if count == 0:
-        return
-    for c in range(3):
-        out[0, k, i, c] = sums[1, c] / count
-        out[1, k, i, c] = sums[0, c] / count - pos[k, i, c]
-        out[2, k, i, c] = pos[k, nearest, c] - pos[k, i, c]
-        out[5, k, i, c] = sums[2, c] / count
-    for s, row, sign in ((0, 3, -1.0), (1, 4, 1.0), (2, 6, -1.0), (3, 7, 1.0)):
-        if counts[s] > 0:
+                    mean = sums[i, 3 + s, c] / counts[i, 1 + s]
+                    out[rows[s], k, i, c] = signs[s] * (mean - pos[k, i, c])
+
+
+@njit(cache=True)
+def nearest_solid(points, box_min, box_max, sph_c, sph_r, near, dist):
+    """For each row of points: the nearest point of any solid and its distance (ties: the
+    first solid, the ground), as geometry.closest_static."""
+    for m in range(points.shape[0]):
+        x, y, z = points[m, 0], points[m, 1], points[m, 2]
+        best = np.inf
+        for b in range(box_min.shape[0]):
+            qx = min(max(x, box_min[b, 0]), box_max[b, 0])
+            qy = min(max(y, box_min[b, 1]), box_max[b, 1])
+            qz = min(max(z, box_min[b, 2]), box_max[b, 2])
+            d = math.sqrt((x - qx) ** 2 + (y - qy) ** 2 + (z - qz) ** 2)
+            if d < best:
+                best, near[m, 0], near[m, 1], near[m, 2] = d, qx, qy, qz
+        for s in range(sph_c.shape[0]):
+            ox, oy, oz = x - sph_c[s, 0], y - sph_c[s, 1], z - sph_c[s, 2]
+            r = math.sqrt(ox * ox + oy * oy + oz * oz)
+            f = 0.0 if r <= sph_r[s] else sph_r[s] / r
+            qx, qy, qz = (
+                (x, y, z)
+                if r <= sph_r[s]
+                else (sph_c[s, 0] + f * ox, sph_c[s, 1] + f * oy, sph_c[s, 2] + f * oz)
+            )
+            d = math.sqrt((x - qx) ** 2 + (y - qy) ** 2 + (z - qz) ** 2)
+            if d < best:
+                best, near[m, 0], near[m, 1], near[m, 2] = d, qx, qy, qz
+        dist[m] = best
+
+
+@njit(cache=True)
+def _obstacle_offsets(pos, radius, box_min, box_max, sph_c, sph_r, out):
+    flat = pos.reshape(-1, 3)
+    near, dist = np.empty_like(flat), np.empty(flat.shape[0])
+    nearest_solid(flat, box_min, box_max, sph_c, sph_r, near, dist)
+    table = out[8].reshape(-1, 3)
+    for m in range(flat.shape[0]):
+        if dist[m] <= radius:
             for c in range(3):
-                out[row, k, i, c] = sign * (sums[3 + s, c] / counts[s] - pos[k, i, c])
-
-
-@njit(cache=True)
-def _box_point(x, y, z, lo, hi, b):
-    return (
-        min(max(x, lo[b, 0]), hi[b, 0]),
-        min(max(y, lo[b, 1]), hi[b, 1]),
-        min(max(z, lo[b, 2]), hi[b, 2]),
-    )
-
-
-@njit(cache=True)
-def _sphere_point(x, y, z, centre, radius, s):
-    ox, oy, oz = x - centre[s, 0], y - centre[s, 1], z - centre[s, 2]
-    dist = math.sqrt(ox * ox + oy * oy + oz * oz)
-    if dist <= radius[s]:
-        return (x, y, z)
-    f = radius[s] / dist
-    return (centre[s, 0] + f * ox, centre[s, 1] + f * oy, centre[s, 2] + f * oz)
-
-
-@njit(cache=True)
-def _gap(x, y, z, q):
-    return math.sqrt((x - q[0]) ** 2 + (y - q[1]) ** 2 + (z - q[2]) ** 2)
-
-
-@njit(cache=True)
-def _nearest_solid_point(x, y, z, box_min, box_max, sph_c, sph_r):
-    """The nearest point of any solid and its distance (ties: the first solid)."""
-    best_q = _box_point(x, y, z, box_min, box_max, 0)
-    best = _gap(x, y, z, best_q)
-    for b in range(1, box_min.shape[0]):
-        q = _box_point(x, y, z, box_min, box_max, b)
-        d = _gap(x, y, z, q)
-        if d < best:
-            best, best_q = d, q
-    for s in range(sph_c.shape[0]):
-        q = _sphere_point(x, y, z, sph_c, sph_r, s)
-        d = _gap(x, y, z, q)
-        if d < best:
-            best, best_q = d, q
-    return best_q, best
-
-
-@njit(cache=True)
-def _obstacle(pos, k, i, radius, box_min, box_max, sph_c, sph_r, out):
-    x, y, z = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
-    q, dist = _nearest_solid_point(x, y, z, box_min, box_max, sph_c, sph_r)
-    if dist <= radius:
-        out[8, k, i, 0], out[8, k, i, 1], out[8, k, i, 2] = q[0] - x, q[1] - y, q[2] - z
+                table[m, c] = near[m, c] - flat[m, c]
 
 
 @njit(cache=True)
@@ -184,10 +187,8 @@ def _segment_box(p0, delta, lo, hi):
 
 
 @njit(cache=True)
-def constrain_one(v0x, v0y, v0z, v1x, v1y, v1z, params):
-    """SPEC §5 step 3 for one vehicle (dynamics.constrain, row by row), as a 3-tuple;
-    params = (dt, a_max, max_turn, v_min, v_max, ...)."""
-    dt, a_max, max_turn, v_min, v_max = params[0], params[1], params[2], params[3], params[4]
+def constrain_one(v0x, v0y, v0z, v1x, v1y, v1z, dt, a_max, max_turn, v_min, v_max):
+    """SPEC §5 step 3 for one vehicle (dynamics.constrain, row by row), as a 3-tuple."""
     bad = not (math.isfinite(v1x) and math.isfinite(v1y) and math.isfinite(v1z))
     bad = bad or (v1x == 0 and v1y == 0 and v1z == 0)
     cx, cy, cz = (0.0, 0.0, 0.0) if bad else (v1x - v0x, v1y - v0y, v1z - v0z)
@@ -238,20 +239,10 @@ def fly_step(state, desired, static_dist, world, params, time, tally):
     params = (dt, a_max, max_turn, v_min, v_max, rho, reach, target_radius, weight);
     tally = (center, target, crash_time). Updates all of them in place."""
     pos, vel, alive, reached = state
-    n_trials, n = alive.shape
     new_pos, new_vel = np.empty_like(pos), np.empty_like(vel)
-    crashed = np.zeros(alive.shape, np.bool_)
-    for k in range(n_trials):
-        for i in range(n):
-            row = k * n + i
-            v = constrain_one(
-                vel[k, i, 0], vel[k, i, 1], vel[k, i, 2],
-                desired[row, 0], desired[row, 1], desired[row, 2], params,
-            )  # fmt: skip
-            for c in range(3):
-                new_vel[k, i, c] = v[c]
-                new_pos[k, i, c] = pos[k, i, c] + v[c] * params[0]
-            crashed[k, i] = _hits_solid(pos, new_pos, k, i, row, static_dist, alive, world, params)
+    _constrain_all(pos, vel, desired, params, new_pos, new_vel)
+    crashed = _static_hits(pos, new_pos, alive, static_dist, world, params[5])
+    for k in range(alive.shape[0]):
         _pair_crashes(pos, new_vel, alive, k, params, crashed)
     _settle(pos, vel, alive, new_pos, new_vel, crashed, time, tally[2])
     _reach_targets(pos, alive, reached, world[0], params[7])
@@ -260,20 +251,41 @@ def fly_step(state, desired, static_dist, world, params, time, tally):
 
 
 @njit(cache=True)
-def _hits_solid(pos, new_pos, k, i, row, static_dist, alive, world, params):
+def _constrain_all(pos, vel, desired, params, new_pos, new_vel):
+    dt, a_max, max_turn, v_min, v_max = params[0], params[1], params[2], params[3], params[4]
+    flat_v, flat_p = vel.reshape(-1, 3), pos.reshape(-1, 3)
+    out_v, out_p = new_vel.reshape(-1, 3), new_pos.reshape(-1, 3)
+    for m in range(flat_v.shape[0]):
+        v = constrain_one(
+            flat_v[m, 0], flat_v[m, 1], flat_v[m, 2],
+            desired[m, 0], desired[m, 1], desired[m, 2],
+            dt, a_max, max_turn, v_min, v_max,
+        )  # fmt: skip
+        for c in range(3):
+            out_v[m, c] = v[c]
+            out_p[m, c] = flat_p[m, c] + v[c] * dt
+
+
+@njit(cache=True)
+def _static_hits(pos, new_pos, alive, static_dist, world, rho):
+    """collisions.static_hits: p1 within ρ of a solid, or the exact swept test when the
+    start was near enough (d0 − length ≤ ρ) for the segment to come within ρ."""
     _, box_min, box_max, sph_c, sph_r = world
-    rho = params[5]
-    x, y, z = new_pos[k, i, 0], new_pos[k, i, 1], new_pos[k, i, 2]
-    _, d1 = _nearest_solid_point(x, y, z, box_min, box_max, sph_c, sph_r)
-    d0 = static_dist[row]
-    static_dist[row] = d1
-    if d1 <= rho:
-        return True
-    length = _gap(x, y, z, (pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]))
-    if alive[k, i] and d0 - length <= rho:  # only then can the segment come nearer
-        p0 = pos[k, i].copy()
-        return swept_distance(p0, new_pos[k, i] - p0, box_min, box_max, sph_c, sph_r) <= rho
-    return False
+    p0s, p1s, live = pos.reshape(-1, 3), new_pos.reshape(-1, 3), alive.reshape(-1)
+    near, d1 = np.empty_like(p1s), np.empty(p1s.shape[0])
+    nearest_solid(p1s, box_min, box_max, sph_c, sph_r, near, d1)
+    hits = np.zeros(alive.shape, np.bool_)
+    flat_hits = hits.reshape(-1)
+    for m in range(p1s.shape[0]):
+        d0, static_dist[m] = static_dist[m], d1[m]
+        if d1[m] <= rho:
+            flat_hits[m] = True
+            continue
+        length = math.sqrt(((p1s[m] - p0s[m]) ** 2).sum()) if live[m] else 0.0
+        if live[m] and d0 - length <= rho:
+            delta = p1s[m] - p0s[m]
+            flat_hits[m] = swept_distance(p0s[m], delta, box_min, box_max, sph_c, sph_r) <= rho
+    return hits
 
 
 @njit(cache=True)
@@ -286,18 +298,14 @@ def _pair_crashes(pos, vel, alive, k, params, crashed):
         for j in range(i + 1, n):
             if not alive[k, j]:
                 continue
-            ox, oy, oz = (
-                pos[k, j, 0] - pos[k, i, 0],
-                pos[k, j, 1] - pos[k, i, 1],
-                pos[k, j, 2] - pos[k, i, 2],
-            )
+            ox = pos[k, j, 0] - pos[k, i, 0]
+            oy = pos[k, j, 1] - pos[k, i, 1]
+            oz = pos[k, j, 2] - pos[k, i, 2]
             if ox * ox + oy * oy + oz * oz > reach * reach:
                 continue
-            rx, ry, rz = (
-                vel[k, j, 0] - vel[k, i, 0],
-                vel[k, j, 1] - vel[k, i, 1],
-                vel[k, j, 2] - vel[k, i, 2],
-            )
+            rx = vel[k, j, 0] - vel[k, i, 0]
+            ry = vel[k, j, 1] - vel[k, i, 1]
+            rz = vel[k, j, 2] - vel[k, i, 2]
             vv, ov = rx * rx + ry * ry + rz * rz, ox * rx + oy * ry + oz * rz
             t = min(max(-ov / vv if vv > 0 else 0.0, 0.0), dt)
             gx, gy, gz = ox + rx * t, oy + ry * t, oz + rz * t
@@ -328,8 +336,10 @@ def _reach_targets(pos, alive, reached, targets, radius):
         for i in range(alive.shape[1]):
             g = reached[k, i]
             if alive[k, i] and g <= last:
-                t = (targets[g, 0], targets[g, 1], targets[g, 2])
-                if _gap(pos[k, i, 0], pos[k, i, 1], pos[k, i, 2], t) ** 2 <= radius * radius:
+                d2 = 0.0
+                for c in range(3):
+                    d2 += (pos[k, i, c] - targets[g, c]) ** 2
+                if d2 <= radius * radius:
                     reached[k, i] += 1
 
 
@@ -352,7 +362,8 @@ def _accumulate(pos, alive, reached, targets, weight, center, target):
             if alive[k, i]:
                 x, y, z = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
                 g = min(reached[k, i], last)
-                c_sum += share * _gap(x, y, z, (cx, cy, cz))
-                d_sum += share * _gap(x, y, z, (targets[g, 0], targets[g, 1], targets[g, 2]))
+                c_sum += share * math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
+                tx, ty, tz = targets[g, 0], targets[g, 1], targets[g, 2]
+                d_sum += share * math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
         center[k] += weight * c_sum
         target[k] += weight * d_sum

@@ -22,6 +22,7 @@ class FastFlight:
         self.rows = state.alive.size
         self.senses = Senses(controller.terminals, world, config, self.rows)
         self.kernel_senses = [n for n in controller.terminals if n in _ROW]
+        self.wants = np.array([name in self.kernel_senses for name in fast.SENSE_ROWS])
         self.radii = np.array(
             [config.sensor_radius, config.r_crowded, config.r_isolated, config.d_min]
             + [config.d_comfort]
@@ -59,7 +60,7 @@ class FastFlight:
         values = {}
         if self.kernel_senses:
             table = np.zeros((len(fast.SENSE_ROWS), *st.pos.shape))
-            fast.sense_all(st.pos, st.vel, st.alive, self.radii, *self.world[1:], table)
+            fast.sense_all(st.pos, st.vel, st.alive, self.radii, self.wants, *self.world[1:], table)
             flat = table.reshape(len(fast.SENSE_ROWS), -1, 3)
             values = {name: flat[_ROW[name]] for name in self.kernel_senses}
         for name in self.senses.names:

@@ -57,7 +57,7 @@ def test_kernel_senses_equal_numpy_senses(seed):
     table = np.zeros((len(names), *state.pos.shape))
     radii = np.array([8.0, 1.0, 4.0, 1.5, 3.0])
     fast.sense_all(
-        state.pos, state.vel, state.alive, radii, WORLD.box_min, WORLD.box_max,
+        state.pos, state.vel, state.alive, radii, np.ones(9, bool), WORLD.box_min, WORLD.box_max,
         WORLD.sphere_center, WORLD.sphere_radius, table,
     )  # fmt: skip
     for row, name in enumerate(names):

@@ -1,0 +1,98 @@
+"""Simulator figures: one GP evaluation on Appendix D, and one trial of 100 and 1,000 vehicles.
+
+Run: .venv/bin/python benchmarks/bench_simulator.py [--repeats R] [--skip-large]
+A GP evaluation is 5 trials × 20 vehicles × 160 time units at dt 0.05 (3,200 steps), as
+`simulate` flies it in a long-lived process (`--serve`): warm, the controller converted by
+`convert` from examples/appendix-d.sexpr. Prints the median of R runs (each on new seeds),
+the same with the numpy engine, and where the time of one evaluation goes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
+
+
+def converted_appendix_d(workdir: Path) -> str:
+    out = workdir / "appendix_d.py"
+    convert = Path(sys.executable).parent / "convert"
+    subprocess.run(
+        [str(convert), str(ROOT / "examples" / "appendix-d.sexpr"), "-o", str(out)], check=True
+    )
+    return str(out)
+
+
+def timed(controller, world, config, seed: int, trials: int) -> tuple[float, list]:
+    start = time.perf_counter()
+    results = run_trials(controller, world, config, seed, trials)
+    return time.perf_counter() - start, results
+
+
+def evaluation(controller, world, repeats: int, config: SimConfig) -> None:
+    timed(controller, world, config, 0, 1)  # warm: compiled kernels loaded, caches filled
+    times = [timed(controller, world, config, 5 * r, 5)[0] for r in range(repeats)]
+    print(
+        f"  engine {config.engine:5}: median {statistics.median(times):.3f} s "
+        f"(min {min(times):.3f}, max {max(times):.3f}, {repeats} runs)"
+    )
+
+
+def controller_share(controller, world) -> None:
+    """Time spent inside control(s) during one evaluation."""
+    spent = [0.0]
+    inner = controller.module.control
+
+    def control(s):
+        start = time.perf_counter()
+        out = inner(s)
+        spent[0] += time.perf_counter() - start
+        return out
+
+    controller.module.control = control
+    total, _ = timed(controller, world, SimConfig(), 0, 5)
+    controller.module.control = inner
+    print(f"  of one {total:.3f} s evaluation, control(s) itself took {spent[0]:.3f} s")
+
+
+def large(controller, world, vehicles: int) -> None:
+    # the start cube grows to keep the 20-vehicle density (1,000 cones do not fit in 6³)
+    side = 6.0 * (vehicles / 20) ** (1 / 3)
+    config = SimConfig(vehicles=vehicles, start_side=side)
+    seconds, (result,) = timed(controller, world, config, 0, 1)
+    steps = round(world.time / config.dt)
+    print(
+        f"  {vehicles:5} vehicles (k-d tree, start cube {side:.1f}): {seconds:.2f} s, "
+        f"{seconds / steps * 1e3:.2f} ms/step, {result.crashes} crashes"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--skip-large", action="store_true")
+    args = parser.parse_args()
+    world = load_map("baseline")
+    with tempfile.TemporaryDirectory() as tmp:
+        controller = load_controller(converted_appendix_d(Path(tmp)))
+    print("GP evaluation, Appendix D, 5 trials x 20 vehicles x 160 time units (3,200 steps):")
+    evaluation(controller, world, args.repeats, SimConfig())
+    evaluation(controller, world, max(1, args.repeats // 3), SimConfig(engine="numpy"))
+    controller_share(controller, world)
+    if not args.skip_large:
+        print("One trial, Appendix D, 160 time units:")
+        for vehicles in (100, 1000):
+            large(controller, world, vehicles)
+
+
+if __name__ == "__main__":
+    main()
