@@ -64,15 +64,17 @@ def controller_share(controller, world) -> None:
     print(f"  of one {total:.3f} s evaluation, control(s) itself took {spent[0]:.3f} s")
 
 
-def large(controller, world, vehicles: int) -> None:
+def large(controller, world, vehicles: int, end: float, search: str = "auto") -> None:
     # the start cube grows to keep the 20-vehicle density (1,000 cones do not fit in 6³)
     side = 6.0 * (vehicles / 20) ** (1 / 3)
-    config = SimConfig(vehicles=vehicles, start_side=side)
+    config = SimConfig(vehicles=vehicles, start_side=side, time=end, neighbour_search=search)
     seconds, (result,) = timed(controller, world, config, 0, 1)
-    steps = round(world.time / config.dt)
+    steps = round(end / config.dt)
+    tree = search == "kdtree" or (search == "auto" and vehicles >= config.kdtree_from)
+    how = "k-d tree, numpy" if tree else "dense, numba"
     print(
-        f"  {vehicles:5} vehicles (k-d tree, start cube {side:.1f}): {seconds:.2f} s, "
-        f"{seconds / steps * 1e3:.2f} ms/step, {result.crashes} crashes"
+        f"  {vehicles:5} vehicles, {end:g} time units ({how}, start cube {side:.1f}): "
+        f"{seconds:.2f} s, {seconds / steps * 1e3:.2f} ms/step, {result.crashes} crashed"
     )
 
 
@@ -89,9 +91,14 @@ def main() -> None:
     evaluation(controller, world, max(1, args.repeats // 3), SimConfig(engine="numpy"))
     controller_share(controller, world)
     if not args.skip_large:
-        print("One trial, Appendix D, 160 time units:")
+        print("One trial, Appendix D (most crash within the first time units):")
         for vehicles in (100, 1000):
-            large(controller, world, vehicles)
+            large(controller, world, vehicles, 160.0)
+        print("One trial, hand-coded controller, the first 10 time units:")
+        handcoded = load_controller("handcoded")
+        for vehicles in (20, 100, 1000):
+            large(handcoded, world, vehicles, 10.0)
+        large(handcoded, world, 100, 10.0, search="kdtree")
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ class SimConfig:
     d_min: float = 1.5  # hand-coded controller: avoid closer than this
     d_comfort: float = 3.0  # hand-coded controller: close in beyond this
     neighbour_search: str = "auto"  # "dense", "kdtree" or "auto" (kdtree above kdtree_from)
-    kdtree_from: int = 64
+    kdtree_from: int = 200  # compiled dense search is faster below; the tree is not O(n²)
     engine: str = "auto"  # "auto": compiled kernels (numba) for dense swarms; "numpy"
 
     def __post_init__(self) -> None:

@@ -25,6 +25,7 @@ SENSE_ROWS = (
     "avoidVector",
     "centerVector",
     "getClosestObstacle",
+    "getTargetPosition",
 )
 
 
@@ -34,13 +35,16 @@ SENSE_ROWS = (
 
 
 @njit(cache=True)
-def sense_all(pos, vel, alive, radii, wants, box_min, box_max, sph_c, sph_r, out):
+def sense_all(pos, vel, alive, reached, targets, radii, wants, solids, out):
     """out[s, k, i] for each sense s of SENSE_ROWS with wants[s] (out zeroed by the caller);
     radii = (sensor, r_crowded, r_isolated, d_min, d_comfort). Dead vehicles see nobody,
-    and nobody sees them. Each pair is measured once and counted for both vehicles."""
+    and nobody sees them. Each pair is measured once and counted for both vehicles.
+    solids = (box_min, box_max, sph_c, sph_r)."""
     n_trials, n = alive.shape
     if wants[8]:
-        _obstacle_offsets(pos, radii[0], box_min, box_max, sph_c, sph_r, out)
+        _obstacle_offsets(pos, radii[0], solids[0], solids[1], solids[2], solids[3], out)
+    if wants[9]:
+        _target_offsets(pos, reached, targets, out)
     r2 = radii**2
     for k in range(n_trials):
         counts = np.zeros((n, 5))  # all, away, closer, avoid, center
@@ -82,6 +86,16 @@ def sense_all(pos, vel, alive, radii, wants, box_min, box_max, sph_c, sph_r, out
                             for c in range(3):
                                 sums[me, 3 + subset, c] += pos[k, other, c]
         _finish(pos, k, counts, sums, nearest, out)
+
+
+@njit(cache=True)
+def _target_offsets(pos, reached, targets, out):
+    last = targets.shape[0] - 1
+    for k in range(pos.shape[0]):
+        for i in range(pos.shape[1]):
+            g = min(reached[k, i], last)
+            for c in range(3):
+                out[9, k, i, c] = targets[g, c] - pos[k, i, c]
 
 
 @njit(cache=True)

@@ -60,7 +60,10 @@ class FastFlight:
         values = {}
         if self.kernel_senses:
             table = np.zeros((len(fast.SENSE_ROWS), *st.pos.shape))
-            fast.sense_all(st.pos, st.vel, st.alive, self.radii, self.wants, *self.world[1:], table)
+            fast.sense_all(
+                st.pos, st.vel, st.alive, st.reached, self.world[0], self.radii, self.wants,
+                self.world[1:], table,
+            )  # fmt: skip
             flat = table.reshape(len(fast.SENSE_ROWS), -1, 3)
             values = {name: flat[_ROW[name]] for name in self.kernel_senses}
         for name in self.senses.names:

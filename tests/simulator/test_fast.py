@@ -56,9 +56,11 @@ def test_kernel_senses_equal_numpy_senses(seed):
     ours = Senses(names, WORLD, CONFIG, state.alive.size).namespace(state, nb, [])
     table = np.zeros((len(names), *state.pos.shape))
     radii = np.array([8.0, 1.0, 4.0, 1.5, 3.0])
+    solids = (WORLD.box_min, WORLD.box_max, WORLD.sphere_center, WORLD.sphere_radius)
+    wants = np.ones(len(names), bool)
     fast.sense_all(
-        state.pos, state.vel, state.alive, radii, np.ones(9, bool), WORLD.box_min, WORLD.box_max,
-        WORLD.sphere_center, WORLD.sphere_radius, table,
+        state.pos, state.vel, state.alive, state.reached, WORLD.targets, radii, wants, solids,
+        table,
     )  # fmt: skip
     for row, name in enumerate(names):
         np.testing.assert_allclose(table[row].reshape(-1, 3), getattr(ours, name), atol=1e-12)
@@ -108,3 +110,20 @@ def test_engine_choice(monkeypatch):
     assert _flight_class(SimConfig(neighbour_search="kdtree"), small) is Flight
     monkeypatch.setitem(sys.modules, "simulator.fast_flight", None)  # as if numba were missing
     assert _flight_class(SimConfig(), small) is Flight
+
+
+@pytest.mark.parametrize("name", fast.SENSE_ROWS)
+def test_a_sense_asked_alone_is_the_same(name):
+    state = random_state(11)
+    nb = DenseNeighbours(state.pos, state.alive, CONFIG.sensor_radius)
+    ours = Senses((name,), WORLD, CONFIG, state.alive.size).namespace(state, nb, [])
+    table = np.zeros((len(fast.SENSE_ROWS), *state.pos.shape))
+    wants = np.array([row == name for row in fast.SENSE_ROWS])
+    solids = (WORLD.box_min, WORLD.box_max, WORLD.sphere_center, WORLD.sphere_radius)
+    radii = np.array([8.0, 1.0, 4.0, 1.5, 3.0])
+    fast.sense_all(
+        state.pos, state.vel, state.alive, state.reached, WORLD.targets, radii, wants, solids,
+        table,
+    )  # fmt: skip
+    row = fast.SENSE_ROWS.index(name)
+    np.testing.assert_allclose(table[row].reshape(-1, 3), getattr(ours, name), atol=1e-12)
