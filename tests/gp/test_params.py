@@ -25,7 +25,7 @@ def test_defaults_are_spec_section_8():
         ("thesis-test5", {"primitive_set": "T0", "population": 350, "evaluations": 2100}),
         ("thesis-test6", {"primitive_set": "T1", "trials": 5, "time": 160.0}),
         ("thesis-table1", {"crossover_prob": 0.1, "reproduction_prob": 0.9}),
-        ("quick", {"population": 30, "evaluations": 150, "trials": 2}),
+        ("quick", {"population": 50, "evaluations": 300, "trials": 3}),
     ],
 )
 def test_presets(preset, expected):
