@@ -31,12 +31,8 @@ def grow(pset: PrimitiveSet, depth: int, rng: random.Random, root_function: bool
     name = rng.choice(choices)
     if name not in FUNCTIONS:
         return name
-    children = (grow(pset, depth - 1, rng, root_function=False) for _ in range(_arity(name)))
-    return (name, *children)
-
-
-def _arity(name: str) -> int:
-    return FUNCTIONS[name].arity
+    arity = FUNCTIONS[name].arity
+    return (name, *(grow(pset, depth - 1, rng, root_function=False) for _ in range(arity)))
 
 
 def half_and_half(pset: PrimitiveSet, min_depth: int, max_depth: int, rng: random.Random) -> Tree:
