@@ -52,6 +52,8 @@ def main(controller, map_name, trials, seed, serving, **options) -> None:
         _simulate(controller, map_name, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None
+    except OSError as exc:  # --out, --render, --animate, --trace
+        raise click.ClickException(f"cannot write {exc.filename}: {exc.strerror}") from None
 
 
 def _simulate(controller_name, map_name, trials, seed, options) -> None:

@@ -1,4 +1,4 @@
-"""The flight of trial.Flight with the compiled kernels of simulator.fast (dense swarms)."""
+"""trial.Flight with the compiled kernels of fast_sense and fast_step (dense swarms)."""
 
 from __future__ import annotations
 
@@ -6,12 +6,12 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from simulator import fast
+from simulator import fast_sense, fast_step
 from simulator.fitness import BREVE_STEP
 from simulator.geometry import closest_static
 from simulator.sensors import Senses
 
-_ROW = {name: row for row, name in enumerate(fast.SENSE_ROWS)}
+_ROW = {name: row for row, name in enumerate(fast_sense.SENSE_ROWS)}
 
 
 class FastFlight:
@@ -22,7 +22,7 @@ class FastFlight:
         self.rows = state.alive.size
         self.senses = Senses(controller.terminals, world, config, self.rows)
         self.kernel_senses = [n for n in controller.terminals if n in _ROW]
-        self.wants = np.array([name in self.kernel_senses for name in fast.SENSE_ROWS])
+        self.wants = np.array([name in self.kernel_senses for name in fast_sense.SENSE_ROWS])
         self.radii = np.array(
             [config.sensor_radius, config.r_crowded, config.r_isolated, config.d_min]
             + [config.d_comfort]
@@ -45,7 +45,7 @@ class FastFlight:
     def advance(self, time: float) -> None:
         st, tally = self.state, self.tally
         desired = self.controller(self._namespace(), self.rows)
-        fast.fly_step(
+        fast_step.fly_step(
             (st.pos, st.vel, st.alive, st.reached),
             np.ascontiguousarray(desired),
             self.static_dist,
@@ -59,14 +59,14 @@ class FastFlight:
         st = self.state
         values = {}
         if self.kernel_senses:
-            table = np.zeros((len(fast.SENSE_ROWS), *st.pos.shape))
-            fast.sense_all(
+            table = np.zeros((len(fast_sense.SENSE_ROWS), *st.pos.shape))
+            fast_sense.sense_all(
                 st.pos, st.vel, st.alive, st.reached, self.world[0], self.radii, self.wants,
                 self.world[1:], table,
             )  # fmt: skip
-            flat = table.reshape(len(fast.SENSE_ROWS), -1, 3)
+            flat = table.reshape(len(fast_sense.SENSE_ROWS), -1, 3)
             values = {name: flat[_ROW[name]] for name in self.kernel_senses}
         for name in self.senses.names:
             if name not in values:
-                values[name] = self.senses._one(name, st, None, self.rngs)
+                values[name] = self.senses.value(name, st, None, self.rngs)
         return SimpleNamespace(**values)

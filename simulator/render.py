@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import time
-from pathlib import Path
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -19,6 +18,8 @@ from simulator.errors import SimulationError
 from simulator.maps import WorldMap
 
 MAX_FRAMES = 60
+GUI_STRIDE = 4  # show every 4th step
+GUI_SPEED = 4.0  # replay at 4 × real time
 
 
 class Recorder:
@@ -113,7 +114,7 @@ def render_png(path: str, trace: dict, world: WorldMap) -> None:
     head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
     ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color="navy")
     ax.set_title(f"trial 0: {int(dead.sum())} crashed (x), {int(live.sum())} flying (arrows)")
-    fig.savefig(path)
+    fig.savefig(path, format="png")  # whatever the name ends with
 
 
 def animate_gif(path: str, trace: dict, world: WorldMap) -> None:
@@ -147,9 +148,3 @@ def show_gui(trace: dict, world: WorldMap, config: SimConfig) -> None:
             time.sleep(4 * config.dt / 4)
     finally:
         scene.close()
-
-
-def check_writable(path: str | Path) -> None:
-    parent = Path(path).resolve().parent
-    if not parent.is_dir():
-        raise SimulationError(f"{path}: expected an existing directory {parent}")

@@ -40,10 +40,11 @@ class Senses:
         self.wants_neighbours = bool(NEIGHBOUR_SENSES & set(names))
 
     def namespace(self, state, nb, rngs: list[np.random.Generator]) -> SimpleNamespace:
-        values = {name: self._one(name, state, nb, rngs) for name in self.names}
+        values = {name: self.value(name, state, nb, rngs) for name in self.names}
         return SimpleNamespace(**values)
 
-    def _one(self, name, state, nb, rngs) -> np.ndarray:
+    def value(self, name, state, nb, rngs) -> np.ndarray:
+        """One sense for every vehicle, (K·n, 3); ``nb`` is needed for neighbour senses."""
         if name in self.constants:
             return self.constants[name]
         value = getattr(self, "_" + name)(state, nb, rngs)

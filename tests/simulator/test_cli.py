@@ -136,3 +136,11 @@ def test_serve_answers_like_the_command_line():
         == answers[1]["stdout"]
         == run("handcoded", "--time", "1", "--json").stdout
     )
+
+
+@pytest.mark.parametrize("option", ["--out", "--render", "--trace"])
+def test_unwritable_output_is_an_error_not_a_traceback(tmp_path, option):
+    target = tmp_path / "no-such-dir" / "file.out"
+    result = run("handcoded", "--time", "0.5", option, str(target))
+    assert result.exit_code == 1 and "Error: cannot write" in result.stderr
+    assert "no-such-dir" in result.stderr

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from simulator import fast
+from simulator import fast_sense
 from simulator.config import SimConfig
 from simulator.controllers import Controller, load_controller
 from simulator.fast_flight import FastFlight
@@ -51,14 +51,14 @@ def desired_velocities(seed: int, rows: int) -> np.ndarray:
 @pytest.mark.parametrize("seed", range(6))
 def test_kernel_senses_equal_numpy_senses(seed):
     state = random_state(seed)
-    names = fast.SENSE_ROWS
+    names = fast_sense.SENSE_ROWS
     nb = DenseNeighbours(state.pos, state.alive, CONFIG.sensor_radius)
     ours = Senses(names, WORLD, CONFIG, state.alive.size).namespace(state, nb, [])
     table = np.zeros((len(names), *state.pos.shape))
     radii = np.array([8.0, 1.0, 4.0, 1.5, 3.0])
     solids = (WORLD.box_min, WORLD.box_max, WORLD.sphere_center, WORLD.sphere_radius)
     wants = np.ones(len(names), bool)
-    fast.sense_all(
+    fast_sense.sense_all(
         state.pos, state.vel, state.alive, state.reached, WORLD.targets, radii, wants, solids,
         table,
     )  # fmt: skip
@@ -112,18 +112,18 @@ def test_engine_choice(monkeypatch):
     assert _flight_class(SimConfig(), small) is Flight
 
 
-@pytest.mark.parametrize("name", fast.SENSE_ROWS)
+@pytest.mark.parametrize("name", fast_sense.SENSE_ROWS)
 def test_a_sense_asked_alone_is_the_same(name):
     state = random_state(11)
     nb = DenseNeighbours(state.pos, state.alive, CONFIG.sensor_radius)
     ours = Senses((name,), WORLD, CONFIG, state.alive.size).namespace(state, nb, [])
-    table = np.zeros((len(fast.SENSE_ROWS), *state.pos.shape))
-    wants = np.array([row == name for row in fast.SENSE_ROWS])
+    table = np.zeros((len(fast_sense.SENSE_ROWS), *state.pos.shape))
+    wants = np.array([row == name for row in fast_sense.SENSE_ROWS])
     solids = (WORLD.box_min, WORLD.box_max, WORLD.sphere_center, WORLD.sphere_radius)
     radii = np.array([8.0, 1.0, 4.0, 1.5, 3.0])
-    fast.sense_all(
+    fast_sense.sense_all(
         state.pos, state.vel, state.alive, state.reached, WORLD.targets, radii, wants, solids,
         table,
     )  # fmt: skip
-    row = fast.SENSE_ROWS.index(name)
+    row = fast_sense.SENSE_ROWS.index(name)
     np.testing.assert_allclose(table[row].reshape(-1, 3), getattr(ours, name), atol=1e-12)
