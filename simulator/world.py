@@ -17,6 +17,7 @@ from simulator.maps import WorldMap
 
 CONE_SIDES = 12
 PROBE_RADIUS = 1e-3
+GUI_CONE_SCALE = 4.0  # the visual cone only; the collision shape has the true size
 
 
 def cone_vertices(config: SimConfig) -> np.ndarray:
@@ -60,6 +61,8 @@ class PybulletWorld:
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         if self.client < 0:
             raise SimulationError("pybullet: could not open a client (GUI needs a display)")
+        if gui:
+            self._set_camera(world)
         self.solids = [
             self._box(lo, hi) for lo, hi in zip(world.box_min, world.box_max, strict=True)
         ]
@@ -73,6 +76,13 @@ class PybulletWorld:
             p.GEOM_SPHERE, radius=PROBE_RADIUS, physicsClientId=self.client
         )
         self.probe = p.createMultiBody(0, probe, physicsClientId=self.client)
+
+    def _set_camera(self, world: WorldMap) -> None:
+        """y is up in this world, not pybullet's z; look at the targets from above."""
+        p.configureDebugVisualizer(p.COV_ENABLE_Y_AXIS_UP, 1, physicsClientId=self.client)
+        p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=self.client)
+        centre = np.vstack([world.targets, world.start]).mean(axis=0).tolist()
+        p.resetDebugVisualizerCamera(35, 30, -35, centre, physicsClientId=self.client)
 
     def _box(self, lo, hi) -> int:
         half = ((hi - lo) / 2).tolist()
@@ -106,6 +116,7 @@ class PybulletWorld:
             p.GEOM_MESH,
             vertices=verts,
             indices=cone_triangles(),
+            meshScale=[GUI_CONE_SCALE] * 3,  # drawn larger than life to be seen at all
             rgbaColor=[0.2, 0.3, 0.9, 1],
             physicsClientId=self.client,
         )
