@@ -7,7 +7,6 @@ import sys
 import click
 
 from primitives.serve import serve
-from simulator import render
 from simulator.config import SimConfig
 from simulator.controllers import load_controller
 from simulator.errors import SimulationError
@@ -61,6 +60,9 @@ def _simulate(controller_name, map_name, trials, seed, options) -> None:
     config = _config(options)
     controller = load_controller(controller_name)
     wants_pictures = options["png"] or options["gif"] or options["trace"] or options["gui"]
+    if wants_pictures:
+        from simulator import render  # matplotlib: imported only when asked for
+
     recorder = render.Recorder() if wants_pictures else None
     results = run_trials(controller, world, config, seed, trials, recorder)
     obj = report(results, controller, world, config)

@@ -10,10 +10,10 @@ linearly, is within 2ρ. Conservative: a crash is never missed, some near misses
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from simulator.geometry import closest_static, swept_static_distance
 from simulator.maps import WorldMap
+from simulator.neighbours import kdtree
 
 
 def static_hits(p0, p1, d0, alive, world: WorldMap, rho: float) -> tuple:
@@ -55,7 +55,7 @@ def vehicle_hits_tree(pos, alive, vel, dt: float, contact: float, reach: float):
     crashed = np.zeros(alive.shape, bool)
     for k in range(pos.shape[0]):
         live = np.flatnonzero(alive[k])
-        pairs = cKDTree(pos[k, live]).query_pairs(reach, output_type="ndarray")
+        pairs = kdtree()(pos[k, live]).query_pairs(reach, output_type="ndarray")
         i, j = live[pairs[:, 0]], live[pairs[:, 1]]
         gap2 = closest_approach2(pos[k, j] - pos[k, i], vel[k, j] - vel[k, i], dt)
         hit = gap2 <= contact**2

@@ -9,7 +9,6 @@ the one of least distance, the lowest index among equals.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 
 class DenseNeighbours:
@@ -54,7 +53,7 @@ class TreeNeighbours:
         firsts, seconds = [], []
         for k in range(pos.shape[0]):
             live = np.flatnonzero(alive[k])
-            pairs = cKDTree(pos[k, live]).query_pairs(radius, output_type="ndarray")
+            pairs = kdtree()(pos[k, live]).query_pairs(radius, output_type="ndarray")
             base = k * pos.shape[1]
             firsts.append(live[pairs[:, 0]] + base)
             seconds.append(live[pairs[:, 1]] + base)
@@ -92,3 +91,10 @@ class TreeNeighbours:
 
 def neighbours(pos: np.ndarray, alive: np.ndarray, radius: float, dense: bool):
     return (DenseNeighbours if dense else TreeNeighbours)(pos, alive, radius)
+
+
+def kdtree():
+    """scipy.spatial's k-d tree, imported on first use: small swarms never need it."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree
