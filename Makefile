@@ -26,3 +26,4 @@ lint: setup
 
 bench: setup
 	$(BIN)/python benchmarks/bench_converter.py
+	$(BIN)/python benchmarks/bench_simulator.py

@@ -38,7 +38,9 @@ seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2)
 @click.option("--out", type=click.Path(dir_okay=False), help="write the JSON object here")
 @click.option("--render", "png", type=click.Path(dir_okay=False), help="picture of trial 0")
 @click.option("--animate", "gif", type=click.Path(dir_okay=False), help="GIF of trial 0")
-@click.option("--trace", type=click.Path(dir_okay=False), help="every state of every step (.npz)")
+@click.option(
+    "--trace", type=click.Path(dir_okay=False), help="every state of every step (.npz or .csv)"
+)
 @click.option("--gui", is_flag=True, help="replay trial 0 in pybullet's window")
 @click.option("--serve", "serving", is_flag=True, help="answer command lines on stdin (JSON)")
 def main(controller, map_name, trials, seed, serving, **options) -> None:
