@@ -93,12 +93,28 @@ def _axes(world: WorldMap, pos: np.ndarray):
     lo[1] = min(lo[1], ground_top)
     gx, gz = np.meshgrid([lo[0], hi[0]], [lo[2], hi[2]])
     ax.plot_surface(gx, gz, np.full_like(gx, ground_top), color="olivedrab", alpha=0.35)
+    _obstacles(ax, world)
     for number, t in enumerate(world.targets, start=1):
         ax.scatter(t[0], t[2], t[1], s=300, color="orange", alpha=0.5)
         ax.text(t[0], t[2], t[1] + 1.5, str(number), color="darkorange", fontsize=12)
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[2], hi[2]), zlim=(lo[1], hi[1]))
     ax.set(xlabel="x", ylabel="z", zlabel="y (up)")
     return fig, ax
+
+
+def _obstacles(ax, world: WorldMap) -> None:
+    """The map's boxes and spheres (the ground aside), grey; axes are (x, z, y up)."""
+    for lo, hi in zip(world.box_min[1:], world.box_max[1:], strict=True):
+        size = hi - lo
+        ax.bar3d(lo[0], lo[2], lo[1], size[0], size[2], size[1], color="grey", alpha=0.35)
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
+    for c, r in zip(world.sphere_center, world.sphere_radius, strict=True):
+        x, z, y = (
+            c[0] + r * np.cos(u) * np.sin(v),
+            c[2] + r * np.sin(u) * np.sin(v),
+            c[1] + r * np.cos(v),
+        )
+        ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
 def render_png(path: str, trace: dict, world: WorldMap) -> None:
