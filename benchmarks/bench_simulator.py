@@ -33,17 +33,24 @@ def converted_appendix_d(workdir: Path) -> str:
 
 
 def timed(controller, world, config, seed: int, trials: int) -> tuple[float, list]:
-    start = time.perf_counter()
+    return timed_cpu(controller, world, config, seed, trials)[::2]
+
+
+def timed_cpu(controller, world, config, seed: int, trials: int) -> tuple[float, float, list]:
+    """Wall and CPU seconds: on a shared machine the CPU time is what an idle one would take."""
+    wall, cpu = time.perf_counter(), time.process_time()
     results = run_trials(controller, world, config, seed, trials)
-    return time.perf_counter() - start, results
+    return time.perf_counter() - wall, time.process_time() - cpu, results
 
 
 def evaluation(controller, world, repeats: int, config: SimConfig) -> None:
     timed(controller, world, config, 0, 1)  # warm: compiled kernels loaded, caches filled
-    times = [timed(controller, world, config, 5 * r, 5)[0] for r in range(repeats)]
+    runs = [timed_cpu(controller, world, config, 5 * r, 5) for r in range(repeats)]
+    wall, cpu = [w for w, _, _ in runs], [c for _, c, _ in runs]
     print(
-        f"  engine {config.engine:5}: median {statistics.median(times):.3f} s "
-        f"(min {min(times):.3f}, max {max(times):.3f}, {repeats} runs)"
+        f"  engine {config.engine:5}: wall median {statistics.median(wall):.3f} s "
+        f"(min {min(wall):.3f}, max {max(wall):.3f}); CPU median {statistics.median(cpu):.3f} s"
+        f" (min {min(cpu):.3f}); {repeats} runs"
     )
 
 
