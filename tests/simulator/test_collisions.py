@@ -97,3 +97,24 @@ def test_simulated_dive_crashes_every_vehicle_at_the_ground():
     # CP = β·L·Σ (T − t)/0.05 with L = 10; every t ≤ 6.5: turning from straight up to
     # down at a_max 2 takes ≤ 1.5, then ≤ 6.5 units of fall at speed 2 take ≤ 3.3
     assert result.crash_penalty >= 0.1 * 10.0 * 20 * (20.0 - 6.5) / 0.05
+
+
+@pytest.mark.parametrize("engine", ["auto", "numpy"])
+def test_a_dive_too_fast_for_point_tests_still_crashes_on_the_ground(engine):
+    """At speed 120 a step is 6 units: more than the ground box's 4 and 2ρ together, so a
+    vehicle can start a step above the ground and end it below, touching nothing at
+    either end. Every vehicle must crash all the same, and on the ground's top side."""
+    from simulator.controllers import load_controller
+    from simulator.render import Recorder
+    from simulator.trial import run_trials
+    from tests.simulator.conftest import controller_path
+
+    world = make_map([(0, 10, 0)], start=(0, 20, 0), time=5.0)
+    fast = SimConfig(min_speed=120.0, max_speed=120.0, max_accel=1e5, max_turn=3.0)
+    fast = fast.replace(engine=engine, vehicles=20)
+    recorder = Recorder()
+    ctl = load_controller(controller_path("plunge"))
+    (result,) = run_trials(ctl, world, fast, 0, 1, recorder)
+    assert result.crashes == 20
+    final = recorder.trace()["position"][-1, 0]
+    assert (final[:, 1] > -3.0).all()  # last seen above the ground, none fell through
