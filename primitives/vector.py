@@ -34,8 +34,8 @@ def vMult(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def vDiv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a divided by the length of b; a itself where b is (nearly) zero."""
     n = norm(b)
-    small = n < EPS
-    return np.where(small, a, a / np.where(small, 1.0, n))
+    n[n < EPS] = 1.0  # in place: the controller's time is mostly calls like this one
+    return a / n
 
 
 def vCross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -45,5 +45,5 @@ def vCross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def normalize(a: np.ndarray) -> np.ndarray:
     """a scaled to unit length; zero where a is (nearly) zero."""
     n = norm(a)
-    small = n < EPS
-    return np.where(small, 0.0, a / np.where(small, 1.0, n))
+    n[n < EPS] = np.inf  # a finite row over infinity is zero
+    return a / n
