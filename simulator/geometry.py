@@ -51,6 +51,11 @@ def swept_static_distance(p0: np.ndarray, p1: np.ndarray, world: WorldMap) -> np
     return best
 
 
+# A tiny (even denormal) step overflows the divisions below; the results are clipped into
+# the segment, so the overflow is harmless and silenced.
+
+
+@np.errstate(all="ignore")
 def segment_sphere_distance(p0, delta, centre, radius) -> np.ndarray:
     length2 = np.einsum("ij,ij->i", delta, delta)
     along = np.einsum("ij,ij->i", centre - p0, delta)
@@ -58,11 +63,11 @@ def segment_sphere_distance(p0, delta, centre, radius) -> np.ndarray:
     return np.maximum(_row_norm(p0 + t[:, None] * delta - centre) - radius, 0.0)
 
 
+@np.errstate(all="ignore")
 def segment_box_distance(p0, delta, lo, hi) -> np.ndarray:
     """Exact: along the segment the squared distance to a box is piecewise quadratic in t,
     with breaks where a coordinate crosses a face plane; minimise each piece in closed form."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        crossings = np.concatenate([(lo - p0) / delta, (hi - p0) / delta], axis=1)
+    crossings = np.concatenate([(lo - p0) / delta, (hi - p0) / delta], axis=1)
     crossings = np.where(np.isfinite(crossings), np.clip(crossings, 0, 1), 1.0)
     breaks = np.sort(
         np.concatenate([np.zeros((len(p0), 1)), crossings, np.ones((len(p0), 1))], 1), 1
