@@ -136,7 +136,7 @@ def _coerce(key: str, value: Any, type_name: str, source: str) -> Any:
     kind = kinds[type_name]
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
-    if isinstance(value, bool) and kind is not bool or not isinstance(value, kind):
+    if (isinstance(value, bool) and kind is not bool) or not isinstance(value, kind):
         raise GPError(f"{source}: {key} must be {type_name}, got {value!r}")
     return value
 
