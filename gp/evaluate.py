@@ -81,12 +81,14 @@ class FunctionEvaluator:
 class FileEvaluator:
     """Evaluation through the real ``convert`` and ``simulate`` programs and files."""
 
-    def __init__(self, directory: Path, params: Params) -> None:
+    def __init__(
+        self, directory: Path, params: Params, programs: tuple[str, str] = ("convert", "simulate")
+    ) -> None:
         self.directory = directory.absolute()  # the servers may not share our cwd
         self.params = params
         workers, timeout = params.worker_count, params.timeout
-        self.convert = make_pool("convert", workers, timeout, params.pipeline)
-        self.simulate = make_pool("simulate", workers, timeout, params.pipeline)
+        self.convert = make_pool(programs[0], workers, timeout, params.pipeline)
+        self.simulate = make_pool(programs[1], workers, timeout, params.pipeline)
 
     def evaluate(self, job: Job) -> Result:
         start = time.monotonic()

@@ -1,0 +1,102 @@
+"""One evaluation through files: every way convert or simulate can fail is a worst fitness."""
+
+import sys
+import textwrap
+
+import pytest
+
+from gp.evaluate import FileEvaluator, Job, simulate_args
+from gp.params import Params
+
+# A stand-in for both programs: `convert IN -o OUT` copies the file; `simulate CONTROLLER ...
+# --out FILE` acts on the word in the controller.
+FAKE = textwrap.dedent(
+    """\
+    #!{python}
+    import json, sys, time
+    import click
+    from primitives.serve import serve
+
+    @click.command(context_settings={{"ignore_unknown_options": True}})
+    @click.argument("source", required=False)
+    @click.option("-o", "--out")
+    @click.option("--serve", "serving", is_flag=True)
+    @click.argument("rest", nargs=-1)
+    def main(source, out, serving, rest):
+        if serving:
+            return serve(main, sys.stdin, sys.stdout)
+        word = open(source).read().strip()
+        if "{role}" == "convert":
+            if word == "badtree":
+                raise click.ClickException("cannot convert badtree")
+            open(out, "w").write(word)
+            return
+        if word == "hang":
+            time.sleep(60)
+        if word == "crash":
+            raise click.ClickException("the swarm fell over")
+        if word != "nofile":
+            fitness = float("nan") if word == "nan" else float(len(word))
+            open(out, "w").write(json.dumps({{"fitness": fitness, "seconds": 0.125}}))
+
+    main()
+    """
+)
+
+
+@pytest.fixture(scope="module")
+def programs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("bin")
+    paths = []
+    for role in ("convert", "simulate"):
+        path = folder / f"fake-{role}"
+        path.write_text(FAKE.format(python=sys.executable, role=role))
+        path.chmod(0o755)
+        paths.append(str(path))
+    return tuple(paths)
+
+
+@pytest.mark.parametrize("pipeline", ["serve", "process"])
+@pytest.mark.parametrize(
+    ("word", "fitness", "failure"),
+    [
+        ("unitVector", 10.0, ""),
+        ("badtree", 1e12, "convert failed (exit 1):\nError: cannot convert badtree"),
+        ("crash", 1e12, "simulate failed (exit 1):\nError: the swarm fell over"),
+        ("nofile", 1e12, "simulate wrote no usable ind-000007.json"),
+        ("nan", 1e12, "simulate reported a non-finite fitness nan"),
+        ("hang", 1e12, "simulate failed (timed out):\nno answer within 1.5 s"),
+    ],
+)
+def test_each_outcome(tmp_path, programs, pipeline, word, fitness, failure):
+    timeout = 1.5 if word == "hang" else 30.0  # a loaded machine may start servers slowly
+    params = Params(workers=1, timeout=timeout, pipeline=pipeline)
+    evaluator = FileEvaluator(tmp_path, params, programs)
+    try:
+        result = evaluator.evaluate(Job(7, word, 123))
+    finally:
+        evaluator.close()
+    assert result.fitness == fitness
+    assert result.failure.startswith(failure)
+    assert result.ok == (not failure)
+    assert (tmp_path / "ind-000007.sexpr").read_text() == word + "\n"
+    if result.ok:
+        assert result.sim_seconds == 0.125  # the simulator's own figure, when it gives one
+
+
+def test_a_stale_report_from_before_a_resume_is_not_read(tmp_path, programs):
+    (tmp_path / "ind-000007.json").write_text('{"fitness": 1.0}')
+    evaluator = FileEvaluator(tmp_path, Params(workers=1), programs)
+    try:
+        result = evaluator.evaluate(Job(7, "nofile", 123))
+    finally:
+        evaluator.close()
+    assert not result.ok
+
+
+def test_the_simulate_command_line():
+    params = Params(map="map2", trials=3, vehicles=40, time=80.0)
+    args = simulate_args("ind.py", params, 99, "ind.json")
+    assert args == ["ind.py", "--map", "map2", "--trials", "3", "--seed", "99",
+                    "--vehicles", "40", "--time", "80", "--out", "ind.json"]  # fmt: skip
+    assert "--max-speed" in simulate_args("ind.py", params.replace(max_speed=1.0), 99, None)
