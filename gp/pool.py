@@ -15,10 +15,10 @@ Example::
         if answer.exit != 0:
             print(answer.stderr)
 
-``run`` may be called from several threads at once and never raises for the program's
-sake: a call that fails has ``exit != 0``; one that takes longer than ``timeout`` seconds
-has ``timed_out``; a server that hangs, dies or answers garbage is killed and replaced by a
-fresh one at the next call.
+``run(args, timeout=None)`` may be called from several threads at once and never raises
+for the program's sake: a call that fails has ``exit != 0``; one that takes longer than the
+pool's (or the call's) ``timeout`` seconds has ``timed_out``; a server that hangs, dies or
+answers garbage is killed and replaced by a fresh one at the next call.
 """
 
 from __future__ import annotations
@@ -166,13 +166,14 @@ class ServerPool:
         for _ in range(max(1, workers)):
             self._idle.put(None)
 
-    def run(self, args: list[str]) -> Answer:
-        """Run ``PROGRAM ARGS...`` on an idle server; blocks while all are busy."""
+    def run(self, args: list[str], timeout: float | None = None) -> Answer:
+        """Run ``PROGRAM ARGS...`` on an idle server (blocks while all are busy); ``timeout``
+        overrides the pool's for this call."""
         server = self._idle.get()
         try:
             if server is None or not server.alive():
                 server = self._start()
-            answer = server.request(list(args), self.timeout)
+            answer = server.request(list(args), timeout or self.timeout)
             if not server.alive():
                 server = None
             return answer
@@ -206,15 +207,15 @@ class ProcessPool:
         self.timeout = timeout
         self._slots = threading.BoundedSemaphore(max(1, workers))
 
-    def run(self, args: list[str]) -> Answer:
-        start = time.monotonic()
+    def run(self, args: list[str], timeout: float | None = None) -> Answer:
+        start, timeout = time.monotonic(), timeout or self.timeout
         with self._slots:
             try:
                 done = subprocess.run(
-                    [self.path, *args], capture_output=True, text=True, timeout=self.timeout
+                    [self.path, *args], capture_output=True, text=True, timeout=timeout
                 )
             except subprocess.TimeoutExpired as exc:
-                stderr = f"no answer within {self.timeout:g} s\n{_text(exc.stderr)}"
+                stderr = f"no answer within {timeout:g} s\n{_text(exc.stderr)}"
                 return Answer(DIED, _text(exc.stdout), stderr, True, time.monotonic() - start)
         return Answer(done.returncode, done.stdout, done.stderr, False, time.monotonic() - start)
 

@@ -73,11 +73,12 @@ def test_a_server_is_reused_between_calls(fake):
 
 @pytest.mark.parametrize("kind", [ServerPool, ProcessPool])
 def test_a_hung_call_times_out_and_the_next_call_works(fake, kind):
-    with kind(fake, workers=1, timeout=1.5) as pool:
-        hung = pool.run(["hang"])
+    with kind(fake, workers=1, timeout=30) as pool:
+        hung = pool.run(["hang"], timeout=1.5)
         after = pool.run(["after"])
     assert hung.timed_out and hung.exit == DIED and not hung.ok
     assert "no answer within 1.5 s" in hung.stderr
+    assert 1.5 <= hung.seconds < 10
     assert after.ok and word_and_pid(after)[0] == "after"
 
 
