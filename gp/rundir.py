@@ -136,9 +136,7 @@ def _summary(state: State, params: Params) -> dict:
 
 
 def _remove(path: Path) -> None:
-    if path.is_dir() and not path.is_symlink():
-        if not (path / "params.toml").exists():
-            raise GPError(f"--force will not remove {path}: it is not a run directory")
-        shutil.rmtree(path)
-    else:
-        path.unlink()
+    """Remove an old run directory; anything else is refused, --force or not."""
+    if path.is_symlink() or not path.is_dir() or not (path / "params.toml").exists():
+        raise GPError(f"--force will not remove {path}: it is not a run directory")
+    shutil.rmtree(path)

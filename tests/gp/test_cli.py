@@ -89,12 +89,14 @@ def test_force_replaces_a_run_directory(tmp_path):
     assert (out / "summary.json").is_file()
 
 
-def test_force_does_not_remove_a_directory_that_is_not_a_run(tmp_path):
-    (tmp_path / "precious.txt").write_text("keep me")
-    result = gp("evolve", *TINY, "--out", str(tmp_path), "--force", "--quiet")
+@pytest.mark.parametrize("target", ["folder", "folder/precious.txt"])
+def test_force_does_not_remove_what_is_not_a_run_directory(tmp_path, target):
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "folder" / "precious.txt").write_text("keep me")
+    result = gp("evolve", *TINY, "--out", str(tmp_path / target), "--force", "--quiet")
     assert result.exit_code == 1
     assert "not a run directory" in result.output
-    assert (tmp_path / "precious.txt").exists()
+    assert (tmp_path / "folder" / "precious.txt").read_text() == "keep me"
 
 
 @pytest.mark.parametrize(
