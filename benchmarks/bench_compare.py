@@ -2,7 +2,8 @@
 
 Run: .venv/bin/python benchmarks/bench_compare.py [CONTROLLER ...] [--workers W]
 Controllers default to the hand-coded one and the two evolved controllers of the example
-report (examples/thesis-comparison/); the report is written to runs/bench-compare/.
+report (examples/thesis-comparison/); the report is written to runs/bench-compare/. Paths
+are relative to the repository root, where gp compare runs.
 Prints the wall time of the whole ``gp compare`` process (start-up, conversion, trials,
 statistics, report and charts) and the trials per second.
 """
@@ -18,8 +19,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-EXAMPLE = ROOT / "examples" / "thesis-comparison"
-DEFAULT = ["handcoded", str(EXAMPLE / "test5.sexpr"), str(EXAMPLE / "test6.sexpr")]
+EXAMPLE = "examples/thesis-comparison"  # paths relative to ROOT, where gp compare runs
+DEFAULT = ["handcoded", f"{EXAMPLE}/test5.sexpr", f"{EXAMPLE}/test6.sexpr"]
 
 
 def main() -> None:
@@ -27,16 +28,16 @@ def main() -> None:
     parser.add_argument("controllers", nargs="*", default=DEFAULT)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--trials", type=int, default=100)
-    parser.add_argument("--out", type=Path, default=ROOT / "runs" / "bench-compare")
+    parser.add_argument("--out", type=Path, default=Path("runs/bench-compare"))
     args = parser.parse_args()
     gp = Path(sys.executable).parent / "gp"
     command = [str(gp), "compare", *args.controllers, "--configs", "thesis"]
     command += ["--trials", str(args.trials), "--workers", str(args.workers)]
     command += ["--out", str(args.out)]
     start = time.perf_counter()
-    subprocess.run(command, check=True)
+    subprocess.run(command, check=True, cwd=ROOT)
     wall = time.perf_counter() - start
-    trials = json.loads((args.out / "timing.json").read_text())["trials"]
+    trials = json.loads((ROOT / args.out / "timing.json").read_text())["trials"]
     print(f"gp compare: {len(args.controllers)} controllers × 5 configurations × {args.trials}")
     rate = trials / wall
     print(f"  {trials} trials, {args.workers} workers: {wall:.1f} s wall, {rate:.1f} trials/s")

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 
 from gp.compare import Comparison  # noqa: E402
-from gp.stats import MEASURES  # noqa: E402
+from gp.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
 
 PNG_METADATA = {"Software": None}  # no version string: files compare equal across installs
 
@@ -47,7 +47,8 @@ def bar_chart(comparison: Comparison, summary: list[dict], measure: str) -> byte
 
 def _decorate(ax, names: list[str], measure: str, trials: int) -> None:
     ax.set_xticks(np.arange(len(names)), names)
-    ax.set_ylabel(f"mean {MEASURES[measure]}")
+    better = "higher" if measure in HIGHER_IS_BETTER else "lower"
+    ax.set_ylabel(f"mean {MEASURES[measure]} ({better} is better)")
     ax.set_title(f"{MEASURES[measure].capitalize()} by configuration ({trials} trials, ±1 std)")
     ax.set_ylim(bottom=0)
     ax.grid(axis="y", alpha=0.3)

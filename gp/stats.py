@@ -30,6 +30,8 @@ MEASURES: dict[str, str] = {
     "center_dist": "centre distance C",
 }
 
+HIGHER_IS_BETTER = {"targets_reached"}  # every other measure: lower is better
+
 # SPEC §6: mean fitness normalised to the baseline's 20 vehicles, path length and 4 targets.
 BASELINE_VEHICLES = 20
 BASELINE_PATH_LENGTH = 115.58
@@ -175,7 +177,8 @@ def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str
 def _ttest_row(config: str, measure: str, a: str, b: str, x: list, y: list) -> dict:
     test = welch(x, y)
     mean_a, mean_b = float(np.mean(x)), float(np.mean(y))
-    verdict = f"{a if mean_a < mean_b else b} lower" if test.significant else "not significant"
+    a_better = (mean_a > mean_b) if measure in HIGHER_IS_BETTER else (mean_a < mean_b)
+    verdict = f"{a if a_better else b} better" if test.significant else "not significant"
     return {
         "configuration": config,
         "measure": measure,

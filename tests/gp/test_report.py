@@ -148,6 +148,14 @@ def test_ttests_match_the_welch_formula_on_the_trials(written):
         t = (statistics.fmean(x) - statistics.fmean(y)) / math.sqrt(se2)
         assert float(row["t"]) == pytest.approx(t, rel=1e-9)
         assert row["significant"] == ("yes" if float(row["p"]) < 0.05 else "no")
+        better = max if row["measure"] == "targets_reached" else min
+        winner = better(
+            (row["controller_a"], row["controller_b"]),
+            key=lambda c: statistics.fmean(cells[c, row["configuration"]][row["measure"]]),
+        )
+        assert row["verdict"] == (
+            f"{winner} better" if row["significant"] == "yes" else "not significant"
+        )
 
 
 def test_zero_variance_crashes_are_reported_without_nan_verdicts(written):
@@ -155,7 +163,7 @@ def test_zero_variance_crashes_are_reported_without_nan_verdicts(written):
     text = (out / "report.md").read_text()
     rows = markdown_table(text, "### crashes", after="## Significance")
     assert rows and all(
-        row[-1] in ("handcoded lower", "evolved lower", "not significant") for row in rows
+        row[-1] in ("handcoded better", "evolved better", "not significant") for row in rows
     )
     summary = read_csv(out / "summary.csv")
     evolved = [r for r in summary if r["controller"] == "evolved" and r["measure"] == "crashes"]
