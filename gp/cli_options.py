@@ -18,16 +18,30 @@ from gp.params import Params, build, preset_names
 
 # Options that map one to one onto a Params field.
 _FIELD_OPTIONS = [
-    click.option("--population", type=click.IntRange(min=2), help="Population size."),
-    click.option("--evaluations", type=click.IntRange(min=2), help="Evaluations in all."),
-    click.option("--trials", type=click.IntRange(min=1), help="Simulation trials per evaluation."),
-    click.option("--map", "map", help="Map name or path, passed to simulate."),
+    click.option("--population", type=click.IntRange(min=2), help="Population size (default 350)."),
+    click.option(
+        "--evaluations",
+        type=click.IntRange(min=2),
+        help="Evaluations in all, the initial population included (2100).",
+    ),
+    click.option(
+        "--trials", type=click.IntRange(min=1), help="Simulation trials per evaluation (5)."
+    ),
+    click.option("--map", "map", help="Map name or path, passed to simulate (baseline)."),
     click.option("--seed", type=click.IntRange(min=0), help="Run seed (default 4357)."),
     click.option(
         "--workers", type=click.IntRange(min=0), help="Parallel evaluations [default: cores]."
     ),
-    click.option("--breed-ahead", type=click.IntRange(min=1), help="Children bred ahead."),
-    click.option("--timeout", type=click.FloatRange(min=0, min_open=True), help="Seconds/call."),
+    click.option(
+        "--breed-ahead",
+        type=click.IntRange(min=1),
+        help="Children bred before earlier ones return (4; 1: pure steady state).",
+    ),
+    click.option(
+        "--timeout",
+        type=click.FloatRange(min=0, min_open=True),
+        help="Seconds one convert or simulate call may take (300).",
+    ),
     click.option(
         "--pipeline",
         type=click.Choice(["serve", "process"]),
