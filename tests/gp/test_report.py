@@ -193,3 +193,29 @@ def test_num_formats_table_cells(value, digits, shown):
 def test_csv_keeps_full_precision_and_blanks_none():
     text = csv_text(("a", "b", "c"), [{"a": 0.1 + 0.2, "b": None, "c": True}])
     assert text.splitlines()[1] == "0.30000000000000004,,yes"
+
+
+def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
+    from pathlib import Path
+
+    from gp.compare_setup import load_configurations
+
+    example = Path(__file__).parents[2] / "examples" / "thesis-comparison"
+    integers = {"trial", "seed", "targets_reached", "crashes"}
+    texts = {"controller", "configuration"}
+    trials = [
+        Trial(
+            **{k: v if k in texts else (int if k in integers else float)(v) for k, v in r.items()}
+        )
+        for r in read_csv(example / "trials.csv")
+    ]
+    labels = ("handcoded", "test5", "test6")
+    sources = ("handcoded", *(f"examples/thesis-comparison/{x}.sexpr" for x in labels[1:]))
+    controllers = tuple(
+        Controller(label, label, source, 1.0 if label == "handcoded" else None)
+        for label, source in zip(labels, sources, strict=True)
+    )
+    comparison = Comparison(controllers, load_configurations("thesis").configurations, 100, 1)
+    write_report(tmp_path, comparison, trials)
+    for name in ("trials.csv", "summary.csv", "ttests.csv", "report.md"):
+        assert (tmp_path / name).read_text() == (example / name).read_text(), name
