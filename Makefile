@@ -27,3 +27,4 @@ lint: setup
 bench: setup
 	$(BIN)/python benchmarks/bench_converter.py
 	$(BIN)/python benchmarks/bench_simulator.py
+	$(BIN)/python benchmarks/bench_compare.py
