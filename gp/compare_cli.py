@@ -45,7 +45,7 @@ from gp.report import write_atomic, write_report
 @click.option(
     "--seed",
     type=click.IntRange(min=0),
-    help="Trial k uses seed SEED + k [default: the configurations file's, or 1].",
+    help="Trial k uses seed SEED + k [default: the configurations file's, or 0].",
 )
 @click.option(
     "--max-speed",

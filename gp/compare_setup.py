@@ -21,7 +21,7 @@ from gp.pool import program_path
 PRESETS = Path(__file__).parent / "presets"
 SHIPPED = {"thesis": PRESETS / "compare" / "thesis.toml"}  # not in presets/: not evolve presets
 DEFAULT_TRIALS = 100
-DEFAULT_SEED = 1
+DEFAULT_SEED = 0  # seeds 0 .. 99: the simulator README's hand-coded table uses the same
 HANDCODED = "handcoded"
 _FILE_KEYS = {"trials", "seed", "max_speed", "configuration"}
 _CONFIG_KEYS = {"name", "map", "vehicles", "time"}

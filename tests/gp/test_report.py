@@ -215,7 +215,7 @@ def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
         Controller(label, label, source, 1.0 if label == "handcoded" else None)
         for label, source in zip(labels, sources, strict=True)
     )
-    comparison = Comparison(controllers, load_configurations("thesis").configurations, 100, 1)
+    comparison = Comparison(controllers, load_configurations("thesis").configurations, 100, 0)
     write_report(tmp_path, comparison, trials)
     for name in ("trials.csv", "summary.csv", "ttests.csv", "report.md"):
         assert (tmp_path / name).read_text() == (example / name).read_text(), name
