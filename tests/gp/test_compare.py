@@ -180,14 +180,20 @@ def test_controllers_resolve_from_every_kind_of_source(tmp_path):
     (run / "best.sexpr").write_text("(vAdd getTargetPosition unitVector)\n")
     (tmp_path / "walk.sexpr").write_text("getTargetPosition\n")
     (tmp_path / "mod.py").write_text("SEXPR = 'x'\n")
+    done = tmp_path / "run8"  # a finished run: its best.py is taken over its best.sexpr
+    done.mkdir()
+    (done / "best.py").write_text("SEXPR = 'best'\n")
+    (done / "best.sexpr").write_text("unitVector\n")
     specs = ("handcoded", str(run), str(tmp_path / "walk.sexpr"), str(tmp_path / "mod.py"))
     work = tmp_path / "work"
-    controllers = resolve_controllers(specs, (), work, {"handcoded": 1.0})
-    assert [c.label for c in controllers] == ["handcoded", "run7", "walk", "mod"]
-    assert [c.max_speed for c in controllers] == [1.0, None, None, None]
+    controllers = resolve_controllers((*specs, str(done)), (), work, {"handcoded": 1.0})
+    assert [c.label for c in controllers] == ["handcoded", "run7", "walk", "mod", "run8"]
+    assert [c.max_speed for c in controllers] == [1.0, None, None, None, None]
     assert controllers[0].path == "handcoded"
     assert "vAdd" in Path(controllers[1].path).read_text()  # converted by the real convert
     assert Path(controllers[3].path).read_text() == "SEXPR = 'x'\n"  # copied as is
+    assert Path(controllers[4].path) == work / "run8.py"
+    assert Path(controllers[4].path).read_text() == "SEXPR = 'best'\n"
 
 
 @pytest.mark.parametrize(
