@@ -28,3 +28,4 @@ bench: setup
 	$(BIN)/python benchmarks/bench_converter.py
 	$(BIN)/python benchmarks/bench_simulator.py
 	$(BIN)/python benchmarks/bench_compare.py
+	$(BIN)/python benchmarks/bench_gp.py
