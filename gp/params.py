@@ -45,14 +45,14 @@ class Params:
     init_min_depth: int = 2
     init_max_depth: int = 6
     init_redraws: int = 100
-    # breeding
-    tournament_size: int = 7
-    crossover_prob: float = 0.9
-    reproduction_prob: float = 0.1
-    mutation_prob: float = 0.0
-    internal_point_prob: float = 0.9
-    max_depth: int = 17
-    mutation_depth: int = 5
+    # breeding: the defaults are the operators' own (gp.operators.Breeding), declared once
+    tournament_size: int = Breeding.tournament_size
+    crossover_prob: float = Breeding.crossover_prob
+    reproduction_prob: float = Breeding.reproduction_prob
+    mutation_prob: float = Breeding.mutation_prob
+    internal_point_prob: float = Breeding.internal_point_prob
+    max_depth: int = Breeding.max_depth
+    mutation_depth: int = Breeding.mutation_depth
     # child i is bred once children 0 .. i - breed_ahead have been inserted (1: pure steady state)
     breed_ahead: int = 4
     worst_fitness: float = WORST_FITNESS
