@@ -42,6 +42,7 @@ def reopen_run(path: Path, changes: dict) -> tuple[RunDir, Params, State]:
     params = run_dir.params().replace(**changes)
     state = checkpoint.load(run_dir.checkpoint)
     run_dir.truncate_csv(state.inserted)  # rows written after the last checkpoint are redone
+    run_dir.truncate_failures(state.inserted)  # and so are their failures
     return run_dir, params, state
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 import shlex
 import shutil
 from dataclasses import astuple
@@ -31,6 +32,10 @@ COLUMNS = (
     "origin", "seconds", "sim_seconds",
 )  # fmt: skip
 TIMING_COLUMNS = ("seconds", "sim_seconds")  # wall-clock figures: the only columns a rerun changes
+
+
+# The start of one failures.log entry, as log_failure writes it.
+_FAILURE_ENTRY = re.compile(r"^evaluation (\d+) \(seed ", re.MULTILINE)
 
 
 class RunDir:
@@ -76,6 +81,16 @@ class RunDir:
             lines = list(csv.reader(handle))[: rows + 1]
         with open(self.csv, "w", newline="") as out:
             csv.writer(out).writerows(lines)
+
+    def truncate_failures(self, rows: int) -> None:
+        """Drop the entries of evaluations from ``rows`` on: a resumed run redoes them."""
+        if not self.failures.is_file():
+            return
+        text = self.failures.read_text()
+        for entry in _FAILURE_ENTRY.finditer(text):
+            if int(entry.group(1)) >= rows:  # entries are written in evaluation order
+                self.failures.write_text(text[: entry.start()])
+                return
 
     def append(self, row: Row) -> None:
         with open(self.csv, "a", newline="") as out:

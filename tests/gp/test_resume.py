@@ -2,6 +2,7 @@
 
 import csv
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -68,6 +69,27 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, ch
     execute(run_dir, params_again, state, CountingEvaluator(), show_progress=False)
     assert rows_without_timing(run_dir.path) == rows_without_timing(whole)
     assert best_of(run_dir.path) == best_of(whole)
+
+
+def test_a_resumed_run_logs_each_failure_once(tmp_path, monkeypatch):
+    params = small_params()
+    whole, _ = new_run(tmp_path / "whole", params)
+    execute(whole, params, _, CountingEvaluator(fail_every=10), show_progress=False)
+    monkeypatch.setattr(evolve_module, "CHECKPOINT_SECONDS", 1e9)  # checkpoint lags: redo
+    run_dir, state = new_run(tmp_path / "killed", params)
+    kill_after(run_dir, 75)
+    with pytest.raises(KilledError):
+        execute(run_dir, params, state, CountingEvaluator(fail_every=10), show_progress=False)
+    run_dir, params, state = reopen_run(tmp_path / "killed", {})
+    execute(run_dir, params, state, CountingEvaluator(fail_every=10), show_progress=False)
+    expected = failure_headers(whole.failures)
+    assert [evaluation for evaluation, _ in expected] == [str(e) for e in range(3, 80, 10)]
+    assert failure_headers(run_dir.failures) == expected
+
+
+def failure_headers(log):
+    """(evaluation, seed) of every failures.log entry (tracebacks vary with thread timing)."""
+    return re.findall(r"^evaluation (\d+) \(seed (\d+)\)", log.read_text(), re.MULTILINE)
 
 
 def test_resuming_a_finished_run_changes_nothing(tmp_path):
