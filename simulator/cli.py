@@ -43,13 +43,20 @@ seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2)
 )
 @click.option("--gui", is_flag=True, help="replay trial 0 in pybullet's window")
 @click.option("--serve", "serving", is_flag=True, help="answer command lines on stdin (JSON)")
-def main(controller, map_name, trials, seed, serving, **options) -> None:
+@click.option(
+    "--describe", is_flag=True, help="print the map and parameters as JSON, without flying"
+)
+def main(controller, map_name, trials, seed, serving, describe, **options) -> None:
     if serving:
         serve(main, sys.stdin, sys.stdout)
         return
-    if controller is None:
-        raise click.UsageError("Missing argument 'CONTROLLER'.")
     try:
+        if describe:
+            obj = {"map": load_map(map_name).to_dict(), "config": _config(options).to_dict()}
+            click.echo(to_json(obj), nl=False)
+            return
+        if controller is None:
+            raise click.UsageError("Missing argument 'CONTROLLER'.")
         _simulate(controller, map_name, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None

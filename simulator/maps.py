@@ -51,7 +51,14 @@ class WorldMap:
         return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "time": self.time, "path_length": self.path_length}
+        """Contract 2's ``map`` object: what a reader needs to score or normalise a result."""
+        return {
+            "name": self.name,
+            "time": self.time,
+            "path_length": self.path_length,
+            "start": self.start.tolist(),
+            "targets": self.targets.tolist(),
+        }
 
 
 def load_map(name_or_path: str | Path) -> WorldMap:

@@ -144,3 +144,21 @@ def test_unwritable_output_is_an_error_not_a_traceback(tmp_path, option):
     result = run("handcoded", "--time", "0.5", option, str(target))
     assert result.exit_code == 1 and "Error: cannot write" in result.stderr
     assert "no-such-dir" in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "name", "n_targets", "time"),
+    [([], "baseline", 4, 160.0), (["--map", "map3"], "map3", 6, 260.0)],
+)
+def test_describe_prints_the_map_and_parameters_without_flying(args, name, n_targets, time):
+    result = run("--describe", *args, "--set", "beta=0.3")
+    assert result.exit_code == 0, result.output
+    obj = json.loads(result.stdout)
+    assert obj["map"]["name"] == name and len(obj["map"]["targets"]) == n_targets
+    assert obj["map"]["time"] == time and obj["config"]["beta"] == 0.3
+    assert obj["map"]["path_length"] > 0 and "trials" not in obj
+
+
+def test_describe_refuses_an_unknown_map():
+    result = run("--describe", "--map", "atlantis")
+    assert result.exit_code == 1 and "map 'atlantis'" in result.output
