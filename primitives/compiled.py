@@ -9,10 +9,16 @@ holds them bit for bit to it. ``error_model="numpy"``: bad numbers propagate, ne
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 from numba import njit
 
+from primitives.numba_cache import refresh
 from primitives.vector_numpy import EPS
+
+_HERE = Path(__file__).parent
+refresh(_HERE, [_HERE / "compiled.py", _HERE / "vector_numpy.py"])  # EPS is compiled in
 
 _jit = njit(cache=True, error_model="numpy", nogil=True)
 
