@@ -1,15 +1,15 @@
 """The simulator: fly a swarm with a controller on a map and return its fitness (SPEC §4–§7)."""
 
 from simulator.config import SimConfig
-from simulator.controllers import Controller, load_controller
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult
+from simulator.loading import LoadedController, load_controller
 from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.trial import run_trials
 
 __all__ = [
     "MAP_NAMES",
-    "Controller",
+    "LoadedController",
     "SimConfig",
     "SimulationError",
     "TrialResult",

@@ -8,15 +8,16 @@ import click
 
 from primitives.serve import serve
 from simulator.config import SimConfig
-from simulator.controllers import load_controller
 from simulator.errors import SimulationError
+from simulator.loading import load_controller
 from simulator.maps import MAP_NAMES, load_map
-from simulator.run import report, summary, to_json, write_atomically
+from simulator.output import report, summary, to_json, write_atomically
 from simulator.trial import run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
 
-CONTROLLER is a controller module (a .py file written by `convert`) or `handcoded`.
+CONTROLLER is a controller module (a .py file written by `convert`), `handcoded` or
+`handcoded-unit` (the thesis's hand-coded controller, literal or with unit urges).
 A controller module is Python code and is run as such: load only files you trust.
 
 --map takes a shipped map ({", ".join(MAP_NAMES)}) or a map file (TOML). Trial k uses
@@ -72,14 +73,14 @@ def _simulate(controller_name, map_name, trials, seed, options) -> None:
     if wants_pictures:
         from simulator import render  # matplotlib: imported only when asked for
 
-    recorder = render.Recorder() if wants_pictures else None
-    results = run_trials(controller, world, config, seed, trials, recorder)
+    trace = render.Trace() if wants_pictures else None
+    results = run_trials(controller, world, config, seed, trials, trace)
     obj = report(results, controller, world, config)
     if options["out"]:
         write_atomically(options["out"], to_json(obj))
     click.echo(to_json(obj) if options["as_json"] else summary(obj), nl=not options["as_json"])
-    if recorder:
-        render.outputs(recorder.trace(), world, config, options)
+    if trace:
+        render.outputs(trace.arrays(), world, config, options)
 
 
 def _config(options: dict) -> SimConfig:

@@ -12,6 +12,13 @@ from dataclasses import dataclass, fields
 
 from simulator.errors import SimulationError
 
+CHOICES = {
+    "pair_crash": ("one", "both"),
+    "cone_extent": ("midpoint", "breve"),
+    "pair_search": ("auto", "all", "grid"),
+}
+INTEGERS = ("vehicles", "contact_substeps", "grid_from")
+
 
 @dataclass(frozen=True)
 class SimConfig:
@@ -32,15 +39,19 @@ class SimConfig:
     start_side: float = 6.0  # side of the start cube
     d_min: float = 1.5  # hand-coded controller: avoid closer than this
     d_comfort: float = 3.0  # hand-coded controller: close in beyond this
-    neighbour_search: str = "auto"  # "dense", "kdtree" or "auto" (kdtree above kdtree_from)
-    kdtree_from: int = 200  # compiled dense search is faster below; the tree is not O(n²)
-    engine: str = "auto"  # "auto": compiled kernels (numba) for dense swarms; "numpy"
+    contact_substeps: int = 1  # contact tests per control step (Breve's 0.005: 10)
+    pair_crash: str = "one"  # a touching pair crashes "one" (the lower index) or "both"
+    cone_extent: str = "midpoint"  # the position is the axis midpoint; "breve": −h/2 … +h
+    pair_search: str = "auto"  # "all" pairs, a "grid" of cells, or "auto" (grid from grid_from)
+    grid_from: int = 200  # vehicles per trial from which the grid finds the pairs
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            if f.name in ("neighbour_search", "engine", "time"):
+            if f.name in CHOICES or f.name == "time":
                 continue
             value = getattr(self, f.name)
+            if f.name in INTEGERS and (isinstance(value, bool) or not isinstance(value, int)):
+                raise SimulationError(f"config {f.name}: expected a whole number, got {value!r}")
             if not (math.isfinite(value) and value > 0):
                 raise SimulationError(f"config {f.name}: expected a positive number, got {value}")
         if self.time is not None and not (math.isfinite(self.time) and self.time > 0):
@@ -50,18 +61,24 @@ class SimConfig:
                 f"config max_speed: expected at least min_speed {self.min_speed}, "
                 f"got {self.max_speed}"
             )
-        if self.engine not in ("auto", "numpy"):
-            raise SimulationError(f"config engine: expected 'auto' or 'numpy', got {self.engine!r}")
-        if self.neighbour_search not in ("auto", "dense", "kdtree"):
-            raise SimulationError(
-                "config neighbour_search: expected 'auto', 'dense' or 'kdtree', "
-                f"got {self.neighbour_search!r}"
-            )
+        for name, allowed in CHOICES.items():
+            value = getattr(self, name)
+            if value not in allowed:
+                expected = ", ".join(repr(a) for a in allowed)
+                raise SimulationError(f"config {name}: expected one of {expected}, got {value!r}")
 
     @property
-    def contact_radius(self) -> float:
-        """Radius of the cone's circumscribed sphere about its axis midpoint (its position)."""
-        return math.hypot(self.cone_height / 2, self.cone_radius)
+    def cone_offsets(self) -> tuple[float, float]:
+        """Distances from a vehicle's position to its cone's tip and back to its base."""
+        h = self.cone_height
+        return (h / 2, h / 2) if self.cone_extent == "midpoint" else (h, h / 2)
+
+    @property
+    def uses_grid(self) -> bool:
+        """Whether the pairs come from the grid (else from trying all pairs)."""
+        if self.pair_search == "auto":
+            return self.vehicles >= self.grid_from
+        return self.pair_search == "grid"
 
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -88,7 +105,7 @@ class SimConfig:
             )
         current = getattr(self, key)
         try:
-            if key in ("neighbour_search", "engine"):
+            if key in CHOICES:
                 value: object = text
             elif isinstance(current, int) and not isinstance(current, bool):
                 value = int(text)

@@ -15,15 +15,18 @@ import numpy as np
 
 from primitives import TERMINALS
 from simulator.errors import SimulationError
-from simulator.sensors import KNOWN_SENSES
+from simulator.senses import KNOWN_SENSES
 
 SHIPPED_DIR = Path(__file__).parent / "controllers"
-SHIPPED = {"handcoded": SHIPPED_DIR / "handcoded.py"}
+SHIPPED = {
+    "handcoded": SHIPPED_DIR / "handcoded.py",
+    "handcoded-unit": SHIPPED_DIR / "handcoded_unit.py",
+}
 _loaded = 0
 
 
 @dataclass(frozen=True)
-class Controller:
+class LoadedController:
     name: str
     terminals: tuple[str, ...]
     module: ModuleType
@@ -48,8 +51,8 @@ class Controller:
             raise SimulationError(f"controller {self.name}: returned non-numbers: {exc}") from None
 
 
-def load_controller(name_or_path: str | Path) -> Controller:
-    """A controller module by path, or ``handcoded`` (SPEC §7)."""
+def load_controller(name_or_path: str | Path) -> LoadedController:
+    """A controller module by path, or ``handcoded`` / ``handcoded-unit`` (SPEC §7)."""
     text = str(name_or_path)
     path = SHIPPED.get(text, Path(text))
     if not path.is_file():
@@ -60,7 +63,7 @@ def load_controller(name_or_path: str | Path) -> Controller:
     module = _import(path, text)
     if not callable(getattr(module, "control", None)):
         raise SimulationError(f"controller {text}: expected a function control(s); none defined")
-    return Controller(text, _terminals(module, text), module)
+    return LoadedController(text, _terminals(module, text), module)
 
 
 def _import(path: Path, label: str) -> ModuleType:

@@ -8,13 +8,13 @@ import tempfile
 from pathlib import Path
 
 from simulator.config import SimConfig
-from simulator.controllers import Controller
 from simulator.fitness import TrialResult
+from simulator.loading import LoadedController
 from simulator.maps import WorldMap
 
 
 def report(
-    results: list[TrialResult], controller: Controller, world: WorldMap, config: SimConfig
+    results: list[TrialResult], controller: LoadedController, world: WorldMap, config: SimConfig
 ) -> dict:
     """Contract 2's object: the mean fitness and the trials, with what produced them."""
     mean = sum(r.fitness for r in results) / len(results)

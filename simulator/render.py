@@ -18,12 +18,12 @@ from simulator.errors import SimulationError
 from simulator.maps import WorldMap
 
 MAX_FRAMES = 60
-GUI_STRIDE = 4  # show every 4th step
-GUI_SPEED = 4.0  # replay at 4 × real time
+GUI_STRIDE = 4  # the GUI shows every 4th step, at real time
 
 
-class Recorder:
-    """Keeps a copy of the state after every step (memory: steps × K × n × 8 numbers)."""
+class Trace:
+    """Watches a flight (``run_trials(..., watcher=trace)``): a copy of the state after every
+    step (memory: steps × K × n × 8 numbers)."""
 
     def __init__(self) -> None:
         self.steps, self.pos, self.vel, self.alive, self.reached = [], [], [], [], []
@@ -35,7 +35,7 @@ class Recorder:
         self.alive.append(state.alive.copy())
         self.reached.append(state.reached.copy())
 
-    def trace(self) -> dict[str, np.ndarray]:
+    def arrays(self) -> dict[str, np.ndarray]:
         return {
             "step": np.array(self.steps),
             "position": np.array(self.pos),  # (steps + 1, K, n, 3)
@@ -153,14 +153,14 @@ def animate_gif(path: str, trace: dict, world: WorldMap) -> None:
 def show_gui(trace: dict, world: WorldMap, config: SimConfig) -> None:
     if not os.environ.get("DISPLAY"):
         raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
-    from simulator.world import PybulletWorld
+    from simulator.scene import PybulletScene
 
-    scene = PybulletWorld(world, config, gui=True, vehicles=trace["alive"].shape[2])
+    scene = PybulletScene(world, config, gui=True, vehicles=trace["alive"].shape[2])
     try:
-        for frame in range(0, len(trace["step"]), 4):
+        for frame in range(0, len(trace["step"]), GUI_STRIDE):
             scene.place_cones(
                 trace["position"][frame, 0], trace["velocity"][frame, 0], trace["alive"][frame, 0]
             )
-            time.sleep(4 * config.dt / 4)
+            time.sleep(GUI_STRIDE * config.dt)
     finally:
         scene.close()

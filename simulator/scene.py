@@ -1,9 +1,9 @@
-"""The world of SPEC §4 in pybullet: ground box, obstacles, targets and cone-shaped vehicles.
+"""The world of SPEC §4 as a pybullet scene: ground box, obstacles, targets and cones.
 
-pybullet builds the scene, answers closest-point and ray queries (the tests check the numpy
-geometry of simulator.geometry against them) and shows the GUI. The per-step hot path uses
-simulator.geometry instead: one pybullet call per vehicle per step costs more than the
-whole numpy step.
+pybullet builds the scene, answers closest-point and ray queries (the tests hold the
+compiled geometry and contact of simulator.kernels to them, cones included) and shows the
+GUI. The per-step hot path does not call it: one pybullet call per vehicle per step costs
+more than the whole compiled step.
 """
 
 from __future__ import annotations
@@ -20,24 +20,25 @@ PROBE_RADIUS = 1e-3
 GUI_CONE_SCALE = 4.0  # the visual cone only; the collision shape has the true size
 
 
-def cone_vertices(config: SimConfig) -> np.ndarray:
-    """A cone about its axis midpoint, tip along +x: the tip and a ring at the base."""
-    angles = np.linspace(0, 2 * np.pi, CONE_SIDES, endpoint=False)
+def cone_vertices(config: SimConfig, sides: int = CONE_SIDES) -> np.ndarray:
+    """A vehicle's cone about its position, tip along +x: the tip and a ring at the base."""
+    tip, base = config.cone_offsets
+    angles = np.linspace(0, 2 * np.pi, sides, endpoint=False)
     ring = np.stack(
-        [np.full(CONE_SIDES, -config.cone_height / 2), config.cone_radius * np.cos(angles)]
+        [np.full(sides, -base), config.cone_radius * np.cos(angles)]
         + [config.cone_radius * np.sin(angles)],
         axis=1,
     )
-    return np.vstack([[config.cone_height / 2, 0.0, 0.0], ring])
+    return np.vstack([[tip, 0.0, 0.0], ring])
 
 
-def cone_triangles() -> list[int]:
-    """Side triangles from the tip (vertex 0) and a fan over the base ring (1 … CONE_SIDES)."""
+def cone_triangles(sides: int = CONE_SIDES) -> list[int]:
+    """Side triangles from the tip (vertex 0) and a fan over the base ring (1 … sides)."""
     out = []
-    for k in range(CONE_SIDES):
-        a, b = 1 + k, 1 + (k + 1) % CONE_SIDES
+    for k in range(sides):
+        a, b = 1 + k, 1 + (k + 1) % sides
         out += [0, a, b]
-        if 0 < k < CONE_SIDES - 1:
+        if 0 < k < sides - 1:
             out += [1, b, a]
     return out
 
@@ -54,7 +55,7 @@ def heading_quaternion(direction: np.ndarray) -> tuple[float, float, float, floa
     return (float(x), float(y), float(z), float(np.cos(angle / 2)))
 
 
-class PybulletWorld:
+class PybulletScene:
     """One pybullet client holding the map; ``vehicles`` cone bodies for pictures."""
 
     def __init__(self, world: WorldMap, config: SimConfig, gui: bool = False, vehicles: int = 0):

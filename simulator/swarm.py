@@ -1,65 +1,53 @@
-"""The state of K trials of n vehicles as arrays, and each trial's seeded start (SPEC §4)."""
+"""Each trial's seeded start (SPEC §4): the swarm's state arrays before the first step."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
-from simulator.geometry import closest_static
-from simulator.maps import WorldMap
+from simulator.inputs import Inputs, State
 
-MAX_PLACEMENT_ROUNDS = 10_000
-
-
-@dataclass
-class SwarmState:
-    pos: np.ndarray  # (K, n, 3) positions: the midpoint of each cone's axis
-    vel: np.ndarray  # (K, n, 3)
-    alive: np.ndarray  # (K, n) bool
-    reached: np.ndarray  # (K, n) number of targets reached so far
-    n_targets: int
-
-    def current_target(self) -> np.ndarray:
-        """Index of each vehicle's current target; after the last it stays the last."""
-        return np.minimum(self.reached, self.n_targets - 1)
+MAX_PLACEMENT_ROUNDS = 1_000
 
 
-def start_state(rngs: list[np.random.Generator], world: WorldMap, config: SimConfig) -> SwarmState:
-    starts = [start_one(rng, world, config) for rng in rngs]
+def start_state(rngs: list[np.random.Generator], inputs: Inputs, config: SimConfig) -> State:
+    starts = [start_one(rng, inputs, config) for rng in rngs]
     pos = np.stack([p for p, _ in starts])
     vel = np.stack([v for _, v in starts])
     k, n = pos.shape[:2]
-    return SwarmState(pos, vel, np.ones((k, n), bool), np.zeros((k, n), int), len(world.targets))
+    return State(pos, vel, np.ones((k, n), bool), np.zeros((k, n), np.int64))
 
 
 def start_one(
-    rng: np.random.Generator, world: WorldMap, config: SimConfig
+    rng: np.random.Generator, inputs: Inputs, config: SimConfig
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Positions uniform in the start cube, a vehicle redrawn while it touches an earlier
-    one or a solid; headings uniform on the sphere; speed = minimum speed."""
+    """Positions uniform in the start cube and headings uniform on the sphere, at minimum
+    speed; a vehicle whose cone touches a solid or a lower vehicle's cone is drawn again."""
     n, half = config.vehicles, config.start_side / 2
-    pos = world.start + rng.uniform(-half, half, (n, 3))
+    start = inputs.start
+    pos = start + rng.uniform(-half, half, (n, 3))
+    heading = _headings(rng, n)
     for _ in range(MAX_PLACEMENT_ROUNDS):
-        bad = _touching(pos, world, config)
+        bad = _touching(pos, heading, inputs, config.uses_grid)
         if not bad.any():
-            break
-        pos[bad] = world.start + rng.uniform(-half, half, (int(bad.sum()), 3))
-    else:
-        raise SimulationError(
-            f"start: expected room for {n} vehicles without contact in a start cube of side "
-            f"{config.start_side}; none found in {MAX_PLACEMENT_ROUNDS} rounds (raise start_side)"
-        )
-    heading = rng.normal(size=(n, 3))
-    heading /= np.linalg.norm(heading, axis=1, keepdims=True)
-    return pos, heading * config.min_speed
+            return pos, heading * config.min_speed
+        count = int(bad.sum())
+        pos[bad] = start + rng.uniform(-half, half, (count, 3))
+        heading[bad] = _headings(rng, count)
+    raise SimulationError(
+        f"start: expected room for {n} vehicles without contact in a start cube of side "
+        f"{config.start_side}; none found in {MAX_PLACEMENT_ROUNDS} rounds (raise start_side)"
+    )
 
 
-def _touching(pos: np.ndarray, world: WorldMap, config: SimConfig) -> np.ndarray:
-    contact = 2 * config.contact_radius
-    d2 = ((pos[:, None, :] - pos[None, :, :]) ** 2).sum(axis=2)
-    earlier = np.tril(d2 <= contact * contact, k=-1)  # [i, j] with j < i
-    _, dist = closest_static(pos, world)
-    return earlier.any(axis=1) | (dist <= config.contact_radius)
+def _headings(rng: np.random.Generator, count: int) -> np.ndarray:
+    heading = rng.normal(size=(count, 3))
+    return heading / np.linalg.norm(heading, axis=1, keepdims=True)
+
+
+def _touching(pos: np.ndarray, heading: np.ndarray, inputs: Inputs, grid: bool) -> np.ndarray:
+    alive = np.ones((1, len(pos)), bool)
+    first, second = kernels.find_pairs(pos[None], alive, 2 * inputs.body.bound, grid)
+    return kernels.touching_rows(pos, heading, inputs.body, inputs.solids, first, second)

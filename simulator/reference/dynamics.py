@@ -1,4 +1,4 @@
-"""SPEC §5 step 3, the thesis's ζ: from desired velocity v1 to the velocity actually flown.
+"""SPEC §5 step 3 of reference, in numpy (kernels/dynamics.py's oracle): the thesis's ζ.
 
 a = 2 (v1 − v0), scaled down to ‖a‖ ≤ a_max; v = v0 + a·dt; if the angle between v0 and v
 exceeds the turn limit, v0 is rotated toward v by exactly the limit, keeping ‖v‖; ‖v‖ is
@@ -9,10 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from simulator.config import SimConfig
+from simulator.inputs import Motion
 
 
-def constrain(v0: np.ndarray, v1: np.ndarray, config: SimConfig) -> np.ndarray:
+def constrain_all(vel: np.ndarray, desired: np.ndarray, motion: Motion, out: np.ndarray) -> None:
+    out[...] = constrain(vel, desired, motion)
+
+
+def constrain(v0: np.ndarray, v1: np.ndarray, config: Motion) -> np.ndarray:
     """The (n, 3) velocities flown this step; v0 must be non-zero rows (speed ≥ v_min)."""
     with np.errstate(all="ignore"):
         keep = ~(np.isfinite(v1).all(axis=1) & (v1 != 0).any(axis=1))

@@ -1,18 +1,19 @@
-"""Analytic distances to the map's static solids (the ground box, boxes, spheres) in numpy.
-
-The hot path of every step: nearest points for getClosestObstacle and the swept test of
-SPEC §5 step 5. pybullet answers the same questions in simulator.world (the tests check
-that both agree); these functions answer them for a whole swarm in a few numpy calls.
+"""Distances to the map's solids (boxes, the ground first, then spheres) of reference, in
+numpy (kernels/geometry.py's oracle); pybullet's own answers test both. ``world`` is
+anything with the fields box_min, box_max, sphere_center and sphere_radius (a map, or the
+kernels' Solids).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from simulator.maps import WorldMap
+
+def static_distances(points: np.ndarray, world) -> np.ndarray:
+    return closest_static(points, world)[1]
 
 
-def closest_static(points: np.ndarray, world: WorldMap) -> tuple[np.ndarray, np.ndarray]:
+def closest_static(points: np.ndarray, world) -> tuple[np.ndarray, np.ndarray]:
     """Nearest point of any solid to each point, and its distance: (n, 3), (n,)."""
     best = np.clip(points, world.box_min[0], world.box_max[0])
     best_d = _row_norm(points - best)
@@ -40,15 +41,25 @@ def _row_norm(a: np.ndarray) -> np.ndarray:
     return np.sqrt(np.einsum("ij,ij->i", a, a))
 
 
-def swept_static_distance(p0: np.ndarray, p1: np.ndarray, world: WorldMap) -> np.ndarray:
+def swept_static_distance(p0: np.ndarray, p1: np.ndarray, world) -> np.ndarray:
     """Least distance from any point of each segment p0→p1 to any solid (exact), (n,)."""
+    return swept_solid(p0, p1, world)[0]
+
+
+def swept_solid(p0: np.ndarray, p1: np.ndarray, world) -> tuple[np.ndarray, np.ndarray]:
+    """That least distance, and the solid (box s, or sphere B + t) at which it is reached."""
     delta = p1 - p0
-    best = np.full(len(p0), np.inf)
-    for lo, hi in zip(world.box_min, world.box_max, strict=True):
-        best = np.minimum(best, segment_box_distance(p0, delta, lo, hi))
-    for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True):
-        best = np.minimum(best, segment_sphere_distance(p0, delta, centre, radius))
-    return best
+    gaps = [
+        segment_box_distance(p0, delta, lo, hi)
+        for lo, hi in zip(world.box_min, world.box_max, strict=True)
+    ]
+    gaps += [
+        segment_sphere_distance(p0, delta, centre, radius)
+        for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True)
+    ]
+    table = np.stack(gaps, axis=1)
+    which = table.argmin(axis=1)
+    return table[np.arange(len(p0)), which], which
 
 
 # A tiny (even denormal) step overflows the divisions below; the results are clipped into

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from simulator.inputs import State
 from simulator.maps import parse_map
-from simulator.swarm import SwarmState
 
 CONTROLLERS = Path(__file__).parent / "controllers"
 
@@ -15,13 +15,13 @@ def controller_path(name: str) -> str:
     return str(CONTROLLERS / f"{name}.py")
 
 
-def swarm(pos, vel=None, alive=None, reached=None, n_targets=1) -> SwarmState:
+def swarm(pos, vel=None, alive=None, reached=None) -> State:
     """A one-trial state from per-vehicle rows."""
     pos = np.asarray(pos, float)[None]
     vel = np.ones_like(pos) if vel is None else np.asarray(vel, float)[None]
     alive = np.ones(pos.shape[:2], bool) if alive is None else np.asarray(alive)[None]
-    reached = np.zeros(pos.shape[:2], int) if reached is None else np.asarray(reached)[None]
-    return SwarmState(pos, vel, alive, reached, n_targets)
+    reached = np.zeros(pos.shape[:2], np.int64) if reached is None else np.asarray(reached)[None]
+    return State(pos, vel, alive, reached)
 
 
 def make_map(targets, start=(0.0, 0.0, 0.0), time=10.0, **extra):
@@ -32,3 +32,31 @@ def make_map(targets, start=(0.0, 0.0, 0.0), time=10.0, **extra):
 @pytest.fixture
 def appendix_d() -> str:
     return controller_path("appendix_d")
+
+
+def random_state(seed: int, k: int = 3, n: int = 15, side: float = 3.0) -> State:
+    """A crowded batch beside the ground, a box and a sphere (OBSTACLE_WORLD): contacts
+    happen; some vehicles are dead, some have reached targets."""
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform([-side, -2.8, -side], [side, 2, side], (k, n, 3))
+    heading = rng.normal(size=(k, n, 3))
+    speed = rng.uniform(1, 2, (k, n, 1))
+    vel = heading / np.linalg.norm(heading, axis=2, keepdims=True) * speed
+    alive = rng.random((k, n)) > 0.15
+    reached = rng.integers(0, 4, (k, n))
+    return State(pos, vel, alive, reached)
+
+
+OBSTACLE_WORLD = make_map(
+    [(0, 2, 0), (3, 0, 1), (-2, 1, 2)],
+    boxes=[{"min": [1, -3, -1], "max": [2, 1, 1]}],
+    spheres=[{"center": [-2, 0, -2], "radius": 1.0}],
+)
+
+
+@pytest.fixture(params=["kernels", "reference"])
+def engine(request):
+    """Each engine in turn: a rule test holds the kernels and their oracle alike."""
+    from simulator import kernels, reference
+
+    return {"kernels": kernels, "reference": reference}[request.param]

@@ -1,7 +1,6 @@
 """SimConfig: the SPEC's defaults, saved and rebuilt as a dict, bad values refused."""
 
 import json
-import math
 
 import pytest
 
@@ -15,11 +14,15 @@ def test_defaults_are_the_spec_s():
     assert (c.min_speed, c.max_speed, c.max_accel, c.max_turn) == (1.0, 2.0, 2.0, 0.25)
     assert (c.r_crowded, c.r_isolated, c.target_radius, c.start_side) == (1.0, 4.0, 2.5, 6.0)
     assert (c.d_min, c.d_comfort) == (1.5, 3.0)
-    assert c.contact_radius == pytest.approx(math.sqrt(0.4**2 + 0.1**2))
+    assert (c.contact_substeps, c.pair_crash, c.cone_extent) == (1, "one", "midpoint")
+    assert c.cone_offsets == (0.4, 0.4) and c.replace(cone_extent="breve").cone_offsets == (
+        0.8,
+        0.4,
+    )
 
 
 def test_round_trip_through_json():
-    config = SimConfig(vehicles=40, time=260.0, beta=0.2, neighbour_search="kdtree")
+    config = SimConfig(vehicles=40, time=260.0, beta=0.2, pair_search="grid", pair_crash="both")
     assert SimConfig.from_dict(json.loads(json.dumps(config.to_dict()))) == config
 
 
@@ -30,8 +33,12 @@ def test_round_trip_through_json():
         ({"vehicles": -3}, "config vehicles"),
         ({"time": float("nan")}, "config time"),
         ({"max_speed": 0.5}, "max_speed: expected at least min_speed 1.0, got 0.5"),
-        ({"neighbour_search": "grid"}, "neighbour_search"),
-        ({"engine": "cuda"}, "engine"),
+        ({"pair_search": "kdtree"}, "pair_search: expected one of 'auto', 'all', 'grid'"),
+        ({"pair_crash": "none"}, "pair_crash"),
+        ({"cone_extent": "sphere"}, "cone_extent"),
+        ({"contact_substeps": 0}, "contact_substeps: expected a positive number"),
+        ({"contact_substeps": 2.5}, "contact_substeps: expected a whole number, got 2.5"),
+        ({"vehicles": True}, "vehicles: expected a whole number"),
     ],
 )
 def test_bad_values_are_refused(changes, message):
@@ -41,7 +48,12 @@ def test_bad_values_are_refused(changes, message):
 
 @pytest.mark.parametrize(
     ("key", "text", "expected"),
-    [("beta", "0.3", 0.3), ("vehicles", "40", 40), ("engine", "numpy", "numpy")],
+    [
+        ("beta", "0.3", 0.3),
+        ("vehicles", "40", 40),
+        ("pair_crash", "both", "both"),
+        ("contact_substeps", "10", 10),
+    ],
 )
 def test_set_from_text(key, text, expected):
     assert getattr(SimConfig().set_from_text(key, text), key) == expected

@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from simulator.config import SimConfig
-from simulator.controllers import load_controller
-from simulator.fitness import Tally, fitness_value
+from simulator.fitness import fitness_value, new_tally, results
+from simulator.inputs import build_inputs
+from simulator.kernels.tally import accumulate
+from simulator.loading import load_controller
 from simulator.trial import run_trials
 from tests.simulator.conftest import controller_path, make_map, swarm
 
@@ -16,18 +18,22 @@ WORLD = make_map([(3, 4, 0), (3, 4, 12)], time=0.1)
 
 
 def test_fitness_of_a_hand_built_two_step_trajectory():
-    tally = Tally((1, 2), WORLD, SimConfig(), end=0.1)
-    # step 1 ends at t = 0.05: vehicle 1 crashed, vehicle 0 alive at the origin
-    state = swarm([[0, 0, 0], [2, 0, 0]], alive=[True, False], n_targets=2)
-    tally.crashed(np.array([[False, True]]), 0.05)
-    tally.add_step(state)
+    config = SimConfig()
+    scoring = build_inputs(config, WORLD).scoring
+    tally = new_tally((1, 2))
+    # step 1 ends at t = 0.05: vehicle 1 crashed on the ground, vehicle 0 alive at the origin
+    state = swarm([[0, 0, 0], [2, 0, 0]], alive=[True, False])
+    tally.crash_time[0, 1], tally.crash_cause[0, 1] = 0.05, 1
+    accumulate(state, scoring, tally)
     # step 2: vehicle 0 reached target 1, now heads for (3, 4, 12), 12 away
-    state = swarm([[3, 4, 0], [2, 0, 0]], alive=[True, False], reached=[1, 0], n_targets=2)
-    tally.add_step(state)
-    (r,) = tally.results(state, [7])
+    state = swarm([[3, 4, 0], [2, 0, 0]], alive=[True, False], reached=[1, 0])
+    accumulate(state, scoring, tally)
+    (r,) = results(tally, state, [7], WORLD, config, 0.1)
     c, d = 0.0 + 0.0, 5.0 + 12.0  # a lone vehicle is its own centre
     cp = 0.1 * 17 * (0.1 - 0.05) / 0.05
     assert (r.seed, r.targets_reached, r.crashes) == (7, 1, 1)
+    assert (r.crashes_ground, r.crashes_obstacle, r.crashes_vehicle) == (1, 0, 0)
+    assert r.mean_crash_time == pytest.approx(0.05)
     assert r.center_dist == pytest.approx(c)
     assert r.target_dist == pytest.approx(d)
     assert r.crash_penalty == pytest.approx(cp)
@@ -35,8 +41,9 @@ def test_fitness_of_a_hand_built_two_step_trajectory():
 
 
 def test_distances_average_over_the_live_and_weigh_by_the_step():
-    tally = Tally((1, 2), WORLD, SimConfig(dt=0.1), end=0.1)  # w = 0.1 / 0.05 = 2
-    tally.add_step(swarm([[0, 0, 0], [6, 8, 0]], n_targets=2))
+    tally = new_tally((1, 2))
+    scoring = build_inputs(SimConfig(dt=0.1), WORLD).scoring  # w = 0.1 / 0.05 = 2
+    accumulate(swarm([[0, 0, 0], [6, 8, 0]]), scoring, tally)
     # centre (3, 4, 0): both 5 away; targets (3, 4, 0): 5 and 5 away
     assert tally.center[0] == pytest.approx(2 * 5.0)
     assert tally.target[0] == pytest.approx(2 * 5.0)
@@ -52,6 +59,12 @@ def test_distances_average_over_the_live_and_weigh_by_the_step():
 )
 def test_fitness_formula(c, d, cp, reached, n, g, expected):
     assert fitness_value(c, d, cp, reached, n, g) == pytest.approx(expected)
+
+
+def test_a_trial_without_crashes_has_no_mean_crash_time():
+    tally = new_tally((1, 1))
+    (r,) = results(tally, swarm([[0, 0, 0]]), [0], WORLD, SimConfig(), 0.1)
+    assert (r.crashes, r.mean_crash_time, r.crash_penalty) == (0, None, 0.0)
 
 
 def test_targets_are_reached_in_order_and_counted_once():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from simulator.config import SimConfig
-from simulator.controllers import load_controller
+from simulator.loading import load_controller
 from simulator.maps import load_map
 from simulator.trial import run_trials
 from tests.simulator.conftest import controller_path
@@ -41,3 +41,30 @@ def test_reaches_a_real_share_of_the_targets_on_every_map(map_name):
     assert handcoded > 0.2  # the 100-trial figures are in the README, "The simulator"
     # flying straight on from the same starts reaches few: the share is the controller's
     assert handcoded > share(controller_path("keep_velocity")) + 0.1
+
+
+def test_unit_urges_are_each_scaled_to_length_one_before_weighting():
+    ctl = load_controller("handcoded-unit")
+    s = SimpleNamespace(
+        myCurVelocity=np.array([[1.0, 0, 0], [1.0, 0, 0]]),
+        avoidVector=np.array([[0.0, 0.2, 0], [0.0, 0, 0]]),  # a zero urge stays zero
+        centerVector=np.array([[0.0, 0, 7], [0.0, 0, 7]]),
+        getTargetPosition=np.array([[40.0, 0, 0], [0.0, -3, 0]]),
+        noise=np.array([[0.6, -0.8, 0], [0.6, -0.8, 0]]),
+    )
+    # row 0: a = 5·(0,1,0) + (0,0,1) + 3·(1,0,0) + 2·(0.6,−0.8,0) = (4.2, 3.4, 1)
+    # row 1: a = 0 + (0,0,1) + 3·(0,−1,0) + (1.2,−1.6,0) = (1.2, −4.6, 1)
+    np.testing.assert_allclose(ctl(s, 2), [[1 + 2.1, 1.7, 0.5], [1 + 0.6, -2.3, 0.5]])
+
+
+def test_unit_urges_crash_less_than_the_literal_reading():
+    """SPEC §7: written literally the target term swamps avoidance; with unit urges the
+    weights "minimize crashing" as the thesis says they were chosen to."""
+    world, config = load_map("baseline"), SimConfig(max_speed=1.0)
+
+    def crashes(controller: str) -> float:
+        return np.mean(
+            [r.crashes for r in run_trials(load_controller(controller), world, config, 0, 5)]
+        )
+
+    assert crashes("handcoded-unit") < crashes("handcoded") - 3

@@ -1,0 +1,128 @@
+"""The named inputs of the step kernels, built from a SimConfig and a map in one place.
+
+Kernels (simulator/kernels) and their numpy reference (simulator/reference) take these
+named tuples: numba compiles a NamedTuple's fields by name, so no kernel indexes a
+positional pack of parameters.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from simulator.config import SimConfig
+from simulator.maps import WorldMap
+
+BREVE_STEP = 0.05  # the thesis's accumulation step: weights and penalties are per 0.05
+CAUSES = ("ground", "obstacle", "vehicle")  # crash_cause 1, 2, 3 (0: not crashed)
+
+
+class Motion(NamedTuple):
+    """SPEC §5 step 3: the thesis's constraint ζ, and the control step."""
+
+    dt: float
+    max_accel: float
+    max_turn: float
+    min_speed: float
+    max_speed: float
+
+
+class Body(NamedTuple):
+    """The vehicle's cone about its position, and how contact is tested (SPEC §5 step 5)."""
+
+    tip: float  # distance from the position to the tip, along the velocity
+    base: float  # distance from the position back to the base disc's centre
+    radius: float  # the base disc's radius
+    bound: float  # radius of a sphere about the position holding the whole cone
+    substeps: int  # contact tests per control step, evenly spaced, the last at its end
+    both_crash: bool  # a touching pair crashes both vehicles, not only the lower index
+
+
+class Sensing(NamedTuple):
+    """SPEC §2 and §7: the radii that define the neighbourhood sets."""
+
+    radius: float
+    r_crowded: float
+    r_isolated: float
+    d_min: float
+    d_comfort: float
+
+
+class Solids(NamedTuple):
+    """The map's solids: boxes (row 0 the ground) and spheres."""
+
+    box_min: np.ndarray  # (B, 3)
+    box_max: np.ndarray  # (B, 3)
+    sphere_center: np.ndarray  # (S, 3)
+    sphere_radius: np.ndarray  # (S,)
+
+
+class Scoring(NamedTuple):
+    """SPEC §6: targets and how each step is weighted."""
+
+    targets: np.ndarray  # (G, 3)
+    target_radius: float
+    weight: float  # dt / 0.05
+
+
+class State(NamedTuple):
+    """The swarm's arrays, changed in place by the step kernel."""
+
+    pos: np.ndarray  # (K, n, 3)
+    vel: np.ndarray  # (K, n, 3)
+    alive: np.ndarray  # (K, n) bool
+    reached: np.ndarray  # (K, n) int64
+
+
+class Tally(NamedTuple):
+    """Each trial's running sums, changed in place by the step kernel."""
+
+    center: np.ndarray  # (K,) C so far
+    target: np.ndarray  # (K,) D so far
+    crash_time: np.ndarray  # (K, n), NaN while flying
+    crash_cause: np.ndarray  # (K, n) int64: 0 flying, else 1 + index in CAUSES
+
+
+class Inputs(NamedTuple):
+    motion: Motion
+    body: Body
+    sensing: Sensing
+    solids: Solids
+    scoring: Scoring
+    pair_radius: float  # pairs farther apart than this neither sense nor touch each other
+    start: np.ndarray  # (3,) the start cube's centre
+
+
+def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
+    tip, base = config.cone_offsets
+    bound = max(tip, math.hypot(base, config.cone_radius))
+    body = Body(
+        tip,
+        base,
+        config.cone_radius,
+        bound,
+        config.contact_substeps,
+        config.pair_crash == "both",
+    )
+    motion = Motion(
+        config.dt, config.max_accel, config.max_turn, config.min_speed, config.max_speed
+    )
+    sensing = Sensing(
+        config.sensor_radius, config.r_crowded, config.r_isolated, config.d_min, config.d_comfort
+    )
+    solids = Solids(
+        np.ascontiguousarray(world.box_min, dtype=float),
+        np.ascontiguousarray(world.box_max, dtype=float),
+        np.ascontiguousarray(world.sphere_center.reshape(-1, 3), dtype=float),
+        np.ascontiguousarray(world.sphere_radius, dtype=float),
+    )
+    scoring = Scoring(
+        np.ascontiguousarray(world.targets, dtype=float),
+        config.target_radius,
+        config.dt / BREVE_STEP,
+    )
+    reach = 2 * bound + 2 * config.max_speed * config.dt  # a pair that can touch this step
+    pair_radius = max(config.sensor_radius, reach)
+    return Inputs(motion, body, sensing, solids, scoring, pair_radius, world.start.copy())

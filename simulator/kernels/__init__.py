@@ -1,0 +1,29 @@
+"""The simulator's compiled engine (numba): the one production path for every swarm size.
+
+Per step: ``find_pairs`` lists the pairs near enough to matter, ``sense_all`` fills the
+senses a controller asks for, and ``fly_step`` constrains, moves, collides, reaches targets
+and tallies. simulator/reference holds the same functions, module for module, in plain
+numpy: the oracle the tests hold these to.
+"""
+
+from pathlib import Path
+
+from primitives.numba_cache import refresh
+
+_HERE = Path(__file__).parent
+refresh(_HERE, sorted(_HERE.glob("*.py")))  # before the kernels load their cached code
+
+from simulator.kernels.collide import touching_rows  # noqa: E402
+from simulator.kernels.geometry import static_distances  # noqa: E402
+from simulator.kernels.pairs import find_pairs  # noqa: E402
+from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
+from simulator.kernels.step import fly_step  # noqa: E402
+
+__all__ = [
+    "SENSE_ROWS",
+    "find_pairs",
+    "fly_step",
+    "sense_all",
+    "static_distances",
+    "touching_rows",
+]

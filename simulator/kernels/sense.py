@@ -1,0 +1,121 @@
+"""Compiled senses of SPEC §2 (and the hand-coded controller's, §7) for a whole batch.
+
+One call fills a table of every sense asked for, each pair of the pair list measured once
+for both of its vehicles. reference/sense.py computes the same from dense n × n tables.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from simulator.kernels.geometry import nearest_solid
+
+# Rows of the sense table, in this order; ``wants[row]`` asks for one.
+SENSE_ROWS = (
+    "getAvgVelocity",
+    "getCenterNeighbors",
+    "myClosestNeighbor",
+    "getAwayVector",
+    "getCloserVector",
+    "getAvgHeading",
+    "avoidVector",
+    "centerVector",
+    "getClosestObstacle",
+    "getTargetPosition",
+)
+_SUBSET_ROWS = (3, 4, 6, 7)  # away (< r_crowded), closer (> r_isolated), avoid, center
+_SUBSET_SIGNS = (-1.0, 1.0, -1.0, 1.0)  # away and avoid point from the others
+
+
+@njit(cache=True)
+def sense_all(state, scoring, sensing, solids, wants, first, second, out):
+    """out[s, m] for each wanted sense s and flat row m (out zeroed by the caller). Dead
+    vehicles see nobody and nobody sees them; the nearest neighbour among equals is the
+    lowest index."""
+    pos = state.pos.reshape(-1, 3)
+    if wants[8]:
+        _obstacle_offsets(pos, sensing.radius, solids, out[8])
+    if wants[9]:
+        _target_offsets(pos, state.reached.reshape(-1), scoring.targets, out[9])
+    if not (wants[:8].any()):
+        return
+    rows = pos.shape[0]
+    counts = np.zeros((rows, 5))  # all, then the four subsets
+    sums = np.zeros((rows, 7, 3))  # position, velocity, heading, then the four subsets
+    best = np.full(rows, np.inf)
+    nearest = np.full(rows, -1)
+    _accumulate(pos, state.vel.reshape(-1, 3), sensing, wants, first, second, counts, sums, best,
+                nearest)  # fmt: skip
+    _finish(pos, counts, sums, nearest, out)
+
+
+@njit(cache=True)
+def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nearest):
+    r2 = sensing.radius**2
+    bounds = (sensing.r_crowded**2, sensing.r_isolated**2, sensing.d_min**2, sensing.d_comfort**2)
+    for p in range(first.shape[0]):
+        a, b = first[p], second[p]
+        dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 > r2:
+            continue
+        inside = (d2 < bounds[0], d2 > bounds[1], d2 < bounds[2], d2 > bounds[3])
+        for side in range(2):
+            me, other = (a, b) if side == 0 else (b, a)
+            if d2 < best[me] or (d2 == best[me] and other < nearest[me]):
+                best[me] = d2
+                nearest[me] = other
+            counts[me, 0] += 1
+            for c in range(3):
+                sums[me, 0, c] += pos[other, c]
+                sums[me, 1, c] += vel[other, c]
+            if wants[5]:
+                v = vel[other]
+                speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                for c in range(3):
+                    sums[me, 2, c] += vel[other, c] / speed
+            for subset in range(4):
+                if inside[subset]:
+                    counts[me, 1 + subset] += 1
+                    for c in range(3):
+                        sums[me, 3 + subset, c] += pos[other, c]
+
+
+@njit(cache=True)
+def _finish(pos, counts, sums, nearest, out):
+    for m in range(counts.shape[0]):
+        count = counts[m, 0]
+        if count == 0:
+            continue
+        for c in range(3):
+            out[0, m, c] = sums[m, 1, c] / count
+            out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
+            out[2, m, c] = pos[nearest[m], c] - pos[m, c]
+            out[5, m, c] = sums[m, 2, c] / count
+        for s in range(4):
+            if counts[m, 1 + s] > 0:
+                for c in range(3):
+                    mean = sums[m, 3 + s, c] / counts[m, 1 + s]
+                    out[_SUBSET_ROWS[s], m, c] = _SUBSET_SIGNS[s] * (mean - pos[m, c])
+
+
+@njit(cache=True)
+def _target_offsets(pos, reached, targets, table):
+    last = targets.shape[0] - 1
+    for m in range(pos.shape[0]):
+        g = min(reached[m], last)
+        for c in range(3):
+            table[m, c] = targets[g, c] - pos[m, c]
+
+
+@njit(cache=True)
+def _obstacle_offsets(pos, radius, solids, table):
+    near, dist = np.empty_like(pos), np.empty(pos.shape[0])
+    nearest_solid(pos, solids, near, dist)
+    for m in range(pos.shape[0]):
+        if dist[m] <= radius:
+            for c in range(3):
+                table[m, c] = near[m, c] - pos[m, c]

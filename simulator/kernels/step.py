@@ -1,0 +1,73 @@
+"""Compiled SPEC §5 steps 3–7 for a whole batch: constrain, move, collide, reach, tally.
+
+Within a control step every vehicle flies straight at its new velocity with its cone
+along it, so contact is tested at ``body.substeps`` evenly spaced points of that straight
+move, the last at its end (by default that one alone). A vehicle that crashes stays where
+it was at the previous test point and leaves the world; its crash time is the test's.
+reference/step.py is the same in numpy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from simulator.kernels.collide import pair_contacts, static_contacts
+from simulator.kernels.dynamics import constrain_all
+from simulator.kernels.tally import accumulate, reach_targets
+
+
+@njit(cache=True)
+def fly_step(state, desired, inputs, first, second, time, static_dist, tally):
+    """One control step ending at ``time``; updates state, static_dist and tally in place.
+    first/second: the pair list at the step's start (kernels.pairs, inputs.pair_radius)."""
+    motion, body = inputs.motion, inputs.body
+    pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
+    alive = state.alive.reshape(-1)
+    new_vel = np.empty_like(vel)
+    constrain_all(vel, desired, motion, new_vel)
+    cause = np.zeros(alive.shape[0], np.int64)
+    testing = alive.copy()
+    last, now = pos.copy(), np.empty_like(pos)
+    for s in range(1, body.substeps + 1):
+        along = motion.dt * (s / body.substeps)
+        for m in range(pos.shape[0]):
+            for c in range(3):
+                now[m, c] = pos[m, c] + new_vel[m, c] * along
+        static_contacts(last, now, new_vel, testing, body, inputs.solids, static_dist, cause)
+        both = body.both_crash
+        pair_contacts(now, new_vel, testing, body, both, first, second, cause)
+        at = time - motion.dt + along
+        _retire(testing, cause, last, now, at, tally, alive.shape[0])
+    _settle(pos, vel, alive, last, new_vel, cause)
+    reach_targets(state, inputs.scoring)
+    accumulate(state, inputs.scoring, tally)
+
+
+@njit(cache=True)
+def _retire(testing, cause, last, now, at, tally, rows):
+    """The newly crashed leave the test; the others' last position moves on."""
+    crash_time, crash_cause = tally.crash_time.reshape(-1), tally.crash_cause.reshape(-1)
+    for m in range(rows):
+        if not testing[m]:
+            continue
+        if cause[m] > 0:
+            testing[m] = False
+            crash_time[m], crash_cause[m] = at, cause[m]
+        else:
+            for c in range(3):
+                last[m, c] = now[m, c]
+
+
+@njit(cache=True)
+def _settle(pos, vel, alive, last, new_vel, cause):
+    for m in range(alive.shape[0]):
+        if not alive[m]:
+            continue
+        for c in range(3):
+            pos[m, c] = last[m, c]
+        if cause[m] > 0:
+            alive[m] = False
+        else:
+            for c in range(3):
+                vel[m, c] = new_vel[m, c]

@@ -1,0 +1,90 @@
+"""Contact tests of reference, in numpy (kernels/collide.py's oracle): the same rules, with
+cone contact decided by alternating projections (reference/contact.py) instead of GJK."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simulator.reference import contact
+from simulator.reference.geometry import closest_static, swept_solid
+
+GROUND, OBSTACLE, VEHICLE = 1, 2, 3
+
+
+def cone_ends(x: np.ndarray, v: np.ndarray, body) -> tuple[np.ndarray, np.ndarray]:
+    unit = v * (1.0 / np.linalg.norm(v, axis=-1, keepdims=True))
+    return x + unit * body.tip, x - unit * body.base
+
+
+def static_contacts(last, now, vel, testing, body, solids, static_dist, cause) -> None:
+    rows = np.flatnonzero(testing)
+    d_now = closest_static(now[rows], solids)[1]
+    d_last = static_dist[rows].copy()
+    static_dist[rows] = d_now
+    step = np.linalg.norm(now[rows] - last[rows], axis=1)
+    near = rows[d_last - step <= contact.TOUCH]
+    if len(near):
+        gap, which = swept_solid(last[near], now[near], solids)
+        crossed = gap <= contact.TOUCH
+        cause[near[crossed]] = np.where(which[crossed] == 0, GROUND, OBSTACLE)
+    candidates = rows[(d_now <= body.bound) & (cause[rows] == 0)]
+    for s, shapes in enumerate(_solid_shapes(solids, len(candidates))):
+        open_rows = candidates[cause[candidates] == 0]
+        centre_gap = _centre_gap(now[open_rows], solids, s)
+        tested = open_rows[centre_gap <= body.bound]
+        if not len(tested):
+            continue
+        tip, base = cone_ends(now[tested], vel[tested], body)
+        cones = contact.cones(tip, base, body.radius)
+        hit = contact.touching(cones, shapes(len(tested)))
+        cause[tested[hit]] = GROUND if s == 0 else OBSTACLE
+
+
+def pair_contacts(now, vel, testing, body, both, first, second, cause) -> None:
+    a, b = first, second
+    static = (cause == GROUND) | (cause == OBSTACLE)
+    gap2 = np.einsum("mc,mc->m", now[b] - now[a], now[b] - now[a])
+    keep = testing[a] & testing[b] & ~static[a] & ~static[b] & (gap2 <= (2 * body.bound) ** 2)
+    a, b = a[keep], b[keep]
+    if not len(a):
+        return
+    tip_a, base_a = cone_ends(now[a], vel[a], body)
+    tip_b, base_b = cone_ends(now[b], vel[b], body)
+    hit = contact.touching(
+        contact.cones(tip_a, base_a, body.radius), contact.cones(tip_b, base_b, body.radius)
+    )
+    cause[a[hit]] = VEHICLE
+    if both:
+        cause[b[hit]] = VEHICLE
+
+
+def touching_rows(pos, vel, body, solids, first, second) -> np.ndarray:
+    rows = len(pos)
+    cause = np.zeros(rows, np.int64)
+    testing = np.ones(rows, bool)
+    static_contacts(pos, pos, vel, testing, body, solids, np.full(rows, np.inf), cause)
+    later = np.zeros(rows, np.int64)
+    pair_contacts(pos, vel, testing, body, False, second, first, later)
+    return (cause > 0) | (later > 0)
+
+
+def _solid_shapes(solids, m: int):
+    """One factory per solid, in order (boxes, then spheres): rows of that solid."""
+    for lo, hi in zip(solids.box_min, solids.box_max, strict=True):
+        yield lambda count, lo=lo, hi=hi: contact.boxes(
+            np.broadcast_to(lo, (count, 3)), np.broadcast_to(hi, (count, 3))
+        )
+    for c, r in zip(solids.sphere_center, solids.sphere_radius, strict=True):
+        yield lambda count, c=c, r=r: contact.balls(
+            np.broadcast_to(c, (count, 3)), np.full(count, r)
+        )
+
+
+def _centre_gap(points: np.ndarray, solids, s: int) -> np.ndarray:
+    boxes = len(solids.box_min)
+    if s < boxes:
+        return np.linalg.norm(
+            points - np.clip(points, solids.box_min[s], solids.box_max[s]), axis=1
+        )
+    c, r = solids.sphere_center[s - boxes], solids.sphere_radius[s - boxes]
+    return np.maximum(np.linalg.norm(points - c, axis=1) - r, 0.0)

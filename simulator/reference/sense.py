@@ -1,0 +1,64 @@
+"""The senses of reference, from dense n × n tables in numpy (kernels/sense.py's oracle).
+
+The pair list is not used: every pair of each trial is measured here, so the kernels' pair
+search is tested too. Sets are the other live vehicles within the sensor radius (≤), the
+away set closer than r_crowded (<), the closer set farther than r_isolated (>), the same
+for d_min and d_comfort; means are zero for an empty set; the nearest neighbour among
+equals is the lowest index.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simulator.kernels.sense import SENSE_ROWS
+from simulator.reference.geometry import closest_static
+
+_ROW = {name: row for row, name in enumerate(SENSE_ROWS)}
+
+
+def sense_all(state, scoring, sensing, solids, wants, first, second, out) -> None:
+    """out[s] (rows, 3) for each sense s of SENSE_ROWS with wants[s], as the kernel."""
+    pos, vel, alive = state.pos, state.vel, state.alive
+    n = alive.shape[1]
+    diff = pos[:, None, :, :] - pos[:, :, None, :]  # [k, i, j] = p_j − p_i
+    d2 = np.einsum("kijc,kijc->kij", diff, diff)
+    live = alive[:, None, :] & alive[:, :, None] & ~np.eye(n, dtype=bool)
+    mask = live & (d2 <= sensing.radius**2)
+    speed = np.linalg.norm(vel, axis=2, keepdims=True)
+    values = {
+        "getAvgVelocity": _mean(mask, vel)[0],
+        "getCenterNeighbors": _towards(mask, pos),
+        "myClosestNeighbor": _closest(mask, d2, diff),
+        "getAwayVector": -_towards(mask & (d2 < sensing.r_crowded**2), pos),
+        "getCloserVector": _towards(mask & (d2 > sensing.r_isolated**2), pos),
+        "getAvgHeading": _mean(mask, vel / speed)[0],
+        "avoidVector": -_towards(mask & (d2 < sensing.d_min**2), pos),
+        "centerVector": _towards(mask & (d2 > sensing.d_comfort**2), pos),
+    }
+    flat = pos.reshape(-1, 3)
+    near, dist = closest_static(flat, solids)
+    values["getClosestObstacle"] = np.where((dist <= sensing.radius)[:, None], near - flat, 0.0)
+    aim = scoring.targets[np.minimum(state.reached, len(scoring.targets) - 1)]
+    values["getTargetPosition"] = aim - pos
+    for name, row in _ROW.items():
+        if wants[row]:
+            out[row] = values[name].reshape(-1, 3)
+
+
+def _mean(mask: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    weights = mask.astype(float)
+    count = weights.sum(axis=2)
+    return (weights @ values) / np.maximum(count, 1.0)[..., None], count > 0
+
+
+def _towards(mask: np.ndarray, pos: np.ndarray) -> np.ndarray:
+    """Mean of (other − own) over the set, zero where it is empty."""
+    mean, some = _mean(mask, pos)
+    return np.where(some[..., None], mean - pos, 0.0)
+
+
+def _closest(mask: np.ndarray, d2: np.ndarray, diff: np.ndarray) -> np.ndarray:
+    nearest = np.where(mask, d2, np.inf).argmin(axis=2)  # argmin: the lowest index of equals
+    offset = np.take_along_axis(diff, nearest[..., None, None], axis=2)[:, :, 0]
+    return np.where(mask.any(axis=2)[..., None], offset, 0.0)

@@ -1,0 +1,37 @@
+"""One control step of reference, in numpy (kernels/step.py's oracle): the same order of
+constrain, test points along the straight move, retire, settle, targets and tally."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simulator.reference.collide import pair_contacts, static_contacts
+from simulator.reference.dynamics import constrain_all
+from simulator.reference.tally import accumulate, reach_targets
+
+
+def fly_step(state, desired, inputs, first, second, time, static_dist, tally) -> None:
+    motion, body = inputs.motion, inputs.body
+    pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
+    alive = state.alive.reshape(-1)
+    new_vel = np.empty_like(vel)
+    constrain_all(vel, desired, motion, new_vel)
+    cause = np.zeros(len(alive), np.int64)
+    testing = alive.copy()
+    last = pos.copy()
+    crash_time, crash_cause = tally.crash_time.reshape(-1), tally.crash_cause.reshape(-1)
+    for s in range(1, body.substeps + 1):
+        along = motion.dt * (s / body.substeps)
+        now = pos + new_vel * along
+        static_contacts(last, now, new_vel, testing, body, inputs.solids, static_dist, cause)
+        pair_contacts(now, new_vel, testing, body, body.both_crash, first, second, cause)
+        new = testing & (cause > 0)
+        crash_time[new], crash_cause[new] = time - motion.dt + along, cause[new]
+        testing &= ~new
+        last[testing] = now[testing]
+    pos[alive] = last[alive]
+    flying = alive & (cause == 0)
+    vel[flying] = new_vel[flying]
+    alive &= cause == 0
+    reach_targets(state, inputs.scoring)
+    accumulate(state, inputs.scoring, tally)

@@ -1,0 +1,29 @@
+"""Targets and objectives of reference, in numpy (kernels/tally.py's oracle)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def reach_targets(state, scoring) -> None:
+    n_targets = len(scoring.targets)
+    aim = scoring.targets[np.minimum(state.reached, n_targets - 1)]
+    gap = state.pos - aim
+    inside = np.einsum("knc,knc->kn", gap, gap) <= scoring.target_radius**2
+    state.reached[...] += inside & state.alive & (state.reached < n_targets)
+
+
+def accumulate(state, scoring, tally) -> None:
+    alive = state.alive
+    count = alive.sum(axis=1)
+    share = alive / np.maximum(count, 1)[:, None]  # mean weights, 0 for the dead
+    centre = np.einsum("kn,knc->kc", share, state.pos)
+    tally.center[...] += scoring.weight * np.einsum(
+        "kn,kn->k", share, _norm(state.pos - centre[:, None])
+    )
+    aim = scoring.targets[np.minimum(state.reached, len(scoring.targets) - 1)]
+    tally.target[...] += scoring.weight * np.einsum("kn,kn->k", share, _norm(state.pos - aim))
+
+
+def _norm(a: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.einsum("knc,knc->kn", a, a))

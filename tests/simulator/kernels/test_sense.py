@@ -1,0 +1,40 @@
+"""The sense kernel fills each sense as the dense numpy reference does, from either search."""
+
+import numpy as np
+import pytest
+
+from simulator import kernels, reference
+from simulator.config import SimConfig
+from simulator.inputs import build_inputs
+from tests.simulator.conftest import OBSTACLE_WORLD, random_state
+
+INPUTS = build_inputs(SimConfig(target_radius=1.5), OBSTACLE_WORLD)
+ROWS = kernels.SENSE_ROWS
+
+
+def table(engine, state, wants, grid=False):
+    pairs = kernels.find_pairs(state.pos, state.alive, INPUTS.pair_radius, grid)
+    out = np.zeros((len(ROWS), state.alive.size, 3))
+    engine.sense_all(state, INPUTS.scoring, INPUTS.sensing, INPUTS.solids, wants, *pairs, out)
+    return out
+
+
+@pytest.mark.parametrize("grid", [False, True], ids=["all", "grid"])
+@pytest.mark.parametrize("seed", range(4))
+def test_every_sense_equals_the_reference(seed, grid):
+    state = random_state(seed, k=3, n=40, side=4.0)
+    wants = np.ones(len(ROWS), bool)
+    ours, theirs = table(kernels, state, wants, grid), table(reference, state, wants)
+    assert (np.abs(theirs) > 0).any(axis=(1, 2)).all()  # every sense has something to say
+    for row, name in enumerate(ROWS):
+        np.testing.assert_allclose(ours[row], theirs[row], atol=1e-12, err_msg=name)
+
+
+@pytest.mark.parametrize("name", ROWS)
+def test_a_sense_asked_alone_is_the_same(name):
+    state = random_state(11)
+    wants = np.array([row == name for row in ROWS])
+    ours, every = table(kernels, state, wants), table(kernels, state, np.ones(len(ROWS), bool))
+    row = ROWS.index(name)
+    np.testing.assert_array_equal(ours[row], every[row])
+    assert ours[row].any()

@@ -1,0 +1,68 @@
+"""The step kernel does what the numpy reference does, from crowded random states."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from simulator import kernels, reference
+from simulator.config import SimConfig
+from simulator.fitness import new_tally
+from simulator.inputs import build_inputs
+from tests.simulator.conftest import OBSTACLE_WORLD, random_state
+
+VARIANTS = {
+    "default": {},
+    "substeps": {"contact_substeps": 10},
+    "both crash": {"pair_crash": "both"},
+    "breve cone": {"cone_extent": "breve"},
+}
+
+
+def desired_velocities(seed: int, rows: int) -> np.ndarray:
+    rng = np.random.default_rng(seed + 100)
+    out = rng.normal(scale=5, size=(rows, 3))
+    out[::7], out[1::7], out[2::7] = np.nan, 0.0, 1e308
+    return out
+
+
+def fly_one_step(engine, state, desired, inputs):
+    state = copy.deepcopy(state)
+    tally = new_tally(state.alive.shape)
+    static = np.random.default_rng(0).uniform(0, 0.6, state.alive.size)  # as if last step's
+    pairs = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, False)
+    with np.errstate(all="ignore"):
+        engine.fly_step(state, desired, inputs, *pairs, 0.05, static, tally)
+    return state, tally, static
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("seed", range(5))
+def test_kernel_step_equals_the_reference(seed, variant):
+    inputs = build_inputs(SimConfig(target_radius=1.5, **VARIANTS[variant]), OBSTACLE_WORLD)
+    state = random_state(seed)
+    desired = desired_velocities(seed, state.alive.size)
+    ref, ref_tally, ref_static = fly_one_step(reference, state, desired, inputs)
+    got, got_tally, got_static = fly_one_step(kernels, state, desired, inputs)
+    assert (ref.alive != state.alive).any()  # the case has crashes
+    assert (ref.reached != state.reached).any()  # and targets reached
+    np.testing.assert_array_equal(got.alive, ref.alive)
+    np.testing.assert_array_equal(got.reached, ref.reached)
+    np.testing.assert_array_equal(got_tally.crash_cause, ref_tally.crash_cause)
+    np.testing.assert_array_equal(got_tally.crash_time, ref_tally.crash_time)
+    pairs = [(got.pos, ref.pos), (got.vel, ref.vel), (got_static, ref_static)]
+    pairs += [(got_tally.center, ref_tally.center), (got_tally.target, ref_tally.target)]
+    for ours, theirs in pairs:
+        np.testing.assert_allclose(ours, theirs, atol=1e-12)
+
+
+def test_the_random_states_crash_by_every_cause():
+    inputs = build_inputs(SimConfig(target_radius=1.5), OBSTACLE_WORLD)
+    causes = set()
+    for seed in range(5):
+        state = random_state(seed)
+        _, tally, _ = fly_one_step(
+            kernels, state, desired_velocities(seed, state.alive.size), inputs
+        )
+        causes |= set(tally.crash_cause.reshape(-1).tolist())
+    assert causes == {0, 1, 2, 3}

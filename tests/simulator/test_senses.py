@@ -1,0 +1,87 @@
+"""Each sense of SPEC §2 (and §7's) on a small hand-built swarm, through the controller's
+namespace, computed by the kernels and by the reference."""
+
+import numpy as np
+import pytest
+
+from simulator import kernels
+from simulator.config import SimConfig
+from simulator.inputs import build_inputs
+from simulator.senses import KNOWN_SENSES, Senses
+from tests.simulator.conftest import make_map, swarm
+
+# Vehicle 0 at the origin; 1 at distance 5 (beyond r_isolated 4); 2 at distance 0.5 (within
+# r_crowded 1); 3 far away (empty neighbourhood); 4 near 0 but dead.
+POS = [[0, 0, 0], [5, 0, 0], [0, 0.5, 0], [30, 0, 0], [0, 0, 0.7]]
+VEL = [[1, 0, 0], [0, 2, 0], [0, 0, 1], [1, 1, 0], [5, 5, 5]]
+ALIVE = [True, True, True, True, False]
+TARGET = (3.0, 4.0, 0.0)
+DEFAULTS = SimConfig()
+
+
+def sense(names, engine=kernels, pos=POS, vel=VEL, alive=ALIVE, config=DEFAULTS):
+    inputs = build_inputs(config, make_map([TARGET]))
+    state = swarm(pos, vel, alive)
+    pairs = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, False)
+    senses = Senses(tuple(names), len(pos), engine)
+    return senses.namespace(state, inputs, pairs, [np.random.default_rng(0)])
+
+
+EXPECTED = {
+    # mean position of {1, 2} minus own, for vehicle 0; vehicle 1 sees only 0 and 2
+    "getCenterNeighbors": {0: (2.5, 0.25, 0), 1: ((0 + 0) / 2 - 5, 0.25, 0), 3: (0, 0, 0)},
+    "getAvgVelocity": {0: (0, 1, 0.5), 3: (0, 0, 0)},
+    "getAvgHeading": {0: (0, 0.5, 0.5), 2: (0.5, 0.5, 0), 3: (0, 0, 0)},
+    "myClosestNeighbor": {0: (0, 0.5, 0), 1: (-5, 0, 0), 3: (0, 0, 0)},  # 1: 0 at 5 < 2 at 5.02
+    "getAwayVector": {0: (0, -0.5, 0), 2: (0, 0.5, 0), 1: (0, 0, 0)},
+    "getCloserVector": {0: (5, 0, 0), 1: (-5, 0.25, 0), 3: (0, 0, 0)},
+    "avoidVector": {0: (0, -0.5, 0), 1: (0, 0, 0)},  # d_min 1.5
+    "centerVector": {0: (5, 0, 0), 2: (5, -0.5, 0)},  # d_comfort 3.0
+    "getTargetPosition": {0: (3, 4, 0), 1: (-2, 4, 0), 3: (-27, 4, 0)},
+    "myCurVelocity": {1: (0, 2, 0)},
+    "myCurPosition": {3: (30, 0, 0)},
+    "unitVector": {0: (1, 1, 1)},
+    "doubleVector": {2: (2, 2, 2)},
+    # the ground's top is y = -3: 3 below everyone, within the sensor radius 8
+    "getClosestObstacle": {0: (0, -3, 0), 2: (0, -3.5, 0)},
+}
+CASES = [(name, row, value) for name, rows in EXPECTED.items() for row, value in rows.items()]
+
+
+@pytest.mark.parametrize(("name", "row", "value"), CASES)
+def test_sense_by_hand(name, row, value, engine):
+    got = getattr(sense([name], engine), name)
+    np.testing.assert_allclose(got[row], value, atol=1e-12)
+
+
+def test_every_known_sense_is_tested_by_hand():
+    assert set(EXPECTED) | {"noise"} == set(KNOWN_SENSES)
+
+
+def test_closest_obstacle_out_of_range_is_zero(engine):
+    got = sense(
+        ["getClosestObstacle"], engine, pos=[[0, 5.5, 0], [0, 4.9, 0]], vel=None, alive=None
+    )
+    np.testing.assert_array_equal(got.getClosestObstacle, [[0, 0, 0], [0, -7.9, 0]])
+
+
+def test_dead_vehicle_is_nobody_s_neighbour(engine):
+    # vehicle 4 (dead) sits 0.7 from vehicle 0: nearer than vehicle 2 would be if 2 were gone
+    got = sense(["myClosestNeighbor"], engine, alive=[True, True, False, True, False])
+    np.testing.assert_allclose(got.myClosestNeighbor[0], (5, 0, 0))
+
+
+def test_sensor_radius_bounds_the_neighbourhood(engine):
+    got = sense(["getCenterNeighbors"], engine, config=SimConfig(sensor_radius=4.9))
+    np.testing.assert_allclose(got.getCenterNeighbors[0], (0, 0.5, 0))
+
+
+def test_noise_is_uniform_in_the_unit_cube_and_fresh():
+    first = sense(["noise"]).noise
+    assert first.shape == (5, 3) and np.all(np.abs(first) <= 1) and len(np.unique(first)) == 15
+
+
+def test_constants_cannot_be_changed_by_a_controller():
+    value = sense(["unitVector"]).unitVector
+    with pytest.raises(ValueError):
+        value[0, 0] = 5.0
