@@ -34,8 +34,7 @@ class LoadedController:
     def __call__(self, s: object, rows: int) -> np.ndarray:
         """The desired velocities, checked: (rows, 3) floats, or a SimulationError."""
         try:
-            with np.errstate(all="ignore"):
-                out = self.module.control(s)
+            out = self.module.control(s)  # run_trials ignores numpy's float warnings
         except Exception as exc:  # the controller is foreign code: report, never crash
             raise SimulationError(
                 f"controller {self.name}: raised {type(exc).__name__}: {exc}"

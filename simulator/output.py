@@ -48,15 +48,21 @@ def summary(obj: dict) -> str:
         f"controller {obj['controller']} on map {world['name']}: {len(obj['trials'])} trial(s) "
         f"of {cfg['vehicles']} vehicles, {end:g} time units, dt {cfg['dt']:g}"
     )
-    cols = f"{'seed':>6} {'fitness':>12} {'targets':>8} {'crashes':>8} "
-    cols += f"{'center_dist':>12} {'target_dist':>12} {'crash_pen':>12}"
+    cols = f"{'seed':>6} {'fitness':>12} {'targets':>8} {'crashes':>8} {'g/o/v':>9} "
+    cols += f"{'t_crash':>8} {'center_dist':>12} {'target_dist':>12} {'crash_pen':>12}"
     lines = [head, cols]
     for t in obj["trials"]:
+        causes = f"{t['crashes_ground']}/{t['crashes_obstacle']}/{t['crashes_vehicle']}"
+        when = "-" if t["mean_crash_time"] is None else f"{t['mean_crash_time']:.1f}"
         lines.append(
             f"{t['seed']:>6} {t['fitness']:>12.2f} {t['targets_reached']:>8} {t['crashes']:>8} "
-            f"{t['center_dist']:>12.2f} {t['target_dist']:>12.2f} {t['crash_penalty']:>12.2f}"
+            f"{causes:>9} {when:>8} {t['center_dist']:>12.2f} {t['target_dist']:>12.2f} "
+            f"{t['crash_penalty']:>12.2f}"
         )
     lines.append(f"mean fitness {obj['fitness']:.2f}")
+    lines.append(
+        "g/o/v: crashes on the ground, an obstacle, another vehicle; t_crash: their mean time"
+    )
     return "\n".join(lines)
 
 

@@ -29,8 +29,17 @@ _KERNEL_ROW = {name: row for row, name in enumerate(kernels.SENSE_ROWS)}
 class Senses:
     """Builds the controller's ``s`` each step: one attribute per name, each (rows, 3)."""
 
-    def __init__(self, names: tuple[str, ...], rows: int, engine: ModuleType = kernels) -> None:
-        self.names, self.engine = names, engine
+    def __init__(
+        self,
+        names: tuple[str, ...],
+        rows: int,
+        engine: ModuleType,
+        state: State,
+        inputs: Inputs,
+        pairs: tuple,
+    ) -> None:
+        """``state``, ``inputs`` and ``pairs``: examples of the types every step will pass."""
+        self.names = names
         self.constants = {
             name: np.broadcast_to(np.array(CONSTANTS[name], float), (rows, 3))  # read-only
             for name in names
@@ -38,15 +47,19 @@ class Senses:
         }
         self.from_kernel = [name for name in names if name in _KERNEL_ROW]
         self.wants = np.array([name in self.from_kernel for name in kernels.SENSE_ROWS])
-        self.wants_pairs = bool(self.wants[:8].any())  # the neighbour senses
+        self.table = np.zeros((len(kernels.SENSE_ROWS), rows, 3))
+        self.sense_all = engine.bind(
+            engine.sense_all, state, inputs.scoring, inputs.sensing, inputs.solids, self.wants,
+            *pairs, self.table,
+        )  # fmt: skip
 
     def namespace(
         self, state: State, inputs: Inputs, pairs: tuple, rngs: list[np.random.Generator]
     ) -> SimpleNamespace:
         values = dict(self.constants)
         if self.from_kernel:
-            table = np.zeros((len(kernels.SENSE_ROWS), state.alive.size, 3))
-            self.engine.sense_all(
+            table = np.zeros_like(self.table)  # the controller may keep what it was given
+            self.sense_all(
                 state, inputs.scoring, inputs.sensing, inputs.solids, self.wants, *pairs, table
             )
             values.update({name: table[_KERNEL_ROW[name]] for name in self.from_kernel})

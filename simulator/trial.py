@@ -43,12 +43,13 @@ def run_trials(
     flight = Flight(controller, inputs, state, rngs, tally, grid=config.uses_grid)
     if watcher:
         watcher(0, state)
-    for step in range(round(end / config.dt)):
-        if not state.alive.any():
-            break
-        flight.advance((step + 1) * config.dt)
-        if watcher:
-            watcher(step + 1, state)
+    with np.errstate(all="ignore"):  # a controller's NaN or overflow is its own (SPEC §5 step 2)
+        for step in range(round(end / config.dt)):
+            if not state.alive.any():
+                break
+            flight.advance((step + 1) * config.dt)
+            if watcher:
+                watcher(step + 1, state)
     return results(tally, state, seeds, world, config, end)
 
 
@@ -67,24 +68,23 @@ class Flight:
         engine: ModuleType = kernels,
     ) -> None:
         self.controller, self.inputs, self.state = controller, inputs, state
-        self.rngs, self.tally, self.grid, self.engine = rngs, tally, grid, engine
+        self.rngs, self.tally, self.grid = rngs, tally, grid
         self.rows = state.alive.size
-        self.senses = Senses(controller.terminals, self.rows, engine)
         self.static_dist = engine.static_distances(state.pos.reshape(-1, 3), inputs.solids)
+        pairs = engine.find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
+        self.find_pairs = engine.bind(
+            engine.find_pairs, state.pos, state.alive, inputs.pair_radius, grid
+        )
+        self.senses = Senses(controller.terminals, self.rows, engine, state, inputs, pairs)
+        example = np.zeros((self.rows, 3))
+        self.fly_step = engine.bind(
+            engine.fly_step, state, example, inputs, *pairs, 0.0, self.static_dist, tally
+        )
 
     def advance(self, time: float) -> None:
         """One step ending at ``time``."""
-        st = self.state
-        pairs = self.engine.find_pairs(st.pos, st.alive, self.inputs.pair_radius, self.grid)
-        desired = self.controller(
-            self.senses.namespace(st, self.inputs, pairs, self.rngs), self.rows
-        )
-        self.engine.fly_step(
-            st,
-            np.ascontiguousarray(desired),
-            self.inputs,
-            *pairs,
-            time,
-            self.static_dist,
-            self.tally,
-        )
+        st, inputs = self.state, self.inputs
+        pairs = self.find_pairs(st.pos, st.alive, inputs.pair_radius, self.grid)
+        s = self.senses.namespace(st, inputs, pairs, self.rngs)
+        desired = np.ascontiguousarray(self.controller(s, self.rows), dtype=np.float64)
+        self.fly_step(st, desired, inputs, *pairs, float(time), self.static_dist, self.tally)

@@ -2,8 +2,9 @@
 
 Per step: ``find_pairs`` lists the pairs near enough to matter, ``sense_all`` fills the
 senses a controller asks for, and ``fly_step`` constrains, moves, collides, reaches targets
-and tallies. simulator/reference holds the same functions, module for module, in plain
-numpy: the oracle the tests hold these to.
+and tallies; ``bind`` fixes a kernel to its argument types for a flight's thousands of
+calls. simulator/reference holds the same functions, module for module, in plain numpy:
+the oracle the tests hold these to.
 """
 
 from pathlib import Path
@@ -13,6 +14,7 @@ from primitives.numba_cache import refresh
 _HERE = Path(__file__).parent
 refresh(_HERE, sorted(_HERE.glob("*.py")))  # before the kernels load their cached code
 
+from simulator.kernels.bind import bind  # noqa: E402
 from simulator.kernels.collide import touching_rows  # noqa: E402
 from simulator.kernels.geometry import static_distances  # noqa: E402
 from simulator.kernels.pairs import find_pairs  # noqa: E402
@@ -21,6 +23,7 @@ from simulator.kernels.step import fly_step  # noqa: E402
 
 __all__ = [
     "SENSE_ROWS",
+    "bind",
     "find_pairs",
     "fly_step",
     "sense_all",

@@ -15,8 +15,14 @@ import math
 import numpy as np
 from numba import njit
 
-from simulator.kernels.contact import TOUCH, cone_ends, cone_touches_solid, cones_touch
-from simulator.kernels.geometry import point_to_solid, solid_count, swept_distance
+from simulator.kernels.contact import (
+    TOUCH,
+    cone_ends,
+    cone_touches_ball,
+    cone_touches_box,
+    cones_touch,
+)
+from simulator.kernels.geometry import ball_point, box_point, row3, swept_distance
 
 GROUND, OBSTACLE, VEHICLE = 1, 2, 3
 
@@ -26,26 +32,41 @@ def static_contacts(last, now, vel, testing, body, solids, static_dist, cause):
     """Rows in ``testing`` whose cone at ``now`` touches a solid, or whose centre crossed one
     on the way from ``last``, get the solid's cause; static_dist[m] becomes now's distance
     to the nearest solid (it was last's)."""
+    box_min, box_max = solids.box_min, solids.box_max
+    sph_c, sph_r = solids.sphere_center, solids.sphere_radius
     for m in range(now.shape[0]):
         if not testing[m]:
             continue
-        x = (now[m, 0], now[m, 1], now[m, 2])
-        d_now = _nearest(x, solids)
+        x, x0 = row3(now, m), row3(last, m)
+        d_now = np.inf
+        for s in range(box_min.shape[0]):
+            d_now = min(d_now, box_point(x, row3(box_min, s), row3(box_max, s))[3])
+        for s in range(sph_r.shape[0]):
+            d_now = min(d_now, ball_point(x, row3(sph_c, s), sph_r[s])[3])
         d_last, static_dist[m] = static_dist[m], d_now
-        step = math.sqrt((now[m, 0] - last[m, 0]) ** 2 + (now[m, 1] - last[m, 1]) ** 2
-                         + (now[m, 2] - last[m, 2]) ** 2)  # fmt: skip
+        delta = (x[0] - x0[0], x[1] - x0[1], x[2] - x0[2])
+        step = math.sqrt(delta[0] ** 2 + delta[1] ** 2 + delta[2] ** 2)
         if d_last - step <= TOUCH:  # near enough for the path to cross a solid
-            gap, which = swept_distance(last[m], now[m] - last[m], solids)
+            gap, which = swept_distance(x0, delta, solids)
             if gap <= TOUCH:
                 cause[m] = GROUND if which == 0 else OBSTACLE
                 continue
         if d_now > body.bound:
             continue
-        tip, base = cone_ends(x, (vel[m, 0], vel[m, 1], vel[m, 2]), body)
-        for s in range(solid_count(solids)):
-            near = point_to_solid(x[0], x[1], x[2], solids, s)[3] <= body.bound
-            if near and cone_touches_solid(tip, base, body.radius, solids, s):
+        tip, base = cone_ends(x, row3(vel, m), body)
+        for s in range(box_min.shape[0]):
+            lo, hi = row3(box_min, s), row3(box_max, s)
+            near = box_point(x, lo, hi)[3] <= body.bound
+            if near and cone_touches_box(tip, base, body.radius, lo, hi):
                 cause[m] = GROUND if s == 0 else OBSTACLE
+                break
+        if cause[m] > 0:
+            continue
+        for s in range(sph_r.shape[0]):
+            c = row3(sph_c, s)
+            near = ball_point(x, c, sph_r[s])[3] <= body.bound
+            if near and cone_touches_ball(tip, base, body.radius, c, sph_r[s]):
+                cause[m] = OBSTACLE
                 break
 
 
@@ -64,8 +85,8 @@ def pair_contacts(now, vel, testing, body, both, first, second, cause):
         gap2 += (now[b, 2] - now[a, 2]) ** 2
         if gap2 > reach2:
             continue
-        tip_a, base_a = cone_ends(_row(now, a), _row(vel, a), body)
-        tip_b, base_b = cone_ends(_row(now, b), _row(vel, b), body)
+        tip_a, base_a = cone_ends(row3(now, a), row3(vel, a), body)
+        tip_b, base_b = cone_ends(row3(now, b), row3(vel, b), body)
         if cones_touch(tip_a, base_a, tip_b, base_b, body.radius):
             cause[a] = VEHICLE
             if both:
@@ -83,16 +104,3 @@ def touching_rows(pos, vel, body, solids, first, second):
     later = np.zeros(rows, np.int64)
     pair_contacts(pos, vel, testing, body, False, second, first, later)  # marks the higher
     return (cause > 0) | (later > 0)
-
-
-@njit(inline="always")
-def _row(a, m):
-    return (a[m, 0], a[m, 1], a[m, 2])
-
-
-@njit(cache=True)
-def _nearest(x, solids):
-    best = np.inf
-    for s in range(solid_count(solids)):
-        best = min(best, point_to_solid(x[0], x[1], x[2], solids, s)[3])
-    return best

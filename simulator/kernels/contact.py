@@ -215,16 +215,13 @@ def cones_touch(tip_a, base_a, tip_b, base_b, radius):
     return distance(CONE, tip_a, base_a, radius, CONE, tip_b, base_b, radius, TOUCH) <= TOUCH
 
 
-@njit(cache=True)
-def cone_touches_solid(tip, base, radius, solids, s):
-    """Whether the cone touches solid s (box s, or sphere s − B: a point with a margin)."""
-    boxes = solids.box_min.shape[0]
-    if s < boxes:
-        lo, hi = solids.box_min[s], solids.box_max[s]
-        lo3, hi3 = (lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2])
-        return distance(CONE, tip, base, radius, BOX, lo3, hi3, 0.0, TOUCH) <= TOUCH
-    c = solids.sphere_center[s - boxes]
-    margin = solids.sphere_radius[s - boxes]
-    c3 = (c[0], c[1], c[2])
-    gap = distance(CONE, tip, base, radius, POINT, c3, c3, 0.0, margin + TOUCH)
-    return gap <= margin + TOUCH
+@njit(inline="always")
+def cone_touches_box(tip, base, radius, lo, hi):
+    return distance(CONE, tip, base, radius, BOX, lo, hi, 0.0, TOUCH) <= TOUCH
+
+
+@njit(inline="always")
+def cone_touches_ball(tip, base, radius, centre, ball_radius):
+    """A ball is a point with a margin."""
+    gap = distance(CONE, tip, base, radius, POINT, centre, centre, 0.0, ball_radius + TOUCH)
+    return gap <= ball_radius + TOUCH

@@ -1,8 +1,9 @@
 """Compiled distances from points and segments to the map's solids (boxes, then spheres).
 
-Solid s < B is box s (box 0 is the ground), solid B + t is sphere t. The kernels index
-scalars and loop inside one call: numba passes every array argument as a reference-counted
-struct, so a helper called per vehicle with arrays would cost more than its arithmetic.
+Solid s < B is box s (box 0 is the ground), solid B + t is sphere t. Loops over rows read
+the solids' arrays themselves and hand points and corners to the helpers as 3-tuples:
+numba passes a tuple of floats in registers, but an array (or a NamedTuple holding arrays)
+as a reference-counted struct, which costs a per-row helper call more than its arithmetic.
 """
 
 from __future__ import annotations
@@ -13,59 +14,81 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
-def solid_count(solids):
-    return solids.box_min.shape[0] + solids.sphere_radius.shape[0]
+@njit(inline="always")
+def row3(a, m):
+    return (a[m, 0], a[m, 1], a[m, 2])
 
 
-@njit(cache=True)
-def point_to_solid(x, y, z, solids, s):
-    """Nearest point of solid s to (x, y, z) and its distance, as (qx, qy, qz, d)."""
-    boxes = solids.box_min.shape[0]
-    if s < boxes:
-        lo, hi = solids.box_min[s], solids.box_max[s]
-        qx, qy, qz = min(max(x, lo[0]), hi[0]), min(max(y, lo[1]), hi[1]), min(max(z, lo[2]), hi[2])
-    else:
-        c, r = solids.sphere_center[s - boxes], solids.sphere_radius[s - boxes]
-        ox, oy, oz = x - c[0], y - c[1], z - c[2]
-        size = math.sqrt(ox * ox + oy * oy + oz * oz)
-        if size <= r:
-            qx, qy, qz = x, y, z
-        else:
-            f = r / size
-            qx, qy, qz = c[0] + f * ox, c[1] + f * oy, c[2] + f * oz
-    return qx, qy, qz, math.sqrt((x - qx) ** 2 + (y - qy) ** 2 + (z - qz) ** 2)
+@njit(inline="always")
+def box_point(x, lo, hi):
+    """Nearest point of the box [lo, hi] to x, and its distance, as (qx, qy, qz, d)."""
+    qx = min(max(x[0], lo[0]), hi[0])
+    qy = min(max(x[1], lo[1]), hi[1])
+    qz = min(max(x[2], lo[2]), hi[2])
+    return qx, qy, qz, math.sqrt((x[0] - qx) ** 2 + (x[1] - qy) ** 2 + (x[2] - qz) ** 2)
+
+
+@njit(inline="always")
+def ball_point(x, c, r):
+    """Nearest point of the ball (c, r) to x, and its distance."""
+    ox, oy, oz = x[0] - c[0], x[1] - c[1], x[2] - c[2]
+    size = math.sqrt(ox * ox + oy * oy + oz * oz)
+    if size <= r:
+        return x[0], x[1], x[2], 0.0
+    f = r / size
+    qx, qy, qz = c[0] + f * ox, c[1] + f * oy, c[2] + f * oz
+    return qx, qy, qz, math.sqrt((x[0] - qx) ** 2 + (x[1] - qy) ** 2 + (x[2] - qz) ** 2)
 
 
 @njit(cache=True)
 def nearest_solid(points, solids, near, dist):
     """For each row of points: the nearest point of any solid and its distance (ties: the
     lower solid, the ground first)."""
+    box_min, box_max = solids.box_min, solids.box_max
+    sph_c, sph_r = solids.sphere_center, solids.sphere_radius
     for m in range(points.shape[0]):
+        x = row3(points, m)
         best = np.inf
-        for s in range(solid_count(solids)):
-            qx, qy, qz, d = point_to_solid(points[m, 0], points[m, 1], points[m, 2], solids, s)
-            if d < best:
-                best, near[m, 0], near[m, 1], near[m, 2] = d, qx, qy, qz
+        for s in range(box_min.shape[0]):
+            q = box_point(x, row3(box_min, s), row3(box_max, s))
+            if q[3] < best:
+                best, near[m, 0], near[m, 1], near[m, 2] = q[3], q[0], q[1], q[2]
+        for s in range(sph_r.shape[0]):
+            q = ball_point(x, row3(sph_c, s), sph_r[s])
+            if q[3] < best:
+                best, near[m, 0], near[m, 1], near[m, 2] = q[3], q[0], q[1], q[2]
         dist[m] = best
 
 
 @njit(cache=True)
+def static_distances(points, solids):
+    """Each point's distance to the nearest solid, (rows,)."""
+    near, dist = np.empty_like(points), np.empty(points.shape[0])
+    nearest_solid(points, solids, near, dist)
+    return dist
+
+
+@njit(cache=True)
 def swept_distance(p0, delta, solids):
-    """Least distance from the segment p0 → p0 + delta to any solid, and which solid."""
+    """Least distance from the segment p0 → p0 + delta (3-tuples) to any solid, and which
+    solid (box s, or sphere B + t)."""
     best, which = np.inf, -1
-    boxes = solids.box_min.shape[0]
-    for s in range(solid_count(solids)):
-        if s < boxes:
-            d = _segment_box(p0, delta, solids.box_min[s], solids.box_max[s])
-        else:
-            c, r = solids.sphere_center[s - boxes], solids.sphere_radius[s - boxes]
-            length2 = (delta**2).sum()
-            t = 0.0 if length2 == 0 else ((c - p0) * delta).sum() / length2
-            t = min(max(t, 0.0), 1.0)
-            d = max(math.sqrt(((p0 + t * delta - c) ** 2).sum()) - r, 0.0)
+    box_min, box_max = solids.box_min, solids.box_max
+    sph_c, sph_r = solids.sphere_center, solids.sphere_radius
+    boxes = box_min.shape[0]
+    for s in range(boxes):
+        d = _segment_box(p0, delta, row3(box_min, s), row3(box_max, s))
         if d < best:
             best, which = d, s
+    length2 = delta[0] ** 2 + delta[1] ** 2 + delta[2] ** 2
+    for s in range(sph_r.shape[0]):
+        c = row3(sph_c, s)
+        along = (c[0] - p0[0]) * delta[0] + (c[1] - p0[1]) * delta[1] + (c[2] - p0[2]) * delta[2]
+        t = 0.0 if length2 == 0 else min(max(along / length2, 0.0), 1.0)
+        x = (p0[0] + t * delta[0], p0[1] + t * delta[1], p0[2] + t * delta[2])
+        d = ball_point(x, c, sph_r[s])[3]
+        if d < best:
+            best, which = d, boxes + s
     return best, which
 
 
@@ -94,11 +117,3 @@ def _segment_box(p0, delta, lo, hi):
         t = min(max(-ab / bb if bb > 0 else start, start), end)
         best = min(best, ((alpha + beta * t) ** 2).sum())
     return math.sqrt(best)
-
-
-@njit(cache=True)
-def static_distances(points, solids):
-    """Each point's distance to the nearest solid, (rows,)."""
-    near, dist = np.empty_like(points), np.empty(points.shape[0])
-    nearest_solid(points, solids, near, dist)
-    return dist

@@ -22,21 +22,27 @@ _FAR = 2.0**40  # cell coordinates are clamped here: no float-to-int overflow, s
 def find_pairs(pos, alive, radius, grid):
     """(first, second) flat rows of the pairs within ``radius``, as the module says."""
     n_trials, n = alive.shape
+    if not grid:
+        count = 0
+        for k in range(n_trials):
+            count += _all_pairs(pos[k], alive[k], radius, k * n, None, None, 0)
+        first, second = np.empty(count, np.int64), np.empty(count, np.int64)
+        count = 0
+        for k in range(n_trials):
+            count = _all_pairs(pos[k], alive[k], radius, k * n, first, second, count)
+        return first, second
     first = np.empty(max(64, 8 * n * n_trials), np.int64)
     second = np.empty_like(first)
     count = 0
     for k in range(n_trials):
-        if grid:
-            first, second, count = _grid_pairs(
-                pos[k], alive[k], radius, k * n, first, second, count
-            )
-        else:
-            first, second, count = _all_pairs(pos[k], alive[k], radius, k * n, first, second, count)
+        first, second, count = _grid_pairs(pos[k], alive[k], radius, k * n, first, second, count)
     return first[:count], second[:count]
 
 
 @njit(cache=True)
 def _all_pairs(pos, alive, radius, offset, first, second, count):
+    """Append trial's pairs at ``count`` and return the new count (only count them when
+    ``first`` is None)."""
     r2 = radius * radius
     n = alive.shape[0]
     for i in range(n):
@@ -44,10 +50,10 @@ def _all_pairs(pos, alive, radius, offset, first, second, count):
             continue
         for j in range(i + 1, n):
             if alive[j] and _gap2(pos, i, j) <= r2:
-                first, second = _room(first, second, count)
-                first[count], second[count] = offset + i, offset + j
+                if first is not None:
+                    first[count], second[count] = offset + i, offset + j
                 count += 1
-    return first, second, count
+    return count
 
 
 @njit(cache=True)
@@ -79,8 +85,9 @@ def _grid_pairs(pos, alive, radius, offset, first, second, count):
                             found[m] = j
                             m += 1
         found[:m].sort()
+        if count + m > first.shape[0]:
+            first, second = _grown(first, second, count, count + m)
         for s in range(m):
-            first, second = _room(first, second, count)
             first[count], second[count] = offset + i, offset + found[s]
             count += 1
     return first, second, count
@@ -119,11 +126,9 @@ def _gap2(pos, i, j):
 
 
 @njit(cache=True)
-def _room(first, second, count):
-    """The buffers, doubled when full."""
-    if count < first.shape[0]:
-        return first, second
-    grown_first = np.empty(2 * first.shape[0], np.int64)
-    grown_second = np.empty_like(grown_first)
+def _grown(first, second, count, needed):
+    """The buffers with room for ``needed`` pairs, the first ``count`` kept."""
+    size = max(needed, 2 * first.shape[0])
+    grown_first, grown_second = np.empty(size, np.int64), np.empty(size, np.int64)
     grown_first[:count], grown_second[:count] = first[:count], second[:count]
     return grown_first, grown_second

@@ -26,8 +26,6 @@ SENSE_ROWS = (
     "getClosestObstacle",
     "getTargetPosition",
 )
-_SUBSET_ROWS = (3, 4, 6, 7)  # away (< r_crowded), closer (> r_isolated), avoid, center
-_SUBSET_SIGNS = (-1.0, 1.0, -1.0, 1.0)  # away and avoid point from the others
 
 
 @njit(cache=True)
@@ -55,14 +53,18 @@ def sense_all(state, scoring, sensing, solids, wants, first, second, out):
 @njit(cache=True)
 def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nearest):
     r2 = sensing.radius**2
-    bounds = (sensing.r_crowded**2, sensing.r_isolated**2, sensing.d_min**2, sensing.d_comfort**2)
+    crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
+    d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
+    heading = wants[5]
+    inside = np.empty(4, np.bool_)  # the four subsets: away, closer, avoid, center
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
         d2 = dx * dx + dy * dy + dz * dz
         if d2 > r2:
             continue
-        inside = (d2 < bounds[0], d2 > bounds[1], d2 < bounds[2], d2 > bounds[3])
+        inside[0], inside[1] = d2 < crowded, d2 > isolated
+        inside[2], inside[3] = d2 < d_min, d2 > d_comfort
         for side in range(2):
             me, other = (a, b) if side == 0 else (b, a)
             if d2 < best[me] or (d2 == best[me] and other < nearest[me]):
@@ -72,9 +74,8 @@ def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nea
             for c in range(3):
                 sums[me, 0, c] += pos[other, c]
                 sums[me, 1, c] += vel[other, c]
-            if wants[5]:
-                v = vel[other]
-                speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            if heading:
+                speed = math.sqrt(vel[other, 0] ** 2 + vel[other, 1] ** 2 + vel[other, 2] ** 2)
                 for c in range(3):
                     sums[me, 2, c] += vel[other, c] / speed
             for subset in range(4):
@@ -95,11 +96,13 @@ def _finish(pos, counts, sums, nearest, out):
             out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
             out[2, m, c] = pos[nearest[m], c] - pos[m, c]
             out[5, m, c] = sums[m, 2, c] / count
-        for s in range(4):
-            if counts[m, 1 + s] > 0:
+        for subset in range(4):
+            if counts[m, 1 + subset] > 0:
+                row = (3, 4, 6, 7)[subset]  # away, closer, avoid, center
+                sign = -1.0 if subset in (0, 2) else 1.0  # away and avoid point from the others
                 for c in range(3):
-                    mean = sums[m, 3 + s, c] / counts[m, 1 + s]
-                    out[_SUBSET_ROWS[s], m, c] = _SUBSET_SIGNS[s] * (mean - pos[m, c])
+                    mean = sums[m, 3 + subset, c] / counts[m, 1 + subset]
+                    out[row, m, c] = sign * (mean - pos[m, c])
 
 
 @njit(cache=True)

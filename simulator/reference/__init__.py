@@ -14,8 +14,15 @@ from simulator.reference.pairs import find_pairs
 from simulator.reference.sense import sense_all
 from simulator.reference.step import fly_step
 
+
+def bind(function, *example_args):
+    """As kernels.bind; plain functions need no binding."""
+    return function
+
+
 __all__ = [
     "SENSE_ROWS",
+    "bind",
     "find_pairs",
     "fly_step",
     "sense_all",

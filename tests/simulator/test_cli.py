@@ -20,6 +20,10 @@ KEYS = {
     "center_dist",
     "target_dist",
     "crash_penalty",
+    "crashes_ground",
+    "crashes_obstacle",
+    "crashes_vehicle",
+    "mean_crash_time",
 }
 
 
@@ -33,7 +37,7 @@ def test_summary_table_has_a_row_per_trial_and_the_mean():
     lines = result.stdout.splitlines()
     assert "handcoded" in lines[0] and "baseline" in lines[0]
     assert [line.split()[0] for line in lines[2:4]] == ["3", "4"]
-    assert lines[-1].startswith("mean fitness")
+    assert lines[-2].startswith("mean fitness") and lines[-1].startswith("g/o/v: crashes")
 
 
 def test_json_is_contract_2(tmp_path):

@@ -23,7 +23,7 @@ def sense(names, engine=kernels, pos=POS, vel=VEL, alive=ALIVE, config=DEFAULTS)
     inputs = build_inputs(config, make_map([TARGET]))
     state = swarm(pos, vel, alive)
     pairs = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, False)
-    senses = Senses(tuple(names), len(pos), engine)
+    senses = Senses(tuple(names), len(pos), engine, state, inputs, pairs)
     return senses.namespace(state, inputs, pairs, [np.random.default_rng(0)])
 
 

@@ -38,7 +38,7 @@ def test_compiled_geometry_equals_the_reference():
     rng = np.random.default_rng(3)
     p0 = rng.uniform([-5, -8, -5], [5, 4, 5], (500, 3))
     p1 = p0 + rng.normal(scale=2, size=(500, 3))
-    ours = [swept_distance(a, b - a, SOLIDS) for a, b in zip(p0, p1, strict=True)]
+    ours = [swept_distance(tuple(a), tuple(b - a), SOLIDS) for a, b in zip(p0, p1, strict=True)]
     ref_gap, ref_which = swept_solid(p0, p1, SOLIDS)
     np.testing.assert_allclose([g for g, _ in ours], ref_gap, atol=1e-12)
     far = ref_gap > 1e-9  # where two solids are both touched, either may be named
