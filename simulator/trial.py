@@ -70,12 +70,13 @@ class Flight:
         self.controller, self.inputs, self.state = controller, inputs, state
         self.rngs, self.tally, self.grid = rngs, tally, grid
         self.rows = state.alive.size
+        self.senses = Senses(controller.terminals, self.rows)
         self.static_dist = engine.static_distances(state.pos.reshape(-1, 3), inputs.solids)
-        pairs = engine.find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
-        self.find_pairs = engine.bind(
-            engine.find_pairs, state.pos, state.alive, inputs.pair_radius, grid
+        table = self.senses.table()
+        self.sense_step = engine.bind(
+            engine.sense_step, state, inputs, grid, self.senses.wants, table
         )
-        self.senses = Senses(controller.terminals, self.rows, engine, state, inputs, pairs)
+        pairs = engine.sense_step(state, inputs, grid, self.senses.wants, table)
         example = np.zeros((self.rows, 3))
         self.fly_step = engine.bind(
             engine.fly_step, state, example, inputs, *pairs, 0.0, self.static_dist, tally
@@ -84,7 +85,8 @@ class Flight:
     def advance(self, time: float) -> None:
         """One step ending at ``time``."""
         st, inputs = self.state, self.inputs
-        pairs = self.find_pairs(st.pos, st.alive, inputs.pair_radius, self.grid)
-        s = self.senses.namespace(st, inputs, pairs, self.rngs)
+        table = self.senses.table()
+        pairs = self.sense_step(st, inputs, self.grid, self.senses.wants, table)
+        s = self.senses.namespace(st, table, self.rngs)
         desired = np.ascontiguousarray(self.controller(s, self.rows), dtype=np.float64)
         self.fly_step(st, desired, inputs, *pairs, float(time), self.static_dist, self.tally)

@@ -19,7 +19,7 @@ from simulator.kernels.collide import touching_rows  # noqa: E402
 from simulator.kernels.geometry import static_distances  # noqa: E402
 from simulator.kernels.pairs import find_pairs  # noqa: E402
 from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
-from simulator.kernels.step import fly_step  # noqa: E402
+from simulator.kernels.step import fly_step, sense_step  # noqa: E402
 
 __all__ = [
     "SENSE_ROWS",
@@ -27,6 +27,7 @@ __all__ = [
     "find_pairs",
     "fly_step",
     "sense_all",
+    "sense_step",
     "static_distances",
     "touching_rows",
 ]

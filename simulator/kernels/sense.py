@@ -55,14 +55,15 @@ def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nea
     r2 = sensing.radius**2
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
-    heading = wants[5]
+    centre, velocity, heading = wants[1], wants[0], wants[5]
+    subsets = wants[3] or wants[4] or wants[6] or wants[7]
     inside = np.empty(4, np.bool_)  # the four subsets: away, closer, avoid, center
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
         d2 = dx * dx + dy * dy + dz * dz
         if d2 > r2:
-            continue
+            continue  # (a sum not asked for stays zero: its row is not read)
         inside[0], inside[1] = d2 < crowded, d2 > isolated
         inside[2], inside[3] = d2 < d_min, d2 > d_comfort
         for side in range(2):
@@ -71,13 +72,18 @@ def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nea
                 best[me] = d2
                 nearest[me] = other
             counts[me, 0] += 1
-            for c in range(3):
-                sums[me, 0, c] += pos[other, c]
-                sums[me, 1, c] += vel[other, c]
+            if centre:
+                for c in range(3):
+                    sums[me, 0, c] += pos[other, c]
+            if velocity:
+                for c in range(3):
+                    sums[me, 1, c] += vel[other, c]
             if heading:
                 speed = math.sqrt(vel[other, 0] ** 2 + vel[other, 1] ** 2 + vel[other, 2] ** 2)
                 for c in range(3):
                     sums[me, 2, c] += vel[other, c] / speed
+            if not subsets:
+                continue
             for subset in range(4):
                 if inside[subset]:
                     counts[me, 1 + subset] += 1

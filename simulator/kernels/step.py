@@ -14,7 +14,19 @@ from numba import njit
 
 from simulator.kernels.collide import pair_contacts, static_contacts
 from simulator.kernels.dynamics import constrain_all
+from simulator.kernels.pairs import find_pairs
+from simulator.kernels.sense import sense_all
 from simulator.kernels.tally import accumulate, reach_targets
+
+
+@njit(cache=True)
+def sense_step(state, inputs, grid, wants, table):
+    """The part of a step before the controller: the pair list at the step's start (for
+    this step's senses and contacts) and the senses asked for (``wants``) in ``table``."""
+    first, second = find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
+    if wants.any():
+        sense_all(state, inputs.scoring, inputs.sensing, inputs.solids, wants, first, second, table)
+    return first, second
 
 
 @njit(cache=True)

@@ -12,7 +12,7 @@ from simulator.reference.collide import touching_rows
 from simulator.reference.geometry import static_distances
 from simulator.reference.pairs import find_pairs
 from simulator.reference.sense import sense_all
-from simulator.reference.step import fly_step
+from simulator.reference.step import fly_step, sense_step
 
 
 def bind(function, *example_args):
@@ -26,6 +26,7 @@ __all__ = [
     "find_pairs",
     "fly_step",
     "sense_all",
+    "sense_step",
     "static_distances",
     "touching_rows",
 ]

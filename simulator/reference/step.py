@@ -7,7 +7,16 @@ import numpy as np
 
 from simulator.reference.collide import pair_contacts, static_contacts
 from simulator.reference.dynamics import constrain_all
+from simulator.reference.pairs import find_pairs
+from simulator.reference.sense import sense_all
 from simulator.reference.tally import accumulate, reach_targets
+
+
+def sense_step(state, inputs, grid, wants, table):
+    first, second = find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
+    if wants.any():
+        sense_all(state, inputs.scoring, inputs.sensing, inputs.solids, wants, first, second, table)
+    return first, second
 
 
 def fly_step(state, desired, inputs, first, second, time, static_dist, tally) -> None:

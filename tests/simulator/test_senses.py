@@ -22,9 +22,10 @@ DEFAULTS = SimConfig()
 def sense(names, engine=kernels, pos=POS, vel=VEL, alive=ALIVE, config=DEFAULTS):
     inputs = build_inputs(config, make_map([TARGET]))
     state = swarm(pos, vel, alive)
-    pairs = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, False)
-    senses = Senses(tuple(names), len(pos), engine, state, inputs, pairs)
-    return senses.namespace(state, inputs, pairs, [np.random.default_rng(0)])
+    senses = Senses(tuple(names), len(pos))
+    table = senses.table()
+    engine.sense_step(state, inputs, False, senses.wants, table)
+    return senses.namespace(state, table, [np.random.default_rng(0)])
 
 
 EXPECTED = {
