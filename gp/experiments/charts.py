@@ -16,8 +16,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
-from gp.compare import Comparison  # noqa: E402
-from gp.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
+from gp.experiments.compare import Comparison  # noqa: E402
+from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
 
 PNG_METADATA = {"Software": None}  # no version string: files compare equal across installs
 

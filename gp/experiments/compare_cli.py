@@ -10,11 +10,11 @@ from pathlib import Path
 
 import click
 
-from gp.compare import Comparison, run_chunks
-from gp.compare_setup import load_configurations, parse_inline, resolve_controllers
 from gp.errors import GPError
+from gp.experiments.compare import Comparison, run_chunks
+from gp.experiments.compare_setup import load_configurations, parse_inline, resolve_controllers
+from gp.experiments.report import write_atomic, write_report
 from gp.pool import ServerPool
-from gp.report import write_atomic, write_report
 
 
 @click.command("compare")

@@ -14,12 +14,12 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from gp.compare import Configuration, Controller
 from gp.errors import GPError
+from gp.experiments.compare import Configuration, Controller
 from gp.pool import program_path
 
-PRESETS = Path(__file__).parent / "presets"
-SHIPPED = {"thesis": PRESETS / "compare" / "thesis.toml"}  # not in presets/: not evolve presets
+PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
+SHIPPED = {"thesis": PRESETS / "thesis.toml"}
 DEFAULT_TRIALS = 100
 DEFAULT_SEED = 0  # seeds 0 .. 99: the simulator README's hand-coded table uses the same
 HANDCODED = "handcoded"

@@ -12,11 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from gp.compare import Comparison, Configuration, Controller, parse_chunk, run_chunks
-from gp.compare_setup import load_configurations, parse_inline, resolve_controllers
 from gp.errors import GPError
+from gp.experiments.compare import Comparison, Configuration, Controller, parse_chunk, run_chunks
+from gp.experiments.compare_setup import load_configurations, parse_inline, resolve_controllers
 from gp.pool import Answer
-from tests.gp.test_report import markdown_table, samples_from_trials_csv
+from tests.gp.experiments.test_report import markdown_table, samples_from_trials_csv
 
 HANDCODED = Controller("handcoded", "handcoded", "handcoded", max_speed=1.0)
 EVOLVED = Controller("evolved", "/x/evolved.py", "evolved.sexpr")

@@ -7,8 +7,8 @@ import statistics
 import numpy as np
 import pytest
 
-from gp.compare import Comparison, Configuration, Controller, Trial
-from gp.report import csv_text, num, write_report
+from gp.experiments.compare import Comparison, Configuration, Controller, Trial
+from gp.experiments.report import csv_text, num, write_report
 
 CONTROLLERS = (
     Controller("handcoded", "handcoded", "handcoded", max_speed=1.0),
@@ -198,9 +198,9 @@ def test_csv_keeps_full_precision_and_blanks_none():
 def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
     from pathlib import Path
 
-    from gp.compare_setup import load_configurations
+    from gp.experiments.compare_setup import load_configurations
 
-    example = Path(__file__).parents[2] / "examples" / "thesis-comparison"
+    example = Path(__file__).parents[3] / "examples" / "thesis-comparison"
     integers = {"trial", "seed", "targets_reached", "crashes"}
     texts = {"controller", "configuration"}
     trials = [

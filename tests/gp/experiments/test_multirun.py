@@ -11,7 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from gp.cli import main
-from gp.multirun import aggregate, evolve_args, plan_runs, run_seeds, share_workers
+from gp.experiments.multirun import aggregate, evolve_args, plan_runs, run_seeds, share_workers
 
 
 def test_run_r_has_the_seed_base_plus_r():

@@ -11,7 +11,7 @@ import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options
 from gp.errors import GPError
-from gp.multirun import multirun as run_many
+from gp.experiments.multirun import multirun as run_many
 from gp.params import to_toml
 
 

@@ -25,11 +25,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
-from gp import charts
 from gp.errors import GPError
+from gp.experiments import charts
+from gp.experiments.report import csv_text, num, write_atomic
+from gp.experiments.stats import describe
 from gp.pool import program_path
-from gp.report import csv_text, num, write_atomic
-from gp.stats import describe
 
 RUN_FIELDS = ("run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size")
 RUN_FIELDS += ("failures", "wall_seconds", "directory")

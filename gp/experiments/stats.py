@@ -19,7 +19,7 @@ from itertools import combinations
 import numpy as np
 from scipy import stats as scipy_stats
 
-from gp.compare import Comparison, Configuration, Trial
+from gp.experiments.compare import Comparison, Configuration, Trial
 
 # The per-trial measures a comparison reports, with the names used in reports.
 MEASURES: dict[str, str] = {

@@ -17,9 +17,9 @@ from collections.abc import Iterable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
-from gp import charts
-from gp.compare import TRIAL_FIELDS, Comparison, Trial
-from gp.stats import MEASURES, SUMMARY_FIELDS, TTEST_FIELDS, summary_rows, ttest_rows
+from gp.experiments import charts
+from gp.experiments.compare import TRIAL_FIELDS, Comparison, Trial
+from gp.experiments.stats import MEASURES, SUMMARY_FIELDS, TTEST_FIELDS, summary_rows, ttest_rows
 
 STATISTICS = ("mean", "median", "min", "max", "variance", "std")
 

@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from gp.cli import _default_out, main
+from gp.cli import main
+from gp.evolve_cli import _default_out
 
 TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5"]
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from gp.stats import describe, normalised_fitness, target_share, welch
+from gp.experiments.stats import describe, normalised_fitness, target_share, welch
 
 # Wikipedia's "Welch's t-test", example 1: published t = -2.46, df = 24.99, p = 0.021.
 A1 = [27.5, 21.0, 19.0, 23.6, 17.0, 17.9, 16.9, 20.1, 21.9, 22.6, 23.1, 19.6, 19.0, 21.7, 21.4]

@@ -1,0 +1,71 @@
+"""``gp evolve``: one GP run, new or resumed, on the command line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from gp.cli_options import evolve_options, given_options, params_from_options
+from gp.errors import GPError
+from gp.evolve import execute, new_run, reopen_run
+
+
+@click.command()
+@evolve_options
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    help="Run directory [default: runs/NAME-SEED, NAME the preset or parameter file].",
+)
+@click.option(
+    "--resume",
+    type=click.Path(exists=True, file_okay=False, path_type=Path),
+    help="Go on with the run in this directory, killed or not.",
+)
+@click.option("--force", is_flag=True, help="Replace an existing run directory.")
+@click.option("--quiet", is_flag=True, help="No progress on stderr.")
+def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **options) -> None:
+    """Evolve a controller: every individual is converted and simulated by the real programs.
+
+    \b
+    Example:  gp evolve --preset quick --out runs/quick
+    """
+    run_dir = None
+    try:
+        if resume is not None:
+            run_dir, params, state = _reopen(resume, out, options)
+        else:
+            params = params_from_options(options)
+            run_dir, state = new_run(out or _default_out(options, params.seed), params, force)
+        summary = execute(run_dir, params, state, show_progress=not quiet)
+    except GPError as exc:
+        raise click.ClickException(str(exc)) from None
+    except KeyboardInterrupt:
+        where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
+        raise click.ClickException(f"interrupted{where}") from None
+    click.echo(
+        f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
+        f"(depth {summary['best_depth']}, size {summary['best_size']}, "
+        f"seed {summary['best_seed']}) in {run_dir.path}"
+    )
+
+
+def _reopen(resume: Path, out: Path | None, options: dict):
+    if out is not None:
+        raise GPError("--resume takes the run directory itself; do not give --out too")
+    given = given_options(options)
+    changes = {name: options[name] for name in given if name in ("workers", "timeout", "pipeline")}
+    refused = [name for name in given if name not in changes]
+    if refused:
+        option = "--" + refused[0].removesuffix("_file").replace("_", "-")
+        raise GPError(
+            f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
+        )
+    return reopen_run(resume, changes)
+
+
+def _default_out(options: dict, seed: int) -> Path:
+    params_file = options.get("params_file")
+    name = options.get("preset") or (params_file.stem if params_file else "run")
+    return Path("runs") / f"{name}-{seed}"
