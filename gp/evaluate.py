@@ -23,6 +23,7 @@ import numpy as np
 
 from gp.params import Params
 from gp.pool import Answer, make_pool
+from gp.simulate_command import simulate_args
 from gp.tree import Tree, to_sexpr
 
 SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
@@ -99,7 +100,7 @@ class FileEvaluator:
         converted = self.convert.run([str(sexpr), "-o", str(controller)])
         if not converted.ok:
             return self._failed("convert", converted, start)
-        simulated = self.simulate.run(simulate_args(controller, self.params, job.seed, report))
+        simulated = self.simulate.run(evaluation_args(controller, self.params, job.seed, report))
         if not simulated.ok:
             return self._failed("simulate", simulated, start)
         return self._read(report, start, simulated.seconds)
@@ -127,13 +128,18 @@ class FileEvaluator:
         self.simulate.close()
 
 
-def simulate_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
+def evaluation_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
     """The ``simulate`` command line (without the program) of one evaluation."""
-    args = [str(controller), "--map", params.map, "--trials", str(params.trials)]
-    args += ["--seed", str(seed), "--vehicles", str(params.vehicles), "--time", f"{params.time:g}"]
-    if params.max_speed > 0:
-        args += ["--max-speed", f"{params.max_speed:g}"]
-    return args + (["--out", str(out)] if out is not None else [])
+    return simulate_args(
+        controller,
+        map_name=params.map,
+        seed=seed,
+        trials=params.trials,
+        vehicles=params.vehicles,
+        time=params.time,
+        max_speed=params.max_speed or None,
+        out=out,
+    )
 
 
 def _reported_seconds(data: dict) -> float:

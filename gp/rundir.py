@@ -22,7 +22,7 @@ from pathlib import Path
 
 from gp.checkpoint import write_atomically
 from gp.errors import GPError
-from gp.evaluate import simulate_args
+from gp.evaluate import evaluation_args
 from gp.params import Params, load_file, resolve, to_toml
 from gp.steady_state import Row, State
 from gp.tree import depth, size, to_sexpr
@@ -109,7 +109,7 @@ class RunDir:
             shutil.copyfile(controller, self.path / "best.py")
         summary = _summary(state, params)
         # the command line that flies the best again and gives best_fitness exactly
-        args = simulate_args(self.path / "best.py", params, best.seed, out=None)
+        args = evaluation_args(self.path / "best.py", params, best.seed, out=None)
         summary["reproduce"] = shlex.join(["simulate", *args])
         write_atomically(self.path / "summary.json", json.dumps(summary, indent=2) + "\n")
         from gp.plot import plot_fitness  # matplotlib is slow to import: only at the end

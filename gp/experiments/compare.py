@@ -17,6 +17,7 @@ from dataclasses import dataclass, fields
 from typing import Protocol, TextIO
 
 from gp.errors import GPError
+from gp.simulate_command import simulate_args
 
 CHUNK_TRIALS = 10  # trials per simulate request; fixed so that results ignore --workers
 
@@ -99,12 +100,16 @@ class Chunk:
 
     def args(self, seed: int) -> list[str]:
         cfg, ctl = self.configuration, self.controller
-        args = [ctl.path, "--map", cfg.map, "--vehicles", str(cfg.vehicles)]
-        args += ["--time", repr(cfg.time), "--seed", str(seed + self.first)]
-        args += ["--trials", str(self.count), "--json"]
-        if ctl.max_speed is not None:
-            args += ["--max-speed", repr(ctl.max_speed)]
-        return args
+        return simulate_args(
+            ctl.path,
+            map_name=cfg.map,
+            seed=seed + self.first,
+            trials=self.count,
+            vehicles=cfg.vehicles,
+            time=cfg.time,
+            max_speed=ctl.max_speed,
+            as_json=True,
+        )
 
 
 def parse_chunk(chunk: Chunk, seed: int, answer: Answer) -> list[Trial]:

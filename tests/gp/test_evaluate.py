@@ -5,7 +5,7 @@ import textwrap
 
 import pytest
 
-from gp.evaluate import FileEvaluator, Job, simulate_args
+from gp.evaluate import FileEvaluator, Job, evaluation_args
 from gp.params import Params
 
 # A stand-in for both programs: `convert IN -o OUT` copies the file; `simulate CONTROLLER ...
@@ -94,9 +94,11 @@ def test_a_stale_report_from_before_a_resume_is_not_read(tmp_path, programs):
     assert not result.ok
 
 
-def test_the_simulate_command_line():
+def test_the_simulate_command_line_of_an_evaluation():
     params = Params(map="map2", trials=3, vehicles=40, time=80.0)
-    args = simulate_args("ind.py", params, 99, "ind.json")
+    args = evaluation_args("ind.py", params, 99, "ind.json")
     assert args == ["ind.py", "--map", "map2", "--trials", "3", "--seed", "99",
-                    "--vehicles", "40", "--time", "80", "--out", "ind.json"]  # fmt: skip
-    assert "--max-speed" in simulate_args("ind.py", params.replace(max_speed=1.0), 99, None)
+                    "--vehicles", "40", "--time", "80.0", "--out", "ind.json"]  # fmt: skip
+    assert "--max-speed" not in args  # 0: the simulator's default
+    with_speed = evaluation_args("ind.py", params.replace(max_speed=1.0), 99, None)
+    assert with_speed[-2:] == ["--max-speed", "1.0"]

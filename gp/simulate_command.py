@@ -1,0 +1,47 @@
+"""The ``simulate`` command line, built in one place for every caller in gp.
+
+``gp evolve`` flies each individual with it, a run's ``summary.json`` records it as the
+``reproduce`` command, ``gp compare`` flies its chunks of trials with it and asks simulate
+to describe a map without flying. Floats are written with ``repr``, which reads back as the
+very same float (``f"{x:g}"`` keeps six digits: a time of 160.0000001 would fly as 160).
+
+>>> simulate_args("ind.py", map_name="map2", seed=99, trials=3, vehicles=40, time=80.0)
+['ind.py', '--map', 'map2', '--trials', '3', '--seed', '99', '--vehicles', '40', '--time', '80.0']
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def exact(value: float) -> str:
+    """``value`` as text that reads back as exactly the same float."""
+    return repr(float(value))
+
+
+def simulate_args(
+    controller: str | Path,
+    *,
+    map_name: str,
+    seed: int,
+    trials: int,
+    vehicles: int,
+    time: float,
+    max_speed: float | None = None,
+    out: str | Path | None = None,
+    as_json: bool = False,
+) -> list[str]:
+    """``simulate``'s arguments (without the program): ``max_speed`` None keeps its default,
+    ``out`` writes the JSON object to a file, ``as_json`` prints it."""
+    args = [str(controller), "--map", map_name, "--trials", str(trials), "--seed", str(seed)]
+    args += ["--vehicles", str(vehicles), "--time", exact(time)]
+    if max_speed is not None:
+        args += ["--max-speed", exact(max_speed)]
+    if out is not None:
+        args += ["--out", str(out)]
+    return args + (["--json"] if as_json else [])
+
+
+def describe_args(map_name: str) -> list[str]:
+    """The arguments that make simulate print the map's JSON object without flying."""
+    return ["--describe", "--map", map_name]
