@@ -12,7 +12,8 @@ import click
 
 from gp.errors import GPError
 from gp.experiments.compare import Comparison, run_chunks
-from gp.experiments.compare_setup import load_configurations, parse_inline, resolve_controllers
+from gp.experiments.configurations import load_configurations, parse_inline
+from gp.experiments.controllers import resolve_controllers
 from gp.experiments.report import write_atomic, write_report
 from gp.pool import ServerPool
 

@@ -2,9 +2,7 @@
 
 import csv
 import json
-import math
 import re
-import shutil
 import statistics
 import subprocess
 import sys
@@ -14,7 +12,6 @@ import pytest
 
 from gp.errors import GPError
 from gp.experiments.compare import Comparison, Configuration, Controller, parse_chunk, run_chunks
-from gp.experiments.compare_setup import load_configurations, parse_inline, resolve_controllers
 from gp.pool import Answer
 from tests.gp.experiments.test_report import markdown_table, samples_from_trials_csv
 
@@ -95,125 +92,6 @@ def test_a_failed_chunk_is_an_error_naming_the_cell(answer, message):
     chunk = Comparison((EVOLVED,), (BASELINE,), trials=1, seed=3).plan()[0]
     with pytest.raises(GPError, match=f"evolved on baseline-20.*{message}"):
         parse_chunk(chunk, 3, answer)
-
-
-def test_the_thesis_configurations_use_each_maps_default_time():
-    setup = load_configurations("thesis")
-    shown = [(c.name, c.map, c.vehicles, c.time, c.targets) for c in setup.configurations]
-    assert shown == [
-        ("baseline-20", "baseline", 20, 160.0, 4),
-        ("map2-20", "map2", 20, 160.0, 4),
-        ("map3-20", "map3", 20, 260.0, 6),
-        ("baseline-40", "baseline", 40, 160.0, 4),
-        ("baseline-60", "baseline", 60, 160.0, 4),
-    ]
-    assert (setup.trials, setup.max_speed) == (100, {"handcoded": 1.0})
-    # L from the map's geometry (SPEC §4): baseline and map3 agree with the thesis.
-    lengths = [c.path_length for c in setup.configurations[:3]]
-    assert lengths == pytest.approx([115.58, polyline(MAP2), 167.18], abs=0.005)
-
-
-MAP2 = [(-15, 30, -15), (15, 0, 15), (-15, 5, 15), (-15, 0, -15), (15, 15, -15)]  # SPEC §4
-
-
-def polyline(points):
-    return sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))
-
-
-@pytest.mark.parametrize(
-    ("specs", "names"),
-    [
-        (("baseline",), [("baseline-20", 20, 160.0)]),
-        (("map3:40",), [("map3-40", 40, 260.0)]),
-        (("map2:60:80", "baseline:5"), [("map2-60-80", 60, 80.0), ("baseline-5", 5, 160.0)]),
-    ],
-)
-def test_inline_configurations(specs, names):
-    setup = parse_inline(specs)
-    assert [(c.name, c.vehicles, c.time) for c in setup.configurations] == names
-
-
-@pytest.mark.parametrize(
-    ("specs", "message"),
-    [
-        (("baseline:x",), "expected MAP"),
-        (("baseline:20:30:40",), "expected MAP"),
-        (("nowhere",), "nowhere"),
-        (("baseline:0",), "vehicles"),
-        (("baseline", "baseline:20"), "names must differ"),
-    ],
-)
-def test_bad_inline_configurations_are_refused(specs, message):
-    with pytest.raises(GPError, match=message):
-        parse_inline(specs)
-
-
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("trials = 10\n", "configuration"),
-        ("[[configuration]]\nmap = 'baseline'\nspeed = 2\n", "unknown field 'speed'"),
-        ("[[configuration]]\nvehicles = 20\n", "field 'map'"),
-        ("trials = 1\n[[configuration]]\nmap = 'baseline'\n", "trials >= 2"),
-        ("[max_speed]\nhandcoded = -1\n[[configuration]]\nmap = 'baseline'\n", "max_speed"),
-        ("[[configuration]]\nmap = 'baseline'\ntime = 0\n", "field 'time'"),
-        ("not = [toml", "not valid TOML"),
-    ],
-)
-def test_bad_configurations_files_are_refused(tmp_path, text, message):
-    path = tmp_path / "configs.toml"
-    path.write_text(text)
-    with pytest.raises(GPError, match=message):
-        load_configurations(str(path))
-
-
-def test_a_map_file_is_found_beside_its_configurations_file(tmp_path):
-    shutil.copy(Path("simulator/maps/map3.toml"), tmp_path / "mine.toml")
-    (tmp_path / "c.toml").write_text("[[configuration]]\nmap = 'mine.toml'\ntime = 50\n")
-    (config,) = load_configurations(str(tmp_path / "c.toml")).configurations
-    assert (config.name, config.time, config.targets) == ("mine-20", 50.0, 6)
-
-
-def test_controllers_resolve_from_every_kind_of_source(tmp_path):
-    run = tmp_path / "run7"
-    run.mkdir()
-    (run / "best.sexpr").write_text("(vAdd getTargetPosition unitVector)\n")
-    (tmp_path / "walk.sexpr").write_text("getTargetPosition\n")
-    (tmp_path / "mod.py").write_text("SEXPR = 'x'\n")
-    done = tmp_path / "run8"  # a finished run: its best.py is taken over its best.sexpr
-    done.mkdir()
-    (done / "best.py").write_text("SEXPR = 'best'\n")
-    (done / "best.sexpr").write_text("unitVector\n")
-    specs = ("handcoded", str(run), str(tmp_path / "walk.sexpr"), str(tmp_path / "mod.py"))
-    work = tmp_path / "work"
-    controllers = resolve_controllers((*specs, str(done)), (), work, {"handcoded": 1.0})
-    assert [c.label for c in controllers] == ["handcoded", "run7", "walk", "mod", "run8"]
-    assert [c.max_speed for c in controllers] == [1.0, None, None, None, None]
-    assert controllers[0].path == "handcoded"
-    assert "vAdd" in Path(controllers[1].path).read_text()  # converted by the real convert
-    assert Path(controllers[3].path).read_text() == "SEXPR = 'x'\n"  # copied as is
-    assert Path(controllers[4].path) == work / "run8.py"
-    assert Path(controllers[4].path).read_text() == "SEXPR = 'best'\n"
-
-
-@pytest.mark.parametrize(
-    ("files", "specs", "labels", "message"),
-    [
-        ({}, ("missing.sexpr",), (), "missing.sexpr: no such file"),
-        ({"bad.sexpr": "(vAdd unitVector"}, ("bad.sexpr",), (), "bad.sexpr: convert failed"),
-        ({"run/x": ""}, ("run",), (), "needs best.py or best.sexpr"),
-        ({"a/b.py": "", "c/b.py": ""}, ("a/b.py", "c/b.py"), (), "labels must differ"),
-        ({"b.py": ""}, ("b.py",), ("x", "y"), "2 labels for 1"),
-        ({"b.py": ""}, ("b.py",), ("a/b",), "plain name"),
-    ],
-)
-def test_bad_controllers_are_refused(tmp_path, monkeypatch, files, specs, labels, message):
-    for name, text in files.items():
-        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / name).write_text(text)
-    monkeypatch.chdir(tmp_path)
-    with pytest.raises(GPError, match=message):
-        resolve_controllers(specs, labels, tmp_path / "work", {})
 
 
 def run_cli(args):

@@ -198,7 +198,7 @@ def test_csv_keeps_full_precision_and_blanks_none():
 def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
     from pathlib import Path
 
-    from gp.experiments.compare_setup import load_configurations
+    from gp.experiments.configurations import load_configurations
 
     example = Path(__file__).parents[3] / "examples" / "thesis-comparison"
     integers = {"trial", "seed", "targets_reached", "crashes"}

@@ -1,0 +1,183 @@
+"""The configurations ``gp compare`` flies: from a configurations file or ``--config`` options.
+
+A configuration is a map, a swarm size and a simulation time. What normalisation needs of
+the map (its default time, its number of targets |G| and its path length L) comes from
+simulate itself (``simulate --describe --map MAP``), so gp never reads a map file.
+
+In a configurations file a ``map`` is a shipped map's name (a plain word: ``baseline``) or
+the path of a map file, relative to the configurations file's folder.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from gp.errors import GPError
+from gp.experiments.compare import Configuration
+from gp.pool import program_path
+from gp.simulate_command import describe_args
+
+PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
+SHIPPED = {"thesis": PRESETS / "thesis.toml"}
+DEFAULT_TRIALS = 100
+DEFAULT_SEED = 0  # seeds 0 .. 99: the simulator README's hand-coded table uses the same
+DEFAULT_VEHICLES = 20
+_FILE_KEYS = ("configuration", "max_speed", "seed", "trials")
+_CONFIG_KEYS = ("map", "name", "time", "vehicles")
+
+
+@dataclass(frozen=True)
+class Setup:
+    """Configurations with the defaults a configurations file gives."""
+
+    configurations: tuple[Configuration, ...]
+    trials: int = DEFAULT_TRIALS
+    seed: int = DEFAULT_SEED
+    max_speed: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class MapFacts:
+    """What simulate says of a map: its default time, |G| and L."""
+
+    time: float
+    targets: int
+    path_length: float
+
+
+def load_configurations(name_or_path: str) -> Setup:
+    """A shipped configurations file by name (``thesis``) or one by path."""
+    path = SHIPPED.get(name_or_path, Path(name_or_path))
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        known = ", ".join(SHIPPED)
+        raise GPError(
+            f"configurations {name_or_path!r}: expected {known} or a TOML file; {exc.strerror}"
+        ) from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise GPError(f"configurations file {path}: not valid TOML: {exc}") from None
+    return _setup(data, path)
+
+
+def _setup(data: dict, path: Path) -> Setup:
+    where = f"configurations file {path}"
+    _no_unknown(data, _FILE_KEYS, where)
+    tables = data.get("configuration")
+    if not isinstance(tables, list) or not tables:
+        raise GPError(f"{where}: expected one or more [[configuration]] tables")
+    facts: dict[str, MapFacts] = {}
+    configurations = [
+        _configuration(t, f"{where}: configuration {i + 1}", path.parent, facts)
+        for i, t in enumerate(tables)
+    ]
+    speeds = data.get("max_speed", {})
+    if not isinstance(speeds, dict) or not all(_positive(v) for v in speeds.values()):
+        raise GPError(f"{where}: [max_speed]: expected LABEL = speed > 0, got {speeds!r}")
+    trials, seed = data.get("trials", DEFAULT_TRIALS), data.get("seed", DEFAULT_SEED)
+    if not (_integer(trials) and trials >= 2 and _integer(seed) and seed >= 0):
+        raise GPError(f"{where}: expected trials >= 2 and seed >= 0, got {trials!r} and {seed!r}")
+    return Setup(_unique(configurations), trials, seed, {k: float(v) for k, v in speeds.items()})
+
+
+def _configuration(table: object, where: str, base: Path, facts: dict) -> Configuration:
+    if not isinstance(table, dict):
+        raise GPError(f"{where}: expected a table, got {table!r}")
+    _no_unknown(table, _CONFIG_KEYS, where)
+    map_name = table.get("map")
+    if not isinstance(map_name, str) or not map_name:
+        raise GPError(f"{where}: field 'map': expected a map name or path, got {map_name!r}")
+    if not is_map_name(map_name) and not Path(map_name).is_absolute():
+        map_name = str(base / map_name)  # a map file beside the configurations file
+    vehicles = table.get("vehicles", DEFAULT_VEHICLES)
+    return configuration(map_name, vehicles, table.get("time"), table.get("name"), where, facts)
+
+
+def is_map_name(text: str) -> bool:
+    """A plain word (``baseline``, ``map3``) names a shipped map; anything else is a path."""
+    return "/" not in text and "." not in text
+
+
+def configuration(
+    map_name: str,
+    vehicles: object,
+    time: object,
+    name: object,
+    where: str,
+    facts: dict[str, MapFacts] | None = None,
+) -> Configuration:
+    """A configuration, completed from simulate's description of its map (``facts`` caches
+    the descriptions by map)."""
+    if not (_integer(vehicles) and vehicles >= 1):
+        raise GPError(f"{where}: field 'vehicles': expected an integer >= 1, got {vehicles!r}")
+    if time is not None and not _positive(time):
+        raise GPError(f"{where}: field 'time': expected a number > 0, got {time!r}")
+    name = name if name is not None else f"{Path(map_name).stem}-{vehicles}"
+    if not isinstance(name, str) or not name:
+        raise GPError(f"{where}: field 'name': expected a non-empty string, got {name!r}")
+    facts = {} if facts is None else facts
+    if map_name not in facts:
+        facts[map_name] = describe_map(map_name, where)
+    known = facts[map_name]
+    seconds = float(time) if time is not None else known.time
+    return Configuration(name, map_name, vehicles, seconds, known.targets, known.path_length)
+
+
+def parse_inline(specs: tuple[str, ...]) -> Setup:
+    """Configurations from ``--config MAP[:VEHICLES[:TIME]]`` options."""
+    configurations, facts = [], {}
+    for spec in specs:
+        parts = spec.split(":")
+        try:
+            vehicles = int(parts[1]) if len(parts) > 1 else DEFAULT_VEHICLES
+            time = float(parts[2]) if len(parts) > 2 else None
+        except ValueError:
+            parts = []
+        if not parts or len(parts) > 3 or not parts[0]:
+            raise GPError(f"--config: expected MAP[:VEHICLES[:TIME]], got {spec!r}")
+        name = spec.replace(":", "-") if len(parts) > 1 else f"{Path(parts[0]).stem}-20"
+        where = f"--config {spec}"
+        configurations.append(configuration(parts[0], vehicles, time, name, where, facts))
+    return Setup(_unique(configurations))
+
+
+def describe_map(map_name: str, where: str) -> MapFacts:
+    """The map's time, |G| and L as ``simulate --describe`` gives them; GPError with
+    simulate's own message if it refuses the map."""
+    command = [program_path("simulate"), *describe_args(map_name)]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        message = done.stderr.strip().removeprefix("Error: ") or f"exit {done.returncode}"
+        raise GPError(f"{where}: {message}")
+    try:
+        described = json.loads(done.stdout)["map"]
+        return MapFacts(
+            float(described["time"]), len(described["targets"]), float(described["path_length"])
+        )
+    except (ValueError, KeyError, TypeError) as exc:
+        raise GPError(f"{where}: simulate --describe gave unexpected JSON: {exc!r}") from None
+
+
+def _no_unknown(table: dict, known: tuple[str, ...], where: str) -> None:
+    unknown = sorted(set(table) - set(known))
+    if unknown:
+        raise GPError(f"{where}: unknown field {unknown[0]!r}; expected {', '.join(known)}")
+
+
+def _unique(configurations: list[Configuration]) -> tuple[Configuration, ...]:
+    names = [c.name for c in configurations]
+    if len(set(names)) < len(names):
+        raise GPError(f"configuration names must differ, got {', '.join(names)}")
+    return tuple(configurations)
+
+
+def _integer(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _positive(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and value > 0

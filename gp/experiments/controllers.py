@@ -1,0 +1,75 @@
+"""The controllers ``gp compare`` flies, each resolved to what simulate is given.
+
+A controller is named by an s-expression file (converted by the real ``convert`` program),
+a controller module (``.py``), a run directory (its ``best.py``, else ``best.sexpr``) or
+``handcoded`` (the simulator's SPEC §7 controller). Every module flown is kept in the
+output's ``controllers/`` directory as ``LABEL.py``, so a report holds what it judged.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+from gp.errors import GPError
+from gp.experiments.compare import Controller
+from gp.pool import program_path
+
+HANDCODED = "handcoded"
+
+
+def resolve_controllers(
+    specs: tuple[str, ...], labels: tuple[str, ...], workdir: Path, speeds: dict[str, float]
+) -> tuple[Controller, ...]:
+    """Each named controller as a module simulate can fly, labelled, with its max speed."""
+    if len(labels) > len(specs):
+        raise GPError(f"--label: {len(labels)} labels for {len(specs)} controllers")
+    names = [*labels, *(_default_label(s) for s in specs[len(labels) :])]
+    for label in names:
+        if not label or "/" in label or label.startswith("."):
+            raise GPError(f"controller label {label!r}: expected a plain name")
+    if len(set(names)) < len(names):
+        raise GPError(f"controller labels must differ, got {', '.join(names)}; give --label")
+    workdir.mkdir(parents=True, exist_ok=True)
+    return tuple(
+        Controller(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label))
+        for spec, label in zip(specs, names, strict=True)
+    )
+
+
+def _default_label(spec: str) -> str:
+    path = Path(spec)
+    return path.name if path.is_dir() else path.stem
+
+
+def _module(spec: str, module: Path) -> str:
+    """What simulate flies: ``handcoded``, or ``spec`` copied or converted to ``module``."""
+    path = Path(spec)
+    if spec == HANDCODED and not path.exists():
+        return HANDCODED
+    if path.is_dir():
+        path = next((p for p in (path / "best.py", path / "best.sexpr") if p.is_file()), None)
+        if path is None:
+            raise GPError(
+                f"controller {spec}: a run directory needs best.py or best.sexpr; neither is there"
+            )
+    if not path.is_file():
+        raise GPError(
+            f"controller {spec}: no such file or directory; expected an s-expression file, "
+            f"a controller module (.py), a run directory or {HANDCODED!r}"
+        )
+    if path.suffix == ".py":
+        shutil.copyfile(path, module)
+    else:
+        _convert(path, module)
+    return str(module)
+
+
+def _convert(source: Path, module: Path) -> None:
+    done = subprocess.run(
+        [program_path("convert"), str(source), "-o", str(module)], capture_output=True, text=True
+    )
+    if done.returncode != 0:
+        message = done.stderr.strip().removeprefix("Error: ")
+        raise GPError(f"controller {source}: convert failed: {message}")

@@ -1,0 +1,154 @@
+"""Configurations from files and options, completed by simulate's description of each map."""
+
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+from gp.errors import GPError
+from gp.experiments import configurations
+from gp.experiments.configurations import is_map_name, load_configurations, parse_inline
+
+
+def test_the_thesis_configurations_use_each_maps_default_time():
+    setup = load_configurations("thesis")
+    shown = [(c.name, c.map, c.vehicles, c.time, c.targets) for c in setup.configurations]
+    assert shown == [
+        ("baseline-20", "baseline", 20, 160.0, 4),
+        ("map2-20", "map2", 20, 160.0, 4),
+        ("map3-20", "map3", 20, 260.0, 6),
+        ("baseline-40", "baseline", 40, 160.0, 4),
+        ("baseline-60", "baseline", 60, 160.0, 4),
+    ]
+    assert (setup.trials, setup.max_speed) == (100, {"handcoded": 1.0})
+    # L from the map's geometry (SPEC §4): baseline and map3 agree with the thesis.
+    lengths = [c.path_length for c in setup.configurations[:3]]
+    assert lengths == pytest.approx([115.58, polyline(MAP2), 167.18], abs=0.005)
+
+
+MAP2 = [(-15, 30, -15), (15, 0, 15), (-15, 5, 15), (-15, 0, -15), (15, 15, -15)]  # SPEC §4
+
+
+def polyline(points):
+    return sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))
+
+
+@pytest.mark.parametrize(
+    ("specs", "names"),
+    [
+        (("baseline",), [("baseline-20", 20, 160.0)]),
+        (("map3:40",), [("map3-40", 40, 260.0)]),
+        (("map2:60:80", "baseline:5"), [("map2-60-80", 60, 80.0), ("baseline-5", 5, 160.0)]),
+    ],
+)
+def test_inline_configurations(specs, names):
+    setup = parse_inline(specs)
+    assert [(c.name, c.vehicles, c.time) for c in setup.configurations] == names
+
+
+@pytest.mark.parametrize(
+    ("specs", "message"),
+    [
+        (("baseline:x",), "expected MAP"),
+        (("baseline:20:30:40",), "expected MAP"),
+        (("nowhere",), "nowhere"),
+        (("baseline:0",), "vehicles"),
+        (("baseline", "baseline:20"), "names must differ"),
+    ],
+)
+def test_bad_inline_configurations_are_refused(specs, message):
+    with pytest.raises(GPError, match=message):
+        parse_inline(specs)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("trials = 10\n", "configuration"),
+        ("[[configuration]]\nmap = 'baseline'\nspeed = 2\n", "unknown field 'speed'"),
+        ("[[configuration]]\nvehicles = 20\n", "field 'map'"),
+        ("trials = 1\n[[configuration]]\nmap = 'baseline'\n", "trials >= 2"),
+        ("[max_speed]\nhandcoded = -1\n[[configuration]]\nmap = 'baseline'\n", "max_speed"),
+        ("[[configuration]]\nmap = 'baseline'\ntime = 0\n", "field 'time'"),
+        ("not = [toml", "not valid TOML"),
+    ],
+)
+def test_bad_configurations_files_are_refused(tmp_path, text, message):
+    path = tmp_path / "configs.toml"
+    path.write_text(text)
+    with pytest.raises(GPError, match=message):
+        load_configurations(str(path))
+
+
+def test_a_map_file_is_found_beside_its_configurations_file(tmp_path):
+    shutil.copy(Path("simulator/maps/map3.toml"), tmp_path / "mine.toml")
+    (tmp_path / "c.toml").write_text("[[configuration]]\nmap = 'mine.toml'\ntime = 50\n")
+    (config,) = load_configurations(str(tmp_path / "c.toml")).configurations
+    assert (config.name, config.time, config.targets) == ("mine-20", 50.0, 6)
+
+
+@pytest.mark.parametrize(
+    ("text", "is_name"),
+    [("baseline", True), ("map3", True), ("mine.toml", False), ("maps/mine", False),
+     ("/abs/m.toml", False), ("./baseline", False)],
+)  # fmt: skip
+def test_a_plain_word_is_a_map_name_and_anything_else_a_path(text, is_name):
+    assert is_map_name(text) is is_name
+
+
+def test_a_plain_word_beside_the_configurations_file_is_still_the_shipped_map(tmp_path):
+    shutil.copy(Path("simulator/maps/map3.toml"), tmp_path / "baseline")  # not a map name
+    (tmp_path / "c.toml").write_text("[[configuration]]\nmap = 'baseline'\n")
+    (config,) = load_configurations(str(tmp_path / "c.toml")).configurations
+    assert (config.map, config.targets, config.time) == ("baseline", 4, 160.0)
+
+
+@pytest.mark.parametrize(
+    ("map_text", "message"),
+    [
+        ("time = 5\n", r"configuration 1: map file .*bad.toml: field 'start': expected a list"),
+        ("not = [toml", r"configuration 1: map file .*bad.toml: not valid TOML"),
+    ],
+)
+def test_a_map_simulate_refuses_is_an_error_with_simulates_message(tmp_path, map_text, message):
+    (tmp_path / "bad.toml").write_text(map_text)
+    (tmp_path / "c.toml").write_text("[[configuration]]\nmap = 'bad.toml'\n")
+    with pytest.raises(GPError, match=message) as caught:
+        load_configurations(str(tmp_path / "c.toml"))
+    assert "Error:" not in str(caught.value)
+
+
+def test_an_unknown_map_name_lists_the_shipped_ones():
+    with pytest.raises(GPError, match="--config nowhere: map 'nowhere': expected one of baseline"):
+        parse_inline(("nowhere",))
+
+
+@pytest.mark.parametrize(
+    ("output", "message"),
+    [("not json", "unexpected JSON"), ('{"map": {"time": 5}}', "unexpected JSON.*targets")],
+)
+def test_a_describe_answer_that_is_not_contract_2_is_an_error(
+    tmp_path, monkeypatch, output, message
+):
+    fake = tmp_path / "simulate"
+    fake.write_text(f"#!{sys.executable}\nprint({output!r})\n")
+    fake.chmod(0o755)
+    monkeypatch.setattr(configurations, "program_path", lambda program: str(fake))
+    with pytest.raises(GPError, match=f"--config baseline: simulate --describe.*{message}"):
+        parse_inline(("baseline",))
+
+
+def test_each_map_is_described_once(monkeypatch):
+    described = []
+    real = configurations.describe_map
+
+    def counting(map_name, where):
+        described.append(map_name)
+        return real(map_name, where)
+
+    monkeypatch.setattr(configurations, "describe_map", counting)
+    setup = load_configurations("thesis")
+    assert len(setup.configurations) == 5
+    assert described == ["baseline", "map2", "map3"]

@@ -1,0 +1,50 @@
+"""Controllers resolved from every kind of source, and refused with a reason."""
+
+from pathlib import Path
+
+import pytest
+
+from gp.errors import GPError
+from gp.experiments.controllers import resolve_controllers
+
+
+def test_controllers_resolve_from_every_kind_of_source(tmp_path):
+    run = tmp_path / "run7"
+    run.mkdir()
+    (run / "best.sexpr").write_text("(vAdd getTargetPosition unitVector)\n")
+    (tmp_path / "walk.sexpr").write_text("getTargetPosition\n")
+    (tmp_path / "mod.py").write_text("SEXPR = 'x'\n")
+    done = tmp_path / "run8"  # a finished run: its best.py is taken over its best.sexpr
+    done.mkdir()
+    (done / "best.py").write_text("SEXPR = 'best'\n")
+    (done / "best.sexpr").write_text("unitVector\n")
+    specs = ("handcoded", str(run), str(tmp_path / "walk.sexpr"), str(tmp_path / "mod.py"))
+    work = tmp_path / "work"
+    controllers = resolve_controllers((*specs, str(done)), (), work, {"handcoded": 1.0})
+    assert [c.label for c in controllers] == ["handcoded", "run7", "walk", "mod", "run8"]
+    assert [c.max_speed for c in controllers] == [1.0, None, None, None, None]
+    assert controllers[0].path == "handcoded"
+    assert "vAdd" in Path(controllers[1].path).read_text()  # converted by the real convert
+    assert Path(controllers[3].path).read_text() == "SEXPR = 'x'\n"  # copied as is
+    assert Path(controllers[4].path) == work / "run8.py"
+    assert Path(controllers[4].path).read_text() == "SEXPR = 'best'\n"
+
+
+@pytest.mark.parametrize(
+    ("files", "specs", "labels", "message"),
+    [
+        ({}, ("missing.sexpr",), (), "missing.sexpr: no such file"),
+        ({"bad.sexpr": "(vAdd unitVector"}, ("bad.sexpr",), (), "bad.sexpr: convert failed"),
+        ({"run/x": ""}, ("run",), (), "needs best.py or best.sexpr"),
+        ({"a/b.py": "", "c/b.py": ""}, ("a/b.py", "c/b.py"), (), "labels must differ"),
+        ({"b.py": ""}, ("b.py",), ("x", "y"), "2 labels for 1"),
+        ({"b.py": ""}, ("b.py",), ("a/b",), "plain name"),
+    ],
+)
+def test_bad_controllers_are_refused(tmp_path, monkeypatch, files, specs, labels, message):
+    for name, text in files.items():
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text(text)
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(GPError, match=message):
+        resolve_controllers(specs, labels, tmp_path / "work", {})
