@@ -13,9 +13,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from converter import convert_text
 from gp.init import initial_population
 from gp.operators import Breeding, breed, replacement
+from gp.pool import ServerPool
 from gp.tree import to_sexpr
 from primitives import TERMINALS, primitive_set
 from tests.gp.test_resume import best_of, rows_without_timing
@@ -104,14 +104,25 @@ def engine_trees(seed):
     return trees
 
 
+@pytest.fixture(scope="module")
+def convert():
+    """The real convert program (a server): gp reaches the converter only through it."""
+    with ServerPool("convert", workers=1, timeout=60) as pool:
+        yield pool
+
+
 @settings(max_examples=15, deadline=None)
 @given(st.integers(0, 2**32))
-def test_every_tree_the_engine_makes_converts_and_evaluates(seed):
+def test_every_tree_the_engine_makes_converts_and_evaluates(convert, tmp_path_factory, seed):
     sensors = np.random.default_rng(seed)
     s = types.SimpleNamespace(**{name: sensors.normal(size=(5, 3)) for name in TERMINALS})
+    source = tmp_path_factory.mktemp("trees") / "tree.sexpr"
     for tree in engine_trees(seed):
+        source.write_text(to_sexpr(tree) + "\n")
+        answer = convert.run([str(source)])
+        assert answer.ok, answer.stderr
         module = types.ModuleType("controller")
-        exec(convert_text(to_sexpr(tree)), module.__dict__)  # noqa: S102 - our own converter's output
+        exec(answer.stdout, module.__dict__)  # noqa: S102 - our own converter's output
         assert to_sexpr(tree) == module.SEXPR
         with np.errstate(all="ignore"):
             velocities = module.control(s)
