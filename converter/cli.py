@@ -9,6 +9,7 @@ import click
 
 from converter.errors import ConvertError
 from converter.module import convert_text
+from primitives.atomic_write import write_atomically
 from primitives.serve import serve as serve_lines
 
 
@@ -63,6 +64,6 @@ def _write(module: str, output: Path | None) -> None:
         click.echo(module, nl=False)
         return
     try:
-        output.write_text(module, encoding="utf-8")
+        write_atomically(output, module)  # simulate never flies half a module
     except OSError as exc:
-        raise click.ClickException(f"cannot write {output}: {exc}") from None
+        raise click.ClickException(f"cannot write {output}: {exc.strerror}") from None

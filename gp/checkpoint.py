@@ -9,34 +9,19 @@ stored as s-expressions.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 from gp.errors import GPError
 from gp.evaluate import Job
 from gp.steady_state import Member, State
 from gp.tree import parse, to_sexpr
+from primitives.atomic_write import write_atomically
 
 VERSION = 1
 
 
 def save(path: Path, state: State) -> None:
     write_atomically(path, json.dumps(_to_dict(state)))
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` to a temporary file beside ``path``, fsync it, then rename it over."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
 
 
 def load(path: Path) -> State:

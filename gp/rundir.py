@@ -20,12 +20,12 @@ import shutil
 from dataclasses import astuple
 from pathlib import Path
 
-from gp.checkpoint import write_atomically
 from gp.errors import GPError
 from gp.evaluate import evaluation_args
 from gp.params import Params, load_file, resolve, to_toml
 from gp.steady_state import Row, State
 from gp.tree import depth, size, to_sexpr
+from primitives.atomic_write import write_atomically
 
 COLUMNS = (
     "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",

@@ -14,8 +14,9 @@ from gp.errors import GPError
 from gp.experiments.compare import Comparison, run_chunks
 from gp.experiments.configurations import load_configurations, parse_inline
 from gp.experiments.controllers import resolve_controllers
-from gp.experiments.report import write_atomic, write_report
+from gp.experiments.report import write_report
 from gp.pool import ServerPool
+from primitives.atomic_write import write_atomically
 
 
 @click.command("compare")
@@ -101,7 +102,7 @@ def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, wor
     write_report(out, comparison, results)
     seconds = time.monotonic() - start
     timing = {"trials": len(results), "workers": workers, "wall_seconds": round(seconds, 3)}
-    write_atomic(out / "timing.json", json.dumps(timing, indent=2) + "\n")
+    write_atomically(out / "timing.json", json.dumps(timing, indent=2) + "\n")
     click.echo(f"{len(results)} trials in {seconds:.1f} s; report in {out / 'report.md'}", err=True)
 
 

@@ -27,9 +27,10 @@ from typing import TextIO
 
 from gp.errors import GPError
 from gp.experiments import charts
-from gp.experiments.report import csv_text, num, write_atomic
+from gp.experiments.report import csv_text, num
 from gp.experiments.stats import describe
 from gp.pool import program_path
+from primitives.atomic_write import write_atomically
 
 RUN_FIELDS = ("run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size")
 RUN_FIELDS += ("failures", "wall_seconds", "directory")
@@ -136,11 +137,11 @@ def aggregate(multidir: Path, runs: list[Run]) -> dict:
     best = min(rows, key=lambda row: (row["best_fitness"], row["run"]))
     spread = describe([row["best_fitness"] for row in rows])
     result = {"runs": len(rows), "best_of_run_fitness": vars(spread), "best_run": best}
-    write_atomic(multidir / "runs.csv", csv_text(RUN_FIELDS, rows))
-    write_atomic(multidir / "aggregate.json", json.dumps(result, indent=2) + "\n")
-    write_atomic(multidir / "report.md", _markdown(result, rows))
+    write_atomically(multidir / "runs.csv", csv_text(RUN_FIELDS, rows))
+    write_atomically(multidir / "aggregate.json", json.dumps(result, indent=2) + "\n")
+    write_atomically(multidir / "report.md", _markdown(result, rows))
     curves = {run.index: best_so_far(run) for run in runs}
-    write_atomic(multidir / "progress.png", charts.runs_chart(curves))
+    write_atomically(multidir / "progress.png", charts.runs_chart(curves))
     _copy_best(next(run for run in runs if run.index == best["run"]), multidir)
     return result
 
@@ -190,9 +191,9 @@ def multirun(
     """Set up (or go on with) ``multidir``, run every run, and aggregate the finished ones."""
     multidir.mkdir(parents=True, exist_ok=True)
     params_file = multidir / "params.toml"
-    write_atomic(params_file, params_toml)
+    write_atomically(params_file, params_toml)
     plan = {"runs": runs, "base_seed": base_seed, "seeds": "run r has seed base_seed + r"}
-    write_atomic(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
+    write_atomically(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
     all_runs = plan_runs(multidir, base_seed, runs)
     failures = run_all(all_runs, params_file, workers, progress)
     finished = [run for run in all_runs if run.finished]

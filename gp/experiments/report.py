@@ -11,8 +11,6 @@ from __future__ import annotations
 import csv
 import io
 import math
-import os
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict
 from pathlib import Path
@@ -20,20 +18,9 @@ from pathlib import Path
 from gp.experiments import charts
 from gp.experiments.compare import TRIAL_FIELDS, Comparison, Trial
 from gp.experiments.stats import MEASURES, SUMMARY_FIELDS, TTEST_FIELDS, summary_rows, ttest_rows
+from primitives.atomic_write import write_atomically
 
 STATISTICS = ("mean", "median", "min", "max", "variance", "std")
-
-
-def write_atomic(path: Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same directory."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "wb") as out:
-            out.write(data.encode() if isinstance(data, str) else data)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def csv_text(fieldnames: Sequence[str], rows: Iterable[dict]) -> str:
@@ -58,12 +45,12 @@ def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None
     """Every table, the report and the charts of ``trials`` into the directory ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     summary, tests = summary_rows(comparison, trials), ttest_rows(comparison, trials)
-    write_atomic(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
-    write_atomic(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
-    write_atomic(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
-    write_atomic(out / "report.md", markdown(comparison, summary, tests))
+    write_atomically(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
+    write_atomically(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
+    write_atomically(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
+    write_atomically(out / "report.md", markdown(comparison, summary, tests))
     for measure, png in charts.bar_charts(comparison, summary).items():
-        write_atomic(out / f"{measure}.png", png)
+        write_atomically(out / f"{measure}.png", png)
 
 
 def num(value: float | None, digits: int = 2) -> str:

@@ -81,7 +81,16 @@ def test_a_failed_conversion_leaves_the_output_file_alone(tmp_path):
     [
         (["missing.sexpr"], 1, "Error: cannot read missing.sexpr: No such file or directory"),
         ([], 2, "Missing argument 'INPUT'"),
-        (["-", "-o", "/nonexistent-dir/c.py"], 1, "Error: cannot write /nonexistent-dir/c.py"),
+        (
+            ["-", "-o", "/nonexistent-dir/c.py"],
+            1,
+            "Error: cannot write /nonexistent-dir/c.py: No such file or directory\n",
+        ),
+        (
+            ["-", "-o", "/dev/full"],
+            1,
+            "Error: cannot write /dev/full: expected a regular file or no file, found a character",
+        ),
     ],
 )
 def test_unusable_paths_are_reported_without_a_traceback(args, exit_code, message):
