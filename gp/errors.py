@@ -1,4 +1,11 @@
-"""The one exception base of the GP engine."""
+"""The one exception base of the GP engine, and how the ``gp`` commands report errors."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+
+import click
 
 
 class GPError(Exception):
@@ -7,3 +14,16 @@ class GPError(Exception):
     The message says what was expected and what came. The CLI prints it as ``Error: ...``.
     A failed evaluation is not a GPError: it gets the worst fitness and the run goes on.
     """
+
+
+@contextlib.contextmanager
+def reported_on_the_command_line() -> Iterator[None]:
+    """A GPError, or a file the user named that cannot be written or read, ends the command
+    with ``Error: ...`` and exit 1, never a traceback."""
+    try:
+        yield
+    except GPError as exc:
+        raise click.ClickException(str(exc)) from None
+    except OSError as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        raise click.ClickException(f"{where}{exc.strerror or exc}") from None

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options
-from gp.errors import GPError
+from gp.errors import GPError, reported_on_the_command_line
 from gp.evolve import execute, new_run, reopen_run
 
 
@@ -33,14 +33,13 @@ def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **op
     """
     run_dir = None
     try:
-        if resume is not None:
-            run_dir, params, state = _reopen(resume, out, options)
-        else:
-            params = params_from_options(options)
-            run_dir, state = new_run(out or _default_out(options, params.seed), params, force)
-        summary = execute(run_dir, params, state, show_progress=not quiet)
-    except GPError as exc:
-        raise click.ClickException(str(exc)) from None
+        with reported_on_the_command_line():
+            if resume is not None:
+                run_dir, params, state = _reopen(resume, out, options)
+            else:
+                params = params_from_options(options)
+                run_dir, state = new_run(out or _default_out(options, params.seed), params, force)
+            summary = execute(run_dir, params, state, show_progress=not quiet)
     except KeyboardInterrupt:
         where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
         raise click.ClickException(f"interrupted{where}") from None

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import click
 
-from gp.errors import GPError
+from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
 from gp.experiments.configurations import load_configurations, parse_inline
 from gp.experiments.controllers import resolve_controllers
@@ -75,12 +75,10 @@ def compare(controllers, labels, configs, inline, trials, seed, max_speeds, work
     every configuration starts from seed SEED + k for every controller, so the same seed
     gives the same report. Controller modules are Python code and are run as such.
     """
-    try:
+    with reported_on_the_command_line():
         _compare(
             controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out
         )
-    except GPError as exc:
-        raise click.ClickException(str(exc)) from None
 
 
 def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):

@@ -10,7 +10,7 @@ from pathlib import Path
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options
-from gp.errors import GPError
+from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.multirun import multirun as run_many
 from gp.params import to_toml
 
@@ -39,13 +39,11 @@ def multirun(runs: int | None, out: Path | None, resume: Path | None, quiet: boo
     \b
     Example:  gp multirun --runs 4 --preset quick --out runs/quick-x4
     """
-    try:
+    with reported_on_the_command_line():
         multidir, params_toml, seed, count = _setup(runs, out, resume, options)
         workers = options.get("workers") or os.cpu_count() or 1
         progress = None if quiet else sys.stderr
         result = run_many(multidir, params_toml, seed, count, workers, progress)
-    except GPError as exc:
-        raise click.ClickException(str(exc)) from None
     spread = result["best_of_run_fitness"]
     click.echo(
         f"{result['runs']} runs: best-of-run fitness mean {spread['mean']:.6g}, "
