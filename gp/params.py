@@ -11,13 +11,13 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
 from gp.errors import GPError
 from gp.operators import Breeding
+from primitives.config_files import load_toml, reject_unknown
 
 PRESETS = Path(__file__).parent / "presets"
 
@@ -121,13 +121,8 @@ def _check(params: Params) -> None:
 def resolve(base: Params, changes: dict[str, Any], source: str = "options") -> Params:
     """``base`` with ``changes`` applied; unknown keys and wrong types are GPErrors."""
     types = {f.name: f.type for f in fields(Params)}
-    checked = {}
-    for key, value in changes.items():
-        if key not in types:
-            raise GPError(
-                f"{source}: unknown parameter {key!r}; expected one of: {', '.join(types)}"
-            )
-        checked[key] = _coerce(key, value, types[key], source)
+    reject_unknown(changes, types, source, GPError, noun="parameter")
+    checked = {key: _coerce(key, value, types[key], source) for key, value in changes.items()}
     return dataclasses.replace(base, **checked)
 
 
@@ -142,13 +137,8 @@ def _coerce(key: str, value: Any, type_name: str, source: str) -> Any:
 
 
 def load_file(path: Path) -> dict[str, Any]:
-    try:
-        with open(path, "rb") as handle:
-            return tomllib.load(handle)
-    except OSError as exc:
-        raise GPError(f"cannot read parameter file {path}: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise GPError(f"parameter file {path} is not valid TOML: {exc}") from None
+    """A parameter file's keys and values (flat TOML); checked by :func:`resolve`."""
+    return load_toml(path, "parameter file", GPError)
 
 
 def preset_names() -> list[str]:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import subprocess
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +19,7 @@ from gp.errors import GPError
 from gp.experiments.compare import Configuration
 from gp.pool import program_path
 from gp.simulate_command import describe_args
+from primitives.config_files import field_error, load_toml, reject_unknown
 
 PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
 SHIPPED = {"thesis": PRESETS / "thesis.toml"}
@@ -52,21 +52,17 @@ class MapFacts:
 def load_configurations(name_or_path: str) -> Setup:
     """A shipped configurations file by name (``thesis``) or one by path."""
     path = SHIPPED.get(name_or_path, Path(name_or_path))
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        known = ", ".join(SHIPPED)
+    if not path.is_file():
         raise GPError(
-            f"configurations {name_or_path!r}: expected {known} or a TOML file; {exc.strerror}"
-        ) from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise GPError(f"configurations file {path}: not valid TOML: {exc}") from None
-    return _setup(data, path)
+            f"configurations {name_or_path!r}: expected {', '.join(SHIPPED)} or the path of "
+            "a TOML file; there is no such file"
+        )
+    return _setup(load_toml(path, "configurations file", GPError), path)
 
 
 def _setup(data: dict, path: Path) -> Setup:
     where = f"configurations file {path}"
-    _no_unknown(data, _FILE_KEYS, where)
+    reject_unknown(data, _FILE_KEYS, where, GPError)
     tables = data.get("configuration")
     if not isinstance(tables, list) or not tables:
         raise GPError(f"{where}: expected one or more [[configuration]] tables")
@@ -87,10 +83,10 @@ def _setup(data: dict, path: Path) -> Setup:
 def _configuration(table: object, where: str, base: Path, facts: dict) -> Configuration:
     if not isinstance(table, dict):
         raise GPError(f"{where}: expected a table, got {table!r}")
-    _no_unknown(table, _CONFIG_KEYS, where)
+    reject_unknown(table, _CONFIG_KEYS, where, GPError)
     map_name = table.get("map")
     if not isinstance(map_name, str) or not map_name:
-        raise GPError(f"{where}: field 'map': expected a map name or path, got {map_name!r}")
+        raise field_error(where, "map", "a map name or path", map_name, GPError)
     if not is_map_name(map_name) and not Path(map_name).is_absolute():
         map_name = str(base / map_name)  # a map file beside the configurations file
     vehicles = table.get("vehicles", DEFAULT_VEHICLES)
@@ -113,12 +109,12 @@ def configuration(
     """A configuration, completed from simulate's description of its map (``facts`` caches
     the descriptions by map)."""
     if not (_integer(vehicles) and vehicles >= 1):
-        raise GPError(f"{where}: field 'vehicles': expected an integer >= 1, got {vehicles!r}")
+        raise field_error(where, "vehicles", "an integer >= 1", vehicles, GPError)
     if time is not None and not _positive(time):
-        raise GPError(f"{where}: field 'time': expected a number > 0, got {time!r}")
+        raise field_error(where, "time", "a number > 0", time, GPError)
     name = name if name is not None else f"{Path(map_name).stem}-{vehicles}"
     if not isinstance(name, str) or not name:
-        raise GPError(f"{where}: field 'name': expected a non-empty string, got {name!r}")
+        raise field_error(where, "name", "a non-empty string", name, GPError)
     facts = {} if facts is None else facts
     if map_name not in facts:
         facts[map_name] = describe_map(map_name, where)
@@ -160,12 +156,6 @@ def describe_map(map_name: str, where: str) -> MapFacts:
         )
     except (ValueError, KeyError, TypeError) as exc:
         raise GPError(f"{where}: simulate --describe gave unexpected JSON: {exc!r}") from None
-
-
-def _no_unknown(table: dict, known: tuple[str, ...], where: str) -> None:
-    unknown = sorted(set(table) - set(known))
-    if unknown:
-        raise GPError(f"{where}: unknown field {unknown[0]!r}; expected {', '.join(known)}")
 
 
 def _unique(configurations: list[Configuration]) -> tuple[Configuration, ...]:

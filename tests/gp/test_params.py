@@ -80,7 +80,10 @@ def test_an_int_is_accepted_for_a_float():
 
 @pytest.mark.parametrize(
     ("bad", "message"),
-    [("missing.toml", "cannot read parameter file"), ("bad.toml", "is not valid TOML")],
+    [
+        ("missing.toml", "cannot read parameter file .*missing.toml"),
+        ("bad.toml", "parameter file .*bad.toml: not valid TOML"),
+    ],
 )
 def test_bad_parameter_files(tmp_path, bad, message):
     (tmp_path / "bad.toml").write_text("population = = 3\n")

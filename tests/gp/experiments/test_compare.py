@@ -131,7 +131,7 @@ def test_cli_refuses_bad_input_with_exit_1_and_a_message(
 def test_cli_refuses_a_missing_configurations_file(tmp_path):
     result = run_cli(["handcoded", "--configs", str(tmp_path / "nope.toml")])
     assert result.exit_code == 1
-    assert "Error: configurations " in result.output and "No such file" in result.output
+    assert "Error: configurations " in result.output and "no such file" in result.output
 
 
 def gp_compare(out, *extra):
