@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+from primitives.workers import worker_count
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = "examples/thesis-comparison"  # paths relative to ROOT, where gp compare runs
@@ -26,7 +27,7 @@ DEFAULT = ["handcoded", f"{EXAMPLE}/test5.sexpr", f"{EXAMPLE}/test6.sexpr"]
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("controllers", nargs="*", default=DEFAULT)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--workers", type=int, default=worker_count())
     parser.add_argument("--trials", type=int, default=100)
     parser.add_argument("--out", type=Path, default=Path("runs/bench-compare"))
     args = parser.parse_args()

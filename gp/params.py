@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -18,6 +17,7 @@ from typing import Any
 from gp.errors import GPError
 from gp.operators import Breeding
 from primitives.config_files import load_toml, reject_unknown
+from primitives.workers import worker_count
 
 PRESETS = Path(__file__).parent / "presets"
 
@@ -71,7 +71,7 @@ class Params:
 
     @property
     def worker_count(self) -> int:
-        return self.workers or os.cpu_count() or 1
+        return worker_count(self.workers)
 
     def replace(self, **changes: Any) -> Params:
         return resolve(self, changes)

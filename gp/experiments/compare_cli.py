@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -17,6 +16,7 @@ from gp.experiments.controllers import resolve_controllers
 from gp.experiments.report import write_report
 from gp.pool import ServerPool
 from primitives.atomic_write import write_atomically
+from primitives.workers import worker_count
 
 
 @click.command("compare")
@@ -93,7 +93,7 @@ def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, wor
         trials=trials or setup.trials,
         seed=setup.seed if seed is None else seed,
     )
-    workers = workers or os.cpu_count() or 1
+    workers = worker_count(workers)
     start = time.monotonic()
     with ServerPool("simulate", workers, timeout) as pool:
         results = run_chunks(comparison.plan(), comparison.seed, pool.run, workers, sys.stderr)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -13,6 +12,7 @@ from gp.cli_options import evolve_options, given_options, params_from_options
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.multirun import multirun as run_many
 from gp.params import to_toml
+from primitives.workers import worker_count
 
 
 @click.command("multirun")
@@ -41,7 +41,7 @@ def multirun(runs: int | None, out: Path | None, resume: Path | None, quiet: boo
     """
     with reported_on_the_command_line():
         multidir, params_toml, seed, count = _setup(runs, out, resume, options)
-        workers = options.get("workers") or os.cpu_count() or 1
+        workers = worker_count(options.get("workers"))
         progress = None if quiet else sys.stderr
         result = run_many(multidir, params_toml, seed, count, workers, progress)
     spread = result["best_of_run_fitness"]
