@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import random
+import sys
 import time
 from pathlib import Path
 
@@ -12,9 +13,9 @@ from gp import checkpoint
 from gp.errors import GPError
 from gp.evaluate import Evaluator, FileEvaluator, Result
 from gp.params import Params
-from gp.progress import Progress
 from gp.rundir import RunDir
 from gp.steady_state import Row, State, run, start
+from primitives.progress import Progress
 
 CHECKPOINT_SECONDS = 1.0  # a kill loses at most about this much work (and never correctness)
 SPEED_ONLY = ("workers", "timeout", "pipeline")  # what --resume may change
@@ -75,7 +76,8 @@ class _Recorder:
         self.run_dir = run_dir
         self.earlier = state.elapsed
         self.started = self.last_save = time.monotonic()
-        self.progress = Progress(params.evaluations, state.inserted) if show else None
+        total, done = params.evaluations, state.inserted
+        self.progress = Progress(total, "evaluations", sys.stderr, done) if show else None
         self.warned = False  # the first failure is shown on stderr, all go to failures.log
 
     def elapsed(self) -> float:
@@ -87,7 +89,8 @@ class _Recorder:
             self.run_dir.log_failure(row, result.failure)
             self._warn_once(row, result.failure)
         if self.progress:
-            self.progress.update(state.inserted, row.best_so_far, row.population_mean)
+            detail = f"best {row.best_so_far:.6g}  mean {row.population_mean:.6g}"
+            self.progress.update(state.inserted, detail)
         if time.monotonic() - self.last_save >= CHECKPOINT_SECONDS:
             state.elapsed = self.elapsed()
             checkpoint.save(self.run_dir.checkpoint, state)

@@ -10,7 +10,6 @@ gives the same trials and the same report.
 from __future__ import annotations
 
 import json
-import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
@@ -18,6 +17,7 @@ from typing import Protocol, TextIO
 
 from gp.errors import GPError
 from gp.simulate_command import simulate_args
+from primitives.progress import Progress
 
 CHUNK_TRIALS = 10  # trials per simulate request; fixed so that results ignore --workers
 
@@ -155,24 +155,16 @@ def run_chunks(
 ) -> list[Trial]:
     """Run every chunk through ``simulate`` on ``workers`` threads; trials in plan order."""
     trials: list[Trial] = []
-    start = time.monotonic()
+    shown = Progress(len(chunks), "chunks", progress, prefix="compare: ") if progress else None
     executor = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
         answers = executor.map(lambda chunk: simulate(chunk.args(seed)), chunks)
         for done, (chunk, answer) in enumerate(zip(chunks, answers, strict=True), 1):
             trials += parse_chunk(chunk, seed, answer)
-            _report(progress, done, len(chunks), time.monotonic() - start)
+            if shown:
+                shown.update(done)
     finally:
         executor.shutdown(wait=True, cancel_futures=True)  # a failure drops queued chunks
+        if shown:
+            shown.close()
     return trials
-
-
-def _report(progress: TextIO | None, done: int, total: int, elapsed: float) -> None:
-    """A redrawn line on a terminal; otherwise a line at every tenth, so logs stay short."""
-    tty = progress is not None and progress.isatty()
-    if progress is None or not (tty or done * 10 // total > (done - 1) * 10 // total):
-        return
-    left = elapsed / done * (total - done)
-    line = f"compare: {done}/{total} chunks, {elapsed:.0f} s, ~{left:.0f} s left"
-    progress.write(("\r" + line + ("\n" if done == total else "")) if tty else line + "\n")
-    progress.flush()

@@ -19,7 +19,7 @@ import csv
 import json
 import shutil
 import subprocess
-import time
+import tomllib
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,8 +29,10 @@ from gp.errors import GPError
 from gp.experiments import charts
 from gp.experiments.report import csv_text, num
 from gp.experiments.stats import describe
+from gp.params import Params
 from gp.pool import program_path
 from primitives.atomic_write import write_atomically
+from primitives.progress import Progress
 
 RUN_FIELDS = ("run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size")
 RUN_FIELDS += ("failures", "wall_seconds", "directory")
@@ -78,21 +80,33 @@ def evolve_args(run: Run, params_file: Path, workers: int) -> list[str]:
 
 
 def run_all(
-    runs: list[Run], params_file: Path, workers: int, progress: TextIO | None = None
+    runs: list[Run],
+    params_file: Path,
+    workers: int,
+    progress: TextIO | None = None,
+    evaluations: int = 0,
 ) -> list[str]:
-    """Run every unfinished run through ``gp evolve``; the failures' messages."""
+    """Run every unfinished run through ``gp evolve``; the failures' messages. Progress
+    counts the ``evaluations`` of every run."""
     todo = [run for run in runs if not run.finished]
     at_once, per_run = share_workers(workers, len(todo))
     logs = params_file.parent / "logs"
     logs.mkdir(exist_ok=True)
-    start = time.monotonic()
+    shown = None
+    if progress is not None:
+        total, done = len(runs) * evaluations, _evaluations_done(runs)
+        shown = Progress(total, "evaluations", progress, done, prefix="multirun: ")
     with ThreadPoolExecutor(max_workers=at_once) as executor:
         futures = {executor.submit(_evolve, r, params_file, per_run, logs): r for r in todo}
         pending, failures = set(futures), []
         while pending:
             done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_COMPLETED)
             failures += [f.result() for f in done if f.result()]
-            _report(progress, runs, time.monotonic() - start)
+            if shown:
+                finished = sum(run.finished for run in runs)
+                shown.update(_evaluations_done(runs), f"{finished}/{len(runs)} runs finished")
+    if shown:
+        shown.close()
     return failures
 
 
@@ -105,16 +119,9 @@ def _evolve(run: Run, params_file: Path, workers: int, logs: Path) -> str:
     return ""
 
 
-def _report(progress: TextIO | None, runs: list[Run], elapsed: float) -> None:
-    if progress is None:
-        return
-    finished = sum(run.finished for run in runs)
-    evaluations = sum(_rows(run.path / "evolution.csv") for run in runs)
-    progress.write(
-        f"multirun: {finished}/{len(runs)} runs finished, {evaluations} evaluations, "
-        f"{elapsed:.0f} s\n"
-    )
-    progress.flush()
+def _evaluations_done(runs: list[Run]) -> int:
+    """Rows written to the runs' evolution.csv files so far."""
+    return sum(_rows(run.path / "evolution.csv") for run in runs)
 
 
 def _rows(path: Path) -> int:
@@ -195,7 +202,8 @@ def multirun(
     plan = {"runs": runs, "base_seed": base_seed, "seeds": "run r has seed base_seed + r"}
     write_atomically(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
     all_runs = plan_runs(multidir, base_seed, runs)
-    failures = run_all(all_runs, params_file, workers, progress)
+    evaluations = tomllib.loads(params_toml).get("evaluations", Params().evaluations)
+    failures = run_all(all_runs, params_file, workers, progress, evaluations)
     finished = [run for run in all_runs if run.finished]
     if not finished:
         raise GPError("no run finished: " + "; ".join(failures))

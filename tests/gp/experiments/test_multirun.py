@@ -125,7 +125,11 @@ def gp_multirun(*args):
 
 
 def test_a_small_multirun_through_the_real_programs(tmp_path):
-    gp_multirun("--runs", "2", *TINY, "--seed", "11", "--workers", "2", "--out", str(tmp_path))
+    done = gp_multirun(
+        "--runs", "2", *TINY, "--seed", "11", "--workers", "2", "--out", str(tmp_path)
+    )
+    last = done.stderr.splitlines()[-1]  # progress on stderr, the result on stdout
+    assert last.startswith("multirun: 12/12 evaluations  2/2 runs finished  "), done.stderr
     summaries = [
         json.loads((tmp_path / d / "summary.json").read_text()) for d in ("run-000", "run-001")
     ]

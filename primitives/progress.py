@@ -1,0 +1,79 @@
+"""Progress of a long job on a stream (stderr): done/total, what the caller adds, the rate
+and the time left.
+
+On a terminal one line is redrawn, at most five times a second; anywhere else (a log file,
+CI) a line is written at every tenth of the job, so logs stay short:
+
+>>> import io
+>>> log = io.StringIO()
+>>> progress = Progress(4, "chunks", log, prefix="compare: ")
+>>> for done in range(1, 5):
+...     progress.update(done)
+>>> len(log.getvalue().splitlines())
+4
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import TextIO
+
+REDRAW_SECONDS = 0.2  # a terminal's line is redrawn at most this often
+
+
+class Progress:
+    """The progress of ``total`` units of work, ``done`` of them done before it started."""
+
+    def __init__(
+        self, total: int, unit: str, stream: TextIO, done: int = 0, prefix: str = ""
+    ) -> None:
+        self.stream, self.tty = stream, stream.isatty()
+        self.total, self.unit, self.prefix = total, unit, prefix
+        self.first = done
+        self.started = time.monotonic()
+        self.last_draw = -math.inf
+        self.last_tenth = self._tenth(done)
+        self.drawn = False
+
+    def update(self, done: int, detail: str = "") -> None:
+        """Show that ``done`` units are done; ``detail`` (e.g. the best fitness) follows."""
+        now = time.monotonic()
+        if self.tty and (now - self.last_draw >= REDRAW_SECONDS or done >= self.total):
+            self.stream.write("\r" + self.line(done, detail, now) + "\033[K")
+            self.last_draw, self.drawn = now, True
+        elif not self.tty and self._tenth(done) > self.last_tenth:
+            self.stream.write(self.line(done, detail, now) + "\n")
+            self.last_tenth = self._tenth(done)
+        self.stream.flush()
+
+    def line(self, done: int, detail: str = "", now: float | None = None) -> str:
+        """``3/10 chunks  DETAIL  0.50/s  left 0:14``, the rate since the start."""
+        now = time.monotonic() if now is None else now
+        rate = (done - self.first) / max(now - self.started, 1e-9)
+        left = (self.total - done) / rate if rate > 0 else math.nan
+        shown = f"{self.prefix}{done}/{self.total} {self.unit}"
+        shown += f"  {detail}" if detail else ""
+        return shown + f"  {rate:.2f}/s  left {duration(left)}"
+
+    def close(self) -> None:
+        """End a terminal's redrawn line."""
+        if self.tty and self.drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+
+    def _tenth(self, done: int) -> int:
+        return done * 10 // max(self.total, 1)
+
+
+def duration(seconds: float) -> str:
+    """``M:SS`` or ``H:MM:SS``; ``?`` when unknown (no rate yet).
+
+    >>> duration(75.4), duration(3 * 3600 + 5), duration(float("nan"))
+    ('1:15', '3:00:05', '?')
+    """
+    if not math.isfinite(seconds):
+        return "?"
+    minutes, secs = divmod(int(seconds + 0.5), 60)
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours}:{minutes:02d}:{secs:02d}" if hours else f"{minutes}:{secs:02d}"

@@ -1,0 +1,72 @@
+"""Progress lines: done/total, the caller's detail, rate and time left; short in logs."""
+
+import io
+
+import pytest
+
+from primitives.progress import Progress, duration
+
+
+class Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize(("total", "lines"), [(100, 10), (4, 4), (25, 10), (1, 1)])
+def test_a_log_gets_a_line_per_tenth_of_the_job_and_one_at_the_end(total, lines):
+    log = io.StringIO()
+    progress = Progress(total, "evaluations", log)
+    for done in range(1, total + 1):
+        progress.update(done, "best 1.5  mean 2.25")
+    progress.update(total, "best 1.5  mean 2.25")  # once more at the end: no new line
+    progress.close()
+    shown = log.getvalue().splitlines()
+    assert len(shown) == lines
+    assert shown[-1].startswith(f"{total}/{total} evaluations  best 1.5  mean 2.25  ")
+    assert shown[-1].endswith("left 0:00")
+
+
+def test_a_resumed_job_counts_from_where_it_was():
+    log = io.StringIO()
+    progress = Progress(100, "evaluations", log, done=55)
+    for done in range(56, 60):
+        progress.update(done)
+    assert log.getvalue() == ""  # no tenth passed since 55
+    progress.update(60)
+    assert log.getvalue().startswith("60/100 evaluations  ")
+
+
+def test_a_terminal_gets_one_redrawn_line_ended_on_close():
+    terminal = Terminal()
+    progress = Progress(10, "chunks", terminal, prefix="compare: ")
+    progress.update(3)
+    progress.update(4)  # within the redraw interval: not drawn
+    progress.update(10)  # the end is always drawn
+    progress.close()
+    text = terminal.getvalue()
+    assert text.startswith("\rcompare: 3/10 chunks  ")
+    assert "4/10" not in text and "\rcompare: 10/10 chunks  " in text
+    assert text.endswith("\033[K\n")
+
+
+def test_nothing_drawn_means_nothing_to_end():
+    terminal = Terminal()
+    Progress(10, "runs", terminal).close()
+    assert terminal.getvalue() == ""
+
+
+@pytest.mark.parametrize(
+    ("done", "seconds", "shown"),
+    [(50, 60.0, "50/100 runs  0.83/s  left 1:00"), (0, 60.0, "0/100 runs  0.00/s  left ?")],
+)
+def test_rate_and_time_left_follow_the_work_done_since_the_start(done, seconds, shown):
+    progress = Progress(100, "runs", io.StringIO())
+    assert progress.line(done, now=progress.started + seconds) == shown
+
+
+@pytest.mark.parametrize(
+    ("seconds", "shown"),
+    [(0, "0:00"), (59.6, "1:00"), (3599, "59:59"), (3600, "1:00:00"), (float("inf"), "?")],
+)
+def test_durations(seconds, shown):
+    assert duration(seconds) == shown
