@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import collections
 import contextlib
-import json
 import queue
 import shutil
 import subprocess
@@ -36,6 +35,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from gp.errors import GPError
+from primitives.serve import parse_answer, request_line
 
 __all__ = ["Answer", "ProcessPool", "ServerPool", "make_pool", "program_path"]
 
@@ -102,7 +102,7 @@ class _Server:
     def request(self, args: list[str], timeout: float) -> Answer:
         start = time.monotonic()
         try:
-            self.process.stdin.write(json.dumps({"args": args}) + "\n")
+            self.process.stdin.write(request_line(args))
             self.process.stdin.flush()
         except OSError:
             return self._failed("the server died before the request", start)
@@ -147,11 +147,8 @@ class _Server:
 
 
 def _parse_answer(line: str, seconds: float) -> Answer | None:
-    try:
-        data = json.loads(line)
-        return Answer(int(data["exit"]), str(data["stdout"]), str(data["stderr"]), False, seconds)
-    except (ValueError, KeyError, TypeError):
-        return None
+    parsed = parse_answer(line)
+    return None if parsed is None else Answer(*parsed, timed_out=False, seconds=seconds)
 
 
 class ServerPool:

@@ -5,42 +5,80 @@ input, ``{"args": ["ind.sexpr", "-o", "ind.py"]}``, run exactly the command line
 would run, and answer with one JSON line ``{"exit": 0, "stdout": "...", "stderr": "..."}``.
 Files stay the contract; the server only saves the cost of starting Python per request.
 A request that is not valid JSON gets exit 2 and the reason. End of input ends the server.
+
+Both ends are here: :func:`serve` (with :func:`parse_request` and :func:`answer_line`) for
+the programs, :func:`request_line` and :func:`parse_answer` for the client
+(:mod:`gp.pool`).
+
+>>> parse_request(request_line(["ind.sexpr", "-o", "ind.py"]))
+['ind.sexpr', '-o', 'ind.py']
+>>> parse_answer(answer_line(0, "done\\n", ""))
+(0, 'done\\n', '')
 """
 
 from __future__ import annotations
 
 import json
 import traceback
+from collections.abc import Sequence
 from typing import TextIO
 
 import click
 from click.testing import CliRunner
 
 
-def run_args(command: click.Command, args: list[str]) -> dict[str, object]:
+def request_line(args: Sequence[str]) -> str:
+    """One request: the command line ``args``, as one line of JSON."""
+    return json.dumps({"args": list(args)}) + "\n"
+
+
+def parse_request(line: str) -> list[str]:
+    """The command line of a request line; ValueError saying what is wrong with it."""
+    try:
+        args = json.loads(line)["args"]
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"expected a JSON object with 'args': {exc}") from None
+    if not (isinstance(args, list) and all(isinstance(a, str) for a in args)):
+        raise ValueError(f"'args' must be a list of strings, got {args!r}")
+    return args
+
+
+def answer_line(exit_code: int, stdout: str, stderr: str) -> str:
+    """One answer: the exit status and the output, as one line of JSON."""
+    return json.dumps({"exit": exit_code, "stdout": stdout, "stderr": stderr}) + "\n"
+
+
+def parse_answer(line: str) -> tuple[int, str, str] | None:
+    """``(exit, stdout, stderr)`` of an answer line; None for any other line (noise a C
+    library printed on the server's stdout, say)."""
+    try:
+        data = json.loads(line)
+        return int(data["exit"]), str(data["stdout"]), str(data["stderr"])
+    except (ValueError, KeyError, TypeError):
+        return None
+
+
+def run_args(command: click.Command, args: list[str]) -> tuple[int, str, str]:
     """Run ``command`` on ``args`` in this process, as its console script would."""
     result = CliRunner().invoke(command, args, catch_exceptions=True)
     stderr = result.stderr
     if result.exception is not None and not isinstance(result.exception, SystemExit):
         exc = result.exception
         stderr += "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
-    return {"exit": result.exit_code, "stdout": result.stdout, "stderr": stderr}
+    return result.exit_code, result.stdout, stderr
 
 
-def _answer(command: click.Command, line: str) -> dict[str, object]:
+def _answer(command: click.Command, line: str) -> str:
     try:
-        request = json.loads(line)
-        args = request["args"]
-        if not (isinstance(args, list) and all(isinstance(a, str) for a in args)):
-            raise ValueError("'args' must be a list of strings")
-    except (ValueError, KeyError, TypeError) as exc:
-        return {"exit": 2, "stdout": "", "stderr": f"bad request {line.strip()!r}: {exc}\n"}
-    return run_args(command, args)
+        args = parse_request(line)
+    except ValueError as exc:
+        return answer_line(2, "", f"bad request {line.strip()!r}: {exc}\n")
+    return answer_line(*run_args(command, args))
 
 
 def serve(command: click.Command, stdin: TextIO, stdout: TextIO) -> None:
     """Answer each request line of ``stdin`` on ``stdout`` until end of input."""
     for line in stdin:
         if line.strip():
-            stdout.write(json.dumps(_answer(command, line)) + "\n")
+            stdout.write(_answer(command, line))
             stdout.flush()

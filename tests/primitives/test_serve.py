@@ -6,7 +6,7 @@ import json
 import click
 import pytest
 
-from primitives.serve import serve
+from primitives.serve import answer_line, parse_answer, parse_request, request_line, serve
 
 
 @click.command()
@@ -49,3 +49,44 @@ def test_server_goes_on_after_a_failure_and_skips_blank_lines():
     got = answers('{"args": ["a", "--crash"]}', "", '{"args": ["b"]}')
     assert [a["exit"] for a in got] == [1, 0]
     assert got[1]["stdout"] == "b\n"
+
+
+@pytest.mark.parametrize(
+    "args",
+    [[], ["ind.sexpr", "-o", "ind.py"], ["--set", "a=b c"], ["line\nbreak", "é ✓", '"quoted"']],
+)
+def test_a_request_line_reads_back_as_its_command_line(args):
+    line = request_line(args)
+    assert line.endswith("\n") and line.count("\n") == 1  # one line, whatever the args hold
+    assert parse_request(line) == args
+
+
+@pytest.mark.parametrize(
+    ("line", "message"),
+    [
+        ("not json", "expected a JSON object with 'args'"),
+        ('{"argv": []}', "expected a JSON object with 'args'"),
+        ("[1, 2]", "expected a JSON object with 'args'"),
+        ('{"args": "hello"}', "'args' must be a list of strings, got 'hello'"),
+        ('{"args": ["a", 1]}', "'args' must be a list of strings"),
+    ],
+)
+def test_a_bad_request_line_says_what_is_wrong(line, message):
+    with pytest.raises(ValueError, match=message):
+        parse_request(line)
+
+
+@pytest.mark.parametrize(
+    "answer", [(0, "", ""), (1, "out\n", "Error: no\n"), (-1, "a\nb", "é\n" * 3)]
+)
+def test_an_answer_line_reads_back(answer):
+    line = answer_line(*answer)
+    assert line.count("\n") == 1
+    assert parse_answer(line) == answer
+
+
+@pytest.mark.parametrize(
+    "line", ["pybullet build time: today\n", "{}", '{"exit": "x", "stdout": "", "stderr": ""}', ""]
+)
+def test_anything_else_on_the_servers_stdout_is_no_answer(line):
+    assert parse_answer(line) is None
