@@ -15,6 +15,7 @@ import click
 
 from gp.errors import GPError
 from gp.params import Params, build, preset_names
+from primitives.settings import parse_settings
 
 # Options that map one to one onto a Params field.
 _FIELD_OPTIONS = [
@@ -63,8 +64,8 @@ _FILE_OPTIONS = [
         "--set",
         "settings",
         multiple=True,
-        metavar="KEY=VALUE",
-        help="Any parameter (TOML value), over everything else; repeatable.",
+        metavar="NAME=VALUE",
+        help="Any parameter, typed as the parameter is, over everything else; repeatable.",
     ),
 ]
 
@@ -79,23 +80,8 @@ def evolve_options(command: Callable) -> Callable:
 def params_from_options(options: dict[str, Any]) -> Params:
     """The Params the options give: defaults < --preset < --params < options < --set."""
     fields = {name: options.get(name) for name in FIELDS}
-    fields.update(parse_settings(options.get("settings") or ()))
+    fields.update(parse_settings(options.get("settings") or (), Params, GPError))
     return build(options.get("preset"), options.get("params_file"), fields)
-
-
-def parse_settings(settings: tuple[str, ...]) -> dict[str, Any]:
-    import tomllib
-
-    parsed: dict[str, Any] = {}
-    for setting in settings:
-        key, sep, value = setting.partition("=")
-        if not sep:
-            raise GPError(f"--set expects KEY=VALUE, got {setting!r}")
-        try:
-            parsed.update(tomllib.loads(f"{key.strip()} = {value.strip()}"))
-        except tomllib.TOMLDecodeError:
-            parsed[key.strip()] = value.strip()  # a bare word: a string
-    return parsed
 
 
 def given_options(options: dict[str, Any]) -> list[str]:

@@ -37,7 +37,7 @@ def test_evolve_help_lists_the_issues_options():
         (["--population", "1"], 2, "Invalid value for '--population'"),
         (["--workers", "-1"], 2, "Invalid value for '--workers'"),
         (["--params", "missing.toml"], 2, "does not exist"),
-        (["--set", "populaton=3"], 1, "Error: options: unknown parameter 'populaton'"),
+        (["--set", "populaton=3"], 1, "Error: --set: unknown parameter 'populaton'"),
         (["--population", "50", "--evaluations", "10"], 1, "evaluations must be >= population"),
         (["--set", "primitive_set=T9"], 1, "unknown primitive set 'T9'"),
     ],

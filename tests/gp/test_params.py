@@ -1,11 +1,12 @@
 """Parameters: SPEC §8 defaults, presets, layers, checks, and the params.toml round trip."""
 
+import re
 import tomllib
 from dataclasses import fields
 
 import pytest
 
-from gp.cli_options import parse_settings
+from gp.cli_options import params_from_options
 from gp.errors import GPError
 from gp.params import Params, build, load_file, preset_names, resolve, to_toml
 
@@ -100,14 +101,24 @@ def test_unknown_preset():
     ("settings", "expected"),
     [
         (("breed_ahead=2",), {"breed_ahead": 2}),
-        (("time = 20.5", "map=map2"), {"time": 20.5, "map": "map2"}),
+        (("time = 20", "map=map2"), {"time": 20.0, "map": "map2"}),
         (('map="a b"',), {"map": "a b"}),
+        (("map=1",), {"map": "1"}),  # a str parameter takes the text, whatever it looks like
     ],
 )
-def test_set_options_are_toml_values(settings, expected):
-    assert parse_settings(settings) == expected
+def test_set_options_are_typed_by_the_parameter(settings, expected):
+    params = params_from_options({"settings": settings})
+    assert {name: getattr(params, name) for name in expected} == expected
 
 
-def test_set_needs_an_equals_sign():
-    with pytest.raises(GPError, match="KEY=VALUE"):
-        parse_settings(("seed",))
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ("seed", "--set: expected NAME=VALUE, got 'seed'"),
+        ("seed=1.5", "--set seed: expected an integer, got '1.5'"),
+        ("populaton=3", "--set: unknown parameter 'populaton'; expected one of: primitive_set"),
+    ],
+)
+def test_bad_set_options_are_gp_errors(setting, message):
+    with pytest.raises(GPError, match=re.escape(message)):
+        params_from_options({"settings": (setting,)})
