@@ -19,7 +19,7 @@ from primitives import PRIMITIVES, Primitive
 
 
 class ArityError(Exception):
-    """A call with the wrong number of arguments, at (line, column); see parse.py."""
+    """A call with the wrong number of arguments, at (line, column); see parsing.py."""
 
     def __init__(self, what: str, line: int, column: int) -> None:
         super().__init__(what)

@@ -58,18 +58,18 @@ def execute(
     rng = random.Random()
     rng.setstate(state.rng_state)
     evaluator = evaluator or FileEvaluator(run_dir.individuals, params)
-    recorder = _Recorder(run_dir, params, state, show_progress)
+    bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
     try:
-        run(params, evaluator, rng, state, recorder.on_insert)
+        run(params, evaluator, rng, state, bookkeeper.on_insert)
     finally:
         evaluator.close()
-        recorder.close()
-    state.elapsed = recorder.elapsed()
+        bookkeeper.close()
+    state.elapsed = bookkeeper.elapsed()
     checkpoint.save(run_dir.checkpoint, state)
     return run_dir.finish(state, params)
 
 
-class _Recorder:
+class _Bookkeeper:
     """What happens at each insertion: CSV row, failure log, progress, checkpoint."""
 
     def __init__(self, run_dir: RunDir, params: Params, state: State, show: bool) -> None:

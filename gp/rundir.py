@@ -112,7 +112,7 @@ class RunDir:
         args = evaluation_args(self.path / "best.py", params, best.seed, out=None)
         summary["reproduce"] = shlex.join(["simulate", *args])
         write_atomically(self.path / "summary.json", json.dumps(summary, indent=2) + "\n")
-        from gp.plot import plot_fitness  # matplotlib is slow to import: only at the end
+        from gp.fitness_plot import plot_fitness  # matplotlib is slow to import: only at the end
 
         plot_fitness(self.csv, self.path / "fitness.png", title=self.path.name)
         return summary

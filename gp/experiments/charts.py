@@ -22,14 +22,16 @@ from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
 PNG_METADATA = {"Software": None}  # no version string: files compare equal across installs
 
 
-def bar_charts(comparison: Comparison, summary: list[dict]) -> dict[str, bytes]:
+def bar_charts(comparison: Comparison, descriptions: list[dict]) -> dict[str, bytes]:
     """Each measure's chart as PNG bytes, keyed by the measure."""
-    return {measure: bar_chart(comparison, summary, measure) for measure in MEASURES}
+    return {measure: bar_chart(comparison, descriptions, measure) for measure in MEASURES}
 
 
-def bar_chart(comparison: Comparison, summary: list[dict], measure: str) -> bytes:
+def bar_chart(comparison: Comparison, descriptions: list[dict], measure: str) -> bytes:
     """One measure's means by configuration, a bar per controller with ±1 std."""
-    rows = {(r["controller"], r["configuration"]): r for r in summary if r["measure"] == measure}
+    rows = {
+        (r["controller"], r["configuration"]): r for r in descriptions if r["measure"] == measure
+    }
     names = [g.name for g in comparison.configurations]
     labels = [c.label for c in comparison.controllers]
     width = 0.8 / len(labels)

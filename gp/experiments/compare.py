@@ -13,9 +13,10 @@ import json
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
-from typing import Protocol, TextIO
+from typing import TextIO
 
 from gp.errors import GPError
+from gp.pool import Answer
 from gp.simulate_command import simulate_args
 from primitives.progress import Progress
 
@@ -23,8 +24,9 @@ CHUNK_TRIALS = 10  # trials per simulate request; fixed so that results ignore -
 
 
 @dataclass(frozen=True)
-class Controller:
-    """A controller to compare: its label, what simulate is given, where it came from."""
+class Contender:
+    """One of the controllers a comparison judges: its label, what simulate is given (a
+    module's path or ``handcoded``), where it came from and the speed it flies at."""
 
     label: str
     path: str  # a controller module's path, or "handcoded"
@@ -67,7 +69,7 @@ TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
 class Comparison:
     """What a comparison flies: controllers × configurations, ``trials`` each from ``seed``."""
 
-    controllers: tuple[Controller, ...]
+    controllers: tuple[Contender, ...]
     configurations: tuple[Configuration, ...]
     trials: int
     seed: int
@@ -82,18 +84,11 @@ class Comparison:
         ]
 
 
-class Answer(Protocol):
-    exit: int
-    stdout: str
-    stderr: str
-    timed_out: bool
-
-
 @dataclass(frozen=True)
 class Chunk:
     """One simulate request: trials first .. first + count - 1 of one cell."""
 
-    controller: Controller
+    controller: Contender
     configuration: Configuration
     first: int
     count: int

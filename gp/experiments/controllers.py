@@ -13,7 +13,7 @@ import subprocess
 from pathlib import Path
 
 from gp.errors import GPError
-from gp.experiments.compare import Controller
+from gp.experiments.compare import Contender
 from gp.pool import program_path
 
 HANDCODED = "handcoded"
@@ -21,7 +21,7 @@ HANDCODED = "handcoded"
 
 def resolve_controllers(
     specs: tuple[str, ...], labels: tuple[str, ...], workdir: Path, speeds: dict[str, float]
-) -> tuple[Controller, ...]:
+) -> tuple[Contender, ...]:
     """Each named controller as a module simulate can fly, labelled, with its max speed."""
     if len(labels) > len(specs):
         raise GPError(f"--label: {len(labels)} labels for {len(specs)} controllers")
@@ -33,7 +33,7 @@ def resolve_controllers(
         raise GPError(f"controller labels must differ, got {', '.join(names)}; give --label")
     workdir.mkdir(parents=True, exist_ok=True)
     return tuple(
-        Controller(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label))
+        Contender(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label))
         for spec, label in zip(specs, names, strict=True)
     )
 

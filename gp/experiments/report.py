@@ -17,7 +17,13 @@ from pathlib import Path
 
 from gp.experiments import charts
 from gp.experiments.compare import TRIAL_FIELDS, Comparison, Trial
-from gp.experiments.stats import MEASURES, SUMMARY_FIELDS, TTEST_FIELDS, summary_rows, ttest_rows
+from gp.experiments.stats import (
+    DESCRIPTION_FIELDS,
+    MEASURES,
+    TTEST_FIELDS,
+    description_rows,
+    ttest_rows,
+)
 from primitives.atomic_write import write_atomically
 
 STATISTICS = ("mean", "median", "min", "max", "variance", "std")
@@ -44,12 +50,12 @@ def _csv_cell(value: object) -> object:
 def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None:
     """Every table, the report and the charts of ``trials`` into the directory ``out``."""
     out.mkdir(parents=True, exist_ok=True)
-    summary, tests = summary_rows(comparison, trials), ttest_rows(comparison, trials)
+    descriptions, tests = description_rows(comparison, trials), ttest_rows(comparison, trials)
     write_atomically(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
-    write_atomically(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
+    write_atomically(out / "summary.csv", csv_text(DESCRIPTION_FIELDS, descriptions))
     write_atomically(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
-    write_atomically(out / "report.md", markdown(comparison, summary, tests))
-    for measure, png in charts.bar_charts(comparison, summary).items():
+    write_atomically(out / "report.md", markdown(comparison, descriptions, tests))
+    for measure, png in charts.bar_charts(comparison, descriptions).items():
         write_atomically(out / f"{measure}.png", png)
 
 
@@ -71,10 +77,14 @@ def _table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
     return lines + ["| " + " | ".join(row) + " |" for row in rows] + [""]
 
 
-def markdown(comparison: Comparison, summary: list[dict], tests: list[dict]) -> str:
+def markdown(comparison: Comparison, descriptions: list[dict], tests: list[dict]) -> str:
     """The report: setup, Tables 11 and 12, the t-tests and Appendix F's statistics."""
-    sections = [_setup(comparison), _table_11(comparison, summary), _table_12(comparison, summary)]
-    sections += [_ttests(tests), _appendix_f(summary)]
+    sections = [
+        _setup(comparison),
+        _table_11(comparison, descriptions),
+        _table_12(comparison, descriptions),
+    ]
+    sections += [_ttests(tests), _appendix_f(descriptions)]
     return "\n".join(line for section in sections for line in section)
 
 
@@ -108,12 +118,14 @@ def _setup(c: Comparison) -> list[str]:
     )
 
 
-def _cells(summary: list[dict], measure: str) -> dict[tuple[str, str], dict]:
-    return {(r["controller"], r["configuration"]): r for r in summary if r["measure"] == measure}
+def _cells(descriptions: list[dict], measure: str) -> dict[tuple[str, str], dict]:
+    return {
+        (r["controller"], r["configuration"]): r for r in descriptions if r["measure"] == measure
+    }
 
 
-def _by_configuration(c: Comparison, summary: list[dict], measure: str, cell) -> list[str]:
-    rows = _cells(summary, measure)
+def _by_configuration(c: Comparison, descriptions: list[dict], measure: str, cell) -> list[str]:
+    rows = _cells(descriptions, measure)
     header = ("controller", *(g.name for g in c.configurations))
     return _table(
         header,
@@ -124,13 +136,15 @@ def _by_configuration(c: Comparison, summary: list[dict], measure: str, cell) ->
     )
 
 
-def _table_11(c: Comparison, summary: list[dict]) -> list[str]:
+def _table_11(c: Comparison, descriptions: list[dict]) -> list[str]:
     lines = ["## Normalised mean fitness (the thesis's Table 11)", ""]
     lines += ["Mean fitness × (20 / n) · (115.58 / L) · (4 / |G|) (SPEC §6); lower is better.", ""]
-    return lines + _by_configuration(c, summary, "fitness", lambda r: num(r["normalised_mean"]))
+    return lines + _by_configuration(
+        c, descriptions, "fitness", lambda r: num(r["normalised_mean"])
+    )
 
 
-def _table_12(c: Comparison, summary: list[dict]) -> list[str]:
+def _table_12(c: Comparison, descriptions: list[dict]) -> list[str]:
     lines = ["## Targets reached (the thesis's Table 12)", ""]
     lines += ["Mean (vehicle, target) pairs reached per trial, and their share of the n · |G|"]
     lines += ["available.", ""]
@@ -138,7 +152,7 @@ def _table_12(c: Comparison, summary: list[dict]) -> list[str]:
     def cell(row: dict) -> str:
         return f"{num(row['mean'])} ({num(100 * row['share_of_available'], 1)} %)"
 
-    return lines + _by_configuration(c, summary, "targets_reached", cell)
+    return lines + _by_configuration(c, descriptions, "targets_reached", cell)
 
 
 def _ttests(tests: list[dict]) -> list[str]:
@@ -159,10 +173,10 @@ def _ttests(tests: list[dict]) -> list[str]:
     return lines
 
 
-def _appendix_f(summary: list[dict]) -> list[str]:
+def _appendix_f(descriptions: list[dict]) -> list[str]:
     lines = ["## Descriptive statistics (the thesis's Appendix F)", ""]
     for measure, title in MEASURES.items():
-        rows = [r for r in summary if r["measure"] == measure]
+        rows = [r for r in descriptions if r["measure"] == measure]
         lines += [f"### {title}", ""]
         lines += _table(
             ("configuration", "controller", *STATISTICS),

@@ -122,8 +122,8 @@ def target_share(mean_reached: float, vehicles: int, targets: int) -> float:
 
 # The tables of a comparison: rows of plain values, as the CSV files and the report hold them.
 
-SUMMARY_FIELDS = ("configuration", "controller", "measure", "n", "mean", "median", "min", "max")
-SUMMARY_FIELDS += ("variance", "std", "normalised_mean", "share_of_available")
+DESCRIPTION_FIELDS = ("configuration", "controller", "measure", "n", "mean", "median", "min", "max")
+DESCRIPTION_FIELDS += ("variance", "std", "normalised_mean", "share_of_available")
 TTEST_FIELDS = ("configuration", "measure", "controller_a", "controller_b", "mean_a", "mean_b")
 TTEST_FIELDS += ("t", "df", "p", "significant", "verdict")
 
@@ -138,7 +138,7 @@ def samples(trials: Iterable[Trial]) -> dict[tuple[str, str], dict[str, list[flo
     return cells
 
 
-def summary_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str, object]]:
+def description_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str, object]]:
     """The descriptive table: one row per configuration × controller × measure."""
     cells = samples(trials)
     return [

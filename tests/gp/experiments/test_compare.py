@@ -11,12 +11,12 @@ from pathlib import Path
 import pytest
 
 from gp.errors import GPError
-from gp.experiments.compare import Comparison, Configuration, Controller, parse_chunk, run_chunks
+from gp.experiments.compare import Comparison, Configuration, Contender, parse_chunk, run_chunks
 from gp.pool import Answer
 from tests.gp.experiments.test_report import markdown_table, samples_from_trials_csv
 
-HANDCODED = Controller("handcoded", "handcoded", "handcoded", max_speed=1.0)
-EVOLVED = Controller("evolved", "/x/evolved.py", "evolved.sexpr")
+HANDCODED = Contender("handcoded", "handcoded", "handcoded", max_speed=1.0)
+EVOLVED = Contender("evolved", "/x/evolved.py", "evolved.sexpr")
 BASELINE = Configuration("baseline-20", "baseline", 20, 160.0, 4, 115.58)
 MAP3 = Configuration("map3-40", "map3", 40, 260.0, 6, 167.18)
 

@@ -7,12 +7,12 @@ import statistics
 import numpy as np
 import pytest
 
-from gp.experiments.compare import Comparison, Configuration, Controller, Trial
+from gp.experiments.compare import Comparison, Configuration, Contender, Trial
 from gp.experiments.report import csv_text, num, write_report
 
 CONTROLLERS = (
-    Controller("handcoded", "handcoded", "handcoded", max_speed=1.0),
-    Controller("evolved", "/tmp/evolved.py", "evolved.sexpr"),
+    Contender("handcoded", "handcoded", "handcoded", max_speed=1.0),
+    Contender("evolved", "/tmp/evolved.py", "evolved.sexpr"),
 )
 CONFIGURATIONS = (
     Configuration("baseline-20", "baseline", 20, 160.0, 4, 115.58),
@@ -165,8 +165,10 @@ def test_zero_variance_crashes_are_reported_without_nan_verdicts(written):
     assert rows and all(
         row[-1] in ("handcoded better", "evolved better", "not significant") for row in rows
     )
-    summary = read_csv(out / "summary.csv")
-    evolved = [r for r in summary if r["controller"] == "evolved" and r["measure"] == "crashes"]
+    descriptions = read_csv(out / "summary.csv")
+    evolved = [
+        r for r in descriptions if r["controller"] == "evolved" and r["measure"] == "crashes"
+    ]
     assert all(float(r["std"]) == 0.0 for r in evolved)
 
 
@@ -212,7 +214,7 @@ def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
     labels = ("handcoded", "test5", "test6")
     sources = ("handcoded", *(f"examples/thesis-comparison/{x}.sexpr" for x in labels[1:]))
     controllers = tuple(
-        Controller(label, label, source, 1.0 if label == "handcoded" else None)
+        Contender(label, label, source, 1.0 if label == "handcoded" else None)
         for label, source in zip(labels, sources, strict=True)
     )
     comparison = Comparison(controllers, load_configurations("thesis").configurations, 100, 0)
