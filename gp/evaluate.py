@@ -50,8 +50,7 @@ class Job:
 class Result:
     fitness: float
     seconds: float = 0.0  # wall time of the whole evaluation
-    # the simulation's own time if simulate reports it, else the simulate call's wall time
-    sim_seconds: float = 0.0
+    sim_seconds: float = 0.0  # wall time of the simulate call (simulate reports no time)
     failure: str = ""  # empty when the evaluation worked
 
     @property
@@ -114,7 +113,7 @@ class FileEvaluator:
         if not math.isfinite(fitness):
             return self._failure(f"simulate reported a non-finite fitness {fitness}", start)
         seconds = time.monotonic() - start
-        return Result(fitness, seconds, _reported_seconds(data) or call_seconds)
+        return Result(fitness, seconds, call_seconds)
 
     def _failed(self, program: str, answer: Answer, start: float) -> Result:
         why = "timed out" if answer.timed_out else f"exit {answer.exit}"
@@ -140,11 +139,3 @@ def evaluation_args(controller: Path, params: Params, seed: int, out: Path | Non
         max_speed=params.max_speed or None,
         out=out,
     )
-
-
-def _reported_seconds(data: dict) -> float:
-    for key in ("seconds", "elapsed", "elapsed_seconds", "wall_seconds"):
-        value = data.get(key)
-        if isinstance(value, int | float):
-            return float(value)
-    return 0.0

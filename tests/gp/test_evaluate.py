@@ -37,7 +37,7 @@ FAKE = textwrap.dedent(
             raise click.ClickException("the swarm fell over")
         if word != "nofile":
             fitness = float("nan") if word == "nan" else float(len(word))
-            open(out, "w").write(json.dumps({{"fitness": fitness, "seconds": 0.125}}))
+            open(out, "w").write(json.dumps({{"fitness": fitness, "seconds": 1000.0}}))
 
     main()
     """
@@ -80,8 +80,8 @@ def test_each_outcome(tmp_path, programs, pipeline, word, fitness, failure):
     assert result.failure.startswith(failure)
     assert result.ok == (not failure)
     assert (tmp_path / "ind-000007.sexpr").read_text() == word + "\n"
-    if result.ok:
-        assert result.sim_seconds == 0.125  # the simulator's own figure, when it gives one
+    if result.ok:  # the simulate call's time, whatever keys the JSON holds
+        assert 0 < result.sim_seconds <= result.seconds < 1000.0
 
 
 def test_a_stale_report_from_before_a_resume_is_not_read(tmp_path, programs):
