@@ -22,7 +22,8 @@ from typing import Protocol
 import numpy as np
 
 from gp.params import Params
-from gp.pool import Answer, make_pool
+from gp.pool import make_pool
+from gp.programs import Answer
 from gp.simulate_command import simulate_args
 from gp.tree import Tree, to_sexpr
 

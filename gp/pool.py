@@ -3,10 +3,10 @@
 Two interchangeable pools with the same small API:
 
 - :class:`ServerPool` keeps up to ``workers`` long-lived ``PROGRAM --serve`` processes
-  (the line protocol of :mod:`primitives.serve`) and hands each call to an idle one, so
-  Python, numpy and pybullet start once per worker, not once per call;
-- :class:`ProcessPool` starts ``PROGRAM ARGS...`` afresh for every call (the thesis's
-  pipeline, and the yardstick for what the servers save).
+  and hands each call to an idle one, so Python, numpy and pybullet start once per
+  worker, not once per call; it is the client end of :mod:`primitives.serve`'s protocol;
+- :class:`gp.programs.ProcessPool` starts ``PROGRAM ARGS...`` afresh for every call (the
+  thesis's pipeline, and the yardstick for what the servers save).
 
 Example::
 
@@ -26,49 +26,15 @@ from __future__ import annotations
 import collections
 import contextlib
 import queue
-import shutil
 import subprocess
-import sys
 import threading
 import time
-from dataclasses import dataclass
-from pathlib import Path
 
 from gp.errors import GPError
+from gp.programs import DIED, Answer, ProcessPool, program_path
 from primitives.serve import parse_answer, request_line
 
-__all__ = ["Answer", "ProcessPool", "ServerPool", "make_pool", "program_path"]
-
-DIED = -1  # ``Answer.exit`` when the program died, timed out or did not answer properly
-
-
-@dataclass(frozen=True)
-class Answer:
-    """What one command line gave: its exit status, its output and how long it took."""
-
-    exit: int
-    stdout: str
-    stderr: str
-    timed_out: bool = False
-    seconds: float = 0.0
-
-    @property
-    def ok(self) -> bool:
-        return self.exit == 0 and not self.timed_out
-
-
-def program_path(program: str) -> str:
-    """The console script ``program`` of this environment (beside the running Python);
-    a name with a ``/`` is taken as a path."""
-    if "/" in program:
-        return program
-    beside = Path(sys.executable).parent / program
-    if beside.exists():
-        return str(beside)
-    found = shutil.which(program)
-    if found is None:
-        raise GPError(f"cannot find the program {program!r} beside {sys.executable} or on PATH")
-    return found
+__all__ = ["ServerPool", "make_pool"]
 
 
 class _Server:
@@ -194,42 +160,6 @@ class ServerPool:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-class ProcessPool:
-    """The same API, one new process per call, at most ``workers`` at a time."""
-
-    def __init__(self, program: str, workers: int, timeout: float) -> None:
-        self.path = program_path(program)
-        self.timeout = timeout
-        self._slots = threading.BoundedSemaphore(max(1, workers))
-
-    def run(self, args: list[str], timeout: float | None = None) -> Answer:
-        start, timeout = time.monotonic(), timeout or self.timeout
-        with self._slots:
-            try:
-                done = subprocess.run(
-                    [self.path, *args], capture_output=True, text=True, timeout=timeout
-                )
-            except subprocess.TimeoutExpired as exc:
-                stderr = f"no answer within {timeout:g} s\n{_text(exc.stderr)}"
-                return Answer(DIED, _text(exc.stdout), stderr, True, time.monotonic() - start)
-        return Answer(done.returncode, done.stdout, done.stderr, False, time.monotonic() - start)
-
-    def close(self) -> None:
-        pass
-
-    def __enter__(self) -> ProcessPool:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
-def _text(data: str | bytes | None) -> str:
-    if isinstance(data, bytes):
-        return data.decode(errors="replace")
-    return data or ""
 
 
 def make_pool(program: str, workers: int, timeout: float, pipeline: str = "serve"):

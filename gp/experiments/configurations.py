@@ -17,7 +17,7 @@ from pathlib import Path
 
 from gp.errors import GPError
 from gp.experiments.compare import Configuration
-from gp.pool import program_path
+from gp.programs import program_path
 from gp.simulate_command import describe_args
 from primitives.config_files import field_error, load_toml, reject_unknown
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from gp.errors import GPError
 from gp.experiments.compare import Contender
-from gp.pool import program_path
+from gp.programs import program_path
 
 HANDCODED = "handcoded"
 

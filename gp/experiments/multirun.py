@@ -4,20 +4,13 @@ Run r (r = 0 .. R − 1) of a multirun with base seed S has the seed S + r, so r
 very run ``gp evolve --seed S`` makes, and a multirun of R runs is the first R runs of any
 larger one. Each run is a normal run directory ``run-RRR/`` made by the real ``gp evolve``
 program; up to ``workers`` runs go at once, the workers shared out between them (a run's
-results do not depend on its workers). The multirun directory then gets:
-
-- ``runs.csv``: one row per run: seed, best-of-run fitness, where it was found, its size;
-- ``aggregate.json`` and ``report.md``: best-of-run fitness across runs (mean, sample std,
-  median, best, worst) and the best run;
-- ``progress.png``: best-so-far fitness against evaluations for every run, with the mean;
-- ``best.sexpr`` and ``best.py``: the best of all runs.
+results do not depend on its workers). The finished runs are then aggregated
+(:mod:`gp.experiments.multirun_aggregate`).
 """
 
 from __future__ import annotations
 
-import csv
 import json
-import shutil
 import subprocess
 import tomllib
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
@@ -26,16 +19,12 @@ from pathlib import Path
 from typing import TextIO
 
 from gp.errors import GPError
-from gp.experiments import charts
-from gp.experiments.report import csv_text, num
-from gp.experiments.stats import describe
+from gp.experiments.multirun_aggregate import aggregate
 from gp.params import Params
-from gp.pool import program_path
+from gp.programs import program_path
 from primitives.atomic_write import write_atomically
 from primitives.progress import Progress
 
-RUN_FIELDS = ("run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size")
-RUN_FIELDS += ("failures", "wall_seconds", "directory")
 POLL_SECONDS = 10.0  # how often progress is reported while runs go on
 
 
@@ -129,62 +118,6 @@ def _rows(path: Path) -> int:
         return 0
     with open(path) as handle:
         return max(0, sum(1 for _ in handle) - 1)
-
-
-def best_so_far(run: Run) -> tuple[list[int], list[float]]:
-    """A run's evaluations and best-so-far fitness, from its evolution.csv."""
-    with open(run.path / "evolution.csv", newline="") as handle:
-        rows = list(csv.DictReader(handle))
-    return [int(r["evaluation"]) for r in rows], [float(r["best_so_far"]) for r in rows]
-
-
-def aggregate(multidir: Path, runs: list[Run]) -> dict:
-    """runs.csv, aggregate.json, report.md, progress.png and the best of all runs."""
-    rows = [_run_row(run, multidir) for run in runs]
-    best = min(rows, key=lambda row: (row["best_fitness"], row["run"]))
-    spread = describe([row["best_fitness"] for row in rows])
-    result = {"runs": len(rows), "best_of_run_fitness": vars(spread), "best_run": best}
-    write_atomically(multidir / "runs.csv", csv_text(RUN_FIELDS, rows))
-    write_atomically(multidir / "aggregate.json", json.dumps(result, indent=2) + "\n")
-    write_atomically(multidir / "report.md", _markdown(result, rows))
-    curves = {run.index: best_so_far(run) for run in runs}
-    write_atomically(multidir / "progress.png", charts.runs_chart(curves))
-    _copy_best(next(run for run in runs if run.index == best["run"]), multidir)
-    return result
-
-
-def _run_row(run: Run, multidir: Path) -> dict:
-    summary = run.summary()
-    row = {"run": run.index, "seed": run.seed, "directory": str(run.path.relative_to(multidir))}
-    return row | {key: summary.get(key) for key in RUN_FIELDS if key not in row}
-
-
-def _copy_best(run: Run, multidir: Path) -> None:
-    for name in ("best.sexpr", "best.py"):
-        if (run.path / name).is_file():
-            shutil.copyfile(run.path / name, multidir / name)
-
-
-def _markdown(result: dict, rows: list[dict]) -> str:
-    spread, best = result["best_of_run_fitness"], result["best_run"]
-    lines = [f"# {result['runs']} independent runs", ""]
-    lines += ["Run r has the seed S + r. Best-of-run fitness across runs (sample std, n − 1):", ""]
-    lines += ["| mean | std | median | best (min) | worst (max) |", "|---|---|---|---|---|"]
-    cells = (spread[k] for k in ("mean", "std", "median", "min", "max"))
-    lines += ["| " + " | ".join(num(c) for c in cells) + " |", ""]
-    lines += [f"The best of all: run {best['run']} (seed {best['seed']}), fitness "]
-    lines[-1] += f"{num(best['best_fitness'])} at evaluation {best['best_evaluation']}; "
-    lines[-1] += "copied as best.sexpr and best.py.\n"
-    lines += [
-        "| run | seed | best fitness | found at | depth | size |",
-        "|---|---|---|---|---|---|",
-    ]
-    lines += [
-        f"| {r['run']} | {r['seed']} | {num(r['best_fitness'])} | {r['best_evaluation']} "
-        f"| {r['best_depth']} | {r['best_size']} |"
-        for r in rows
-    ]
-    return "\n".join(lines) + "\n"
 
 
 def multirun(

@@ -6,7 +6,8 @@ import threading
 
 import pytest
 
-from gp.pool import DIED, ProcessPool, ServerPool, make_pool
+from gp.pool import ServerPool, make_pool
+from gp.programs import DIED, ProcessPool
 
 FAKE = textwrap.dedent(
     """\
