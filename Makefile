@@ -2,8 +2,10 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
+# Packages the type checker covers; add simulator here once its rewrite is annotated.
+TYPED := primitives converter gp templates
 
-.PHONY: setup run test lint bench
+.PHONY: setup run test lint typecheck bench
 setup: $(VENV)/.installed
 
 $(VENV)/.installed: pyproject.toml
@@ -18,7 +20,11 @@ run: setup  # a small GP run (about a minute); --force: make run twice replaces 
 test: setup
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/mypy $(TYPED)
 	$(BIN)/pytest
+
+typecheck: setup
+	$(BIN)/mypy $(TYPED)
 
 lint: setup
 	$(BIN)/ruff check --fix .

@@ -41,13 +41,13 @@ def generate(root: Node) -> Code:
 
 def _check(node: Node, allowed: Mapping[str, Primitive]) -> None:
     primitive = allowed.get(node.name)
-    where = {"source": "<tree>", "line": node.line, "column": node.column}
     if primitive is None or not node.name.isidentifier():
         kind = "terminal" if node.is_terminal else "function"
-        raise ConvertError(f"expected a {kind} of the primitive set, got {node.name!r}", **where)
+        what = f"expected a {kind} of the primitive set, got {node.name!r}"
+        raise ConvertError(what, "<tree>", node.line, node.column)
     if len(node.args) != primitive.arity:
         what = f"{node.name} takes {primitive.arity} arguments, got {len(node.args)}"
-        raise ConvertError(what, **where)
+        raise ConvertError(what, "<tree>", node.line, node.column)
 
 
 def _calls_in_order(root: Node) -> list[tuple[Node, int]]:

@@ -41,7 +41,7 @@ class TreeBuilder(Transformer):
 
     def terminal(self, children: list[Token]) -> Node:
         (name,) = children
-        return Node(str(name), (), name.line, name.column)
+        return Node(str(name), (), name.line or 0, name.column or 0)
 
     def call(self, children: list) -> Node:
         name, *args, rpar = children[1:]
@@ -65,7 +65,8 @@ def _plural(count: int) -> str:
 def _check_arity(name: str, arity: int, args: list[Node], rpar: Token) -> None:
     takes = f"{name} takes {_plural(arity)}, got {len(args)}"
     if len(args) < arity:
-        raise ArityError(f"{takes}: expected another argument, got ')'", rpar.line, rpar.column)
+        what = f"{takes}: expected another argument, got ')'"
+        raise ArityError(what, rpar.line or 0, rpar.column or 0)
     if len(args) > arity:
         extra = args[arity]
         what = f"{takes}: expected ')', got argument {arity + 1} ({extra.name})"

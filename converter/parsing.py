@@ -5,6 +5,7 @@ from __future__ import annotations
 import difflib
 import re
 from collections.abc import Mapping
+from typing import cast
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -37,7 +38,8 @@ def parse(
     (Node(name='unitVector', args=()), Node(name='doubleVector', args=()))
     """
     try:
-        return build_parser(primitives).parse(strip_ecj_preamble(text))
+        tree = build_parser(primitives).parse(strip_ecj_preamble(text))
+        return cast(Node, tree)  # the parser's transformer (grammar.TreeBuilder) builds Nodes
     except ArityError as exc:
         raise ConvertError(exc.what, source, exc.line, exc.column, text) from None
     except UnexpectedInput as exc:
@@ -65,8 +67,9 @@ def _describe(
     """Line, column and "expected ..., got ..." for one of Lark's errors."""
     if isinstance(exc, UnexpectedCharacters):
         # grammar.lark's UNKNOWN makes this unlikely; kept for a grammar that lacks it.
-        match = re.match(r"[^\s()]+", text[exc.pos_in_stream :])
-        word = match.group() if match else text[exc.pos_in_stream : exc.pos_in_stream + 1]
+        at = exc.pos_in_stream or 0
+        match = re.match(r"[^\s()]+", text[at:])
+        word = match.group() if match else text[at : at + 1]
         what = f"expected {_expected(exc.allowed)}, got {word!r}, which is not a primitive"
         return exc.line, exc.column, what + _suggestion(word, primitives)
     assert isinstance(exc, UnexpectedToken)

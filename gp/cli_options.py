@@ -49,8 +49,10 @@ _FIELD_OPTIONS = [
         help="Long-lived servers, or one process per call (the thesis's pipeline).",
     ),
 ]
-FIELDS = ("population", "evaluations", "trials", "map", "seed", "workers", "breed_ahead")
-FIELDS += ("timeout", "pipeline")
+FIELDS = (
+    "population", "evaluations", "trials", "map", "seed", "workers", "breed_ahead", "timeout",
+    "pipeline",
+)  # fmt: skip
 
 _FILE_OPTIONS = [
     click.option("--preset", type=click.Choice(preset_names()), help="A shipped parameter set."),
@@ -82,6 +84,12 @@ def params_from_options(options: dict[str, Any]) -> Params:
     fields = {name: options.get(name) for name in FIELDS}
     fields.update(parse_settings(options.get("settings") or (), Params, GPError))
     return build(options.get("preset"), options.get("params_file"), fields)
+
+
+def run_name(options: dict[str, Any]) -> str:
+    """What a run is named after: its preset, else its parameter file's stem, else "run"."""
+    params_file = options.get("params_file")
+    return options.get("preset") or (params_file.stem if params_file else "run")
 
 
 def given_options(options: dict[str, Any]) -> list[str]:

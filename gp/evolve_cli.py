@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 
-from gp.cli_options import evolve_options, given_options, params_from_options
+from gp.cli_options import evolve_options, given_options, params_from_options, run_name
 from gp.errors import GPError, reported_on_the_command_line
 from gp.evolve import execute, new_run, reopen_run
+from gp.params import Params
+from gp.rundir import RunDir
+from gp.steady_state import State
 
 
 @click.command()
@@ -25,7 +29,7 @@ from gp.evolve import execute, new_run, reopen_run
 )
 @click.option("--force", is_flag=True, help="Replace an existing run directory.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
-def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **options) -> None:
+def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **options: Any) -> None:
     """Evolve a controller: every individual is converted and simulated by the real programs.
 
     \b
@@ -50,7 +54,9 @@ def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **op
     )
 
 
-def _reopen(resume: Path, out: Path | None, options: dict):
+def _reopen(
+    resume: Path, out: Path | None, options: dict[str, Any]
+) -> tuple[RunDir, Params, State]:
     if out is not None:
         raise GPError("--resume takes the run directory itself; do not give --out too")
     given = given_options(options)
@@ -64,7 +70,5 @@ def _reopen(resume: Path, out: Path | None, options: dict):
     return reopen_run(resume, changes)
 
 
-def _default_out(options: dict, seed: int) -> Path:
-    params_file = options.get("params_file")
-    name = options.get("preset") or (params_file.stem if params_file else "run")
-    return Path("runs") / f"{name}-{seed}"
+def _default_out(options: dict[str, Any], seed: int) -> Path:
+    return Path("runs") / f"{run_name(options)}-{seed}"

@@ -41,7 +41,8 @@ def tournament(fitnesses: Sequence[float], size: int, rng: random.Random) -> int
 def pick_point(tree: Tree, internal_prob: float, rng: random.Random) -> Path:
     """A node of ``tree``: an internal one (the root included) with probability
     ``internal_prob``, else a leaf; uniform within the kind. A lone terminal is its own leaf."""
-    internal, leaves = [], []
+    internal: list[Path] = []
+    leaves: list[Path] = []
     for path, node in paths(tree):
         (leaves if is_terminal(node) else internal).append(path)
     if internal and rng.random() < internal_prob:

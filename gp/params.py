@@ -17,6 +17,7 @@ from typing import Any
 from gp.errors import GPError
 from gp.operators import Breeding
 from primitives.config_files import load_toml, reject_unknown
+from primitives.settings import field_types
 from primitives.workers import worker_count
 
 PRESETS = Path(__file__).parent / "presets"
@@ -120,19 +121,17 @@ def _check(params: Params) -> None:
 
 def resolve(base: Params, changes: dict[str, Any], source: str = "options") -> Params:
     """``base`` with ``changes`` applied; unknown keys and wrong types are GPErrors."""
-    types = {f.name: f.type for f in fields(Params)}
+    types = field_types(Params)
     reject_unknown(changes, types, source, GPError, noun="parameter")
     checked = {key: _coerce(key, value, types[key], source) for key, value in changes.items()}
     return dataclasses.replace(base, **checked)
 
 
-def _coerce(key: str, value: Any, type_name: str, source: str) -> Any:
-    kinds = {"int": int, "float": float, "str": str, "bool": bool}
-    kind = kinds[type_name]
+def _coerce(key: str, value: Any, kind: type, source: str) -> Any:
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     if (isinstance(value, bool) and kind is not bool) or not isinstance(value, kind):
-        raise GPError(f"{source}: {key} must be {type_name}, got {value!r}")
+        raise GPError(f"{source}: {key} must be {kind.__name__}, got {value!r}")
     return value
 
 

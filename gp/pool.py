@@ -29,6 +29,7 @@ import queue
 import subprocess
 import threading
 import time
+from collections.abc import Sequence
 
 from gp.errors import GPError
 from gp.programs import DIED, Answer, ProcessPool, program_path
@@ -49,27 +50,30 @@ class _Server:
             text=True,
             bufsize=1,
         )
+        stdin, stdout, stderr = self.process.stdin, self.process.stdout, self.process.stderr
+        assert stdin is not None and stdout is not None and stderr is not None  # all PIPEs
+        self.stdin, self.stdout, self.stderr = stdin, stdout, stderr
         self.lines: queue.Queue[str | None] = queue.Queue()
         self.stderr_tail: collections.deque[str] = collections.deque(maxlen=40)
         threading.Thread(target=self._read_stdout, daemon=True).start()
         threading.Thread(target=self._read_stderr, daemon=True).start()
 
     def _read_stdout(self) -> None:
-        with self.process.stdout:
-            for line in self.process.stdout:
+        with self.stdout:
+            for line in self.stdout:
                 self.lines.put(line)
         self.lines.put(None)
 
     def _read_stderr(self) -> None:
-        with self.process.stderr:
-            for line in self.process.stderr:
+        with self.stderr:
+            for line in self.stderr:
                 self.stderr_tail.append(line)
 
     def request(self, args: list[str], timeout: float) -> Answer:
         start = time.monotonic()
         try:
-            self.process.stdin.write(request_line(args))
-            self.process.stdin.flush()
+            self.stdin.write(request_line(args))
+            self.stdin.flush()
         except OSError:
             return self._failed("the server died before the request", start)
         noise: list[str] = []
@@ -86,7 +90,9 @@ class _Server:
             noise.append(line)  # e.g. a C library printing on the server's stdout
         return self._failed(f"no answer within {timeout:g} s", start, noise, timed_out=True)
 
-    def _failed(self, why: str, start: float, noise=(), timed_out: bool = False) -> Answer:
+    def _failed(
+        self, why: str, start: float, noise: Sequence[str] = (), timed_out: bool = False
+    ) -> Answer:
         self.kill()
         stderr = f"{why}\n" + "".join(noise) + "".join(self.stderr_tail)
         return Answer(DIED, "", stderr, timed_out, time.monotonic() - start)
@@ -109,7 +115,7 @@ class _Server:
 
     def _close_stdin(self) -> None:
         with contextlib.suppress(OSError):
-            self.process.stdin.close()
+            self.stdin.close()
 
 
 def _parse_answer(line: str, seconds: float) -> Answer | None:
@@ -162,9 +168,12 @@ class ServerPool:
         self.close()
 
 
-def make_pool(program: str, workers: int, timeout: float, pipeline: str = "serve"):
+def make_pool(
+    program: str, workers: int, timeout: float, pipeline: str = "serve"
+) -> ServerPool | ProcessPool:
     """A :class:`ServerPool` (``pipeline="serve"``) or a :class:`ProcessPool` (``"process"``)."""
-    kinds = {"serve": ServerPool, "process": ProcessPool}
-    if pipeline not in kinds:
-        raise GPError(f"pipeline must be 'serve' or 'process', not {pipeline!r}")
-    return kinds[pipeline](program, workers, timeout)
+    if pipeline == "serve":
+        return ServerPool(program, workers, timeout)
+    if pipeline == "process":
+        return ProcessPool(program, workers, timeout)
+    raise GPError(f"pipeline must be 'serve' or 'process', not {pipeline!r}")

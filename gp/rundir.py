@@ -19,11 +19,12 @@ import shlex
 import shutil
 from dataclasses import astuple
 from pathlib import Path
+from typing import Any
 
 from gp.errors import GPError
 from gp.evaluate import evaluation_args
 from gp.params import Params, load_file, resolve, to_toml
-from gp.steady_state import Row, State
+from gp.steady_state import Member, Row, State
 from gp.tree import depth, size, to_sexpr
 from primitives.atomic_write import write_atomically
 
@@ -100,14 +101,14 @@ class RunDir:
         with open(self.failures, "a") as out:
             out.write(f"evaluation {row.evaluation} (seed {row.seed}): {message}\n\n")
 
-    def finish(self, state: State, params: Params) -> dict:
+    def finish(self, state: State, params: Params) -> dict[str, Any]:
         """best.sexpr, best.py, summary.json and fitness.png of the finished run."""
-        best = state.best
+        best = _best(state)
         (self.path / "best.sexpr").write_text(to_sexpr(best.tree) + "\n")
         controller = self.individuals / f"ind-{best.evaluation:06d}.py"
         if controller.exists():
             shutil.copyfile(controller, self.path / "best.py")
-        summary = _summary(state, params)
+        summary = _summary(state, best, params)
         # the command line that flies the best again and gives best_fitness exactly
         args = evaluation_args(self.path / "best.py", params, best.seed, out=None)
         summary["reproduce"] = shlex.join(["simulate", *args])
@@ -118,13 +119,18 @@ class RunDir:
         return summary
 
 
-def _cells(row: Row) -> list:
+def _cells(row: Row) -> list[object]:
     cells = list(astuple(row))
     return [repr(c) if isinstance(c, float) else c for c in cells]  # repr: exact round trip
 
 
-def _summary(state: State, params: Params) -> dict:
-    best = state.best
+def _best(state: State) -> Member:
+    if state.best is None:
+        raise GPError("the run has no best individual: no evaluation was inserted")
+    return state.best
+
+
+def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
     elapsed = state.elapsed
     return {
         "best_fitness": best.fitness,

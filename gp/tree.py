@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
+from typing import TypeGuard
 
 from gp.errors import GPError
 from primitives import PRIMITIVES
@@ -25,7 +26,7 @@ Path = tuple[int, ...]
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 
 
-def is_terminal(tree: Tree) -> bool:
+def is_terminal(tree: Tree) -> TypeGuard[str]:
     return isinstance(tree, str)
 
 

@@ -18,18 +18,18 @@ _jit = njit(cache=True, error_model="numpy", nogil=True)
 
 
 @_jit
-def _row_norm(b, i):
+def _row_norm(b: np.ndarray, i: int) -> float:
     return np.sqrt(b[i, 0] * b[i, 0] + b[i, 1] * b[i, 1] + b[i, 2] * b[i, 2])
 
 
 @_jit
-def _check(a, b):
+def _check(a: np.ndarray, b: np.ndarray) -> None:
     if a.ndim != 2 or a.shape[1] != 3 or a.shape != b.shape:
         raise ValueError("vector functions take two arrays of the same (n, 3) shape")
 
 
 @_jit
-def vMult(a, b):
+def vMult(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     _check(a, b)
     out = np.empty(a.shape, dtype=np.float64)
     for i in range(a.shape[0]):
@@ -40,7 +40,7 @@ def vMult(a, b):
 
 
 @_jit
-def vDiv(a, b):
+def vDiv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     _check(a, b)
     out = np.empty(a.shape, dtype=np.float64)
     for i in range(a.shape[0]):
@@ -53,7 +53,7 @@ def vDiv(a, b):
 
 
 @_jit
-def vCross(a, b):
+def vCross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     _check(a, b)
     out = np.empty(a.shape, dtype=np.float64)
     for i in range(a.shape[0]):
@@ -64,7 +64,7 @@ def vCross(a, b):
 
 
 @_jit
-def normalize(a):
+def normalize(a: np.ndarray) -> np.ndarray:
     _check(a, a)
     out = np.empty(a.shape, dtype=np.float64)
     for i in range(a.shape[0]):

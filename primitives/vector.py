@@ -9,11 +9,16 @@ may feed non-finite values should wrap the call in ``np.errstate(all="ignore")``
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from primitives.vector_numpy import EPS, norm, vAdd, vSub
 
-try:
-    from primitives.compiled import normalize, vCross, vDiv, vMult
-except ImportError:  # numba missing: the reference computes the same values, slower
+if TYPE_CHECKING:  # the compiled loops have the reference's signatures
     from primitives.vector_numpy import normalize, vCross, vDiv, vMult
+else:
+    try:
+        from primitives.compiled import normalize, vCross, vDiv, vMult
+    except ImportError:  # numba missing: the reference computes the same values, slower
+        from primitives.vector_numpy import normalize, vCross, vDiv, vMult
 
 __all__ = ["EPS", "norm", "normalize", "vAdd", "vCross", "vDiv", "vMult", "vSub"]

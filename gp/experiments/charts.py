@@ -15,6 +15,8 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 from gp.experiments.compare import Comparison  # noqa: E402
 from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
@@ -47,7 +49,7 @@ def bar_chart(comparison: Comparison, descriptions: list[dict], measure: str) ->
     return _png(fig)
 
 
-def _decorate(ax, names: list[str], measure: str, trials: int) -> None:
+def _decorate(ax: Axes, names: list[str], measure: str, trials: int) -> None:
     ax.set_xticks(np.arange(len(names)), names)
     better = "higher" if measure in HIGHER_IS_BETTER else "lower"
     ax.set_ylabel(f"mean {MEASURES[measure]} ({better} is better)")
@@ -57,7 +59,7 @@ def _decorate(ax, names: list[str], measure: str, trials: int) -> None:
     ax.legend(title="controller")
 
 
-def _png(fig) -> bytes:
+def _png(fig: Figure) -> bytes:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", metadata=PNG_METADATA)
     plt.close(fig)

@@ -11,7 +11,7 @@ import click
 
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
-from gp.experiments.configurations import load_configurations, parse_inline
+from gp.experiments.configurations import Setup, load_configurations, parse_inline
 from gp.experiments.controllers import resolve_controllers
 from gp.experiments.report import write_report
 from gp.pool import ServerPool
@@ -66,7 +66,18 @@ from primitives.workers import worker_count
     show_default=True,
     help="Output directory.",
 )
-def compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
+def compare(
+    controllers: tuple[str, ...],
+    labels: tuple[str, ...],
+    configs: str | None,
+    inline: tuple[str, ...],
+    trials: int | None,
+    seed: int | None,
+    max_speeds: tuple[str, ...],
+    workers: int | None,
+    timeout: float,
+    out: Path,
+) -> None:
     """Compare CONTROLLERS (s-expression files, controller modules .py, run directories or
     the name handcoded) on configurations of map, swarm size and simulation time.
 
@@ -76,24 +87,26 @@ def compare(controllers, labels, configs, inline, trials, seed, max_speeds, work
     gives the same report. Controller modules are Python code and are run as such.
     """
     with reported_on_the_command_line():
-        _compare(
-            controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out
-        )
+        setup = _setup(configs, inline)
+        speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
+        resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
+        trials = trials or setup.trials
+        comparison = Comparison(resolved, setup.configurations, trials, _or(seed, setup.seed))
+        _fly(comparison, worker_count(workers), timeout, out)
 
 
-def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
+def _setup(configs: str | None, inline: tuple[str, ...]) -> Setup:
     if inline and configs:
         raise GPError("give a configurations file (--configs) or --config options, not both")
-    setup = parse_inline(inline) if inline else load_configurations(configs or "thesis")
-    speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
-    resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
-    comparison = Comparison(
-        resolved,
-        setup.configurations,
-        trials=trials or setup.trials,
-        seed=setup.seed if seed is None else seed,
-    )
-    workers = worker_count(workers)
+    return parse_inline(inline) if inline else load_configurations(configs or "thesis")
+
+
+def _or(value: int | None, default: int) -> int:
+    return default if value is None else value
+
+
+def _fly(comparison: Comparison, workers: int, timeout: float, out: Path) -> None:
+    """Every trial of ``comparison``, then the report and timing.json in ``out``."""
     start = time.monotonic()
     with ServerPool("simulate", workers, timeout) as pool:
         results = run_chunks(comparison.plan(), comparison.seed, pool.run, workers, sys.stderr)
@@ -105,7 +118,7 @@ def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, wor
 
 
 def _parse_speeds(options: tuple[str, ...]) -> dict[str, float]:
-    speeds = {}
+    speeds: dict[str, float] = {}
     for option in options:
         label, _, value = option.partition("=")
         try:

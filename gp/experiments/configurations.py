@@ -14,6 +14,7 @@ import json
 import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeGuard
 
 from gp.errors import GPError
 from gp.experiments.compare import Configuration
@@ -108,10 +109,11 @@ def configuration(
 ) -> Configuration:
     """A configuration, completed from simulate's description of its map (``facts`` caches
     the descriptions by map)."""
-    if not (_integer(vehicles) and vehicles >= 1):
+    if not _integer(vehicles) or vehicles < 1:
         raise field_error(where, "vehicles", "an integer >= 1", vehicles, GPError)
     if time is not None and not _positive(time):
         raise field_error(where, "time", "a number > 0", time, GPError)
+    seconds = float(time) if time is not None else None
     name = name if name is not None else f"{Path(map_name).stem}-{vehicles}"
     if not isinstance(name, str) or not name:
         raise field_error(where, "name", "a non-empty string", name, GPError)
@@ -119,13 +121,14 @@ def configuration(
     if map_name not in facts:
         facts[map_name] = describe_map(map_name, where)
     known = facts[map_name]
-    seconds = float(time) if time is not None else known.time
+    seconds = known.time if seconds is None else seconds
     return Configuration(name, map_name, vehicles, seconds, known.targets, known.path_length)
 
 
 def parse_inline(specs: tuple[str, ...]) -> Setup:
     """Configurations from ``--config MAP[:VEHICLES[:TIME]]`` options."""
-    configurations, facts = [], {}
+    configurations: list[Configuration] = []
+    facts: dict[str, MapFacts] = {}
     for spec in specs:
         parts = spec.split(":")
         try:
@@ -165,9 +168,9 @@ def _unique(configurations: list[Configuration]) -> tuple[Configuration, ...]:
     return tuple(configurations)
 
 
-def _integer(value: object) -> bool:
+def _integer(value: object) -> TypeGuard[int]:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
-def _positive(value: object) -> bool:
+def _positive(value: object) -> TypeGuard[int | float]:
     return isinstance(value, int | float) and not isinstance(value, bool) and value > 0

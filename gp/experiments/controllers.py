@@ -49,11 +49,7 @@ def _module(spec: str, module: Path) -> str:
     if spec == HANDCODED and not path.exists():
         return HANDCODED
     if path.is_dir():
-        path = next((p for p in (path / "best.py", path / "best.sexpr") if p.is_file()), None)
-        if path is None:
-            raise GPError(
-                f"controller {spec}: a run directory needs best.py or best.sexpr; neither is there"
-            )
+        path = _best_of_run(path, spec)
     if not path.is_file():
         raise GPError(
             f"controller {spec}: no such file or directory; expected an s-expression file, "
@@ -64,6 +60,13 @@ def _module(spec: str, module: Path) -> str:
     else:
         _convert(path, module)
     return str(module)
+
+
+def _best_of_run(run: Path, spec: str) -> Path:
+    for best in (run / "best.py", run / "best.sexpr"):
+        if best.is_file():
+            return best
+    raise GPError(f"controller {spec}: a run directory needs best.py or best.sexpr; it has neither")
 
 
 def _convert(source: Path, module: Path) -> None:

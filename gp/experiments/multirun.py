@@ -16,7 +16,7 @@ import tomllib
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TextIO
+from typing import Any, TextIO
 
 from gp.errors import GPError
 from gp.experiments.multirun_aggregate import aggregate
@@ -51,7 +51,7 @@ class Run:
     def finished(self) -> bool:
         return (self.path / "summary.json").is_file()
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         return json.loads((self.path / "summary.json").read_text())
 
 
@@ -83,8 +83,8 @@ def run_all(
     logs.mkdir(exist_ok=True)
     shown = None
     if progress is not None:
-        total, done = len(runs) * evaluations, _evaluations_done(runs)
-        shown = Progress(total, "evaluations", progress, done, prefix="multirun: ")
+        total, already = len(runs) * evaluations, _evaluations_done(runs)
+        shown = Progress(total, "evaluations", progress, already, prefix="multirun: ")
     with ThreadPoolExecutor(max_workers=at_once) as executor:
         futures = {executor.submit(_evolve, r, params_file, per_run, logs): r for r in todo}
         pending, failures = set(futures), []

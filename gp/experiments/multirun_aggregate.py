@@ -22,8 +22,10 @@ from primitives.atomic_write import write_atomically
 if TYPE_CHECKING:  # multirun.py plans the runs and calls aggregate()
     from gp.experiments.multirun import Run
 
-RUN_FIELDS = ("run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size")
-RUN_FIELDS += ("failures", "wall_seconds", "directory")
+RUN_FIELDS = (
+    "run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size", "failures",
+    "wall_seconds", "directory",
+)  # fmt: skip
 
 
 def best_so_far(run: Run) -> tuple[list[int], list[float]]:

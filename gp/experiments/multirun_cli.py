@@ -5,10 +5,11 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 import click
 
-from gp.cli_options import evolve_options, given_options, params_from_options
+from gp.cli_options import evolve_options, given_options, params_from_options, run_name
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.multirun import multirun as run_many
 from gp.params import to_toml
@@ -29,7 +30,9 @@ from primitives.workers import worker_count
     help="Go on with the multirun in this directory: finished runs are kept.",
 )
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
-def multirun(runs: int | None, out: Path | None, resume: Path | None, quiet: bool, **options):
+def multirun(
+    runs: int | None, out: Path | None, resume: Path | None, quiet: bool, **options: Any
+) -> None:
     """Make RUNS independent gp evolve runs (run r has seed SEED + r, run 0 is the run
     `gp evolve --seed SEED` makes), up to --workers at once, each a run directory
     run-RRR/ of the multirun directory; then aggregate them: runs.csv, aggregate.json,
@@ -51,7 +54,9 @@ def multirun(runs: int | None, out: Path | None, resume: Path | None, quiet: boo
     )
 
 
-def _setup(runs, out, resume, options) -> tuple[Path, str, int, int]:
+def _setup(
+    runs: int | None, out: Path | None, resume: Path | None, options: dict[str, Any]
+) -> tuple[Path, str, int, int]:
     if resume is not None:
         refused = [n for n in given_options(options) if n != "workers"]
         if out is not None or runs is not None or refused:
@@ -60,8 +65,7 @@ def _setup(runs, out, resume, options) -> tuple[Path, str, int, int]:
     if runs is None:
         raise GPError("--runs is required (or --resume DIR)")
     params = params_from_options(options)
-    name = options.get("preset") or (p.stem if (p := options.get("params_file")) else "run")
-    multidir = out or Path("runs") / f"multi-{name}-{params.seed}"
+    multidir = out or Path("runs") / f"multi-{run_name(options)}-{params.seed}"
     if multidir.exists() and any(multidir.iterdir()):
         raise GPError(f"{multidir} already exists: choose another --out, or --resume {multidir}")
     return multidir, to_toml(params), params.seed, runs

@@ -11,7 +11,7 @@ from __future__ import annotations
 import csv
 import io
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
@@ -124,7 +124,9 @@ def _cells(descriptions: list[dict], measure: str) -> dict[tuple[str, str], dict
     }
 
 
-def _by_configuration(c: Comparison, descriptions: list[dict], measure: str, cell) -> list[str]:
+def _by_configuration(
+    c: Comparison, descriptions: list[dict], measure: str, cell: Callable[[dict], str]
+) -> list[str]:
     rows = _cells(descriptions, measure)
     header = ("controller", *(g.name for g in c.configurations))
     return _table(

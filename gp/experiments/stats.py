@@ -122,10 +122,14 @@ def target_share(mean_reached: float, vehicles: int, targets: int) -> float:
 
 # The tables of a comparison: rows of plain values, as the CSV files and the report hold them.
 
-DESCRIPTION_FIELDS = ("configuration", "controller", "measure", "n", "mean", "median", "min", "max")
-DESCRIPTION_FIELDS += ("variance", "std", "normalised_mean", "share_of_available")
-TTEST_FIELDS = ("configuration", "measure", "controller_a", "controller_b", "mean_a", "mean_b")
-TTEST_FIELDS += ("t", "df", "p", "significant", "verdict")
+DESCRIPTION_FIELDS = (
+    "configuration", "controller", "measure", "n", "mean", "median", "min", "max", "variance",
+    "std", "normalised_mean", "share_of_available",
+)  # fmt: skip
+TTEST_FIELDS = (
+    "configuration", "measure", "controller_a", "controller_b", "mean_a", "mean_b", "t", "df", "p",
+    "significant", "verdict",
+)  # fmt: skip
 
 
 def samples(trials: Iterable[Trial]) -> dict[tuple[str, str], dict[str, list[float]]]:
