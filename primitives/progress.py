@@ -2,7 +2,8 @@
 and the time left.
 
 On a terminal one line is redrawn, at most five times a second; anywhere else (a log file,
-CI) a line is written at every tenth of the job, so logs stay short:
+CI) a line is written at every tenth of the job, so logs stay short, and once more at the
+end if what it says changed (say, the last run of several finished after its last row):
 
 >>> import io
 >>> log = io.StringIO()
@@ -34,6 +35,7 @@ class Progress:
         self.started = time.monotonic()
         self.last_draw = -math.inf
         self.last_tenth = self._tenth(done)
+        self.last_written: tuple[int, str] | None = None
         self.drawn = False
 
     def update(self, done: int, detail: str = "") -> None:
@@ -42,9 +44,9 @@ class Progress:
         if self.tty and (now - self.last_draw >= REDRAW_SECONDS or done >= self.total):
             self.stream.write("\r" + self.line(done, detail, now) + "\033[K")
             self.last_draw, self.drawn = now, True
-        elif not self.tty and self._tenth(done) > self.last_tenth:
+        elif not self.tty and self._worth_a_line(done, detail):
             self.stream.write(self.line(done, detail, now) + "\n")
-            self.last_tenth = self._tenth(done)
+            self.last_tenth, self.last_written = self._tenth(done), (done, detail)
         self.stream.flush()
 
     def line(self, done: int, detail: str = "", now: float | None = None) -> str:
@@ -61,6 +63,10 @@ class Progress:
         if self.tty and self.drawn:
             self.stream.write("\n")
             self.stream.flush()
+
+    def _worth_a_line(self, done: int, detail: str) -> bool:
+        finished_anew = done >= self.total and self.last_written != (done, detail)
+        return self._tenth(done) > self.last_tenth or finished_anew
 
     def _tenth(self, done: int) -> int:
         return done * 10 // max(self.total, 1)

@@ -26,6 +26,16 @@ def test_a_log_gets_a_line_per_tenth_of_the_job_and_one_at_the_end(total, lines)
     assert shown[-1].endswith("left 0:00")
 
 
+def test_a_log_gets_the_end_again_when_its_detail_changed():
+    log = io.StringIO()
+    progress = Progress(10, "evaluations", log)
+    progress.update(10, "1/2 runs finished")
+    progress.update(10, "1/2 runs finished")
+    progress.update(10, "2/2 runs finished")
+    shown = log.getvalue().splitlines()
+    assert [line.split("  ")[1] for line in shown] == ["1/2 runs finished", "2/2 runs finished"]
+
+
 def test_a_resumed_job_counts_from_where_it_was():
     log = io.StringIO()
     progress = Progress(100, "evaluations", log, done=55)
