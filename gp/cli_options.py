@@ -15,6 +15,7 @@ import click
 
 from gp.errors import GPError
 from gp.params import Params, build, preset_names
+from primitives.settings import parse_settings
 
 # Options that map one to one onto a Params field.
 _FIELD_OPTIONS = [
@@ -48,8 +49,10 @@ _FIELD_OPTIONS = [
         help="Long-lived servers, or one process per call (the thesis's pipeline).",
     ),
 ]
-FIELDS = ("population", "evaluations", "trials", "map", "seed", "workers", "breed_ahead")
-FIELDS += ("timeout", "pipeline")
+FIELDS = (
+    "population", "evaluations", "trials", "map", "seed", "workers", "breed_ahead", "timeout",
+    "pipeline",
+)  # fmt: skip
 
 _FILE_OPTIONS = [
     click.option("--preset", type=click.Choice(preset_names()), help="A shipped parameter set."),
@@ -63,8 +66,8 @@ _FILE_OPTIONS = [
         "--set",
         "settings",
         multiple=True,
-        metavar="KEY=VALUE",
-        help="Any parameter (TOML value), over everything else; repeatable.",
+        metavar="NAME=VALUE",
+        help="Any parameter, typed as the parameter is, over everything else; repeatable.",
     ),
 ]
 
@@ -79,23 +82,14 @@ def evolve_options(command: Callable) -> Callable:
 def params_from_options(options: dict[str, Any]) -> Params:
     """The Params the options give: defaults < --preset < --params < options < --set."""
     fields = {name: options.get(name) for name in FIELDS}
-    fields.update(parse_settings(options.get("settings") or ()))
+    fields.update(parse_settings(options.get("settings") or (), Params, GPError))
     return build(options.get("preset"), options.get("params_file"), fields)
 
 
-def parse_settings(settings: tuple[str, ...]) -> dict[str, Any]:
-    import tomllib
-
-    parsed: dict[str, Any] = {}
-    for setting in settings:
-        key, sep, value = setting.partition("=")
-        if not sep:
-            raise GPError(f"--set expects KEY=VALUE, got {setting!r}")
-        try:
-            parsed.update(tomllib.loads(f"{key.strip()} = {value.strip()}"))
-        except tomllib.TOMLDecodeError:
-            parsed[key.strip()] = value.strip()  # a bare word: a string
-    return parsed
+def run_name(options: dict[str, Any]) -> str:
+    """What a run is named after: its preset, else its parameter file's stem, else "run"."""
+    params_file = options.get("params_file")
+    return options.get("preset") or (params_file.stem if params_file else "run")
 
 
 def given_options(options: dict[str, Any]) -> list[str]:

@@ -22,7 +22,9 @@ from typing import Protocol
 import numpy as np
 
 from gp.params import Params
-from gp.pool import Answer, make_pool
+from gp.pool import make_pool
+from gp.programs import Answer
+from gp.simulate_command import simulate_args
 from gp.tree import Tree, to_sexpr
 
 SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
@@ -49,8 +51,7 @@ class Job:
 class Result:
     fitness: float
     seconds: float = 0.0  # wall time of the whole evaluation
-    # the simulation's own time if simulate reports it, else the simulate call's wall time
-    sim_seconds: float = 0.0
+    sim_seconds: float = 0.0  # wall time of the simulate call (simulate reports no time)
     failure: str = ""  # empty when the evaluation worked
 
     @property
@@ -99,7 +100,7 @@ class FileEvaluator:
         converted = self.convert.run([str(sexpr), "-o", str(controller)])
         if not converted.ok:
             return self._failed("convert", converted, start)
-        simulated = self.simulate.run(simulate_args(controller, self.params, job.seed, report))
+        simulated = self.simulate.run(evaluation_args(controller, self.params, job.seed, report))
         if not simulated.ok:
             return self._failed("simulate", simulated, start)
         return self._read(report, start, simulated.seconds)
@@ -113,7 +114,7 @@ class FileEvaluator:
         if not math.isfinite(fitness):
             return self._failure(f"simulate reported a non-finite fitness {fitness}", start)
         seconds = time.monotonic() - start
-        return Result(fitness, seconds, _reported_seconds(data) or call_seconds)
+        return Result(fitness, seconds, call_seconds)
 
     def _failed(self, program: str, answer: Answer, start: float) -> Result:
         why = "timed out" if answer.timed_out else f"exit {answer.exit}"
@@ -127,18 +128,15 @@ class FileEvaluator:
         self.simulate.close()
 
 
-def simulate_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
+def evaluation_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
     """The ``simulate`` command line (without the program) of one evaluation."""
-    args = [str(controller), "--map", params.map, "--trials", str(params.trials)]
-    args += ["--seed", str(seed), "--vehicles", str(params.vehicles), "--time", f"{params.time:g}"]
-    if params.max_speed > 0:
-        args += ["--max-speed", f"{params.max_speed:g}"]
-    return args + (["--out", str(out)] if out is not None else [])
-
-
-def _reported_seconds(data: dict) -> float:
-    for key in ("seconds", "elapsed", "elapsed_seconds", "wall_seconds"):
-        value = data.get(key)
-        if isinstance(value, int | float):
-            return float(value)
-    return 0.0
+    return simulate_args(
+        controller,
+        map_name=params.map,
+        seed=seed,
+        trials=params.trials,
+        vehicles=params.vehicles,
+        time=params.time,
+        max_speed=params.max_speed or None,
+        out=out,
+    )

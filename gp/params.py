@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
-import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
 from gp.errors import GPError
 from gp.operators import Breeding
+from primitives.config_files import load_toml, reject_unknown
+from primitives.settings import field_types
+from primitives.workers import worker_count
 
 PRESETS = Path(__file__).parent / "presets"
 
@@ -71,7 +72,7 @@ class Params:
 
     @property
     def worker_count(self) -> int:
-        return self.workers or os.cpu_count() or 1
+        return worker_count(self.workers)
 
     def replace(self, **changes: Any) -> Params:
         return resolve(self, changes)
@@ -120,35 +121,23 @@ def _check(params: Params) -> None:
 
 def resolve(base: Params, changes: dict[str, Any], source: str = "options") -> Params:
     """``base`` with ``changes`` applied; unknown keys and wrong types are GPErrors."""
-    types = {f.name: f.type for f in fields(Params)}
-    checked = {}
-    for key, value in changes.items():
-        if key not in types:
-            raise GPError(
-                f"{source}: unknown parameter {key!r}; expected one of: {', '.join(types)}"
-            )
-        checked[key] = _coerce(key, value, types[key], source)
+    types = field_types(Params)
+    reject_unknown(changes, types, source, GPError, noun="parameter")
+    checked = {key: _coerce(key, value, types[key], source) for key, value in changes.items()}
     return dataclasses.replace(base, **checked)
 
 
-def _coerce(key: str, value: Any, type_name: str, source: str) -> Any:
-    kinds = {"int": int, "float": float, "str": str, "bool": bool}
-    kind = kinds[type_name]
+def _coerce(key: str, value: Any, kind: type, source: str) -> Any:
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     if (isinstance(value, bool) and kind is not bool) or not isinstance(value, kind):
-        raise GPError(f"{source}: {key} must be {type_name}, got {value!r}")
+        raise GPError(f"{source}: {key} must be {kind.__name__}, got {value!r}")
     return value
 
 
 def load_file(path: Path) -> dict[str, Any]:
-    try:
-        with open(path, "rb") as handle:
-            return tomllib.load(handle)
-    except OSError as exc:
-        raise GPError(f"cannot read parameter file {path}: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise GPError(f"parameter file {path} is not valid TOML: {exc}") from None
+    """A parameter file's keys and values (flat TOML); checked by :func:`resolve`."""
+    return load_toml(path, "parameter file", GPError)
 
 
 def preset_names() -> list[str]:

@@ -3,10 +3,10 @@
 Two interchangeable pools with the same small API:
 
 - :class:`ServerPool` keeps up to ``workers`` long-lived ``PROGRAM --serve`` processes
-  (the line protocol of :mod:`primitives.serve`) and hands each call to an idle one, so
-  Python, numpy and pybullet start once per worker, not once per call;
-- :class:`ProcessPool` starts ``PROGRAM ARGS...`` afresh for every call (the thesis's
-  pipeline, and the yardstick for what the servers save).
+  and hands each call to an idle one, so Python, numpy and pybullet start once per
+  worker, not once per call; it is the client end of :mod:`primitives.serve`'s protocol;
+- :class:`gp.programs.ProcessPool` starts ``PROGRAM ARGS...`` afresh for every call (the
+  thesis's pipeline, and the yardstick for what the servers save).
 
 Example::
 
@@ -25,50 +25,17 @@ from __future__ import annotations
 
 import collections
 import contextlib
-import json
 import queue
-import shutil
 import subprocess
-import sys
 import threading
 import time
-from dataclasses import dataclass
-from pathlib import Path
+from collections.abc import Sequence
 
 from gp.errors import GPError
+from gp.programs import DIED, Answer, ProcessPool, program_path
+from primitives.serve import parse_answer, request_line
 
-__all__ = ["Answer", "ProcessPool", "ServerPool", "make_pool", "program_path"]
-
-DIED = -1  # ``Answer.exit`` when the program died, timed out or did not answer properly
-
-
-@dataclass(frozen=True)
-class Answer:
-    """What one command line gave: its exit status, its output and how long it took."""
-
-    exit: int
-    stdout: str
-    stderr: str
-    timed_out: bool = False
-    seconds: float = 0.0
-
-    @property
-    def ok(self) -> bool:
-        return self.exit == 0 and not self.timed_out
-
-
-def program_path(program: str) -> str:
-    """The console script ``program`` of this environment (beside the running Python);
-    a name with a ``/`` is taken as a path."""
-    if "/" in program:
-        return program
-    beside = Path(sys.executable).parent / program
-    if beside.exists():
-        return str(beside)
-    found = shutil.which(program)
-    if found is None:
-        raise GPError(f"cannot find the program {program!r} beside {sys.executable} or on PATH")
-    return found
+__all__ = ["ServerPool", "make_pool"]
 
 
 class _Server:
@@ -83,27 +50,30 @@ class _Server:
             text=True,
             bufsize=1,
         )
+        stdin, stdout, stderr = self.process.stdin, self.process.stdout, self.process.stderr
+        assert stdin is not None and stdout is not None and stderr is not None  # all PIPEs
+        self.stdin, self.stdout, self.stderr = stdin, stdout, stderr
         self.lines: queue.Queue[str | None] = queue.Queue()
         self.stderr_tail: collections.deque[str] = collections.deque(maxlen=40)
         threading.Thread(target=self._read_stdout, daemon=True).start()
         threading.Thread(target=self._read_stderr, daemon=True).start()
 
     def _read_stdout(self) -> None:
-        with self.process.stdout:
-            for line in self.process.stdout:
+        with self.stdout:
+            for line in self.stdout:
                 self.lines.put(line)
         self.lines.put(None)
 
     def _read_stderr(self) -> None:
-        with self.process.stderr:
-            for line in self.process.stderr:
+        with self.stderr:
+            for line in self.stderr:
                 self.stderr_tail.append(line)
 
     def request(self, args: list[str], timeout: float) -> Answer:
         start = time.monotonic()
         try:
-            self.process.stdin.write(json.dumps({"args": args}) + "\n")
-            self.process.stdin.flush()
+            self.stdin.write(request_line(args))
+            self.stdin.flush()
         except OSError:
             return self._failed("the server died before the request", start)
         noise: list[str] = []
@@ -120,7 +90,9 @@ class _Server:
             noise.append(line)  # e.g. a C library printing on the server's stdout
         return self._failed(f"no answer within {timeout:g} s", start, noise, timed_out=True)
 
-    def _failed(self, why: str, start: float, noise=(), timed_out: bool = False) -> Answer:
+    def _failed(
+        self, why: str, start: float, noise: Sequence[str] = (), timed_out: bool = False
+    ) -> Answer:
         self.kill()
         stderr = f"{why}\n" + "".join(noise) + "".join(self.stderr_tail)
         return Answer(DIED, "", stderr, timed_out, time.monotonic() - start)
@@ -143,15 +115,12 @@ class _Server:
 
     def _close_stdin(self) -> None:
         with contextlib.suppress(OSError):
-            self.process.stdin.close()
+            self.stdin.close()
 
 
 def _parse_answer(line: str, seconds: float) -> Answer | None:
-    try:
-        data = json.loads(line)
-        return Answer(int(data["exit"]), str(data["stdout"]), str(data["stderr"]), False, seconds)
-    except (ValueError, KeyError, TypeError):
-        return None
+    parsed = parse_answer(line)
+    return None if parsed is None else Answer(*parsed, timed_out=False, seconds=seconds)
 
 
 class ServerPool:
@@ -199,45 +168,12 @@ class ServerPool:
         self.close()
 
 
-class ProcessPool:
-    """The same API, one new process per call, at most ``workers`` at a time."""
-
-    def __init__(self, program: str, workers: int, timeout: float) -> None:
-        self.path = program_path(program)
-        self.timeout = timeout
-        self._slots = threading.BoundedSemaphore(max(1, workers))
-
-    def run(self, args: list[str], timeout: float | None = None) -> Answer:
-        start, timeout = time.monotonic(), timeout or self.timeout
-        with self._slots:
-            try:
-                done = subprocess.run(
-                    [self.path, *args], capture_output=True, text=True, timeout=timeout
-                )
-            except subprocess.TimeoutExpired as exc:
-                stderr = f"no answer within {timeout:g} s\n{_text(exc.stderr)}"
-                return Answer(DIED, _text(exc.stdout), stderr, True, time.monotonic() - start)
-        return Answer(done.returncode, done.stdout, done.stderr, False, time.monotonic() - start)
-
-    def close(self) -> None:
-        pass
-
-    def __enter__(self) -> ProcessPool:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
-def _text(data: str | bytes | None) -> str:
-    if isinstance(data, bytes):
-        return data.decode(errors="replace")
-    return data or ""
-
-
-def make_pool(program: str, workers: int, timeout: float, pipeline: str = "serve"):
+def make_pool(
+    program: str, workers: int, timeout: float, pipeline: str = "serve"
+) -> ServerPool | ProcessPool:
     """A :class:`ServerPool` (``pipeline="serve"``) or a :class:`ProcessPool` (``"process"``)."""
-    kinds = {"serve": ServerPool, "process": ProcessPool}
-    if pipeline not in kinds:
-        raise GPError(f"pipeline must be 'serve' or 'process', not {pipeline!r}")
-    return kinds[pipeline](program, workers, timeout)
+    if pipeline == "serve":
+        return ServerPool(program, workers, timeout)
+    if pipeline == "process":
+        return ProcessPool(program, workers, timeout)
+    raise GPError(f"pipeline must be 'serve' or 'process', not {pipeline!r}")

@@ -9,7 +9,13 @@ values should wrap the call in ``np.errstate(all="ignore")``.
 
 from __future__ import annotations
 
-from primitives.compiled import normalize, vCross, vDiv, vMult
+from typing import TYPE_CHECKING
+
 from primitives.vector_numpy import EPS, norm, vAdd, vSub
+
+if TYPE_CHECKING:  # the compiled loops have the reference's signatures
+    from primitives.vector_numpy import normalize, vCross, vDiv, vMult
+else:
+    from primitives.compiled import normalize, vCross, vDiv, vMult
 
 __all__ = ["EPS", "norm", "normalize", "vAdd", "vCross", "vDiv", "vMult", "vSub"]

@@ -15,21 +15,25 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
-from gp.compare import Comparison  # noqa: E402
-from gp.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
+from gp.experiments.compare import Comparison  # noqa: E402
+from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
 
 PNG_METADATA = {"Software": None}  # no version string: files compare equal across installs
 
 
-def bar_charts(comparison: Comparison, summary: list[dict]) -> dict[str, bytes]:
+def bar_charts(comparison: Comparison, descriptions: list[dict]) -> dict[str, bytes]:
     """Each measure's chart as PNG bytes, keyed by the measure."""
-    return {measure: bar_chart(comparison, summary, measure) for measure in MEASURES}
+    return {measure: bar_chart(comparison, descriptions, measure) for measure in MEASURES}
 
 
-def bar_chart(comparison: Comparison, summary: list[dict], measure: str) -> bytes:
+def bar_chart(comparison: Comparison, descriptions: list[dict], measure: str) -> bytes:
     """One measure's means by configuration, a bar per controller with ±1 std."""
-    rows = {(r["controller"], r["configuration"]): r for r in summary if r["measure"] == measure}
+    rows = {
+        (r["controller"], r["configuration"]): r for r in descriptions if r["measure"] == measure
+    }
     names = [g.name for g in comparison.configurations]
     labels = [c.label for c in comparison.controllers]
     width = 0.8 / len(labels)
@@ -45,7 +49,7 @@ def bar_chart(comparison: Comparison, summary: list[dict], measure: str) -> byte
     return _png(fig)
 
 
-def _decorate(ax, names: list[str], measure: str, trials: int) -> None:
+def _decorate(ax: Axes, names: list[str], measure: str, trials: int) -> None:
     ax.set_xticks(np.arange(len(names)), names)
     better = "higher" if measure in HIGHER_IS_BETTER else "lower"
     ax.set_ylabel(f"mean {MEASURES[measure]} ({better} is better)")
@@ -55,7 +59,7 @@ def _decorate(ax, names: list[str], measure: str, trials: int) -> None:
     ax.legend(title="controller")
 
 
-def _png(fig) -> bytes:
+def _png(fig: Figure) -> bytes:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", metadata=PNG_METADATA)
     plt.close(fig)

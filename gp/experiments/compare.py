@@ -10,20 +10,23 @@ gives the same trials and the same report.
 from __future__ import annotations
 
 import json
-import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
-from typing import Protocol, TextIO
+from typing import TextIO
 
 from gp.errors import GPError
+from gp.programs import Answer
+from gp.simulate_command import simulate_args
+from primitives.progress import Progress
 
 CHUNK_TRIALS = 10  # trials per simulate request; fixed so that results ignore --workers
 
 
 @dataclass(frozen=True)
-class Controller:
-    """A controller to compare: its label, what simulate is given, where it came from."""
+class Contender:
+    """One of the controllers a comparison judges: its label, what simulate is given (a
+    module's path or ``handcoded``), where it came from and the speed it flies at."""
 
     label: str
     path: str  # a controller module's path, or "handcoded"
@@ -66,7 +69,7 @@ TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
 class Comparison:
     """What a comparison flies: controllers × configurations, ``trials`` each from ``seed``."""
 
-    controllers: tuple[Controller, ...]
+    controllers: tuple[Contender, ...]
     configurations: tuple[Configuration, ...]
     trials: int
     seed: int
@@ -81,30 +84,27 @@ class Comparison:
         ]
 
 
-class Answer(Protocol):
-    exit: int
-    stdout: str
-    stderr: str
-    timed_out: bool
-
-
 @dataclass(frozen=True)
 class Chunk:
     """One simulate request: trials first .. first + count - 1 of one cell."""
 
-    controller: Controller
+    controller: Contender
     configuration: Configuration
     first: int
     count: int
 
     def args(self, seed: int) -> list[str]:
         cfg, ctl = self.configuration, self.controller
-        args = [ctl.path, "--map", cfg.map, "--vehicles", str(cfg.vehicles)]
-        args += ["--time", repr(cfg.time), "--seed", str(seed + self.first)]
-        args += ["--trials", str(self.count), "--json"]
-        if ctl.max_speed is not None:
-            args += ["--max-speed", repr(ctl.max_speed)]
-        return args
+        return simulate_args(
+            ctl.path,
+            map_name=cfg.map,
+            seed=seed + self.first,
+            trials=self.count,
+            vehicles=cfg.vehicles,
+            time=cfg.time,
+            max_speed=ctl.max_speed,
+            as_json=True,
+        )
 
 
 def parse_chunk(chunk: Chunk, seed: int, answer: Answer) -> list[Trial]:
@@ -150,24 +150,16 @@ def run_chunks(
 ) -> list[Trial]:
     """Run every chunk through ``simulate`` on ``workers`` threads; trials in plan order."""
     trials: list[Trial] = []
-    start = time.monotonic()
+    shown = Progress(len(chunks), "chunks", progress, prefix="compare: ") if progress else None
     executor = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
         answers = executor.map(lambda chunk: simulate(chunk.args(seed)), chunks)
         for done, (chunk, answer) in enumerate(zip(chunks, answers, strict=True), 1):
             trials += parse_chunk(chunk, seed, answer)
-            _report(progress, done, len(chunks), time.monotonic() - start)
+            if shown:
+                shown.update(done)
     finally:
         executor.shutdown(wait=True, cancel_futures=True)  # a failure drops queued chunks
+        if shown:
+            shown.close()
     return trials
-
-
-def _report(progress: TextIO | None, done: int, total: int, elapsed: float) -> None:
-    """A redrawn line on a terminal; otherwise a line at every tenth, so logs stay short."""
-    tty = progress is not None and progress.isatty()
-    if progress is None or not (tty or done * 10 // total > (done - 1) * 10 // total):
-        return
-    left = elapsed / done * (total - done)
-    line = f"compare: {done}/{total} chunks, {elapsed:.0f} s, ~{left:.0f} s left"
-    progress.write(("\r" + line + ("\n" if done == total else "")) if tty else line + "\n")
-    progress.flush()

@@ -11,29 +11,22 @@ from __future__ import annotations
 import csv
 import io
 import math
-import os
-import tempfile
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
-from gp import charts
-from gp.compare import TRIAL_FIELDS, Comparison, Trial
-from gp.stats import MEASURES, SUMMARY_FIELDS, TTEST_FIELDS, summary_rows, ttest_rows
+from gp.experiments import charts
+from gp.experiments.compare import TRIAL_FIELDS, Comparison, Trial
+from gp.experiments.stats import (
+    DESCRIPTION_FIELDS,
+    MEASURES,
+    TTEST_FIELDS,
+    description_rows,
+    ttest_rows,
+)
+from primitives.atomic_write import write_atomically
 
 STATISTICS = ("mean", "median", "min", "max", "variance", "std")
-
-
-def write_atomic(path: Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same directory."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "wb") as out:
-            out.write(data.encode() if isinstance(data, str) else data)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def csv_text(fieldnames: Sequence[str], rows: Iterable[dict]) -> str:
@@ -57,13 +50,13 @@ def _csv_cell(value: object) -> object:
 def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None:
     """Every table, the report and the charts of ``trials`` into the directory ``out``."""
     out.mkdir(parents=True, exist_ok=True)
-    summary, tests = summary_rows(comparison, trials), ttest_rows(comparison, trials)
-    write_atomic(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
-    write_atomic(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
-    write_atomic(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
-    write_atomic(out / "report.md", markdown(comparison, summary, tests))
-    for measure, png in charts.bar_charts(comparison, summary).items():
-        write_atomic(out / f"{measure}.png", png)
+    descriptions, tests = description_rows(comparison, trials), ttest_rows(comparison, trials)
+    write_atomically(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
+    write_atomically(out / "summary.csv", csv_text(DESCRIPTION_FIELDS, descriptions))
+    write_atomically(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
+    write_atomically(out / "report.md", markdown(comparison, descriptions, tests))
+    for measure, png in charts.bar_charts(comparison, descriptions).items():
+        write_atomically(out / f"{measure}.png", png)
 
 
 def num(value: float | None, digits: int = 2) -> str:
@@ -84,10 +77,14 @@ def _table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
     return lines + ["| " + " | ".join(row) + " |" for row in rows] + [""]
 
 
-def markdown(comparison: Comparison, summary: list[dict], tests: list[dict]) -> str:
+def markdown(comparison: Comparison, descriptions: list[dict], tests: list[dict]) -> str:
     """The report: setup, Tables 11 and 12, the t-tests and Appendix F's statistics."""
-    sections = [_setup(comparison), _table_11(comparison, summary), _table_12(comparison, summary)]
-    sections += [_ttests(tests), _appendix_f(summary)]
+    sections = [
+        _setup(comparison),
+        _table_11(comparison, descriptions),
+        _table_12(comparison, descriptions),
+    ]
+    sections += [_ttests(tests), _appendix_f(descriptions)]
     return "\n".join(line for section in sections for line in section)
 
 
@@ -121,12 +118,16 @@ def _setup(c: Comparison) -> list[str]:
     )
 
 
-def _cells(summary: list[dict], measure: str) -> dict[tuple[str, str], dict]:
-    return {(r["controller"], r["configuration"]): r for r in summary if r["measure"] == measure}
+def _cells(descriptions: list[dict], measure: str) -> dict[tuple[str, str], dict]:
+    return {
+        (r["controller"], r["configuration"]): r for r in descriptions if r["measure"] == measure
+    }
 
 
-def _by_configuration(c: Comparison, summary: list[dict], measure: str, cell) -> list[str]:
-    rows = _cells(summary, measure)
+def _by_configuration(
+    c: Comparison, descriptions: list[dict], measure: str, cell: Callable[[dict], str]
+) -> list[str]:
+    rows = _cells(descriptions, measure)
     header = ("controller", *(g.name for g in c.configurations))
     return _table(
         header,
@@ -137,13 +138,15 @@ def _by_configuration(c: Comparison, summary: list[dict], measure: str, cell) ->
     )
 
 
-def _table_11(c: Comparison, summary: list[dict]) -> list[str]:
+def _table_11(c: Comparison, descriptions: list[dict]) -> list[str]:
     lines = ["## Normalised mean fitness (the thesis's Table 11)", ""]
     lines += ["Mean fitness × (20 / n) · (115.58 / L) · (4 / |G|) (SPEC §6); lower is better.", ""]
-    return lines + _by_configuration(c, summary, "fitness", lambda r: num(r["normalised_mean"]))
+    return lines + _by_configuration(
+        c, descriptions, "fitness", lambda r: num(r["normalised_mean"])
+    )
 
 
-def _table_12(c: Comparison, summary: list[dict]) -> list[str]:
+def _table_12(c: Comparison, descriptions: list[dict]) -> list[str]:
     lines = ["## Targets reached (the thesis's Table 12)", ""]
     lines += ["Mean (vehicle, target) pairs reached per trial, and their share of the n · |G|"]
     lines += ["available.", ""]
@@ -151,7 +154,7 @@ def _table_12(c: Comparison, summary: list[dict]) -> list[str]:
     def cell(row: dict) -> str:
         return f"{num(row['mean'])} ({num(100 * row['share_of_available'], 1)} %)"
 
-    return lines + _by_configuration(c, summary, "targets_reached", cell)
+    return lines + _by_configuration(c, descriptions, "targets_reached", cell)
 
 
 def _ttests(tests: list[dict]) -> list[str]:
@@ -172,10 +175,10 @@ def _ttests(tests: list[dict]) -> list[str]:
     return lines
 
 
-def _appendix_f(summary: list[dict]) -> list[str]:
+def _appendix_f(descriptions: list[dict]) -> list[str]:
     lines = ["## Descriptive statistics (the thesis's Appendix F)", ""]
     for measure, title in MEASURES.items():
-        rows = [r for r in summary if r["measure"] == measure]
+        rows = [r for r in descriptions if r["measure"] == measure]
         lines += [f"### {title}", ""]
         lines += _table(
             ("configuration", "controller", *STATISTICS),

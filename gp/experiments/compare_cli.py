@@ -3,18 +3,20 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
 import click
 
-from gp.compare import Comparison, run_chunks
-from gp.compare_setup import load_configurations, parse_inline, resolve_controllers
-from gp.errors import GPError
+from gp.errors import GPError, reported_on_the_command_line
+from gp.experiments.compare import Comparison, run_chunks
+from gp.experiments.configurations import Setup, load_configurations, parse_inline
+from gp.experiments.controllers import resolve_controllers
+from gp.experiments.report import write_report
 from gp.pool import ServerPool
-from gp.report import write_atomic, write_report
+from primitives.atomic_write import write_atomically
+from primitives.workers import worker_count
 
 
 @click.command("compare")
@@ -64,7 +66,18 @@ from gp.report import write_atomic, write_report
     show_default=True,
     help="Output directory.",
 )
-def compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
+def compare(
+    controllers: tuple[str, ...],
+    labels: tuple[str, ...],
+    configs: str | None,
+    inline: tuple[str, ...],
+    trials: int | None,
+    seed: int | None,
+    max_speeds: tuple[str, ...],
+    workers: int | None,
+    timeout: float,
+    out: Path,
+) -> None:
     """Compare CONTROLLERS (s-expression files, controller modules .py, run directories or
     the name handcoded) on configurations of map, swarm size and simulation time.
 
@@ -73,39 +86,39 @@ def compare(controllers, labels, configs, inline, trials, seed, max_speeds, work
     every configuration starts from seed SEED + k for every controller, so the same seed
     gives the same report. Controller modules are Python code and are run as such.
     """
-    try:
-        _compare(
-            controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out
-        )
-    except GPError as exc:
-        raise click.ClickException(str(exc)) from None
+    with reported_on_the_command_line():
+        setup = _setup(configs, inline)
+        speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
+        resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
+        trials = trials or setup.trials
+        comparison = Comparison(resolved, setup.configurations, trials, _or(seed, setup.seed))
+        _fly(comparison, worker_count(workers), timeout, out)
 
 
-def _compare(controllers, labels, configs, inline, trials, seed, max_speeds, workers, timeout, out):
+def _setup(configs: str | None, inline: tuple[str, ...]) -> Setup:
     if inline and configs:
         raise GPError("give a configurations file (--configs) or --config options, not both")
-    setup = parse_inline(inline) if inline else load_configurations(configs or "thesis")
-    speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
-    resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
-    comparison = Comparison(
-        resolved,
-        setup.configurations,
-        trials=trials or setup.trials,
-        seed=setup.seed if seed is None else seed,
-    )
-    workers = workers or os.cpu_count() or 1
+    return parse_inline(inline) if inline else load_configurations(configs or "thesis")
+
+
+def _or(value: int | None, default: int) -> int:
+    return default if value is None else value
+
+
+def _fly(comparison: Comparison, workers: int, timeout: float, out: Path) -> None:
+    """Every trial of ``comparison``, then the report and timing.json in ``out``."""
     start = time.monotonic()
     with ServerPool("simulate", workers, timeout) as pool:
         results = run_chunks(comparison.plan(), comparison.seed, pool.run, workers, sys.stderr)
     write_report(out, comparison, results)
     seconds = time.monotonic() - start
     timing = {"trials": len(results), "workers": workers, "wall_seconds": round(seconds, 3)}
-    write_atomic(out / "timing.json", json.dumps(timing, indent=2) + "\n")
+    write_atomically(out / "timing.json", json.dumps(timing, indent=2) + "\n")
     click.echo(f"{len(results)} trials in {seconds:.1f} s; report in {out / 'report.md'}", err=True)
 
 
 def _parse_speeds(options: tuple[str, ...]) -> dict[str, float]:
-    speeds = {}
+    speeds: dict[str, float] = {}
     for option in options:
         label, _, value = option.partition("=")
         try:

@@ -1,0 +1,147 @@
+"""Many independent ``gp evolve`` runs and their aggregate.
+
+Run r (r = 0 .. R − 1) of a multirun with base seed S has the seed S + r, so run 0 is the
+very run ``gp evolve --seed S`` makes, and a multirun of R runs is the first R runs of any
+larger one. Each run is a normal run directory ``run-RRR/`` made by the real ``gp evolve``
+program; up to ``workers`` runs go at once, the workers shared out between them (a run's
+results do not depend on its workers). The finished runs are then aggregated
+(:mod:`gp.experiments.multirun_aggregate`).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import tomllib
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TextIO
+
+from gp.errors import GPError
+from gp.experiments.multirun_aggregate import aggregate
+from gp.params import Params
+from gp.programs import program_path
+from primitives.atomic_write import write_atomically
+from primitives.progress import Progress
+
+POLL_SECONDS = 10.0  # how often progress is reported while runs go on
+
+
+def run_seeds(base_seed: int, runs: int) -> list[int]:
+    """The seed of every run: S + r."""
+    return [base_seed + r for r in range(runs)]
+
+
+def share_workers(workers: int, runs: int) -> tuple[int, int]:
+    """(runs at once, workers per run): as many runs at once as workers allow, each >= 1."""
+    at_once = max(1, min(workers, runs))
+    return at_once, max(1, workers // at_once)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a multirun: its number, seed and directory."""
+
+    index: int
+    seed: int
+    path: Path
+
+    @property
+    def finished(self) -> bool:
+        return (self.path / "summary.json").is_file()
+
+    def summary(self) -> dict[str, Any]:
+        return json.loads((self.path / "summary.json").read_text())
+
+
+def plan_runs(multidir: Path, base_seed: int, runs: int) -> list[Run]:
+    return [Run(r, s, multidir / f"run-{r:03d}") for r, s in enumerate(run_seeds(base_seed, runs))]
+
+
+def evolve_args(run: Run, params_file: Path, workers: int) -> list[str]:
+    """The ``gp evolve`` command line of ``run``: resumed if its directory was started."""
+    gp = program_path("gp")
+    if run.path.exists():
+        return [gp, "evolve", "--resume", str(run.path), "--workers", str(workers), "--quiet"]
+    args = [gp, "evolve", "--params", str(params_file), "--seed", str(run.seed)]
+    return args + ["--workers", str(workers), "--out", str(run.path), "--quiet"]
+
+
+def run_all(
+    runs: list[Run],
+    params_file: Path,
+    workers: int,
+    progress: TextIO | None = None,
+    evaluations: int = 0,
+) -> list[str]:
+    """Run every unfinished run through ``gp evolve``; the failures' messages. Progress
+    counts the ``evaluations`` of every run."""
+    todo = [run for run in runs if not run.finished]
+    at_once, per_run = share_workers(workers, len(todo))
+    logs = params_file.parent / "logs"
+    logs.mkdir(exist_ok=True)
+    shown = None
+    if progress is not None:
+        total, already = len(runs) * evaluations, _evaluations_done(runs)
+        shown = Progress(total, "evaluations", progress, already, prefix="multirun: ")
+    with ThreadPoolExecutor(max_workers=at_once) as executor:
+        futures = {executor.submit(_evolve, r, params_file, per_run, logs): r for r in todo}
+        pending, failures = set(futures), []
+        while pending:
+            done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_COMPLETED)
+            failures += [f.result() for f in done if f.result()]
+            if shown:
+                finished = sum(run.finished for run in runs)
+                shown.update(_evaluations_done(runs), f"{finished}/{len(runs)} runs finished")
+    if shown:
+        shown.close()
+    return failures
+
+
+def _evolve(run: Run, params_file: Path, workers: int, logs: Path) -> str:
+    log = logs / f"{run.path.name}.log"
+    with open(log, "a") as out:
+        done = subprocess.run(evolve_args(run, params_file, workers), stdout=out, stderr=out)
+    if done.returncode != 0 or not run.finished:
+        return f"run {run.index} (seed {run.seed}) failed with exit {done.returncode}; see {log}"
+    return ""
+
+
+def _evaluations_done(runs: list[Run]) -> int:
+    """Rows written to the runs' evolution.csv files so far."""
+    return sum(_rows(run.path / "evolution.csv") for run in runs)
+
+
+def _rows(path: Path) -> int:
+    if not path.is_file():
+        return 0
+    with open(path) as handle:
+        return max(0, sum(1 for _ in handle) - 1)
+
+
+def multirun(
+    multidir: Path,
+    params_toml: str,
+    base_seed: int,
+    runs: int,
+    workers: int,
+    progress: TextIO | None = None,
+) -> dict:
+    """Set up (or go on with) ``multidir``, run every run, and aggregate the finished ones."""
+    multidir.mkdir(parents=True, exist_ok=True)
+    params_file = multidir / "params.toml"
+    write_atomically(params_file, params_toml)
+    plan = {"runs": runs, "base_seed": base_seed, "seeds": "run r has seed base_seed + r"}
+    write_atomically(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
+    all_runs = plan_runs(multidir, base_seed, runs)
+    evaluations = tomllib.loads(params_toml).get("evaluations", Params().evaluations)
+    failures = run_all(all_runs, params_file, workers, progress, evaluations)
+    finished = [run for run in all_runs if run.finished]
+    if not finished:
+        raise GPError("no run finished: " + "; ".join(failures))
+    result = aggregate(multidir, finished)
+    if failures:
+        failed = f"{len(failures)} of {runs} runs failed (the others are aggregated): "
+        raise GPError(failed + "; ".join(failures))
+    return result
