@@ -2,7 +2,7 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-# Packages the type checker covers; add simulator here once its rewrite is annotated.
+# Packages the type checker covers.
 TYPED := primitives converter gp templates
 
 .PHONY: setup run test lint typecheck bench fidelity

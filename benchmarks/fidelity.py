@@ -23,8 +23,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from primitives.atomic_write import write_atomically  # noqa: E402
 from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
-from simulator.output import write_atomically  # noqa: E402
 
 THESIS = ROOT / "benchmarks" / "reference" / "thesis-handcoded.toml"
 CONTROLLERS = ("handcoded", "handcoded-unit")

@@ -6,12 +6,14 @@ import sys
 
 import click
 
+from primitives.atomic_write import write_atomically
 from primitives.serve import serve
+from primitives.settings import parse_settings
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.loading import load_controller
 from simulator.maps import MAP_NAMES, load_map
-from simulator.output import report, summary, to_json, write_atomically
+from simulator.output import report, summary, to_json
 from simulator.trial import run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
@@ -90,9 +92,4 @@ def _config(options: dict) -> SimConfig:
             config = config.replace(**{key: options[name]})
     if options["dt"] is not None:
         config = config.replace(dt=options["dt"])
-    for item in options["settings"]:
-        key, eq, value = item.partition("=")
-        if not eq:
-            raise SimulationError(f"--set {item!r}: expected NAME=VALUE")
-        config = config.set_from_text(key.strip(), value.strip())
-    return config
+    return config.replace(**parse_settings(options["settings"], SimConfig, SimulationError))

@@ -10,6 +10,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, fields
 
+from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
 
 CHOICES = {
@@ -85,32 +86,10 @@ class SimConfig:
 
     @classmethod
     def from_dict(cls, values: dict) -> SimConfig:
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(values) - set(known))
-        if unknown:
-            raise SimulationError(
-                f"config: unknown parameter {unknown[0]!r}; expected one of {', '.join(known)}"
-            )
+        reject_unknown(
+            values, [f.name for f in fields(cls)], "config", SimulationError, "parameter"
+        )
         return cls(**values)
 
     def replace(self, **changes: object) -> SimConfig:
-        return dataclasses.replace(self, **changes)
-
-    def set_from_text(self, key: str, text: str) -> SimConfig:
-        """One parameter from the command line's ``--set key=value``."""
-        known = {f.name: f for f in fields(self)}
-        if key not in known:
-            raise SimulationError(
-                f"--set {key}: unknown parameter; expected one of {', '.join(known)}"
-            )
-        current = getattr(self, key)
-        try:
-            if key in CHOICES:
-                value: object = text
-            elif isinstance(current, int) and not isinstance(current, bool):
-                value = int(text)
-            else:
-                value = float(text)
-        except ValueError:
-            raise SimulationError(f"--set {key}: expected a number, got {text!r}") from None
-        return self.replace(**{key: value})
+        return dataclasses.replace(self, **changes)  # type: ignore[arg-type]

@@ -18,19 +18,19 @@ A map file is TOML::
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from primitives.config_files import load_toml, reject_unknown
 from simulator.errors import SimulationError
 
 MAP_DIR = Path(__file__).parent / "maps"
 MAP_NAMES = tuple(sorted(p.stem for p in MAP_DIR.glob("*.toml")))
 GROUND_MIN = [-100.0, -7.0, -100.0]
 GROUND_MAX = [100.0, -3.0, 100.0]
-_KNOWN_KEYS = {"name", "time", "start", "targets", "ground", "boxes", "spheres"}
+_KNOWN_KEYS = ("name", "time", "start", "targets", "ground", "boxes", "spheres")
 
 
 @dataclass(frozen=True)
@@ -69,18 +69,12 @@ def load_map(name_or_path: str | Path) -> WorldMap:
         raise SimulationError(
             f"map {text!r}: expected one of {', '.join(MAP_NAMES)} or a map file path; no such file"
         )
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SimulationError(f"map file {path}: not valid TOML: {exc}") from None
-    return parse_map(data, path)
+    return parse_map(load_toml(path, "map file", SimulationError), path)
 
 
 def parse_map(data: dict, path: Path) -> WorldMap:
     where = f"map file {path}"
-    unknown = sorted(set(data) - _KNOWN_KEYS)
-    if unknown:
-        raise SimulationError(f"{where}: unknown field {unknown[0]!r}")
+    reject_unknown(data, _KNOWN_KEYS, where, SimulationError)
     boxes = [_box(b, f"{where}: boxes[{i}]") for i, b in enumerate(_tables(data, "boxes", where))]
     ground = _box(data.get("ground", {"min": GROUND_MIN, "max": GROUND_MAX}), f"{where}: ground")
     spheres = [

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
-from pathlib import Path
 
 from simulator.config import SimConfig
 from simulator.fitness import TrialResult
@@ -25,19 +22,6 @@ def report(
         "map": world.to_dict(),
         "config": config.to_dict(),
     }
-
-
-def write_atomically(path: str | Path, text: str) -> None:
-    """Readers (the GP process) never see half a file: write beside it, then rename."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=target.parent or ".", prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def summary(obj: dict) -> str:

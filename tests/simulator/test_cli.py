@@ -81,7 +81,7 @@ def test_options_reach_the_simulation():
         (["nowhere.py"], "controller nowhere.py: expected a controller module"),
         (["handcoded", "--map", "atlantis"], "map 'atlantis'"),
         (["handcoded", "--max-speed", "0.5"], "max_speed: expected at least min_speed"),
-        (["handcoded", "--set", "gravity=3"], "--set gravity: unknown parameter"),
+        (["handcoded", "--set", "gravity=3"], "--set: unknown parameter 'gravity'"),
         (["handcoded", "--set", "beta"], "expected NAME=VALUE"),
         (["handcoded", "--gui"], "--gui: expected a display"),
     ],

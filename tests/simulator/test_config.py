@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from primitives.settings import parse_settings
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 
@@ -56,7 +57,17 @@ def test_bad_values_are_refused(changes, message):
     ],
 )
 def test_set_from_text(key, text, expected):
-    assert getattr(SimConfig().set_from_text(key, text), key) == expected
+    parsed = parse_settings([f"{key}={text}"], SimConfig, SimulationError)
+    assert getattr(SimConfig().replace(**parsed), key) == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [("vehicles=2.5", "--set vehicles: expected an integer"), ("beta", "expected NAME=VALUE")],
+)
+def test_bad_settings_are_refused(setting, message):
+    with pytest.raises(SimulationError, match=message):
+        parse_settings([setting], SimConfig, SimulationError)
 
 
 def test_unknown_key_in_a_saved_dict():

@@ -12,13 +12,14 @@ def swarm(seed: int, k: int, n: int, spread: float, dead: float = 0.1):
     return pos, rng.random((k, n)) > dead
 
 
-CASES = {
+CASES = {  # the grid numbers its cells densely over the swarm's box, or hashes a huge box
     "crowded": swarm(0, 3, 40, 5.0),
     "sparse": swarm(1, 2, 300, 60.0),
     "one trial": swarm(2, 1, 25, 8.0),
     "all dead": (np.zeros((2, 5, 3)), np.zeros((2, 5), bool)),
     "one alive": swarm(3, 1, 10, 5.0, dead=0.95),
-    # a tight cluster (more pairs than the first buffer holds) and one vehicle very far out
+    # a tight cluster (more pairs than the first buffer holds) and one vehicle very far
+    # out: the box is too large to number densely, the cells are hashed
     "cluster and outlier": (
         np.concatenate(
             [np.random.default_rng(4).uniform(-1, 1, (1, 60, 3)), np.full((1, 1, 3), 1e9)], axis=1
