@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from simulator.config import SimConfig
-from simulator.inputs import BREVE_STEP, CAUSES, State, Tally
+from simulator.inputs import BREVE_STEP, State, Tally  # crash_cause 1, 2, 3: inputs.CAUSES
 from simulator.maps import WorldMap
 
 
@@ -54,19 +54,23 @@ def results(
     return [_trial(k, seed, tally, state, penalty[k], n, n_targets) for k, seed in enumerate(seeds)]
 
 
-def _trial(k, seed, tally, state, penalty, n, n_targets) -> TrialResult:
+def _trial(
+    k: int, seed: int, tally: Tally, state: State, penalty: float, n: int, n_targets: int
+) -> TrialResult:
     reached = int(state.reached[k].sum())
     c, d, cp = float(tally.center[k]), float(tally.target[k]), float(penalty)
     times = tally.crash_time[k][np.isfinite(tally.crash_time[k])]
-    by_cause = [int((tally.crash_cause[k] == 1 + i).sum()) for i in range(len(CAUSES))]
+    ground, obstacle, vehicle = (int((tally.crash_cause[k] == 1 + i).sum()) for i in range(3))
     return TrialResult(
-        seed,
-        fitness_value(c, d, cp, reached, n, n_targets),
-        reached,
-        len(times),
-        c,
-        d,
-        cp,
-        *by_cause,
-        float(times.mean()) if len(times) else None,
+        seed=seed,
+        fitness=fitness_value(c, d, cp, reached, n, n_targets),
+        targets_reached=reached,
+        crashes=len(times),
+        center_dist=c,
+        target_dist=d,
+        crash_penalty=cp,
+        crashes_ground=ground,
+        crashes_obstacle=obstacle,
+        crashes_vehicle=vehicle,
+        mean_crash_time=float(times.mean()) if len(times) else None,
     )

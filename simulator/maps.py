@@ -109,11 +109,13 @@ def _positive(value: object, where: str) -> float:
 
 
 def _vector(value: object, where: str) -> np.ndarray:
-    ok = isinstance(value, list) and len(value) == 3
-    ok = ok and all(isinstance(x, int | float) and not isinstance(x, bool) for x in value)
-    if not ok or not all(math.isfinite(x) for x in value):
+    if not (isinstance(value, list) and len(value) == 3 and all(map(_finite_number, value))):
         raise SimulationError(f"{where}: expected a list of 3 numbers, got {value!r}")
     return np.array(value, dtype=float)
+
+
+def _finite_number(x: object) -> bool:
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
 
 
 def _targets(value: object, where: str) -> np.ndarray:

@@ -85,7 +85,7 @@ class PybulletScene:
         centre = np.vstack([world.targets, world.start]).mean(axis=0).tolist()
         p.resetDebugVisualizerCamera(35, 30, -35, centre, physicsClientId=self.client)
 
-    def _box(self, lo, hi) -> int:
+    def _box(self, lo: np.ndarray, hi: np.ndarray) -> int:
         half = ((hi - lo) / 2).tolist()
         shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
         look = p.createVisualShape(
@@ -98,13 +98,13 @@ class PybulletScene:
             0, shape, look, ((hi + lo) / 2).tolist(), physicsClientId=self.client
         )
 
-    def _sphere(self, centre, radius) -> int:
+    def _sphere(self, centre: np.ndarray, radius: float) -> int:
         shape = p.createCollisionShape(
             p.GEOM_SPHERE, radius=float(radius), physicsClientId=self.client
         )
         return p.createMultiBody(0, shape, -1, centre.tolist(), physicsClientId=self.client)
 
-    def _target(self, centre, radius) -> int:
+    def _target(self, centre: np.ndarray, radius: float) -> int:
         look = p.createVisualShape(
             p.GEOM_SPHERE, radius=radius, rgbaColor=[1, 0.6, 0, 0.4], physicsClientId=self.client
         )

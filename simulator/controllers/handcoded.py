@@ -6,13 +6,15 @@ a = 2 (v1 − v0) applies exactly a (before the caps). ``avoidVector``, ``center
 ``noise`` are senses the simulator provides beside the GP terminals (simulator.sensors).
 """
 
+from types import SimpleNamespace
+
 import numpy as np
 
 SEXPR = ""  # not a GP program
 TERMINALS = ("myCurVelocity", "getTargetPosition", "avoidVector", "centerVector", "noise")
 
 
-def control(s) -> np.ndarray:
+def control(s: SimpleNamespace) -> np.ndarray:
     accel = 5.0 * s.avoidVector + 1.0 * s.centerVector + 3.0 * s.getTargetPosition
     accel = accel + 2.0 * s.noise
     return s.myCurVelocity + accel / 2.0

@@ -8,6 +8,8 @@ does this reading (a zero urge stays zero). As a controller it returns v0 + a / 
 the simulator's constraint a = 2 (v1 − v0) applies exactly a (before the caps).
 """
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from primitives.vector import normalize
@@ -16,7 +18,7 @@ SEXPR = ""  # not a GP program
 TERMINALS = ("myCurVelocity", "getTargetPosition", "avoidVector", "centerVector", "noise")
 
 
-def control(s) -> np.ndarray:
+def control(s: SimpleNamespace) -> np.ndarray:
     accel = 5.0 * normalize(s.avoidVector) + 1.0 * normalize(s.centerVector)
     accel = accel + 3.0 * normalize(s.getTargetPosition) + 2.0 * normalize(s.noise)
     return s.myCurVelocity + accel / 2.0

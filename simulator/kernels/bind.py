@@ -10,11 +10,12 @@ compiles (or loads) the kernel for them once and then calls that machine code di
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from numba import typeof
 
 
-def bind(kernel, *example_args) -> Callable:
+def bind(kernel: Any, *example_args: object) -> Callable:
     """``kernel`` specialised to the types of ``example_args``; every later call must pass
     arguments of exactly those types (same dtypes, dimensions and memory layouts)."""
     kernel.compile(tuple(typeof(a) for a in example_args))

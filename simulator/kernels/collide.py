@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from simulator.inputs import Body, Solids
 from simulator.kernels.contact import (
     TOUCH,
     cone_ends,
@@ -23,12 +24,22 @@ from simulator.kernels.contact import (
     cones_touch,
 )
 from simulator.kernels.geometry import ball_point, box_point, row3, swept_distance
+from simulator.kernels.types import Array
 
 GROUND, OBSTACLE, VEHICLE = 1, 2, 3
 
 
 @njit(cache=True)
-def static_contacts(last, now, vel, testing, body, solids, static_dist, cause):
+def static_contacts(
+    last: Array,
+    now: Array,
+    vel: Array,
+    testing: Array,
+    body: Body,
+    solids: Solids,
+    static_dist: Array,
+    cause: Array,
+) -> None:
     """Rows in ``testing`` whose cone at ``now`` touches a solid, or whose centre crossed one
     on the way from ``last``, get the solid's cause; static_dist[m] becomes now's distance
     to the nearest solid (it was last's)."""
@@ -71,7 +82,16 @@ def static_contacts(last, now, vel, testing, body, solids, static_dist, cause):
 
 
 @njit(cache=True)
-def pair_contacts(now, vel, testing, body, both, first, second, cause):
+def pair_contacts(
+    now: Array,
+    vel: Array,
+    testing: Array,
+    body: Body,
+    both: bool,
+    first: Array,
+    second: Array,
+    cause: Array,
+) -> None:
     """Pairs of rows in ``testing`` whose cones touch at ``now``: the first of the pair
     crashes (and the second too if ``both``), cause 3, unless a solid took it at this test."""
     reach2 = (2 * body.bound) ** 2
@@ -94,7 +114,9 @@ def pair_contacts(now, vel, testing, body, both, first, second, cause):
 
 
 @njit(cache=True)
-def touching_rows(pos, vel, body, solids, first, second):
+def touching_rows(
+    pos: Array, vel: Array, body: Body, solids: Solids, first: Array, second: Array
+) -> Array:
     """Rows whose cone touches a solid or the cone of a lower row (the start's redraws)."""
     rows = pos.shape[0]
     cause = np.zeros(rows, np.int64)

@@ -18,6 +18,9 @@ import math
 
 from numba import njit
 
+from simulator.inputs import Body
+from simulator.kernels.types import Simplex, Vec3
+
 CONE, BOX, POINT = (
     0,
     1,
@@ -29,32 +32,32 @@ _REL_GAP = 1e-10  # converged when the bounds on the distance agree to this shar
 
 
 @njit(inline="always")
-def _sub(a, b):
+def _sub(a: Vec3, b: Vec3) -> Vec3:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
 @njit(inline="always")
-def _add(a, b):
+def _add(a: Vec3, b: Vec3) -> Vec3:
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
 @njit(inline="always")
-def _scale(a, f):
+def _scale(a: Vec3, f: float) -> Vec3:
     return (a[0] * f, a[1] * f, a[2] * f)
 
 
 @njit(inline="always")
-def _dot(a, b):
+def _dot(a: Vec3, b: Vec3) -> float:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 @njit(inline="always")
-def _cross(a, b):
+def _cross(a: Vec3, b: Vec3) -> Vec3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 @njit(cache=True)
-def support(kind, a, b, r, d):
+def support(kind: int, a: Vec3, b: Vec3, r: float, d: Vec3) -> Vec3:
     """The shape's farthest point in direction d."""
     if kind == BOX:
         return (
@@ -78,7 +81,17 @@ def support(kind, a, b, r, d):
 
 
 @njit(cache=True)
-def distance(kind_a, a0, a1, ra, kind_b, b0, b1, rb, stop_above):
+def distance(
+    kind_a: int,
+    a0: Vec3,
+    a1: Vec3,
+    ra: float,
+    kind_b: int,
+    b0: Vec3,
+    b1: Vec3,
+    rb: float,
+    stop_above: float,
+) -> float:
     """Distance between shape A and shape B (0 when they touch or overlap); once a gap
     larger than ``stop_above`` is proved, that proved lower bound is returned instead."""
     d = _sub(_centre(kind_b, b0, b1), _centre(kind_a, a0, a1))
@@ -105,12 +118,12 @@ def distance(kind_a, a0, a1, ra, kind_b, b0, b1, rb, stop_above):
 
 
 @njit(inline="always")
-def _centre(kind, a, b):
+def _centre(kind: int, a: Vec3, b: Vec3) -> Vec3:
     return _scale(_add(a, b), 0.5)
 
 
 @njit(cache=True)
-def _reduce(s0, s1, s2, s3, size, w):
+def _reduce(s0: Vec3, s1: Vec3, s2: Vec3, s3: Vec3, size: int, w: Vec3) -> Simplex:
     """Add w to the simplex, then keep the least sub-simplex holding its point nearest the
     origin; returns that simplex (padded), its size and the nearest point."""
     if size == 1:
@@ -121,7 +134,7 @@ def _reduce(s0, s1, s2, s3, size, w):
 
 
 @njit(cache=True)
-def _segment(a, b):
+def _segment(a: Vec3, b: Vec3) -> Simplex:
     ab = _sub(b, a)
     t = -_dot(a, ab)
     denom = _dot(ab, ab)
@@ -133,7 +146,7 @@ def _segment(a, b):
 
 
 @njit(cache=True)
-def _triangle(a, b, c):
+def _triangle(a: Vec3, b: Vec3, c: Vec3) -> Simplex:
     """Nearest point of triangle abc to the origin by its Voronoi regions (Ericson 5.1.5)."""
     ab, ac = _sub(b, a), _sub(c, a)
     ap = _scale(a, -1.0)
@@ -169,7 +182,7 @@ def _triangle(a, b, c):
 
 
 @njit(cache=True)
-def _tetrahedron(a, b, c, d):
+def _tetrahedron(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Simplex:
     """Nearest point of tetrahedron abcd to the origin: the origin inside gives size 4,
     else the nearest of the faces whose plane has the origin outside (Ericson 5.1.6)."""
     best = (a, a, a, a, 1, a)
@@ -196,13 +209,13 @@ def _tetrahedron(a, b, c, d):
 
 
 @njit(inline="always")
-def _scale_sq(p, q, s):
+def _scale_sq(p: Vec3, q: Vec3, s: Vec3) -> float:
     e1, e2 = _sub(q, p), _sub(s, p)
     return max(_dot(e1, e1), _dot(e2, e2), 1e-300)
 
 
 @njit(cache=True)
-def cone_ends(x, v, body):
+def cone_ends(x: Vec3, v: Vec3, body: Body) -> tuple[Vec3, Vec3]:
     """A vehicle's cone: its tip ahead of the position x along the velocity v, and its
     base centre behind it (the velocity is never zero: speed ≥ min_speed > 0)."""
     speed = math.sqrt(_dot(v, v))
@@ -211,17 +224,19 @@ def cone_ends(x, v, body):
 
 
 @njit(cache=True)
-def cones_touch(tip_a, base_a, tip_b, base_b, radius):
+def cones_touch(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius: float) -> bool:
     return distance(CONE, tip_a, base_a, radius, CONE, tip_b, base_b, radius, TOUCH) <= TOUCH
 
 
 @njit(inline="always")
-def cone_touches_box(tip, base, radius, lo, hi):
+def cone_touches_box(tip: Vec3, base: Vec3, radius: float, lo: Vec3, hi: Vec3) -> bool:
     return distance(CONE, tip, base, radius, BOX, lo, hi, 0.0, TOUCH) <= TOUCH
 
 
 @njit(inline="always")
-def cone_touches_ball(tip, base, radius, centre, ball_radius):
+def cone_touches_ball(
+    tip: Vec3, base: Vec3, radius: float, centre: Vec3, ball_radius: float
+) -> bool:
     """A ball is a point with a margin."""
     gap = distance(CONE, tip, base, radius, POINT, centre, centre, 0.0, ball_radius + TOUCH)
     return gap <= ball_radius + TOUCH

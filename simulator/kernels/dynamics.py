@@ -12,9 +12,12 @@ import math
 
 from numba import njit
 
+from simulator.inputs import Motion
+from simulator.kernels.types import Array, Vec3
+
 
 @njit(cache=True)
-def constrain_all(vel, desired, motion, out):
+def constrain_all(vel: Array, desired: Array, motion: Motion, out: Array) -> None:
     """out[m] = the velocity flown by row m (vel and desired are (rows, 3))."""
     for m in range(vel.shape[0]):
         v = constrain_one(
@@ -24,7 +27,9 @@ def constrain_all(vel, desired, motion, out):
 
 
 @njit(cache=True)
-def constrain_one(v0x, v0y, v0z, v1x, v1y, v1z, motion):
+def constrain_one(
+    v0x: float, v0y: float, v0z: float, v1x: float, v1y: float, v1z: float, motion: Motion
+) -> Vec3:
     """One vehicle's constrained velocity, as a 3-tuple."""
     bad = not (math.isfinite(v1x) and math.isfinite(v1y) and math.isfinite(v1z))
     bad = bad or (v1x == 0 and v1y == 0 and v1z == 0)
@@ -53,7 +58,9 @@ def constrain_one(v0x, v0y, v0z, v1x, v1y, v1z, motion):
 
 
 @njit(cache=True)
-def _rotate_toward(ex, ey, ez, vx, vy, vz, nv, angle):
+def _rotate_toward(
+    ex: float, ey: float, ez: float, vx: float, vy: float, vz: float, nv: float, angle: float
+) -> Vec3:
     along = vx * ex + vy * ey + vz * ez
     px, py, pz = vx - along * ex, vy - along * ey, vz - along * ez
     size = math.sqrt(px * px + py * py + pz * pz)

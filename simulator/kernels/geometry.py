@@ -13,14 +13,17 @@ import math
 import numpy as np
 from numba import njit
 
+from simulator.inputs import Solids
+from simulator.kernels.types import Array, Vec3
+
 
 @njit(inline="always")
-def row3(a, m):
+def row3(a: Array, m: int) -> Vec3:
     return (a[m, 0], a[m, 1], a[m, 2])
 
 
 @njit(inline="always")
-def box_point(x, lo, hi):
+def box_point(x: Vec3, lo: Vec3, hi: Vec3) -> tuple[float, float, float, float]:
     """Nearest point of the box [lo, hi] to x, and its distance, as (qx, qy, qz, d)."""
     qx = min(max(x[0], lo[0]), hi[0])
     qy = min(max(x[1], lo[1]), hi[1])
@@ -29,7 +32,7 @@ def box_point(x, lo, hi):
 
 
 @njit(inline="always")
-def ball_point(x, c, r):
+def ball_point(x: Vec3, c: Vec3, r: float) -> tuple[float, float, float, float]:
     """Nearest point of the ball (c, r) to x, and its distance."""
     ox, oy, oz = x[0] - c[0], x[1] - c[1], x[2] - c[2]
     size = math.sqrt(ox * ox + oy * oy + oz * oz)
@@ -41,7 +44,7 @@ def ball_point(x, c, r):
 
 
 @njit(cache=True)
-def nearest_solid(points, solids, near, dist):
+def nearest_solid(points: Array, solids: Solids, near: Array, dist: Array) -> None:
     """For each row of points: the nearest point of any solid and its distance (ties: the
     lower solid, the ground first)."""
     box_min, box_max = solids.box_min, solids.box_max
@@ -61,7 +64,7 @@ def nearest_solid(points, solids, near, dist):
 
 
 @njit(cache=True)
-def static_distances(points, solids):
+def static_distances(points: Array, solids: Solids) -> Array:
     """Each point's distance to the nearest solid, (rows,)."""
     near, dist = np.empty_like(points), np.empty(points.shape[0])
     nearest_solid(points, solids, near, dist)
@@ -69,7 +72,7 @@ def static_distances(points, solids):
 
 
 @njit(cache=True)
-def swept_distance(p0, delta, solids):
+def swept_distance(p0: Vec3, delta: Vec3, solids: Solids) -> tuple[float, int]:
     """Least distance from the segment p0 → p0 + delta (3-tuples) to any solid, and which
     solid (box s, or sphere B + t)."""
     best, which = np.inf, -1
@@ -93,7 +96,7 @@ def swept_distance(p0, delta, solids):
 
 
 @njit(cache=True)
-def _segment_box(p0, delta, lo, hi):
+def _segment_box(p0: Vec3, delta: Vec3, lo: Vec3, hi: Vec3) -> float:
     """Along the segment the squared distance to a box is piecewise quadratic in t, with
     breaks where a coordinate crosses a face plane: minimise each piece in closed form."""
     breaks = np.empty(8)

@@ -15,11 +15,13 @@ import math
 import numpy as np
 from numba import njit
 
+from simulator.kernels.types import Array
+
 _FAR = 2.0**40  # cell coordinates are clamped here: no float-to-int overflow, still distinct
 
 
 @njit(cache=True)
-def find_pairs(pos, alive, radius, grid):
+def find_pairs(pos: Array, alive: Array, radius: float, grid: bool) -> tuple[Array, Array]:
     """(first, second) flat rows of the pairs within ``radius``, as the module says."""
     n_trials, n = alive.shape
     if not grid:
@@ -40,7 +42,15 @@ def find_pairs(pos, alive, radius, grid):
 
 
 @njit(cache=True)
-def _all_pairs(pos, alive, radius, offset, first, second, count):
+def _all_pairs(
+    pos: Array,
+    alive: Array,
+    radius: float,
+    offset: int,
+    first: Array | None,
+    second: Array | None,
+    count: int,
+) -> int:
     """Append trial's pairs at ``count`` and return the new count (only count them when
     ``first`` is None)."""
     r2 = radius * radius
@@ -53,14 +63,16 @@ def _all_pairs(pos, alive, radius, offset, first, second, count):
                 continue
             dx, dy, dz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
             if dx * dx + dy * dy + dz * dz <= r2:
-                if first is not None:
+                if first is not None and second is not None:
                     first[count], second[count] = offset + i, offset + j
                 count += 1
     return count
 
 
 @njit(cache=True)
-def _grid_pairs(pos, alive, radius, offset, first, second, count):
+def _grid_pairs(
+    pos: Array, alive: Array, radius: float, offset: int, first: Array, second: Array, count: int
+) -> tuple[Array, Array, int]:
     """Append the trial's pairs found through its cells (see _cells); vehicles are visited
     cell by cell, so the cells each one looks into are those its predecessor just used,
     then each vehicle's pairs are moved to their place in index order."""
@@ -115,7 +127,7 @@ def _grid_pairs(pos, alive, radius, offset, first, second, count):
 
 
 @njit(cache=True)
-def _cells(pos, live, radius):
+def _cells(pos: Array, live: Array, radius: float) -> tuple:
     """The live vehicles sorted by their cell (cells of the radius's side): the cell table
     ``start`` (cell k holds the sorted slots start[k] … start[k + 1] − 1), how cells map to
     k, and the vehicles' indices, positions and cells in that order. Cells are numbered
@@ -159,7 +171,7 @@ def _cells(pos, live, radius):
 
 
 @njit(cache=True)
-def _insertion_sort(values, m):
+def _insertion_sort(values: Array, m: int) -> None:
     for k in range(1, m):
         v, j = values[k], k - 1
         while j >= 0 and values[j] > v:
@@ -169,7 +181,7 @@ def _insertion_sort(values, m):
 
 
 @njit(inline="always")
-def _key(cx, cy, cz, dense, lo, dims, size):
+def _key(cx: int, cy: int, cz: int, dense: bool, lo: Array, dims: Array, size: int) -> int:
     """The cell table's index of cell (cx, cy, cz); −1 for a cell outside the dense box."""
     if not dense:
         return ((cx * 73856093) ^ (cy * 19349663) ^ (cz * 83492791)) & (size - 1)
@@ -180,14 +192,14 @@ def _key(cx, cy, cz, dense, lo, dims, size):
 
 
 @njit(cache=True)
-def _grown_one(values, count, needed):
+def _grown_one(values: Array, count: int, needed: int) -> Array:
     grown = np.empty(max(needed, 2 * values.shape[0]), np.int64)
     grown[:count] = values[:count]
     return grown
 
 
 @njit(cache=True)
-def _grown(first, second, count, needed):
+def _grown(first: Array, second: Array, count: int, needed: int) -> tuple[Array, Array]:
     """The buffers with room for ``needed`` pairs, the first ``count`` kept."""
     size = max(needed, 2 * first.shape[0])
     grown_first, grown_second = np.empty(size, np.int64), np.empty(size, np.int64)

@@ -11,7 +11,9 @@ import math
 import numpy as np
 from numba import njit
 
+from simulator.inputs import Scoring, Sensing, Solids, State
 from simulator.kernels.geometry import nearest_solid
+from simulator.kernels.types import Array
 
 # Rows of the sense table, in this order; ``wants[row]`` asks for one.
 SENSE_ROWS = (
@@ -29,7 +31,16 @@ SENSE_ROWS = (
 
 
 @njit(cache=True)
-def sense_all(state, scoring, sensing, solids, wants, first, second, out):
+def sense_all(
+    state: State,
+    scoring: Scoring,
+    sensing: Sensing,
+    solids: Solids,
+    wants: Array,
+    first: Array,
+    second: Array,
+    out: Array,
+) -> None:
     """out[s, m] for each wanted sense s and flat row m (out zeroed by the caller). Dead
     vehicles see nobody and nobody sees them; the nearest neighbour among equals is the
     lowest index."""
@@ -51,7 +62,18 @@ def sense_all(state, scoring, sensing, solids, wants, first, second, out):
 
 
 @njit(cache=True)
-def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nearest):
+def _accumulate(
+    pos: Array,
+    vel: Array,
+    sensing: Sensing,
+    wants: Array,
+    first: Array,
+    second: Array,
+    counts: Array,
+    sums: Array,
+    best: Array,
+    nearest: Array,
+) -> None:
     r2 = sensing.radius**2
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
@@ -92,7 +114,7 @@ def _accumulate(pos, vel, sensing, wants, first, second, counts, sums, best, nea
 
 
 @njit(cache=True)
-def _finish(pos, counts, sums, nearest, out):
+def _finish(pos: Array, counts: Array, sums: Array, nearest: Array, out: Array) -> None:
     for m in range(counts.shape[0]):
         count = counts[m, 0]
         if count == 0:
@@ -112,7 +134,7 @@ def _finish(pos, counts, sums, nearest, out):
 
 
 @njit(cache=True)
-def _target_offsets(pos, reached, targets, table):
+def _target_offsets(pos: Array, reached: Array, targets: Array, table: Array) -> None:
     last = targets.shape[0] - 1
     for m in range(pos.shape[0]):
         g = min(reached[m], last)
@@ -121,7 +143,7 @@ def _target_offsets(pos, reached, targets, table):
 
 
 @njit(cache=True)
-def _obstacle_offsets(pos, radius, solids, table):
+def _obstacle_offsets(pos: Array, radius: float, solids: Solids, table: Array) -> None:
     near, dist = np.empty_like(pos), np.empty(pos.shape[0])
     nearest_solid(pos, solids, near, dist)
     for m in range(pos.shape[0]):

@@ -12,15 +12,19 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.collide import pair_contacts, static_contacts
 from simulator.kernels.dynamics import constrain_all
 from simulator.kernels.pairs import find_pairs
 from simulator.kernels.sense import sense_all
 from simulator.kernels.tally import accumulate, reach_targets
+from simulator.kernels.types import Array
 
 
 @njit(cache=True)
-def sense_step(state, inputs, grid, wants, table):
+def sense_step(
+    state: State, inputs: Inputs, grid: bool, wants: Array, table: Array
+) -> tuple[Array, Array]:
     """The part of a step before the controller: the pair list at the step's start (for
     this step's senses and contacts) and the senses asked for (``wants``) in ``table``."""
     first, second = find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
@@ -30,7 +34,16 @@ def sense_step(state, inputs, grid, wants, table):
 
 
 @njit(cache=True)
-def fly_step(state, desired, inputs, first, second, time, static_dist, tally):
+def fly_step(
+    state: State,
+    desired: Array,
+    inputs: Inputs,
+    first: Array,
+    second: Array,
+    time: float,
+    static_dist: Array,
+    tally: Tally,
+) -> None:
     """One control step ending at ``time``; updates state, static_dist and tally in place.
     first/second: the pair list at the step's start (kernels.pairs, inputs.pair_radius)."""
     motion, body = inputs.motion, inputs.body
@@ -57,7 +70,9 @@ def fly_step(state, desired, inputs, first, second, time, static_dist, tally):
 
 
 @njit(cache=True)
-def _retire(testing, cause, last, now, at, tally, rows):
+def _retire(
+    testing: Array, cause: Array, last: Array, now: Array, at: float, tally: Tally, rows: int
+) -> None:
     """The newly crashed leave the test; the others' last position moves on."""
     crash_time, crash_cause = tally.crash_time.reshape(-1), tally.crash_cause.reshape(-1)
     for m in range(rows):
@@ -72,7 +87,9 @@ def _retire(testing, cause, last, now, at, tally, rows):
 
 
 @njit(cache=True)
-def _settle(pos, vel, alive, last, new_vel, cause):
+def _settle(
+    pos: Array, vel: Array, alive: Array, last: Array, new_vel: Array, cause: Array
+) -> None:
     for m in range(alive.shape[0]):
         if not alive[m]:
             continue

@@ -10,9 +10,11 @@ import math
 
 from numba import njit
 
+from simulator.inputs import Scoring, State, Tally
+
 
 @njit(cache=True)
-def reach_targets(state, scoring):
+def reach_targets(state: State, scoring: Scoring) -> None:
     """A live vehicle within the target radius of its current target moves on to the next."""
     pos, alive, reached, targets = state.pos, state.alive, state.reached, scoring.targets
     last = targets.shape[0] - 1
@@ -29,7 +31,7 @@ def reach_targets(state, scoring):
 
 
 @njit(cache=True)
-def accumulate(state, scoring, tally):
+def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     pos, alive, reached, targets = state.pos, state.alive, state.reached, scoring.targets
     last = targets.shape[0] - 1
     for k in range(alive.shape[0]):

@@ -7,6 +7,8 @@ it; its cone contact comes from an unrelated method (alternating projections), s
 the kernels' GJK too.
 """
 
+from collections.abc import Callable
+
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.reference.collide import touching_rows
 from simulator.reference.geometry import static_distances
@@ -15,7 +17,7 @@ from simulator.reference.sense import sense_all
 from simulator.reference.step import fly_step, sense_step
 
 
-def bind(function, *example_args):
+def bind(function: Callable, *example_args: object) -> Callable:
     """As kernels.bind; plain functions need no binding."""
     return function
 

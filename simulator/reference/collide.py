@@ -3,20 +3,33 @@ cone contact decided by alternating projections (reference/contact.py) instead o
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+
 import numpy as np
 
+from simulator.inputs import Body, Solids
+from simulator.kernels.types import Array
 from simulator.reference import contact
 from simulator.reference.geometry import closest_static, swept_solid
 
 GROUND, OBSTACLE, VEHICLE = 1, 2, 3
 
 
-def cone_ends(x: np.ndarray, v: np.ndarray, body) -> tuple[np.ndarray, np.ndarray]:
+def cone_ends(x: np.ndarray, v: np.ndarray, body: Body) -> tuple[np.ndarray, np.ndarray]:
     unit = v * (1.0 / np.linalg.norm(v, axis=-1, keepdims=True))
     return x + unit * body.tip, x - unit * body.base
 
 
-def static_contacts(last, now, vel, testing, body, solids, static_dist, cause) -> None:
+def static_contacts(
+    last: Array,
+    now: Array,
+    vel: Array,
+    testing: Array,
+    body: Body,
+    solids: Solids,
+    static_dist: Array,
+    cause: Array,
+) -> None:
     rows = np.flatnonzero(testing)
     d_now = closest_static(now[rows], solids)[1]
     d_last = static_dist[rows].copy()
@@ -28,7 +41,7 @@ def static_contacts(last, now, vel, testing, body, solids, static_dist, cause) -
         crossed = gap <= contact.TOUCH
         cause[near[crossed]] = np.where(which[crossed] == 0, GROUND, OBSTACLE)
     candidates = rows[(d_now <= body.bound) & (cause[rows] == 0)]
-    for s, shapes in enumerate(_solid_shapes(solids, len(candidates))):
+    for s, shapes in enumerate(_solid_shapes(solids)):
         open_rows = candidates[cause[candidates] == 0]
         centre_gap = _centre_gap(now[open_rows], solids, s)
         tested = open_rows[centre_gap <= body.bound]
@@ -40,7 +53,16 @@ def static_contacts(last, now, vel, testing, body, solids, static_dist, cause) -
         cause[tested[hit]] = GROUND if s == 0 else OBSTACLE
 
 
-def pair_contacts(now, vel, testing, body, both, first, second, cause) -> None:
+def pair_contacts(
+    now: Array,
+    vel: Array,
+    testing: Array,
+    body: Body,
+    both: bool,
+    first: Array,
+    second: Array,
+    cause: Array,
+) -> None:
     a, b = first, second
     static = (cause == GROUND) | (cause == OBSTACLE)
     gap2 = np.einsum("mc,mc->m", now[b] - now[a], now[b] - now[a])
@@ -58,7 +80,9 @@ def pair_contacts(now, vel, testing, body, both, first, second, cause) -> None:
         cause[b[hit]] = VEHICLE
 
 
-def touching_rows(pos, vel, body, solids, first, second) -> np.ndarray:
+def touching_rows(
+    pos: Array, vel: Array, body: Body, solids: Solids, first: Array, second: Array
+) -> Array:
     rows = len(pos)
     cause = np.zeros(rows, np.int64)
     testing = np.ones(rows, bool)
@@ -68,19 +92,29 @@ def touching_rows(pos, vel, body, solids, first, second) -> np.ndarray:
     return (cause > 0) | (later > 0)
 
 
-def _solid_shapes(solids, m: int):
+def _solid_shapes(solids: Solids) -> Iterator[Callable[[int], contact.Shapes]]:
     """One factory per solid, in order (boxes, then spheres): rows of that solid."""
     for lo, hi in zip(solids.box_min, solids.box_max, strict=True):
-        yield lambda count, lo=lo, hi=hi: contact.boxes(
-            np.broadcast_to(lo, (count, 3)), np.broadcast_to(hi, (count, 3))
-        )
+        yield _box_rows(lo, hi)
     for c, r in zip(solids.sphere_center, solids.sphere_radius, strict=True):
-        yield lambda count, c=c, r=r: contact.balls(
-            np.broadcast_to(c, (count, 3)), np.full(count, r)
-        )
+        yield _ball_rows(c, float(r))
 
 
-def _centre_gap(points: np.ndarray, solids, s: int) -> np.ndarray:
+def _box_rows(lo: np.ndarray, hi: np.ndarray) -> Callable[[int], contact.Shapes]:
+    def rows(count: int) -> contact.Shapes:
+        return contact.boxes(np.broadcast_to(lo, (count, 3)), np.broadcast_to(hi, (count, 3)))
+
+    return rows
+
+
+def _ball_rows(centre: np.ndarray, radius: float) -> Callable[[int], contact.Shapes]:
+    def rows(count: int) -> contact.Shapes:
+        return contact.balls(np.broadcast_to(centre, (count, 3)), np.full(count, radius))
+
+    return rows
+
+
+def _centre_gap(points: np.ndarray, solids: Solids, s: int) -> np.ndarray:
     boxes = len(solids.box_min)
     if s < boxes:
         return np.linalg.norm(

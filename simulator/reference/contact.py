@@ -32,13 +32,13 @@ class Shapes:
     inner: np.ndarray  # a point of each shape, (m, 3)
 
 
-def cones(tip: np.ndarray, base: np.ndarray, radius: np.ndarray) -> Shapes:
+def cones(tip: np.ndarray, base: np.ndarray, radius: np.ndarray | float) -> Shapes:
     radius = np.broadcast_to(np.asarray(radius, float), tip.shape[:-1])
     axis = tip - base
     height = np.linalg.norm(axis, axis=-1)
     unit = axis / height[..., None]
 
-    def project(x, k):
+    def project(x: np.ndarray, k: np.ndarray) -> np.ndarray:
         rel = x - base[k]
         s = _dot(rel, unit[k])
         radial = rel - s[..., None] * unit[k]
@@ -47,7 +47,7 @@ def cones(tip: np.ndarray, base: np.ndarray, radius: np.ndarray) -> Shapes:
         s2, rho2 = _nearest_in_triangle(s, rho, height[k], radius[k])
         return base[k] + s2[..., None] * unit[k] + rho2[..., None] * out
 
-    def support(d, k):
+    def support(d: np.ndarray, k: np.ndarray) -> np.ndarray:
         side = d - _dot(d, unit[k])[..., None] * unit[k]
         rim = _dot(d, base[k]) + radius[k] * np.linalg.norm(side, axis=-1)
         return np.maximum(_dot(d, tip[k]), rim)
@@ -63,16 +63,16 @@ def boxes(lo: np.ndarray, hi: np.ndarray) -> Shapes:
     )
 
 
-def balls(centre: np.ndarray, radius: np.ndarray) -> Shapes:
+def balls(centre: np.ndarray, radius: np.ndarray | float) -> Shapes:
     radius = np.broadcast_to(np.asarray(radius, float), centre.shape[:-1])
 
-    def project(x, k):
+    def project(x: np.ndarray, k: np.ndarray) -> np.ndarray:
         offset = x - centre[k]
         size = np.linalg.norm(offset, axis=-1, keepdims=True)
         r = radius[k][..., None]
         return centre[k] + offset * np.divide(r, size, out=np.ones_like(size), where=size > r)
 
-    def support(d, k):
+    def support(d: np.ndarray, k: np.ndarray) -> np.ndarray:
         return _dot(d, centre[k]) + radius[k] * np.linalg.norm(d, axis=-1)
 
     return Shapes(project, support, centre)
@@ -118,7 +118,9 @@ def _separation(a: Shapes, b: Shapes, e: np.ndarray, rows: np.ndarray) -> np.nda
     return np.maximum(-a.support(-unit, rows) - b.support(unit, rows), 0.0)
 
 
-def _nearest_in_triangle(s, rho, height, r):
+def _nearest_in_triangle(
+    s: np.ndarray, rho: np.ndarray, height: np.ndarray, r: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Nearest point of the meridian triangle (0, 0), (0, r), (H, 0) to (s, ρ ≥ 0): the
     point itself inside, else the nearest point of its three edges."""
     inside = (s >= 0) & (rho * height <= r * (height - s))

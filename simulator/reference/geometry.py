@@ -6,14 +6,16 @@ kernels' Solids).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 
-def static_distances(points: np.ndarray, world) -> np.ndarray:
+def static_distances(points: np.ndarray, world: Any) -> np.ndarray:
     return closest_static(points, world)[1]
 
 
-def closest_static(points: np.ndarray, world) -> tuple[np.ndarray, np.ndarray]:
+def closest_static(points: np.ndarray, world: Any) -> tuple[np.ndarray, np.ndarray]:
     """Nearest point of any solid to each point, and its distance: (n, 3), (n,)."""
     best = np.clip(points, world.box_min[0], world.box_max[0])
     best_d = _row_norm(points - best)
@@ -31,7 +33,9 @@ def _sphere_point(points: np.ndarray, centre: np.ndarray, radius: float) -> np.n
     return np.where(dist <= radius, points, centre + radius * unit)
 
 
-def _keep_nearer(points, best, best_d, candidate):
+def _keep_nearer(
+    points: np.ndarray, best: np.ndarray, best_d: np.ndarray, candidate: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     d = _row_norm(points - candidate)
     nearer = d < best_d
     return np.where(nearer[:, None], candidate, best), np.where(nearer, d, best_d)
@@ -41,12 +45,12 @@ def _row_norm(a: np.ndarray) -> np.ndarray:
     return np.sqrt(np.einsum("ij,ij->i", a, a))
 
 
-def swept_static_distance(p0: np.ndarray, p1: np.ndarray, world) -> np.ndarray:
+def swept_static_distance(p0: np.ndarray, p1: np.ndarray, world: Any) -> np.ndarray:
     """Least distance from any point of each segment p0→p1 to any solid (exact), (n,)."""
     return swept_solid(p0, p1, world)[0]
 
 
-def swept_solid(p0: np.ndarray, p1: np.ndarray, world) -> tuple[np.ndarray, np.ndarray]:
+def swept_solid(p0: np.ndarray, p1: np.ndarray, world: Any) -> tuple[np.ndarray, np.ndarray]:
     """That least distance, and the solid (box s, or sphere B + t) at which it is reached."""
     delta = p1 - p0
     gaps = [
@@ -67,7 +71,9 @@ def swept_solid(p0: np.ndarray, p1: np.ndarray, world) -> tuple[np.ndarray, np.n
 
 
 @np.errstate(all="ignore")
-def segment_sphere_distance(p0, delta, centre, radius) -> np.ndarray:
+def segment_sphere_distance(
+    p0: np.ndarray, delta: np.ndarray, centre: np.ndarray, radius: float
+) -> np.ndarray:
     length2 = np.einsum("ij,ij->i", delta, delta)
     along = np.einsum("ij,ij->i", centre - p0, delta)
     t = np.clip(np.divide(along, length2, out=np.zeros_like(along), where=length2 > 0), 0, 1)
@@ -75,7 +81,9 @@ def segment_sphere_distance(p0, delta, centre, radius) -> np.ndarray:
 
 
 @np.errstate(all="ignore")
-def segment_box_distance(p0, delta, lo, hi) -> np.ndarray:
+def segment_box_distance(
+    p0: np.ndarray, delta: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> np.ndarray:
     """Exact: along the segment the squared distance to a box is piecewise quadratic in t,
     with breaks where a coordinate crosses a face plane; minimise each piece in closed form."""
     crossings = np.concatenate([(lo - p0) / delta, (hi - p0) / delta], axis=1)

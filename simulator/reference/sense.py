@@ -11,13 +11,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from simulator.inputs import Scoring, Sensing, Solids, State
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.reference.geometry import closest_static
 
 _ROW = {name: row for row, name in enumerate(SENSE_ROWS)}
 
 
-def sense_all(state, scoring, sensing, solids, wants, first, second, out) -> None:
+def sense_all(
+    state: State,
+    scoring: Scoring,
+    sensing: Sensing,
+    solids: Solids,
+    wants: np.ndarray,
+    first: np.ndarray,
+    second: np.ndarray,
+    out: np.ndarray,
+) -> None:
     """out[s] (rows, 3) for each sense s of SENSE_ROWS with wants[s], as the kernel."""
     pos, vel, alive = state.pos, state.vel, state.alive
     n = alive.shape[1]
@@ -61,4 +71,5 @@ def _towards(mask: np.ndarray, pos: np.ndarray) -> np.ndarray:
 def _closest(mask: np.ndarray, d2: np.ndarray, diff: np.ndarray) -> np.ndarray:
     nearest = np.where(mask, d2, np.inf).argmin(axis=2)  # argmin: the lowest index of equals
     offset = np.take_along_axis(diff, nearest[..., None, None], axis=2)[:, :, 0]
-    return np.where(mask.any(axis=2)[..., None], offset, 0.0)
+    some = np.asarray(mask.any(axis=2))
+    return np.where(some[..., None], offset, 0.0)

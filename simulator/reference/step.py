@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from simulator.inputs import Inputs, State, Tally
+from simulator.kernels.types import Array
 from simulator.reference.collide import pair_contacts, static_contacts
 from simulator.reference.dynamics import constrain_all
 from simulator.reference.pairs import find_pairs
@@ -12,14 +14,25 @@ from simulator.reference.sense import sense_all
 from simulator.reference.tally import accumulate, reach_targets
 
 
-def sense_step(state, inputs, grid, wants, table):
+def sense_step(
+    state: State, inputs: Inputs, grid: bool, wants: Array, table: Array
+) -> tuple[Array, Array]:
     first, second = find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
     if wants.any():
         sense_all(state, inputs.scoring, inputs.sensing, inputs.solids, wants, first, second, table)
     return first, second
 
 
-def fly_step(state, desired, inputs, first, second, time, static_dist, tally) -> None:
+def fly_step(
+    state: State,
+    desired: Array,
+    inputs: Inputs,
+    first: Array,
+    second: Array,
+    time: float,
+    static_dist: Array,
+    tally: Tally,
+) -> None:
     motion, body = inputs.motion, inputs.body
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
     alive = state.alive.reshape(-1)

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from simulator.inputs import Scoring, State, Tally
 
-def reach_targets(state, scoring) -> None:
+
+def reach_targets(state: State, scoring: Scoring) -> None:
     n_targets = len(scoring.targets)
     aim = scoring.targets[np.minimum(state.reached, n_targets - 1)]
     gap = state.pos - aim
@@ -13,7 +15,7 @@ def reach_targets(state, scoring) -> None:
     state.reached[...] += inside & state.alive & (state.reached < n_targets)
 
 
-def accumulate(state, scoring, tally) -> None:
+def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     alive = state.alive
     count = alive.sum(axis=1)
     share = alive / np.maximum(count, 1)[:, None]  # mean weights, 0 for the dead
