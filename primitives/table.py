@@ -1,8 +1,8 @@
-"""The primitive set (SPEC §2), declared once for the converter, simulator and GP engine.
+"""The primitive set (docs/model.md §2), declared once for the converter, simulator and GP.
 
 A terminal is a sensor value that the simulator computes per vehicle; a function is one of
-the vector operations in :mod:`primitives.vector`. The named sets are those of the thesis's
-experiments.
+the vector functions declared in :mod:`primitives.functions` (both its forms there). The
+named sets are those of the thesis's experiments.
 """
 
 from __future__ import annotations
@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from primitives import vector
+from primitives.functions import FORMS
+from primitives.operations import ARRAY_FORMS
 
 
 @dataclass(frozen=True)
@@ -23,6 +24,7 @@ class Primitive:
     arity: int
     doc: str
     fn: Callable[..., np.ndarray] | None = None  # None for terminals: the simulator senses them
+    row: Callable[..., tuple[float, float, float]] | None = None  # the compiled row form
 
     @property
     def is_terminal(self) -> bool:
@@ -48,15 +50,7 @@ TERMINALS: dict[str, Primitive] = {
 }
 
 FUNCTIONS: dict[str, Primitive] = {
-    p.name: p
-    for p in (
-        Primitive("vAdd", 2, "a + b", vector.vAdd),
-        Primitive("vSub", 2, "a - b", vector.vSub),
-        Primitive("vMult", 2, "a scaled by |b|", vector.vMult),
-        Primitive("vDiv", 2, "a divided by |b|; a when |b| is zero", vector.vDiv),
-        Primitive("vCross", 2, "a x b", vector.vCross),
-        Primitive("normalize", 1, "a / |a|; zero when a is zero", vector.normalize),
-    )
+    f.name: Primitive(f.name, f.arity, f.doc, ARRAY_FORMS[f.name], f.row) for f in FORMS
 }
 
 PRIMITIVES: dict[str, Primitive] = {**TERMINALS, **FUNCTIONS}

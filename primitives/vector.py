@@ -1,21 +1,25 @@
-"""The vector functions of the primitive set, vectorised over (n, 3) arrays.
+"""The vector functions of the primitive set as a controller module calls them, on (n, 3)
+arrays, one call for a whole swarm: each function's array form from
+:mod:`primitives.operations` (its compiled row loop, or its numpy form where one numpy call
+is faster). Both give the bits of the numpy reference in :mod:`primitives.functions`.
+Callers that may feed non-finite values should wrap the call in ``np.errstate(all="ignore")``.
 
-Every function acts row by row, so one call serves a whole swarm. vAdd and vSub are one
-numpy call each; vMult, vDiv, vCross and normalize are compiled row loops
-(:mod:`primitives.compiled`) that give bit for bit the values of the numpy reference
-(:mod:`primitives.vector_numpy`), their test oracle. Callers that may feed non-finite
-values should wrap the call in ``np.errstate(all="ignore")``.
+>>> import numpy as np
+>>> vMult(np.array([[1.0, 2.0, 3.0]]), np.array([[3.0, 0.0, 4.0]])).tolist()
+[[5.0, 10.0, 15.0]]
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
-from primitives.vector_numpy import EPS, norm, vAdd, vSub
+from primitives.functions import EPS, norm
+from primitives.operations import ARRAY_FORMS
 
-if TYPE_CHECKING:  # the compiled loops have the reference's signatures
-    from primitives.vector_numpy import normalize, vCross, vDiv, vMult
-else:
-    from primitives.compiled import normalize, vCross, vDiv, vMult
+globals().update(ARRAY_FORMS)  # vAdd, vSub, vMult, … : every declared function, by name
 
-__all__ = ["EPS", "norm", "normalize", "vAdd", "vCross", "vDiv", "vMult", "vSub"]
+__all__ = ["EPS", "norm", *ARRAY_FORMS]
+
+
+def __getattr__(name: str) -> Callable:  # for the type checker: the names set above
+    raise AttributeError(f"module primitives.vector has no function {name!r}")
