@@ -16,15 +16,20 @@ from converter.errors import ConvertError
 from converter.tree import Node, preorder
 from primitives import FUNCTIONS, TERMINALS, Primitive
 
+Operand = int | str  # a register number, or a terminal's name
+
 
 @dataclass(frozen=True)
 class Code:
-    """The generated body, the expression that gives the result, and what they use."""
+    """The generated body, the expression that gives the result, and what they use; and
+    the same program as data (``program``, ``answer``) for the simulator's compiled run."""
 
     lines: tuple[str, ...]
     result: str
     terminals: tuple[str, ...]  # in the order the code first reads them
     functions: tuple[str, ...]  # sorted, as an import line should be
+    program: tuple[tuple[str, int, Operand, Operand | None], ...] = ()  # one row per line
+    answer: Operand = 0  # register 0, or the terminal a lone-terminal program returns
 
 
 def generate(root: Node) -> Code:
@@ -32,11 +37,12 @@ def generate(root: Node) -> Code:
     for node in preorder(root):
         _check(node, TERMINALS if node.is_terminal else FUNCTIONS)
     if root.is_terminal:
-        return Code((), f"s.{root.name}", (root.name,), ())
+        return Code((), f"s.{root.name}", (root.name,), (), (), root.name)
     calls = _calls_in_order(root)
     lines = tuple(_line(node, register) for node, register in calls)
     functions = tuple(sorted({node.name for node, _ in calls}, key=str.lower))
-    return Code(lines, "tVar0", _terminals_read(calls), functions)
+    program = tuple(_row(node, register) for node, register in calls)
+    return Code(lines, "tVar0", _terminals_read(calls), functions, program, 0)
 
 
 def _check(node: Node, allowed: Mapping[str, Primitive]) -> None:
@@ -63,14 +69,27 @@ def _calls_in_order(root: Node) -> list[tuple[Node, int]]:
 
 
 def _line(node: Node, register: int) -> str:
-    args, j = [], 0
+    args = [f"s.{a}" if isinstance(a, str) else f"tVar{a}" for a in _operands(node, register)]
+    return f"tVar{register} = {node.name}({', '.join(args)})"
+
+
+def _row(node: Node, register: int) -> tuple[str, int, Operand, Operand | None]:
+    """The line as data: (function, destination, first operand, second operand or None)."""
+    operands = _operands(node, register)
+    return (node.name, register, operands[0], operands[1] if len(operands) > 1 else None)
+
+
+def _operands(node: Node, register: int) -> list[Operand]:
+    """Each argument: a terminal's name, or the register its value is computed into."""
+    operands: list[Operand] = []
+    j = 0
     for arg in node.args:
         if arg.is_terminal:
-            args.append(f"s.{arg.name}")
+            operands.append(arg.name)
         else:
-            args.append(f"tVar{register + j}")
+            operands.append(register + j)
             j += 1
-    return f"tVar{register} = {node.name}({', '.join(args)})"
+    return operands
 
 
 def _terminals_read(calls: list[tuple[Node, int]]) -> tuple[str, ...]:

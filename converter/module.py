@@ -20,6 +20,8 @@ def render_module(root: Node) -> str:
         imports=_imports(code),
         sexpr=repr(to_sexpr(root)),
         terminals=repr(code.terminals),
+        program=_program(code),
+        answer=repr(code.answer),
         body="\n".join(BODY_INDENT + line for line in _body(code)),
     )
 
@@ -37,6 +39,12 @@ def _imports(code: Code) -> str:
     if code.functions:
         imports += "\n\nfrom primitives.vector import " + ", ".join(code.functions)
     return imports
+
+
+def _program(code: Code) -> str:
+    if not code.program:
+        return "()"
+    return "(\n" + "".join(f"    {row!r},\n" for row in code.program) + ")"
 
 
 def _body(code: Code) -> list[str]:

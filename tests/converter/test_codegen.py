@@ -156,3 +156,32 @@ def test_a_10000_deep_chain_converts_and_runs():
         SimpleNamespace(unitVector=np.ones((2, 3)), doubleVector=np.full((2, 3), 2.0))
     )
     np.testing.assert_array_equal(velocities, np.full((2, 3), 1.0 + 2.0 * 10_000))
+
+
+def _line_of(row) -> str:
+    """A PROGRAM row written back as the line of control(s) it stands for."""
+    name, dest, *operands = row
+    args = [f"s.{a}" if isinstance(a, str) else f"tVar{a}" for a in operands if a is not None]
+    return f"tVar{dest} = {name}({', '.join(args)})"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        (GOLDEN / "appendix-d.sexpr").read_text(),
+        "(vAdd (normalize getAvgHeading) (vCross unitVector (vSub myCurVelocity doubleVector)))",
+        "(normalize (normalize (normalize getTargetPosition)))",
+    ],
+)
+def test_the_program_as_data_is_the_code_line_for_line(text):
+    code = generate(parse(text))
+    assert [_line_of(row) for row in code.program] == list(code.lines)
+    namespace: dict = {}
+    exec(render_module(parse(text)), namespace)
+    assert namespace["PROGRAM"] == code.program and namespace["RESULT"] == 0
+
+
+def test_a_lone_terminal_s_program_is_empty_and_returns_the_terminal():
+    namespace: dict = {}
+    exec(render_module(parse("myClosestNeighbor")), namespace)
+    assert namespace["PROGRAM"] == () and namespace["RESULT"] == "myClosestNeighbor"
