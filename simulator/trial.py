@@ -18,6 +18,7 @@ from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import Inputs, State, Tally, build_inputs
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
+from simulator.program import program_of
 from simulator.senses import Senses
 from simulator.swarm import start_state
 
@@ -40,17 +41,37 @@ def run_trials(
     state = start_state(rngs, inputs, config)
     end = config.time if config.time is not None else world.time
     tally = new_tally(state.alive.shape)
+    steps = round(end / config.dt)
+    program = program_of(controller.module, controller.name)
+    if program is not None and watcher is None:
+        _fly_compiled(controller, program, inputs, state, tally, config, steps)
+    else:
+        _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher)
+    return results(tally, state, seeds, world, config, end)
+
+
+def _fly_compiled(controller, program, inputs, state, tally, config, steps) -> None:
+    """The whole batch in compiled code: the controller's PROGRAM on the register machine."""
+    wants = Senses(controller.terminals, state.alive.size).wants
+    static_dist = kernels.static_distances(state.pos.reshape(-1, 3), inputs.solids)
+    kernels.fly_program(
+        state, inputs, config.uses_grid, wants, program, steps, config.dt, static_dist, tally
+    )
+
+
+def _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher) -> None:
+    """Step by step from Python, control(s) called each step (watched flights, and modules
+    without a PROGRAM)."""
     flight = Flight(controller, inputs, state, rngs, tally, grid=config.uses_grid)
     if watcher:
         watcher(0, state)
-    with np.errstate(all="ignore"):  # a controller's NaN or overflow is its own (SPEC §5 step 2)
-        for step in range(round(end / config.dt)):
+    with np.errstate(all="ignore"):  # a controller's NaN or overflow is its own (§5 step 2)
+        for step in range(steps):
             if not state.alive.any():
                 break
             flight.advance((step + 1) * config.dt)
             if watcher:
                 watcher(step + 1, state)
-    return results(tally, state, seeds, world, config, end)
 
 
 class Flight:

@@ -3,8 +3,9 @@
 Per step: ``find_pairs`` lists the pairs near enough to matter, ``sense_all`` fills the
 senses a controller asks for, and ``fly_step`` constrains, moves, collides, reaches targets
 and tallies; ``bind`` fixes a kernel to its argument types for a flight's thousands of
-calls. simulator/reference holds the same functions, module for module, in plain numpy:
-the oracle the tests hold these to.
+calls; ``fly_program`` flies a whole batch with a controller's PROGRAM compiled.
+simulator/reference holds the same functions, module for module, in plain numpy: the
+oracle the tests hold these to.
 """
 
 from pathlib import Path
@@ -12,10 +13,12 @@ from pathlib import Path
 from primitives.numba_cache import refresh
 
 _HERE = Path(__file__).parent
-refresh(_HERE, sorted(_HERE.glob("*.py")))  # before the kernels load their cached code
+_PRIMITIVES = Path(__file__).parents[2] / "primitives"  # the machine inlines the row forms
+refresh(_HERE, [*sorted(_HERE.glob("*.py")), _PRIMITIVES / "functions.py"])  # before loading
 
 from simulator.kernels.bind import bind  # noqa: E402
 from simulator.kernels.collide import touching_rows  # noqa: E402
+from simulator.kernels.flight import fly_program  # noqa: E402
 from simulator.kernels.geometry import static_distances  # noqa: E402
 from simulator.kernels.pairs import find_pairs  # noqa: E402
 from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
@@ -25,6 +28,7 @@ __all__ = [
     "SENSE_ROWS",
     "bind",
     "find_pairs",
+    "fly_program",
     "fly_step",
     "sense_all",
     "sense_step",

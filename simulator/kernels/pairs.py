@@ -18,6 +18,7 @@ from numba import njit
 from simulator.kernels.types import Array
 
 _FAR = 2.0**40  # cell coordinates are clamped here: no float-to-int overflow, still distinct
+_ROOM = 1 << 20  # pairs the all-pairs search makes room for at once (16 MB), else it counts
 
 
 @njit(cache=True)
@@ -25,14 +26,16 @@ def find_pairs(pos: Array, alive: Array, radius: float, grid: bool) -> tuple[Arr
     """(first, second) flat rows of the pairs within ``radius``, as the module says."""
     n_trials, n = alive.shape
     if not grid:
+        most = n_trials * n * (n - 1) // 2
         count = 0
-        for k in range(n_trials):
-            count += _all_pairs(pos[k], alive[k], radius, k * n, None, None, 0)
-        first, second = np.empty(count, np.int64), np.empty(count, np.int64)
-        count = 0
+        if most > _ROOM:  # count first rather than allocate room for every pair
+            for k in range(n_trials):
+                count += _all_pairs(pos[k], alive[k], radius, k * n, None, None, 0)
+            most, count = count, 0
+        first, second = np.empty(most, np.int64), np.empty(most, np.int64)
         for k in range(n_trials):
             count = _all_pairs(pos[k], alive[k], radius, k * n, first, second, count)
-        return first, second
+        return first[:count], second[:count]
     first = np.empty(max(64, 8 * n * n_trials), np.int64)
     second = np.empty_like(first)
     count = 0

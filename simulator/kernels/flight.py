@@ -1,0 +1,58 @@
+"""A whole batch of trials in compiled code: each step's senses, the controller's PROGRAM
+on the register machine, and the step kernel, with no Python between steps.
+
+It flies exactly what trial.Flight flies step by step with control(s) (a test holds the
+two to the same bits); modules without a PROGRAM, and flights someone watches step by
+step (pictures, traces), go through trial.Flight.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from simulator.inputs import Inputs, State, Tally
+from simulator.kernels.program import run_program
+from simulator.kernels.sense import SENSE_ROWS
+from simulator.kernels.step import fly_step, sense_step
+from simulator.kernels.types import Array
+
+_SENSES = len(SENSE_ROWS)
+
+
+@njit(cache=True)
+def fly_program(
+    state: State,
+    inputs: Inputs,
+    grid: bool,
+    wants: Array,
+    program: tuple,
+    steps: int,
+    dt: float,
+    static_dist: Array,
+    tally: Tally,
+) -> int:
+    """Fly up to ``steps`` steps (fewer once every vehicle has crashed); the steps flown.
+    ``program`` is a simulator.program.Program; its slots follow simulator.program.slots."""
+    ops, dest, first, second, result, registers, constants = program
+    rows = state.alive.size
+    values = np.zeros((registers + _SENSES + 2 + constants.shape[0], rows, 3))
+    for c in range(constants.shape[0]):
+        for m in range(rows):
+            for k in range(3):
+                values[registers + _SENSES + 2 + c, m, k] = constants[c, k]
+    table = values[registers : registers + _SENSES]
+    desired = np.empty((rows, 3))
+    pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
+    for step in range(steps):
+        if not state.alive.any():
+            return step
+        table[:] = 0.0
+        pair_first, pair_second = sense_step(state, inputs, grid, wants, table)
+        values[registers + _SENSES] = vel
+        values[registers + _SENSES + 1] = pos
+        run_program(ops, dest, first, second, values)
+        desired[:] = values[result]
+        fly_step(state, desired, inputs, pair_first, pair_second, (step + 1) * dt, static_dist,
+                 tally)  # fmt: skip
+    return steps

@@ -1,0 +1,25 @@
+"""The compiled register machine: a controller's PROGRAM run for every row of the batch.
+
+Every line applies one function of the primitive set (its row form, through
+primitives.operations.apply_row) to two slots of ``values`` row by row and writes a third;
+the lines run in order, as control(s) runs them, and give the same bits (a test holds them
+to control(s)). simulator/program.py lays out the slots.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from primitives.operations import apply_row
+from simulator.kernels.types import Array
+
+
+@njit(cache=True, error_model="numpy")
+def run_program(ops: Array, dest: Array, first: Array, second: Array, values: Array) -> None:
+    """Run the lines over every row of ``values`` (slots, rows, 3), in place."""
+    for line in range(ops.shape[0]):
+        code, d, a, b = ops[line], dest[line], first[line], second[line]
+        for m in range(values.shape[1]):
+            x = (values[a, m, 0], values[a, m, 1], values[a, m, 2])
+            y = (values[b, m, 0], values[b, m, 1], values[b, m, 2])
+            values[d, m, 0], values[d, m, 1], values[d, m, 2] = apply_row(code, x, y)
