@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Regenerate examples/thesis-comparison/: evolve one controller with each of this project's
-# thesis-test5 (T0) and thesis-test6 (T1) presets, then compare both with the hand-coded
-# controller on the thesis's five configurations, 100 trials each (SPEC §9).
+# thesis-test5 (T0) and thesis-test6 (T1) presets, then compare both with the two readings
+# of the hand-coded controller (literal and with unit urges) on the thesis's five
+# configurations, 100 trials each (docs/model.md §8 and §10).
 #
 #   examples/make_thesis_comparison.sh            # evolve (or reuse) and compare
 #   WORKERS=2 SEED=4357 examples/make_thesis_comparison.sh
 #
 # A finished run in runs/thesis-test5 or runs/thesis-test6 is reused; an unfinished one is
-# resumed. Each full run takes minutes; the comparison (1,500 trials) a few more.
+# resumed. Each full run takes minutes; the comparison (2,000 trials) a few more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=.venv/bin
@@ -33,5 +34,5 @@ cp runs/thesis-test5/best.sexpr "$OUT/test5.sexpr"
 cp runs/thesis-test5/summary.json "$OUT/test5-summary.json"
 cp runs/thesis-test6/best.sexpr "$OUT/test6.sexpr"
 cp runs/thesis-test6/summary.json "$OUT/test6-summary.json"
-"$BIN/gp" compare handcoded "$OUT/test5.sexpr" "$OUT/test6.sexpr" \
+"$BIN/gp" compare handcoded handcoded-unit "$OUT/test5.sexpr" "$OUT/test6.sexpr" \
     --configs thesis --workers "$WORKERS" --out "$OUT"

@@ -29,7 +29,7 @@ class Contender:
     module's path or ``handcoded``), where it came from and the speed it flies at."""
 
     label: str
-    path: str  # a controller module's path, or "handcoded"
+    path: str  # a controller module's path, or a controller simulate ships ("handcoded")
     source: str  # what the user named: an s-expression, module, run directory or name
     max_speed: float | None = None  # None: the simulator's default
 
@@ -60,6 +60,10 @@ class Trial:
     target_dist: float
     center_dist: float
     crash_penalty: float
+    crashes_ground: int
+    crashes_obstacle: int
+    crashes_vehicle: int
+    mean_crash_time: float | None  # None: no vehicle crashed
 
 
 TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
@@ -138,7 +142,15 @@ def _trial(chunk: Chunk, seed: int, index: int, record: dict) -> Trial:
         target_dist=float(record["target_dist"]),
         center_dist=float(record["center_dist"]),
         crash_penalty=float(record["crash_penalty"]),
+        crashes_ground=int(record["crashes_ground"]),
+        crashes_obstacle=int(record["crashes_obstacle"]),
+        crashes_vehicle=int(record["crashes_vehicle"]),
+        mean_crash_time=_optional_float(record["mean_crash_time"]),
     )
+
+
+def _optional_float(value: object) -> float | None:
+    return None if value is None else float(value)  # type: ignore[arg-type]
 
 
 def run_chunks(

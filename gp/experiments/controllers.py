@@ -2,7 +2,8 @@
 
 A controller is named by an s-expression file (converted by the real ``convert`` program),
 a controller module (``.py``), a run directory (its ``best.py``, else ``best.sexpr``) or
-``handcoded`` (the simulator's SPEC §7 controller). Every module flown is kept in the
+a controller simulate ships: ``handcoded`` or ``handcoded-unit`` (the thesis's hand-coded
+controller, literal or with unit urges; docs/model.md §8). Every module flown is kept in the
 output's ``controllers/`` directory as ``LABEL.py``, so a report holds what it judged.
 """
 
@@ -16,7 +17,7 @@ from gp.errors import GPError
 from gp.experiments.compare import Contender
 from gp.programs import program_path
 
-HANDCODED = "handcoded"
+SHIPPED = ("handcoded", "handcoded-unit")  # simulate's own controllers, by name
 
 
 def resolve_controllers(
@@ -44,16 +45,16 @@ def _default_label(spec: str) -> str:
 
 
 def _module(spec: str, module: Path) -> str:
-    """What simulate flies: ``handcoded``, or ``spec`` copied or converted to ``module``."""
+    """What simulate flies: a shipped name, or ``spec`` copied or converted to ``module``."""
     path = Path(spec)
-    if spec == HANDCODED and not path.exists():
-        return HANDCODED
+    if spec in SHIPPED and not path.exists():
+        return spec
     if path.is_dir():
         path = _best_of_run(path, spec)
     if not path.is_file():
         raise GPError(
             f"controller {spec}: no such file or directory; expected an s-expression file, "
-            f"a controller module (.py), a run directory or {HANDCODED!r}"
+            f"a controller module (.py), a run directory or one of {', '.join(SHIPPED)}"
         )
     if path.suffix == ".py":
         shutil.copyfile(path, module)

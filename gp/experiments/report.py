@@ -54,7 +54,7 @@ def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None
     write_atomically(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
     write_atomically(out / "summary.csv", csv_text(DESCRIPTION_FIELDS, descriptions))
     write_atomically(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
-    write_atomically(out / "report.md", markdown(comparison, descriptions, tests))
+    write_atomically(out / "report.md", markdown(comparison, descriptions, tests, trials))
     for measure, png in charts.bar_charts(comparison, descriptions).items():
         write_atomically(out / f"{measure}.png", png)
 
@@ -77,14 +77,16 @@ def _table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
     return lines + ["| " + " | ".join(row) + " |" for row in rows] + [""]
 
 
-def markdown(comparison: Comparison, descriptions: list[dict], tests: list[dict]) -> str:
+def markdown(
+    comparison: Comparison, descriptions: list[dict], tests: list[dict], trials: list[Trial]
+) -> str:
     """The report: setup, Tables 11 and 12, the t-tests and Appendix F's statistics."""
     sections = [
         _setup(comparison),
         _table_11(comparison, descriptions),
         _table_12(comparison, descriptions),
     ]
-    sections += [_ttests(tests), _appendix_f(descriptions)]
+    sections += [_crash_causes(comparison, trials), _ttests(tests), _appendix_f(descriptions)]
     return "\n".join(line for section in sections for line in section)
 
 
@@ -155,6 +157,25 @@ def _table_12(c: Comparison, descriptions: list[dict]) -> list[str]:
         return f"{num(row['mean'])} ({num(100 * row['share_of_available'], 1)} %)"
 
     return lines + _by_configuration(c, descriptions, "targets_reached", cell)
+
+
+def _crash_causes(c: Comparison, trials: list[Trial]) -> list[str]:
+    lines = ["## Crashes by cause", ""]
+    lines += ["Mean crashes per trial on the ground, an obstacle and another vehicle, and the"]
+    lines += ["mean crash time over the trials with a crash (docs/model.md §6).", ""]
+    rows = []
+    for g in c.configurations:
+        for ctl in c.controllers:
+            cell = [t for t in trials if t.configuration == g.name and t.controller == ctl.label]
+            times = [t.mean_crash_time for t in cell if t.mean_crash_time is not None]
+            causes = [
+                sum(getattr(t, f"crashes_{cause}") for t in cell) / len(cell)
+                for cause in ("ground", "obstacle", "vehicle")
+            ]
+            when = num(sum(times) / len(times), 1) if times else "–"
+            rows.append((g.name, ctl.label, *(num(x) for x in causes), when))
+    header = ("configuration", "controller", "ground", "obstacle", "vehicle", "mean crash time")
+    return lines + _table(header, rows)
 
 
 def _ttests(tests: list[dict]) -> list[str]:

@@ -34,6 +34,10 @@ def fake_simulate(args):
             "center_dist": 1.0 * k,
             "target_dist": 2.0 * k,
             "crash_penalty": 0.0,
+            "crashes_ground": (seed + k) % 3 > 1,
+            "crashes_obstacle": 0,
+            "crashes_vehicle": min((seed + k) % 3, 1),
+            "mean_crash_time": 12.5 if (seed + k) % 3 else None,
         }
         for k in range(count)
     ]

@@ -34,10 +34,16 @@ def make_trials(comparison: Comparison, rng: np.random.Generator) -> list[Trial]
                         seed=comparison.seed + k,
                         fitness=float(rng.gamma(4.0, 500.0 * (i + 1))),
                         targets_reached=int(rng.integers(0, cfg.vehicles * cfg.targets + 1)),
-                        crashes=0 if ctl.label == "evolved" else int(rng.integers(0, 5)),
+                        crashes=(
+                            crashes := 0 if ctl.label == "evolved" else int(rng.integers(0, 5))
+                        ),
                         target_dist=float(rng.uniform(1e3, 5e3)),
                         center_dist=float(rng.uniform(1e2, 9e2)),
                         crash_penalty=float(rng.uniform(0, 100)),
+                        crashes_ground=crashes // 2,
+                        crashes_obstacle=0,
+                        crashes_vehicle=crashes - crashes // 2,
+                        mean_crash_time=float(rng.uniform(0, 160)) if crashes else None,
                     )
                 )
     return trials
@@ -204,17 +210,24 @@ def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
 
     example = Path(__file__).parents[3] / "examples" / "thesis-comparison"
     integers = {"trial", "seed", "targets_reached", "crashes"}
+    integers |= {"crashes_ground", "crashes_obstacle", "crashes_vehicle"}
     texts = {"controller", "configuration"}
+
+    def value(key: str, text: str) -> object:
+        if key in texts:
+            return text
+        if text == "":  # no crash, no mean crash time
+            return None
+        return (int if key in integers else float)(text)
+
     trials = [
-        Trial(
-            **{k: v if k in texts else (int if k in integers else float)(v) for k, v in r.items()}
-        )
-        for r in read_csv(example / "trials.csv")
+        Trial(**{k: value(k, v) for k, v in r.items()}) for r in read_csv(example / "trials.csv")
     ]
-    labels = ("handcoded", "test5", "test6")
-    sources = ("handcoded", *(f"examples/thesis-comparison/{x}.sexpr" for x in labels[1:]))
+    shipped = ("handcoded", "handcoded-unit")
+    labels = (*shipped, "test5", "test6")
+    sources = (*shipped, *(f"examples/thesis-comparison/{x}.sexpr" for x in labels[2:]))
     controllers = tuple(
-        Contender(label, label, source, 1.0 if label == "handcoded" else None)
+        Contender(label, label, source, 1.0 if label in shipped else None)
         for label, source in zip(labels, sources, strict=True)
     )
     comparison = Comparison(controllers, load_configurations("thesis").configurations, 100, 0)
