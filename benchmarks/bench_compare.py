@@ -1,8 +1,8 @@
-"""The thesis's full comparison: 3 controllers × 5 configurations × 100 trials = 1,500 trials.
+"""The thesis's full comparison: 4 controllers × 5 configurations × 100 trials = 2,000 trials.
 
 Run: .venv/bin/python benchmarks/bench_compare.py [CONTROLLER ...] [--workers W]
-Controllers default to the hand-coded one and the two evolved controllers of the example
-report (examples/thesis-comparison/); the report is written to runs/bench-compare/. Paths
+Controllers default to the two hand-coded ones and the two evolved controllers of the
+example report (examples/thesis-comparison/); the report is written to runs/bench-compare/. Paths
 are relative to the repository root, where gp compare runs.
 Prints the wall time of the whole ``gp compare`` process (start-up, conversion, trials,
 statistics, report and charts) and the trials per second.
@@ -17,11 +17,14 @@ import sys
 import time
 from pathlib import Path
 
-from primitives.workers import worker_count
-
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))  # run as a script
+
+from benchmarks.yardstick import yardstick  # noqa: E402
+from primitives.workers import worker_count  # noqa: E402
+
 EXAMPLE = "examples/thesis-comparison"  # paths relative to ROOT, where gp compare runs
-DEFAULT = ["handcoded", f"{EXAMPLE}/test5.sexpr", f"{EXAMPLE}/test6.sexpr"]
+DEFAULT = ["handcoded", "handcoded-unit", f"{EXAMPLE}/test5.sexpr", f"{EXAMPLE}/test6.sexpr"]
 
 
 def main() -> None:
@@ -35,6 +38,7 @@ def main() -> None:
     command = [str(gp), "compare", *args.controllers, "--configs", "thesis"]
     command += ["--trials", str(args.trials), "--workers", str(args.workers)]
     command += ["--out", str(args.out)]
+    print(f"yardstick: {yardstick():.3f} s")
     start = time.perf_counter()
     subprocess.run(command, check=True, cwd=ROOT)
     wall = time.perf_counter() - start
@@ -42,6 +46,7 @@ def main() -> None:
     print(f"gp compare: {len(args.controllers)} controllers × 5 configurations × {args.trials}")
     rate = trials / wall
     print(f"  {trials} trials, {args.workers} workers: {wall:.1f} s wall, {rate:.1f} trials/s")
+    print(f"yardstick: {yardstick():.3f} s")
 
 
 if __name__ == "__main__":

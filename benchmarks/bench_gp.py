@@ -16,11 +16,15 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import sys
 import time
 from pathlib import Path
 
-from gp.evolve import execute, new_run
-from gp.params import build
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run as a script
+
+from benchmarks.yardstick import yardstick  # noqa: E402
+from gp.evolve import execute, new_run  # noqa: E402
+from gp.params import build  # noqa: E402
 
 
 def main() -> None:
@@ -34,6 +38,7 @@ def main() -> None:
     params = build(args.preset, options=options | {"evaluations": args.evaluations})
     out = Path("runs") / f"bench-{args.preset}-{args.pipeline}"
     run_dir, state = new_run(out, params, force=True)
+    print(f"yardstick: {yardstick():.3f} s")
     start = time.perf_counter()
     summary = execute(run_dir, params, state, show_progress=True)
     wall = time.perf_counter() - start
@@ -61,6 +66,7 @@ def report(summary: dict, wall: float, workers: int, out: Path) -> None:
     }
     for key, value in figures.items():
         print(f"{key:45s} {value}")
+    print(f"yardstick: {yardstick():.3f} s")
     (out / "bench.json").write_text(json.dumps(figures, indent=2) + "\n")
 
 

@@ -52,7 +52,7 @@ def render(tables, cells, sensitivity, thesis, trials, seconds) -> str:
 The thesis published, for its hand-coded controller, 100-trial figures on its five
 comparison configurations (its Table 3 and Appendix F; `benchmarks/reference/
 thesis-handcoded.toml`). This report flies our two readings of that controller
-(docs/model.md, "Hand-coded controllers") in our model at the thesis's maximum speed 1.0,
+(docs/model.md §8) in our model at the thesis's maximum speed 1.0,
 {trials} trials per configuration (seeds 0 … {trials - 1}), and puts our figures beside
 the thesis's: where they agree, the model is the thesis's world; where they do not, this
 says by how much and, where it is known, why. Nothing here was tuned to the thesis's
