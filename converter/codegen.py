@@ -28,7 +28,7 @@ class Code:
     result: str
     terminals: tuple[str, ...]  # in the order the code first reads them
     functions: tuple[str, ...]  # sorted, as an import line should be
-    program: tuple[tuple[str, int, Operand, Operand | None], ...] = ()  # one row per line
+    program: tuple[tuple[str | Operand, ...], ...] = ()  # one row per line: (f, dest, *args)
     answer: Operand = 0  # register 0, or the terminal a lone-terminal program returns
 
 
@@ -73,10 +73,9 @@ def _line(node: Node, register: int) -> str:
     return f"tVar{register} = {node.name}({', '.join(args)})"
 
 
-def _row(node: Node, register: int) -> tuple[str, int, Operand, Operand | None]:
-    """The line as data: (function, destination, first operand, second operand or None)."""
-    operands = _operands(node, register)
-    return (node.name, register, operands[0], operands[1] if len(operands) > 1 else None)
+def _row(node: Node, register: int) -> tuple[str | Operand, ...]:
+    """The line as data: (function, destination register, its operands in order)."""
+    return (node.name, register, *_operands(node, register))
 
 
 def _operands(node: Node, register: int) -> list[Operand]:

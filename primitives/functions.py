@@ -3,7 +3,8 @@
 Each function has two forms side by side: its numpy form, on (n, 3) arrays, which is the
 reference and what a controller module's ``control(s)`` calls; and its row form, on one
 vehicle's 3-tuples, compiled by numba, from which :mod:`primitives.operations` derives the
-compiled array loops and the simulator's register machine. The row form computes exactly
+compiled array loops and the simulator's register machine; every row form takes four rows
+and ignores those past its function's arity. The row form computes exactly
 what the numpy form computes, operation for operation (the norm as ((x² + y²) + z²), the
 same protection threshold), so both give the same bits; a test holds them to it. Adding a
 function to the primitive set is one block here: the converter's grammar, its code
@@ -35,7 +36,7 @@ class Forms:
     arity: int
     doc: str
     numpy: Callable[..., np.ndarray]
-    row: Callable[..., Vec3]  # compiled; unary functions ignore their second argument
+    row: Callable[..., Vec3]  # compiled, on four rows: a function ignores those past its arity
     array: str  # the array form control(s) uses: "numpy", or "compiled" (the row form, looped)
 
 
@@ -71,7 +72,7 @@ def vAdd(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @declare(vAdd, 2, "a + b", array="numpy")  # one numpy call beats a compiled loop here
-def _vAdd(a: Vec3, b: Vec3) -> Vec3:
+def _vAdd(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
@@ -80,7 +81,7 @@ def vSub(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @declare(vSub, 2, "a - b", array="numpy")
-def _vSub(a: Vec3, b: Vec3) -> Vec3:
+def _vSub(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
@@ -90,7 +91,7 @@ def vMult(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @declare(vMult, 2, "a scaled by |b|")
-def _vMult(a: Vec3, b: Vec3) -> Vec3:
+def _vMult(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
     n = _norm(b)
     return (a[0] * n, a[1] * n, a[2] * n)
 
@@ -103,7 +104,7 @@ def vDiv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @declare(vDiv, 2, "a divided by |b|; a when |b| is zero")
-def _vDiv(a: Vec3, b: Vec3) -> Vec3:
+def _vDiv(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
     n = _norm(b)
     if n < EPS:
         n = 1.0
@@ -117,7 +118,7 @@ def vCross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @declare(vCross, 2, "a x b")
-def _vCross(a: Vec3, b: Vec3) -> Vec3:
+def _vCross(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
@@ -129,8 +130,18 @@ def normalize(a: np.ndarray) -> np.ndarray:
 
 
 @declare(normalize, 1, "a / |a|; zero when a is zero")
-def _normalize(a: Vec3, b: Vec3) -> Vec3:
+def _normalize(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
     n = _norm(a)
     if n < EPS:
         n = np.inf
     return (a[0] / n, a[1] / n, a[2] / n)
+
+
+def ifLess(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Row by row, c where a is shorter than b, else d (conditional control)."""
+    return np.where(norm(a) < norm(b), c, d)
+
+
+@declare(ifLess, 4, "c where |a| < |b|, else d")
+def _ifLess(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> Vec3:
+    return c if _norm(a) < _norm(b) else d

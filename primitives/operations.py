@@ -46,23 +46,24 @@ _ARRAY = """
 
 @_jit
 def {name}({args}):
-    _check({a}, {b})
-    out = np.empty({a}.shape, dtype=np.float64)
+{checks}
+    out = np.empty(a.shape, dtype=np.float64)
     for i in range(out.shape[0]):
-        x = ({a}[i, 0], {a}[i, 1], {a}[i, 2])
-        y = ({b}[i, 0], {b}[i, 1], {b}[i, 2])
-        out[i, 0], out[i, 1], out[i, 2] = {row}(x, y)
+        out[i, 0], out[i, 1], out[i, 2] = {row}({rows})
     return out
 """
 
 _APPLY = '''
 
 @njit(cache=True, error_model="numpy", nogil=True, inline="always")
-def apply_row(code, a, b):
-    """Function number ``code`` of primitives.operations.CODES on one row."""
+def apply_row(code, a, b, c, d):
+    """Function number ``code`` of primitives.operations.CODES on one row of each operand
+    (a function reads as many of them as its arity)."""
 {cases}
     return (np.nan, np.nan, np.nan)
 '''
+
+_NAMES = "abcd"
 
 
 def source() -> str:
@@ -71,12 +72,23 @@ def source() -> str:
     text = _HEADER.format(rows=", ".join(rows))
     for f, row in zip(FORMS, rows, strict=True):
         if f.array == "compiled":
-            args, a, b = ("a, b", "a", "b") if f.arity == 2 else ("a", "a", "a")
-            text += _ARRAY.format(name=f.name, args=args, a=a, b=b, row=row)
+            text += _array_loop(f.name, f.arity, row)
     cases = "\n".join(
-        f"    if code == {code}:\n        return {row}(a, b)" for code, row in enumerate(rows)
+        f"    if code == {code}:\n        return {row}(a, b, c, d)" for code, row in enumerate(rows)
     )
     return text + _APPLY.format(cases=cases)
+
+
+def _array_loop(name: str, arity: int, row: str) -> str:
+    """The loop over rows of a function of ``arity`` arrays; its row form gets four rows,
+    the first repeated past the arity."""
+    args = _NAMES[:arity]
+    checks = "\n".join(f"    _check(a, {x})" for x in args)
+    operands = [f"({x}[i, 0], {x}[i, 1], {x}[i, 2])" for x in args]
+    operands += [operands[0]] * (4 - arity)
+    return _ARRAY.format(
+        name=name, args=", ".join(args), checks=checks, row=row, rows=", ".join(operands)
+    )
 
 
 def _load() -> ModuleType:

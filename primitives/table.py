@@ -100,6 +100,8 @@ SETS: dict[str, PrimitiveSet] = {
         PrimitiveSet("T1", _F, tuple(t for t in _T0 if t != "getAvgVelocity")),
         # Initial test 1: T0 and myCurPosition, F and vCross.
         PrimitiveSet("test1", (*_F, "vCross"), (*_T0, "myCurPosition")),
+        # Test 5 with conditional control: F and ifLess, T0 (the thesis's §5.4.3 asks for it).
+        PrimitiveSet("conditional", (*_F, "ifLess"), _T0),
         # Everything this project implements.
         PrimitiveSet("all", tuple(FUNCTIONS), tuple(TERMINALS)),
     )

@@ -4,7 +4,8 @@ register machine's input, checked.
 The machine (kernels/program.py) keeps every value a line may read in one array of rows,
 ``values`` (slots, rows, 3): the registers first, then the sense table's rows
 (kernels.SENSE_ROWS), the velocities, the positions and the constant terminals. Each line
-is (function code, destination slot, first slot, second slot); the result is a slot.
+is (function code, destination slot, four operand slots: the function's, the first repeated
+past its arity); the result is a slot.
 """
 
 from __future__ import annotations
@@ -26,8 +27,7 @@ _CONSTANTS = tuple(CONSTANTS)
 class Program(NamedTuple):
     ops: np.ndarray  # (L,) function codes (primitives.operations.CODES)
     dest: np.ndarray  # (L,) slots
-    first: np.ndarray  # (L,) slots
-    second: np.ndarray  # (L,) slots (the first again for a function of one argument)
+    operands: np.ndarray  # (L, 4) slots (the first again past the function's arity)
     result: int  # the slot whose rows are the desired velocities
     registers: int  # slots 0 … registers − 1
     constants: np.ndarray  # (C, 3) the constant terminals' values, in their slots' order
@@ -59,15 +59,18 @@ def program_of(module: ModuleType, label: str) -> Program | None:
     result = _operand(
         getattr(module, "RESULT", None), f"{where}: RESULT", table, written, terminals
     )
-    columns = np.array(lines, np.int64).reshape(-1, 4)
-    ops, dest, first, second = (np.ascontiguousarray(columns[:, k]) for k in range(4))
+    columns = np.array(lines, np.int64).reshape(-1, 6)
+    ops, dest = np.ascontiguousarray(columns[:, 0]), np.ascontiguousarray(columns[:, 1])
+    operands = np.ascontiguousarray(columns[:, 2:])
     constants = np.array([CONSTANTS[c] for c in _CONSTANTS], float).reshape(-1, 3)
-    return Program(ops, dest, first, second, result, registers, constants)
+    return Program(ops, dest, operands, result, registers, constants)
 
 
 def _register(row: object, i: int, where: str) -> int:
-    if not (isinstance(row, tuple | list) and len(row) == 4):
-        raise SimulationError(f"{where} row {i}: expected (function, register, a, b), got {row!r}")
+    if not (isinstance(row, tuple | list) and len(row) >= 3):
+        raise SimulationError(
+            f"{where} row {i}: expected (function, register, operands...), got {row!r}"
+        )
     dest = row[1]
     if isinstance(dest, bool) or not isinstance(dest, int) or not 0 <= dest < MAX_REGISTERS:
         raise SimulationError(
@@ -77,22 +80,20 @@ def _register(row: object, i: int, where: str) -> int:
 
 
 def _line(row, i: int, where: str, table: dict, written: set, terminals: set) -> tuple:
-    name, dest, a, b = row
+    name, dest, *args = row
     function = FUNCTIONS.get(name) if isinstance(name, str) else None
     if function is None:
         raise SimulationError(
             f"{where} row {i}: expected a function of the primitive set, got {name!r}"
         )
     here = f"{where} row {i} ({name})"
-    first = _operand(a, here, table, written, terminals)
-    if function.arity == 1:
-        if b is not None:
-            raise SimulationError(f"{here}: takes 1 argument; expected None second, got {b!r}")
-        second = first
-    else:
-        second = _operand(b, here, table, written, terminals)
+    if len(args) != function.arity:
+        plural = "" if function.arity == 1 else "s"
+        raise SimulationError(f"{here}: takes {function.arity} operand{plural}, got {len(args)}")
+    slots_read = [_operand(a, here, table, written, terminals) for a in args]
+    slots_read += [slots_read[0]] * (4 - len(slots_read))
     written.add(dest)
-    return CODES[name], dest, first, second
+    return CODES[name], dest, *slots_read
 
 
 def _operand(x: object, where: str, table: dict, written: set, terminals: set) -> int:

@@ -34,7 +34,7 @@ def fly_program(
 ) -> int:
     """Fly up to ``steps`` steps (fewer once every vehicle has crashed); the steps flown.
     ``program`` is a simulator.program.Program; its slots follow simulator.program.slots."""
-    ops, dest, first, second, result, registers, constants = program
+    ops, dest, operands, result, registers, constants = program
     rows = state.alive.size
     values = np.zeros((registers + _SENSES + 2 + constants.shape[0], rows, 3))
     for c in range(constants.shape[0]):
@@ -51,7 +51,7 @@ def fly_program(
         pair_first, pair_second = sense_step(state, inputs, grid, wants, table)
         values[registers + _SENSES] = vel
         values[registers + _SENSES + 1] = pos
-        run_program(ops, dest, first, second, values)
+        run_program(ops, dest, operands, values)
         desired[:] = values[result]
         fly_step(state, desired, inputs, pair_first, pair_second, (step + 1) * dt, static_dist,
                  tally)  # fmt: skip

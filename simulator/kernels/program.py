@@ -1,7 +1,8 @@
 """The compiled register machine: a controller's PROGRAM run for every row of the batch.
 
 Every line applies one function of the primitive set (its row form, through
-primitives.operations.apply_row) to two slots of ``values`` row by row and writes a third;
+primitives.operations.apply_row) to up to four slots of ``values`` row by row and writes
+another;
 the lines run in order, as control(s) runs them, and give the same bits (a test holds them
 to control(s)). simulator/program.py lays out the slots.
 """
@@ -15,11 +16,14 @@ from simulator.kernels.types import Array
 
 
 @njit(cache=True, error_model="numpy")
-def run_program(ops: Array, dest: Array, first: Array, second: Array, values: Array) -> None:
+def run_program(ops: Array, dest: Array, operands: Array, values: Array) -> None:
     """Run the lines over every row of ``values`` (slots, rows, 3), in place."""
     for line in range(ops.shape[0]):
-        code, d, a, b = ops[line], dest[line], first[line], second[line]
+        code, d = ops[line], dest[line]
+        a, b, c, e = operands[line, 0], operands[line, 1], operands[line, 2], operands[line, 3]
         for m in range(values.shape[1]):
-            x = (values[a, m, 0], values[a, m, 1], values[a, m, 2])
-            y = (values[b, m, 0], values[b, m, 1], values[b, m, 2])
-            values[d, m, 0], values[d, m, 1], values[d, m, 2] = apply_row(code, x, y)
+            w = (values[a, m, 0], values[a, m, 1], values[a, m, 2])
+            x = (values[b, m, 0], values[b, m, 1], values[b, m, 2])
+            y = (values[c, m, 0], values[c, m, 1], values[c, m, 2])
+            z = (values[e, m, 0], values[e, m, 1], values[e, m, 2])
+            values[d, m, 0], values[d, m, 1], values[d, m, 2] = apply_row(code, w, x, y, z)

@@ -161,7 +161,7 @@ def test_a_10000_deep_chain_converts_and_runs():
 def _line_of(row) -> str:
     """A PROGRAM row written back as the line of control(s) it stands for."""
     name, dest, *operands = row
-    args = [f"s.{a}" if isinstance(a, str) else f"tVar{a}" for a in operands if a is not None]
+    args = [f"s.{a}" if isinstance(a, str) else f"tVar{a}" for a in operands]
     return f"tVar{dest} = {name}({', '.join(args)})"
 
 
@@ -171,6 +171,8 @@ def _line_of(row) -> str:
         (GOLDEN / "appendix-d.sexpr").read_text(),
         "(vAdd (normalize getAvgHeading) (vCross unitVector (vSub myCurVelocity doubleVector)))",
         "(normalize (normalize (normalize getTargetPosition)))",
+        "(ifLess getAvgVelocity (vAdd unitVector myCurVelocity) getTargetPosition"
+        " (normalize getCenterNeighbors))",
     ],
 )
 def test_the_program_as_data_is_the_code_line_for_line(text):

@@ -25,8 +25,7 @@ def awkward_rows(rng: np.random.Generator, n: int) -> np.ndarray:
 @pytest.mark.parametrize("seed", range(5))
 def test_compiled_equals_reference(name, seed):
     rng = np.random.default_rng(seed)
-    a, b = awkward_rows(rng, 40), awkward_rows(rng, 40)
-    args = (a,) if name == "normalize" else (a, b)
+    args = tuple(awkward_rows(rng, 40) for _ in range(FUNCTIONS[name].arity))
     with np.errstate(all="ignore"):
         expected = getattr(functions, name)(*args)
     got = getattr(compiled, name)(*args)
@@ -38,19 +37,18 @@ def test_compiled_equals_reference(name, seed):
 @pytest.mark.parametrize("seed", range(3))
 def test_the_register_machine_s_rows_equal_the_reference(name, seed):
     rng = np.random.default_rng(seed)
-    a, b = awkward_rows(rng, 40), awkward_rows(rng, 40)
+    rows = [awkward_rows(rng, 40) for _ in range(4)]
     with np.errstate(all="ignore"):
-        expected = getattr(functions, name)(*((a,) if name == "normalize" else (a, b)))
+        expected = getattr(functions, name)(*rows[: FUNCTIONS[name].arity])
     code = operations.CODES[name]
-    got = np.array(
-        [operations.apply_row(code, tuple(x), tuple(y)) for x, y in zip(a, b, strict=True)]
-    )
+    got = np.array([operations.apply_row(code, *(tuple(r[i]) for r in rows)) for i in range(40)])
     np.testing.assert_array_equal(got, expected)
     assert (np.signbit(got) == np.signbit(expected)).all()
 
 
 def test_an_unknown_code_gives_nan():
-    assert np.isnan(operations.apply_row(len(FORMS), (1.0, 2.0, 3.0), (1.0, 1.0, 1.0))).all()
+    one = (1.0, 2.0, 3.0)
+    assert np.isnan(operations.apply_row(len(FORMS), one, one, one, one)).all()
 
 
 def test_the_served_functions_are_the_array_forms():

@@ -17,7 +17,8 @@ def test_every_function_has_an_implementation_and_every_terminal_none():
         ("T0", 4, 8, "myCurPosition"),
         ("T1", 4, 7, "getAvgVelocity"),
         ("test1", 5, 9, "normalize"),
-        ("all", 6, 12, None),
+        ("conditional", 5, 8, "normalize"),
+        ("all", 7, 12, None),
     ],
 )
 def test_named_sets(name, n_functions, n_terminals, absent):

@@ -39,7 +39,7 @@ def machine(module: types.ModuleType, sensors: SimpleNamespace) -> np.ndarray:
     for name, slot in table.items():
         if name in TERMINALS:
             values[slot] = getattr(sensors, name)
-    run_program(program.ops, program.dest, program.first, program.second, values)
+    run_program(program.ops, program.dest, program.operands, values)
     return values[program.result]
 
 
@@ -108,12 +108,16 @@ def test_whole_trials_fly_the_same_compiled_or_step_by_step(program, tmp_path):
 
 BAD = [
     ("PROGRAM = 5\nRESULT = 0", "expected a tuple of rows, got int"),
-    ("PROGRAM = (('vAdd', 0, 'unitVector'),)\nRESULT = 0", "expected (function, register, a, b)"),
+    ("PROGRAM = (('vAdd', 0),)\nRESULT = 0", "expected (function, register, operands...)"),
+    ("PROGRAM = (('vAdd', 0, 'unitVector'),)\nRESULT = 0", "takes 2 operands, got 1"),
     ("PROGRAM = (('vPow', 0, 'unitVector', 'unitVector'),)\nRESULT = 0", "got 'vPow'"),
     ("PROGRAM = (('vAdd', -1, 'unitVector', 'unitVector'),)\nRESULT = 0", "expected a register"),
     ("PROGRAM = (('vAdd', 0, 1, 'unitVector'),)\nRESULT = 0", "written by an earlier row"),
     ("PROGRAM = (('vAdd', 0, 'unitVector', 'getWeather'),)\nRESULT = 0", "got 'getWeather'"),
-    ("PROGRAM = (('normalize', 0, 'unitVector', 'unitVector'),)\nRESULT = 0", "takes 1 argument"),
+    (
+        "PROGRAM = (('normalize', 0, 'unitVector', 'unitVector'),)\nRESULT = 0",
+        "takes 1 operand, got 2",
+    ),
     ("PROGRAM = (('vAdd', 0, 'unitVector', 'unitVector'),)\nRESULT = 3", "got 3"),
     ("PROGRAM = (('vAdd', 0, 'unitVector', 'unitVector'),)", "RESULT: expected a register"),
     (
