@@ -24,7 +24,7 @@ import numpy as np
 from gp.params import Params
 from gp.pool import make_pool
 from gp.programs import Answer
-from gp.simulate_command import simulate_args
+from gp.simulate_command import simulate_args, split_settings
 from gp.tree import Tree, to_sexpr
 
 SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
@@ -138,5 +138,6 @@ def evaluation_args(controller: Path, params: Params, seed: int, out: Path | Non
         vehicles=params.vehicles,
         time=params.time,
         max_speed=params.max_speed or None,
+        settings=split_settings(params.simulate_settings),
         out=out,
     )

@@ -42,6 +42,8 @@ class Params:
     vehicles: int = 20
     time: float = 160.0
     max_speed: float = 0.0  # 0: the simulator's default
+    # any other simulator parameter, as simulate's --set: "sensor_noise=0.1, actuator_noise=0.05"
+    simulate_settings: str = ""
     # initialisation
     init_min_depth: int = 2
     init_max_depth: int = 6

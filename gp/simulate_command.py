@@ -28,18 +28,31 @@ def simulate_args(
     vehicles: int,
     time: float,
     max_speed: float | None = None,
+    settings: tuple[str, ...] = (),
     out: str | Path | None = None,
     as_json: bool = False,
 ) -> list[str]:
     """``simulate``'s arguments (without the program): ``max_speed`` None keeps its default,
-    ``out`` writes the JSON object to a file, ``as_json`` prints it."""
+    ``settings`` are passed as ``--set NAME=VALUE``, ``out`` writes the JSON object to a
+    file, ``as_json`` prints it."""
     args = [str(controller), "--map", map_name, "--trials", str(trials), "--seed", str(seed)]
     args += ["--vehicles", str(vehicles), "--time", exact(time)]
     if max_speed is not None:
         args += ["--max-speed", exact(max_speed)]
+    for setting in settings:
+        args += ["--set", setting]
     if out is not None:
         args += ["--out", str(out)]
     return args + (["--json"] if as_json else [])
+
+
+def split_settings(text: str) -> tuple[str, ...]:
+    """``"a=1, b=2"`` (a run parameter) as the settings ``("a=1", "b=2")``.
+
+    >>> split_settings("sensor_noise=0.1, noise_scale=relative")
+    ('sensor_noise=0.1', 'noise_scale=relative')
+    """
+    return tuple(part.strip() for part in text.split(",") if part.strip())
 
 
 def describe_args(map_name: str) -> list[str]:

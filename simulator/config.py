@@ -14,11 +14,13 @@ from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
 
 CHOICES = {
+    "noise_scale": ("absolute", "relative"),
     "pair_crash": ("one", "both"),
     "cone_extent": ("midpoint", "breve"),
     "pair_search": ("auto", "all", "grid"),
 }
 INTEGERS = ("vehicles", "contact_substeps", "grid_from")
+MAY_BE_ZERO = ("sensor_noise", "actuator_noise")  # off at zero
 
 
 @dataclass(frozen=True)
@@ -45,6 +47,9 @@ class SimConfig:
     cone_extent: str = "midpoint"  # the position is the axis midpoint; "breve": −h/2 … +h
     pair_search: str = "auto"  # "all" pairs, a "grid" of cells, or "auto" (grid from grid_from)
     grid_from: int = 200  # vehicles per trial from which the grid finds the pairs
+    sensor_noise: float = 0.0  # σ of the Gaussian noise on every sensed value (0: none)
+    actuator_noise: float = 0.0  # σ of the Gaussian noise on the velocity flown (0: none)
+    noise_scale: str = "absolute"  # σ itself, or "relative": σ times the vector's length
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -53,7 +58,10 @@ class SimConfig:
             value = getattr(self, f.name)
             if f.name in INTEGERS and (isinstance(value, bool) or not isinstance(value, int)):
                 raise SimulationError(f"config {f.name}: expected a whole number, got {value!r}")
-            if not (math.isfinite(value) and value > 0):
+            if f.name in MAY_BE_ZERO:
+                if not (math.isfinite(value) and value >= 0):
+                    raise SimulationError(f"config {f.name}: expected a number ≥ 0, got {value}")
+            elif not (math.isfinite(value) and value > 0):
                 raise SimulationError(f"config {f.name}: expected a positive number, got {value}")
         if self.time is not None and not (math.isfinite(self.time) and self.time > 0):
             raise SimulationError(f"config time: expected a positive number, got {self.time}")

@@ -85,6 +85,15 @@ class Tally(NamedTuple):
     crash_cause: np.ndarray  # (K, n) int64: 0 flying, else 1 + index in CAUSES
 
 
+class Noise(NamedTuple):
+    """Sensor and actuator noise (kernels/noise.py): off where σ is 0."""
+
+    sensor: float  # σ on every sensed value
+    actuator: float  # σ on the velocity flown
+    relative: bool  # σ times each vector's length
+    keys: np.ndarray  # (K,) int64: each trial's key, drawn from its generator at the start
+
+
 class Inputs(NamedTuple):
     motion: Motion
     body: Body
@@ -93,6 +102,7 @@ class Inputs(NamedTuple):
     scoring: Scoring
     pair_radius: float  # pairs farther apart than this neither sense nor touch each other
     start: np.ndarray  # (3,) the start cube's centre
+    noise: Noise
 
 
 def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
@@ -125,4 +135,20 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     )
     reach = 2 * bound + 2 * config.max_speed * config.dt  # a pair that can touch this step
     pair_radius = max(config.sensor_radius, reach)
-    return Inputs(motion, body, sensing, solids, scoring, pair_radius, world.start.copy())
+    noise = Noise(
+        config.sensor_noise,
+        config.actuator_noise,
+        config.noise_scale == "relative",
+        np.zeros(0, np.int64),  # drawn per trial by draw_noise_keys
+    )
+    return Inputs(motion, body, sensing, solids, scoring, pair_radius, world.start.copy(), noise)
+
+
+def with_noise_keys(inputs: Inputs, rngs: list[np.random.Generator]) -> Inputs:
+    """``inputs`` with each trial's noise key, drawn from its generator after its start;
+    nothing is drawn without noise, so a noiseless trial's draws stay as they were."""
+    if inputs.noise.sensor == 0 and inputs.noise.actuator == 0:
+        keys = np.zeros(len(rngs), np.int64)
+    else:
+        keys = np.array([rng.integers(0, 2**63 - 1) for rng in rngs], np.int64)
+    return inputs._replace(noise=inputs.noise._replace(keys=keys))

@@ -18,8 +18,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from primitives import CONSTANTS, TERMINALS
-from simulator.inputs import State
+from simulator.inputs import Noise, State
 from simulator.kernels import SENSE_ROWS
+from simulator.kernels.noise import POSITION, VELOCITY, perturb
 
 EXTRA_SENSES = ("noise", "avoidVector", "centerVector")
 KNOWN_SENSES = (*TERMINALS, *EXTRA_SENSES)
@@ -39,6 +40,8 @@ class Senses:
         self.from_kernel = [(name, _KERNEL_ROW[name]) for name in names if name in _KERNEL_ROW]
         self.wants = np.array([name in names for name in SENSE_ROWS])  # the kernel's rows
         self.direct = [n for n in names if n not in self.constants and n not in _KERNEL_ROW]
+        channels = {**_KERNEL_ROW, "myCurVelocity": VELOCITY, "myCurPosition": POSITION}
+        self.noisy = [(n, channels[n]) for n in names if n in channels]
 
     def table(self) -> np.ndarray:
         """A zeroed table for the sense kernel to fill (a new one each step: the controller
@@ -46,13 +49,25 @@ class Senses:
         return np.zeros((len(SENSE_ROWS), self.rows, 3))
 
     def namespace(
-        self, state: State, table: np.ndarray, rngs: list[np.random.Generator]
+        self,
+        state: State,
+        table: np.ndarray,
+        rngs: list[np.random.Generator],
+        noise: Noise | None = None,
+        tick: int = 0,
     ) -> SimpleNamespace:
+        """The controller's ``s`` for the step ending at tick × dt; with sensor noise every
+        sensed value is perturbed (not the constants, not ``noise``) as kernels.flight
+        perturbs them for a PROGRAM."""
         values = dict(self.constants)
         for name, row in self.from_kernel:
             values[name] = table[row]
         for name in self.direct:
             values[name] = _direct(name, state, rngs)
+        if noise is not None and noise.sensor > 0:
+            n = state.alive.shape[1]
+            for name, channel in self.noisy:
+                perturb(values[name], noise.keys, n, tick, channel, noise.sensor, noise.relative)
         return SimpleNamespace(**values)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.fitness import TrialResult, new_tally, results
-from simulator.inputs import Inputs, State, Tally, build_inputs
+from simulator.inputs import Inputs, State, Tally, build_inputs, with_noise_keys
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
 from simulator.program import program_of
@@ -39,6 +39,7 @@ def run_trials(
     rngs = [np.random.default_rng(s) for s in seeds]
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
+    inputs = with_noise_keys(inputs, rngs)
     end = config.time if config.time is not None else world.time
     tally = new_tally(state.alive.shape)
     steps = round(end / config.dt)
@@ -108,6 +109,8 @@ class Flight:
         st, inputs = self.state, self.inputs
         table = self.senses.table()
         pairs = self.sense_step(st, inputs, self.grid, self.senses.wants, table)
-        s = self.senses.namespace(st, table, self.rngs)
+        s = self.senses.namespace(
+            st, table, self.rngs, inputs.noise, round(time / inputs.motion.dt)
+        )
         desired = np.ascontiguousarray(self.controller(s, self.rows), dtype=np.float64)
         self.fly_step(st, desired, inputs, *pairs, float(time), self.static_dist, self.tally)

@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 
 from simulator.inputs import Inputs, State, Tally
+from simulator.kernels.noise import POSITION, VELOCITY, perturb
 from simulator.kernels.program import run_program
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.kernels.step import fly_step, sense_step
@@ -51,8 +52,25 @@ def fly_program(
         pair_first, pair_second = sense_step(state, inputs, grid, wants, table)
         values[registers + _SENSES] = vel
         values[registers + _SENSES + 1] = pos
+        if inputs.noise.sensor > 0:
+            _sense_noise(values, registers, wants, inputs, state.alive.shape[1], step + 1)
         run_program(ops, dest, operands, values)
         desired[:] = values[result]
         fly_step(state, desired, inputs, pair_first, pair_second, (step + 1) * dt, static_dist,
                  tally)  # fmt: skip
     return steps
+
+
+@njit(cache=True)
+def _sense_noise(
+    values: Array, registers: int, wants: Array, inputs: Inputs, n: int, tick: int
+) -> None:
+    """Every sensed slot the program may read, perturbed (channel: its sense row, or
+    velocity, position), as senses.Senses perturbs them for control(s)."""
+    noise = inputs.noise
+    for row in range(_SENSES):
+        if wants[row]:
+            perturb(values[registers + row], noise.keys, n, tick, row, noise.sensor, noise.relative)
+    for channel in (VELOCITY, POSITION):
+        slot = registers + _SENSES + channel - VELOCITY
+        perturb(values[slot], noise.keys, n, tick, channel, noise.sensor, noise.relative)

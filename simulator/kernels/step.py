@@ -15,6 +15,7 @@ from numba import njit
 from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.collide import pair_contacts, static_contacts
 from simulator.kernels.dynamics import constrain_all
+from simulator.kernels.noise import ACTUATOR, clamp_speeds, perturb
 from simulator.kernels.pairs import find_pairs
 from simulator.kernels.sense import sense_all
 from simulator.kernels.tally import accumulate, reach_targets
@@ -51,6 +52,12 @@ def fly_step(
     alive = state.alive.reshape(-1)
     new_vel = np.empty_like(vel)
     constrain_all(vel, desired, motion, new_vel)
+    noise = inputs.noise
+    if noise.actuator > 0:
+        tick = round(time / motion.dt)
+        n = state.alive.shape[1]
+        perturb(new_vel, noise.keys, n, tick, ACTUATOR, noise.actuator, noise.relative)
+        clamp_speeds(new_vel, motion.min_speed, motion.max_speed)
     cause = np.zeros(alive.shape[0], np.int64)
     testing = alive.copy()
     last, now = pos.copy(), np.empty_like(pos)

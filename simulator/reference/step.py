@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from simulator.inputs import Inputs, State, Tally
+from simulator.kernels.noise import ACTUATOR, perturb
 from simulator.kernels.types import Array
 from simulator.reference.collide import pair_contacts, static_contacts
 from simulator.reference.dynamics import constrain_all
@@ -38,6 +39,12 @@ def fly_step(
     alive = state.alive.reshape(-1)
     new_vel = np.empty_like(vel)
     constrain_all(vel, desired, motion, new_vel)
+    noise = inputs.noise
+    if noise.actuator > 0:  # the trial's noise stream is an input, shared with the kernels
+        n, tick = state.alive.shape[1], round(time / motion.dt)
+        perturb(new_vel, noise.keys, n, tick, ACTUATOR, noise.actuator, noise.relative)
+        speed = np.linalg.norm(new_vel, axis=1, keepdims=True)
+        new_vel *= np.clip(speed, motion.min_speed, motion.max_speed) / speed
     cause = np.zeros(len(alive), np.int64)
     testing = alive.copy()
     last = pos.copy()

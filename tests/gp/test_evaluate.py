@@ -102,3 +102,11 @@ def test_the_simulate_command_line_of_an_evaluation():
     assert "--max-speed" not in args  # 0: the simulator's default
     with_speed = evaluation_args("ind.py", params.replace(max_speed=1.0), 99, None)
     assert with_speed[-2:] == ["--max-speed", "1.0"]
+
+
+def test_simulator_settings_reach_simulate_as_set_options():
+    params = Params(simulate_settings="sensor_noise=0.1, noise_scale=relative")
+    args = evaluation_args("ind.py", params, 5, None)
+    at = [i for i, a in enumerate(args) if a == "--set"]
+    assert [args[i + 1] for i in at] == ["sensor_noise=0.1", "noise_scale=relative"]
+    assert "--set" not in evaluation_args("ind.py", Params(), 5, None)

@@ -6,7 +6,7 @@ import pytest
 from simulator import kernels, reference
 from simulator.config import SimConfig
 from simulator.fitness import new_tally, results
-from simulator.inputs import build_inputs
+from simulator.inputs import build_inputs, with_noise_keys
 from simulator.loading import load_controller
 from simulator.maps import load_map
 from simulator.swarm import start_state
@@ -18,6 +18,7 @@ def fly(engine, controller, world, config, seed, trials):
     rngs = [np.random.default_rng(seed + k) for k in range(trials)]
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
+    inputs = with_noise_keys(inputs, rngs)
     tally = new_tally(state.alive.shape)
     flight = Flight(controller, inputs, state, rngs, tally, engine=engine)
     for step in range(round(config.time / config.dt)):
@@ -31,6 +32,7 @@ def fly(engine, controller, world, config, seed, trials):
         ("handcoded", SimConfig(time=12.0, max_speed=1.0)),
         ("handcoded-unit", SimConfig(time=20.0, max_speed=1.0, contact_substeps=2)),
         (controller_path("appendix_d"), SimConfig(time=10.0)),
+        ("handcoded-unit", SimConfig(time=12.0, max_speed=1.0, actuator_noise=0.1)),
     ],
 )
 def test_whole_trials_agree_between_engines(controller, config):
