@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from gp.init import grow
-from gp.tree import Path, Tree, depth, is_terminal, paths, replace, subtree
+from gp.tree import Path, Tree, depth, is_terminal, paths, replace, size, subtree
 from primitives import PrimitiveSet
 
 
@@ -26,16 +26,33 @@ class Breeding:
     internal_point_prob: float = 0.9
     max_depth: int = 17
     mutation_depth: int = 5
+    # bloat control, off by default (docs/model.md §9)
+    parsimony: bool = False  # lexicographic parsimony: of equal fitness, the smaller wins
+    max_size: int = 0  # a child of more nodes is replaced by a copy of its parent; 0: none
 
 
-def tournament(fitnesses: Sequence[float], size: int, rng: random.Random) -> int:
-    """Index of the fittest (lowest) of ``size`` members drawn with replacement; ties: first."""
+def tournament(
+    fitnesses: Sequence[float],
+    size: int,
+    rng: random.Random,
+    sizes: Sequence[int] | None = None,
+) -> int:
+    """Index of the fittest (lowest) of ``size`` members drawn with replacement; ties: the
+    smaller tree when ``sizes`` are given (lexicographic parsimony), else the first."""
     best = rng.randrange(len(fitnesses))
     for _ in range(size - 1):
         contender = rng.randrange(len(fitnesses))
-        if fitnesses[contender] < fitnesses[best]:
+        if fitnesses[contender] < fitnesses[best] or (
+            sizes is not None
+            and fitnesses[contender] == fitnesses[best]
+            and sizes[contender] < sizes[best]
+        ):
             best = contender
     return best
+
+
+def _too_big(child: Tree, rules: Breeding) -> bool:
+    return depth(child) > rules.max_depth or (rules.max_size > 0 and size(child) > rules.max_size)
 
 
 def pick_point(tree: Tree, internal_prob: float, rng: random.Random) -> Path:
@@ -53,11 +70,12 @@ def pick_point(tree: Tree, internal_prob: float, rng: random.Random) -> Path:
 def crossover(mother: Tree, father: Tree, rules: Breeding, rng: random.Random) -> Tree:
     """Koza subtree crossover: ``mother`` with one subtree replaced by one of ``father``'s.
 
-    A child deeper than ``rules.max_depth`` is replaced by a copy of ``mother``."""
+    A child deeper than ``rules.max_depth`` (or larger than ``rules.max_size``) is replaced
+    by a copy of ``mother``."""
     at_mother = pick_point(mother, rules.internal_point_prob, rng)
     at_father = pick_point(father, rules.internal_point_prob, rng)
     child = replace(mother, at_mother, subtree(father, at_father))
-    return mother if depth(child) > rules.max_depth else child
+    return mother if _too_big(child, rules) else child
 
 
 def mutation(parent: Tree, pset: PrimitiveSet, rules: Breeding, rng: random.Random) -> Tree:
@@ -65,7 +83,7 @@ def mutation(parent: Tree, pset: PrimitiveSet, rules: Breeding, rng: random.Rand
     at = pick_point(parent, rules.internal_point_prob, rng)
     new = grow(pset, rules.mutation_depth, rng, root_function=False)
     child = replace(parent, at, new)
-    return parent if depth(child) > rules.max_depth else child
+    return parent if _too_big(child, rules) else child
 
 
 def breed(
@@ -78,9 +96,10 @@ def breed(
     """One child and the name of the operator that made it, parents by tournament."""
     total = rules.crossover_prob + rules.reproduction_prob + rules.mutation_prob
     draw = rng.random() * total
+    sizes = [size(t) for t in trees] if rules.parsimony else None
 
     def parent() -> Tree:
-        return trees[tournament(fitnesses, rules.tournament_size, rng)]
+        return trees[tournament(fitnesses, rules.tournament_size, rng, sizes)]
 
     if draw < rules.crossover_prob:
         return crossover(parent(), parent(), rules, rng), "crossover"

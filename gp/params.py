@@ -56,6 +56,8 @@ class Params:
     internal_point_prob: float = Breeding.internal_point_prob
     max_depth: int = Breeding.max_depth
     mutation_depth: int = Breeding.mutation_depth
+    parsimony: bool = Breeding.parsimony
+    max_size: int = Breeding.max_size
     # child i is bred once children 0 .. i - breed_ahead have been inserted (1: pure steady state)
     breed_ahead: int = 4
     worst_fitness: float = WORST_FITNESS
@@ -97,6 +99,7 @@ def _check(params: Params) -> None:
         ),
         (params.init_max_depth <= params.max_depth, "init_max_depth must be <= max_depth"),
         (params.tournament_size >= 1, "tournament_size must be >= 1"),
+        (params.max_size >= 0, "max_size must be >= 0 (0: no limit)"),
         (params.breed_ahead >= 1, "breed_ahead must be >= 1"),
         (
             min(params.crossover_prob, params.reproduction_prob, params.mutation_prob) >= 0,

@@ -18,7 +18,7 @@ from gp.operators import (
     replacement,
     tournament,
 )
-from gp.tree import depth, is_terminal, parse, paths, replace, subtree
+from gp.tree import depth, is_terminal, parse, paths, replace, size, subtree
 from primitives import primitive_set
 
 T0 = primitive_set("T0")
@@ -160,3 +160,26 @@ def test_reproduction_copies_a_tournament_winner():
     fitnesses = [float(i) for i in range(30)]
     winners = Counter(breed(population, fitnesses, T0, rules, rng)[0] for _ in range(200))
     assert winners.most_common(1)[0][0] == population[0]
+
+
+def test_parsimony_breaks_ties_toward_the_smaller_tree():
+    fitnesses, sizes = [5.0, 5.0, 7.0], [9, 3, 1]
+    wins = Counter(tournament(fitnesses, 3, random.Random(s), sizes) for s in range(300))
+    plain = Counter(tournament(fitnesses, 3, random.Random(s)) for s in range(300))
+    assert wins[1] > wins[0] and wins[0] < plain[0]  # of equal fitness, the smaller wins more
+    assert wins[2] == plain[2]  # fitness first: the tiny, worse tree wins only when alone
+
+
+def test_a_child_over_max_size_is_a_copy_of_its_parent():
+    mother = ("vAdd", "unitVector", "doubleVector")
+    father = (
+        "vSub",
+        ("vAdd", "unitVector", "myCurVelocity"),
+        ("vMult", "unitVector", "unitVector"),
+    )
+    small = Breeding(max_size=3, internal_point_prob=1.0)
+    children = [crossover(mother, father, small, random.Random(s)) for s in range(50)]
+    assert all(size(c) <= 3 for c in children) and mother in children
+    free = [crossover(mother, father, Breeding(internal_point_prob=1.0), random.Random(s))
+            for s in range(50)]  # fmt: skip
+    assert max(size(c) for c in free) > 3
