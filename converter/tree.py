@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
+from primitives import trees
+
 
 @dataclass(frozen=True)
 class Node:
@@ -37,33 +39,20 @@ def preorder(root: Node) -> Iterator[Node]:
         stack.extend(reversed(node.args))
 
 
+def as_tree(root: Node) -> trees.Tree:
+    """The program as primitives.trees' nested tuples."""
+    return trees.from_nodes(root, lambda node: node.name, lambda node: node.args)
+
+
 def to_sexpr(root: Node) -> str:
     """The one-line s-expression of the tree, without redundant parentheses.
 
     >>> to_sexpr(Node("vAdd", (Node("unitVector"), Node("doubleVector"))))
     '(vAdd unitVector doubleVector)'
     """
-    parts: list[str] = []
-    stack: list[Node | str] = [root]
-    while stack:
-        item = stack.pop()
-        if isinstance(item, str):
-            parts.append(item)
-        elif item.is_terminal:
-            parts.append(" " + item.name)
-        else:
-            parts.append(" (" + item.name)
-            stack.append(")")
-            stack.extend(reversed(item.args))
-    return "".join(parts)[1:]
+    return trees.to_sexpr(as_tree(root))
 
 
 def depth(root: Node) -> int:
     """Depth counted in nodes: a lone terminal has depth 1 (ECJ's convention)."""
-    deepest = 0
-    stack = [(root, 1)]
-    while stack:
-        node, level = stack.pop()
-        deepest = max(deepest, level)
-        stack.extend((arg, level + 1) for arg in node.args)
-    return deepest
+    return trees.depth(as_tree(root))

@@ -56,7 +56,7 @@ def test_redundant_parentheses_are_legal(text, same_as):
     ("text", "message"),
     [
         ("", "found the end"),
-        ("(vAdd unitVector)", "expected a primitive"),
+        ("(vAdd unitVector)", "vAdd takes 2 arguments, got 1"),
         ("(vAdd unitVector doubleVector", "expected ')'"),
         ("(vAdd unitVector doubleVector unitVector)", "expected ')'"),
         ("unitVector doubleVector", "expected the end"),
