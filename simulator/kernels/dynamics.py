@@ -17,9 +17,12 @@ from simulator.kernels.types import Array, Vec3
 
 
 @njit(cache=True)
-def constrain_all(vel: Array, desired: Array, motion: Motion, out: Array) -> None:
-    """out[m] = the velocity flown by row m (vel and desired are (rows, 3))."""
+def constrain_all(vel: Array, desired: Array, motion: Motion, out: Array, live: Array) -> None:
+    """out[m] = the velocity flown by row m where ``live`` (vel and desired are (rows, 3));
+    other rows of out are left as they were."""
     for m in range(vel.shape[0]):
+        if not live[m]:
+            continue
         v = constrain_one(
             vel[m, 0], vel[m, 1], vel[m, 2], desired[m, 0], desired[m, 1], desired[m, 2], motion
         )

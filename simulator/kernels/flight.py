@@ -48,13 +48,15 @@ def fly_program(
     for step in range(steps):
         if not state.alive.any():
             return step
-        table[:] = 0.0
+        for row in range(_SENSES):
+            if wants[row]:
+                table[row] = 0.0
         pair_first, pair_second = sense_step(state, inputs, grid, wants, table)
         values[registers + _SENSES] = vel
         values[registers + _SENSES + 1] = pos
         if inputs.noise.sensor > 0:
             _sense_noise(values, registers, wants, inputs, state.alive.shape[1], step + 1)
-        run_program(ops, dest, operands, values)
+        run_program(ops, dest, operands, values, state.alive.reshape(-1))
         desired[:] = values[result]
         fly_step(state, desired, inputs, pair_first, pair_second, (step + 1) * dt, static_dist,
                  tally)  # fmt: skip

@@ -16,12 +16,15 @@ from simulator.kernels.types import Array
 
 
 @njit(cache=True, error_model="numpy")
-def run_program(ops: Array, dest: Array, operands: Array, values: Array) -> None:
-    """Run the lines over every row of ``values`` (slots, rows, 3), in place."""
+def run_program(ops: Array, dest: Array, operands: Array, values: Array, live: Array) -> None:
+    """Run the lines over the rows of ``values`` (slots, rows, 3) where ``live``, in place
+    (a crashed vehicle's rows are left as they were: nobody reads them)."""
     for line in range(ops.shape[0]):
         code, d = ops[line], dest[line]
         a, b, c, e = operands[line, 0], operands[line, 1], operands[line, 2], operands[line, 3]
         for m in range(values.shape[1]):
+            if not live[m]:
+                continue
             w = (values[a, m, 0], values[a, m, 1], values[a, m, 2])
             x = (values[b, m, 0], values[b, m, 1], values[b, m, 2])
             y = (values[c, m, 0], values[c, m, 1], values[c, m, 2])

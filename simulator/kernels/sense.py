@@ -41,9 +41,9 @@ def sense_all(
     second: Array,
     out: Array,
 ) -> None:
-    """out[s, m] for each wanted sense s and flat row m (out zeroed by the caller). Dead
-    vehicles see nobody and nobody sees them; the nearest neighbour among equals is the
-    lowest index."""
+    """out[s, m] for each wanted sense s and flat row m (the wanted rows zeroed by the
+    caller; the others are left as they are). Dead vehicles see nobody and nobody sees
+    them; the nearest neighbour among equals is the lowest index."""
     pos = state.pos.reshape(-1, 3)
     if wants[8]:
         _obstacle_offsets(pos, sensing.radius, solids, out[8])
@@ -58,7 +58,7 @@ def sense_all(
     nearest = np.full(rows, -1)
     _accumulate(pos, state.vel.reshape(-1, 3), sensing, wants, first, second, counts, sums, best,
                 nearest)  # fmt: skip
-    _finish(pos, counts, sums, nearest, out)
+    _finish(pos, wants, counts, sums, nearest, out)
 
 
 @njit(cache=True)
@@ -114,16 +114,26 @@ def _accumulate(
 
 
 @njit(cache=True)
-def _finish(pos: Array, counts: Array, sums: Array, nearest: Array, out: Array) -> None:
+def _finish(
+    pos: Array, wants: Array, counts: Array, sums: Array, nearest: Array, out: Array
+) -> None:
+    """The wanted neighbour senses from the sums (an unwanted row stays as it was)."""
+    subsets = wants[3] or wants[4] or wants[6] or wants[7]
     for m in range(counts.shape[0]):
         count = counts[m, 0]
         if count == 0:
             continue
         for c in range(3):
-            out[0, m, c] = sums[m, 1, c] / count
-            out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
-            out[2, m, c] = pos[nearest[m], c] - pos[m, c]
-            out[5, m, c] = sums[m, 2, c] / count
+            if wants[0]:
+                out[0, m, c] = sums[m, 1, c] / count
+            if wants[1]:
+                out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
+            if wants[2]:
+                out[2, m, c] = pos[nearest[m], c] - pos[m, c]
+            if wants[5]:
+                out[5, m, c] = sums[m, 2, c] / count
+        if not subsets:
+            continue
         for subset in range(4):
             if counts[m, 1 + subset] > 0:
                 row = (3, 4, 6, 7)[subset]  # away, closer, avoid, center

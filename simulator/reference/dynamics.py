@@ -12,8 +12,10 @@ import numpy as np
 from simulator.inputs import Motion
 
 
-def constrain_all(vel: np.ndarray, desired: np.ndarray, motion: Motion, out: np.ndarray) -> None:
-    out[...] = constrain(vel, desired, motion)
+def constrain_all(
+    vel: np.ndarray, desired: np.ndarray, motion: Motion, out: np.ndarray, live: np.ndarray
+) -> None:
+    out[live] = constrain(vel[live], desired[live], motion)
 
 
 def constrain(v0: np.ndarray, v1: np.ndarray, config: Motion) -> np.ndarray:

@@ -37,8 +37,8 @@ def fly_step(
     motion, body = inputs.motion, inputs.body
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
     alive = state.alive.reshape(-1)
-    new_vel = np.empty_like(vel)
-    constrain_all(vel, desired, motion, new_vel)
+    new_vel = vel.copy()  # a crashed vehicle's row stays as it was
+    constrain_all(vel, desired, motion, new_vel, alive)
     noise = inputs.noise
     if noise.actuator > 0:  # the trial's noise stream is an input, shared with the kernels
         n, tick = state.alive.shape[1], round(time / motion.dt)

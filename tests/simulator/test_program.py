@@ -39,7 +39,7 @@ def machine(module: types.ModuleType, sensors: SimpleNamespace) -> np.ndarray:
     for name, slot in table.items():
         if name in TERMINALS:
             values[slot] = getattr(sensors, name)
-    run_program(program.ops, program.dest, program.operands, values)
+    run_program(program.ops, program.dest, program.operands, values, np.ones(rows, bool))
     return values[program.result]
 
 

@@ -17,6 +17,7 @@ from tests.simulator.conftest import make_map
 WORLD = make_map([(0, 0, 10)])
 CFG = build_inputs(SimConfig(), WORLD).motion  # dt 0.05, a_max 2, turn 0.25 rad, speeds [1, 2]
 FREE_ACCEL = build_inputs(SimConfig(max_accel=1000.0), WORLD).motion
+LIVE = np.array([True])
 
 
 @pytest.fixture(params=[compiled, reference], ids=["kernel", "reference"])
@@ -26,7 +27,7 @@ def rule(request):
 
 def one(rule, v0, v1, motion=CFG):
     out = np.empty((1, 3))
-    rule.constrain_all(np.array([v0], float), np.array([v1], float), motion, out)
+    rule.constrain_all(np.array([v0], float), np.array([v1], float), motion, out, LIVE)
     return out[0]
 
 
@@ -69,7 +70,7 @@ def test_a_turn_within_the_limit_is_not_changed(rule):
 
 def test_inputs_are_not_changed(rule):
     v0, v1 = np.array([[1.0, 0, 0]]), np.array([[0.0, 10, 0]])
-    rule.constrain_all(v0, v1, CFG, np.empty((1, 3)))
+    rule.constrain_all(v0, v1, CFG, np.empty((1, 3)), LIVE)
     np.testing.assert_array_equal(v0, [[1, 0, 0]])
     np.testing.assert_array_equal(v1, [[0, 10, 0]])
 
@@ -100,8 +101,10 @@ def test_kernel_equals_reference_on_random_rows():
     v0 *= rng.uniform(1, 2, (2000, 1)) / np.linalg.norm(v0, axis=1, keepdims=True)
     v1 = rng.normal(scale=5, size=(2000, 3))
     v1[::7], v1[1::7], v1[2::7] = np.nan, 0.0, 1e308
-    ours, theirs = np.empty_like(v0), np.empty_like(v0)
-    compiled.constrain_all(v0, v1, CFG, ours)
+    ours, theirs = v0.copy(), v0.copy()
+    live = rng.random(len(v0)) > 0.2
+    compiled.constrain_all(v0, v1, CFG, ours, live)
     with np.errstate(all="ignore"):
-        reference.constrain_all(v0, v1, CFG, theirs)
+        reference.constrain_all(v0, v1, CFG, theirs, live)
+    np.testing.assert_array_equal(ours[~live], v0[~live])  # the crashed rows are left alone
     np.testing.assert_allclose(ours, theirs, atol=1e-13)
