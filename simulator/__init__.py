@@ -1,4 +1,4 @@
-"""The simulator: fly a swarm with a controller on a map and return its fitness (SPEC §4–§7)."""
+"""The simulator: fly a swarm with a controller on a map, return its fitness (docs/model.md)."""
 
 from simulator.config import SimConfig
 from simulator.errors import SimulationError

@@ -1,4 +1,4 @@
-"""Every parameter of a simulation (SPEC §4–§7), with the SPEC's defaults.
+"""Every parameter of a simulation (docs/model.md §4–§8), with the model's defaults.
 
 A SimConfig is saved beside results (``to_dict``) and rebuilt from them (``from_dict``).
 ``time`` is None to take the map's default simulation time.

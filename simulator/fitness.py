@@ -1,4 +1,4 @@
-"""The objectives of SPEC §6 for each trial, from the tally the step kernel accumulates.
+"""The objectives of docs/model.md §7 for each trial, from the tally the step kernel accumulates.
 
 C = Σ steps w · mean‖p_i − centre‖, D = Σ steps w · mean‖p_i − target_i‖ (w = dt / 0.05),
 CP = β · L · Σ crashed (T − t_crash) / 0.05, R = (vehicle, target) pairs reached, and

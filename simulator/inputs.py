@@ -20,7 +20,7 @@ CAUSES = ("ground", "obstacle", "vehicle")  # crash_cause 1, 2, 3 (0: not crashe
 
 
 class Motion(NamedTuple):
-    """SPEC §5 step 3: the thesis's constraint ζ, and the control step."""
+    """docs/model.md §5 step 3: the thesis's constraint ζ, and the control step."""
 
     dt: float
     max_accel: float
@@ -30,7 +30,7 @@ class Motion(NamedTuple):
 
 
 class Body(NamedTuple):
-    """The vehicle's cone about its position, and how contact is tested (SPEC §5 step 5)."""
+    """The vehicle's cone about its position, and how contact is tested (docs/model.md §6)."""
 
     tip: float  # distance from the position to the tip, along the velocity
     base: float  # distance from the position back to the base disc's centre
@@ -41,7 +41,7 @@ class Body(NamedTuple):
 
 
 class Sensing(NamedTuple):
-    """SPEC §2 and §7: the radii that define the neighbourhood sets."""
+    """docs/model.md §2 and §8: the radii that define the neighbourhood sets."""
 
     radius: float
     r_crowded: float
@@ -60,7 +60,7 @@ class Solids(NamedTuple):
 
 
 class Scoring(NamedTuple):
-    """SPEC §6: targets and how each step is weighted."""
+    """docs/model.md §7: targets and how each step is weighted."""
 
     targets: np.ndarray  # (G, 3)
     target_radius: float

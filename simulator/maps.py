@@ -1,4 +1,4 @@
-"""Maps as data files: targets, start origin, default time, optional obstacles (SPEC §4).
+"""Maps as data files: targets, start origin, default time, optional obstacles (docs/model.md §4).
 
 A map file is TOML::
 
@@ -6,7 +6,7 @@ A map file is TOML::
     time = 160.0             # default simulation time
     start = [0, 0, 0]        # start origin (centre of the start cube)
     targets = [[15, 0, 15], [-15, 5, 15]]
-    ground = {min = [-100, -7, -100], max = [100, -3, 100]}   # optional, SPEC's by default
+    ground = {min = [-100, -7, -100], max = [100, -3, 100]}   # optional, the model's by default
     [[boxes]]                # optional static obstacles
     min = [2, -3, 2]
     max = [4, 10, 4]

@@ -1,4 +1,4 @@
-"""The world of SPEC §4 as a pybullet scene: ground box, obstacles, targets and cones.
+"""The world of docs/model.md §4 as a pybullet scene: ground box, obstacles, targets and cones.
 
 pybullet builds the scene, answers closest-point and ray queries (the tests hold the
 compiled geometry and contact of simulator.kernels to them, cones included) and shows the

@@ -1,6 +1,6 @@
 """What a controller sees: its module's TERMINALS, for every vehicle of the batch.
 
-Beside the GP terminals (SPEC §2) a controller module may ask for three senses the
+Beside the GP terminals (docs/model.md §2) a controller module may ask for three senses the
 simulator provides (the hand-coded controllers need them; docs/model.md §8):
 
 - ``noise``: uniform in [−1, 1]³, fresh each step, from each trial's own generator;

@@ -1,4 +1,4 @@
-"""Each trial's seeded start (SPEC §4): the swarm's state arrays before the first step."""
+"""Each trial's seeded start (docs/model.md §4): the swarm's state arrays before the first step."""
 
 from __future__ import annotations
 

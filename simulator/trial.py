@@ -76,7 +76,7 @@ def _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher
 
 
 class Flight:
-    """SPEC §5 for the whole batch, one step at a time; ``engine`` is simulator.kernels, or
+    """docs/model.md §5 for the whole batch, one step at a time; ``engine`` is simulator.kernels, or
     simulator.reference in the tests that hold the kernels to it."""
 
     def __init__(

@@ -1,4 +1,4 @@
-"""The thesis's hand-coded comparison controller (its equation 27, SPEC §7).
+"""The thesis's hand-coded comparison controller (its equation 27, docs/model.md §8).
 
 It commands the acceleration a = 5·v_avoid + 1·v_center + 3·v_target + 2·v_noise and, as a
 controller, returns the desired velocity v0 + a / 2, so that the simulator's constraint

@@ -1,4 +1,4 @@
-"""The hand-coded controller with unit urges (SPEC §7, ``handcoded-unit``).
+"""The hand-coded controller with unit urges (docs/model.md §8, ``handcoded-unit``).
 
 The thesis's equation 27 weighs four urges, a = 5·v_avoid + 1·v_center + 3·v_target +
 2·v_noise, "determined experimentally to minimize crashing"; that only makes sense for

@@ -1,4 +1,4 @@
-"""Compiled contact tests of SPEC §5 step 5 at one test point of a step, for a whole batch.
+"""Compiled contact tests of docs/model.md §6 at one test point of a step, for a whole batch.
 
 A vehicle has crashed when its cone touches a solid, or when its centre's path since the
 last test crossed one (no vehicle passes through a solid unseen, whatever the step), or

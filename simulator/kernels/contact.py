@@ -1,4 +1,4 @@
-"""Exact contact between the real shapes (SPEC §5 step 5): cones, boxes and spheres, by GJK.
+"""Exact contact between the real shapes (docs/model.md §6): cones, boxes and spheres, by GJK.
 
 A vehicle is a cone: the convex hull of its tip and its base disc. Two convex shapes touch
 when their Minkowski difference A − B holds the origin; GJK (Gilbert, Johnson and Keerthi

@@ -1,4 +1,4 @@
-"""Compiled SPEC §5 step 3, the thesis's ζ: from desired velocity v1 to the velocity flown.
+"""Compiled docs/model.md §5 step 3, the thesis's ζ: from desired velocity v1 to the velocity flown.
 
 a = 2 (v1 − v0), scaled down to ‖a‖ ≤ a_max; v = v0 + a·dt; if the angle between v0 and v
 exceeds the turn limit, v0 is rotated toward v by exactly the limit, keeping ‖v‖; ‖v‖ is

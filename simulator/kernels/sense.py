@@ -1,4 +1,4 @@
-"""Compiled senses of SPEC §2 (and the hand-coded controller's, §7) for a whole batch.
+"""Compiled senses of docs/model.md §2 (and the hand-coded controllers', §8) for a whole batch.
 
 One call fills a table of every sense asked for, each pair of the pair list measured once
 for both of its vehicles. reference/sense.py computes the same from dense n × n tables.

@@ -1,4 +1,4 @@
-"""Compiled SPEC §5 steps 3–7 for a whole batch: constrain, move, collide, reach, tally.
+"""Compiled docs/model.md §5 steps 3–7 for a whole batch: constrain, move, collide, reach, tally.
 
 Within a control step every vehicle flies straight at its new velocity with its cone
 along it, so contact is tested at ``body.substeps`` evenly spaced points of that straight

@@ -1,4 +1,4 @@
-"""Compiled SPEC §5 steps 6–7: targets reached, and each trial's objectives accumulated.
+"""Compiled docs/model.md §5 steps 6–7: targets reached, and each trial's objectives accumulated.
 
 C adds w · mean over live i of ‖p_i − centre‖, D adds w · mean ‖p_i − target_i‖ (w = dt /
 0.05); reference/tally.py is the same in numpy.

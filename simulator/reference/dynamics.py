@@ -1,4 +1,4 @@
-"""SPEC §5 step 3 of reference, in numpy (kernels/dynamics.py's oracle): the thesis's ζ.
+"""docs/model.md §5 step 3 of reference, in numpy (kernels/dynamics.py's oracle): the thesis's ζ.
 
 a = 2 (v1 − v0), scaled down to ‖a‖ ≤ a_max; v = v0 + a·dt; if the angle between v0 and v
 exceeds the turn limit, v0 is rotated toward v by exactly the limit, keeping ‖v‖; ‖v‖ is

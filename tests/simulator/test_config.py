@@ -1,4 +1,4 @@
-"""SimConfig: the SPEC's defaults, saved and rebuilt as a dict, bad values refused."""
+"""SimConfig: the model's defaults, saved and rebuilt as a dict, bad values refused."""
 
 import json
 

@@ -1,4 +1,4 @@
-"""SPEC §6 on a hand-built trajectory, and target sequencing (SPEC §5 step 6)."""
+"""docs/model.md §7 on a hand-built trajectory, and target sequencing (docs/model.md §5 step 6)."""
 
 import math
 

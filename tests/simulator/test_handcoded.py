@@ -1,4 +1,4 @@
-"""The hand-coded controller of SPEC §7: its formula, and a real share of the targets."""
+"""The hand-coded controller of docs/model.md §8: its formula, and a real share of the targets."""
 
 from types import SimpleNamespace
 
@@ -58,7 +58,7 @@ def test_unit_urges_are_each_scaled_to_length_one_before_weighting():
 
 
 def test_unit_urges_crash_less_than_the_literal_reading():
-    """SPEC §7: written literally the target term swamps avoidance; with unit urges the
+    """docs/model.md §8: written literally the target term swamps avoidance; with unit urges the
     weights "minimize crashing" as the thesis says they were chosen to."""
     world, config = load_map("baseline"), SimConfig(max_speed=1.0)
 

@@ -1,4 +1,4 @@
-"""The shipped maps (SPEC §4, thesis Table 5) and the refusal of malformed map files."""
+"""The shipped maps (docs/model.md §4, thesis Table 5) and the refusal of malformed map files."""
 
 import pytest
 

@@ -1,4 +1,4 @@
-"""Each sense of SPEC §2 (and §7's) on a small hand-built swarm, through the controller's
+"""Each sense of docs/model.md §2 (and §7's) on a small hand-built swarm, through the controller's
 namespace, computed by the kernels and by the reference."""
 
 import numpy as np

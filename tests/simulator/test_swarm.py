@@ -1,4 +1,4 @@
-"""Each trial's start (SPEC §4): in the cube, at minimum speed, and no two cones touching."""
+"""Each trial's start (docs/model.md §4): in the cube, at minimum speed, no two cones touching."""
 
 import numpy as np
 import pytest

@@ -1,8 +1,9 @@
-"""Appendix D of the thesis, made by hand from shared/reference/appendix-d.tvar (contract 1)."""
+"""Appendix D of the thesis, made by hand from tests/converter/golden/appendix-d.tvar: a
+controller module without a PROGRAM, flown through control(s)."""
 
 from primitives.vector import vAdd, vDiv, vMult, vSub
 
-SEXPR = "(Appendix D program: see shared/reference/appendix-d.sexpr)"
+SEXPR = "(Appendix D program: see examples/appendix-d.sexpr)"
 TERMINALS = (
     "getTargetPosition",
     "myClosestNeighbor",

@@ -1,4 +1,4 @@
-"""Every desired velocity is NaN or zero: SPEC §5 step 2 keeps the current velocity."""
+"""Every desired velocity is NaN or zero: docs/model.md §5 step 2 keeps the current velocity."""
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""Contact rules of SPEC §5 step 5 by hand, one step at a time, on both engines: real cones
+"""Contact rules of docs/model.md §6 by hand, one step at a time, on both engines: real cones
 (not their spheres), one crash per touching pair, solids first, no pass-through, causes."""
 
 import pytest

@@ -10,7 +10,7 @@ import pytest
 from simulator.kernels import contact as gjk
 from simulator.reference import contact as ref
 
-R, H = 0.1, 0.8  # the SPEC's cone
+R, H = 0.1, 0.8  # the model's cone (docs/model.md §4)
 
 
 def random_cones(seed: int, m: int, spread: float = 0.3):

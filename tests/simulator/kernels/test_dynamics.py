@@ -1,4 +1,4 @@
-"""SPEC §5 step 3 by hand (accel cap, turn limit, speed clamp, bad v1), on the kernel and
+"""docs/model.md §5 step 3 by hand (accel cap, turn limit, speed clamp, bad v1), on the kernel and
 on its numpy reference, and the two against each other."""
 
 import math
