@@ -18,7 +18,9 @@ Example::
 ``run(args, timeout=None)`` may be called from several threads at once and never raises
 for the program's sake: a call that fails has ``exit != 0``; one that takes longer than the
 pool's (or the call's) ``timeout`` seconds has ``timed_out``; a server that hangs, dies or
-answers garbage is killed and replaced by a fresh one at the next call.
+answers garbage is killed, with everything it started, and replaced by a fresh one at the
+next call. Servers die with the process that started them, even after ``kill -9`` of it
+(:mod:`primitives.lifeline`).
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ import time
 from collections.abc import Sequence
 
 from gp.errors import GPError
-from gp.programs import DIED, Answer, ProcessPool, program_path
+from gp.programs import DIED, Answer, ProcessPool, kill_tree, program_path, start_owned
 from primitives.serve import parse_answer, request_line
 
 __all__ = ["ServerPool", "make_pool"]
@@ -42,14 +44,7 @@ class _Server:
     """One ``PROGRAM --serve`` process, its answers read by a thread into a queue."""
 
     def __init__(self, path: str) -> None:
-        self.process = subprocess.Popen(
-            [path, "--serve"],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-            bufsize=1,
-        )
+        self.process = start_owned([path, "--serve"], stdin=subprocess.PIPE, bufsize=1)
         stdin, stdout, stderr = self.process.stdin, self.process.stdout, self.process.stderr
         assert stdin is not None and stdout is not None and stderr is not None  # all PIPEs
         self.stdin, self.stdout, self.stderr = stdin, stdout, stderr
@@ -101,17 +96,15 @@ class _Server:
         return self.process.poll() is None
 
     def kill(self) -> None:
-        if self.alive():
-            self.process.kill()
-        self.process.wait()
+        """Kill the server and whatever it started (its process group)."""
+        kill_tree(self.process)
         self._close_stdin()
 
     def close(self, grace: float = 5.0) -> None:
         self._close_stdin()  # end of input ends the server
-        try:
+        with contextlib.suppress(subprocess.TimeoutExpired):
             self.process.wait(timeout=grace)
-        except subprocess.TimeoutExpired:
-            self.kill()
+        self.kill()  # what it started, too
 
     def _close_stdin(self) -> None:
         with contextlib.suppress(OSError):

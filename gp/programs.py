@@ -4,20 +4,27 @@ one call gives, and calls that start the program afresh each time.
 :class:`ProcessPool` starts ``PROGRAM ARGS...`` for every call (the thesis's pipeline, and
 the yardstick for what :class:`gp.pool.ServerPool`'s long-lived servers save); both pools
 answer with an :class:`Answer`. ``run`` never raises for the program's sake: a call that
-fails has ``exit != 0``, one that takes longer than ``timeout`` seconds has ``timed_out``.
+fails has ``exit != 0``, one that takes longer than ``timeout`` seconds has ``timed_out``
+and is killed with everything it started: every program runs as the leader of its own
+process group (:func:`start_owned`), and the whole group is killed (:func:`kill_tree`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
 import shutil
+import signal
 import subprocess
 import sys
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from gp.errors import GPError
+from primitives.lifeline import child_environment
 
 DIED = -1  # ``Answer.exit`` when the program died, timed out or did not answer properly
 
@@ -62,14 +69,18 @@ class ProcessPool:
     def run(self, args: list[str], timeout: float | None = None) -> Answer:
         start, timeout = time.monotonic(), timeout or self.timeout
         with self._slots:
+            process = start_owned([self.path, *args], stdin=subprocess.DEVNULL)
             try:
-                done = subprocess.run(
-                    [self.path, *args], capture_output=True, text=True, timeout=timeout
-                )
-            except subprocess.TimeoutExpired as exc:
-                stderr = f"no answer within {timeout:g} s\n{_text(exc.stderr)}"
-                return Answer(DIED, _text(exc.stdout), stderr, True, time.monotonic() - start)
-        return Answer(done.returncode, done.stdout, done.stderr, False, time.monotonic() - start)
+                stdout, stderr = process.communicate(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                kill_tree(process)
+                stdout, stderr = process.communicate()
+                stderr = f"no answer within {timeout:g} s\n{stderr}"
+                return Answer(DIED, stdout, stderr, True, time.monotonic() - start)
+            except BaseException:  # an interrupted run leaves no program behind
+                kill_tree(process)
+                raise
+        return Answer(process.returncode, stdout, stderr, False, time.monotonic() - start)
 
     def close(self) -> None:
         pass
@@ -81,7 +92,18 @@ class ProcessPool:
         self.close()
 
 
-def _text(data: str | bytes | None) -> str:
-    if isinstance(data, bytes):
-        return data.decode(errors="replace")
-    return data or ""
+def start_owned(command: list[str], **options: Any) -> subprocess.Popen[str]:
+    """Start ``command`` as the leader of its own process group, told to die with this
+    process (:mod:`primitives.lifeline`); text pipes for stdout and stderr unless given."""
+    options.setdefault("stdout", subprocess.PIPE)
+    options.setdefault("stderr", subprocess.PIPE)
+    return subprocess.Popen(command, text=True, process_group=0, env=child_environment(), **options)
+
+
+def kill_tree(process: subprocess.Popen[str], sig: int = signal.SIGKILL) -> None:
+    """Send ``sig`` to the whole process group that ``process`` leads (whatever it started
+    too), then reap it if it was a kill."""
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(process.pid, sig)
+    if sig == signal.SIGKILL:
+        process.wait()

@@ -8,6 +8,7 @@ import pytest
 
 from gp.pool import ServerPool, make_pool
 from gp.programs import DIED, ProcessPool
+from tests.processes import gone
 
 FAKE = textwrap.dedent(
     """\
@@ -31,6 +32,12 @@ FAKE = textwrap.dedent(
             raise click.ClickException("cannot fail")
         if word == "noise":
             os.write(1, b"pybullet build time: today\\n")
+        if word.startswith("spawn:"):  # a grandchild that would outlive a plain kill
+            import subprocess
+            child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+            with open(word[6:], "w") as out:
+                out.write(str(child.pid))
+            time.sleep(60)
         click.echo(f"{{word}} {{os.getpid()}}")
 
     main()
@@ -111,3 +118,13 @@ def test_calls_from_threads_use_at_most_workers_servers(fake):
             thread.join()
     assert sorted(word_and_pid(a)[0] for a in results) == [f"w{i}" for i in range(6)]
     assert 1 <= len({word_and_pid(a)[1] for a in results}) <= 2
+
+
+@pytest.mark.parametrize("kind", [ServerPool, ProcessPool])
+def test_a_time_out_kills_what_the_call_started_too(fake, kind, tmp_path):
+    pidfile = tmp_path / "grandchild.pid"
+    with kind(fake, workers=1, timeout=30) as pool:
+        hung = pool.run([f"spawn:{pidfile}"], timeout=2.0)
+    assert hung.timed_out
+    grandchild = int(pidfile.read_text())
+    assert gone(grandchild), f"process {grandchild}, started by the call, outlived its time-out"

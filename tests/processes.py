@@ -1,0 +1,19 @@
+"""Helpers of the tests that check that no process outlives the one that owns it."""
+
+import time
+
+
+def gone(pid: int, within: float = 5.0) -> bool:
+    """Whether process ``pid`` ends (or is a zombie no one has reaped yet) within
+    ``within`` seconds."""
+    deadline = time.monotonic() + within
+    while True:
+        try:
+            with open(f"/proc/{pid}/stat") as handle:
+                if handle.read().rsplit(")", 1)[1].split()[0] == "Z":
+                    return True
+        except FileNotFoundError:
+            return True
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
