@@ -10,7 +10,9 @@ import click
 from converter.errors import ConvertError
 from converter.module import convert_text
 from primitives.atomic_write import write_atomically
-from primitives.serve import serve as serve_lines
+from primitives.lifeline import watch_parent
+from primitives.serve import serve_forever
+from primitives.streams import write_stdout
 
 
 @click.command()
@@ -26,6 +28,7 @@ from primitives.serve import serve as serve_lines
     is_flag=True,
     help="Answer one JSON request {'args': [...]} per line of standard input (for gp).",
 )
+@click.version_option(package_name="swarm-gp")
 def main(input_path: str | None, output: Path | None, serve: bool) -> None:
     """Convert the s-expression in INPUT (a path, or - for standard input) into a Python
     controller module defining control(s).
@@ -34,8 +37,9 @@ def main(input_path: str | None, output: Path | None, serve: bool) -> None:
     ECJ individual (a line `Tree 0:` followed by the expression).
     """
     if serve:
-        serve_lines(main, sys.stdin, sys.stdout)
+        serve_forever(main)
         return
+    watch_parent()  # started by gp: dies with it
     if input_path is None:
         raise click.UsageError("Missing argument 'INPUT' (a path, or - for standard input).")
     text, source = _read(input_path)
@@ -49,6 +53,8 @@ def main(input_path: str | None, output: Path | None, serve: bool) -> None:
 def _read(input_path: str) -> tuple[str, str]:
     """The input's text and the name error messages give it."""
     if input_path == "-":
+        if sys.stdin is None:
+            raise click.ClickException("cannot read standard input: it is closed")
         return sys.stdin.read(), "<stdin>"
     try:
         return Path(input_path).read_text(encoding="utf-8-sig"), input_path
@@ -60,10 +66,13 @@ def _read(input_path: str) -> tuple[str, str]:
 
 
 def _write(module: str, output: Path | None) -> None:
-    if output is None:
-        click.echo(module, nl=False)
-        return
+    """The module on standard output or, atomically, in ``output`` (simulate never flies
+    half a module; a failed overwrite keeps the old one)."""
     try:
-        write_atomically(output, module)  # simulate never flies half a module
+        if output is None:
+            write_stdout(module)
+        else:
+            write_atomically(output, module)
     except OSError as exc:
-        raise click.ClickException(f"cannot write {output}: {exc.strerror}") from None
+        where = output if output is not None else exc.filename
+        raise click.ClickException(f"cannot write {where}: {exc.strerror}") from None

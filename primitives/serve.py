@@ -19,12 +19,16 @@ the programs, :func:`request_line` and :func:`parse_answer` for the client
 from __future__ import annotations
 
 import json
+import sys
 import traceback
 from collections.abc import Sequence
 from typing import TextIO
 
 import click
 from click.testing import CliRunner
+
+from primitives.lifeline import watch_parent
+from primitives.streams import private_stdout
 
 
 def request_line(args: Sequence[str]) -> str:
@@ -82,3 +86,13 @@ def serve(command: click.Command, stdin: TextIO, stdout: TextIO) -> None:
         if line.strip():
             stdout.write(_answer(command, line))
             stdout.flush()
+
+
+def serve_forever(command: click.Command) -> None:
+    """The ``--serve`` mode of a program: answers on a private copy of standard output
+    (fd 1 then points at stderr, so nothing else can break the answer lines), and the
+    server dies with the process that started it (:mod:`primitives.lifeline`)."""
+    answers = private_stdout()
+    watch_parent()
+    with answers:
+        serve(command, sys.stdin, answers)

@@ -151,3 +151,43 @@ def test_serve_answers_each_request_line_as_the_command_line_would(tmp_path):
     assert [a["exit"] for a in answers] == [0, 1, 0]
     assert out.read_text() == answers[2]["stdout"]
     assert "cannot read" in answers[1]["stderr"]
+
+
+@pytest.mark.parametrize(
+    ("redirect", "message"),
+    [
+        (">/dev/full", "Error: cannot write standard output: No space left on device"),
+        (">&-", "Error: cannot write standard output: it is closed"),
+    ],
+)
+def test_standard_output_that_cannot_be_written_is_exit_1(redirect, message):
+    command = f"{CONVERT} {GOLDEN / 'appendix-d.sexpr'} {redirect}"
+    done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 1
+    assert done.stderr.splitlines() == [message]
+
+
+def test_closed_standard_input_is_refused():
+    done = subprocess.run(f"{CONVERT} - <&-", shell=True, capture_output=True, text=True)
+    assert done.returncode == 1
+    assert done.stderr == "Error: cannot read standard input: it is closed\n"
+
+
+def test_a_full_disk_keeps_the_old_module_and_names_the_file(tmp_path, monkeypatch):
+    out = tmp_path / "c.py"
+    out.write_text("# the good module\n")
+
+    def full(fd):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("os.fsync", full)
+    result = run("-", "-o", str(out), stdin="unitVector")
+    assert result.exit_code == 1
+    assert result.stderr == f"Error: cannot write {out}: No space left on device\n"
+    assert out.read_text() == "# the good module\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["c.py"]
+
+
+def test_version():
+    result = run("--version")
+    assert result.exit_code == 0 and "version" in result.stdout

@@ -1,0 +1,66 @@
+"""Standard output a program can trust: writes that fail loudly, and a private fd 1.
+
+:func:`write_stdout` writes a program's result and flushes it at once, so a full disk or a
+closed standard output is an :class:`OSError` naming ``standard output`` while the program
+can still say so (exit 1), not an exit 0 having written nothing or a complaint at exit.
+
+:func:`private_stdout` keeps the real standard output for the program's own lines and
+points file descriptor 1 at standard error, so whatever else writes there (a controller's
+``print``, a C library's ``printf``) cannot corrupt a JSON answer.
+
+>>> import io, contextlib
+>>> buffer = io.StringIO()
+>>> with contextlib.redirect_stdout(buffer):
+...     write_stdout("done\\n")
+>>> buffer.getvalue()
+'done\\n'
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import io
+import os
+import sys
+from typing import TextIO
+
+STDOUT = "standard output"
+
+
+def write_stdout(text: str, stream: TextIO | None = None) -> None:
+    """Write ``text`` to ``stream`` (default ``sys.stdout``) and flush it; any failure is
+    an OSError whose filename is ``standard output``."""
+    stream = stream or sys.stdout
+    if stream is None:
+        raise OSError(errno.EBADF, "it is closed", STDOUT)
+    try:
+        stream.write(text)
+        stream.flush()
+    except OSError as exc:
+        _discard_the_rest(stream)
+        raise OSError(exc.errno, exc.strerror or str(exc), STDOUT) from None
+    except ValueError:  # "I/O operation on closed file"
+        raise OSError(errno.EBADF, "it is closed", STDOUT) from None
+
+
+def _discard_the_rest(stream: TextIO) -> None:
+    """Point the failed stream's descriptor at /dev/null, so that Python's own flush at
+    exit does not fail a second time with a traceback-like complaint."""
+    with contextlib.suppress(OSError, ValueError, io.UnsupportedOperation):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, stream.fileno())
+        os.close(devnull)
+
+
+def private_stdout() -> TextIO:
+    """A line-buffered text stream on a copy of the real fd 1, with fd 1 (and
+    ``sys.stdout``) then pointed at standard error. Raises OSError when fd 1 is closed."""
+    sys.stdout.flush()
+    try:
+        kept = os.dup(1)
+    except OSError:
+        raise OSError(errno.EBADF, "it is closed", STDOUT) from None
+    os.dup2(2, 1)
+    sys.stdout = sys.stderr
+    return open(kept, "w", buffering=1, encoding="utf-8", closefd=True)  # noqa: SIM115
