@@ -1,37 +1,49 @@
-"""``simulate``: fly a swarm with a controller on a map and report its fitness (SPEC §4–§7)."""
+"""``simulate``: fly a swarm with a controller on a map and report its fitness
+(docs/model.md §4–§7)."""
 
 from __future__ import annotations
 
+import math
 import sys
+from typing import TextIO
 
 import click
+import numpy as np
 
 from primitives.atomic_write import write_atomically
-from primitives.serve import serve
+from primitives.lifeline import watch_parent
+from primitives.resources import available_memory, size
+from primitives.serve import serve_forever
 from primitives.settings import parse_settings
+from primitives.streams import private_stdout, write_stdout
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
-from simulator.loading import load_controller
-from simulator.maps import MAP_NAMES, load_map
-from simulator.output import report, summary, to_json
+from simulator.loading import controller_output_to_stderr, load_controller
+from simulator.maps import MAP_NAMES, WorldMap, load_map
+from simulator.output import checked_finite, report, summary, to_json
 from simulator.trial import run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
 
-CONTROLLER is a controller module (a .py file written by `convert`), `handcoded` or
-`handcoded-unit` (the thesis's hand-coded controller, literal or with unit urges).
-A controller module is Python code and is run as such: load only files you trust.
+CONTROLLER is a controller module (a .py file written by `convert`), a run directory
+(its best.py), `handcoded` or `handcoded-unit` (the thesis's hand-coded controller,
+literal or with unit urges). A controller module is Python code and is run as such:
+load only files you trust.
 
 --map takes a shipped map ({", ".join(MAP_NAMES)}) or a map file (TOML). Trial k uses
 seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2).
 """
+MAX_STEPS = 10_000_000  # about 7 minutes of 20 vehicles; a longer flight is a mistake
+BYTES_PER_VEHICLE = 4096  # state, senses, the kernels' work arrays and the controller's
+BYTES_PER_PAIR = 16  # a pair of vehicles in sensor range, listed each step
+BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, flags
 
 
 @click.command(help=HELP)
 @click.argument("controller", required=False)
 @click.option("--map", "map_name", default="baseline", show_default=True, help="name or path")
 @click.option("--trials", type=click.IntRange(min=1), default=1, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @click.option("--vehicles", type=click.IntRange(min=1), help="swarm size [20]")
 @click.option("--time", "end_time", type=float, help="simulation time [the map's]")
 @click.option("--max-speed", type=float, help="maximum speed [2.0]")
@@ -49,40 +61,114 @@ seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2)
 @click.option(
     "--describe", is_flag=True, help="print the map and parameters as JSON, without flying"
 )
+@click.version_option(package_name="swarm-gp")
 def main(controller, map_name, trials, seed, serving, describe, **options) -> None:
     if serving:
-        serve(main, sys.stdin, sys.stdout)
+        serve_forever(main)
         return
+    watch_parent()  # started by gp: dies with it
     try:
+        out = _output_stream()
+        world, config = checked_map(load_map(map_name)), _config(options)
+        check_size(config, world, trials, _wants_pictures(options))
         if describe:
-            obj = {"map": load_map(map_name).to_dict(), "config": _config(options).to_dict()}
-            click.echo(to_json(obj), nl=False)
+            _emit(out, to_json({"map": world.to_dict(), "config": config.to_dict()}))
             return
         if controller is None:
             raise click.UsageError("Missing argument 'CONTROLLER'.")
-        _simulate(controller, map_name, trials, seed, options)
+        _simulate(out, controller, world, config, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None
-    except OSError as exc:  # --out, --render, --animate, --trace
-        raise click.ClickException(f"cannot write {exc.filename}: {exc.strerror}") from None
 
 
-def _simulate(controller_name, map_name, trials, seed, options) -> None:
-    world = load_map(map_name)
-    config = _config(options)
-    controller = load_controller(controller_name)
-    wants_pictures = options["png"] or options["gif"] or options["trace"] or options["gui"]
-    if wants_pictures:
+def _output_stream() -> TextIO:
+    """Where the results go. A process of its own keeps the real fd 1 to itself and points
+    fd 1 at stderr, so a controller's prints cannot corrupt them (under click's test
+    runner and in --serve, the output is already a capture)."""
+    if sys.stdout is not sys.__stdout__:
+        return sys.stdout
+    try:
+        if sys.stdout is None:
+            raise OSError("it is closed")
+        return private_stdout()
+    except OSError as exc:
+        raise SimulationError(f"cannot write standard output: {exc.strerror or exc}") from None
+
+
+def _simulate(out: TextIO, name: str, world: WorldMap, config, trials, seed, options) -> None:
+    pictures = _wants_pictures(options)
+    if pictures:
         from simulator import render  # matplotlib: imported only when asked for
 
-    trace = render.Trace() if wants_pictures else None
-    results = run_trials(controller, world, config, seed, trials, trace)
-    obj = report(results, controller, world, config)
-    if options["out"]:
-        write_atomically(options["out"], to_json(obj))
-    click.echo(to_json(obj) if options["as_json"] else summary(obj), nl=not options["as_json"])
+        if options["gui"]:
+            render.check_display()
+    trace = render.Trace() if pictures else None
+    with controller_output_to_stderr():
+        controller = load_controller(name)
+        results = run_trials(controller, world, config, seed, trials, trace)
+    obj = report(checked_finite(results), controller, world, config)
+    files = [(options["out"], to_json(obj))] if options["out"] else []
     if trace:
-        render.outputs(trace.arrays(), world, config, options)
+        files += render.pictures(trace.arrays(), world, config, obj, options)
+    written = [_write(path, data) for path, data in files]  # all files before the output
+    _emit(out, to_json(obj) if options["as_json"] else summary(obj) + "\n")
+    for path in written:
+        click.echo(f"wrote {path}", err=True)
+    if options["gui"]:
+        render.show_gui(trace.arrays(), world, config)
+
+
+def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) -> None:
+    """Refuse, before anything is allocated, a flight of no step, one too long to end, or
+    one larger than the memory available (the worst case: every pair in sensor range)."""
+    end = config.time if config.time is not None else world.time
+    steps = round(end / config.dt)  # as run_trials counts them
+    if steps < 1 or steps > MAX_STEPS:
+        raise SimulationError(
+            f"time {end:g} at dt {config.dt:g} is {steps:.4g} steps: expected a simulation "
+            f"of 1 to {MAX_STEPS:,} steps"
+        )
+    rows, n = trials * config.vehicles, config.vehicles
+    need = rows * BYTES_PER_VEHICLE + trials * n * (n - 1) // 2 * BYTES_PER_PAIR
+    need += (steps + 1) * rows * BYTES_PER_TRACED if traced else 0
+    have = available_memory()
+    if need > have:
+        raise SimulationError(
+            f"{trials} trial(s) of {n} vehicles over {steps:,} steps"
+            f"{' with pictures or a trace' if traced else ''} may need {size(need)}, more than "
+            f"the {size(have)} of memory available: expected fewer trials or vehicles"
+        )
+
+
+def checked_map(world: WorldMap) -> WorldMap:
+    """``world``, refused if its distances overflow (a target at 1e308)."""
+    with np.errstate(all="ignore"):
+        length = world.path_length
+    if not math.isfinite(length):
+        raise SimulationError(
+            f"map {world.name}: path length {length}: expected coordinates whose distances "
+            "are finite numbers"
+        )
+    return world
+
+
+def _wants_pictures(options: dict) -> bool:
+    return any(options[key] for key in ("png", "gif", "trace", "gui"))
+
+
+def _write(path: str, data: str | bytes) -> str:
+    try:
+        write_atomically(path, data)
+    except OSError as exc:
+        raise SimulationError(f"cannot write {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def _emit(out: TextIO, text: str) -> None:
+    try:
+        write_stdout(text, out)
+    except OSError as exc:
+        raise SimulationError(f"cannot write standard output: {exc.strerror}") from None
 
 
 def _config(options: dict) -> SimConfig:

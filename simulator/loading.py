@@ -1,12 +1,20 @@
-"""Loading a controller module (contract 1) by path, or the shipped ones by name.
+"""Loading a controller (contract 1): a module by path, a run directory's best.py, or the
+shipped ones by name; and calling it so that foreign code cannot break the simulator.
 
-A controller module is Python code and is run as such: load only files you trust.
+A controller module is Python code and is run as such: load only files you trust. What it
+prints goes to stderr (:func:`controller_output_to_stderr`), an exception or ``sys.exit``
+inside it is a :class:`SimulationError`, and what ``control(s)`` returns is checked for
+type and shape before numpy converts it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import numbers
+import shlex
 import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -22,6 +30,8 @@ SHIPPED = {
     "handcoded": SHIPPED_DIR / "handcoded.py",
     "handcoded-unit": SHIPPED_DIR / "handcoded_unit.py",
 }
+ACCEPTED = f"a controller module (.py), a run directory (its best.py) or {' or '.join(SHIPPED)}"
+_NUMERIC_KINDS = "biuf"  # numpy dtype kinds a velocity may have: bool, integers, floats
 _loaded = 0
 
 
@@ -35,47 +45,107 @@ class LoadedController:
         """The desired velocities, checked: (rows, 3) floats, or a SimulationError."""
         try:
             out = self.module.control(s)  # run_trials ignores numpy's float warnings
-        except Exception as exc:  # the controller is foreign code: report, never crash
-            raise SimulationError(
-                f"controller {self.name}: raised {type(exc).__name__}: {exc}"
-            ) from exc
-        got = np.shape(out) if isinstance(out, np.ndarray | list | tuple) else type(out).__name__
-        if got != (rows, 3):
-            raise SimulationError(
-                f"controller {self.name}: returned shape {got} expected ({rows}, 3)"
-            )
-        try:
-            return np.asarray(out, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise SimulationError(f"controller {self.name}: returned non-numbers: {exc}") from None
+        except (Exception, SystemExit) as exc:  # foreign code: report, never crash or exit
+            raise SimulationError(f"controller {self.name}: {_raised(exc)}") from None
+        return velocities(out, rows, f"controller {self.name}")
+
+
+def velocities(out: object, rows: int, where: str) -> np.ndarray:
+    """``out`` as a (rows, 3) float array, refused unless it is one already (an array of
+    numbers of that shape) or a list or tuple of ``rows`` rows of 3 numbers."""
+    if isinstance(out, np.ndarray):
+        if out.shape != (rows, 3):
+            raise SimulationError(f"{where}: returned shape {out.shape} expected ({rows}, 3)")
+        if out.dtype.kind not in _NUMERIC_KINDS:
+            raise SimulationError(f"{where}: returned an array of {out.dtype}, expected numbers")
+        return np.asarray(out, dtype=float)
+    if not isinstance(out, list | tuple):
+        raise SimulationError(
+            f"{where}: returned {type(out).__name__}, expected an array of shape ({rows}, 3)"
+        )
+    if len(out) != rows:
+        raise SimulationError(f"{where}: returned {len(out)} rows, expected ({rows}, 3)")
+    for i, row in enumerate(out):
+        if not _three_numbers(row):
+            raise SimulationError(f"{where}: returned row {i} {_short(row)}, expected 3 numbers")
+    return np.asarray(out, dtype=float)
+
+
+def _three_numbers(row: object) -> bool:
+    if isinstance(row, np.ndarray):
+        return row.shape == (3,) and row.dtype.kind in _NUMERIC_KINDS
+    return (
+        isinstance(row, list | tuple)
+        and len(row) == 3
+        and all(isinstance(x, numbers.Real) for x in row)
+    )
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _raised(exc: BaseException) -> str:
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({exc.code!r}); a controller must return, not exit"
+    return f"raised {type(exc).__name__}: {exc}"
+
+
+@contextlib.contextmanager
+def controller_output_to_stderr() -> Iterator[None]:
+    """While foreign code runs, what it prints goes to stderr, never into the output."""
+    with contextlib.redirect_stdout(sys.stderr):
+        yield
 
 
 def load_controller(name_or_path: str | Path) -> LoadedController:
-    """A controller module by path, or ``handcoded`` / ``handcoded-unit`` (SPEC §7)."""
+    """A controller module by path, a run directory's ``best.py``, or ``handcoded`` /
+    ``handcoded-unit`` (docs/model.md §8)."""
     text = str(name_or_path)
-    path = SHIPPED.get(text, Path(text))
-    if not path.is_file():
-        raise SimulationError(
-            f"controller {text}: expected a controller module (.py) or one of "
-            f"{', '.join(SHIPPED)}; no such file"
-        )
+    path = module_path(text)
     module = _import(path, text)
     if not callable(getattr(module, "control", None)):
         raise SimulationError(f"controller {text}: expected a function control(s); none defined")
     return LoadedController(text, _terminals(module, text), module)
 
 
+def module_path(text: str) -> Path:
+    """The module file that ``text`` names; a SimulationError saying what is accepted."""
+    if text in SHIPPED:
+        return SHIPPED[text]
+    path = Path(text)
+    if path.suffix == ".sexpr":
+        module = shlex.quote(str(path.with_suffix(".py")))
+        raise SimulationError(
+            f"controller {text}: an s-expression, not a controller module; convert it first: "
+            f"convert {shlex.quote(text)} -o {module}"
+        )
+    if path.is_dir():
+        if (path / "best.py").is_file():
+            return path / "best.py"
+        raise SimulationError(
+            f"controller {text}: a run directory flies its best.py, and it has none "
+            "(a run writes it when it finishes)"
+        )
+    if not path.is_file() or path.suffix != ".py":
+        why = "no such file" if not path.exists() else "not a .py file"
+        raise SimulationError(f"controller {text}: expected {ACCEPTED}; {why}")
+    return path
+
+
 def _import(path: Path, label: str) -> ModuleType:
     global _loaded
     _loaded += 1
     spec = importlib.util.spec_from_file_location(f"_swarm_controller_{_loaded}", path)
+    if spec is None or spec.loader is None:
+        raise SimulationError(f"controller {label}: expected {ACCEPTED}; cannot load {path}")
     module = importlib.util.module_from_spec(spec)
     try:
-        spec.loader.exec_module(module)
-    except Exception as exc:
-        raise SimulationError(
-            f"controller {label}: loading the module raised {type(exc).__name__}: {exc}"
-        ) from None
+        with controller_output_to_stderr():
+            spec.loader.exec_module(module)
+    except (Exception, SystemExit) as exc:
+        raise SimulationError(f"controller {label}: loading the module {_raised(exc)}") from None
     finally:
         sys.modules.pop(spec.name, None)
     return module

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import math
 
 from simulator.config import SimConfig
+from simulator.errors import SimulationError
 from simulator.fitness import TrialResult
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
@@ -50,5 +52,24 @@ def summary(obj: dict) -> str:
     return "\n".join(lines)
 
 
+def checked_finite(results: list[TrialResult]) -> list[TrialResult]:
+    """``results``, refused if a fitness or one of its parts is not a finite number (JSON
+    has no Infinity; a fitness that overflowed judges nothing)."""
+    for r in results:
+        parts = {"fitness": r.fitness, "C": r.center_dist, "D": r.target_dist}
+        parts["CP"] = r.crash_penalty
+        bad = [f"{name} {value}" for name, value in parts.items() if not math.isfinite(value)]
+        if bad:
+            raise SimulationError(
+                f"trial with seed {r.seed}: {', '.join(bad)}: expected finite numbers; the "
+                "parameters or the map's coordinates overflow (beta, time, targets?)"
+            )
+    return results
+
+
 def to_json(obj: dict) -> str:
-    return json.dumps(obj, indent=None) + "\n"
+    """One line of strict JSON (never NaN or Infinity)."""
+    try:
+        return json.dumps(obj, indent=None, allow_nan=False) + "\n"
+    except ValueError as exc:
+        raise SimulationError(f"the result is not valid JSON: {exc}") from None

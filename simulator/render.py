@@ -6,7 +6,9 @@ Pictures show trial 0 of the call; the trace holds every trial.
 
 from __future__ import annotations
 
+import io
 import os
+import tempfile
 import time
 
 import numpy as np
@@ -45,28 +47,32 @@ class Trace:
         }
 
 
-def outputs(trace: dict, world: WorldMap, config: SimConfig, options: dict) -> None:
+def pictures(
+    trace: dict, world: WorldMap, config: SimConfig, obj: dict, options: dict
+) -> list[tuple[str, bytes]]:
+    """The files asked for (--trace, --render, --animate) as (path, contents), in order;
+    the caller writes them atomically."""
+    files = []
     if options.get("trace"):
-        save_trace(options["trace"], trace, config)
+        files.append((options["trace"], trace_bytes(options["trace"], trace, config)))
     if options.get("png"):
-        render_png(options["png"], trace, world)
+        files.append((options["png"], render_png(trace, world)))
     if options.get("gif"):
-        animate_gif(options["gif"], trace, world)
-    if options.get("gui"):
-        show_gui(trace, world, config)
+        files.append((options["gif"], animate_gif(trace, world)))
+    return files
 
 
-def save_trace(path: str, trace: dict, config: SimConfig) -> None:
+def trace_bytes(path: str, trace: dict, config: SimConfig) -> bytes:
     """``.csv``: one row per vehicle per step; anything else: numpy .npz arrays."""
     times = trace["step"] * config.dt
     if str(path).endswith(".csv"):
-        _save_csv(path, trace, times)
-        return
-    with open(path, "wb") as f:
-        np.savez_compressed(f, time=times, **trace)
+        return _csv(trace, times).encode()
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, time=times, **trace)
+    return buffer.getvalue()
 
 
-def _save_csv(path: str, trace: dict, times: np.ndarray) -> None:
+def _csv(trace: dict, times: np.ndarray) -> str:
     s, k, n = trace["alive"].shape
     grid = np.indices((s, k, n)).reshape(3, -1).T
     cols = [
@@ -80,7 +86,9 @@ def _save_csv(path: str, trace: dict, times: np.ndarray) -> None:
         trace["reached"].reshape(-1),
     ]
     header = "step,time,trial,vehicle,x,y,z,vx,vy,vz,alive,reached"
-    np.savetxt(path, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.10g")
+    text = io.StringIO()
+    np.savetxt(text, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.10g")
+    return text.getvalue()
 
 
 def _axes(world: WorldMap, pos: np.ndarray):
@@ -117,7 +125,7 @@ def _obstacles(ax, world: WorldMap) -> None:
         ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
-def render_png(path: str, trace: dict, world: WorldMap) -> None:
+def render_png(trace: dict, world: WorldMap) -> bytes:
     pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
     fig, ax = _axes(world, pos)
     for v in range(pos.shape[1]):
@@ -130,10 +138,12 @@ def render_png(path: str, trace: dict, world: WorldMap) -> None:
     head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
     ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color="navy")
     ax.set_title(f"trial 0: {int(dead.sum())} crashed (x), {int(live.sum())} flying (arrows)")
-    fig.savefig(path, format="png")  # whatever the name ends with
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")  # whatever the name ends with
+    return buffer.getvalue()
 
 
-def animate_gif(path: str, trace: dict, world: WorldMap) -> None:
+def animate_gif(trace: dict, world: WorldMap) -> bytes:
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     pos, alive = trace["position"][:, 0], trace["alive"][:, 0]
@@ -147,12 +157,20 @@ def animate_gif(path: str, trace: dict, world: WorldMap) -> None:
         ax.set_title(f"t = {trace['step'][frame]} steps, {len(here)} flying")
         return (dots,)
 
-    FuncAnimation(fig, draw, frames=frames).save(path, writer=PillowWriter(fps=10), dpi=60)
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "flight.gif")
+        FuncAnimation(fig, draw, frames=frames).save(path, writer=PillowWriter(fps=10), dpi=60)
+        with open(path, "rb") as gif:
+            return gif.read()
+
+
+def check_display() -> None:
+    if not os.environ.get("DISPLAY"):
+        raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
 
 
 def show_gui(trace: dict, world: WorldMap, config: SimConfig) -> None:
-    if not os.environ.get("DISPLAY"):
-        raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
+    check_display()
     from simulator.scene import PybulletScene
 
     scene = PybulletScene(world, config, gui=True, vehicles=trace["alive"].shape[2])

@@ -2,6 +2,7 @@
 
 import io
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -84,14 +85,93 @@ def test_options_reach_the_simulation():
         (["handcoded", "--set", "gravity=3"], "--set: unknown parameter 'gravity'"),
         (["handcoded", "--set", "beta"], "expected NAME=VALUE"),
         (["handcoded", "--gui"], "--gui: expected a display"),
+        (["ind.sexpr"], "an s-expression, not a controller module; convert it first: "
+                        "convert ind.sexpr -o ind.py"),
+        (["RUN"], "a run directory flies its best.py, and it has none"),
+        (["NOTES"], "expected a controller module (.py), a run directory (its best.py) or "
+                    "handcoded or handcoded-unit; not a .py file"),
+        ([controller_path("exits")], "called sys.exit(0); a controller must return, not exit"),
+        ([controller_path("exits_on_import")], "loading the module called sys.exit('bye')"),
+        ([controller_path("ragged")], "returned row 1 [1.0, 1.0], expected 3 numbers"),
+        ([controller_path("returns_text")], "returned an array of <U4, expected numbers"),
+        ([controller_path("returns_none")], "returned NoneType, expected an array of shape"),
+        (["handcoded", "--set", "beta=1e308"], "fitness inf, C"),
+        (["handcoded", "--map", "FARAWAY"], "path length inf: expected coordinates whose"),
+        (["handcoded", "--out", "FILE/x.json"], "x.json: Not a directory"),
+        (["handcoded", "--out", "/sys/x.json"], "cannot write /sys/x.json: Permission denied"),
+        (["handcoded", "--out", "/dev/full"], "cannot write /dev/full: expected a regular file"),
+        (["handcoded", "--render", "FILE/x.png"], "x.png: Not a directory"),
     ],
-)
-def test_errors_are_one_line_and_exit_1(args, message, monkeypatch):
+)  # fmt: skip
+def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
     monkeypatch.delenv("DISPLAY", raising=False)
+    (tmp_path / "RUN").mkdir()
+    (tmp_path / "NOTES").write_text("not a module")
+    (tmp_path / "FILE").write_text("a file, not a directory")
+    (tmp_path / "FARAWAY").write_text("time = 10\nstart = [0, 0, 0]\ntargets = [[1e308, 0, 0]]\n")
+    monkeypatch.chdir(tmp_path)
     result = run(*args, "--time", "1")
     assert result.exit_code == 1, result.output
     assert result.stderr.startswith("Error: ") and message in result.stderr
+    assert len(result.stderr.splitlines()) == 1
     assert "Traceback" not in result.output
+    assert result.stdout == ""
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--time", "0.01"], "time 0.01 at dt 0.05 is 0 steps: expected a simulation of 1 to"),
+        (["--dt", "1000"], "time 160 at dt 1000 is 0 steps"),
+        (["--map", "TINY"], "time 1e-300 at dt 0.05 is 0 steps"),
+        (["--map", "ENDLESS"], "time 1e+300 at dt 0.05 is 2e+301 steps"),
+        (["--vehicles", "100000"], "more than the"),
+        (["--trials", str(10**18)], "may need"),
+        (["--vehicles", "1000", "--trace", "t.npz", "--time", "1e5"], "with pictures or a trace"),
+    ],
+)
+@pytest.mark.parametrize("describe", [False, True])
+def test_flights_of_no_step_or_beyond_the_machine_are_refused_before_flying(
+    args, message, describe, tmp_path, monkeypatch
+):
+    (tmp_path / "TINY").write_text("time = 1e-300\nstart = [0, 0, 0]\ntargets = [[9, 0, 0]]\n")
+    (tmp_path / "ENDLESS").write_text("time = 1e300\nstart = [0, 0, 0]\ntargets = [[9, 0, 0]]\n")
+    monkeypatch.chdir(tmp_path)
+    result = run(*(["--describe"] if describe else ["handcoded"]), *args)
+    assert result.exit_code == 1, result.output
+    assert result.stderr.startswith("Error: ") and message in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ENDLESS", "TINY"]  # no trace
+
+
+def test_a_negative_seed_is_a_usage_error():
+    result = run("handcoded", "--seed", "-1")
+    assert result.exit_code == 2 and "Invalid value for '--seed'" in result.stderr
+
+
+def test_a_run_directory_flies_its_best_py(tmp_path):
+    (tmp_path / "best.py").write_text(Path(controller_path("keep_velocity")).read_text())
+    by_dir = run(str(tmp_path), "--time", "1", "--json")
+    by_file = run(str(tmp_path / "best.py"), "--time", "1", "--json")
+    assert by_dir.exit_code == 0, by_dir.output
+    assert json.loads(by_dir.stdout)["trials"] == json.loads(by_file.stdout)["trials"]
+
+
+def test_rows_of_numbers_are_velocities_too():
+    result = run(controller_path("returns_rows"), "--time", "1", "--json")
+    assert result.exit_code == 0, result.output
+
+
+def test_a_controllers_prints_go_to_stderr_not_into_the_json():
+    result = run(controller_path("prints"), "--time", "0.5", "--json")
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["controller"] == controller_path("prints")
+    assert "loading: a print at import" in result.stderr
+    assert "flying: a print without a newline" in result.stderr
+
+
+def test_version():
+    result = run("--version")
+    assert result.exit_code == 0 and "version" in result.stdout
 
 
 def test_wrong_shape_names_the_controller():
@@ -116,6 +196,7 @@ def test_pictures_and_trace(tmp_path):
     args = ["handcoded", "--time", "1", "--vehicles", "5", "--trials", "2"]
     result = run(*args, "--render", str(png), "--animate", str(gif), "--trace", str(trace))
     assert result.exit_code == 0, result.output
+    assert result.stderr.splitlines() == [f"wrote {trace}", f"wrote {png}", f"wrote {gif}"]
     assert png.read_bytes()[:4] == b"\x89PNG" and gif.read_bytes()[:3] == b"GIF"
     with np.load(trace) as data:
         assert data["position"].shape == (21, 2, 5, 3) and data["alive"].shape == (21, 2, 5)

@@ -43,3 +43,51 @@ def test_simulate_serve_over_a_pipe():
     (line,) = done.stdout.splitlines()
     answer = json.loads(line)
     assert answer["exit"] == 0 and json.loads(answer["stdout"])["trials"][0]["seed"] == 0
+
+
+PRINTS = str(ROOT / "tests" / "simulator" / "controllers" / "prints.py")
+EXITS = str(ROOT / "tests" / "simulator" / "controllers" / "exits.py")
+
+
+def test_a_controller_that_prints_cannot_corrupt_the_json():
+    done = subprocess.run(
+        [program("simulate"), PRINTS, "--time", "0.5", "--json"], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["controller"] == PRINTS  # one line of JSON, nothing else
+    assert "a print at import" in done.stderr and "a raw write to fd 1" in done.stderr
+
+
+def test_a_controller_that_prints_cannot_corrupt_the_serve_answers():
+    request = json.dumps({"args": [PRINTS, "--time", "0.5", "--json"]}) + "\n"
+    done = subprocess.run(
+        [program("simulate"), "--serve"], input=request * 2, capture_output=True, text=True
+    )
+    answers = [json.loads(line) for line in done.stdout.splitlines()]
+    assert [a["exit"] for a in answers] == [0, 0]
+    assert json.loads(answers[1]["stdout"])["controller"] == PRINTS
+    assert "a raw write to fd 1 without a newline" in done.stderr
+
+
+def test_sys_exit_in_a_controller_is_an_error_and_writes_nothing(tmp_path):
+    out = tmp_path / "fitness.json"
+    args = [program("simulate"), EXITS, "--time", "0.5", "--out", str(out)]
+    done = subprocess.run(args, capture_output=True, text=True)
+    assert done.returncode == 1
+    assert done.stderr == f"Error: controller {EXITS}: called sys.exit(0); a controller must " \
+        "return, not exit\n"  # fmt: skip
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("redirect", "message"),
+    [
+        (">/dev/full", "Error: cannot write standard output: No space left on device"),
+        (">&-", "Error: cannot write standard output: it is closed"),
+    ],
+)
+def test_standard_output_that_cannot_be_written_is_exit_1(redirect, message):
+    command = f"{program('simulate')} handcoded --time 0.5 --json {redirect}"
+    done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1
+    assert done.stderr.splitlines() == [message]

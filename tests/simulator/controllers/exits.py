@@ -1,0 +1,7 @@
+import sys
+
+TERMINALS = ("myCurVelocity",)
+
+
+def control(s):
+    sys.exit(0)

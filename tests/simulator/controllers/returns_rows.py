@@ -1,0 +1,5 @@
+TERMINALS = ("myCurVelocity",)
+
+
+def control(s):
+    return [tuple(row) for row in s.myCurVelocity.tolist()]
