@@ -9,13 +9,14 @@ the same run. Files are flat TOML: one ``key = value`` per line.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
 from gp.errors import GPError
 from gp.operators import Breeding
+from gp.params_check import problems
+from gp.simulate_command import map_path
 from primitives.config_files import load_toml, reject_unknown
 from primitives.settings import field_types
 from primitives.workers import worker_count
@@ -61,6 +62,8 @@ class Params:
     # child i is bred once children 0 .. i - breed_ahead have been inserted (1: pure steady state)
     breed_ahead: int = 4
     worst_fitness: float = WORST_FITNESS
+    # the best of run re-flown at the end on this many fresh trials (0: not validated)
+    validation_trials: int = 100
     # speed only
     workers: int = 0  # 0: the number of cores
     timeout: float = 300.0  # seconds one convert or simulate call may take
@@ -89,39 +92,8 @@ def _check(params: Params) -> None:
         primitive_set(params.primitive_set)
     except ValueError as exc:
         raise GPError(str(exc)) from None
-    rules = [
-        (params.population >= 2, "population must be at least 2"),
-        (params.evaluations >= params.population, "evaluations must be >= population"),
-        (params.trials >= 1, "trials must be >= 1"),
-        (
-            2 <= params.init_min_depth <= params.init_max_depth,
-            "need 2 <= init_min_depth <= init_max_depth",
-        ),
-        (params.init_max_depth <= params.max_depth, "init_max_depth must be <= max_depth"),
-        (params.tournament_size >= 1, "tournament_size must be >= 1"),
-        (params.max_size >= 0, "max_size must be >= 0 (0: no limit)"),
-        (params.breed_ahead >= 1, "breed_ahead must be >= 1"),
-        (
-            min(params.crossover_prob, params.reproduction_prob, params.mutation_prob) >= 0,
-            "operator probabilities must be >= 0",
-        ),
-        (
-            params.crossover_prob + params.reproduction_prob + params.mutation_prob > 0,
-            "operator probabilities must not all be 0",
-        ),
-        (
-            math.isfinite(params.worst_fitness),
-            "worst_fitness must be finite (means and CSV files stay numeric)",
-        ),
-        (
-            params.pipeline in ("serve", "process"),
-            f"pipeline must be 'serve' or 'process', not {params.pipeline!r}",
-        ),
-        (params.workers >= 0 and params.timeout > 0, "workers must be >= 0 and timeout > 0"),
-    ]
-    for ok, message in rules:
-        if not ok:
-            raise GPError(f"bad parameters: {message}")
+    for problem in problems({f.name: getattr(params, f.name) for f in fields(params)}):
+        raise GPError(f"bad parameters: {problem}")
 
 
 def resolve(base: Params, changes: dict[str, Any], source: str = "options") -> Params:
@@ -163,9 +135,24 @@ def build(
             )
         params = resolve(params, load_file(PRESETS / f"{preset}.toml"), f"preset {preset}")
     if params_file is not None:
-        params = resolve(params, load_file(params_file), str(params_file))
+        layer = _absolute_map(load_file(params_file), params_file.parent)
+        params = resolve(params, layer, str(params_file))
     given = {k: v for k, v in (options or {}).items() if v is not None}
-    return resolve(params, given)
+    return resolve(params, _absolute_map(given, Path.cwd()), "options")
+
+
+def _absolute_map(layer: dict[str, Any], base: Path) -> dict[str, Any]:
+    """The layer with a map file's path made absolute (a parameter file's against its own
+    folder, an option's against the working directory), so that params.toml names the
+    same file from anywhere (``--resume`` from another directory)."""
+    if not isinstance(layer.get("map"), str):
+        return layer
+    path = map_path(layer["map"], base)
+    try:
+        path.encode("utf-8")
+    except UnicodeEncodeError:
+        raise GPError(f"map {layer['map']!r}: expected a path that is valid UTF-8") from None
+    return {**layer, "map": path}
 
 
 def to_toml(params: Params) -> str:
@@ -178,5 +165,26 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return toml_string(value)
     return repr(value)
+
+
+def toml_string(text: str) -> str:
+    """``text`` as a TOML basic string: quotes, backslashes and control characters escaped
+    (a map path may hold a newline).
+
+    >>> print(toml_string('a "b"\\nc'))
+    "a \\"b\\"\\nc"
+    """
+    escaped = []
+    for char in text:
+        if char in '"\\':
+            escaped.append("\\" + char)
+        elif ord(char) < 0x20 or ord(char) == 0x7F:
+            escaped.append(_SHORT_ESCAPES.get(char, f"\\u{ord(char):04X}"))
+        else:
+            escaped.append(char)
+    return '"' + "".join(escaped) + '"'
+
+
+_SHORT_ESCAPES = {"\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}

@@ -11,6 +11,7 @@ very same float (``f"{x:g}"`` keeps six digits: a time of 160.0000001 would fly 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 
@@ -53,6 +54,23 @@ def split_settings(text: str) -> tuple[str, ...]:
     ('sensor_noise=0.1', 'noise_scale=relative')
     """
     return tuple(part.strip() for part in text.split(",") if part.strip())
+
+
+def is_map_name(text: str) -> bool:
+    """A plain word (``baseline``, ``map3``) names a shipped map; anything else is a path.
+
+    >>> is_map_name("map3"), is_map_name("maps/mine.toml")
+    (True, False)
+    """
+    return "/" not in text and "." not in text
+
+
+def map_path(text: str, base: str | Path = ".") -> str:
+    """A map as simulate takes it from any working directory: a shipped map's name as it
+    is, a map file's path made absolute against ``base``."""
+    if is_map_name(text):
+        return text
+    return os.path.abspath(os.path.join(base, text))
 
 
 def describe_args(map_name: str) -> list[str]:

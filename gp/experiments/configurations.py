@@ -19,7 +19,7 @@ from typing import TypeGuard
 from gp.errors import GPError
 from gp.experiments.compare import Configuration
 from gp.programs import program_path
-from gp.simulate_command import describe_args
+from gp.simulate_command import describe_args, is_map_name
 from primitives.config_files import field_error, load_toml, reject_unknown
 
 PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
@@ -92,11 +92,6 @@ def _configuration(table: object, where: str, base: Path, facts: dict) -> Config
         map_name = str(base / map_name)  # a map file beside the configurations file
     vehicles = table.get("vehicles", DEFAULT_VEHICLES)
     return configuration(map_name, vehicles, table.get("time"), table.get("name"), where, facts)
-
-
-def is_map_name(text: str) -> bool:
-    """A plain word (``baseline``, ``map3``) names a shipped map; anything else is a path."""
-    return "/" not in text and "." not in text
 
 
 def configuration(

@@ -38,8 +38,11 @@ def test_evolve_help_lists_the_issues_options():
         (["--workers", "-1"], 2, "Invalid value for '--workers'"),
         (["--params", "missing.toml"], 2, "does not exist"),
         (["--set", "populaton=3"], 1, "Error: --set: unknown parameter 'populaton'"),
-        (["--population", "50", "--evaluations", "10"], 1, "evaluations must be >= population"),
+        (["--population", "50", "--evaluations", "10"], 1, "from the population (50) to"),
         (["--set", "primitive_set=T9"], 1, "unknown primitive set 'T9'"),
+        (["--set", "seed=-1"], 1, "Error: bad parameters: seed: expected an integer from 0"),
+        (["--set", "max_speed=-3"], 1, "max_speed: expected a finite number > 0 (or 0"),
+        (["--set", "mutation_prob=0.1"], 1, "expected a sum of 1 (they are not rescaled)"),
     ],
 )
 def test_bad_options_are_refused_before_anything_runs(tmp_path, args, exit_code, message):

@@ -1,5 +1,7 @@
 """Parameters: SPEC §8 defaults, presets, layers, checks, and the params.toml round trip."""
 
+import math
+import os
 import re
 import tomllib
 from dataclasses import fields
@@ -47,8 +49,9 @@ def test_later_layers_win(tmp_path):
     assert params.seed == 4357  # None means "not given"
 
 
-def test_params_toml_round_trips_every_field(tmp_path):
-    params = Params(map='my map "x"', seed=12, pipeline="process", time=20.5)
+@pytest.mark.parametrize("map_name", ['my map "x"', "maps/a\nb\\c\t.toml", "carte\x7f\x01é"])
+def test_params_toml_round_trips_every_field(tmp_path, map_name):
+    params = Params(map=map_name, seed=12, pipeline="process", time=20.5)
     file = tmp_path / "params.toml"
     file.write_text(to_toml(params))
     assert resolve(Params(), load_file(file)) == params
@@ -61,17 +64,38 @@ def test_params_toml_round_trips_every_field(tmp_path):
         ({"populaton": 3}, "unknown parameter 'populaton'"),
         ({"population": "big"}, "population must be int"),
         ({"population": True}, "population must be int"),
-        ({"population": 1}, "population must be at least 2"),
-        ({"evaluations": 10}, "evaluations must be >= population"),
+        ({"population": 1}, "population: expected an integer from 2 to 1,000,000, got 1"),
+        ({"population": 10**7}, "population: expected an integer from 2 to"),
+        ({"evaluations": 10}, "evaluations: expected an integer from the population (350) to"),
         ({"primitive_set": "T9"}, "unknown primitive set 'T9'"),
-        ({"init_max_depth": 20}, "init_max_depth must be <= max_depth"),
-        ({"breed_ahead": 0}, "breed_ahead must be >= 1"),
-        ({"pipeline": "fast"}, "pipeline must be 'serve' or 'process'"),
-        ({"mutation_prob": -1.0}, "probabilities must be >= 0"),
+        ({"init_max_depth": 20}, "init_max_depth: expected an integer from 2 to 17, got 20"),
+        ({"breed_ahead": 0}, "breed_ahead: expected an integer from 1 to"),
+        ({"pipeline": "fast"}, "pipeline: expected 'serve' or 'process', got 'fast'"),
+        ({"mutation_prob": -1.0}, "mutation_prob: expected a probability from 0 to 1, got -1.0"),
+        # issue 8, item 6: each was accepted, or ignored, or a traceback later
+        ({"worst_fitness": -1.0}, "worst_fitness: expected a finite number > 0"),
+        ({"worst_fitness": math.inf}, "worst_fitness: expected a finite number > 0"),
+        ({"max_speed": -3.0}, "max_speed: expected a finite number > 0 (or 0: the simulator"),
+        ({"internal_point_prob": -1.0}, "internal_point_prob: expected a probability"),
+        ({"mutation_depth": 0}, "mutation_depth: expected an integer from 1 to 17, got 0"),
+        ({"init_redraws": -5}, "init_redraws: expected an integer from 0 to"),
+        ({"seed": -1}, "seed: expected an integer from 0 to"),
+        ({"time": -1.0}, "time: expected a finite number > 0, got -1.0"),
+        ({"time": math.nan}, "time: expected a finite number > 0, got nan"),
+        ({"vehicles": 0}, "vehicles: expected an integer from 1 to"),
+        ({"timeout": math.inf}, "timeout: expected a finite number > 0"),
+        ({"max_depth": 1000}, "max_depth: expected an integer from 1 to 100"),
+        ({"validation_trials": -1}, "validation_trials: expected an integer from 0 to 10,000"),
+        # issue 9: probabilities that do not sum to 1 were silently rescaled
+        (
+            {"mutation_prob": 0.1},
+            "crossover_prob + reproduction_prob + mutation_prob: expected a sum of 1 (they are "
+            "not rescaled), got 0.9 + 0.1 + 0.1 = 1.1",
+        ),
     ],
 )
 def test_bad_parameters_say_what_is_wrong(changes, message):
-    with pytest.raises(GPError, match=message):
+    with pytest.raises(GPError, match=re.escape(message)):
         resolve(Params(), changes)
 
 
@@ -122,3 +146,30 @@ def test_set_options_are_typed_by_the_parameter(settings, expected):
 def test_bad_set_options_are_gp_errors(setting, message):
     with pytest.raises(GPError, match=re.escape(message)):
         params_from_options({"settings": (setting,)})
+
+
+@pytest.mark.parametrize(
+    ("given", "base", "expected"),
+    [
+        ("maps/mine.toml", "CWD", "CWD/maps/mine.toml"),
+        ("../mine.toml", "CWD", "mine.toml"),
+        ("/abs/mine.toml", "CWD", "/abs/mine.toml"),
+        ("map3", "CWD", "map3"),  # a shipped map's name stays a name
+    ],
+)
+def test_a_map_file_given_as_an_option_is_stored_absolute(tmp_path, monkeypatch, given, base,
+                                                           expected):  # fmt: skip
+    cwd = tmp_path / "work"
+    cwd.mkdir()
+    monkeypatch.chdir(cwd)
+    params = build(options={"map": given})
+    want = expected.replace("CWD", str(cwd))
+    assert params.map == (want if os.path.isabs(want) or want == "map3" else str(tmp_path / want))
+
+
+def test_a_map_file_in_a_parameter_file_is_relative_to_that_file(tmp_path, monkeypatch):
+    folder = tmp_path / "experiment"
+    folder.mkdir()
+    (folder / "p.toml").write_text('map = "maps/mine.toml"\n')
+    monkeypatch.chdir(tmp_path)
+    assert build(params_file=folder / "p.toml").map == str(folder / "maps" / "mine.toml")

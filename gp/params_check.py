@@ -1,0 +1,83 @@
+"""The range of every parameter of a GP run, checked whenever a :class:`gp.params.Params` is
+made (so a preset, a parameter file, an option and ``--set`` are all checked alike).
+
+Each message names the parameter, what it expects and what came:
+
+>>> list(problems({"population": 1}))
+['population: expected an integer from 2 to 1,000,000, got 1']
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import Any
+
+MAX_POPULATION = 1_000_000  # trees held in memory at once
+MAX_EVALUATIONS = 1_000_000_000
+MAX_SEED = 2**63 - 1
+MAX_DEPTH = 100  # trees are walked recursively
+MAX_SIZE = 1_000_000  # trials, vehicles, redraws, breed-ahead, workers: beyond is a mistake
+MAX_VALIDATION_TRIALS = 10_000
+PROBABILITIES = ("crossover_prob", "reproduction_prob", "mutation_prob")
+SUM_TOLERANCE = 1e-9
+
+
+def problems(p: dict[str, Any]) -> Iterator[str]:
+    """What is wrong with the parameters ``p`` (a Params' fields by name), first first."""
+    yield from _integer(p, "population", 2, MAX_POPULATION)
+    yield from _integer(p, "evaluations", p.get("population", 2), MAX_EVALUATIONS, "population")
+    yield from _integer(p, "seed", 0, MAX_SEED)
+    yield from _integer(p, "trials", 1, MAX_SIZE)
+    yield from _integer(p, "vehicles", 1, MAX_SIZE)
+    yield from _positive(p, "time")
+    if p.get("max_speed", 0) != 0:
+        yield from _positive(p, "max_speed", " (or 0: the simulator's default)")
+    yield from _integer(p, "max_depth", 1, MAX_DEPTH)
+    yield from _integer(p, "init_min_depth", 2, p.get("max_depth", MAX_DEPTH))
+    yield from _integer(p, "init_max_depth", p.get("init_min_depth", 2), p.get("max_depth", 1))
+    yield from _integer(p, "mutation_depth", 1, p.get("max_depth", MAX_DEPTH))
+    yield from _integer(p, "init_redraws", 0, MAX_SIZE)
+    yield from _integer(p, "tournament_size", 1, MAX_SIZE)
+    yield from _integer(p, "max_size", 0, MAX_SIZE)  # 0: no limit
+    for name in (*PROBABILITIES, "internal_point_prob"):
+        yield from _probability(p, name)
+    yield from _operators_sum_to_one(p)
+    yield from _integer(p, "breed_ahead", 1, MAX_SIZE)
+    yield from _positive(p, "worst_fitness", " (above any fitness a simulation gives)")
+    yield from _integer(p, "validation_trials", 0, MAX_VALIDATION_TRIALS)
+    yield from _integer(p, "workers", 0, MAX_SIZE)
+    yield from _positive(p, "timeout")
+    if p.get("pipeline", "serve") not in ("serve", "process"):
+        yield f"pipeline: expected 'serve' or 'process', got {p['pipeline']!r}"
+
+
+def _integer(p: dict[str, Any], name: str, low: int, high: int, low_is: str = "") -> Iterator[str]:
+    value = p.get(name)
+    if value is not None and not low <= value <= high:
+        bound = f"the {low_is} ({low:,})" if low_is else f"{low:,}"
+        yield f"{name}: expected an integer from {bound} to {high:,}, got {value!r}"
+
+
+def _positive(p: dict[str, Any], name: str, note: str = "") -> Iterator[str]:
+    value = p.get(name)
+    if value is not None and not (math.isfinite(value) and value > 0):
+        yield f"{name}: expected a finite number > 0{note}, got {value!r}"
+
+
+def _probability(p: dict[str, Any], name: str) -> Iterator[str]:
+    value = p.get(name)
+    if value is not None and not 0 <= value <= 1:
+        yield f"{name}: expected a probability from 0 to 1, got {value!r}"
+
+
+def _operators_sum_to_one(p: dict[str, Any]) -> Iterator[str]:
+    if any(p.get(name) is None for name in PROBABILITIES):
+        return
+    values: list[float] = [p[name] for name in PROBABILITIES]
+    if abs(sum(values) - 1) > SUM_TOLERANCE:
+        terms = " + ".join(f"{v:g}" for v in values)
+        yield (
+            f"{' + '.join(PROBABILITIES)}: expected a sum of 1 (they are not rescaled), got "
+            f"{terms} = {sum(values):g}"
+        )
