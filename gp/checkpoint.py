@@ -3,36 +3,66 @@ either the previous checkpoint or the new one, never a torn file.
 
 It holds the whole :class:`gp.steady_state.State`: the population, the children bred but
 not yet inserted, the counters, the best of run and the Mersenne Twister's state. Trees are
-stored as s-expressions.
+stored as s-expressions. It also records the parameters the run was made with and their
+SHA-256 digest, so that ``--resume`` can tell a ``params.toml`` edited since
+(:mod:`gp.verify`).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import Any
 
 from gp.errors import GPError
 from gp.evaluate import Job
+from gp.params import Params
 from gp.steady_state import Member, State
 from gp.tree import parse, to_sexpr
 from primitives.atomic_write import write_atomically
 
-VERSION = 1
+VERSION = 2  # 2: the parameters and their digest are recorded
+SPEED_ONLY = ("workers", "timeout", "pipeline")  # parameters that change only the speed
 
 
-def save(path: Path, state: State) -> None:
-    write_atomically(path, json.dumps(_to_dict(state)))
+@dataclass(frozen=True)
+class Checkpoint:
+    state: State
+    params: dict[str, Any]  # the result-affecting parameters the run was made with
 
 
-def load(path: Path) -> State:
+def recorded(params: Params) -> dict[str, Any]:
+    """The parameters a run's results depend on, as the checkpoint records them."""
+    return {f.name: getattr(params, f.name) for f in fields(Params) if f.name not in SPEED_ONLY}
+
+
+def digest(values: dict[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(values, sort_keys=True).encode()).hexdigest()
+
+
+def save(path: Path, state: State, params: Params) -> None:
+    data = _to_dict(state)
+    data["params"] = recorded(params)
+    data["params_sha256"] = digest(data["params"])
+    write_atomically(path, json.dumps(data))
+
+
+def load(path: Path) -> Checkpoint:
     try:
         data = json.loads(path.read_text())
+        if not isinstance(data, dict):
+            raise ValueError(f"expected a JSON object, got {type(data).__name__}")
         if data.get("version") != VERSION:
             raise ValueError(f"version {data.get('version')!r}, expected {VERSION}")
-        return _from_dict(data)
+        params = data["params"]
+        if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
+            raise ValueError("its parameters do not match their digest (edited by hand?)")
+        return Checkpoint(_from_dict(data), params)
     except FileNotFoundError:
         raise GPError(f"no checkpoint at {path}: was the run started?") from None
-    except (OSError, ValueError, KeyError, TypeError, GPError) as exc:
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
         raise GPError(f"unreadable checkpoint {path}: {exc}") from None
 
 
@@ -62,10 +92,14 @@ def _from_dict(data: dict) -> State:
         sexpr, fitness, evaluation, seed = entry
         return Member(parse(sexpr), float(fitness), int(evaluation), int(seed))
 
+    def job(entry: list) -> Job:
+        evaluation, sexpr, seed, origin = entry
+        return Job(int(evaluation), parse(sexpr), int(seed), str(origin))
+
     version, internal, gauss = data["rng_state"]
     return State(
         population=[member(m) for m in data["population"]],
-        pending=[Job(e, parse(s), seed, origin) for e, s, seed, origin in data["pending"]],
+        pending=[job(j) for j in data["pending"]],
         next_evaluation=int(data["next_evaluation"]),
         inserted=int(data["inserted"]),
         best=member(data["best"]) if data["best"] else None,
@@ -73,5 +107,5 @@ def _from_dict(data: dict) -> State:
         sim_seconds=float(data["sim_seconds"]),
         eval_seconds=float(data["eval_seconds"]),
         failures=int(data["failures"]),
-        rng_state=(version, tuple(internal), gauss),
+        rng_state=(int(version), tuple(int(x) for x in internal), gauss),
     )

@@ -10,8 +10,9 @@ from gp.experiments.multirun_cli import multirun
 
 
 @click.group()
+@click.version_option(package_name="swarm-gp")
 def main() -> None:
-    """Genetic programming of UAV swarm controllers (SPEC §8)."""
+    """Genetic programming of UAV swarm controllers (docs/model.md §9)."""
 
 
 main.add_command(evolve)

@@ -1,4 +1,8 @@
-"""A whole ``gp evolve`` run: set up or reopen the run directory, loop, checkpoint, finish."""
+"""A whole ``gp evolve`` run: set up or reopen the run directory, loop, checkpoint, finish.
+
+The run directory is locked (:mod:`gp.lock`) from :func:`new_run` or :func:`reopen_run`
+until :func:`execute` ends, so no second process writes it meanwhile.
+"""
 
 from __future__ import annotations
 
@@ -6,45 +10,74 @@ import random
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import click
 
 from gp import checkpoint
+from gp.checkpoint import SPEED_ONLY
 from gp.errors import GPError
 from gp.evaluate import Evaluator, FileEvaluator, Result
+from gp.finish import finish
 from gp.params import Params
 from gp.rundir import RunDir
 from gp.steady_state import Row, State, run, start
+from gp.verify import verify
 from primitives.progress import Progress
 
 CHECKPOINT_SECONDS = 1.0  # a kill loses at most about this much work (and never correctness)
-SPEED_ONLY = ("workers", "timeout", "pipeline")  # what --resume may change
+PLOT_SECONDS = 5.0  # fitness.png is redrawn at most this often while the run goes
+EXTENSIBLE = ("evaluations",)  # what --resume may raise, to extend a run
 
 
 def new_run(path: Path, params: Params, force: bool = False) -> tuple[RunDir, State]:
     """A fresh run directory with its initial population and first checkpoint."""
     run_dir = RunDir.create(path, params, force)
-    rng = random.Random(params.seed)
-    state = start(params, rng)
-    state.rng_state = rng.getstate()
-    checkpoint.save(run_dir.checkpoint, state)
+    try:
+        rng = random.Random(params.seed)
+        state = start(params, rng)
+        state.rng_state = rng.getstate()
+        checkpoint.save(run_dir.checkpoint, state, params)
+    except BaseException:
+        run_dir.release()
+        raise
     return run_dir, state
 
 
-def reopen_run(path: Path, changes: dict) -> tuple[RunDir, Params, State]:
-    """A run directory to go on with; only speed-only parameters may change."""
-    run_dir = RunDir.open(path)
-    refused = sorted(set(changes) - set(SPEED_ONLY))
+def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[RunDir, Params, State]:
+    """A run directory to go on with, verified against its checkpoint; only speed-only
+    parameters may change, and ``evaluations`` may grow (extending the run)."""
+    refused = sorted(set(changes) - set(SPEED_ONLY) - set(EXTENSIBLE))
     if refused:
         raise GPError(
             f"--resume goes on with {path}/params.toml; it cannot change {', '.join(refused)} "
-            f"(only {', '.join(SPEED_ONLY)})"
+            f"(only {', '.join(SPEED_ONLY)}, and evaluations to extend the run)"
         )
-    params = run_dir.params().replace(**changes)
-    state = checkpoint.load(run_dir.checkpoint)
-    run_dir.truncate_csv(state.inserted)  # rows written after the last checkpoint are redone
-    run_dir.truncate_failures(state.inserted)  # and so are their failures
-    return run_dir, params, state
+    run_dir = RunDir.open(path)
+    try:
+        stored = run_dir.params()
+        point = checkpoint.load(run_dir.checkpoint)
+        verify(run_dir, stored, point)
+        params = stored.replace(**changes)
+        if params.evaluations != stored.evaluations:
+            _extend(run_dir, point.state, stored, params)
+        run_dir.truncate_csv(point.state.inserted)  # rows after the checkpoint are redone
+        run_dir.truncate_failures(point.state.inserted)  # and so are their failures
+    except BaseException:
+        run_dir.release()
+        raise
+    return run_dir, params, point.state
+
+
+def _extend(run_dir: RunDir, state: State, stored: Params, params: Params) -> None:
+    if params.evaluations < stored.evaluations:
+        raise GPError(
+            f"--resume {run_dir.path} --evaluations: expected at least the run's "
+            f"{stored.evaluations}, got {params.evaluations}: a run is extended, never cut"
+        )
+    checkpoint.save(run_dir.checkpoint, state, params)
+    run_dir.write_params(params)
+    run_dir.summary.unlink(missing_ok=True)  # no longer finished
 
 
 def execute(
@@ -53,32 +86,51 @@ def execute(
     state: State,
     evaluator: Evaluator | None = None,
     show_progress: bool = True,
-) -> dict:
-    """Run ``state`` to the end; the summary of the finished run."""
-    rng = random.Random()
-    rng.setstate(state.rng_state)
-    evaluator = evaluator or FileEvaluator(run_dir.individuals, params)
-    bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
+    validate: bool | None = None,
+) -> dict[str, Any]:
+    """Run ``state`` to the end; the summary of the finished run. The best is validated on
+    fresh trials (:mod:`gp.validate`) when ``validate`` says so; by default when the real
+    programs evaluate (``evaluator`` None) and ``validation_trials`` > 0."""
     try:
-        run(params, evaluator, rng, state, bookkeeper.on_insert)
+        rng = random.Random()
+        rng.setstate(state.rng_state)
+        real = evaluator is None
+        evaluator = evaluator or FileEvaluator(run_dir.individuals, params)
+        bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
+        try:
+            run(params, evaluator, rng, state, bookkeeper.on_insert)
+        finally:
+            evaluator.close()
+            bookkeeper.close()
+        state.elapsed = bookkeeper.elapsed()
+        checkpoint.save(run_dir.checkpoint, state, params)
+        return finish(run_dir, state, params, _validated(run_dir, params, state, validate, real))
     finally:
-        evaluator.close()
-        bookkeeper.close()
-    state.elapsed = bookkeeper.elapsed()
-    checkpoint.save(run_dir.checkpoint, state)
-    return run_dir.finish(state, params)
+        run_dir.release()
+
+
+def _validated(
+    run_dir: RunDir, params: Params, state: State, asked: bool | None, real: bool
+) -> dict[str, Any] | None:
+    wanted = real if asked is None else asked
+    module = run_dir.individuals / f"ind-{state.best.evaluation:06d}.py" if state.best else None
+    if not (wanted and params.validation_trials > 0 and module and module.is_file()):
+        return None
+    from gp.validate import validate
+
+    return validate(module, params, state.inserted)
 
 
 class _Bookkeeper:
-    """What happens at each insertion: CSV row, failure log, progress, checkpoint."""
+    """What happens at each insertion: CSV row, failure log, progress, checkpoint, plot."""
 
     def __init__(self, run_dir: RunDir, params: Params, state: State, show: bool) -> None:
-        self.run_dir = run_dir
+        self.run_dir, self.params = run_dir, params
         self.earlier = state.elapsed
-        self.started = self.last_save = time.monotonic()
+        self.started = self.last_save = self.last_plot = time.monotonic()
         total, done = params.evaluations, state.inserted
         self.progress = Progress(total, "evaluations", sys.stderr, done) if show else None
-        self.warned = False  # the first failure is shown on stderr, all go to failures.log
+        self.first_failure = ""  # shown on stderr; all of them go to failures.log
 
     def elapsed(self) -> float:
         return self.earlier + time.monotonic() - self.started
@@ -88,22 +140,43 @@ class _Bookkeeper:
         if not result.ok:
             self.run_dir.log_failure(row, result.failure)
             self._warn_once(row, result.failure)
+        if state.inserted == self.params.population and state.failures == state.inserted:
+            raise GPError(
+                f"all {state.inserted} evaluations of the initial population failed, the "
+                f"first with: {self.first_failure} (all in {self.run_dir.failures})"
+            )
         if self.progress:
             detail = f"best {row.best_so_far:.6g}  mean {row.population_mean:.6g}"
-            self.progress.update(state.inserted, detail)
-        if time.monotonic() - self.last_save >= CHECKPOINT_SECONDS:
+            self.progress.update(state.inserted, detail + _failed(state))
+        now = time.monotonic()
+        if now - self.last_save >= CHECKPOINT_SECONDS:
             state.elapsed = self.elapsed()
-            checkpoint.save(self.run_dir.checkpoint, state)
-            self.last_save = time.monotonic()
+            checkpoint.save(self.run_dir.checkpoint, state, self.params)
+            self.last_save = now
+        if now - self.last_plot >= PLOT_SECONDS:
+            _redraw(self.run_dir, self.params)
+            self.last_plot = time.monotonic()
 
     def _warn_once(self, row: Row, failure: str) -> None:
-        if not self.warned:
+        if not self.first_failure:
             lines = [line.strip() for line in failure.splitlines() if line.strip()] or ["failed"]
-            gist = lines[0] if len(lines) == 1 else f"{lines[0]} {lines[-1]}"
-            where = self.run_dir.failures
-            click.echo(f"evaluation {row.evaluation}: {gist} (all failures: {where})", err=True)
-            self.warned = True
+            self.first_failure = lines[0] if len(lines) == 1 else f"{lines[0]} {lines[-1]}"
+            where = f"(all: {self.run_dir.failures})"
+            click.echo(f"evaluation {row.evaluation}: {self.first_failure} {where}", err=True)
 
     def close(self) -> None:
         if self.progress:
             self.progress.close()
+
+
+def _failed(state: State) -> str:
+    return f"  failed {state.failures}" if state.failures else ""
+
+
+def _redraw(run_dir: RunDir, params: Params) -> None:
+    from gp.fitness_plot import redraw  # matplotlib: imported at the first redraw
+
+    try:
+        redraw(run_dir, params.population)
+    except OSError as exc:
+        raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None

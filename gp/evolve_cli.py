@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
+import signal
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -9,10 +12,14 @@ import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
 from gp.errors import GPError, reported_on_the_command_line
-from gp.evolve import execute, new_run, reopen_run
-from gp.params import Params
+from gp.evolve import EXTENSIBLE, execute, new_run, reopen_run
+from gp.params import Params, to_toml
+from gp.preflight import check_simulation
 from gp.rundir import RunDir
 from gp.steady_state import State
+from primitives.lifeline import watch_parent
+
+CHANGEABLE = ("workers", "timeout", "pipeline", *EXTENSIBLE)  # options --resume takes
 
 
 @click.command()
@@ -25,49 +32,101 @@ from gp.steady_state import State
 @click.option(
     "--resume",
     type=click.Path(exists=True, file_okay=False, path_type=Path),
-    help="Go on with the run in this directory, killed or not.",
+    help="Go on with the run in this directory, killed or not; with a larger --evaluations, "
+    "extend a finished run.",
 )
 @click.option("--force", is_flag=True, help="Replace an existing run directory.")
+@click.option("--dry-run", is_flag=True, help="Print the resolved parameters and exit.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
-def evolve(out: Path | None, resume: Path | None, force: bool, quiet: bool, **options: Any) -> None:
+def evolve(
+    out: Path | None, resume: Path | None, force: bool, dry_run: bool, quiet: bool, **options: Any
+) -> None:
     """Evolve a controller: every individual is converted and simulated by the real programs.
 
     \b
     Example:  gp evolve --preset quick --out runs/quick
     """
+    watch_parent()  # started by gp multirun: dies with it
     run_dir = None
     try:
-        with reported_on_the_command_line():
+        with reported_on_the_command_line(), _terminate_as_interrupt():
+            if dry_run:
+                click.echo(to_toml(_dry_run(resume, out, options)), nl=False)
+                return
             if resume is not None:
                 run_dir, params, state = _reopen(resume, out, options)
             else:
                 params = params_from_options(options)
+                check_simulation(params)
                 run_dir, state = new_run(out or _default_out(options, params.seed), params, force)
             summary = execute(run_dir, params, state, show_progress=not quiet)
+            _report(summary, run_dir)
     except KeyboardInterrupt:
         where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
         raise click.ClickException(f"interrupted{where}") from None
+
+
+def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
+    failed, total = summary["failures"], summary["evaluations"]
+    if failed == total:
+        raise GPError(
+            f"every one of the {total} evaluations failed (see {run_dir.failures}); "
+            f"the best fitness {summary['best_fitness']:.6g} is the failures' worst_fitness"
+        )
     click.echo(
         f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
         f"(depth {summary['best_depth']}, size {summary['best_size']}, "
-        f"seed {summary['best_seed']}) in {run_dir.path}"
+        f"seed {summary['best_seed']}) in {run_dir.path}; {failed} of {total} evaluations failed"
     )
+    if summary.get("validated_fitness") is not None:
+        spread = summary["validated_std"]
+        click.echo(
+            f"validated on {summary['validation_trials']} fresh trials: mean "
+            f"{summary['validated_fitness']:.6g}" + (f", std {spread:.6g}" if spread else "")
+        )
+    elif summary.get("validation_failure"):
+        click.echo(f"validation failed: {summary['validation_failure']}", err=True)
+
+
+def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> Params:
+    if resume is None:
+        params = params_from_options(options)
+        check_simulation(params)
+        return params
+    return RunDir(resume).params().replace(**_resume_changes(out, options))
 
 
 def _reopen(
     resume: Path, out: Path | None, options: dict[str, Any]
 ) -> tuple[RunDir, Params, State]:
+    return reopen_run(resume, _resume_changes(out, options))
+
+
+def _resume_changes(out: Path | None, options: dict[str, Any]) -> dict[str, Any]:
     if out is not None:
         raise GPError("--resume takes the run directory itself; do not give --out too")
     given = given_options(options)
-    changes = {name: options[name] for name in given if name in ("workers", "timeout", "pipeline")}
-    refused = [name for name in given if name not in changes]
+    refused = [name for name in given if name not in CHANGEABLE]
     if refused:
         option = "--" + refused[0].removesuffix("_file").replace("_", "-")
         raise GPError(
             f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
         )
-    return reopen_run(resume, changes)
+    return {name: options[name] for name in given}
+
+
+@contextlib.contextmanager
+def _terminate_as_interrupt() -> Iterator[None]:
+    """SIGTERM (a kill, or gp multirun stopping) ends the run as Ctrl-C does."""
+
+    def interrupt(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _default_out(options: dict[str, Any], seed: int) -> Path:

@@ -7,25 +7,28 @@
 - ``fitness.png``: best so far and population mean over evaluations (Figures 16–17);
 - ``failures.log``: every failed evaluation with the programs' stderr;
 - ``individuals/ind-NNNNNN.sexpr|.py|.json``: every evaluation's files;
-- ``checkpoint.json``: what ``gp evolve --resume`` goes on from.
+- ``checkpoint.json``: what ``gp evolve --resume`` goes on from;
+- ``.lock``: held by the one process writing the directory (:mod:`gp.lock`).
+
+Every file is replaced atomically, except the rows and failures appended as the run goes;
+a write that fails names its file.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
-import json
+import io
 import re
-import shlex
 import shutil
+from collections.abc import Iterator, Sequence
 from dataclasses import astuple
 from pathlib import Path
-from typing import Any
 
 from gp.errors import GPError
-from gp.evaluate import evaluation_args
+from gp.lock import LOCK_NAME, DirectoryLock
 from gp.params import Params, load_file, resolve, to_toml
-from gp.steady_state import Member, Row, State
-from gp.tree import depth, size, to_sexpr
+from gp.steady_state import Row
 from primitives.atomic_write import write_atomically
 
 COLUMNS = (
@@ -47,76 +50,102 @@ class RunDir:
         self.checkpoint = path / "checkpoint.json"
         self.failures = path / "failures.log"
         self.individuals = path / "individuals"
+        self.summary = path / "summary.json"
+        self.lock = DirectoryLock(path, "run directory")
 
     @classmethod
     def create(cls, path: Path, params: Params, force: bool = False) -> RunDir:
-        """A new run directory; an existing one is replaced only with ``force``."""
-        occupied = (path.is_dir() and any(path.iterdir())) or path.is_file()
-        if occupied:
-            if not force:
-                raise GPError(
-                    f"run directory {path} already exists: choose another --out, "
-                    f"--resume {path} to go on with it, or --force to replace it"
-                )
-            _remove(path)
+        """A new run directory, locked; an existing one is replaced only with ``force``,
+        and only if it is a run directory that no process is writing."""
         run = cls(path)
-        run.individuals.mkdir(parents=True, exist_ok=True)
-        run.params_file.write_text(to_toml(params))
-        with open(run.csv, "w", newline="") as out:
-            csv.writer(out).writerow(COLUMNS)
+        run._claim(force)
+        try:
+            with _naming_the_file():
+                run.individuals.mkdir(exist_ok=True)
+                write_atomically(run.params_file, to_toml(params))
+                write_atomically(run.csv, _csv_line(COLUMNS))
+        except BaseException:
+            run.release()
+            raise
         return run
 
     @classmethod
     def open(cls, path: Path) -> RunDir:
+        """An existing run directory, locked."""
         run = cls(path)
         if not run.params_file.is_file():
             raise GPError(f"{path} is not a run directory: it has no params.toml")
+        run.lock.acquire()
         return run
+
+    def release(self) -> None:
+        self.lock.release()
+
+    def _claim(self, force: bool) -> None:
+        _refuse_to_replace(self.path, force)
+        with _naming_the_file():
+            self.path.mkdir(parents=True, exist_ok=True)
+        self.lock.acquire()
+        if _occupied(self.path):  # what is there now that it is ours
+            try:
+                _refuse_to_replace(self.path, force)
+                _clear(self.path)
+            except BaseException:
+                self.release()
+                raise
 
     def params(self) -> Params:
         return resolve(Params(), load_file(self.params_file), str(self.params_file))
 
+    def write_params(self, params: Params) -> None:
+        with _naming_the_file():
+            write_atomically(self.params_file, to_toml(params))
+
     def truncate_csv(self, rows: int) -> None:
         """Keep the header and the first ``rows`` rows: those the checkpoint accounts for."""
-        with open(self.csv, newline="") as handle:
+        with _naming_the_file(), open(self.csv, newline="") as handle:
             lines = list(csv.reader(handle))[: rows + 1]
-        with open(self.csv, "w", newline="") as out:
-            csv.writer(out).writerows(lines)
+        with _naming_the_file():
+            write_atomically(self.csv, "".join(_csv_line(line) for line in lines))
 
     def truncate_failures(self, rows: int) -> None:
         """Drop the entries of evaluations from ``rows`` on: a resumed run redoes them."""
         if not self.failures.is_file():
             return
-        text = self.failures.read_text()
-        for entry in _FAILURE_ENTRY.finditer(text):
-            if int(entry.group(1)) >= rows:  # entries are written in evaluation order
-                self.failures.write_text(text[: entry.start()])
-                return
+        with _naming_the_file():
+            text = self.failures.read_text()
+            for entry in _FAILURE_ENTRY.finditer(text):
+                if int(entry.group(1)) >= rows:  # entries are written in evaluation order
+                    write_atomically(self.failures, text[: entry.start()])
+                    return
 
     def append(self, row: Row) -> None:
-        with open(self.csv, "a", newline="") as out:
-            csv.writer(out).writerow(_cells(row))
+        self._append(self.csv, _csv_line(_cells(row)))
 
     def log_failure(self, row: Row, message: str) -> None:
-        with open(self.failures, "a") as out:
-            out.write(f"evaluation {row.evaluation} (seed {row.seed}): {message}\n\n")
+        self._append(self.failures, f"evaluation {row.evaluation} (seed {row.seed}): {message}\n\n")
 
-    def finish(self, state: State, params: Params) -> dict[str, Any]:
-        """best.sexpr, best.py, summary.json and fitness.png of the finished run."""
-        best = _best(state)
-        (self.path / "best.sexpr").write_text(to_sexpr(best.tree) + "\n")
-        controller = self.individuals / f"ind-{best.evaluation:06d}.py"
-        if controller.exists():
-            shutil.copyfile(controller, self.path / "best.py")
-        summary = _summary(state, best, params)
-        # the command line that flies the best again and gives best_fitness exactly
-        args = evaluation_args(self.path / "best.py", params, best.seed, out=None)
-        summary["reproduce"] = shlex.join(["simulate", *args])
-        write_atomically(self.path / "summary.json", json.dumps(summary, indent=2) + "\n")
-        from gp.fitness_plot import plot_fitness  # matplotlib is slow to import: only at the end
+    def _append(self, path: Path, text: str) -> None:
+        try:
+            with open(path, "a", newline="") as out:
+                out.write(text)
+        except OSError as exc:
+            raise GPError(f"cannot write {path}: {exc.strerror}") from None
 
-        plot_fitness(self.csv, self.path / "fitness.png", title=self.path.name)
-        return summary
+
+@contextlib.contextmanager
+def _naming_the_file() -> Iterator[None]:
+    """An OSError becomes a GPError that names the file (never 'cannot write None')."""
+    try:
+        yield
+    except OSError as exc:
+        raise GPError(f"cannot write {exc.filename}: {exc.strerror or exc}") from None
+
+
+def _csv_line(cells: Sequence[object]) -> str:
+    buffer = io.StringIO()
+    csv.writer(buffer).writerow(cells)
+    return buffer.getvalue()
 
 
 def _cells(row: Row) -> list[object]:
@@ -124,40 +153,33 @@ def _cells(row: Row) -> list[object]:
     return [repr(c) if isinstance(c, float) else c for c in cells]  # repr: exact round trip
 
 
-def _best(state: State) -> Member:
-    if state.best is None:
-        raise GPError("the run has no best individual: no evaluation was inserted")
-    return state.best
+def _occupied(path: Path) -> bool:
+    if not path.is_dir():
+        return path.exists() or path.is_symlink()
+    return any(entry.name != LOCK_NAME for entry in path.iterdir())
 
 
-def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
-    elapsed = state.elapsed
-    return {
-        "best_fitness": best.fitness,
-        "best_depth": depth(best.tree),
-        "best_size": size(best.tree),
-        "best_evaluation": best.evaluation,
-        "best_pseudo_generation": best.evaluation // params.population,
-        "best_seed": best.seed,
-        "best_sexpr": to_sexpr(best.tree),
-        "evaluations": state.inserted,
-        "population": params.population,
-        "trials": params.trials,
-        "map": params.map,
-        "vehicles": params.vehicles,
-        "time": params.time,
-        "seed": params.seed,
-        "failures": state.failures,
-        "wall_seconds": elapsed,
-        "evaluation_seconds": state.eval_seconds,
-        "simulation_seconds": state.sim_seconds,
-        "workers": params.worker_count,
-        "pipeline": params.pipeline,
-    }
-
-
-def _remove(path: Path) -> None:
-    """Remove an old run directory; anything else is refused, --force or not."""
+def _refuse_to_replace(path: Path, force: bool) -> None:
+    """Refuse an occupied ``path`` unless ``force``, and refuse to force anything but a run
+    directory (a symbolic link, a file, a folder without params.toml)."""
+    if not _occupied(path):
+        return
+    if not force:
+        raise GPError(
+            f"run directory {path} already exists: choose another --out, "
+            f"--resume {path} to go on with it, or --force to replace it"
+        )
     if path.is_symlink() or not path.is_dir() or not (path / "params.toml").exists():
         raise GPError(f"--force will not remove {path}: it is not a run directory")
-    shutil.rmtree(path)
+
+
+def _clear(path: Path) -> None:
+    """Remove everything in ``path`` but its lock file (which the caller holds)."""
+    with _naming_the_file():
+        for entry in path.iterdir():
+            if entry.name == LOCK_NAME:
+                continue
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry)
+            else:
+                entry.unlink()

@@ -26,11 +26,13 @@ def half_run(params):
 
 
 def test_round_trip_keeps_population_pending_counters_best_and_rng(tmp_path):
-    state, rng = half_run(small_params())
+    params = small_params()
+    state, rng = half_run(params)
     path = tmp_path / "checkpoint.json"
-    checkpoint.save(path, state)
-    loaded = checkpoint.load(path)
+    checkpoint.save(path, state, params)
+    loaded = checkpoint.load(path).state
     assert loaded == state
+    assert checkpoint.load(path).params == checkpoint.recorded(params)
     assert loaded.pending  # children bred ahead, not yet inserted
     again = random.Random()
     again.setstate(loaded.rng_state)
@@ -40,13 +42,19 @@ def test_round_trip_keeps_population_pending_counters_best_and_rng(tmp_path):
 def test_writes_leave_no_temporary_files(tmp_path):
     state, _ = half_run(small_params())
     for _ in range(3):
-        checkpoint.save(tmp_path / "checkpoint.json", state)
+        checkpoint.save(tmp_path / "checkpoint.json", state, small_params())
     assert [p.name for p in tmp_path.iterdir()] == ["checkpoint.json"]
 
 
 @pytest.mark.parametrize(
     ("text", "message"),
-    [("{not json", "unreadable checkpoint"), ('{"version": 99}', "version 99, expected 1")],
+    [
+        ("{not json", "unreadable checkpoint"),
+        ('{"version": 99}', "version 99, expected 2"),
+        ("[1, 2, 3]", "expected a JSON object, got list"),  # issue 8: was a traceback
+        ('{"version": 2}', "unreadable checkpoint .*: 'params'"),
+        ('{"version": 2, "params": {}, "params_sha256": "0"}', "do not match their digest"),
+    ],
 )
 def test_a_bad_checkpoint_is_a_gp_error(tmp_path, text, message):
     path = tmp_path / "checkpoint.json"
@@ -58,9 +66,29 @@ def test_a_bad_checkpoint_is_a_gp_error(tmp_path, text, message):
 def test_a_bad_tree_in_a_checkpoint_is_a_gp_error(tmp_path):
     state, _ = half_run(small_params())
     path = tmp_path / "checkpoint.json"
-    checkpoint.save(path, state)
+    checkpoint.save(path, state, small_params())
     data = json.loads(path.read_text())
     data["population"][0][0] = "(vAdd unitVector)"
+    path.write_text(json.dumps(data))
+    with pytest.raises(GPError, match="unreadable checkpoint"):
+        checkpoint.load(path)
+
+
+@pytest.mark.parametrize(
+    "damage",
+    [
+        lambda d: d.update(inserted="many"),
+        lambda d: d.update(rng_state=[3, "x", None]),
+        lambda d: d.update(pending=[[1, 2]]),
+        lambda d: d.update(population=7),
+    ],
+)
+def test_damaged_fields_are_a_gp_error_not_a_traceback(tmp_path, damage):
+    state, _ = half_run(small_params())
+    path = tmp_path / "checkpoint.json"
+    checkpoint.save(path, state, small_params())
+    data = json.loads(path.read_text())
+    damage(data)
     path.write_text(json.dumps(data))
     with pytest.raises(GPError, match="unreadable checkpoint"):
         checkpoint.load(path)

@@ -13,8 +13,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from gp.errors import GPError
+from gp.evaluate import FileEvaluator
+from gp.evolve import execute, new_run
 from gp.init import initial_population
 from gp.operators import Breeding, breed, replacement
+from gp.params import Params
 from gp.pool import ServerPool
 from gp.tree import to_sexpr
 from primitives import TERMINALS, primitive_set
@@ -78,17 +82,52 @@ def test_one_worker_two_workers_and_the_process_pipeline_give_the_same_run(
     assert best_of(tmp_path / "other") == best_of(real_run)
 
 
-def test_failing_simulations_get_the_worst_fitness_are_logged_and_the_run_goes_on(tmp_path):
+def test_a_simulation_simulate_refuses_is_refused_before_the_run_starts(tmp_path):
     out = tmp_path / "run"
-    gp_evolve("--population", "3", "--evaluations", "5", "--trials", "1", "--map", "no-such-map",
-              "--workers", "1", "--out", str(out))  # fmt: skip
-    with open(out / "evolution.csv", newline="") as handle:
+    done = subprocess.run(
+        [str(BIN / "gp"), "evolve", "--population", "3", "--evaluations", "5", "--map",
+         "no-such-map", "--out", str(out)], capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 1
+    assert done.stderr.startswith("Error: simulate refuses the run's simulations: map ")
+    assert "no-such-map" in done.stderr and "Traceback" not in done.stderr
+    assert not out.exists()
+
+
+def failing_simulate(tmp_path, pattern):
+    """A simulate that fails for controllers whose name matches ``pattern``."""
+    script = tmp_path / "simulate"
+    script.write_text(
+        f'#!/bin/sh\ncase "$1" in {pattern}) echo "Error: made to fail" >&2; exit 1;; esac\n'
+        f'exec {BIN / "simulate"} "$@"\n'
+    )
+    script.chmod(0o755)
+    return str(script)
+
+
+FAILING = Params(population=4, evaluations=8, trials=1, time=5.0, workers=1, pipeline="process")
+
+
+def test_failing_simulations_get_the_worst_fitness_are_logged_and_the_run_goes_on(tmp_path):
+    run_dir, state = new_run(tmp_path / "run", FAILING)
+    simulate = failing_simulate(tmp_path, "*[13579].py")
+    evaluator = FileEvaluator(run_dir.individuals, FAILING, ("convert", simulate))
+    summary = execute(run_dir, FAILING, state, evaluator, show_progress=False)
+    with open(run_dir.csv, newline="") as handle:
         fitnesses = [float(r["fitness"]) for r in csv.DictReader(handle)]
-    assert fitnesses == [1.0e12] * 5
-    log = (out / "failures.log").read_text()
-    assert log.count("simulate failed (exit 1)") == 5
-    assert "no-such-map" in log  # the simulator's own message
-    assert json.loads((out / "summary.json").read_text())["failures"] == 5
+    assert [f == 1.0e12 for f in fitnesses] == [False, True] * 4
+    log = run_dir.failures.read_text()
+    assert log.count("simulate failed (exit 1)") == 4 and "made to fail" in log
+    assert summary["failures"] == 4
+
+
+def test_a_run_whose_initial_population_all_fails_stops_with_an_error(tmp_path):
+    run_dir, state = new_run(tmp_path / "run", FAILING)
+    evaluator = FileEvaluator(run_dir.individuals, FAILING, ("convert", failing_simulate(
+        tmp_path, "*")))  # fmt: skip
+    with pytest.raises(GPError, match="all 4 evaluations of the initial population failed, "
+                                      "the first with: simulate failed"):  # fmt: skip
+        execute(run_dir, FAILING, state, evaluator, show_progress=False)
 
 
 def engine_trees(seed):

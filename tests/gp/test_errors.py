@@ -46,5 +46,6 @@ def test_an_output_path_that_cannot_be_a_directory_is_refused(args):
     gp = Path(sys.executable).parent / "gp"
     done = subprocess.run([str(gp), *args], capture_output=True, text=True, timeout=120)
     assert done.returncode == 1
-    assert "Error: /dev/full" in done.stderr and "Not a directory" in done.stderr
+    assert done.stderr.startswith("Error: ") and "/dev/full" in done.stderr
+    assert "Not a directory" in done.stderr or "not a directory" in done.stderr
     assert "Traceback" not in done.stderr

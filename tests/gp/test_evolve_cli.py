@@ -1,6 +1,8 @@
 """gp evolve on the command line: good and bad options, the run directory, refusals."""
 
 import json
+import shlex
+import subprocess
 import tomllib
 from pathlib import Path
 
@@ -10,7 +12,7 @@ from click.testing import CliRunner
 from gp.cli import main
 from gp.evolve_cli import _default_out
 
-TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5"]
+TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5.0000001"]
 
 
 def gp(*args):
@@ -60,6 +62,8 @@ def finished(tmp_path_factory):
     result = gp("evolve", *TINY, "--seed", "11", "--workers", "2", "--out", str(out), "--quiet")
     assert result.exit_code == 0, result.output
     assert "best fitness" in result.output
+    assert "; 0 of 8 evaluations failed" in result.stdout
+    assert "validated on 100 fresh trials: mean" in result.stdout
     return out
 
 
@@ -68,7 +72,7 @@ def test_a_tiny_run_writes_the_run_directory(finished):
                  "fitness.png", "checkpoint.json"):  # fmt: skip
         assert (finished / name).is_file(), name
     params = tomllib.loads((finished / "params.toml").read_text())
-    assert (params["seed"], params["population"], params["time"]) == (11, 4, 5.0)
+    assert (params["seed"], params["population"], params["time"]) == (11, 4, 5.0000001)
     summary = json.loads((finished / "summary.json").read_text())
     assert summary["evaluations"] == 8
     assert len((finished / "evolution.csv").read_text().splitlines()) == 9
@@ -133,3 +137,45 @@ def test_resume_refuses_options_that_would_change_the_run(finished, args, messag
 def test_resume_of_a_finished_run_is_allowed_with_other_workers(finished):
     result = gp("evolve", "--resume", str(finished), "--workers", "1", "--quiet")
     assert result.exit_code == 0, result.output
+
+
+def test_the_end_states_the_failures_and_the_validated_fitness(finished):
+    summary = json.loads((finished / "summary.json").read_text())
+    assert summary["failures"] == 0
+    assert summary["validation_trials"] == 100 and summary["validated_std"] > 0
+    assert summary["validated_min"] <= summary["validated_fitness"] <= summary["validated_max"]
+    used = [int(line.split(",")[6]) for line in (finished / "evolution.csv").read_text()
+            .splitlines()[1:]]  # fmt: skip
+    fresh = range(summary["validation_seed"], summary["validation_seed"] + 100)
+    assert not set(used) & set(fresh)  # trials = 1: each evaluation used its seed alone
+
+
+def test_the_reproduce_line_works_as_printed_from_anywhere(finished, tmp_path):
+    summary = json.loads((finished / "summary.json").read_text())
+    args = shlex.split(summary["reproduce"])
+    assert Path(args[0]).is_absolute() and Path(args[1]).is_absolute()
+    assert args[args.index("--time") + 1] == "5.0000001"  # exactly params.toml's
+    done = subprocess.run([*args, "--json"], capture_output=True, text=True, cwd=tmp_path)
+    assert json.loads(done.stdout)["fitness"] == summary["best_fitness"]
+    report = json.loads((finished / "individuals" / "ind-000000.json").read_text())
+    assert report["config"]["time"] == 5.0000001  # what simulate was given
+
+
+def test_dry_run_prints_the_resolved_parameters_and_writes_nothing(tmp_path):
+    result = gp("evolve", "--preset", "quick", "--set", "time=80", "--dry-run",
+                "--out", str(tmp_path / "run"))  # fmt: skip
+    assert result.exit_code == 0, result.output
+    params = tomllib.loads(result.stdout)
+    assert (params["population"], params["time"], params["seed"]) == (50, 80.0, 4357)
+    assert not (tmp_path / "run").exists()
+
+
+def test_dry_run_of_a_resume_shows_the_extension(finished):
+    result = gp("evolve", "--resume", str(finished), "--evaluations", "12", "--dry-run")
+    assert result.exit_code == 0, result.output
+    assert tomllib.loads(result.stdout)["evaluations"] == 12
+
+
+def test_version():
+    result = gp("--version")
+    assert result.exit_code == 0 and "version" in result.stdout

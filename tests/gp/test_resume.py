@@ -1,8 +1,10 @@
 """A run killed at any point and resumed ends exactly as one never interrupted."""
 
 import csv
+import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -10,12 +12,16 @@ import time
 from pathlib import Path
 
 import pytest
+from click.testing import CliRunner
 
 from gp import evolve as evolve_module
+from gp.cli import main as gp_main
 from gp.errors import GPError
 from gp.evolve import execute, new_run, reopen_run
+from gp.lock import DirectoryLock
 from gp.rundir import TIMING_COLUMNS, RunDir
 from tests.gp.fakes import CountingEvaluator, small_params
+from tests.processes import descendants, gone
 
 GP = str(Path(sys.executable).parent / "gp")
 
@@ -149,3 +155,128 @@ def _wait_for_rows(path, rows, process, limit=60.0):
             return
         time.sleep(0.05)
     raise AssertionError(f"the run did not reach {rows} rows")
+
+
+# --- issue 8: one writer per run directory, and a resume that verifies what it goes on from
+
+
+def test_a_second_writer_is_refused_naming_the_holder(tmp_path):
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    holder = f"in use by process {os.getpid()}"
+    with pytest.raises(GPError, match=holder):
+        reopen_run(tmp_path / "run", {})
+    with pytest.raises(GPError, match=holder):
+        new_run(tmp_path / "run", params, force=True)  # --force does not delete it under it
+    assert run_dir.params_file.is_file()
+    execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    reopen_run(tmp_path / "run", {})[0].release()  # free again once the run ended
+
+
+def damage_rows(run):
+    lines = (run / "evolution.csv").read_text().splitlines(keepends=True)
+    (run / "evolution.csv").write_text("".join(lines[:25]))
+
+
+def edit_population(run):
+    text = (run / "params.toml").read_text().replace("population = 20", "population = 7")
+    (run / "params.toml").write_text(text)
+
+
+def edit_checkpoint(change):
+    def damage(run):
+        data = json.loads((run / "checkpoint.json").read_text())
+        change(data)
+        (run / "checkpoint.json").write_text(json.dumps(data))
+
+    return damage
+
+
+@pytest.mark.parametrize(
+    ("damage", "message"),
+    [
+        (damage_rows, "evolution.csv has 24 rows, the checkpoint accounts for 80: rows were lost"),
+        (lambda run: shutil.rmtree(run / "individuals"), "individuals is missing"),
+        (edit_population, "params.toml differs from the checkpoint: population 7 (the run was "
+                          "made with 20)"),
+        (lambda run: (run / "checkpoint.json").write_text("[1, 2, 3]"),
+         "expected a JSON object, got list"),
+        (edit_checkpoint(lambda d: d.update(inserted=1000)), "impossible counters"),
+        (edit_checkpoint(lambda d: d.update(failures=-2)), "impossible counters"),
+        (edit_checkpoint(lambda d: d["params"].update(seed=1)), "do not match their digest"),
+        (lambda run: (run / "evolution.csv").unlink(), "cannot read"),
+        (lambda run: (run / "checkpoint.json").unlink(), "no checkpoint"),
+    ],
+)  # fmt: skip
+def test_resume_refuses_a_run_directory_that_does_not_match_its_checkpoint(
+    tmp_path, damage, message
+):
+    whole = uninterrupted(tmp_path, small_params())
+    damage(whole)
+    result = CliRunner().invoke(gp_main, ["evolve", "--resume", str(whole)])
+    assert result.exit_code == 1, result.output
+    assert message in result.stderr and "Traceback" not in result.output
+    again = CliRunner().invoke(gp_main, ["evolve", "--resume", str(whole)])
+    assert "in use" not in again.stderr
+
+
+def test_the_csv_is_rewritten_atomically_on_resume(tmp_path, monkeypatch):
+    whole = uninterrupted(tmp_path, small_params())
+    before = (whole / "evolution.csv").read_text()
+
+    def full(path, data):
+        raise OSError(28, "No space left on device", str(path))
+
+    monkeypatch.setattr("gp.rundir.write_atomically", full)
+    with pytest.raises(GPError, match="cannot write .*evolution.csv: No space left on device"):
+        reopen_run(whole, {})
+    assert (whole / "evolution.csv").read_text() == before
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
+def test_a_full_disk_while_logging_a_failure_names_the_file(tmp_path):
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    run_dir.failures.symlink_to("/dev/full")
+    with pytest.raises(GPError, match="cannot write .*failures.log: No space left on device"):
+        execute(run_dir, params, state, CountingEvaluator(fail_every=10), show_progress=False)
+
+
+def test_a_finished_run_is_extended_by_a_larger_evaluations(tmp_path):
+    whole = uninterrupted(tmp_path, small_params())
+    with pytest.raises(GPError, match="expected at least the run's 80, got 60"):
+        reopen_run(whole, {"evaluations": 60})
+    run_dir, params, state = reopen_run(whole, {"evaluations": 120})
+    assert not run_dir.summary.exists()  # no longer a finished run
+    summary = execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    assert summary["evaluations"] == 120
+    assert [int(r["evaluation"]) for r in rows_without_timing(whole)] == list(range(120))
+    assert "evaluations = 120" in (whole / "params.toml").read_text()
+    reopen_run(whole, {})[0].release()  # the checkpoint agrees with params.toml
+
+
+LONG = ["--population", "6", "--evaluations", "400", "--trials", "1", "--set", "time=8"]
+
+
+@pytest.mark.slow  # about 11 s; test_a_second_writer_is_refused_naming_the_holder is in-process
+def test_a_real_run_refuses_a_second_writer_and_stops_cleanly_on_sigterm(tmp_path):
+    """Two gp evolve --resume on one directory wrote duplicate rows; --force deleted a run
+    under its writer (issue 8, item 2). SIGTERM ends a run as Ctrl-C, servers included."""
+    run = tmp_path / "run"
+    first = subprocess.Popen([GP, "evolve", *LONG, "--workers", "1", "--out", str(run)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    _wait_for_rows(run / "evolution.csv", 8, first)
+    servers = descendants(first.pid)
+    second = subprocess.run([GP, "evolve", "--resume", str(run)], capture_output=True, text=True)
+    forced = subprocess.run([GP, "evolve", *LONG, "--out", str(run), "--force"],
+                            capture_output=True, text=True)  # fmt: skip
+    first.send_signal(signal.SIGTERM)
+    _, stderr = first.communicate(timeout=60)
+    assert second.returncode == 1, second.stderr
+    assert f"run directory {run} is in use by process {first.pid}" in second.stderr
+    assert forced.returncode == 1 and f"in use by process {first.pid}" in forced.stderr
+    assert first.returncode == 1 and f"interrupted; go on with: gp evolve --resume {run}" in stderr
+    assert len(servers) >= 2 and all(gone(pid) for pid in servers)
+    evaluations = [int(r["evaluation"]) for r in rows_without_timing(run)]
+    assert evaluations == list(range(len(evaluations)))  # no row twice
+    assert DirectoryLock(run, "run directory").holder() is None

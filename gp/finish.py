@@ -1,0 +1,83 @@
+"""The end of a run: best.sexpr, best.py, summary.json and fitness.png.
+
+``summary.json`` holds Table 10's columns for the best of run, the run's counters, the
+command line that flies the best again and gives its recorded fitness exactly
+(``reproduce``, with absolute paths, so it works as printed from anywhere), and, when the
+run validated its best (:mod:`gp.validate`), the validated fitness on fresh trials.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shlex
+from pathlib import Path
+from typing import Any
+
+from gp.errors import GPError
+from gp.evaluate import evaluation_args
+from gp.params import Params
+from gp.programs import program_path
+from gp.rundir import RunDir
+from gp.steady_state import Member, State
+from gp.tree import depth, size, to_sexpr
+from primitives.atomic_write import write_atomically
+
+
+def finish(
+    run_dir: RunDir, state: State, params: Params, validated: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Write the finished run's files; its summary."""
+    best = best_of(state)
+    module = run_dir.individuals / f"ind-{best.evaluation:06d}.py"
+    best_py = run_dir.path / "best.py"
+    try:
+        write_atomically(run_dir.path / "best.sexpr", to_sexpr(best.tree) + "\n")
+        if module.exists():
+            write_atomically(best_py, module.read_bytes())
+        summary = _summary(state, best, params) | (validated or {})
+        summary["reproduce"] = reproduce_line(best_py, params, best.seed)
+        write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")
+    except OSError as exc:
+        raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None
+    from gp.fitness_plot import redraw  # matplotlib is slow to import: only when drawing
+
+    redraw(run_dir, params.population)
+    return summary
+
+
+def reproduce_line(best_py: Path, params: Params, seed: int) -> str:
+    """The simulate command that gives the best's recorded fitness, as printed."""
+    args = evaluation_args(Path(os.path.abspath(best_py)), params, seed, out=None)
+    return shlex.join([os.path.abspath(program_path("simulate")), *args])
+
+
+def best_of(state: State) -> Member:
+    if state.best is None:
+        raise GPError("the run has no best individual: no evaluation was inserted")
+    return state.best
+
+
+def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
+    return {
+        "best_fitness": best.fitness,
+        "best_depth": depth(best.tree),
+        "best_size": size(best.tree),
+        "best_evaluation": best.evaluation,
+        "best_pseudo_generation": best.evaluation // params.population,
+        "best_seed": best.seed,
+        "best_sexpr": to_sexpr(best.tree),
+        "evaluations": state.inserted,
+        "population": params.population,
+        "trials": params.trials,
+        "map": params.map,
+        "vehicles": params.vehicles,
+        "time": params.time,
+        "seed": params.seed,
+        "failures": state.failures,
+        "wall_seconds": state.elapsed,
+        "evaluation_seconds": state.eval_seconds,
+        "simulation_seconds": state.sim_seconds,
+        "workers": params.worker_count,
+        "pipeline": params.pipeline,
+    }

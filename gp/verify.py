@@ -1,0 +1,95 @@
+"""Before ``--resume`` goes on, the run directory must match its checkpoint.
+
+A resume that trusted a mismatched directory lost rows for good (a truncated
+``evolution.csv``), failed every remaining evaluation (``individuals/`` deleted) or ran on
+with parameters edited since. Each check refuses with what differs:
+
+- ``params.toml`` holds the parameters the checkpoint records (speed-only ones aside);
+- the checkpoint's counters are possible for those parameters;
+- ``evolution.csv`` has a row for every evaluation the checkpoint accounts for, in order;
+- ``individuals/`` exists and, for a run evaluated through files, holds the s-expression
+  of every one of them.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from gp.checkpoint import Checkpoint, recorded
+from gp.errors import GPError
+from gp.params import Params
+from gp.steady_state import State
+
+if TYPE_CHECKING:
+    from gp.rundir import RunDir
+
+
+def verify(run_dir: RunDir, params: Params, point: Checkpoint) -> None:
+    """GPError unless ``run_dir`` (whose params.toml gave ``params``) matches ``point``."""
+    where = f"--resume {run_dir.path}"
+    _same_parameters(recorded(params), point.params, where)
+    _possible(point.state, params, f"{where}: the checkpoint")
+    _rows(run_dir.csv, point.state.inserted, where)
+    _individuals(run_dir.individuals, point.state.inserted, where)
+
+
+def _same_parameters(now: dict, then: dict, where: str) -> None:
+    differ = [
+        f"{name} {now.get(name)!r} (the run was made with {then.get(name)!r})"
+        for name in sorted(set(now) | set(then))
+        if now.get(name) != then.get(name)
+    ]
+    if differ:
+        raise GPError(f"{where}: params.toml differs from the checkpoint: {'; '.join(differ)}")
+
+
+def _possible(state: State, params: Params, where: str) -> None:
+    inserted, bred = state.inserted, state.next_evaluation
+    pending = [job.evaluation for job in state.pending]
+    rules = [
+        (0 <= inserted <= bred <= params.evaluations, "0 <= inserted <= bred <= evaluations"),
+        (len(state.population) == min(inserted, params.population), "one member per insertion"),
+        (pending == list(range(inserted, bred)), "pending evaluations inserted .. bred - 1"),
+        (0 <= state.failures <= inserted, "0 <= failures <= inserted"),
+        ((state.best is None) == (inserted == 0), "a best once anything is inserted"),
+    ]
+    for ok, rule in rules:
+        if not ok:
+            raise GPError(
+                f"{where} has impossible counters: expected {rule}, got inserted {inserted}, "
+                f"bred {bred}, {len(state.population)} members, pending {pending[:5]}, "
+                f"failures {state.failures}"
+            )
+
+
+def _rows(path: Path, inserted: int, where: str) -> None:
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as exc:
+        raise GPError(f"{where}: cannot read {path}: {exc.strerror}") from None
+    numbers = [row[0] if row else "" for row in rows[1 : inserted + 1]]
+    if len(numbers) < inserted:
+        raise GPError(
+            f"{where}: {path.name} has {len(numbers)} rows, the checkpoint accounts for "
+            f"{inserted}: rows were lost, and a resume would not redo them"
+        )
+    for expected, number in enumerate(numbers):
+        if number != str(expected):
+            raise GPError(
+                f"{where}: {path.name} row {expected + 1} is evaluation {number!r}, expected "
+                f"{expected}"
+            )
+
+
+def _individuals(folder: Path, inserted: int, where: str) -> None:
+    if not folder.is_dir():
+        raise GPError(f"{where}: {folder} is missing: the run's individuals are gone")
+    if not any(folder.iterdir()):
+        return  # evaluated in-process (tests): no files were written
+    missing = [e for e in range(inserted) if not (folder / f"ind-{e:06d}.sexpr").is_file()]
+    if missing:
+        more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+        raise GPError(f"{where}: {folder.name}/ind-{missing[0]:06d}.sexpr is missing{more}")

@@ -1,0 +1,46 @@
+"""fitness.png: drawn as the run goes, with pseudo-generation marks and the bloat panel."""
+
+from pathlib import Path
+
+from gp import evolve as evolve_module
+from gp.evolve import execute, new_run
+from gp.fitness_plot import _trailing_mean, plot_fitness
+from tests.gp.fakes import CountingEvaluator, small_params
+
+
+class Watching(CountingEvaluator):
+    """Notes whether fitness.png existed when each evaluation started."""
+
+    def __init__(self, png):
+        super().__init__()
+        self.png, self.seen = png, {}
+
+    def evaluate(self, job):
+        self.seen[job.evaluation] = self.png.exists()
+        return super().evaluate(job)
+
+
+def test_fitness_png_is_redrawn_while_the_run_goes(tmp_path, monkeypatch):
+    monkeypatch.setattr(evolve_module, "PLOT_SECONDS", 0.0)
+    drawn = []
+    real = evolve_module._redraw
+    monkeypatch.setattr(evolve_module, "_redraw", lambda *a: drawn.append(len(drawn) or real(*a)))
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    watching = Watching(run_dir.path / "fitness.png")
+    execute(run_dir, params, state, watching, show_progress=False)
+    assert not watching.seen[0] and watching.seen[40]  # before the end of the run
+    assert len(drawn) == params.evaluations  # asked at every insertion when 0 s apart
+
+
+def test_the_picture_is_a_png_of_both_panels(tmp_path):
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    png = plot_fitness(run_dir.csv, params.population, "run")
+    assert png[:4] == b"\x89PNG" and png == (run_dir.path / "fitness.png").read_bytes()
+    (Path("/tmp") / "wt89-fitness.png").write_bytes(png)
+
+
+def test_the_bloat_curve_is_the_mean_of_the_last_population():
+    assert _trailing_mean([1.0, 3.0, 5.0, 7.0], 2).tolist() == [1.0, 2.0, 4.0, 6.0]
