@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import contextlib
-import signal
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
-from gp.errors import GPError, reported_on_the_command_line
+from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evolve import EXTENSIBLE, execute, new_run, reopen_run
 from gp.params import Params, to_toml
 from gp.preflight import check_simulation
@@ -49,7 +46,7 @@ def evolve(
     watch_parent()  # started by gp multirun: dies with it
     run_dir = None
     try:
-        with reported_on_the_command_line(), _terminate_as_interrupt():
+        with reported_on_the_command_line(), terminate_as_interrupt():
             if dry_run:
                 click.echo(to_toml(_dry_run(resume, out, options)), nl=False)
                 return
@@ -113,20 +110,6 @@ def _resume_changes(out: Path | None, options: dict[str, Any]) -> dict[str, Any]
             f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
         )
     return {name: options[name] for name in given}
-
-
-@contextlib.contextmanager
-def _terminate_as_interrupt() -> Iterator[None]:
-    """SIGTERM (a kill, or gp multirun stopping) ends the run as Ctrl-C does."""
-
-    def interrupt(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGTERM, interrupt)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def _default_out(options: dict[str, Any], seed: int) -> Path:

@@ -6,12 +6,18 @@ larger one. Each run is a normal run directory ``run-RRR/`` made by the real ``g
 program; up to ``workers`` runs go at once, the workers shared out between them (a run's
 results do not depend on its workers). The finished runs are then aggregated
 (:mod:`gp.experiments.multirun_aggregate`).
+
+The multirun owns its runs: each ``gp evolve`` leads its own process group and is told
+to die with the multirun (:mod:`primitives.lifeline`), even after ``kill -9`` of it; an
+interrupted multirun stops them all (SIGTERM: each saves its checkpoint and closes its
+servers). The multirun directory is locked for one multirun at a time, and a resume
+refuses to start while any of its runs is still held by a process.
 """
 
 from __future__ import annotations
 
+import csv
 import json
-import subprocess
 import tomllib
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
@@ -20,6 +26,8 @@ from typing import Any, TextIO
 
 from gp.errors import GPError
 from gp.experiments.multirun_aggregate import aggregate
+from gp.experiments.multirun_children import Children
+from gp.lock import DirectoryLock
 from gp.params import Params
 from gp.programs import program_path
 from primitives.atomic_write import write_atomically
@@ -54,6 +62,10 @@ class Run:
     def summary(self) -> dict[str, Any]:
         return json.loads((self.path / "summary.json").read_text())
 
+    def holder(self) -> int | None:
+        """The pid of a process writing this run now, if any."""
+        return DirectoryLock(self.path, "run").holder() if self.path.is_dir() else None
+
 
 def plan_runs(multidir: Path, base_seed: int, runs: int) -> list[Run]:
     return [Run(r, s, multidir / f"run-{r:03d}") for r, s in enumerate(run_seeds(base_seed, runs))]
@@ -68,6 +80,17 @@ def evolve_args(run: Run, params_file: Path, workers: int) -> list[str]:
     return args + ["--workers", str(workers), "--out", str(run.path), "--quiet"]
 
 
+def refuse_held(runs: list[Run]) -> None:
+    """GPError if a process (an earlier multirun's orphan, say) still writes one of them."""
+    for run in runs:
+        holder = run.holder()
+        if holder is not None:
+            raise GPError(
+                f"{run.path} is still being written by process {holder} (left from an "
+                "earlier multirun?): wait for it to end, or stop it"
+            )
+
+
 def run_all(
     runs: list[Run],
     params_file: Path,
@@ -76,7 +99,7 @@ def run_all(
     evaluations: int = 0,
 ) -> list[str]:
     """Run every unfinished run through ``gp evolve``; the failures' messages. Progress
-    counts the ``evaluations`` of every run."""
+    counts the ``evaluations`` of every run. An interruption stops every run it started."""
     todo = [run for run in runs if not run.finished]
     at_once, per_run = share_workers(workers, len(todo))
     logs = params_file.parent / "logs"
@@ -85,27 +108,47 @@ def run_all(
     if progress is not None:
         total, already = len(runs) * evaluations, _evaluations_done(runs)
         shown = Progress(total, "evaluations", progress, already, prefix="multirun: ")
+    children = Children()
     with ThreadPoolExecutor(max_workers=at_once) as executor:
-        futures = {executor.submit(_evolve, r, params_file, per_run, logs): r for r in todo}
+        futures = [executor.submit(_evolve, children, r, params_file, per_run, logs) for r in todo]
         pending, failures = set(futures), []
-        while pending:
-            done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_COMPLETED)
-            failures += [f.result() for f in done if f.result()]
+        try:
+            while pending:
+                done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_COMPLETED)
+                failures += [f.result() for f in done if f.result()]
+                if shown:
+                    shown.update(_evaluations_done(runs), _detail(runs))
+        except BaseException:
+            children.stop()
+            raise
+        finally:
             if shown:
-                finished = sum(run.finished for run in runs)
-                shown.update(_evaluations_done(runs), f"{finished}/{len(runs)} runs finished")
-    if shown:
-        shown.close()
+                shown.close()
     return failures
 
 
-def _evolve(run: Run, params_file: Path, workers: int, logs: Path) -> str:
+def _evolve(children: Children, run: Run, params_file: Path, workers: int, logs: Path) -> str:
     log = logs / f"{run.path.name}.log"
-    with open(log, "a") as out:
-        done = subprocess.run(evolve_args(run, params_file, workers), stdout=out, stderr=out)
-    if done.returncode != 0 or not run.finished:
-        return f"run {run.index} (seed {run.seed}) failed with exit {done.returncode}; see {log}"
+    exit_code = children.run(evolve_args(run, params_file, workers), log)
+    if exit_code != 0 or not run.finished:
+        return f"run {run.index} (seed {run.seed}) failed with exit {exit_code}; see {log}"
     return ""
+
+
+def _detail(runs: list[Run]) -> str:
+    finished = sum(run.finished for run in runs)
+    bests = [b for b in (_last_best(run.path / "evolution.csv") for run in runs) if b is not None]
+    best = f"  best {min(bests):.6g}" if bests else ""
+    return f"{finished}/{len(runs)} runs finished{best}"
+
+
+def _last_best(path: Path) -> float | None:
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.DictReader(handle))
+        return float(rows[-1]["best_so_far"]) if rows else None
+    except (OSError, KeyError, ValueError):
+        return None
 
 
 def _evaluations_done(runs: list[Run]) -> int:
@@ -128,13 +171,14 @@ def multirun(
     workers: int,
     progress: TextIO | None = None,
 ) -> dict:
-    """Set up (or go on with) ``multidir``, run every run, and aggregate the finished ones."""
-    multidir.mkdir(parents=True, exist_ok=True)
+    """Set up (or go on with) ``multidir``, run every run, and aggregate the finished ones.
+    The caller holds ``multidir``'s lock (:func:`gp.experiments.multirun_dir.claim`)."""
     params_file = multidir / "params.toml"
+    all_runs = plan_runs(multidir, base_seed, runs)
+    refuse_held(all_runs)
     write_atomically(params_file, params_toml)
     plan = {"runs": runs, "base_seed": base_seed, "seeds": "run r has seed base_seed + r"}
     write_atomically(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
-    all_runs = plan_runs(multidir, base_seed, runs)
     evaluations = tomllib.loads(params_toml).get("evaluations", Params().evaluations)
     failures = run_all(all_runs, params_file, workers, progress, evaluations)
     finished = [run for run in all_runs if run.finished]

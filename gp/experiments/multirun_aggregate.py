@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import csv
 import json
-import shutil
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -59,7 +58,7 @@ def _run_row(run: Run, multidir: Path) -> dict:
 def _copy_best(run: Run, multidir: Path) -> None:
     for name in ("best.sexpr", "best.py"):
         if (run.path / name).is_file():
-            shutil.copyfile(run.path / name, multidir / name)
+            write_atomically(multidir / name, (run.path / name).read_bytes())
 
 
 def _markdown(result: dict, rows: list[dict]) -> str:

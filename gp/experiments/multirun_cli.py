@@ -10,9 +10,12 @@ from typing import Any
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
-from gp.errors import GPError, reported_on_the_command_line
+from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.experiments.multirun import multirun as run_many
+from gp.experiments.multirun_dir import claim
 from gp.params import to_toml
+from gp.preflight import check_simulation
+from primitives.lifeline import watch_parent
 from primitives.workers import worker_count
 
 
@@ -29,24 +32,38 @@ from primitives.workers import worker_count
     type=click.Path(exists=True, file_okay=False, path_type=Path),
     help="Go on with the multirun in this directory: finished runs are kept.",
 )
+@click.option("--force", is_flag=True, help="Replace an existing multirun directory.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
 def multirun(
-    runs: int | None, out: Path | None, resume: Path | None, quiet: bool, **options: Any
+    runs: int | None,
+    out: Path | None,
+    resume: Path | None,
+    force: bool,
+    quiet: bool,
+    **options: Any,
 ) -> None:
     """Make RUNS independent gp evolve runs (run r has seed SEED + r, run 0 is the run
     `gp evolve --seed SEED` makes), up to --workers at once, each a run directory
     run-RRR/ of the multirun directory; then aggregate them: runs.csv, aggregate.json,
     report.md, progress.png (best so far against evaluations, every run and the mean) and
-    the best of all runs as best.sexpr and best.py.
+    the best of all runs as best.sexpr and best.py. The runs stop with the multirun
+    (Ctrl-C, SIGTERM, or a kill); --resume goes on with them.
 
     \b
     Example:  gp multirun --runs 4 --preset quick --out runs/quick-x4
     """
-    with reported_on_the_command_line():
-        multidir, params_toml, seed, count = _setup(runs, out, resume, options)
-        workers = worker_count(options.get("workers"))
-        progress = None if quiet else sys.stderr
-        result = run_many(multidir, params_toml, seed, count, workers, progress)
+    watch_parent()
+    multidir = None
+    try:
+        with reported_on_the_command_line(), terminate_as_interrupt():
+            multidir, params_toml, seed, count = _setup(runs, out, resume, options)
+            with claim(multidir, force, resume is not None):
+                workers = worker_count(options.get("workers"))
+                progress = None if quiet else sys.stderr
+                result = run_many(multidir, params_toml, seed, count, workers, progress)
+    except KeyboardInterrupt:
+        where = f"; go on with: gp multirun --resume {multidir}" if multidir else ""
+        raise click.ClickException(f"interrupted: the runs were stopped{where}") from None
     spread = result["best_of_run_fitness"]
     click.echo(
         f"{result['runs']} runs: best-of-run fitness mean {spread['mean']:.6g}, "
@@ -65,9 +82,8 @@ def _setup(
     if runs is None:
         raise GPError("--runs is required (or --resume DIR)")
     params = params_from_options(options)
+    check_simulation(params)
     multidir = out or Path("runs") / f"multi-{run_name(options)}-{params.seed}"
-    if multidir.exists() and any(multidir.iterdir()):
-        raise GPError(f"{multidir} already exists: choose another --out, or --resume {multidir}")
     return multidir, to_toml(params), params.seed, runs
 
 

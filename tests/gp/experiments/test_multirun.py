@@ -1,8 +1,13 @@
 """Many runs: seeds, sharing the workers, the aggregate of made-up runs, and a real one."""
 
 import json
+import os
+import signal
 import subprocess
 import sys
+import textwrap
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -10,6 +15,10 @@ from click.testing import CliRunner
 
 from gp.cli import main
 from gp.experiments.multirun import evolve_args, plan_runs, run_seeds, share_workers
+from gp.experiments.multirun_children import Children
+from gp.lock import DirectoryLock
+from gp.params import Params, to_toml
+from tests.processes import descendants, gone
 
 
 def test_run_r_has_the_seed_base_plus_r():
@@ -46,7 +55,15 @@ def test_a_new_run_is_evolved_with_its_seed_and_a_started_one_resumed(tmp_path):
     ("args", "message"),
     [
         (["--population", "4"], "--runs is required"),
-        (["--runs", "2", "--out", "."], "already exists"),
+        (
+            ["--runs", "2", "--out", "."],
+            "already exists: choose another --out, --resume . to go "
+            "on with it, or --force to replace it",
+        ),
+        (
+            ["--runs", "2", "--out", ".", "--force"],
+            "--force will not remove .: it is not a multirun directory",
+        ),
         (["--resume", ".", "--runs", "2"], "give only --workers"),
         (["--resume", "."], "not a multirun directory"),
     ],
@@ -57,9 +74,60 @@ def test_multirun_cli_refuses_bad_requests(tmp_path, monkeypatch, args, message)
     result = CliRunner().invoke(main, ["multirun", *args])
     assert result.exit_code == 1
     assert message in result.output and "Traceback" not in result.output
+    assert (tmp_path / "something").exists()
 
 
-TINY = ["--population", "4", "--evaluations", "6", "--trials", "1", "--set", "time=8"]
+def test_a_resume_never_starts_a_run_that_another_process_writes(tmp_path):
+    multidir = tmp_path / "multi"
+    (multidir / "run-001").mkdir(parents=True)
+    (multidir / "params.toml").write_text(to_toml(Params(population=4, evaluations=4)))
+    (multidir / "multirun.json").write_text(json.dumps({"runs": 2, "base_seed": 1}))
+    holder = DirectoryLock(multidir / "run-001", "run")
+    holder.acquire()  # as an orphaned gp evolve of a killed multirun would
+    try:
+        result = CliRunner().invoke(main, ["multirun", "--resume", str(multidir)])
+    finally:
+        holder.release()
+    assert result.exit_code == 1
+    assert f"run-001 is still being written by process {os.getpid()}" in result.stderr
+    assert not (multidir / "run-000").exists()  # nothing was started
+
+
+def test_one_multirun_at_a_time_per_directory(tmp_path):
+    (tmp_path / "multirun.json").write_text(json.dumps({"runs": 1, "base_seed": 1}))
+    (tmp_path / "params.toml").write_text(to_toml(Params(population=4, evaluations=4)))
+    with DirectoryLock(tmp_path, "multirun directory"):
+        result = CliRunner().invoke(main, ["multirun", "--resume", str(tmp_path)])
+    assert result.exit_code == 1 and "is in use by process" in result.stderr
+
+
+SPAWNER = textwrap.dedent(
+    """\
+    import signal, subprocess, sys, time
+    child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    print(child.pid, flush=True)
+    time.sleep(60)
+    """
+)
+
+
+def test_stopping_the_children_ends_them_and_what_they_started(tmp_path):
+    children = Children()
+    log = tmp_path / "child.log"
+    thread = threading.Thread(target=children.run, args=([sys.executable, "-c", SPAWNER], log))
+    thread.start()
+    deadline = time.monotonic() + 10
+    while not (log.exists() and log.read_text().strip()) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    grandchild = int(log.read_text())
+    children.stop(grace=1.0)
+    thread.join(timeout=10)
+    assert not thread.is_alive() and gone(grandchild)
+    assert children.run([sys.executable, "-c", "pass"], log) < 0  # nothing starts any more
+
+
+TINY = ["--population", "4", "--evaluations", "6", "--trials", "1", "--set", "time=8",
+        "--set", "validation_trials=0"]  # fmt: skip
 
 
 def gp_multirun(*args):
@@ -70,11 +138,14 @@ def gp_multirun(*args):
 
 
 def test_a_small_multirun_through_the_real_programs(tmp_path):
+    (tmp_path / "multirun.json").write_text("{}")  # an old multirun, replaced by --force
+    (tmp_path / "old.txt").write_text("old")
     done = gp_multirun(
-        "--runs", "2", *TINY, "--seed", "11", "--workers", "2", "--out", str(tmp_path)
+        "--runs", "2", *TINY, "--seed", "11", "--workers", "2", "--out", str(tmp_path), "--force"
     )
+    assert not (tmp_path / "old.txt").exists()
     last = done.stderr.splitlines()[-1]  # progress on stderr, the result on stdout
-    assert last.startswith("multirun: 12/12 evaluations  2/2 runs finished  "), done.stderr
+    assert last.startswith("multirun: 12/12 evaluations  2/2 runs finished  best "), done.stderr
     summaries = [
         json.loads((tmp_path / d / "summary.json").read_text()) for d in ("run-000", "run-001")
     ]
@@ -96,3 +167,47 @@ def test_a_resumed_multirun_redoes_a_lost_run_identically(tmp_path):
         return [line.rsplit(",", 2)[0] for line in text.splitlines()]  # drop wall_seconds
 
     assert untimed((tmp_path / "runs.csv").read_text()) == untimed(before)
+
+
+LONGER = ["--population", "4", "--evaluations", "200", "--trials", "1", "--set", "time=8",
+          "--set", "validation_trials=0"]  # fmt: skip
+
+
+def start_multirun(out):
+    gp = Path(sys.executable).parent / "gp"
+    process = subprocess.Popen(
+        [str(gp), "multirun", "--runs", "2", *LONGER, "--workers", "2", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:  # until both runs have rows, so their servers run
+        rows = [out / f"run-00{r}" / "evolution.csv" for r in (0, 1)]
+        if all(p.exists() and len(p.read_text().splitlines()) > 5 for p in rows):
+            return process, descendants(process.pid)
+        time.sleep(0.1)
+    raise AssertionError("the runs did not start")
+
+
+@pytest.mark.slow  # about 15 s
+@pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT])
+def test_an_interrupted_multirun_stops_its_runs_and_says_how_to_go_on(tmp_path, how):
+    process, tree = start_multirun(tmp_path)
+    process.send_signal(how)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 1
+    assert stderr.splitlines()[-1] == (
+        f"Error: interrupted: the runs were stopped; go on with: gp multirun --resume {tmp_path}"
+    )
+    assert len(tree) >= 4 and all(gone(pid) for pid in tree)  # 2 runs, their servers
+
+
+@pytest.mark.slow  # about 40 s
+def test_kill_9_of_a_multirun_ends_its_runs_and_the_resume_finishes_them(tmp_path):
+    process, tree = start_multirun(tmp_path)
+    process.kill()
+    process.communicate()
+    assert all(gone(pid, within=10) for pid in tree), "orphans of the multirun still run"
+    gp_multirun("--resume", str(tmp_path), "--workers", "2")
+    for run in ("run-000", "run-001"):
+        rows = (tmp_path / run / "evolution.csv").read_text().splitlines()[1:]
+        assert [int(r.split(",")[0]) for r in rows] == list(range(200))
