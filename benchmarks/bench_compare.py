@@ -37,7 +37,7 @@ def main() -> None:
     gp = Path(sys.executable).parent / "gp"
     command = [str(gp), "compare", *args.controllers, "--configs", "thesis"]
     command += ["--trials", str(args.trials), "--workers", str(args.workers)]
-    command += ["--out", str(args.out)]
+    command += ["--out", str(args.out), "--force"]  # replaces the previous benchmark's
     print(f"yardstick: {yardstick():.3f} s")
     start = time.perf_counter()
     subprocess.run(command, check=True, cwd=ROOT)

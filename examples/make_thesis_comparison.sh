@@ -34,5 +34,10 @@ cp runs/thesis-test5/best.sexpr "$OUT/test5.sexpr"
 cp runs/thesis-test5/summary.json "$OUT/test5-summary.json"
 cp runs/thesis-test6/best.sexpr "$OUT/test6.sexpr"
 cp runs/thesis-test6/summary.json "$OUT/test6-summary.json"
+# gp compare refuses to write into an existing directory (--force replaces one, and this
+# one holds the inputs and a README): compare into runs/, then copy the results beside them.
 "$BIN/gp" compare handcoded handcoded-unit "$OUT/test5.sexpr" "$OUT/test6.sexpr" \
-    --configs thesis --workers "$WORKERS" --out "$OUT"
+    --configs thesis --workers "$WORKERS" --out runs/thesis-comparison --force
+rm -rf "$OUT/controllers"
+cp -r runs/thesis-comparison/. "$OUT/"
+rm -f "$OUT/.lock"

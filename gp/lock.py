@@ -54,7 +54,11 @@ class DirectoryLock:
         self._fd = fd
 
     def release(self) -> None:
+        """Release the lock; the file stays (removing it would race with a new holder),
+        emptied of the pid."""
         if self._fd is not None:
+            with contextlib.suppress(OSError):
+                os.ftruncate(self._fd, 0)
             with contextlib.suppress(OSError):
                 os.close(self._fd)  # closing the descriptor releases the flock
             self._fd = None

@@ -73,6 +73,15 @@ def map_path(text: str, base: str | Path = ".") -> str:
     return os.path.abspath(os.path.join(base, text))
 
 
-def describe_args(map_name: str) -> list[str]:
-    """The arguments that make simulate print the map's JSON object without flying."""
-    return ["--describe", "--map", map_name]
+def describe_args(
+    map_name: str, vehicles: int | None = None, time: float | None = None, trials: int = 1
+) -> list[str]:
+    """The arguments that make simulate print the map's JSON object without flying, after
+    checking a flight of ``trials`` trials of ``vehicles`` for ``time`` (None: defaults).
+
+    >>> describe_args("map3", 40, trials=10)
+    ['--describe', '--map', 'map3', '--trials', '10', '--vehicles', '40']
+    """
+    args = ["--describe", "--map", map_name, "--trials", str(trials)]
+    args += ["--vehicles", str(vehicles)] if vehicles is not None else []
+    return args + (["--time", exact(time)] if time is not None else [])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -12,8 +13,13 @@ import click
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
 from gp.experiments.configurations import Setup, load_configurations, parse_inline
-from gp.experiments.controllers import resolve_controllers
+from gp.experiments.controllers import (
+    controller_labels,
+    resolve_controllers,
+    speeds_by_controller,
+)
 from gp.experiments.report import write_report
+from gp.outdir import claim
 from gp.pool import ServerPool
 from primitives.atomic_write import write_atomically
 from primitives.workers import worker_count
@@ -53,8 +59,9 @@ from primitives.workers import worker_count
     "--max-speed",
     "max_speeds",
     multiple=True,
-    metavar="LABEL=V",
-    help="Maximum speed of one controller (repeatable); overrides the configurations file.",
+    metavar="CONTROLLER=V",
+    help="Maximum speed of one controller, named as on the command line or by its label "
+    "(repeatable); overrides the configurations file.",
 )
 @click.option("--workers", type=click.IntRange(min=1), help="Simulators in parallel [cores].")
 @click.option("--timeout", type=click.FloatRange(min=1), default=900.0, show_default=True,
@@ -66,6 +73,7 @@ from primitives.workers import worker_count
     show_default=True,
     help="Output directory.",
 )
+@click.option("--force", is_flag=True, help="Replace an existing comparison directory.")
 def compare(
     controllers: tuple[str, ...],
     labels: tuple[str, ...],
@@ -77,6 +85,7 @@ def compare(
     workers: int | None,
     timeout: float,
     out: Path,
+    force: bool,
 ) -> None:
     """Compare CONTROLLERS (s-expression files, controller modules .py, run directories or
     the name handcoded) on configurations of map, swarm size and simulation time.
@@ -88,11 +97,19 @@ def compare(
     """
     with reported_on_the_command_line():
         setup = _setup(configs, inline)
-        speeds = {**setup.max_speed, **_parse_speeds(max_speeds)}
-        resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
-        trials = trials or setup.trials
-        comparison = Comparison(resolved, setup.configurations, trials, _or(seed, setup.seed))
-        _fly(comparison, worker_count(workers), timeout, out)
+        names = controller_labels(controllers, labels)
+        speeds = speeds_by_controller(
+            controllers, names, setup.max_speed, _parse_speeds(max_speeds)
+        )
+        with claim(out, "comparison directory", _is_comparison, force):
+            resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
+            trials = trials or setup.trials
+            comparison = Comparison(resolved, setup.configurations, trials, _or(seed, setup.seed))
+            _fly(comparison, worker_count(workers), timeout, out)
+
+
+def _is_comparison(directory: Path) -> bool:
+    return any((directory / name).exists() for name in ("report.md", "trials.csv", "timing.json"))
 
 
 def _setup(configs: str | None, inline: tuple[str, ...]) -> Setup:
@@ -120,11 +137,13 @@ def _fly(comparison: Comparison, workers: int, timeout: float, out: Path) -> Non
 def _parse_speeds(options: tuple[str, ...]) -> dict[str, float]:
     speeds: dict[str, float] = {}
     for option in options:
-        label, _, value = option.partition("=")
+        name, _, value = option.partition("=")
         try:
-            speeds[label] = float(value)
+            speeds[name] = float(value)
         except ValueError:
-            speeds[label] = 0.0
-        if not label or not speeds[label] > 0:
-            raise GPError(f"--max-speed: expected LABEL=V with a speed V > 0, got {option!r}")
+            speeds[name] = 0.0
+        if not name or not (math.isfinite(speeds[name]) and speeds[name] > 0):
+            raise GPError(
+                f"--max-speed: expected CONTROLLER=V with a finite speed V > 0, got {option!r}"
+            )
     return speeds

@@ -11,13 +11,14 @@ the path of a map file, relative to the configurations file's folder.
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TypeGuard
 
 from gp.errors import GPError
-from gp.experiments.compare import Configuration
+from gp.experiments.compare import CHUNK_TRIALS, Configuration
 from gp.programs import program_path
 from gp.simulate_command import describe_args, is_map_name
 from primitives.config_files import field_error, load_toml, reject_unknown
@@ -74,7 +75,9 @@ def _setup(data: dict, path: Path) -> Setup:
     ]
     speeds = data.get("max_speed", {})
     if not isinstance(speeds, dict) or not all(_positive(v) for v in speeds.values()):
-        raise GPError(f"{where}: [max_speed]: expected LABEL = speed > 0, got {speeds!r}")
+        raise GPError(
+            f"{where}: [max_speed]: expected CONTROLLER = a finite speed > 0, got {speeds!r}"
+        )
     trials, seed = data.get("trials", DEFAULT_TRIALS), data.get("seed", DEFAULT_SEED)
     if not (_integer(trials) and trials >= 2 and _integer(seed) and seed >= 0):
         raise GPError(f"{where}: expected trials >= 2 and seed >= 0, got {trials!r} and {seed!r}")
@@ -113,9 +116,15 @@ def configuration(
     if not isinstance(name, str) or not name:
         raise field_error(where, "name", "a non-empty string", name, GPError)
     facts = {} if facts is None else facts
-    if map_name not in facts:
-        facts[map_name] = describe_map(map_name, where)
-    known = facts[map_name]
+    key = f"{map_name}:{vehicles}:{seconds}"  # simulate checks the flight, not only the map
+    if key not in facts:
+        facts[key] = describe_map(map_name, where, vehicles, seconds)
+    known = facts[key]
+    if not known.path_length > 0:
+        raise GPError(
+            f"{where}: map {map_name} has path length {known.path_length:g}: the normalised "
+            "fitness divides by it; expected targets away from the start"
+        )
     seconds = known.time if seconds is None else seconds
     return Configuration(name, map_name, vehicles, seconds, known.targets, known.path_length)
 
@@ -139,10 +148,13 @@ def parse_inline(specs: tuple[str, ...]) -> Setup:
     return Setup(_unique(configurations))
 
 
-def describe_map(map_name: str, where: str) -> MapFacts:
+def describe_map(
+    map_name: str, where: str, vehicles: int | None = None, time: float | None = None
+) -> MapFacts:
     """The map's time, |G| and L as ``simulate --describe`` gives them; GPError with
-    simulate's own message if it refuses the map."""
-    command = [program_path("simulate"), *describe_args(map_name)]
+    simulate's own message if it refuses the map or a chunk's flight on it."""
+    flight = describe_args(map_name, vehicles, time, trials=CHUNK_TRIALS)
+    command = [program_path("simulate"), *flight]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         message = done.stderr.strip().removeprefix("Error: ") or f"exit {done.returncode}"
@@ -168,4 +180,6 @@ def _integer(value: object) -> TypeGuard[int]:
 
 
 def _positive(value: object) -> TypeGuard[int | float]:
-    return isinstance(value, int | float) and not isinstance(value, bool) and value > 0
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    return math.isfinite(value) and value > 0

@@ -5,17 +5,23 @@ a controller module (``.py``), a run directory (its ``best.py``, else ``best.sex
 a controller simulate ships: ``handcoded`` or ``handcoded-unit`` (the thesis's hand-coded
 controller, literal or with unit urges; docs/model.md §8). Every module flown is kept in the
 output's ``controllers/`` directory as ``LABEL.py``, so a report holds what it judged.
+
+A controller's maximum speed is keyed to the controller, never to its label (relabelling
+the hand-coded controller must not change how fast it flies): a configurations file's
+``[max_speed]`` names controllers as the command line names them (``handcoded``, a path),
+and ``--max-speed NAME=V`` takes that name or the label. A key that names no controller of
+the comparison is refused (a file may also name a shipped controller it does not fly).
 """
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 from pathlib import Path
 
 from gp.errors import GPError
 from gp.experiments.compare import Contender
 from gp.programs import program_path
+from primitives.atomic_write import write_atomically
 
 SHIPPED = ("handcoded", "handcoded-unit")  # simulate's own controllers, by name
 
@@ -23,7 +29,21 @@ SHIPPED = ("handcoded", "handcoded-unit")  # simulate's own controllers, by name
 def resolve_controllers(
     specs: tuple[str, ...], labels: tuple[str, ...], workdir: Path, speeds: dict[str, float]
 ) -> tuple[Contender, ...]:
-    """Each named controller as a module simulate can fly, labelled, with its max speed."""
+    """Each named controller as a module simulate can fly, labelled, with its max speed
+    (``speeds`` keyed by the controller as named in ``specs``)."""
+    names = controller_labels(specs, labels)
+    try:
+        workdir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise GPError(f"cannot make {workdir}: {exc.strerror}") from None
+    return tuple(
+        Contender(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(spec))
+        for spec, label in zip(specs, names, strict=True)
+    )
+
+
+def controller_labels(specs: tuple[str, ...], labels: tuple[str, ...]) -> list[str]:
+    """The label of each controller: ``labels`` in order, then file stems and run names."""
     if len(labels) > len(specs):
         raise GPError(f"--label: {len(labels)} labels for {len(specs)} controllers")
     names = [*labels, *(_default_label(s) for s in specs[len(labels) :])]
@@ -32,11 +52,35 @@ def resolve_controllers(
             raise GPError(f"controller label {label!r}: expected a plain name")
     if len(set(names)) < len(names):
         raise GPError(f"controller labels must differ, got {', '.join(names)}; give --label")
-    workdir.mkdir(parents=True, exist_ok=True)
-    return tuple(
-        Contender(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label))
-        for spec, label in zip(specs, names, strict=True)
-    )
+    return names
+
+
+def speeds_by_controller(
+    specs: tuple[str, ...],
+    labels: list[str],
+    from_file: dict[str, float],
+    from_options: dict[str, float],
+) -> dict[str, float]:
+    """Each controller's maximum speed, keyed by its name in ``specs``: the configurations
+    file's (keyed by name), then the options' (by name or label); unknown keys refused."""
+    known = ", ".join(specs)
+    speeds: dict[str, float] = {}
+    for key, speed in from_file.items():
+        if key in specs:
+            speeds[key] = speed
+        elif key not in SHIPPED:
+            raise GPError(
+                f"[max_speed]: {key!r} names no controller of this comparison ({known}) and "
+                f"no shipped controller ({', '.join(SHIPPED)})"
+            )
+    for key, speed in from_options.items():
+        if key not in specs and key not in labels:
+            raise GPError(
+                f"--max-speed {key}={speed:g}: {key!r} names no controller of this comparison; "
+                f"expected one of {known} or a label ({', '.join(labels)})"
+            )
+        speeds[key if key in specs else specs[labels.index(key)]] = speed
+    return speeds
 
 
 def _default_label(spec: str) -> str:
@@ -57,7 +101,11 @@ def _module(spec: str, module: Path) -> str:
             f"a controller module (.py), a run directory or one of {', '.join(SHIPPED)}"
         )
     if path.suffix == ".py":
-        shutil.copyfile(path, module)
+        try:
+            write_atomically(module, path.read_bytes())
+        except OSError as exc:
+            why = f"cannot copy it to {module}: {exc.strerror}"
+            raise GPError(f"controller {spec}: {why}") from None
     else:
         _convert(path, module)
     return str(module)

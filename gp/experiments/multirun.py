@@ -172,7 +172,7 @@ def multirun(
     progress: TextIO | None = None,
 ) -> dict:
     """Set up (or go on with) ``multidir``, run every run, and aggregate the finished ones.
-    The caller holds ``multidir``'s lock (:func:`gp.experiments.multirun_dir.claim`)."""
+    The caller holds ``multidir``'s lock (:func:`gp.outdir.claim`)."""
     params_file = multidir / "params.toml"
     all_runs = plan_runs(multidir, base_seed, runs)
     refuse_held(all_runs)

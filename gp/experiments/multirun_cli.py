@@ -12,7 +12,7 @@ import click
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.experiments.multirun import multirun as run_many
-from gp.experiments.multirun_dir import claim
+from gp.outdir import claim
 from gp.params import to_toml
 from gp.preflight import check_simulation
 from primitives.lifeline import watch_parent
@@ -57,7 +57,7 @@ def multirun(
     try:
         with reported_on_the_command_line(), terminate_as_interrupt():
             multidir, params_toml, seed, count = _setup(runs, out, resume, options)
-            with claim(multidir, force, resume is not None):
+            with claim(multidir, "multirun directory", _is_multirun, force, resume is not None):
                 workers = worker_count(options.get("workers"))
                 progress = None if quiet else sys.stderr
                 result = run_many(multidir, params_toml, seed, count, workers, progress)
@@ -85,6 +85,10 @@ def _setup(
     check_simulation(params)
     multidir = out or Path("runs") / f"multi-{run_name(options)}-{params.seed}"
     return multidir, to_toml(params), params.seed, runs
+
+
+def _is_multirun(directory: Path) -> bool:
+    return (directory / "multirun.json").is_file()
 
 
 def _reopen(multidir: Path) -> tuple[str, int, int]:

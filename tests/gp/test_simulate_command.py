@@ -45,5 +45,7 @@ def test_optional_options_appear_only_when_given(options, present, absent):
     assert not any(option in args for option in absent)
 
 
-def test_describe_asks_for_the_map_only():
-    assert describe_args("maps/mine.toml") == ["--describe", "--map", "maps/mine.toml"]
+def test_describe_asks_for_the_map_and_what_is_to_fly_on_it():
+    assert describe_args("maps/mine.toml") == ["--describe", "--map", "maps/mine.toml",
+                                               "--trials", "1"]  # fmt: skip
+    assert describe_args("baseline", 40, 80.0, 10)[-4:] == ["--vehicles", "40", "--time", "80.0"]

@@ -116,6 +116,25 @@ def run_cli(args):
             "Error: controller bad.sexpr: convert failed: .*vAdd takes 2 arguments",
         ),
         ({"a.py": ""}, ["a.py", "--max-speed", "a=fast"], "Error: --max-speed: expected"),
+        ({"a.py": ""}, ["a.py", "--max-speed", "a=inf"], "Error: --max-speed: expected"),
+        # issue 8, item 14: a key naming no controller was ignored silently
+        (
+            {"a.py": ""},
+            ["a.py", "--max-speed", "bogus=1.0"],
+            "Error: --max-speed bogus=1: 'bogus' names no controller of this comparison; "
+            "expected one of a.py or a label \\(a\\)",
+        ),
+        # issue 9, item 3: an existing --out was written into, mixing old and new results
+        (
+            {"a.py": "", "out/old.txt": ""},
+            ["a.py"],
+            "Error: out already exists: choose another --out or --force to replace it",
+        ),
+        (
+            {"a.py": "", "out/old.txt": ""},
+            ["a.py", "--force"],
+            "Error: --force will not remove out: it is not a comparison",
+        ),
         ({"a.py": ""}, ["a.py", "--configs", "x.toml"], "Error: give a configurations file"),
         ({"a.py": ""}, ["a.py"], "Error: simulate failed for a on baseline-5-5 .*control"),
     ],
@@ -124,12 +143,14 @@ def test_cli_refuses_bad_input_with_exit_1_and_a_message(
     tmp_path, monkeypatch, files, args, message
 ):
     for name, text in files.items():
+        (tmp_path / name).parent.mkdir(exist_ok=True)
         (tmp_path / name).write_text(text)
     monkeypatch.chdir(tmp_path)
     result = run_cli([*args, "--config", "baseline:5:5", "--trials", "2", "--out", "out"])
     assert result.exit_code == 1
     assert re.search(message, result.output), result.output
     assert "Traceback" not in result.output
+    assert not (tmp_path / "out" / "old.txt").exists() or "out/old.txt" in files
 
 
 def test_cli_refuses_a_missing_configurations_file(tmp_path):

@@ -1,6 +1,7 @@
 """Configurations from files and options, completed by simulate's description of each map."""
 
 import math
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -140,15 +141,34 @@ def test_a_describe_answer_that_is_not_contract_2_is_an_error(
         parse_inline(("baseline",))
 
 
-def test_each_map_is_described_once(monkeypatch):
+def test_each_flight_is_checked_by_simulate_once(monkeypatch):
     described = []
     real = configurations.describe_map
 
-    def counting(map_name, where):
-        described.append(map_name)
-        return real(map_name, where)
+    def counting(map_name, where, vehicles, time):
+        described.append((map_name, vehicles))
+        return real(map_name, where, vehicles, time)
 
     monkeypatch.setattr(configurations, "describe_map", counting)
     setup = load_configurations("thesis")
     assert len(setup.configurations) == 5
-    assert described == ["baseline", "map2", "map3"]
+    assert described == [("baseline", 20), ("map2", 20), ("map3", 20), ("baseline", 40),
+                         ("baseline", 60)]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("POINT:20", "has path length 0: the normalised fitness divides by it"),  # issue 8
+        ("baseline:20:inf", "field 'time': expected a number > 0, got inf"),
+        ("baseline:20:0.01", "is 0 steps: expected a simulation of 1 to"),
+        ("baseline:100000", "of memory available"),
+    ],
+)
+def test_a_configuration_simulate_cannot_fly_or_normalise_is_refused_before_flying(
+    tmp_path, monkeypatch, spec, message
+):
+    (tmp_path / "point.toml").write_text("time = 10\nstart = [0, 0, 0]\ntargets = [[0, 0, 0]]\n")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(GPError, match=re.escape(message)):
+        parse_inline((spec.replace("POINT", str(tmp_path / "point.toml")),))

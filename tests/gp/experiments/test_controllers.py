@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from gp.errors import GPError
-from gp.experiments.controllers import resolve_controllers
+from gp.experiments.controllers import resolve_controllers, speeds_by_controller
 
 
 def test_controllers_resolve_from_every_kind_of_source(tmp_path):
@@ -48,3 +48,33 @@ def test_bad_controllers_are_refused(tmp_path, monkeypatch, files, specs, labels
     monkeypatch.chdir(tmp_path)
     with pytest.raises(GPError, match=message):
         resolve_controllers(specs, labels, tmp_path / "work", {})
+
+
+SHIPPED_SPEEDS = {"handcoded": 1.0, "handcoded-unit": 1.0}  # as thesis.toml gives them
+
+
+@pytest.mark.parametrize(
+    ("labels", "options", "expected"),
+    [
+        (["handcoded", "x"], {}, {"handcoded": 1.0}),
+        (["hc", "x"], {}, {"handcoded": 1.0}),  # issue 9: relabelled, it flies at 1.0 still
+        (["hc", "x"], {"hc": 1.5}, {"handcoded": 1.5}),  # an option may use the label
+        (["hc", "x"], {"x.py": 0.5}, {"handcoded": 1.0, "x.py": 0.5}),
+    ],
+)
+def test_a_maximum_speed_is_keyed_to_the_controller_not_its_label(labels, options, expected):
+    specs = ("handcoded", "x.py")
+    assert speeds_by_controller(specs, labels, SHIPPED_SPEEDS, options) == expected
+
+
+@pytest.mark.parametrize(
+    ("from_file", "options", "message"),
+    [
+        ({"bogus": 1.0}, {}, "\\[max_speed\\]: 'bogus' names no controller of this comparison"),
+        ({}, {"bogus": 1.0}, "--max-speed bogus=1: 'bogus' names no controller"),
+        ({}, {"handcoded-unit": 1.0}, "'handcoded-unit' names no controller"),
+    ],
+)
+def test_a_maximum_speed_for_no_controller_is_refused(from_file, options, message):
+    with pytest.raises(GPError, match=message):
+        speeds_by_controller(("handcoded", "x.py"), ["hc", "x"], from_file, options)
