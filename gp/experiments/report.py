@@ -180,16 +180,25 @@ def _crash_causes(c: Comparison, trials: list[Trial]) -> list[str]:
 
 def _ttests(tests: list[dict]) -> list[str]:
     lines = ["## Significance of the differences (Welch / Smith–Satterthwaite t-test)", ""]
-    lines += ["Two-sided, at 95 % (p < 0.05); degrees of freedom by Welch–Satterthwaite.", ""]
+    lines += [
+        "Two-sided, at 95 % (p < 0.05); degrees of freedom by Welch–Satterthwaite; the verdict "
+        "is the thesis's, on the Welch p. Beside it: the Mann–Whitney U test (no normality "
+        "assumed), both p-values Holm-corrected across the pairs of a configuration (p Holm), "
+        "and the Vargha–Delaney effect size A12 = P(A > B) + P(A = B) / 2 (0.5: none).",
+        "",
+    ]
+    header: tuple[str, ...] = ("configuration", "A", "B", "mean A", "mean B", "t", "df", "p")
+    header += ("verdict", "p Holm", "U p", "U p Holm", "A12")
     for measure, title in MEASURES.items():
         rows = [r for r in tests if r["measure"] == measure]
         lines += [f"### {title}", ""]
         lines += _table(
-            ("configuration", "A", "B", "mean A", "mean B", "t", "df", "p", "verdict"),
+            header,
             (
                 (r["configuration"], r["controller_a"], r["controller_b"], num(r["mean_a"]))
                 + (num(r["mean_b"]), num(r["t"], 3), num(r["df"], 1), _p_value(r["p"]))
-                + (r["verdict"],)
+                + (r["verdict"], _p_value(r["p_holm"]), _p_value(r["mw_p"]))
+                + (_p_value(r["mw_p_holm"]), f"{num(r['a12'])} ({r['a12_magnitude']})")
                 for r in rows
             ),
         )

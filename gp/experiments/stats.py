@@ -20,6 +20,7 @@ import numpy as np
 from scipy import stats as scipy_stats
 
 from gp.experiments.compare import Comparison, Configuration, Trial
+from gp.experiments.effects import a12, holm, magnitude, mann_whitney
 
 # The per-trial measures a comparison reports, with the names used in reports.
 MEASURES: dict[str, str] = {
@@ -128,7 +129,7 @@ DESCRIPTION_FIELDS = (
 )  # fmt: skip
 TTEST_FIELDS = (
     "configuration", "measure", "controller_a", "controller_b", "mean_a", "mean_b", "t", "df", "p",
-    "significant", "verdict",
+    "significant", "verdict", "p_holm", "mw_u", "mw_p", "mw_p_holm", "a12", "a12_magnitude",
 )  # fmt: skip
 
 
@@ -167,15 +168,27 @@ def _summary_row(cfg: Configuration, label: str, measure: str, d: Description) -
 
 
 def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str, object]]:
-    """The Welch test of every pair of controllers, for every configuration and measure."""
+    """Every pair of controllers, for every configuration and measure: the Welch test, the
+    Mann–Whitney U test and A12; both p-values also Holm-corrected across the pairs of
+    the configuration and measure (:mod:`gp.experiments.effects`)."""
     cells = samples(trials)
     rows = []
     for cfg in comparison.configurations:
         for measure in MEASURES:
+            family = []
             for a, b in combinations([c.label for c in comparison.controllers], 2):
                 x, y = cells[a, cfg.name][measure], cells[b, cfg.name][measure]
-                rows.append(_ttest_row(cfg.name, measure, a, b, x, y))
+                family.append(_ttest_row(cfg.name, measure, a, b, x, y) | _effects(x, y))
+            for key in ("p", "mw_p"):
+                for row, adjusted in zip(family, holm([r[key] for r in family]), strict=True):
+                    row[f"{key}_holm"] = adjusted
+            rows += family
     return rows
+
+
+def _effects(x: list, y: list) -> dict[str, object]:
+    test, effect = mann_whitney(x, y), a12(x, y)
+    return {"mw_u": test.u, "mw_p": test.p, "a12": effect, "a12_magnitude": magnitude(effect)}
 
 
 def _ttest_row(config: str, measure: str, a: str, b: str, x: list, y: list) -> dict:

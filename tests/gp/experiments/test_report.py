@@ -169,7 +169,7 @@ def test_zero_variance_crashes_are_reported_without_nan_verdicts(written):
     text = (out / "report.md").read_text()
     rows = markdown_table(text, "### crashes", after="## Significance")
     assert rows and all(
-        row[-1] in ("handcoded better", "evolved better", "not significant") for row in rows
+        row[8] in ("handcoded better", "evolved better", "not significant") for row in rows
     )
     descriptions = read_csv(out / "summary.csv")
     evolved = [
