@@ -7,6 +7,7 @@ import click
 from gp.evolve_cli import evolve
 from gp.experiments.compare_cli import compare
 from gp.experiments.multirun_cli import multirun
+from gp.report_cli import report
 
 
 @click.group()
@@ -18,3 +19,4 @@ def main() -> None:
 main.add_command(evolve)
 main.add_command(compare)
 main.add_command(multirun)
+main.add_command(report)

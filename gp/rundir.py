@@ -39,7 +39,7 @@ TIMING_COLUMNS = ("seconds", "sim_seconds")  # wall-clock figures: the only colu
 
 
 # The start of one failures.log entry, as log_failure writes it.
-_FAILURE_ENTRY = re.compile(r"^evaluation (\d+) \(seed ", re.MULTILINE)
+FAILURE_ENTRY = re.compile(r"^evaluation (\d+) \(seed ", re.MULTILINE)
 
 
 class RunDir:
@@ -114,7 +114,7 @@ class RunDir:
             return
         with _naming_the_file():
             text = self.failures.read_text()
-            for entry in _FAILURE_ENTRY.finditer(text):
+            for entry in FAILURE_ENTRY.finditer(text):
                 if int(entry.group(1)) >= rows:  # entries are written in evaluation order
                     write_atomically(self.failures, text[: entry.start()])
                     return

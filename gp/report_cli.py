@@ -1,0 +1,98 @@
+"""``gp report RUN_DIR``: the state of a running or finished run, and its plot redrawn.
+
+It only reads the run (params.toml, checkpoint.json, evolution.csv, failures.log,
+summary.json) and replaces fitness.png atomically, so it may be used while the run goes
+on: it is no second writer of the run's results.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import click
+
+from gp import checkpoint
+from gp.errors import GPError, reported_on_the_command_line
+from gp.rundir import FAILURE_ENTRY, RunDir
+
+
+@click.command("report")
+@click.argument("run_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
+def report(run_dir: Path) -> None:
+    """Print the state of the run in RUN_DIR (evaluations, best and mean fitness, rate,
+    failures; running, stopped or finished) and redraw its fitness.png."""
+    with reported_on_the_command_line():
+        run = RunDir(run_dir)
+        if not run.params_file.is_file():
+            raise GPError(f"{run_dir} is not a run directory: it has no params.toml")
+        for line in state_lines(run):
+            click.echo(line)
+        from gp.fitness_plot import redraw  # matplotlib: slow to import
+
+        redraw(run, run.params().population)
+        click.echo(f"redrew {run.path / 'fitness.png'}")
+
+
+def state_lines(run: RunDir) -> list[str]:
+    """What ``gp report`` prints of ``run``."""
+    params = run.params()
+    point = checkpoint.load(run.checkpoint)
+    rows = _rows(run.csv)
+    done, total, population = len(rows), params.evaluations, params.population
+    lines = [f"run {run.path}: {_status(run)}"]
+    lines.append(
+        f"evaluations {done} of {total} (pseudo-generation {done // population} of "
+        f"{-(-total // population)})"
+    )
+    if rows:
+        last = rows[-1]
+        lines.append(f"best fitness {float(last['best_so_far']):.6g}, population mean "
+                     f"{float(last['population_mean']):.6g}")  # fmt: skip
+    if point.state.elapsed > 0:
+        rate = point.state.inserted / point.state.elapsed
+        lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
+    lines.append(f"failures {_failures(run)} of {done}" + _where(run))
+    return lines + _validated(run)
+
+
+def _status(run: RunDir) -> str:
+    holder = run.lock.holder()
+    if holder is not None:
+        return f"running (process {holder})"
+    if run.summary.is_file():
+        return "finished"
+    return f"stopped; go on with: gp evolve --resume {run.path}"
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    try:
+        with open(path, newline="") as handle:
+            return list(csv.DictReader(handle))
+    except OSError as exc:
+        raise GPError(f"cannot read {path}: {exc.strerror}") from None
+
+
+def _failures(run: RunDir) -> int:
+    if not run.failures.is_file():
+        return 0
+    return len(FAILURE_ENTRY.findall(run.failures.read_text()))
+
+
+def _where(run: RunDir) -> str:
+    return f" (see {run.failures})" if _failures(run) else ""
+
+
+def _validated(run: RunDir) -> list[str]:
+    if not run.summary.is_file():
+        return []
+    summary: dict[str, Any] = json.loads(run.summary.read_text())
+    if summary.get("validated_fitness") is None:
+        return []
+    std = summary.get("validated_std")
+    return [
+        f"validated on {summary['validation_trials']} fresh trials: mean "
+        f"{summary['validated_fitness']:.6g}" + (f", std {std:.6g}" if std else "")
+    ]

@@ -1,0 +1,60 @@
+"""gp report RUN_DIR: a run's state, running, stopped or finished, and its plot redrawn."""
+
+import os
+
+import pytest
+from click.testing import CliRunner
+
+from gp.cli import main
+from gp.evolve import execute, new_run
+from tests.gp.fakes import CountingEvaluator, small_params
+from tests.gp.test_resume import KilledError, kill_after
+
+
+def report(path):
+    return CliRunner().invoke(main, ["report", str(path)])
+
+
+def test_a_finished_run(tmp_path):
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    execute(run_dir, params, state, CountingEvaluator(fail_every=10), show_progress=False)
+    (run_dir.path / "fitness.png").unlink()
+    result = report(run_dir.path)
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert lines[0] == f"run {run_dir.path}: finished"
+    assert lines[1] == "evaluations 80 of 80 (pseudo-generation 4 of 4)"
+    assert lines[2].startswith("best fitness ") and ", population mean " in lines[2]
+    assert lines[3].startswith("rate ") and " evaluations/s over " in lines[3]
+    assert lines[4] == f"failures 8 of 80 (see {run_dir.failures})"
+    assert lines[-1] == f"redrew {run_dir.path / 'fitness.png'}"
+    assert (run_dir.path / "fitness.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_running_run_names_its_process(tmp_path):
+    run_dir, _ = new_run(tmp_path / "run", small_params())  # holds the lock, as a run does
+    result = report(run_dir.path)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines()[0] == f"run {run_dir.path}: running (process {os.getpid()})"
+    assert "evaluations 0 of 80" in result.stdout
+    run_dir.release()
+
+
+def test_a_stopped_run_says_how_to_go_on(tmp_path):
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    kill_after(run_dir, 30)
+    with pytest.raises(KilledError):
+        execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    result = report(run_dir.path)
+    assert result.stdout.splitlines()[0] == (
+        f"run {run_dir.path}: stopped; go on with: gp evolve --resume {run_dir.path}"
+    )
+    assert "evaluations 30 of 80 (pseudo-generation 1 of 4)" in result.stdout
+
+
+def test_what_is_not_a_run_directory_is_refused(tmp_path):
+    result = report(tmp_path)
+    assert result.exit_code == 1
+    assert result.stderr == f"Error: {tmp_path} is not a run directory: it has no params.toml\n"
