@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import io
 import json
 import math
+
+import numpy as np
 
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
@@ -73,3 +76,33 @@ def to_json(obj: dict) -> str:
         return json.dumps(obj, indent=None, allow_nan=False) + "\n"
     except ValueError as exc:
         raise SimulationError(f"the result is not valid JSON: {exc}") from None
+
+
+def trace_bytes(path: str, trace: dict, config: SimConfig) -> bytes:
+    """A --trace file: ``.csv`` gives one row per vehicle per step, anything else numpy's
+    .npz arrays (``time``, ``step``, ``position``, ``velocity``, ``alive``, ``reached``)."""
+    times = trace["step"] * config.dt
+    if str(path).endswith(".csv"):
+        return _csv(trace, times).encode()
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, time=times, **trace)
+    return buffer.getvalue()
+
+
+def _csv(trace: dict, times: np.ndarray) -> str:
+    s, k, n = trace["alive"].shape
+    grid = np.indices((s, k, n)).reshape(3, -1).T
+    cols = [
+        grid[:, 0],
+        times[grid[:, 0]],
+        grid[:, 1],
+        grid[:, 2],
+        *trace["position"].reshape(-1, 3).T,
+        *trace["velocity"].reshape(-1, 3).T,
+        trace["alive"].reshape(-1),
+        trace["reached"].reshape(-1),
+    ]
+    header = "step,time,trial,vehicle,x,y,z,vx,vy,vz,alive,reached"
+    text = io.StringIO()
+    np.savetxt(text, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.10g")
+    return text.getvalue()

@@ -1,26 +1,34 @@
-"""Pictures and records of a flight: --render PNG, --animate GIF, --trace file, --gui.
+"""Pictures of a flight: --render PNG, --animate GIF, --gui (and --trace's records).
 
-Matplotlib draws with y up as in the simulator (its vertical axis shows the simulator's y).
-Pictures show trial 0 of the call; the trace holds every trial.
+Matplotlib draws with y up as in the simulator (its vertical axis shows the simulator's y),
+on equally scaled axes (a sphere looks round). Pictures show trial 0 of the call, titled
+with the controller, the map, the trial's seed and its fitness, with a legend; the GIF is
+840 px wide, its clock in time units. Every file is made in memory and written atomically
+by the caller.
 """
 
 from __future__ import annotations
 
 import io
 import os
-import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.maps import WorldMap
+from simulator.output import trace_bytes
 
 MAX_FRAMES = 60
+GIF_SIZE = (8.4, 7.2)  # inches at 100 dpi: 840 × 720 pixels
+FRAME_MS = 100
 GUI_STRIDE = 4  # the GUI shows every 4th step, at real time
+PNG_METADATA = {"Software": None}
 
 
 class Trace:
@@ -50,62 +58,44 @@ class Trace:
 def pictures(
     trace: dict, world: WorldMap, config: SimConfig, obj: dict, options: dict
 ) -> list[tuple[str, bytes]]:
-    """The files asked for (--trace, --render, --animate) as (path, contents), in order;
-    the caller writes them atomically."""
+    """The files asked for (--trace, --render, --animate) as (path, contents), in order."""
+    title = _title(obj)
     files = []
     if options.get("trace"):
         files.append((options["trace"], trace_bytes(options["trace"], trace, config)))
     if options.get("png"):
-        files.append((options["png"], render_png(trace, world)))
+        files.append((options["png"], render_png(trace, world, title)))
     if options.get("gif"):
-        files.append((options["gif"], animate_gif(trace, world)))
+        files.append((options["gif"], animate_gif(trace, world, config, title)))
     return files
 
 
-def trace_bytes(path: str, trace: dict, config: SimConfig) -> bytes:
-    """``.csv``: one row per vehicle per step; anything else: numpy .npz arrays."""
-    times = trace["step"] * config.dt
-    if str(path).endswith(".csv"):
-        return _csv(trace, times).encode()
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, time=times, **trace)
-    return buffer.getvalue()
+def _title(obj: dict) -> str:
+    """``controller on map: trial seed S, fitness F`` (a path shown by its last part)."""
+    trial, name = obj["trials"][0], Path(obj["controller"]).name or obj["controller"]
+    where = f"{name} on {obj['map']['name']}"
+    return f"{where}: trial seed {trial['seed']}, fitness {trial['fitness']:,.1f}"
 
 
-def _csv(trace: dict, times: np.ndarray) -> str:
-    s, k, n = trace["alive"].shape
-    grid = np.indices((s, k, n)).reshape(3, -1).T
-    cols = [
-        grid[:, 0],
-        times[grid[:, 0]],
-        grid[:, 1],
-        grid[:, 2],
-        *trace["position"].reshape(-1, 3).T,
-        *trace["velocity"].reshape(-1, 3).T,
-        trace["alive"].reshape(-1),
-        trace["reached"].reshape(-1),
-    ]
-    header = "step,time,trial,vehicle,x,y,z,vx,vy,vz,alive,reached"
-    text = io.StringIO()
-    np.savetxt(text, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.10g")
-    return text.getvalue()
-
-
-def _axes(world: WorldMap, pos: np.ndarray):
-    fig = Figure(figsize=(7, 6), dpi=100)
+def _axes(world: WorldMap, pos: np.ndarray, size: tuple[float, float] = (8, 7.2)):
+    fig = Figure(figsize=size, dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
     points = np.vstack([pos.reshape(-1, 3), world.targets, world.start])
     lo, hi = points.min(axis=0) - 3, points.max(axis=0) + 3
     ground_top = world.box_max[0, 1]
     lo[1] = min(lo[1], ground_top)
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2  # a cube: every axis the same scale
+    lo, hi = centre - half, centre + half
     gx, gz = np.meshgrid([lo[0], hi[0]], [lo[2], hi[2]])
-    ax.plot_surface(gx, gz, np.full_like(gx, ground_top), color="olivedrab", alpha=0.35)
+    if lo[1] <= ground_top:
+        ax.plot_surface(gx, gz, np.full_like(gx, ground_top), color="olivedrab", alpha=0.3)
     _obstacles(ax, world)
     for number, t in enumerate(world.targets, start=1):
         ax.scatter(t[0], t[2], t[1], s=300, color="orange", alpha=0.5)
         ax.text(t[0], t[2], t[1] + 1.5, str(number), color="darkorange", fontsize=12)
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[2], hi[2]), zlim=(lo[1], hi[1]))
+    ax.set_box_aspect((1, 1, 1))
     ax.set(xlabel="x", ylabel="z", zlabel="y (up)")
     return fig, ax
 
@@ -125,7 +115,19 @@ def _obstacles(ax, world: WorldMap) -> None:
         ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
-def render_png(trace: dict, world: WorldMap) -> bytes:
+def _legend(ax, crashed: int, flying: int, flying_marker: str) -> None:
+    handles = [
+        Line2D(
+            [], [], color="navy", marker=flying_marker, linestyle="", label=f"flying ({flying})"
+        ),
+        Line2D([], [], color="red", marker="x", linestyle="", label=f"crashed ({crashed})"),
+        Line2D([], [], color="orange", marker="o", alpha=0.5, linestyle="", label="target"),
+    ]
+    ax.legend(handles=handles, loc="upper left", fontsize="small")
+
+
+def render_png(trace: dict, world: WorldMap, title: str) -> bytes:
+    """Every vehicle's trail, crash points as red ×, survivors as arrows along their heading."""
     pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
     fig, ax = _axes(world, pos)
     for v in range(pos.shape[1]):
@@ -137,31 +139,41 @@ def render_png(trace: dict, world: WorldMap) -> bytes:
     live = ~dead
     head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
     ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color="navy")
-    ax.set_title(f"trial 0: {int(dead.sum())} crashed (x), {int(live.sum())} flying (arrows)")
+    _legend(ax, int(dead.sum()), int(live.sum()), ">")
+    ax.set_title(title, fontsize="medium")
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")  # whatever the name ends with
+    fig.savefig(buffer, format="png", metadata=PNG_METADATA)  # whatever the name ends with
     return buffer.getvalue()
 
 
-def animate_gif(trace: dict, world: WorldMap) -> bytes:
-    from matplotlib.animation import FuncAnimation, PillowWriter
+def animate_gif(trace: dict, world: WorldMap, config: SimConfig, title: str) -> bytes:
+    """Up to MAX_FRAMES frames of the flight: flying vehicles as dots, crashes as red ×."""
+    from PIL import Image  # matplotlib's own dependency
 
     pos, alive = trace["position"][:, 0], trace["alive"][:, 0]
     frames = np.unique(np.linspace(0, len(pos) - 1, MAX_FRAMES).astype(int))
-    fig, ax = _axes(world, pos)
+    fig, ax = _axes(world, pos, GIF_SIZE)
     dots = ax.scatter([], [], [], s=12, color="navy")
-
-    def draw(frame: int):
-        here = pos[frame][alive[frame]]
+    crosses = ax.scatter([], [], [], marker="x", s=40, color="red")
+    images = []
+    for frame in frames:
+        here, gone = pos[frame][alive[frame]], pos[frame][~alive[frame]]
         dots._offsets3d = (here[:, 0], here[:, 2], here[:, 1])
-        ax.set_title(f"t = {trace['step'][frame]} steps, {len(here)} flying")
-        return (dots,)
+        crosses._offsets3d = (gone[:, 0], gone[:, 2], gone[:, 1])
+        ax.set_title(frame_title(title, int(trace["step"][frame]), config.dt), fontsize="medium")
+        _legend(ax, len(gone), len(here), "o")
+        fig.canvas.draw()
+        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]))
+    buffer = io.BytesIO()
+    palette = Image.Palette.ADAPTIVE  # per frame, so the few red and navy pixels keep their hue
+    first, *rest = [image.convert("P", palette=palette, colors=255) for image in images]
+    first.save(buffer, format="GIF", save_all=True, append_images=rest, duration=FRAME_MS, loop=0)
+    return buffer.getvalue()
 
-    with tempfile.TemporaryDirectory() as folder:
-        path = os.path.join(folder, "flight.gif")
-        FuncAnimation(fig, draw, frames=frames).save(path, writer=PillowWriter(fps=10), dpi=60)
-        with open(path, "rb") as gif:
-            return gif.read()
+
+def frame_title(title: str, step: int, dt: float) -> str:
+    """A GIF frame's title: the picture's, and the clock in time units (not steps)."""
+    return f"{title}\nt = {step * dt:.1f}"
 
 
 def check_display() -> None:

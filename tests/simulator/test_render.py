@@ -1,0 +1,60 @@
+"""Pictures: equally scaled axes, titles that say what flew where, legends, a wide GIF."""
+
+import io
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from simulator import render
+from simulator.config import SimConfig
+from simulator.loading import load_controller
+from simulator.maps import load_map
+from simulator.output import report
+from simulator.trial import run_trials
+
+
+@pytest.fixture(scope="module")
+def flight():
+    """A short hand-coded flight on map3, traced."""
+    world, config = load_map("map3"), SimConfig(time=3.0, vehicles=6)
+    controller = load_controller("handcoded")
+    trace = render.Trace()
+    results = run_trials(controller, world, config, 7, 1, trace)
+    return trace.arrays(), world, config, report(results, controller, world, config)
+
+
+def test_the_axes_are_equally_scaled(flight):
+    trace, world, _, _ = flight
+    _, ax = render._axes(world, trace["position"][:, 0])
+    spans = [np.ptp(limits) for limits in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]
+    assert spans == pytest.approx([spans[0]] * 3)  # a sphere stays round
+    assert ax.get_box_aspect() == pytest.approx(ax.get_box_aspect()[0] * np.ones(3))
+
+
+def test_the_title_names_controller_map_seed_and_fitness(flight):
+    obj = flight[3] | {"controller": "/some/where/ind-000042.py"}
+    fitness = obj["trials"][0]["fitness"]
+    assert render._title(obj) == f"ind-000042.py on map3: trial seed 7, fitness {fitness:,.1f}"
+
+
+def test_a_gif_frame_shows_the_time_in_time_units():
+    assert render.frame_title("x", 40, 0.05) == "x\nt = 2.0"
+
+
+def test_the_png_has_a_legend_for_flying_and_crashed_vehicles(flight, monkeypatch):
+    trace, world, _, obj = flight
+    legends = []
+    real = render._legend
+    monkeypatch.setattr(render, "_legend", lambda ax, *a: legends.append(a) or real(ax, *a))
+    png = render.render_png(trace, world, render._title(obj))
+    crashed = int((~trace["alive"][-1, 0]).sum())
+    assert legends == [(crashed, 6 - crashed, ">")]
+    assert Image.open(io.BytesIO(png)).size == (800, 720)
+
+
+def test_the_gif_is_at_least_800_pixels_wide(flight):
+    trace, world, config, obj = flight
+    gif = Image.open(io.BytesIO(render.animate_gif(trace, world, config, render._title(obj))))
+    assert gif.format == "GIF" and gif.size[0] >= 800
+    assert gif.n_frames == min(render.MAX_FRAMES, len(trace["step"]))
