@@ -32,6 +32,8 @@ FAKE = textwrap.dedent(
             raise click.ClickException("cannot fail")
         if word == "noise":
             os.write(1, b"pybullet build time: today\\n")
+        if word == "rawnoise":  # a C library's printf without a newline
+            os.write(1, b"no newline here")
         if word.startswith("spawn:"):  # a grandchild that would outlive a plain kill
             import subprocess
             child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
@@ -103,6 +105,12 @@ def test_noise_on_a_servers_stdout_is_skipped(fake):
     with ServerPool(fake, workers=1, timeout=20) as pool:
         answer = pool.run(["noise"])
     assert answer.ok and word_and_pid(answer)[0] == "noise"
+
+
+def test_noise_without_a_newline_before_the_answer_does_not_hang_the_pool(fake):
+    with ServerPool(fake, workers=1, timeout=20) as pool:
+        answer = pool.run(["rawnoise"], timeout=5)
+    assert answer.ok and word_and_pid(answer)[0] == "rawnoise" and answer.seconds < 4
 
 
 def test_calls_from_threads_use_at_most_workers_servers(fake):
