@@ -19,6 +19,7 @@ MAX_SEED = 2**63 - 1
 MAX_DEPTH = 100  # trees are walked recursively
 MAX_SIZE = 1_000_000  # trials, vehicles, redraws, breed-ahead, workers: beyond is a mistake
 MAX_VALIDATION_TRIALS = 10_000
+MAX_WORKERS = 1024  # each worker runs two servers: more would only overload the machine
 PROBABILITIES = ("crossover_prob", "reproduction_prob", "mutation_prob")
 SUM_TOLERANCE = 1e-9
 
@@ -46,8 +47,8 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     yield from _integer(p, "breed_ahead", 1, MAX_SIZE)
     yield from _positive(p, "worst_fitness", " (above any fitness a simulation gives)")
     yield from _integer(p, "validation_trials", 0, MAX_VALIDATION_TRIALS)
-    yield from _integer(p, "workers", 0, MAX_SIZE)
-    yield from _positive(p, "timeout")
+    yield from _integer(p, "workers", 0, MAX_WORKERS)
+    yield from _positive(p, "timeout")  # finite: a time-out of inf waits for ever
     if p.get("pipeline", "serve") not in ("serve", "process"):
         yield f"pipeline: expected 'serve' or 'process', got {p['pipeline']!r}"
 

@@ -12,7 +12,7 @@ import click
 
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
-from gp.experiments.configurations import Setup, load_configurations, parse_inline
+from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
 from gp.experiments.controllers import (
     controller_labels,
     resolve_controllers,
@@ -20,6 +20,7 @@ from gp.experiments.controllers import (
 )
 from gp.experiments.report import write_report
 from gp.outdir import claim
+from gp.params_check import MAX_WORKERS
 from gp.pool import ServerPool
 from primitives.atomic_write import write_atomically
 from primitives.workers import worker_count
@@ -47,7 +48,7 @@ from primitives.workers import worker_count
 )
 @click.option(
     "--trials",
-    type=click.IntRange(min=2),
+    type=click.IntRange(2, MAX_TRIALS),
     help="Trials per controller and configuration [default: the configurations file's, or 100].",
 )
 @click.option(
@@ -63,8 +64,10 @@ from primitives.workers import worker_count
     help="Maximum speed of one controller, named as on the command line or by its label "
     "(repeatable); overrides the configurations file.",
 )
-@click.option("--workers", type=click.IntRange(min=1), help="Simulators in parallel [cores].")
-@click.option("--timeout", type=click.FloatRange(min=1), default=900.0, show_default=True,
+@click.option(
+    "--workers", type=click.IntRange(1, MAX_WORKERS), help="Simulators in parallel [cores]."
+)
+@click.option("--timeout", type=click.FloatRange(min=1, max=1e6), default=900.0, show_default=True,
               help="Seconds one chunk of trials may take.")  # fmt: skip
 @click.option(
     "--out",

@@ -28,6 +28,7 @@ SHIPPED = {"thesis": PRESETS / "thesis.toml"}
 DEFAULT_TRIALS = 100
 DEFAULT_SEED = 0  # seeds 0 .. 99: the simulator README's hand-coded table uses the same
 DEFAULT_VEHICLES = 20
+MAX_TRIALS = 1_000_000  # per controller and configuration: more is a typo, not a study
 _FILE_KEYS = ("configuration", "max_speed", "seed", "trials")
 _CONFIG_KEYS = ("map", "name", "time", "vehicles")
 
@@ -79,8 +80,11 @@ def _setup(data: dict, path: Path) -> Setup:
             f"{where}: [max_speed]: expected CONTROLLER = a finite speed > 0, got {speeds!r}"
         )
     trials, seed = data.get("trials", DEFAULT_TRIALS), data.get("seed", DEFAULT_SEED)
-    if not (_integer(trials) and trials >= 2 and _integer(seed) and seed >= 0):
-        raise GPError(f"{where}: expected trials >= 2 and seed >= 0, got {trials!r} and {seed!r}")
+    if not (_integer(trials) and 2 <= trials <= MAX_TRIALS and _integer(seed) and seed >= 0):
+        raise GPError(
+            f"{where}: expected trials from 2 to {MAX_TRIALS:,} and seed >= 0, got {trials!r} "
+            f"and {seed!r}"
+        )
     return Setup(_unique(configurations), trials, seed, {k: float(v) for k, v in speeds.items()})
 
 

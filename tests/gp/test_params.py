@@ -86,6 +86,7 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name):
         ({"timeout": math.inf}, "timeout: expected a finite number > 0"),
         ({"max_depth": 1000}, "max_depth: expected an integer from 1 to 100"),
         ({"validation_trials": -1}, "validation_trials: expected an integer from 0 to 10,000"),
+        ({"workers": 5000}, "workers: expected an integer from 0 to 1,024, got 5000"),
         # issue 9: probabilities that do not sum to 1 were silently rescaled
         (
             {"mutation_prob": 0.1},

@@ -153,6 +153,14 @@ def test_cli_refuses_bad_input_with_exit_1_and_a_message(
     assert not (tmp_path / "out" / "old.txt").exists() or "out/old.txt" in files
 
 
+@pytest.mark.parametrize(
+    "args", [["--trials", str(10**18)], ["--workers", "100000"], ["--timeout", "inf"]]
+)
+def test_sizes_beyond_the_machine_are_usage_errors(args):
+    result = run_cli(["handcoded", *args])  # --trials 10**18 planned 10**17 chunks in memory
+    assert result.exit_code == 2 and "Invalid value" in result.output
+
+
 def test_cli_refuses_a_missing_configurations_file(tmp_path):
     result = run_cli(["handcoded", "--configs", str(tmp_path / "nope.toml")])
     assert result.exit_code == 1

@@ -70,7 +70,7 @@ def test_bad_inline_configurations_are_refused(specs, message):
         ("trials = 10\n", "configuration"),
         ("[[configuration]]\nmap = 'baseline'\nspeed = 2\n", "unknown field 'speed'"),
         ("[[configuration]]\nvehicles = 20\n", "field 'map'"),
-        ("trials = 1\n[[configuration]]\nmap = 'baseline'\n", "trials >= 2"),
+        ("trials = 1\n[[configuration]]\nmap = 'baseline'\n", "trials from 2 to 1,000,000"),
         ("[max_speed]\nhandcoded = -1\n[[configuration]]\nmap = 'baseline'\n", "max_speed"),
         ("[[configuration]]\nmap = 'baseline'\ntime = 0\n", "field 'time'"),
         ("not = [toml", "not valid TOML"),
