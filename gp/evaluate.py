@@ -26,6 +26,7 @@ from gp.pool import make_pool
 from gp.programs import Answer
 from gp.simulate_command import simulate_args, split_settings
 from gp.tree import Tree, to_sexpr
+from primitives.atomic_write import write_atomically
 
 SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
 
@@ -95,8 +96,11 @@ class FileEvaluator:
         start = time.monotonic()
         stem = self.directory / f"ind-{job.evaluation:06d}"
         sexpr, controller, report = (stem.with_suffix(s) for s in (".sexpr", ".py", ".json"))
-        sexpr.write_text(to_sexpr(job.tree) + "\n")
-        report.unlink(missing_ok=True)  # a stale report from before a resume must not count
+        try:
+            write_atomically(sexpr, to_sexpr(job.tree) + "\n")
+            report.unlink(missing_ok=True)  # a stale report from before a resume must not count
+        except OSError as exc:
+            return self._failure(f"cannot write {exc.filename}: {exc.strerror}", start)
         converted = self.convert.run([str(sexpr), "-o", str(controller)])
         if not converted.ok:
             return self._failed("convert", converted, start)

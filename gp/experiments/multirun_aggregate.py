@@ -22,7 +22,8 @@ if TYPE_CHECKING:  # multirun.py plans the runs and calls aggregate()
     from gp.experiments.multirun import Run
 
 RUN_FIELDS = (
-    "run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size", "failures",
+    "run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size", "evaluations",
+    "failures",
     "wall_seconds", "directory",
 )  # fmt: skip
 
@@ -40,6 +41,8 @@ def aggregate(multidir: Path, runs: list[Run]) -> dict:
     best = min(rows, key=lambda row: (row["best_fitness"], row["run"]))
     spread = describe([row["best_fitness"] for row in rows])
     result = {"runs": len(rows), "best_of_run_fitness": vars(spread), "best_run": best}
+    result["evaluations"] = sum(row["evaluations"] or 0 for row in rows)
+    result["failures"] = sum(row["failures"] or 0 for row in rows)
     write_atomically(multidir / "runs.csv", csv_text(RUN_FIELDS, rows))
     write_atomically(multidir / "aggregate.json", json.dumps(result, indent=2) + "\n")
     write_atomically(multidir / "report.md", _markdown(result, rows))

@@ -67,7 +67,8 @@ def multirun(
     spread = result["best_of_run_fitness"]
     click.echo(
         f"{result['runs']} runs: best-of-run fitness mean {spread['mean']:.6g}, "
-        f"best {spread['min']:.6g} (run {result['best_run']['run']}) in {multidir}"
+        f"best {spread['min']:.6g} (run {result['best_run']['run']}) in {multidir}; "
+        f"{result['failures']} of {result['evaluations']} evaluations failed"
     )
 
 

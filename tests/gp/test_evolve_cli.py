@@ -1,7 +1,9 @@
 """gp evolve on the command line: good and bad options, the run directory, refusals."""
 
 import json
+import os
 import shlex
+import stat
 import subprocess
 import tomllib
 from pathlib import Path
@@ -179,3 +181,14 @@ def test_dry_run_of_a_resume_shows_the_extension(finished):
 def test_version():
     result = gp("--version")
     assert result.exit_code == 0 and "version" in result.stdout
+
+
+def test_every_file_of_a_run_has_the_mode_the_umask_gives(finished):
+    """Results written atomically were 0600 while the others were 0644 (issue 9)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    names = ("params.toml", "evolution.csv", "checkpoint.json", "summary.json", "best.sexpr",
+             "best.py", "fitness.png", "individuals/ind-000000.sexpr",
+             "individuals/ind-000000.py", "individuals/ind-000000.json")  # fmt: skip
+    modes = {name: stat.S_IMODE((finished / name).stat().st_mode) for name in names}
+    assert modes == dict.fromkeys(names, 0o666 & ~umask)

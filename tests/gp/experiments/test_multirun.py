@@ -144,6 +144,7 @@ def test_a_small_multirun_through_the_real_programs(tmp_path):
         "--runs", "2", *TINY, "--seed", "11", "--workers", "2", "--out", str(tmp_path), "--force"
     )
     assert not (tmp_path / "old.txt").exists()
+    assert done.stdout.rstrip().endswith("; 0 of 12 evaluations failed")
     last = done.stderr.splitlines()[-1]  # progress on stderr, the result on stdout
     assert last.startswith("multirun: 12/12 evaluations  2/2 runs finished  best "), done.stderr
     summaries = [

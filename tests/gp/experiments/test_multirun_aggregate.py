@@ -19,7 +19,7 @@ def make_run(run, best_curve):
         writer.writerow(["evaluation", "fitness", "best_so_far"])
         writer.writerows([i, f, f] for i, f in enumerate(best_curve))
     summary = {"best_fitness": best_curve[-1], "best_evaluation": 3, "best_depth": 4}
-    summary |= {"best_size": 9, "failures": 0, "wall_seconds": 1.5}
+    summary |= {"best_size": 9, "evaluations": 4, "failures": 1, "wall_seconds": 1.5}
     (run.path / "summary.json").write_text(json.dumps(summary))
     (run.path / "best.sexpr").write_text(f"(run {run.index})\n")
     (run.path / "best.py").write_text(f"RUN = {run.index}\n")
@@ -45,6 +45,7 @@ def test_aggregate_of_made_up_runs(made_up):
     assert (multidir / "best.sexpr").read_text() == "(run 1)\n"
     assert (multidir / "best.py").read_text() == "RUN = 1\n"
     assert (multidir / "progress.png").read_bytes()[:4] == b"\x89PNG"
+    assert (result["evaluations"], result["failures"]) == (12, 3)
 
 
 def test_runs_csv_has_a_row_per_run_from_its_summary(made_up):
