@@ -1,4 +1,4 @@
-"""Tree to straight-line code: the in-order traversal with register reuse of SPEC §3.
+"""Tree to straight-line code: the in-order traversal with register reuse of docs/model.md §3.
 
 A node evaluated into ``tVarR`` evaluates its non-terminal arguments into ``tVar(R + j)``,
 j counting the non-terminal arguments before it, and reads terminals directly as

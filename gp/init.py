@@ -1,4 +1,4 @@
-"""Ramped half-and-half initialisation (SPEC §8; ECJ's HalfBuilder).
+"""Ramped half-and-half initialisation (docs/model.md §9; ECJ's HalfBuilder).
 
 Each new tree draws its depth uniformly from [min_depth, max_depth] and is built by *full*
 or *grow* with probability 0.5 each. Depth is counted in nodes, so a tree of depth 2 is a

@@ -1,4 +1,4 @@
-"""Selection, breeding and replacement (SPEC §8; ECJ's Koza defaults).
+"""Selection, breeding and replacement (docs/model.md §9; ECJ's Koza defaults).
 
 Every function takes the run's ``random.Random`` explicitly; the order in which they draw
 from it is part of what makes a run a function of its seed.

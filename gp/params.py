@@ -1,4 +1,4 @@
-"""Every parameter of a GP run, with SPEC §8's defaults, resolved from layers.
+"""Every parameter of a GP run, with docs/model.md §9's defaults, resolved from layers.
 
 Layers, later ones winning: the defaults below, a preset (``gp/presets/NAME.toml``), a
 ``--params FILE`` and single command-line options. A run directory's ``params.toml`` holds

@@ -1,4 +1,4 @@
-"""The steady-state loop (SPEC §8): breed a child, evaluate it, insert it at random.
+"""The steady-state loop (docs/model.md §9): breed a child, evaluate it, insert it at random.
 
 To keep ``workers`` busy and the run a function of its parameters and seed only, child i
 (the evaluation ``population + i``) is bred from the population as it stands once children

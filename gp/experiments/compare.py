@@ -1,4 +1,4 @@
-"""Fly several controllers on several configurations, many trials each (SPEC §9).
+"""Fly several controllers on several configurations, many trials each (docs/model.md §10).
 
 Trial k of every configuration starts from simulate's seed S + k (contract 2), so every
 controller meets the same starts (common random numbers). The trials of one controller ×
@@ -48,7 +48,7 @@ class Configuration:
 
 @dataclass(frozen=True)
 class Trial:
-    """One trial's result: which cell, which start, and every measure (SPEC §6)."""
+    """One trial's result: which cell, which start, and every measure (docs/model.md §7)."""
 
     controller: str
     configuration: str

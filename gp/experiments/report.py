@@ -142,7 +142,10 @@ def _by_configuration(
 
 def _table_11(c: Comparison, descriptions: list[dict]) -> list[str]:
     lines = ["## Normalised mean fitness (the thesis's Table 11)", ""]
-    lines += ["Mean fitness × (20 / n) · (115.58 / L) · (4 / |G|) (SPEC §6); lower is better.", ""]
+    lines += [
+        "Mean fitness × (20 / n) · (115.58 / L) · (4 / |G|) (docs/model.md §7); lower is better.",
+        "",
+    ]
     return lines + _by_configuration(
         c, descriptions, "fitness", lambda r: num(r["normalised_mean"])
     )

@@ -1,4 +1,5 @@
-"""Statistics of a controller comparison (SPEC §9; the thesis's Tables 11, 12 and Appendix F).
+"""Statistics of a controller comparison (docs/model.md §10; the thesis's Tables 11, 12 and
+Appendix F).
 
 Variances and standard deviations are *sample* statistics (ddof = 1, dividing by n − 1),
 as in the thesis's Appendix F. Differences between two controllers are judged by the
@@ -33,7 +34,8 @@ MEASURES: dict[str, str] = {
 
 HIGHER_IS_BETTER = {"targets_reached"}  # every other measure: lower is better
 
-# SPEC §6: mean fitness normalised to the baseline's 20 vehicles, path length and 4 targets.
+# docs/model.md §7: mean fitness normalised to the baseline's 20 vehicles, path length and 4
+# targets.
 BASELINE_VEHICLES = 20
 BASELINE_PATH_LENGTH = 115.58
 BASELINE_TARGETS = 4
@@ -111,7 +113,7 @@ def _constant_samples(mean_a: float, mean_b: float) -> Welch:
 
 
 def normalised_fitness(mean: float, vehicles: int, path_length: float, targets: int) -> float:
-    """SPEC §6: (20 / n) · (115.58 / L) · (4 / |G|) · mean fitness."""
+    """docs/model.md §7: (20 / n) · (115.58 / L) · (4 / |G|) · mean fitness."""
     scale = (BASELINE_VEHICLES / vehicles) * (BASELINE_PATH_LENGTH / path_length)
     return scale * (BASELINE_TARGETS / targets) * mean
 

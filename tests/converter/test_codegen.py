@@ -1,4 +1,4 @@
-"""Code generation: SPEC §3's register reuse, the Appendix D golden body, the module."""
+"""Code generation: docs/model.md §3's register reuse, the Appendix D golden body, the module."""
 
 import ast
 import re
@@ -34,7 +34,7 @@ def test_appendix_d_module_holds_the_golden_body_inside_control():
     assert control[-1].strip() == "return tVar0"
 
 
-# Registers worked out by hand from SPEC §3: a node in tVarR puts its j-th non-terminal
+# Registers worked out by hand from docs/model.md §3: a node in tVarR puts its j-th non-terminal
 # argument (j counted from 0) in tVar(R + j); terminals are read in place.
 @pytest.mark.parametrize(
     ("text", "lines"),

@@ -10,7 +10,7 @@ from converter import Node, render_module, to_sexpr
 from converter.tree import depth
 from primitives import CONSTANTS, FUNCTIONS, TERMINALS
 
-MAX_DEPTH = 17  # SPEC §8: the deepest tree GP may breed
+MAX_DEPTH = 17  # docs/model.md §9: the deepest tree GP may breed
 FUNCTION_NAMES = sorted(FUNCTIONS)
 TERMINAL_NAMES = sorted(TERMINALS)
 

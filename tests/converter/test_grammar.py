@@ -1,4 +1,4 @@
-"""The grammar accepts exactly the programs over the primitive set (SPEC §3)."""
+"""The grammar accepts exactly the programs over the primitive set (docs/model.md §3)."""
 
 import pytest
 from hypothesis import given, settings

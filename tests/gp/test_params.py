@@ -1,4 +1,4 @@
-"""Parameters: SPEC §8 defaults, presets, layers, checks, and the params.toml round trip."""
+"""Parameters: docs/model.md §9 defaults, presets, layers, checks, the params.toml round trip."""
 
 import math
 import os

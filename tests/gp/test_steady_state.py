@@ -88,7 +88,7 @@ def test_child_i_is_bred_once_children_up_to_i_minus_breed_ahead_are_in(small, b
 
 
 def test_breed_ahead_one_is_the_plain_steady_state_loop(small):
-    """An independent, sequential reference of SPEC §8's loop gives the same rows."""
+    """An independent, sequential reference of docs/model.md §9's loop gives the same rows."""
     params = small.replace(breed_ahead=1)
     _, rows, _, _ = evolve(params)
     rng = random.Random(params.seed)

@@ -24,12 +24,12 @@ def test_the_thesis_configurations_use_each_maps_default_time():
         ("baseline-60", "baseline", 60, 160.0, 4),
     ]
     assert (setup.trials, setup.max_speed) == (100, {"handcoded": 1.0, "handcoded-unit": 1.0})
-    # L from the map's geometry (SPEC §4): baseline and map3 agree with the thesis.
+    # L from the map's geometry (docs/model.md §4): baseline and map3 agree with the thesis.
     lengths = [c.path_length for c in setup.configurations[:3]]
     assert lengths == pytest.approx([115.58, polyline(MAP2), 167.18], abs=0.005)
 
 
-MAP2 = [(-15, 30, -15), (15, 0, 15), (-15, 5, 15), (-15, 0, -15), (15, 15, -15)]  # SPEC §4
+MAP2 = [(-15, 30, -15), (15, 0, 15), (-15, 5, 15), (-15, 0, -15), (15, 15, -15)]  # docs/model.md §4
 
 
 def polyline(points):
