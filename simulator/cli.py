@@ -34,6 +34,7 @@ load only files you trust.
 seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2).
 """
 MAX_STEPS = 10_000_000  # about 7 minutes of 20 vehicles; a longer flight is a mistake
+MAX_CONTACT_TESTS = 10 * MAX_STEPS  # contact_substeps = 10 (Breve's) over the longest flight
 BYTES_PER_VEHICLE = 4096  # state, senses, the kernels' work arrays and the controller's
 BYTES_PER_PAIR = 16  # a pair of vehicles in sensor range, listed each step
 BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, flags
@@ -127,6 +128,11 @@ def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) ->
         raise SimulationError(
             f"time {end:g} at dt {config.dt:g} is {steps:.4g} steps: expected a simulation "
             f"of 1 to {MAX_STEPS:,} steps"
+        )
+    if steps * config.contact_substeps > MAX_CONTACT_TESTS:
+        raise SimulationError(
+            f"{steps:,} steps of {config.contact_substeps:,} contact tests each: expected at "
+            f"most {MAX_CONTACT_TESTS:,} tests in all (lower contact_substeps)"
         )
     rows, n = trials * config.vehicles, config.vehicles
     need = rows * BYTES_PER_VEHICLE + trials * n * (n - 1) // 2 * BYTES_PER_PAIR

@@ -126,6 +126,7 @@ def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
         (["--map", "TINY"], "time 1e-300 at dt 0.05 is 0 steps"),
         (["--map", "ENDLESS"], "time 1e+300 at dt 0.05 is 2e+301 steps"),
         (["--vehicles", "100000"], "more than the"),
+        (["--set", "contact_substeps=1000000000"], "contact tests each: expected at most"),
         (["--trials", str(10**18)], "may need"),
         (["--vehicles", "1000", "--trace", "t.npz", "--time", "1e5"], "with pictures or a trace"),
     ],
