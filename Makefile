@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 # Packages the type checker covers.
-TYPED := primitives converter gp templates
+TYPED := primitives converter simulator gp templates
 
 .PHONY: setup run test lint typecheck bench fidelity
 setup: $(VENV)/.installed

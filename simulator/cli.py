@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import sys
-from typing import TextIO
+from typing import Any, TextIO
 
 import click
 import numpy as np
@@ -63,7 +63,15 @@ BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, 
     "--describe", is_flag=True, help="print the map and parameters as JSON, without flying"
 )
 @click.version_option(package_name="swarm-gp")
-def main(controller, map_name, trials, seed, serving, describe, **options) -> None:
+def main(
+    controller: str | None,
+    map_name: str,
+    trials: int,
+    seed: int,
+    serving: bool,
+    describe: bool,
+    **options: Any,
+) -> None:
     if serving:
         serve_forever(main)
         return
@@ -96,7 +104,15 @@ def _output_stream() -> TextIO:
         raise SimulationError(f"cannot write standard output: {exc.strerror or exc}") from None
 
 
-def _simulate(out: TextIO, name: str, world: WorldMap, config, trials, seed, options) -> None:
+def _simulate(
+    out: TextIO,
+    name: str,
+    world: WorldMap,
+    config: SimConfig,
+    trials: int,
+    seed: int,
+    options: dict[str, Any],
+) -> None:
     pictures = _wants_pictures(options)
     if pictures:
         from simulator import render  # matplotlib: imported only when asked for
@@ -108,14 +124,16 @@ def _simulate(out: TextIO, name: str, world: WorldMap, config, trials, seed, opt
         controller = load_controller(name)
         results = run_trials(controller, world, config, seed, trials, trace)
     obj = report(checked_finite(results), controller, world, config)
-    files = [(options["out"], to_json(obj))] if options["out"] else []
+    files: list[tuple[str, str | bytes]] = (
+        [(options["out"], to_json(obj))] if options["out"] else []
+    )
     if trace:
         files += render.pictures(trace.arrays(), world, config, obj, options)
     written = [_write(path, data) for path, data in files]  # all files before the output
     _emit(out, to_json(obj) if options["as_json"] else summary(obj) + "\n")
     for path in written:
         click.echo(f"wrote {path}", err=True)
-    if options["gui"]:
+    if options["gui"] and trace is not None:
         render.show_gui(trace.arrays(), world, config)
 
 

@@ -52,7 +52,7 @@ def program_of(module: ModuleType, label: str) -> Program | None:
     if not isinstance(rows, tuple | list):
         raise SimulationError(f"{where}: expected a tuple of rows, got {type(rows).__name__}")
     terminals = set(getattr(module, "TERMINALS", TERMINALS))
-    registers = 1 + max((_register(r, where, i) for i, r in enumerate(rows)), default=-1)
+    registers = 1 + max((_register(r, i, where) for i, r in enumerate(rows)), default=-1)
     table = slots(registers)
     written: set[int] = set()
     lines = [_line(row, i, where, table, written, terminals) for i, row in enumerate(rows)]
@@ -79,7 +79,9 @@ def _register(row: object, i: int, where: str) -> int:
     return dest
 
 
-def _line(row, i: int, where: str, table: dict, written: set, terminals: set) -> tuple:
+def _line(
+    row: tuple | list, i: int, where: str, table: dict, written: set, terminals: set
+) -> tuple:
     name, dest, *args = row
     function = FUNCTIONS.get(name) if isinstance(name, str) else None
     if function is None:

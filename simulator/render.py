@@ -13,6 +13,7 @@ import io
 import os
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -21,6 +22,7 @@ from matplotlib.lines import Line2D
 
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
+from simulator.inputs import State
 from simulator.maps import WorldMap
 from simulator.output import trace_bytes
 
@@ -36,9 +38,13 @@ class Trace:
     step (memory: steps × K × n × 8 numbers)."""
 
     def __init__(self) -> None:
-        self.steps, self.pos, self.vel, self.alive, self.reached = [], [], [], [], []
+        self.steps: list[int] = []
+        self.pos: list[np.ndarray] = []
+        self.vel: list[np.ndarray] = []
+        self.alive: list[np.ndarray] = []
+        self.reached: list[np.ndarray] = []
 
-    def __call__(self, step: int, state) -> None:
+    def __call__(self, step: int, state: State) -> None:
         self.steps.append(step)
         self.pos.append(state.pos.copy())
         self.vel.append(state.vel.copy())
@@ -77,7 +83,9 @@ def _title(obj: dict) -> str:
     return f"{where}: trial seed {trial['seed']}, fitness {trial['fitness']:,.1f}"
 
 
-def _axes(world: WorldMap, pos: np.ndarray, size: tuple[float, float] = (8, 7.2)):
+def _axes(
+    world: WorldMap, pos: np.ndarray, size: tuple[float, float] = (8, 7.2)
+) -> tuple[Figure, Any]:
     fig = Figure(figsize=size, dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
@@ -100,7 +108,7 @@ def _axes(world: WorldMap, pos: np.ndarray, size: tuple[float, float] = (8, 7.2)
     return fig, ax
 
 
-def _obstacles(ax, world: WorldMap) -> None:
+def _obstacles(ax: Any, world: WorldMap) -> None:
     """The map's boxes and spheres (the ground aside), grey; axes are (x, z, y up)."""
     for lo, hi in zip(world.box_min[1:], world.box_max[1:], strict=True):
         size = hi - lo
@@ -115,7 +123,7 @@ def _obstacles(ax, world: WorldMap) -> None:
         ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
-def _legend(ax, crashed: int, flying: int, flying_marker: str) -> None:
+def _legend(ax: Any, crashed: int, flying: int, flying_marker: str) -> None:
     handles = [
         Line2D(
             [], [], color="navy", marker=flying_marker, linestyle="", label=f"flying ({flying})"
@@ -163,7 +171,8 @@ def animate_gif(trace: dict, world: WorldMap, config: SimConfig, title: str) -> 
         ax.set_title(frame_title(title, int(trace["step"][frame]), config.dt), fontsize="medium")
         _legend(ax, len(gone), len(here), "o")
         fig.canvas.draw()
-        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]))
+        rgba = fig.canvas.buffer_rgba()  # type: ignore[attr-defined]  # an Agg canvas
+        images.append(Image.fromarray(np.asarray(rgba)[..., :3]))
     buffer = io.BytesIO()
     palette = Image.Palette.ADAPTIVE  # per frame, so the few red and navy pixels keep their hue
     first, *rest = [image.convert("P", palette=palette, colors=255) for image in images]

@@ -18,7 +18,7 @@ from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import Inputs, State, Tally, build_inputs, with_noise_keys
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
-from simulator.program import program_of
+from simulator.program import Program, program_of
 from simulator.senses import Senses
 from simulator.swarm import start_state
 
@@ -51,7 +51,15 @@ def run_trials(
     return results(tally, state, seeds, world, config, end)
 
 
-def _fly_compiled(controller, program, inputs, state, tally, config, steps) -> None:
+def _fly_compiled(
+    controller: LoadedController,
+    program: Program,
+    inputs: Inputs,
+    state: State,
+    tally: Tally,
+    config: SimConfig,
+    steps: int,
+) -> None:
     """The whole batch in compiled code: the controller's PROGRAM on the register machine."""
     wants = Senses(controller.terminals, state.alive.size).wants
     static_dist = kernels.static_distances(state.pos.reshape(-1, 3), inputs.solids)
@@ -60,7 +68,16 @@ def _fly_compiled(controller, program, inputs, state, tally, config, steps) -> N
     )
 
 
-def _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher) -> None:
+def _fly_stepwise(
+    controller: LoadedController,
+    inputs: Inputs,
+    state: State,
+    rngs: list[np.random.Generator],
+    tally: Tally,
+    config: SimConfig,
+    steps: int,
+    watcher: StepWatcher | None,
+) -> None:
     """Step by step from Python, control(s) called each step (watched flights, and modules
     without a PROGRAM)."""
     flight = Flight(controller, inputs, state, rngs, tally, grid=config.uses_grid)
