@@ -63,6 +63,28 @@ def apply_row(code, a, b, c, d):
     return (np.nan, np.nan, np.nan)
 '''
 
+_LINE = '''
+
+@njit(cache=True, error_model="numpy", nogil=True)
+def apply_line(code, values, d, a, b, c, e, live):
+    """values[d] = function number ``code`` of values[a], values[b], … row by row, for the
+    rows where ``live`` (a register machine's line; one loop per function, so each loop
+    runs one function's arithmetic)."""
+{loops}
+'''
+
+_LOOP = """    if code == {code}:
+        for m in range(values.shape[1]):
+            if live[m]:
+                r = {row}(
+                    (values[a, m, 0], values[a, m, 1], values[a, m, 2]),
+                    (values[b, m, 0], values[b, m, 1], values[b, m, 2]),
+                    (values[c, m, 0], values[c, m, 1], values[c, m, 2]),
+                    (values[e, m, 0], values[e, m, 1], values[e, m, 2]),
+                )
+                values[d, m, 0], values[d, m, 1], values[d, m, 2] = r
+        return"""
+
 _NAMES = "abcd"
 
 
@@ -76,7 +98,8 @@ def source() -> str:
     cases = "\n".join(
         f"    if code == {code}:\n        return {row}(a, b, c, d)" for code, row in enumerate(rows)
     )
-    return text + _APPLY.format(cases=cases)
+    loops = "\n".join(_LOOP.format(code=code, row=row) for code, row in enumerate(rows))
+    return text + _APPLY.format(cases=cases) + _LINE.format(loops=loops)
 
 
 def _array_loop(name: str, arity: int, row: str) -> str:
@@ -128,6 +151,7 @@ def _user_cache() -> Path:
 
 _GENERATED = _load()
 apply_row: Callable = _GENERATED.apply_row
+apply_line: Callable = _GENERATED.apply_line
 ARRAY_FORMS: dict[str, Callable] = {
     f.name: getattr(_GENERATED, f.name) if f.array == "compiled" else f.numpy for f in FORMS
 }

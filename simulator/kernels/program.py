@@ -1,7 +1,7 @@
 """The compiled register machine: a controller's PROGRAM run for every row of the batch.
 
 Every line applies one function of the primitive set (its row form, through
-primitives.operations.apply_row) to up to four slots of ``values`` row by row and writes
+primitives.operations.apply_line) to up to four slots of ``values`` row by row and writes
 another;
 the lines run in order, as control(s) runs them, and give the same bits (a test holds them
 to control(s)). simulator/program.py lays out the slots.
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from primitives.operations import apply_row
+from primitives.operations import apply_line
 from simulator.kernels.types import Array
 
 
@@ -20,13 +20,5 @@ def run_program(ops: Array, dest: Array, operands: Array, values: Array, live: A
     """Run the lines over the rows of ``values`` (slots, rows, 3) where ``live``, in place
     (a crashed vehicle's rows are left as they were: nobody reads them)."""
     for line in range(ops.shape[0]):
-        code, d = ops[line], dest[line]
         a, b, c, e = operands[line, 0], operands[line, 1], operands[line, 2], operands[line, 3]
-        for m in range(values.shape[1]):
-            if not live[m]:
-                continue
-            w = (values[a, m, 0], values[a, m, 1], values[a, m, 2])
-            x = (values[b, m, 0], values[b, m, 1], values[b, m, 2])
-            y = (values[c, m, 0], values[c, m, 1], values[c, m, 2])
-            z = (values[e, m, 0], values[e, m, 1], values[e, m, 2])
-            values[d, m, 0], values[d, m, 1], values[d, m, 2] = apply_row(code, w, x, y, z)
+        apply_line(ops[line], values, dest[line], a, b, c, e, live)

@@ -59,7 +59,7 @@ def test_the_served_functions_are_the_array_forms():
 def test_the_generated_module_is_written_from_the_declarations(tmp_path):
     text = operations.source()
     assert "do not edit" in text and all(f"def {n}(" in text for n in NAMES)
-    assert text.count("if code ==") == len(FORMS)
+    assert text.count("if code ==") == 2 * len(FORMS)  # apply_row and apply_line
 
 
 @pytest.mark.parametrize("name", ["vMult", "vDiv", "vCross"])
