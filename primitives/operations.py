@@ -2,11 +2,12 @@
 
 From the declared functions this writes, once per change of them, a small Python module of
 numba kernels: for each function an array loop over its row form (what ``control(s)``
-calls, where ``array == "compiled"``), and ``apply_row(code, a, b)``, which applies
-function number ``code`` (its place in :data:`CODES`) to one row: the simulator's register
-machine. The module is written as a file (``__pycache__/operations_<digest>.py``) because
-numba caches compiled code per source file: a kernel generated in memory would compile
-again in every process. Nothing here is edited by hand when a function is added.
+calls, where ``array == "compiled"``), and ``apply_line``, which applies function number
+``code`` (its place in :data:`CODES`) row by row: one line of the simulator's register
+machine, one loop per function. The module is written as a file
+(``__pycache__/operations_<digest>.py``) because numba caches compiled code per source
+file: a kernel generated in memory would compile again in every process. Nothing here is
+edited by hand when a function is added.
 """
 
 from __future__ import annotations
@@ -53,16 +54,6 @@ def {name}({args}):
     return out
 """
 
-_APPLY = '''
-
-@njit(cache=True, error_model="numpy", nogil=True, inline="always")
-def apply_row(code, a, b, c, d):
-    """Function number ``code`` of primitives.operations.CODES on one row of each operand
-    (a function reads as many of them as its arity)."""
-{cases}
-    return (np.nan, np.nan, np.nan)
-'''
-
 _LINE = '''
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -95,11 +86,8 @@ def source() -> str:
     for f, row in zip(FORMS, rows, strict=True):
         if f.array == "compiled":
             text += _array_loop(f.name, f.arity, row)
-    cases = "\n".join(
-        f"    if code == {code}:\n        return {row}(a, b, c, d)" for code, row in enumerate(rows)
-    )
     loops = "\n".join(_LOOP.format(code=code, row=row) for code, row in enumerate(rows))
-    return text + _APPLY.format(cases=cases) + _LINE.format(loops=loops)
+    return text + _LINE.format(loops=loops)
 
 
 def _array_loop(name: str, arity: int, row: str) -> str:
@@ -138,10 +126,22 @@ def _write(text: str, filename: str) -> Path:
             tmp = folder / f".{filename}.{os.getpid()}"
             tmp.write_text(text, encoding="utf-8")
             os.replace(tmp, path)
+            _forget_others(folder, filename)
             return path
         except OSError:
             continue  # a read-only install: the user's cache instead
     raise OSError(f"cannot write the generated kernels {filename} anywhere")
+
+
+def _forget_others(folder: Path, keep: str) -> None:
+    """Earlier generations of the module, and numba's cache of them, once a new one is
+    written (a process still running one has it loaded already)."""
+    for old in folder.glob("operations_*.py"):
+        if old.name != keep:
+            old.unlink(missing_ok=True)
+    for cached in (folder / "__pycache__").glob("operations_*"):
+        if not cached.name.startswith(keep.removesuffix(".py")):
+            cached.unlink(missing_ok=True)
 
 
 def _user_cache() -> Path:
@@ -150,7 +150,6 @@ def _user_cache() -> Path:
 
 
 _GENERATED = _load()
-apply_row: Callable = _GENERATED.apply_row
 apply_line: Callable = _GENERATED.apply_line
 ARRAY_FORMS: dict[str, Callable] = {
     f.name: getattr(_GENERATED, f.name) if f.array == "compiled" else f.numpy for f in FORMS

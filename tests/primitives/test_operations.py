@@ -41,14 +41,17 @@ def test_the_register_machine_s_rows_equal_the_reference(name, seed):
     with np.errstate(all="ignore"):
         expected = getattr(functions, name)(*rows[: FUNCTIONS[name].arity])
     code = operations.CODES[name]
-    got = np.array([operations.apply_row(code, *(tuple(r[i]) for r in rows)) for i in range(40)])
+    values = np.stack([*rows, np.full((40, 3), np.nan)])  # slots 0-3 the operands, 4 the result
+    operations.apply_line(code, values, 4, 0, 1, 2, 3, np.ones(40, bool))
+    got = values[4]
     np.testing.assert_array_equal(got, expected)
     assert (np.signbit(got) == np.signbit(expected)).all()
 
 
-def test_an_unknown_code_gives_nan():
-    one = (1.0, 2.0, 3.0)
-    assert np.isnan(operations.apply_row(len(FORMS), one, one, one, one)).all()
+def test_an_unknown_code_writes_nothing():
+    values = np.ones((2, 5, 3))
+    operations.apply_line(len(FORMS), values, 1, 0, 0, 0, 0, np.ones(5, bool))
+    np.testing.assert_array_equal(values[1], 1.0)  # an unknown function writes nothing
 
 
 def test_the_served_functions_are_the_array_forms():
@@ -59,7 +62,7 @@ def test_the_served_functions_are_the_array_forms():
 def test_the_generated_module_is_written_from_the_declarations(tmp_path):
     text = operations.source()
     assert "do not edit" in text and all(f"def {n}(" in text for n in NAMES)
-    assert text.count("if code ==") == 2 * len(FORMS)  # apply_row and apply_line
+    assert text.count("if code ==") == len(FORMS)
 
 
 @pytest.mark.parametrize("name", ["vMult", "vDiv", "vCross"])
