@@ -13,8 +13,10 @@ from pathlib import Path
 from primitives.numba_cache import refresh
 
 _HERE = Path(__file__).parent
-_PRIMITIVES = Path(__file__).parents[2] / "primitives"  # the machine inlines the row forms
-refresh(_HERE, [*sorted(_HERE.glob("*.py")), _PRIMITIVES / "functions.py"])  # before loading
+# the machine calls the generated operations: their sources count too (numba#1833)
+_PRIMITIVES = Path(__file__).parents[2] / "primitives"
+_GENERATED_FROM = [_PRIMITIVES / "functions.py", _PRIMITIVES / "operations.py"]
+refresh(_HERE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM])  # before loading
 
 from simulator.kernels.bind import bind  # noqa: E402
 from simulator.kernels.collide import touching_rows  # noqa: E402
