@@ -27,6 +27,8 @@ class Motion(NamedTuple):
     max_turn: float
     min_speed: float
     max_speed: float
+    cos_turn: float  # cos(max_turn), computed once rather than per vehicle and step
+    sin_turn: float
 
 
 class Body(NamedTuple):
@@ -117,7 +119,13 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.pair_crash == "both",
     )
     motion = Motion(
-        config.dt, config.max_accel, config.max_turn, config.min_speed, config.max_speed
+        config.dt,
+        config.max_accel,
+        config.max_turn,
+        config.min_speed,
+        config.max_speed,
+        math.cos(config.max_turn),
+        math.sin(config.max_turn),
     )
     sensing = Sensing(
         config.sensor_radius, config.r_crowded, config.r_isolated, config.d_min, config.d_comfort

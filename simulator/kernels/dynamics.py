@@ -51,8 +51,8 @@ def constrain_one(
     vx, vy, vz = v0x + ax * f * dt, v0y + ay * f * dt, v0z + az * f * dt
     n0 = math.sqrt(v0x * v0x + v0y * v0y + v0z * v0z)
     nv = math.sqrt(vx * vx + vy * vy + vz * vz)
-    if v0x * vx + v0y * vy + v0z * vz < math.cos(motion.max_turn) * n0 * nv:
-        vx, vy, vz = _rotate_toward(v0x / n0, v0y / n0, v0z / n0, vx, vy, vz, nv, motion.max_turn)
+    if v0x * vx + v0y * vy + v0z * vz < motion.cos_turn * n0 * nv:
+        vx, vy, vz = _rotate_toward(v0x / n0, v0y / n0, v0z / n0, vx, vy, vz, nv, motion)
     if vx == 0 and vy == 0 and vz == 0:
         vx, vy, vz = v0x, v0y, v0z
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
@@ -62,7 +62,7 @@ def constrain_one(
 
 @njit(cache=True)
 def _rotate_toward(
-    ex: float, ey: float, ez: float, vx: float, vy: float, vz: float, nv: float, angle: float
+    ex: float, ey: float, ez: float, vx: float, vy: float, vz: float, nv: float, motion: Motion
 ) -> Vec3:
     along = vx * ex + vy * ey + vz * ez
     px, py, pz = vx - along * ex, vy - along * ey, vz - along * ez
@@ -72,7 +72,7 @@ def _rotate_toward(
         kx, ky, kz = (1.0 if a == 0 else 0.0), (1.0 if a == 1 else 0.0), (1.0 if a == 2 else 0.0)
         px, py, pz = ey * kz - ez * ky, ez * kx - ex * kz, ex * ky - ey * kx
         size = math.sqrt(px * px + py * py + pz * pz)
-    c, s = math.cos(angle), math.sin(angle)
+    c, s = motion.cos_turn, motion.sin_turn
     return (
         nv * (c * ex + s * px / size),
         nv * (c * ey + s * py / size),
