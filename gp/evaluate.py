@@ -80,6 +80,9 @@ class FunctionEvaluator:
         pass
 
 
+Call = Callable[[list[str]], Answer]  # one command line of a program: ServerPool.run
+
+
 class FileEvaluator:
     """Evaluation through the real ``convert`` and ``simulate`` programs and files."""
 
@@ -93,43 +96,58 @@ class FileEvaluator:
         self.simulate = make_pool(programs[1], workers, timeout, params.pipeline)
 
     def evaluate(self, job: Job) -> Result:
-        start = time.monotonic()
-        stem = self.directory / f"ind-{job.evaluation:06d}"
-        sexpr, controller, report = (stem.with_suffix(s) for s in (".sexpr", ".py", ".json"))
-        try:
-            write_atomically(sexpr, to_sexpr(job.tree) + "\n")
-            report.unlink(missing_ok=True)  # a stale report from before a resume must not count
-        except OSError as exc:
-            return self._failure(f"cannot write {exc.filename}: {exc.strerror}", start)
-        converted = self.convert.run([str(sexpr), "-o", str(controller)])
-        if not converted.ok:
-            return self._failed("convert", converted, start)
-        simulated = self.simulate.run(evaluation_args(controller, self.params, job.seed, report))
-        if not simulated.ok:
-            return self._failed("simulate", simulated, start)
-        return self._read(report, start, simulated.seconds)
-
-    def _read(self, report: Path, start: float, call_seconds: float) -> Result:
-        try:
-            data = json.loads(report.read_text())
-            fitness = float(data["fitness"])
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            return self._failure(f"simulate wrote no usable {report.name}: {exc}", start)
-        if not math.isfinite(fitness):
-            return self._failure(f"simulate reported a non-finite fitness {fitness}", start)
-        seconds = time.monotonic() - start
-        return Result(fitness, seconds, call_seconds)
-
-    def _failed(self, program: str, answer: Answer, start: float) -> Result:
-        why = "timed out" if answer.timed_out else f"exit {answer.exit}"
-        return self._failure(f"{program} failed ({why}):\n{answer.stderr.rstrip()}", start)
-
-    def _failure(self, message: str, start: float) -> Result:
-        return Result(self.params.worst_fitness, time.monotonic() - start, 0.0, message)
+        return evaluate_in(self.directory, job, self.params, self.convert.run, self.simulate.run)
 
     def close(self) -> None:
         self.convert.close()
         self.simulate.close()
+
+
+def individual_files(directory: Path, evaluation: int) -> tuple[Path, Path, Path]:
+    """The ``.sexpr``, ``.py`` and ``.json`` files of evaluation ``evaluation``."""
+    stem = directory / f"ind-{evaluation:06d}"
+    return stem.with_suffix(".sexpr"), stem.with_suffix(".py"), stem.with_suffix(".json")
+
+
+def evaluate_in(directory: Path, job: Job, params: Params, convert: Call, simulate: Call) -> Result:
+    """Figure 11 in ``directory``: write the tree, ``convert`` it, ``simulate`` the module,
+    read the fitness. The one copy of the sequence: a local run calls it in the run's
+    ``individuals/``, a cluster's worker (:mod:`gp.cluster_worker`) in a folder of its own."""
+    start = time.monotonic()
+    sexpr, controller, report = individual_files(directory, job.evaluation)
+    try:
+        write_atomically(sexpr, to_sexpr(job.tree) + "\n")
+        for stale in (controller, report):  # from before a resume: must not count
+            stale.unlink(missing_ok=True)
+    except OSError as exc:
+        return _failure(f"cannot write {exc.filename}: {exc.strerror}", start, params)
+    converted = convert([str(sexpr), "-o", str(controller)])
+    if not converted.ok:
+        return _failed("convert", converted, start, params)
+    simulated = simulate(evaluation_args(controller, params, job.seed, report))
+    if not simulated.ok:
+        return _failed("simulate", simulated, start, params)
+    return _read(report, start, simulated.seconds, params)
+
+
+def _read(report: Path, start: float, call_seconds: float, params: Params) -> Result:
+    try:
+        data = json.loads(report.read_text())
+        fitness = float(data["fitness"])
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        return _failure(f"simulate wrote no usable {report.name}: {exc}", start, params)
+    if not math.isfinite(fitness):
+        return _failure(f"simulate reported a non-finite fitness {fitness}", start, params)
+    return Result(fitness, time.monotonic() - start, call_seconds)
+
+
+def _failed(program: str, answer: Answer, start: float, params: Params) -> Result:
+    why = "timed out" if answer.timed_out else f"exit {answer.exit}"
+    return _failure(f"{program} failed ({why}):\n{answer.stderr.rstrip()}", start, params)
+
+
+def _failure(message: str, start: float, params: Params) -> Result:
+    return Result(params.worst_fitness, time.monotonic() - start, 0.0, message)
 
 
 def evaluation_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
