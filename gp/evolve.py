@@ -16,8 +16,9 @@ import click
 
 from gp import checkpoint
 from gp.checkpoint import SPEED_ONLY
+from gp.cluster import Cluster, evaluator_for
 from gp.errors import GPError
-from gp.evaluate import Evaluator, FileEvaluator, Result
+from gp.evaluate import Evaluator, Result
 from gp.finish import finish
 from gp.params import Params
 from gp.rundir import RunDir
@@ -87,15 +88,16 @@ def execute(
     evaluator: Evaluator | None = None,
     show_progress: bool = True,
     validate: bool | None = None,
+    cluster: Cluster | None = None,
 ) -> dict[str, Any]:
-    """Run ``state`` to the end; the summary of the finished run. The best is validated on
-    fresh trials (:mod:`gp.validate`) when ``validate`` says so; by default when the real
-    programs evaluate (``evaluator`` None) and ``validation_trials`` > 0."""
+    """Run ``state`` to the end (on ``cluster``, if given); the summary of the finished run.
+    The best is validated on fresh trials (:mod:`gp.validate`) when ``validate`` says so; by
+    default when the real programs evaluate (``evaluator`` None) and ``validation_trials`` > 0."""
     try:
         rng = random.Random()
         rng.setstate(state.rng_state)
         real = evaluator is None
-        evaluator = evaluator or FileEvaluator(run_dir.individuals, params)
+        evaluator = evaluator or evaluator_for(run_dir.individuals, params, cluster)
         bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
         try:
             run(params, evaluator, rng, state, bookkeeper.on_insert)

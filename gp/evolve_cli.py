@@ -8,6 +8,7 @@ from typing import Any
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
+from gp.cluster import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evolve import EXTENSIBLE, execute, new_run, reopen_run
 from gp.params import Params, to_toml
@@ -35,8 +36,15 @@ CHANGEABLE = ("workers", "timeout", "pipeline", *EXTENSIBLE)  # options --resume
 @click.option("--force", is_flag=True, help="Replace an existing run directory.")
 @click.option("--dry-run", is_flag=True, help="Print the resolved parameters and exit.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
+@cluster_option
 def evolve(
-    out: Path | None, resume: Path | None, force: bool, dry_run: bool, quiet: bool, **options: Any
+    out: Path | None,
+    resume: Path | None,
+    force: bool,
+    dry_run: bool,
+    quiet: bool,
+    cluster: str | None,
+    **options: Any,
 ) -> None:
     """Evolve a controller: every individual is converted and simulated by the real programs.
 
@@ -50,13 +58,20 @@ def evolve(
             if dry_run:
                 click.echo(to_toml(_dry_run(resume, out, options)), nl=False)
                 return
-            if resume is not None:
-                run_dir, params, state = _reopen(resume, out, options)
-            else:
-                params = params_from_options(options)
-                check_simulation(params)
-                run_dir, state = new_run(out or _default_out(options, params.seed), params, force)
-            summary = execute(run_dir, params, state, show_progress=not quiet)
+            if cluster is not None:
+                parse_address(cluster)  # a mistyped address is refused before any work
+            fresh = _fresh_params(options) if resume is None else None
+            with open_cluster(cluster) as shared:
+                if resume is not None:
+                    run_dir, params, state = _reopen(resume, out, options)
+                    params = with_cluster_workers(params, shared)
+                else:
+                    assert fresh is not None
+                    params = with_cluster_workers(fresh, shared)
+                    run_dir, state = new_run(
+                        out or _default_out(options, params.seed), params, force
+                    )
+                summary = execute(run_dir, params, state, show_progress=not quiet, cluster=shared)
             _report(summary, run_dir)
     except KeyboardInterrupt:
         where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
@@ -85,11 +100,16 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)
 
 
+def _fresh_params(options: dict[str, Any]) -> Params:
+    """A new run's parameters, checked by simulate itself."""
+    params = params_from_options(options)
+    check_simulation(params)
+    return params
+
+
 def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> Params:
     if resume is None:
-        params = params_from_options(options)
-        check_simulation(params)
-        return params
+        return _fresh_params(options)
     return RunDir(resume).params().replace(**_resume_changes(out, options))
 
 

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+from gp.errors import GPError
 from gp.evaluate import Evaluator, Job, Result, evaluation_seed
 from gp.init import initial_population
 from gp.operators import breed, replacement
@@ -147,6 +148,8 @@ def _result(future: Future, params: Params) -> Result:
     """The evaluator's result; an exception it should not have raised counts as a failure."""
     try:
         return future.result()
+    except GPError:
+        raise  # the run cannot go on (say, its cluster went away): not the individual's doing
     except Exception as exc:  # noqa: BLE001 - a run must survive a broken evaluation
         trace = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
         return Result(params.worst_fitness, failure=f"the evaluator raised:\n{trace}")

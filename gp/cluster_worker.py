@@ -1,0 +1,153 @@
+"""What runs on a Dask worker: its programs (a plugin) and the two kinds of task.
+
+:class:`ProgramsPlugin` gives each worker, when it joins, a ``convert --serve`` and a
+``simulate --serve`` pool sized to its threads (:class:`gp.pool.ServerPool`, started when
+first needed, closed with the worker) and a scratch folder. A task never assumes a shared
+file system: it writes what it is sent into a folder of its own, runs the programs there
+and sends back the files' contents.
+
+- :func:`evaluate_task`: one GP evaluation, Figure 11 by :func:`gp.evaluate.evaluate_in`
+  (the same code as a local run), answered with the ``.sexpr``, ``.py`` and ``.json``;
+- :func:`simulate_task`: one ``simulate`` command line (gp compare's chunks of trials).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from distributed import WorkerPlugin, get_worker
+
+from gp.evaluate import Call, Job, Result, evaluate_in, individual_files
+from gp.params import Params
+from gp.pool import ServerPool
+from gp.programs import Answer, ProcessPool
+
+PLUGIN = "swarm-gp-programs"
+SERVER_TIMEOUT = 300.0  # a call's own timeout (the run's --timeout) is always given
+
+
+@dataclass(frozen=True)
+class Shipped:
+    """A file a task needs (a controller module, a map), sent as text: ``local`` is its path
+    on the GP machine, ``name`` the file name it gets on the worker."""
+
+    local: str
+    name: str
+    text: str
+
+    def place(self, folder: Path) -> Path:
+        path = folder / "shipped" / self.name
+        path.parent.mkdir(exist_ok=True)
+        path.write_text(self.text)
+        return path
+
+
+def ship(value: str) -> Shipped | None:
+    """``value`` (a ``--map`` or a controller) as a file to send, if it names one: a path
+    (with a ``/`` or a ``.toml``/``.py`` suffix) of an existing file. Names simulate ships
+    (``baseline``, ``handcoded``) stay names."""
+    path = Path(value)
+    if ("/" in value or path.suffix in (".toml", ".py")) and path.is_file():
+        return Shipped(str(path.absolute()), path.name, path.read_text())
+    return None
+
+
+@dataclass(frozen=True)
+class EvaluationTask:
+    job: Job
+    params: Params
+    map_file: Shipped | None = None  # params.map, when it is a map file
+
+
+@dataclass(frozen=True)
+class Evaluated:
+    """An evaluation done on a worker: its result and its three files' contents (None for a
+    file the evaluation did not make), and the worker's folder they were made in."""
+
+    result: Result
+    files: tuple[str | None, str | None, str | None]
+    folder: str
+    worker: str
+
+
+@dataclass(frozen=True)
+class SimulateTask:
+    args: list[str]
+    shipped: dict[int, Shipped]  # argument index -> the file it names
+    timeout: float
+
+
+class ProgramsPlugin(WorkerPlugin):
+    """A worker's long-lived program servers and scratch folder, for all its tasks."""
+
+    name = PLUGIN
+    idempotent = True  # a second client (another run of a multirun) keeps the servers
+
+    def setup(self, worker: Any) -> None:
+        threads = worker.state.nthreads
+        self.servers = {p: ServerPool(p, threads, SERVER_TIMEOUT) for p in ("convert", "simulate")}
+        self.processes = {p: ProcessPool(p, threads, SERVER_TIMEOUT) for p in self.servers}
+        self.scratch = Path(tempfile.mkdtemp(prefix="swarm-gp-", dir=_scratch_root()))
+
+    def calls(self, params: Params) -> tuple[Call, Call]:
+        """convert's and simulate's calls for a run's pipeline and timeout."""
+        pools = self.servers if params.pipeline == "serve" else self.processes
+        convert, simulate = pools["convert"], pools["simulate"]
+        timeout = params.timeout
+        return (
+            functools.partial(convert.run, timeout=timeout),
+            functools.partial(simulate.run, timeout=timeout),
+        )
+
+    def teardown(self, worker: Any) -> None:
+        for pool in self.servers.values():
+            pool.close()
+        shutil.rmtree(self.scratch, ignore_errors=True)
+
+
+def _scratch_root() -> str | None:
+    """Memory (/dev/shm) where there is some: the files live only until sent back."""
+    shm = "/dev/shm"
+    return shm if os.path.isdir(shm) and os.access(shm, os.W_OK) else None
+
+
+def _programs() -> ProgramsPlugin:
+    plugin = get_worker().plugins.get(PLUGIN)
+    if not isinstance(plugin, ProgramsPlugin) or not hasattr(plugin, "servers"):
+        raise RuntimeError(f"this worker has no {PLUGIN} plugin set up (see its log)")
+    return plugin
+
+
+def evaluate_task(task: EvaluationTask) -> Evaluated:
+    """One evaluation in a folder of this worker's; the folder is gone when it returns."""
+    programs = _programs()
+    with tempfile.TemporaryDirectory(dir=programs.scratch) as name:
+        folder = Path(name)
+        params = task.params
+        if task.map_file is not None:
+            params = dataclasses.replace(params, map=str(task.map_file.place(folder)))
+        result = evaluate_in(folder, task.job, params, *programs.calls(params))
+        files = tuple(_text(path) for path in individual_files(folder, task.job.evaluation))
+    return Evaluated(result, files, name, get_worker().address)  # type: ignore[arg-type]
+
+
+def simulate_task(task: SimulateTask) -> tuple[Answer, str]:
+    """One simulate command line, the files it names placed here; the answer and folder."""
+    programs = _programs()
+    with tempfile.TemporaryDirectory(dir=programs.scratch) as name:
+        args = list(task.args)
+        for index, shipped in task.shipped.items():
+            args[index] = str(shipped.place(Path(name)))
+        answer = programs.servers["simulate"].run(args, timeout=task.timeout)
+    return answer, name
+
+
+def _text(path: Path) -> str | None:
+    return path.read_text() if path.is_file() else None

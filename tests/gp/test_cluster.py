@@ -1,0 +1,181 @@
+"""gp evolve on a real Dask cluster: the same run as the local pool's, whatever happens to it."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from gp import cluster as cluster_module
+from gp.cluster import open_cluster, parse_address
+from gp.errors import GPError
+from tests.gp.dask_processes import DaskProcesses, free_port
+from tests.gp.test_resume import best_of, rows_without_timing
+
+BIN = Path(sys.executable).parent
+SMALL = ["--population", "6", "--evaluations", "16", "--trials", "2", "--set", "time=10"]
+LONGER = ["--population", "8", "--evaluations", "48", "--trials", "2", "--set", "time=20"]
+BASELINE = Path(__file__).parents[2] / "simulator" / "maps" / "baseline.toml"
+
+
+def gp_evolve(*args, check=True, timeout=300):
+    done = subprocess.run(
+        [str(BIN / "gp"), "evolve", *args, "--quiet"], capture_output=True, text=True,
+        timeout=timeout,
+    )  # fmt: skip
+    assert not check or done.returncode == 0, done.stderr
+    return done
+
+
+def summary_fitness(run):
+    summary = json.loads((run / "summary.json").read_text())
+    return summary["best_fitness"], summary["best_evaluation"], summary["best_seed"]
+
+
+def individuals(run):
+    """Every individual's files, the run directory's own path written as RUN."""
+    folder = run / "individuals"
+    return {p.name: p.read_text().replace(str(folder), "RUN") for p in sorted(folder.iterdir())}
+
+
+def assert_same_run(run, local):
+    assert rows_without_timing(run) == rows_without_timing(local)
+    assert best_of(run) == best_of(local)
+    assert summary_fitness(run) == summary_fitness(local)
+    assert individuals(run) == individuals(local)
+    assert not (run / "failures.log").exists()
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [("local:3", (True, 3)), ("tcp://127.0.0.1:8786", (False, 0)), ("tcp://[::1]:1", (False, 0))],
+)
+def test_cluster_addresses(text, expected):
+    address = parse_address(text)
+    assert (address.local, address.workers) == expected
+    assert parse_address("local").workers >= 1  # one per core
+
+
+@pytest.mark.parametrize("text", ["local:0", "tcp://host", "tcp://h:99999", "8786", "udp://h:1"])
+def test_a_bad_cluster_address_is_refused_with_what_was_expected(text):
+    with pytest.raises(GPError, match=r"expected tcp://HOST:PORT .* or local\[:N\]"):
+        parse_address(text)
+
+
+def test_a_bad_address_on_the_command_line_is_one_line_and_no_run_directory(tmp_path):
+    done = gp_evolve(*SMALL, "--out", str(tmp_path / "run"), "--cluster", "tcp:/x", check=False)
+    assert done.returncode == 1
+    assert done.stderr.startswith("Error: --cluster: expected tcp://HOST:PORT")
+    assert len(done.stderr.splitlines()) == 1 and not (tmp_path / "run").exists()
+
+
+def test_an_unreachable_scheduler_is_an_error_naming_it(monkeypatch):
+    monkeypatch.setattr(cluster_module, "CONNECT_SECONDS", 1.0)
+    address = f"tcp://127.0.0.1:{free_port()}"  # nobody listens there
+    expected = f"--cluster {address}: cannot reach a Dask scheduler"
+    with pytest.raises(GPError, match=expected), open_cluster(address):
+        pass
+
+
+@pytest.fixture(scope="module")
+def map_file(tmp_path_factory):
+    """A map file of the user's (the baseline, renamed): the workers get it as text."""
+    path = tmp_path_factory.mktemp("maps") / "arena.toml"
+    path.write_text(BASELINE.read_text().replace('name = "baseline"', 'name = "arena"'))
+    return path
+
+
+@pytest.fixture(scope="module")
+def local_run(tmp_path_factory, map_file):
+    out = tmp_path_factory.mktemp("local") / "run"
+    gp_evolve(*SMALL, "--map", str(map_file), "--workers", "2", "--out", str(out))
+    return out
+
+
+def test_a_local_cluster_gives_the_local_pools_run(tmp_path, local_run, map_file):
+    out = tmp_path / "run"
+    done = subprocess.run(
+        [str(BIN / "gp"), "evolve", *SMALL, "--map", str(map_file), "--cluster", "local:2",
+         "--out", str(out)], capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "dask cluster tcp://127.0.0.1:" in done.stderr and "2 workers, 2 threads" in done.stderr
+    assert "dashboard http://127.0.0.1:" in done.stderr
+    assert_same_run(out, local_run)
+    assert json.loads((out / "summary.json").read_text())["workers"] == 2  # the cluster's threads
+    report = json.loads((out / "individuals" / "ind-000003.json").read_text())
+    assert report["controller"] == str(out / "individuals" / "ind-000003.py")
+    assert report["map"]["name"] == "arena"  # the user's map, flown on the worker
+
+
+@pytest.mark.slow  # a local cluster and a local run that fail every evaluation, about 10 s
+def test_an_evaluation_that_fails_on_a_worker_is_the_worst_fitness_and_logged(tmp_path):
+    args = ["--population", "3", "--evaluations", "5", "--trials", "1", "--map", "no-such-map"]
+    gp_evolve(*args, "--workers", "1", "--out", str(tmp_path / "local"))
+    gp_evolve(*args, "--cluster", "local:2", "--out", str(tmp_path / "cluster"))
+    assert rows_without_timing(tmp_path / "cluster") == rows_without_timing(tmp_path / "local")
+    log = (tmp_path / "cluster" / "failures.log").read_text()
+    assert log.count("simulate failed (exit 1)") == 5 and "no-such-map" in log
+    assert log == (tmp_path / "local" / "failures.log").read_text()
+
+
+@pytest.fixture(scope="module")
+def longer_local_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("longer") / "run"
+    gp_evolve(*LONGER, "--workers", "2", "--out", str(out))
+    return out
+
+
+@pytest.mark.slow  # a scheduler, two workers and two runs: about 30 s
+def test_a_worker_killed_mid_run_costs_only_time(tmp_path, longer_local_run):
+    out = tmp_path / "run"
+    with DaskProcesses() as dask:
+        victim = dask.worker(nanny=False)
+        dask.worker(nanny=True)
+        run = dask.start_evolve([*LONGER, "--out", str(out)], BIN)
+        dask.kill_while_busy(victim, out / "evolution.csv", 6)
+        stdout, stderr = run.communicate(timeout=300)
+    assert run.returncode == 0, stderr
+    assert_same_run(out, longer_local_run)  # every evaluation once, none lost or doubled
+
+
+@pytest.mark.slow  # a scheduler, a worker, a run stopped and resumed locally: about 30 s
+def test_a_scheduler_that_goes_away_stops_the_run_and_resume_goes_on_locally(
+    tmp_path, longer_local_run
+):
+    out = tmp_path / "run"
+    with DaskProcesses() as dask:
+        dask.worker(nanny=True, threads=2)
+        run = dask.start_evolve([*LONGER, "--out", str(out)], BIN)
+        dask.wait_for_rows(out / "evolution.csv", 12)
+        dask.scheduler.kill()
+        stdout, stderr = run.communicate(timeout=120)
+    assert run.returncode == 1
+    shown, error = stderr.strip().splitlines()  # the cluster's address, then the error
+    assert shown.startswith(f"dask cluster {dask.address}: 1 workers, 2 threads")
+    assert error.startswith(f"Error: lost the Dask scheduler at {dask.address}")
+    assert f"gp evolve --resume {out} (on a cluster or locally)" in error
+    gp_evolve("--resume", str(out), "--workers", "2")
+    assert_same_run(out, longer_local_run)
+
+
+@pytest.fixture(scope="module")
+def one_worker():
+    with open_cluster("local:1", show=False) as cluster:
+        yield cluster
+
+
+def test_a_task_that_raises_on_a_worker_is_an_error_saying_so(one_worker):
+    assert one_worker.run(math.sqrt, 4.0, "sqrt", "a square root") == 2.0
+    with pytest.raises(GPError, match="a worker could not run a square root: ValueError: math"):
+        one_worker.run(math.sqrt, -1.0, "sqrt", "a square root")
+    assert one_worker.run(math.sqrt, 9.0, "sqrt", "a square root") == 3.0  # the cluster goes on
+
+
+@pytest.mark.slow  # four workers die and are restarted one after the other: about 5 s
+def test_a_task_that_every_worker_dies_under_stops_with_a_message(one_worker):
+    with pytest.raises(GPError, match="the deadly task was running on every worker that died"):
+        one_worker.run(os._exit, 1, "exit", "the deadly task")
