@@ -10,8 +10,10 @@ from pathlib import Path
 
 import click
 
+from gp.cluster import cluster_option
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
+from gp.experiments.compare_cluster import simulator
 from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
 from gp.experiments.controllers import (
     controller_labels,
@@ -21,9 +23,7 @@ from gp.experiments.controllers import (
 from gp.experiments.report import write_report
 from gp.outdir import claim
 from gp.params_check import MAX_WORKERS
-from gp.pool import ServerPool
 from primitives.atomic_write import write_atomically
-from primitives.workers import worker_count
 
 
 @click.command("compare")
@@ -77,6 +77,7 @@ from primitives.workers import worker_count
     help="Output directory.",
 )
 @click.option("--force", is_flag=True, help="Replace an existing comparison directory.")
+@cluster_option
 def compare(
     controllers: tuple[str, ...],
     labels: tuple[str, ...],
@@ -89,6 +90,7 @@ def compare(
     timeout: float,
     out: Path,
     force: bool,
+    cluster: str | None,
 ) -> None:
     """Compare CONTROLLERS (s-expression files, controller modules .py, run directories or
     the name handcoded) on configurations of map, swarm size and simulation time.
@@ -108,7 +110,7 @@ def compare(
             resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
             trials = trials or setup.trials
             comparison = Comparison(resolved, setup.configurations, trials, _or(seed, setup.seed))
-            _fly(comparison, worker_count(workers), timeout, out)
+            _fly(comparison, workers, timeout, out, cluster)
 
 
 def _is_comparison(directory: Path) -> bool:
@@ -125,11 +127,13 @@ def _or(value: int | None, default: int) -> int:
     return default if value is None else value
 
 
-def _fly(comparison: Comparison, workers: int, timeout: float, out: Path) -> None:
+def _fly(
+    comparison: Comparison, workers: int | None, timeout: float, out: Path, cluster: str | None
+) -> None:
     """Every trial of ``comparison``, then the report and timing.json in ``out``."""
     start = time.monotonic()
-    with ServerPool("simulate", workers, timeout) as pool:
-        results = run_chunks(comparison.plan(), comparison.seed, pool.run, workers, sys.stderr)
+    with simulator(cluster, workers, timeout) as (simulate, workers):
+        results = run_chunks(comparison.plan(), comparison.seed, simulate, workers, sys.stderr)
     write_report(out, comparison, results)
     seconds = time.monotonic() - start
     timing = {"trials": len(results), "workers": workers, "wall_seconds": round(seconds, 3)}
