@@ -41,10 +41,12 @@ def run_seeds(base_seed: int, runs: int) -> list[int]:
     return [base_seed + r for r in range(runs)]
 
 
-def share_workers(workers: int, runs: int) -> tuple[int, int]:
-    """(runs at once, workers per run): as many runs at once as workers allow, each >= 1."""
+def share_workers(workers: int, runs: int, cluster: bool = False) -> tuple[int, int]:
+    """(runs at once, workers per run): as many runs at once as workers allow, each >= 1.
+    On a cluster the workers are not split: each run may keep all of them busy, and the
+    scheduler shares them out between the runs as they go."""
     at_once = max(1, min(workers, runs))
-    return at_once, max(1, workers // at_once)
+    return at_once, workers if cluster else max(1, workers // at_once)
 
 
 @dataclass(frozen=True)
@@ -71,13 +73,15 @@ def plan_runs(multidir: Path, base_seed: int, runs: int) -> list[Run]:
     return [Run(r, s, multidir / f"run-{r:03d}") for r, s in enumerate(run_seeds(base_seed, runs))]
 
 
-def evolve_args(run: Run, params_file: Path, workers: int) -> list[str]:
-    """The ``gp evolve`` command line of ``run``: resumed if its directory was started."""
+def evolve_args(run: Run, params_file: Path, workers: int, cluster: str | None = None) -> list[str]:
+    """The ``gp evolve`` command line of ``run``: resumed if its directory was started; on
+    the scheduler at ``cluster``, if given."""
     gp = program_path("gp")
+    on = ["--cluster", cluster] if cluster else []
     if run.path.exists():
-        return [gp, "evolve", "--resume", str(run.path), "--workers", str(workers), "--quiet"]
+        return [gp, "evolve", "--resume", str(run.path), "--workers", str(workers), "--quiet", *on]
     args = [gp, "evolve", "--params", str(params_file), "--seed", str(run.seed)]
-    return args + ["--workers", str(workers), "--out", str(run.path), "--quiet"]
+    return args + ["--workers", str(workers), "--out", str(run.path), "--quiet", *on]
 
 
 def refuse_held(runs: list[Run]) -> None:
@@ -97,11 +101,13 @@ def run_all(
     workers: int,
     progress: TextIO | None = None,
     evaluations: int = 0,
+    cluster: str | None = None,
 ) -> list[str]:
-    """Run every unfinished run through ``gp evolve``; the failures' messages. Progress
-    counts the ``evaluations`` of every run. An interruption stops every run it started."""
+    """Run every unfinished run through ``gp evolve`` (on the scheduler at ``cluster``, if
+    given); the failures' messages. Progress counts the ``evaluations`` of every run. An
+    interruption stops every run it started."""
     todo = [run for run in runs if not run.finished]
-    at_once, per_run = share_workers(workers, len(todo))
+    at_once, per_run = share_workers(workers, len(todo), cluster is not None)
     logs = params_file.parent / "logs"
     logs.mkdir(exist_ok=True)
     shown = None
@@ -110,7 +116,8 @@ def run_all(
         shown = Progress(total, "evaluations", progress, already, prefix="multirun: ")
     children = Children()
     with ThreadPoolExecutor(max_workers=at_once) as executor:
-        futures = [executor.submit(_evolve, children, r, params_file, per_run, logs) for r in todo]
+        commands = [(r, evolve_args(r, params_file, per_run, cluster)) for r in todo]
+        futures = [executor.submit(_evolve, children, r, args, logs) for r, args in commands]
         pending, failures = set(futures), []
         try:
             while pending:
@@ -127,9 +134,9 @@ def run_all(
     return failures
 
 
-def _evolve(children: Children, run: Run, params_file: Path, workers: int, logs: Path) -> str:
+def _evolve(children: Children, run: Run, args: list[str], logs: Path) -> str:
     log = logs / f"{run.path.name}.log"
-    exit_code = children.run(evolve_args(run, params_file, workers), log)
+    exit_code = children.run(args, log)
     if exit_code != 0 or not run.finished:
         return f"run {run.index} (seed {run.seed}) failed with exit {exit_code}; see {log}"
     return ""
@@ -170,9 +177,11 @@ def multirun(
     runs: int,
     workers: int,
     progress: TextIO | None = None,
+    cluster: str | None = None,
 ) -> dict:
-    """Set up (or go on with) ``multidir``, run every run, and aggregate the finished ones.
-    The caller holds ``multidir``'s lock (:func:`gp.outdir.claim`)."""
+    """Set up (or go on with) ``multidir``, run every run (on the scheduler at ``cluster``,
+    if given), and aggregate the finished ones. The caller holds ``multidir``'s lock
+    (:func:`gp.outdir.claim`)."""
     params_file = multidir / "params.toml"
     all_runs = plan_runs(multidir, base_seed, runs)
     refuse_held(all_runs)
@@ -180,7 +189,7 @@ def multirun(
     plan = {"runs": runs, "base_seed": base_seed, "seeds": "run r has seed base_seed + r"}
     write_atomically(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
     evaluations = tomllib.loads(params_toml).get("evaluations", Params().evaluations)
-    failures = run_all(all_runs, params_file, workers, progress, evaluations)
+    failures = run_all(all_runs, params_file, workers, progress, evaluations, cluster)
     finished = [run for run in all_runs if run.finished]
     if not finished:
         raise GPError("no run finished: " + "; ".join(failures))

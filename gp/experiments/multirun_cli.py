@@ -10,6 +10,7 @@ from typing import Any
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
+from gp.cluster import cluster_option, open_cluster
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.experiments.multirun import multirun as run_many
 from gp.outdir import claim
@@ -34,12 +35,14 @@ from primitives.workers import worker_count
 )
 @click.option("--force", is_flag=True, help="Replace an existing multirun directory.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
+@cluster_option
 def multirun(
     runs: int | None,
     out: Path | None,
     resume: Path | None,
     force: bool,
     quiet: bool,
+    cluster: str | None,
     **options: Any,
 ) -> None:
     """Make RUNS independent gp evolve runs (run r has seed SEED + r, run 0 is the run
@@ -58,9 +61,7 @@ def multirun(
         with reported_on_the_command_line(), terminate_as_interrupt():
             multidir, params_toml, seed, count = _setup(runs, out, resume, options)
             with claim(multidir, "multirun directory", _is_multirun, force, resume is not None):
-                workers = worker_count(options.get("workers"))
-                progress = None if quiet else sys.stderr
-                result = run_many(multidir, params_toml, seed, count, workers, progress)
+                result = _run(multidir, params_toml, seed, count, options, quiet, cluster)
     except KeyboardInterrupt:
         where = f"; go on with: gp multirun --resume {multidir}" if multidir else ""
         raise click.ClickException(f"interrupted: the runs were stopped{where}") from None
@@ -70,6 +71,23 @@ def multirun(
         f"best {spread['min']:.6g} (run {result['best_run']['run']}) in {multidir}; "
         f"{result['failures']} of {result['evaluations']} evaluations failed"
     )
+
+
+def _run(
+    multidir: Path,
+    params_toml: str,
+    seed: int,
+    count: int,
+    options: dict[str, Any],
+    quiet: bool,
+    cluster: str | None,
+) -> dict[str, Any]:
+    """The runs, on the cluster (``local:N`` started here, for all of them) or locally."""
+    progress = None if quiet else sys.stderr
+    with open_cluster(cluster) as shared:
+        workers = options.get("workers") or (shared.threads() if shared else worker_count())
+        address = shared.address if shared else None
+        return run_many(multidir, params_toml, seed, count, workers, progress, address)
 
 
 def _setup(

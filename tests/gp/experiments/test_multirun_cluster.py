@@ -1,0 +1,42 @@
+"""gp multirun on a Dask cluster: its runs share the cluster's workers, and each is the run
+gp evolve makes alone with its seed."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from gp.experiments.multirun import evolve_args, plan_runs, share_workers
+from tests.gp.test_cluster import SMALL, assert_same_run, gp_evolve
+
+BIN = Path(sys.executable).parent
+
+
+@pytest.mark.parametrize(("workers", "runs", "expected"), [(4, 10, (4, 4)), (8, 2, (2, 8))])
+def test_on_a_cluster_every_run_may_use_all_the_workers(workers, runs, expected):
+    assert share_workers(workers, runs, cluster=True) == expected
+
+
+def test_the_runs_are_evolved_on_the_multiruns_scheduler(tmp_path):
+    new, started = plan_runs(tmp_path, 100, 2)
+    started.path.mkdir()
+    for run in (new, started):
+        args = evolve_args(run, tmp_path / "params.toml", 3, "tcp://127.0.0.1:8786")
+        assert args[-2:] == ["--cluster", "tcp://127.0.0.1:8786"]
+    assert "--cluster" not in evolve_args(new, tmp_path / "params.toml", 3)
+
+
+@pytest.mark.slow  # two local runs, and a multirun of two runs on a local cluster: about 25 s
+def test_a_multirun_on_a_local_cluster_makes_the_runs_gp_evolve_makes(tmp_path):
+    out = tmp_path / "multi"
+    command = [str(BIN / "gp"), "multirun", "--runs", "2", *SMALL, "--cluster", "local:2"]
+    done = subprocess.run([*command, "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "dask cluster tcp://127.0.0.1:" in done.stderr
+    for r, seed in enumerate((4357, 4358)):
+        alone = tmp_path / f"alone-{r}"
+        gp_evolve(*SMALL, "--seed", str(seed), "--workers", "2", "--out", str(alone))
+        assert_same_run(out / f"run-{r:03d}", alone)
+        log = (out / "logs" / f"run-{r:03d}.log").read_text()
+        assert "dask cluster tcp://127.0.0.1:" in log  # the multirun's own scheduler
