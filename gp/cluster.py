@@ -32,9 +32,20 @@ from primitives.workers import worker_count
 
 CONNECT_SECONDS = 20.0  # to reach a scheduler, and to reconnect before giving up
 WORKER_SECONDS = 60.0  # how long a scheduler without workers is waited on
+IN_FLIGHT_PER_THREAD = 2  # tasks on the cluster per worker thread, by default
 _TCP = re.compile(r"tcp://(?P<host>[^\s:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d{1,5})")
 _LOCAL = re.compile(r"local(?::(?P<workers>\d+))?")
 T = TypeVar("T")
+# A local cluster shares the machine with the evaluations: no CPU for what only a dashboard
+# or a diagnosis would use. The workers' statistical profiler (every 10 ms), the event
+# loops' health checks (20 ms), the system and memory monitors (0.5 s, 0.1 s) cost 8 % of a
+# core when idle; so they cost 2 %. A scheduler and workers of one's own keep their config.
+LOCAL_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "200ms",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
 
 @dataclass(frozen=True)
@@ -82,6 +93,12 @@ class Cluster:
     def threads(self) -> int:
         """The threads of all the cluster's workers now."""
         return sum(self.client.nthreads().values())
+
+    def in_flight(self) -> int:
+        """How many tasks to keep on the cluster by default: two per thread, so that a
+        thread has its next task at hand when one ends rather than idling through Dask's
+        round trip (about 15 ms: the batched messages of client, scheduler and worker)."""
+        return IN_FLIGHT_PER_THREAD * max(1, self.threads())
 
     def describe(self) -> str:
         workers = len(self.client.nthreads())
@@ -154,9 +171,11 @@ def open_cluster(text: str | None, show: bool = True) -> Iterator[Cluster | None
 
 
 def _start_local(workers: int) -> Cluster:
+    import dask
     from distributed import Client, LocalCluster
 
     _quiet_dask_logs()
+    dask.config.set(LOCAL_CONFIG)
     local = LocalCluster(
         n_workers=workers,
         threads_per_worker=1,
@@ -218,8 +237,8 @@ def evaluator_for(directory: Path, params: Params, cluster: Cluster | None) -> E
 
 
 def with_cluster_workers(params: Params, cluster: Cluster | None) -> Params:
-    """On a cluster, ``workers`` 0 (not given) becomes the cluster's threads: that many
-    evaluations in flight."""
+    """On a cluster, ``workers`` 0 (not given) becomes :meth:`Cluster.in_flight`, the
+    evaluations in flight (twice its threads)."""
     if cluster is None or params.workers:
         return params
-    return params.replace(workers=max(1, cluster.threads()))
+    return params.replace(workers=cluster.in_flight())

@@ -74,7 +74,6 @@ class Evaluated:
     result: Result
     files: tuple[str | None, str | None, str | None]
     folder: str
-    worker: str
 
 
 @dataclass(frozen=True)
@@ -134,8 +133,9 @@ def evaluate_task(task: EvaluationTask) -> Evaluated:
         if task.map_file is not None:
             params = dataclasses.replace(params, map=str(task.map_file.place(folder)))
         result = evaluate_in(folder, task.job, params, *programs.calls(params))
-        files = tuple(_text(path) for path in individual_files(folder, task.job.evaluation))
-    return Evaluated(result, files, name, get_worker().address)  # type: ignore[arg-type]
+        sexpr, controller, report = individual_files(folder, task.job.evaluation)
+        files = (_text(sexpr), _text(controller), _text(report))
+    return Evaluated(result, files, name)
 
 
 def simulate_task(task: SimulateTask) -> tuple[Answer, str]:

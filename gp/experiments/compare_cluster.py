@@ -25,7 +25,7 @@ def simulator(
     cluster: str | None, workers: int | None, timeout: float
 ) -> Iterator[tuple[Call, int]]:
     """simulate's call and how many chunks go at once: ``workers``, by default the cores
-    (or, on a cluster, its workers' threads)."""
+    (on a cluster, twice its workers' threads: :meth:`gp.cluster.Cluster.in_flight`)."""
     if cluster is None:
         count = worker_count(workers)
         with ServerPool("simulate", count, timeout) as pool:
@@ -33,7 +33,7 @@ def simulator(
         return
     with open_cluster(cluster) as opened:
         assert opened is not None
-        yield _RemoteSimulate(opened, timeout), workers or opened.threads()
+        yield _RemoteSimulate(opened, timeout), workers or opened.in_flight()
 
 
 class _RemoteSimulate:

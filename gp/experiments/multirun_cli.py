@@ -85,7 +85,7 @@ def _run(
     """The runs, on the cluster (``local:N`` started here, for all of them) or locally."""
     progress = None if quiet else sys.stderr
     with open_cluster(cluster) as shared:
-        workers = options.get("workers") or (shared.threads() if shared else worker_count())
+        workers = options.get("workers") or (shared.in_flight() if shared else worker_count())
         address = shared.address if shared else None
         return run_many(multidir, params_toml, seed, count, workers, progress, address)
 

@@ -105,7 +105,7 @@ def test_a_local_cluster_gives_the_local_pools_run(tmp_path, local_run, map_file
     assert "dask cluster tcp://127.0.0.1:" in done.stderr and "2 workers, 2 threads" in done.stderr
     assert "dashboard http://127.0.0.1:" in done.stderr
     assert_same_run(out, local_run)
-    assert json.loads((out / "summary.json").read_text())["workers"] == 2  # the cluster's threads
+    assert json.loads((out / "summary.json").read_text())["workers"] == 4  # 2 per thread
     report = json.loads((out / "individuals" / "ind-000003.json").read_text())
     assert report["controller"] == str(out / "individuals" / "ind-000003.py")
     assert report["map"]["name"] == "arena"  # the user's map, flown on the worker
