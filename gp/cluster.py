@@ -153,16 +153,19 @@ class Cluster:
 
 
 @contextlib.contextmanager
-def open_cluster(text: str | None, show: bool = True) -> Iterator[Cluster | None]:
-    """The cluster ``--cluster text`` names, ready (workers, their plugin), closed at the
-    end; None without ``--cluster``. Its address and dashboard go to stderr."""
+def open_cluster(
+    text: str | None, show: bool = True, programs: tuple[str, str] = ("convert", "simulate")
+) -> Iterator[Cluster | None]:
+    """The cluster ``--cluster text`` names, ready (workers, their plugin running
+    ``programs``), closed at the end; None without ``--cluster``. Its address and dashboard
+    go to stderr."""
     if text is None:
         yield None
         return
     address = parse_address(text)
     cluster = _start_local(address.workers) if address.local else _connect(address.text)
     try:
-        _prepare(cluster)
+        _prepare(cluster, programs)
         if show:
             click.echo(cluster.describe(), err=True)
         yield cluster
@@ -209,7 +212,7 @@ def _quiet_dask_logs() -> None:
             logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
-def _prepare(cluster: Cluster) -> None:
+def _prepare(cluster: Cluster, programs: tuple[str, str]) -> None:
     """Wait for a worker, then give every worker (now and later) its programs."""
     from gp.cluster_worker import ProgramsPlugin
 
@@ -221,7 +224,7 @@ def _prepare(cluster: Cluster) -> None:
             f"{WORKER_SECONDS:g} s: start some with `dask worker {cluster.address}`"
         ) from None
     try:
-        cluster.client.register_plugin(ProgramsPlugin())
+        cluster.client.register_plugin(ProgramsPlugin(programs))
     except GPError as exc:
         raise GPError(f"a worker of {cluster.address} cannot run the programs: {exc}") from None
 

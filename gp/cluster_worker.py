@@ -89,10 +89,13 @@ class ProgramsPlugin(WorkerPlugin):
     name = PLUGIN
     idempotent = True  # a second client (another run of a multirun) keeps the servers
 
+    def __init__(self, programs: tuple[str, str] = ("convert", "simulate")) -> None:
+        self.programs = dict(zip(("convert", "simulate"), programs, strict=True))
+
     def setup(self, worker: Any) -> None:
-        threads = worker.state.nthreads
-        self.servers = {p: ServerPool(p, threads, SERVER_TIMEOUT) for p in ("convert", "simulate")}
-        self.processes = {p: ProcessPool(p, threads, SERVER_TIMEOUT) for p in self.servers}
+        threads, programs = worker.state.nthreads, self.programs.items()
+        self.servers = {r: ServerPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
+        self.processes = {r: ProcessPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
         self.scratch = Path(tempfile.mkdtemp(prefix="swarm-gp-", dir=_scratch_root()))
 
     def calls(self, params: Params) -> tuple[Call, Call]:

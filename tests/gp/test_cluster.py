@@ -12,7 +12,10 @@ import pytest
 from gp import cluster as cluster_module
 from gp.cluster import open_cluster, parse_address
 from gp.errors import GPError
+from gp.evaluate import FileEvaluator
+from gp.evolve import execute, new_run
 from tests.gp.dask_processes import DaskProcesses, free_port
+from tests.gp.test_end_to_end import FAILING, failing_simulate
 from tests.gp.test_resume import best_of, rows_without_timing
 
 BIN = Path(sys.executable).parent
@@ -111,15 +114,20 @@ def test_a_local_cluster_gives_the_local_pools_run(tmp_path, local_run, map_file
     assert report["map"]["name"] == "arena"  # the user's map, flown on the worker
 
 
-@pytest.mark.slow  # a local cluster and a local run that fail every evaluation, about 10 s
+@pytest.mark.slow  # a local cluster and a local run, half their evaluations failing: about 15 s
 def test_an_evaluation_that_fails_on_a_worker_is_the_worst_fitness_and_logged(tmp_path):
-    args = ["--population", "3", "--evaluations", "5", "--trials", "1", "--map", "no-such-map"]
-    gp_evolve(*args, "--workers", "1", "--out", str(tmp_path / "local"))
-    gp_evolve(*args, "--cluster", "local:2", "--out", str(tmp_path / "cluster"))
-    assert rows_without_timing(tmp_path / "cluster") == rows_without_timing(tmp_path / "local")
-    log = (tmp_path / "cluster" / "failures.log").read_text()
-    assert log.count("simulate failed (exit 1)") == 5 and "no-such-map" in log
-    assert log == (tmp_path / "local" / "failures.log").read_text()
+    programs = ("convert", failing_simulate(tmp_path, "*[13579].py"))
+    local_dir, state = new_run(tmp_path / "local", FAILING)
+    evaluator = FileEvaluator(local_dir.individuals, FAILING, programs)
+    execute(local_dir, FAILING, state, evaluator, show_progress=False)
+    with open_cluster("local:2", show=False, programs=programs) as cluster:
+        run_dir, state = new_run(tmp_path / "cluster", FAILING)
+        summary = execute(run_dir, FAILING, state, show_progress=False, cluster=cluster)
+    assert summary["failures"] == 4
+    assert rows_without_timing(run_dir.path) == rows_without_timing(local_dir.path)
+    log = run_dir.failures.read_text()
+    assert log.count("simulate failed (exit 1)") == 4 and "made to fail" in log
+    assert log == local_dir.failures.read_text()
 
 
 @pytest.fixture(scope="module")
