@@ -74,14 +74,20 @@ def map_path(text: str, base: str | Path = ".") -> str:
 
 
 def describe_args(
-    map_name: str, vehicles: int | None = None, time: float | None = None, trials: int = 1
+    map_name: str,
+    vehicles: int | None = None,
+    time: float | None = None,
+    trials: int = 1,
+    settings: tuple[str, ...] = (),
 ) -> list[str]:
     """The arguments that make simulate print the map's JSON object without flying, after
-    checking a flight of ``trials`` trials of ``vehicles`` for ``time`` (None: defaults).
+    checking a flight of ``trials`` trials of ``vehicles`` for ``time`` (None: defaults)
+    with ``settings`` (``--set NAME=VALUE`` each).
 
-    >>> describe_args("map3", 40, trials=10)
-    ['--describe', '--map', 'map3', '--trials', '10', '--vehicles', '40']
+    >>> describe_args("map3", 40, trials=10, settings=("sensor_noise=0.1",))[4:]
+    ['10', '--vehicles', '40', '--set', 'sensor_noise=0.1']
     """
     args = ["--describe", "--map", map_name, "--trials", str(trials)]
     args += ["--vehicles", str(vehicles)] if vehicles is not None else []
-    return args + (["--time", exact(time)] if time is not None else [])
+    args += ["--time", exact(time)] if time is not None else []
+    return args + [word for setting in settings for word in ("--set", setting)]

@@ -44,6 +44,7 @@ class Configuration:
     time: float
     targets: int  # |G|
     path_length: float  # L
+    settings: tuple[str, ...] = ()  # simulate's --set NAME=VALUE (noise, say); () for none
 
 
 @dataclass(frozen=True)
@@ -107,6 +108,7 @@ class Chunk:
             vehicles=cfg.vehicles,
             time=cfg.time,
             max_speed=ctl.max_speed,
+            settings=cfg.settings,
             as_json=True,
         )
 

@@ -5,7 +5,9 @@ the map (its default time, its number of targets |G| and its path length L) come
 simulate itself (``simulate --describe --map MAP``), so gp never reads a map file.
 
 In a configurations file a ``map`` is a shipped map's name (a plain word: ``baseline``) or
-the path of a map file, relative to the configurations file's folder.
+the path of a map file, relative to the configurations file's folder; a configuration may
+also set any other simulator parameter for every controller it flies, as a run's
+``simulate_settings`` does (``simulate_settings = "sensor_noise=0.05, actuator_noise=0.05"``).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from typing import TypeGuard
 from gp.errors import GPError
 from gp.experiments.compare import CHUNK_TRIALS, Configuration
 from gp.programs import program_path
-from gp.simulate_command import describe_args, is_map_name
+from gp.simulate_command import describe_args, is_map_name, split_settings
 from primitives.config_files import field_error, load_toml, reject_unknown
 
 PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
@@ -30,7 +32,7 @@ DEFAULT_SEED = 0  # seeds 0 .. 99: the simulator README's hand-coded table uses 
 DEFAULT_VEHICLES = 20
 MAX_TRIALS = 1_000_000  # per controller and configuration: more is a typo, not a study
 _FILE_KEYS = ("configuration", "max_speed", "seed", "trials")
-_CONFIG_KEYS = ("map", "name", "time", "vehicles")
+_CONFIG_KEYS = ("map", "name", "simulate_settings", "time", "vehicles")
 
 
 @dataclass(frozen=True)
@@ -98,7 +100,13 @@ def _configuration(table: object, where: str, base: Path, facts: dict) -> Config
     if not is_map_name(map_name) and not Path(map_name).is_absolute():
         map_name = str(base / map_name)  # a map file beside the configurations file
     vehicles = table.get("vehicles", DEFAULT_VEHICLES)
-    return configuration(map_name, vehicles, table.get("time"), table.get("name"), where, facts)
+    settings = table.get("simulate_settings", "")
+    if not isinstance(settings, str):
+        raise field_error(where, "simulate_settings", '"NAME=VALUE, ..."', settings, GPError)
+    return configuration(
+        map_name, vehicles, table.get("time"), table.get("name"), where, facts,
+        split_settings(settings),
+    )  # fmt: skip
 
 
 def configuration(
@@ -108,9 +116,10 @@ def configuration(
     name: object,
     where: str,
     facts: dict[str, MapFacts] | None = None,
+    settings: tuple[str, ...] = (),
 ) -> Configuration:
     """A configuration, completed from simulate's description of its map (``facts`` caches
-    the descriptions by map)."""
+    the descriptions by map); ``settings`` are simulate's ``--set NAME=VALUE`` for it."""
     if not _integer(vehicles) or vehicles < 1:
         raise field_error(where, "vehicles", "an integer >= 1", vehicles, GPError)
     if time is not None and not _positive(time):
@@ -120,9 +129,9 @@ def configuration(
     if not isinstance(name, str) or not name:
         raise field_error(where, "name", "a non-empty string", name, GPError)
     facts = {} if facts is None else facts
-    key = f"{map_name}:{vehicles}:{seconds}"  # simulate checks the flight, not only the map
+    key = f"{map_name}:{vehicles}:{seconds}:{settings}"  # simulate checks the whole flight
     if key not in facts:
-        facts[key] = describe_map(map_name, where, vehicles, seconds)
+        facts[key] = describe_map(map_name, where, vehicles, seconds, settings)
     known = facts[key]
     if not known.path_length > 0:
         raise GPError(
@@ -130,7 +139,9 @@ def configuration(
             "fitness divides by it; expected targets away from the start"
         )
     seconds = known.time if seconds is None else seconds
-    return Configuration(name, map_name, vehicles, seconds, known.targets, known.path_length)
+    return Configuration(
+        name, map_name, vehicles, seconds, known.targets, known.path_length, settings
+    )
 
 
 def parse_inline(specs: tuple[str, ...]) -> Setup:
@@ -153,11 +164,15 @@ def parse_inline(specs: tuple[str, ...]) -> Setup:
 
 
 def describe_map(
-    map_name: str, where: str, vehicles: int | None = None, time: float | None = None
+    map_name: str,
+    where: str,
+    vehicles: int | None = None,
+    time: float | None = None,
+    settings: tuple[str, ...] = (),
 ) -> MapFacts:
     """The map's time, |G| and L as ``simulate --describe`` gives them; GPError with
-    simulate's own message if it refuses the map or a chunk's flight on it."""
-    flight = describe_args(map_name, vehicles, time, trials=CHUNK_TRIALS)
+    simulate's own message if it refuses the map, the settings or a chunk's flight."""
+    flight = describe_args(map_name, vehicles, time, trials=CHUNK_TRIALS, settings=settings)
     command = [program_path("simulate"), *flight]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:

@@ -1,6 +1,7 @@
 """The aggregate of a multirun's finished runs (see :mod:`gp.experiments.multirun`).
 
-``runs.csv`` (one row per run, from its ``summary.json``), ``aggregate.json`` and
+``runs.csv`` (one row per run, from its ``summary.json``, the validated fitness of its best
+on fresh trials included when the run validated it), ``aggregate.json`` and
 ``report.md`` (best-of-run fitness across runs: mean, sample std, median, best, worst),
 ``progress.png`` (best so far against evaluations, every run and their mean) and the best
 of all runs as ``best.sexpr`` and ``best.py``.
@@ -22,9 +23,8 @@ if TYPE_CHECKING:  # multirun.py plans the runs and calls aggregate()
     from gp.experiments.multirun import Run
 
 RUN_FIELDS = (
-    "run", "seed", "best_fitness", "best_evaluation", "best_depth", "best_size", "evaluations",
-    "failures",
-    "wall_seconds", "directory",
+    "run", "seed", "best_fitness", "validated_fitness", "best_evaluation", "best_depth",
+    "best_size", "evaluations", "failures", "wall_seconds", "directory",
 )  # fmt: skip
 
 
@@ -75,12 +75,12 @@ def _markdown(result: dict, rows: list[dict]) -> str:
     lines[-1] += f"{num(best['best_fitness'])} at evaluation {best['best_evaluation']}; "
     lines[-1] += "copied as best.sexpr and best.py.\n"
     lines += [
-        "| run | seed | best fitness | found at | depth | size |",
-        "|---|---|---|---|---|---|",
+        "| run | seed | best fitness | validated (fresh trials) | found at | depth | size |",
+        "|---|---|---|---|---|---|---|",
     ]
     lines += [
-        f"| {r['run']} | {r['seed']} | {num(r['best_fitness'])} | {r['best_evaluation']} "
-        f"| {r['best_depth']} | {r['best_size']} |"
+        f"| {r['run']} | {r['seed']} | {num(r['best_fitness'])} | {num(r['validated_fitness'])} "
+        f"| {r['best_evaluation']} | {r['best_depth']} | {r['best_size']} |"
         for r in rows
     ]
     return "\n".join(lines) + "\n"

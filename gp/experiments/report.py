@@ -111,10 +111,13 @@ def _setup(c: Comparison) -> list[str]:
         ((ctl.label, f"`{ctl.source}`", speed[ctl.label]) for ctl in c.controllers),
     )
     lines += ["## Configurations", ""]
+    header = ("configuration", "map", "vehicles n", "time T", "targets \\|G\\|", "path length L")
+    settings = any(g.settings for g in c.configurations)
     return lines + _table(
-        ("configuration", "map", "vehicles n", "time T", "targets \\|G\\|", "path length L"),
+        header + (("simulator settings",) if settings else ()),
         (
             (g.name, g.map, str(g.vehicles), num(g.time, 0), str(g.targets), num(g.path_length))
+            + ((", ".join(g.settings) or "—",) if settings else ())
             for g in c.configurations
         ),
     )

@@ -10,6 +10,7 @@ import pytest
 
 from gp.errors import GPError
 from gp.experiments import configurations
+from gp.experiments.compare import Comparison, Contender
 from gp.experiments.configurations import is_map_name, load_configurations, parse_inline
 
 
@@ -74,6 +75,11 @@ def test_bad_inline_configurations_are_refused(specs, message):
         ("[max_speed]\nhandcoded = -1\n[[configuration]]\nmap = 'baseline'\n", "max_speed"),
         ("[[configuration]]\nmap = 'baseline'\ntime = 0\n", "field 'time'"),
         ("not = [toml", "not valid TOML"),
+        ("[[configuration]]\nmap = 'baseline'\nsimulate_settings = 3\n", "simulate_settings"),
+        (
+            "[[configuration]]\nmap = 'baseline'\nsimulate_settings = 'sensor_noise=-1'\n",
+            "sensor_noise",
+        ),
     ],
 )
 def test_bad_configurations_files_are_refused(tmp_path, text, message):
@@ -145,9 +151,9 @@ def test_each_flight_is_checked_by_simulate_once(monkeypatch):
     described = []
     real = configurations.describe_map
 
-    def counting(map_name, where, vehicles, time):
+    def counting(map_name, where, vehicles, time, settings=()):
         described.append((map_name, vehicles))
-        return real(map_name, where, vehicles, time)
+        return real(map_name, where, vehicles, time, settings)
 
     monkeypatch.setattr(configurations, "describe_map", counting)
     setup = load_configurations("thesis")
@@ -172,3 +178,20 @@ def test_a_configuration_simulate_cannot_fly_or_normalise_is_refused_before_flyi
     monkeypatch.chdir(tmp_path)
     with pytest.raises(GPError, match=re.escape(message)):
         parse_inline((spec.replace("POINT", str(tmp_path / "point.toml")),))
+
+
+def test_a_configurations_simulate_settings_reach_every_chunk_it_flies(tmp_path):
+    path = tmp_path / "noisy.toml"
+    path.write_text(
+        "[[configuration]]\nname = 'noisy'\nmap = 'baseline'\n"
+        "simulate_settings = 'sensor_noise=0.1, noise_scale=relative'\n"
+        "[[configuration]]\nname = 'clean'\nmap = 'baseline'\n"
+    )
+    noisy, clean = load_configurations(str(path)).configurations
+    assert noisy.settings == ("sensor_noise=0.1", "noise_scale=relative")
+    assert clean.settings == ()
+    contender = Contender("hc", "handcoded", "handcoded")
+    args = Comparison((contender,), (noisy,), 2, 0).plan()[0].args(0)
+    assert args[args.index("--set") :][:4] == ["--set", "sensor_noise=0.1", "--set",
+                                               "noise_scale=relative"]  # fmt: skip
+    assert "--set" not in Comparison((contender,), (clean,), 2, 0).plan()[0].args(0)

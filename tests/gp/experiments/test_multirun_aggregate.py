@@ -61,3 +61,16 @@ def test_runs_csv_has_a_row_per_run_from_its_summary(made_up):
     assert [float(r["best_fitness"]) for r in rows] == [20.0, 10.0, 40.0]
     report = (multidir / "report.md").read_text()
     assert "| 23.33 | 15.28 | 20.00 | 10.00 | 40.00 |" in report  # mean, sample std, ...
+
+
+def test_runs_csv_and_report_carry_each_runs_validated_fitness(made_up):
+    multidir, runs = made_up
+    summary = json.loads((runs[0].path / "summary.json").read_text())
+    (runs[0].path / "summary.json").write_text(json.dumps(summary | {"validated_fitness": 33.5}))
+    aggregate(multidir, runs)
+    with open(multidir / "runs.csv", newline="") as handle:
+        validated = [r["validated_fitness"] for r in csv.DictReader(handle)]
+    assert validated == ["33.5", "", ""]  # runs 1 and 2 were not validated
+    report = (multidir / "report.md").read_text()
+    assert "| 0 | 7 | 20.00 | 33.50 | 3 | 4 | 9 |" in report
+    assert "| 1 | 8 | 10.00 | — | 3 | 4 | 9 |" in report
