@@ -1,0 +1,166 @@
+"""Regenerate one study of docs/experiments/ (or all): its runs, its flights, its report.
+
+    .venv/bin/python examples/studies/run_study.py noise        # or conditional, bloat, nsga2,
+    .venv/bin/python examples/studies/run_study.py all          # islands; all: the five
+
+1. Each arm is a ``gp multirun`` in runs/studies/ARM (studies.py says which); a finished
+   arm is reused (runs are functions of their parameters and seeds: remaking one gives
+   the same files), an interrupted one resumed.
+2. Each run's best is judged on 100 fresh trials: its summary.json's validated fitness
+   when the run was evolved under the flight's settings, else ``simulate`` re-flies it on
+   the same seeds (the validation seed of the run) under them.
+3. ``gp compare`` flies each arm's best (by that figure) with ``handcoded`` and
+   ``handcoded-unit`` (maximum speed 1.0) on the study's configurations, 100 trials.
+4. docs/experiments/OPTION.md's generated part is rewritten (the text outside the
+   markers is kept), with its charts in docs/experiments/OPTION/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from studies import PRESET, RUNS, SMOKE, STUDIES, Arm, Flight, Study  # noqa: E402
+from study_report import write_doc  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = Path(sys.executable).parent
+
+
+@dataclass
+class RunResult:
+    arm: str
+    index: int
+    path: Path
+    summary: dict
+    judged: dict[str, float]  # flight name -> mean fitness on 100 fresh trials
+
+
+@dataclass
+class ArmResult:
+    arm: Arm
+    path: Path
+    seconds: float  # the multirun's wall time when it was made
+    reused: bool
+    command: list[str]
+    runs: list[RunResult]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study", choices=[*STUDIES, "all"])
+    parser.add_argument("--runs", type=int, default=RUNS)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--root", type=Path, default=ROOT / "runs" / "studies")
+    parser.add_argument("--docs", type=Path, default=ROOT / "docs" / "experiments")
+    parser.add_argument("--smoke", action="store_true", help="tiny runs, to try the script")
+    args = parser.parse_args()
+    preset = SMOKE if args.smoke else PRESET
+    for name in STUDIES if args.study == "all" else [args.study]:
+        run_study(STUDIES[name], args.runs, args.workers, args.root, args.docs, preset)
+
+
+def run_study(
+    study: Study, runs: int, workers: int, root: Path, docs: Path, preset: tuple[str, ...]
+) -> None:
+    started = time.monotonic()
+    arms = [make_arm(arm, runs, workers, root, preset) for arm in study.arms]
+    for arm in arms:
+        arm.runs = [judge(study, arm.arm, i, arm.path / f"run-{i:03d}") for i in range(runs)]
+    compare_dir = root / f"{study.name}-compare"
+    compare_command, compare_seconds = compare(study, arms, workers, compare_dir)
+    seconds = time.monotonic() - started
+    timing = {"this_session": seconds, "compare": compare_seconds,
+              "arms": {a.arm.name: (a.seconds, a.reused) for a in arms}}  # fmt: skip
+    write_doc(study, arms, compare_dir, compare_command, timing, docs, preset)
+    print(f"{study.name}: {seconds / 60:.1f} min; {docs / study.name}.md", file=sys.stderr)
+
+
+def make_arm(arm: Arm, runs: int, workers: int, root: Path, preset: tuple[str, ...]) -> ArmResult:
+    path = root / arm.name
+    command = arm.command(runs, workers, _shown(path), preset)
+    timing = path / "study-time.json"
+    if timing.is_file():
+        return ArmResult(arm, path, json.loads(timing.read_text())["seconds"], True, command, [])
+    started = time.monotonic()
+    if (path / "multirun.json").is_file():
+        _run(["gp", "multirun", "--resume", str(path), "--workers", str(workers)])
+    else:
+        _run(command)
+    seconds = time.monotonic() - started
+    timing.write_text(json.dumps({"seconds": seconds}) + "\n")
+    return ArmResult(arm, path, seconds, False, command, [])
+
+
+def judge(study: Study, arm: Arm, index: int, run: Path) -> RunResult:
+    summary = json.loads((run / "summary.json").read_text())
+    evolved_under = tomllib.loads((run / "params.toml").read_text())["simulate_settings"]
+    judged = {}
+    for flight in study.flights:
+        if _same(flight.settings, evolved_under):
+            judged[flight.name] = summary["validated_fitness"]
+        else:
+            judged[flight.name] = refly(run, summary, flight)
+    return RunResult(arm.name, index, run, summary, judged)
+
+
+def refly(run: Path, summary: dict, flight: Flight) -> float:
+    """The run's best on its validation trials, under the flight's settings."""
+    cached = run / f"refly-{flight.name}.json"
+    if not cached.is_file():
+        args = [str(run / "best.py"), "--map", summary["map"], "--trials", "100",
+                "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
+                "--time", repr(summary["time"]), "--json", "--out", str(cached)]  # fmt: skip
+        for setting in _split(flight.settings):
+            args += ["--set", setting]
+        _run(["simulate", *args], quiet=True)
+    return float(json.loads(cached.read_text())["fitness"])
+
+
+def compare(
+    study: Study, arms: list[ArmResult], workers: int, out: Path
+) -> tuple[list[str], float]:
+    """gp compare of each arm's best run (by the judged flight) and the hand-coded ones."""
+    bests = [min(a.runs, key=lambda r: (r.judged[study.judged_on], r.index)) for a in arms]
+    controllers = [str(_shown(r.path)) for r in bests] + ["handcoded", "handcoded-unit"]
+    labels = [a.arm.name for a in arms] + ["handcoded", "handcoded-unit"]
+    command = ["gp", "compare", *controllers]
+    for label in labels:
+        command += ["--label", label]
+    command += ["--configs", str(_shown(study.configs)), "--workers", str(workers),
+                "--out", str(_shown(out)), "--force"]  # fmt: skip
+    started = time.monotonic()
+    _run(command)
+    return command, time.monotonic() - started
+
+
+def _run(command: list[str], quiet: bool = False) -> None:
+    program = str(BIN / command[0])
+    print("$ " + " ".join(command), file=sys.stderr)
+    output = subprocess.DEVNULL if quiet else None
+    subprocess.run([program, *command[1:]], check=True, cwd=ROOT, stdout=output, env=os.environ)
+
+
+def _shown(path: Path) -> Path:
+    """``path`` relative to the repository when it is inside it (commands as printed)."""
+    return path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+
+
+def _split(settings: str) -> list[str]:
+    return [part.strip() for part in settings.split(",") if part.strip()]
+
+
+def _same(a: str, b: str) -> bool:
+    return _split(a) == _split(b)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,140 @@
+"""The five studies of docs/experiments/: what each flies, arm by arm.
+
+An arm is a ``gp multirun`` of RUNS runs (seeds 4357 … 4357 + RUNS − 1) with the study
+preset and the arm's own options; every study has the thesis's default as its first arm
+(the same runs in every study: made once, then reused). Each run's best is judged on
+100 fresh trials (its summary.json's validated fitness, or re-flown under the study's
+flight for noise), and each arm's best of those goes into one ``gp compare`` with the
+two hand-coded controllers at maximum speed 1.0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+RUNS = 6
+PRESET = ("--preset", "quick", "--evaluations", "600")  # population 50, 3 trials, baseline
+# run_study.py --smoke: a few seconds a run, to try the script (its numbers mean nothing)
+SMOKE = ("--preset", "quick", "--population", "6", "--evaluations", "12", "--trials", "1",
+         "--set", "time=8", "--set", "validation_trials=5")  # fmt: skip
+NOISE = "sensor_noise=0.05, actuator_noise=0.05"  # docs/model.md §5's example level
+
+
+@dataclass(frozen=True)
+class Arm:
+    name: str  # its multirun directory runs/studies/NAME and its label in gp compare
+    what: str
+    options: tuple[str, ...] = ()  # gp multirun options beside PRESET
+
+    def command(self, runs: int, workers: int, out: Path, preset: tuple[str, ...]) -> list[str]:
+        return ["gp", "multirun", "--runs", str(runs), *preset, *self.options,
+                "--workers", str(workers), "--out", str(out)]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Flight:
+    """The trials a study judges its controllers on: a gp compare configuration."""
+
+    name: str
+    settings: str = ""  # simulate --set NAME=VALUE, comma-separated; "" for the thesis's
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str
+    question: str
+    arms: tuple[Arm, ...]
+    flights: tuple[Flight, ...] = (Flight("baseline-20"),)
+    judged_on: str = "baseline-20"  # the flight that ranks the runs' bests
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def configs(self) -> Path:
+        return HERE / f"{self.name}.toml" if len(self.flights) > 1 else HERE / "baseline.toml"
+
+
+DEFAULT = Arm("default", "the thesis's defaults: T0, fitness tournament of 7, one population")
+
+STUDIES = {
+    s.name: s
+    for s in (
+        Study(
+            "noise",
+            "Does evolving under sensor and actuator noise give controllers that fly better "
+            "on noisy trials (and what does it cost on clean ones)?",
+            (
+                DEFAULT,
+                Arm(
+                    "noisy",
+                    f"evolved on noisy trials: {NOISE}",
+                    ("--set", f"simulate_settings={NOISE}"),
+                ),
+            ),
+            (Flight("baseline-20"), Flight("baseline-20-noisy", NOISE)),
+            judged_on="baseline-20-noisy",
+        ),
+        Study(
+            "conditional",
+            "Does conditional control, ifLess(a, b, c, d) added to F, evolve better controllers?",
+            (
+                DEFAULT,
+                Arm(
+                    "conditional",
+                    "primitive set conditional: F ∪ {ifLess}, T0",
+                    ("--set", "primitive_set=conditional"),
+                ),
+            ),
+        ),
+        Study(
+            "bloat",
+            "Do lexicographic parsimony pressure or a size limit keep the trees smaller, and "
+            "at what cost in fitness?",
+            (
+                DEFAULT,
+                Arm("parsimony", "lexicographic parsimony tournament", ("--set", "parsimony=true")),
+                Arm(
+                    "max-size-40",
+                    "children above 40 nodes replaced by their parent",
+                    ("--set", "max_size=40"),
+                ),
+            ),
+        ),  # fmt: skip
+        Study(
+            "nsga2",
+            "Does NSGA-II selection over (crashes, C, D, targets reached) find controllers "
+            "that fly better than selection on the scalar fitness?",
+            (
+                DEFAULT,
+                Arm(
+                    "nsga2",
+                    "steady-state NSGA-II over the four objectives",
+                    ("--set", "selection=nsga2"),
+                ),
+            ),
+        ),
+        Study(
+            "islands",
+            "Do two islands of 25 with ring migration do better than one population of 50 "
+            "(the same 600 evaluations)?",
+            (
+                DEFAULT,
+                Arm(
+                    "islands",
+                    "2 islands of 25, 2 migrants every 50 evaluations",
+                    (
+                        "--population",
+                        "25",
+                        "--set",
+                        "islands=2",
+                        "--set",
+                        "migration_interval=50",
+                        "--set",
+                        "migrants=2",
+                    ),
+                ),
+            ),
+        ),  # fmt: skip
+    )
+}

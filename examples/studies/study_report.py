@@ -1,0 +1,220 @@
+"""The generated part of docs/experiments/OPTION.md and its charts (see run_study.py)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import shutil
+import statistics
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from studies import Study
+
+from gp.experiments.effects import a12, holm, mann_whitney
+from gp.experiments.stats import welch
+from primitives.atomic_write import write_atomically
+
+if TYPE_CHECKING:
+    from run_study import ArmResult
+
+BEGIN, END = "<!-- begin generated: run_study.py -->", "<!-- end generated -->"
+CHARTS = ("fitness", "crashes", "targets_reached")
+MEASURES = ("fitness", "targets_reached", "crashes", "target_dist", "center_dist")
+
+
+def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_command: list[str],
+              timing: dict, docs: Path, preset: tuple[str, ...]) -> None:  # fmt: skip
+    folder = docs / study.name
+    folder.mkdir(parents=True, exist_ok=True)
+    for chart in CHARTS:
+        shutil.copyfile(compare_dir / f"{chart}.png", folder / f"compare-{chart}.png")
+    shutil.copyfile(compare_dir / "report.md", folder / "compare-report.md")
+    write_atomically(folder / "runs.png", runs_chart(study, arms))
+    sections = [
+        _what(study, arms, compare_command, timing, preset),
+        _runs_table(study, arms),
+        _arms_table(study, arms),
+        _compare_tables(study, compare_dir),
+    ]
+    block = "\n".join([BEGIN, "", *sections, END])
+    path = docs / f"{study.name}.md"
+    text = path.read_text() if path.is_file() else f"# {study.name}\n\n{BEGIN}\n{END}\n"
+    head, _, rest = text.partition(BEGIN)
+    _, _, tail = rest.partition(END)
+    write_atomically(path, head + block + tail)
+
+
+def _what(study: Study, arms: list[ArmResult], compare_command: list[str], timing: dict,
+          preset: tuple[str, ...]) -> str:  # fmt: skip
+    runs = len(arms[0].runs)
+    first, last = (arms[0].runs[i].summary["seed"] for i in (0, -1))
+    s = arms[0].runs[0].summary
+    lines = ["## What was run", "", f"*{study.question}*", ""]
+    lines += [f"Each arm is `gp multirun` of {runs} runs (seeds {first}–{last}) of "
+              f"`{' '.join(preset)}` (population {s['population']}, {s['evaluations']} "
+              f"evaluations, {s['trials']} trials each, map {s['map']}, {s['vehicles']} "
+              f"vehicles, {s['time']:g} time units) with the arm's options:", ""]  # fmt: skip
+    lines += ["| arm | what | options |", "|---|---|---|"]
+    lines += [f"| {a.arm.name} | {a.arm.what} | `{' '.join(a.arm.options) or '—'}` |" for a in arms]
+    lines += ["", f"Regenerate: `.venv/bin/python examples/studies/run_study.py {study.name}`, "
+              "which runs:", "", "```"]  # fmt: skip
+    lines += [" ".join(_quoted(a.command)) for a in arms] + [" ".join(compare_command), "```", ""]
+    made = [f"{a.arm.name} {a.seconds / 60:.1f} min" + (" (reused)" if a.reused else "")
+            for a in arms]  # fmt: skip
+    total = sum(a.seconds for a in arms) + timing["compare"]
+    lines += [f"Time on the project's 2-core machine (shared): arms {', '.join(made)}; gp "
+              f"compare {timing['compare'] / 60:.1f} min; from scratch about "
+              f"{total / 60:.0f} min (the default arm is made once and reused by the "
+              "other studies).", ""]  # fmt: skip
+    return "\n".join(lines)
+
+
+def _quoted(command: list[str]) -> list[str]:
+    return [f"'{w}'" if " " in w or "," in w else w for w in command]
+
+
+def _runs_table(study: Study, arms: list[ArmResult]) -> str:
+    flights = [f.name for f in study.flights]
+    lines = ["## Each run's best on 100 fresh trials", ""]
+    trials, window = arms[0].runs[0].summary["trials"], _window(arms)
+    lines += [f"Best-of-run fitness is on its {trials} evaluation trials (optimistic: it won "
+              "on them); "
+              "the validated figures fly it on 100 trials no evaluation used (summary.json's "
+              "validated fitness, or re-flown on the same seeds under the flight's settings). "
+              "Lower is better.", ""]  # fmt: skip
+    header = ["arm", "run", f"best of run ({trials} trials)",
+              *[f"validated, {f}" for f in flights], "size", "depth",
+              f"mean size, last {window} evaluations"]  # fmt: skip
+    lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for arm in arms:
+        for run in arm.runs:
+            s = run.summary
+            cells = [arm.arm.name, str(run.index), _n(s["best_fitness"])]
+            cells += [_n(run.judged[f]) for f in flights]
+            cells += [str(s["best_size"]), str(s["best_depth"])]
+            cells.append(f"{np.mean(_column(run.path, 'size')[-window:]):.1f}")
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines + [""])
+
+
+def _arms_table(study: Study, arms: list[ArmResult]) -> str:
+    lines = ["## The arms compared, runs as the unit", ""]
+    lines += ["Each arm's validated fitnesses (one per run) against the default arm's: Welch's "
+              "t-test, the Mann–Whitney U test (both p Holm-corrected over the study's option "
+              "arms) and A12 = P(a run of the arm beats a run of the default), 0.5 = no "
+              "difference. With so few runs only a large effect can show.", ""]  # fmt: skip
+    header = ["flight", "arm", "mean", "median", "std", "Welch p (Holm)", "MW p (Holm)", "A12"]
+    lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for flight in (f.name for f in study.flights):
+        base = [r.judged[flight] for r in arms[0].runs]
+        others = [[r.judged[flight] for r in a.runs] for a in arms[1:]]
+        welch_p = holm([welch(v, base).p for v in others])
+        mw_p = holm([mann_whitney(v, base).p for v in others])
+        for i, arm in enumerate(arms):
+            values = [r.judged[flight] for r in arm.runs]
+            tests = ["—", "—", "—"] if i == 0 else [
+                _p(welch_p[i - 1]), _p(mw_p[i - 1]), f"{a12(base, values):.2f}"]  # fmt: skip
+            spread = (statistics.fmean(values), statistics.median(values), statistics.stdev(values))
+            cells = [flight, arm.arm.name, *(_n(v) for v in spread), *tests]
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines + [""])
+
+
+def _compare_tables(study: Study, compare_dir: Path) -> str:
+    summary = _read_csv(compare_dir / "summary.csv")
+    tests = _read_csv(compare_dir / "ttests.csv")
+    lines = ["## gp compare: each arm's best run with the hand-coded controllers", ""]
+    lines += [f"Each arm's best run by its validated fitness on {study.judged_on}, flown with "
+              "`handcoded` and `handcoded-unit` (maximum speed 1.0, as the thesis flew them; "
+              "the evolved at 2.0) on 100 trials from seed 0, every controller on the same "
+              "starts. Mean (sample std) per trial; the full report with every statistic: "
+              f"[compare-report.md]({study.name}/compare-report.md).", ""]  # fmt: skip
+    for flight in (f.name for f in study.flights):
+        lines += [f"**{flight}**", "", "| controller | " + " | ".join(MEASURES) + " |",
+                  "|---|" + "---|" * len(MEASURES)]  # fmt: skip
+        cells = {
+            (r["controller"], r["measure"]): r for r in summary if r["configuration"] == flight
+        }
+        for controller in dict.fromkeys(r["controller"] for r in summary):
+            row = [_mean_std(cells[controller, m]) for m in MEASURES]
+            lines.append(f"| {controller} | " + " | ".join(row) + " |")
+        lines += ["", "| fitness: a vs b | mean a | mean b | Welch p (Holm) | MW p (Holm) | A12 "
+                  "| verdict (95 %) |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+        for t in (t for t in tests if t["configuration"] == flight and t["measure"] == "fitness"):
+            lines.append(f"| {t['controller_a']} vs {t['controller_b']} | {_n(float(t['mean_a']))} "
+                         f"| {_n(float(t['mean_b']))} | {_p(float(t['p_holm']))} | "
+                         f"{_p(float(t['mw_p_holm']))} | {float(t['a12']):.2f} "
+                         f"({t['a12_magnitude']}) | {t['verdict']} |")  # fmt: skip
+        lines.append("")
+    lines += [f"![fitness]({study.name}/compare-fitness.png)",
+              f"![crashes]({study.name}/compare-crashes.png)",
+              f"![targets reached]({study.name}/compare-targets_reached.png)", "",
+              f"![runs]({study.name}/runs.png)", ""]  # fmt: skip
+    return "\n".join(lines)
+
+
+def runs_chart(study: Study, arms: list[ArmResult]) -> bytes:
+    """Validated fitness per run, mean best so far and mean tree size, arm by arm."""
+    figure = Figure(figsize=(12, 3.8), dpi=80)
+    FigureCanvasAgg(figure)
+    left, middle, right = figure.subplots(1, 3)
+    for k, arm in enumerate(arms):
+        values = [r.judged[study.judged_on] for r in arm.runs]
+        left.scatter([k] * len(values), values, alpha=0.7)
+        left.hlines(statistics.fmean(values), k - 0.25, k + 0.25, color="black")
+        curves = [_column(r.path, "best_so_far") for r in arm.runs]
+        middle.plot(np.mean(curves, axis=0), label=arm.arm.name)
+        sizes = [_trailing(_column(r.path, "size"), _window(arms)) for r in arm.runs]
+        right.plot(np.mean(sizes, axis=0), label=arm.arm.name)
+    left.set_xticks(range(len(arms)), [a.arm.name for a in arms])
+    left.set_title(f"validated fitness, {study.judged_on} (bar: mean)", fontsize="medium")
+    middle.set_yscale("log")
+    trials = arms[0].runs[0].summary["trials"]
+    middle.set_title(f"best so far ({trials} trials), mean of runs", fontsize="medium")
+    right.set_title(f"tree size, mean of last {_window(arms)} evaluations", fontsize="medium")
+    for axes in (middle, right):
+        axes.set_xlabel("evaluation")
+        axes.legend(fontsize="small")
+    for axes in (left, middle, right):
+        axes.grid(alpha=0.3)
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def _column(run: Path, name: str) -> np.ndarray:
+    return np.array([float(r[name]) for r in _read_csv(run / "evolution.csv")])
+
+
+def _trailing(values: np.ndarray, window: int) -> np.ndarray:
+    sums = np.cumsum(np.concatenate([[0.0], values]))
+    ends = np.arange(1, len(values) + 1)
+    starts = np.maximum(ends - window, 0)
+    return (sums[ends] - sums[starts]) / (ends - starts)
+
+
+def _window(arms: list[ArmResult]) -> int:
+    """The default arm's population: the window of the size means."""
+    return int(arms[0].runs[0].summary["population"])
+
+
+def _mean_std(cell: dict) -> str:
+    return f"{_n(float(cell['mean']))} ({_n(float(cell['std']))})"
+
+
+def _read_csv(path: Path) -> list[dict]:
+    with open(path, newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def _n(value: float) -> str:
+    return f"{value:,.0f}" if abs(value) >= 100 else f"{value:.2f}"
+
+
+def _p(p: float) -> str:
+    return "< 0.0001" if p < 0.0001 else f"{p:.4f}"
