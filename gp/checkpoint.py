@@ -1,7 +1,8 @@
 """The run's checkpoint: a JSON file replaced atomically, so a kill at any moment leaves
 either the previous checkpoint or the new one, never a torn file.
 
-It holds the whole :class:`gp.steady_state.State`: the population, the children bred but
+It holds the whole :class:`gp.steady_state.State`: the population (every island's, with
+each member's objectives), the children bred but
 not yet inserted, the counters, the best of run and the Mersenne Twister's state. Trees are
 stored as s-expressions. It also records the parameters the run was made with and their
 SHA-256 digest, so that ``--resume`` can tell a ``params.toml`` edited since
@@ -23,7 +24,7 @@ from gp.steady_state import Member, State
 from gp.tree import parse, to_sexpr
 from primitives.atomic_write import write_atomically
 
-VERSION = 2  # 2: the parameters and their digest are recorded
+VERSION = 3  # 2: the parameters and their digest are recorded; 3: members' objectives
 SPEED_ONLY = ("workers", "timeout", "pipeline")  # parameters that change only the speed
 
 
@@ -55,7 +56,10 @@ def load(path: Path) -> Checkpoint:
         if not isinstance(data, dict):
             raise ValueError(f"expected a JSON object, got {type(data).__name__}")
         if data.get("version") != VERSION:
-            raise ValueError(f"version {data.get('version')!r}, expected {VERSION}")
+            raise ValueError(
+                f"version {data.get('version')!r}, expected {VERSION} (another version of "
+                "gp wrote it: this one cannot resume it)"
+            )
         params = data["params"]
         if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
             raise ValueError("its parameters do not match their digest (edited by hand?)")
@@ -67,7 +71,7 @@ def load(path: Path) -> Checkpoint:
 
 
 def _member(m: Member) -> list:
-    return [to_sexpr(m.tree), m.fitness, m.evaluation, m.seed]
+    return [to_sexpr(m.tree), m.fitness, m.evaluation, m.seed, list(m.objectives)]
 
 
 def _to_dict(state: State) -> dict:
@@ -89,8 +93,9 @@ def _to_dict(state: State) -> dict:
 
 def _from_dict(data: dict) -> State:
     def member(entry: list) -> Member:
-        sexpr, fitness, evaluation, seed = entry
-        return Member(parse(sexpr), float(fitness), int(evaluation), int(seed))
+        sexpr, fitness, evaluation, seed, objectives = entry
+        values = tuple(float(v) for v in objectives)
+        return Member(parse(sexpr), float(fitness), int(evaluation), int(seed), values)
 
     def job(entry: list) -> Job:
         evaluation, sexpr, seed, origin = entry

@@ -21,6 +21,7 @@ from typing import Protocol
 
 import numpy as np
 
+from gp.objectives import from_report
 from gp.params import Params
 from gp.pool import make_pool
 from gp.programs import Answer
@@ -54,6 +55,7 @@ class Result:
     seconds: float = 0.0  # wall time of the whole evaluation
     sim_seconds: float = 0.0  # wall time of the simulate call (simulate reports no time)
     failure: str = ""  # empty when the evaluation worked
+    objectives: tuple[float, ...] = ()  # gp.objectives.NAMES, mean of the trials; () if none
 
     @property
     def ok(self) -> bool:
@@ -134,11 +136,12 @@ def _read(report: Path, start: float, call_seconds: float, params: Params) -> Re
     try:
         data = json.loads(report.read_text())
         fitness = float(data["fitness"])
+        objectives = from_report(data)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         return _failure(f"simulate wrote no usable {report.name}: {exc}", start, params)
     if not math.isfinite(fitness):
         return _failure(f"simulate reported a non-finite fitness {fitness}", start, params)
-    return Result(fitness, time.monotonic() - start, call_seconds)
+    return Result(fitness, time.monotonic() - start, call_seconds, objectives=objectives)
 
 
 def _failed(program: str, answer: Answer, start: float, params: Params) -> Result:

@@ -179,6 +179,6 @@ def _redraw(run_dir: RunDir, params: Params) -> None:
     from gp.fitness_plot import redraw  # matplotlib: imported at the first redraw
 
     try:
-        redraw(run_dir, params.population)
+        redraw(run_dir, params.total_population)
     except OSError as exc:
         raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None

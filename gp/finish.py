@@ -42,7 +42,7 @@ def finish(
         raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None
     from gp.fitness_plot import redraw  # matplotlib is slow to import: only when drawing
 
-    redraw(run_dir, params.population)
+    redraw(run_dir, params.total_population)
     return summary
 
 
@@ -64,11 +64,13 @@ def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
         "best_depth": depth(best.tree),
         "best_size": size(best.tree),
         "best_evaluation": best.evaluation,
-        "best_pseudo_generation": best.evaluation // params.population,
+        "best_pseudo_generation": best.evaluation // params.total_population,
         "best_seed": best.seed,
         "best_sexpr": to_sexpr(best.tree),
         "evaluations": state.inserted,
         "population": params.population,
+        "islands": params.islands,
+        "selection": params.selection,
         "trials": params.trials,
         "map": params.map,
         "vehicles": params.vehicles,

@@ -1,10 +1,12 @@
 """fitness.png: a run's progress (the thesis's Figures 16–17), drawn from evolution.csv.
 
 The top panel shows the best so far and the population mean against evaluations (log
-scale when every value is positive); the bottom one the mean size and depth of the last
-population's worth of evaluations (bloat). Dotted lines mark the pseudo-generations (one
-population's worth of evaluations each). ``gp evolve`` redraws it as the run goes (at most
-every ``gp.evolve.PLOT_SECONDS``), and ``gp report`` on demand; it is replaced atomically.
+scale when every value is positive; with several islands both are over all islands
+together: the best of any island so far, the mean of every member); the bottom one the
+mean size and depth of the last population's worth of evaluations (bloat). Dotted lines
+mark the pseudo-generations (one population's worth of evaluations each, every island's
+members counted). ``gp evolve`` redraws it as the run goes (at most every
+``gp.evolve.PLOT_SECONDS``), and ``gp report`` on demand; it is replaced atomically.
 """
 
 from __future__ import annotations
@@ -55,8 +57,9 @@ def plot_fitness(evolution_csv: Path, population: int, title: str = "") -> bytes
 
 
 def _fitness(axes: Axes, x: np.ndarray, rows: list[dict]) -> None:
+    where = " (all islands)" if any(r.get("island", "0") not in ("0", "") for r in rows) else ""
     for column, label in (("population_mean", "population mean"), ("best_so_far", "best so far")):
-        axes.plot(x, [float(r[column]) for r in rows], label=label)
+        axes.plot(x, [float(r[column]) for r in rows], label=label + where)
     if rows and all(float(r["population_mean"]) > 0 for r in rows):
         axes.set_yscale("log")  # failed evaluations (worst fitness) would flatten a linear axis
     axes.set_ylabel("fitness (lower is better)")

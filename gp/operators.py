@@ -7,7 +7,7 @@ from it is part of what makes a run a function of its seed.
 from __future__ import annotations
 
 import random
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from gp.init import grow
@@ -92,13 +92,17 @@ def breed(
     pset: PrimitiveSet,
     rules: Breeding,
     rng: random.Random,
+    choose: Callable[[], int] | None = None,
 ) -> tuple[Tree, str]:
-    """One child and the name of the operator that made it, parents by tournament."""
+    """One child and the name of the operator that made it, parents by tournament on the
+    fitness, or each the index ``choose()`` draws (NSGA-II's tournament: gp.selection)."""
     total = rules.crossover_prob + rules.reproduction_prob + rules.mutation_prob
     draw = rng.random() * total
-    sizes = [size(t) for t in trees] if rules.parsimony else None
+    sizes = [size(t) for t in trees] if rules.parsimony and choose is None else None
 
     def parent() -> Tree:
+        if choose is not None:
+            return trees[choose()]
         return trees[tournament(fitnesses, rules.tournament_size, rng, sizes)]
 
     if draw < rules.crossover_prob:

@@ -59,6 +59,15 @@ class Params:
     mutation_depth: int = Breeding.mutation_depth
     parsimony: bool = Breeding.parsimony
     max_size: int = Breeding.max_size
+    # "fitness": tournament on the fitness, uniform replacement (the thesis's); "nsga2":
+    # steady-state NSGA-II over gp.objectives.NAMES (gp.nsga2)
+    selection: str = "fitness"
+    # island model (gp.islands): `islands` populations of `population` each, evaluations
+    # counted over all of them; every migration_interval evaluations each island's best
+    # `migrants` replace random members of the next island (a ring). 1: one population
+    islands: int = 1
+    migration_interval: int = 100
+    migrants: int = 2
     # child i is bred once children 0 .. i - breed_ahead have been inserted (1: pure steady state)
     breed_ahead: int = 4
     worst_fitness: float = WORST_FITNESS
@@ -76,6 +85,11 @@ class Params:
     def breeding(self) -> Breeding:
         names = {f.name for f in fields(Breeding)}
         return Breeding(**{name: getattr(self, name) for name in names})
+
+    @property
+    def total_population(self) -> int:
+        """Members of all islands together: a pseudo-generation's evaluations."""
+        return self.population * self.islands
 
     @property
     def worker_count(self) -> int:

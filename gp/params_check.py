@@ -20,6 +20,8 @@ MAX_DEPTH = 100  # trees are walked recursively
 MAX_SIZE = 1_000_000  # trials, vehicles, redraws, breed-ahead, workers: beyond is a mistake
 MAX_VALIDATION_TRIALS = 10_000
 MAX_WORKERS = 1024  # each worker runs two servers: more would only overload the machine
+MAX_ISLANDS = 10_000
+SELECTIONS = ("fitness", "nsga2")
 PROBABILITIES = ("crossover_prob", "reproduction_prob", "mutation_prob")
 SUM_TOLERANCE = 1e-9
 
@@ -27,7 +29,12 @@ SUM_TOLERANCE = 1e-9
 def problems(p: dict[str, Any]) -> Iterator[str]:
     """What is wrong with the parameters ``p`` (a Params' fields by name), first first."""
     yield from _integer(p, "population", 2, MAX_POPULATION)
-    yield from _integer(p, "evaluations", p.get("population", 2), MAX_EVALUATIONS, "population")
+    yield from _integer(p, "islands", 1, MAX_ISLANDS)
+    total = p.get("population", 2) * p.get("islands", 1)
+    if total > MAX_POPULATION:
+        yield f"population × islands: expected at most {MAX_POPULATION:,} trees, got {total:,}"
+    low_is = "population" if p.get("islands", 1) == 1 else "population × islands"
+    yield from _integer(p, "evaluations", total, MAX_EVALUATIONS, low_is)
     yield from _integer(p, "seed", 0, MAX_SEED)
     yield from _integer(p, "trials", 1, MAX_SIZE)
     yield from _integer(p, "vehicles", 1, MAX_SIZE)
@@ -44,6 +51,11 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     for name in (*PROBABILITIES, "internal_point_prob"):
         yield from _probability(p, name)
     yield from _operators_sum_to_one(p)
+    if p.get("selection", "fitness") not in SELECTIONS:
+        expected = " or ".join(map(repr, SELECTIONS))
+        yield f"selection: expected {expected}, got {p['selection']!r}"
+    yield from _integer(p, "migration_interval", 1, MAX_EVALUATIONS)
+    yield from _integer(p, "migrants", 0, p.get("population", 2))
     yield from _integer(p, "breed_ahead", 1, MAX_SIZE)
     yield from _positive(p, "worst_fitness", " (above any fitness a simulation gives)")
     yield from _integer(p, "validation_trials", 0, MAX_VALIDATION_TRIALS)

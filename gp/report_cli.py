@@ -32,7 +32,7 @@ def report(run_dir: Path) -> None:
             click.echo(line)
         from gp.fitness_plot import redraw  # matplotlib: slow to import
 
-        redraw(run, run.params().population)
+        redraw(run, run.params().total_population)
         click.echo(f"redrew {run.path / 'fitness.png'}")
 
 
@@ -41,7 +41,7 @@ def state_lines(run: RunDir) -> list[str]:
     params = run.params()
     point = checkpoint.load(run.checkpoint)
     rows = _rows(run.csv)
-    done, total, population = len(rows), params.evaluations, params.population
+    done, total, population = len(rows), params.evaluations, params.total_population
     lines = [f"run {run.path}: {_status(run)}"]
     lines.append(
         f"evaluations {done} of {total} (pseudo-generation {done // population} of "

@@ -1,7 +1,8 @@
 """The run directory ``runs/NAME/`` and everything written into it.
 
 - ``params.toml``: the parameters fully resolved, the seed included;
-- ``evolution.csv``: one row per evaluation (see :data:`COLUMNS`);
+- ``evolution.csv``: one row per evaluation (see :data:`COLUMNS`): its island and its
+  objectives (:mod:`gp.objectives`) too;
 - ``best.sexpr``, ``best.py``: the best of run and its controller module;
 - ``summary.json``: the best's fitness, depth, size, evaluation and seed (Table 10's columns);
 - ``fitness.png``: best so far and population mean over evaluations (Figures 16–17);
@@ -22,18 +23,18 @@ import io
 import re
 import shutil
 from collections.abc import Iterator, Sequence
-from dataclasses import astuple
 from pathlib import Path
 
 from gp.errors import GPError
 from gp.lock import LOCK_NAME, DirectoryLock
+from gp.objectives import NAMES as OBJECTIVES
 from gp.params import Params, load_file, resolve, to_toml
 from gp.steady_state import Row
 from primitives.atomic_write import write_atomically
 
 COLUMNS = (
     "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",
-    "origin", "seconds", "sim_seconds",
+    "origin", "island", *OBJECTIVES, "seconds", "sim_seconds",
 )  # fmt: skip
 TIMING_COLUMNS = ("seconds", "sim_seconds")  # wall-clock figures: the only columns a rerun changes
 
@@ -149,7 +150,11 @@ def _csv_line(cells: Sequence[object]) -> str:
 
 
 def _cells(row: Row) -> list[object]:
-    cells = list(astuple(row))
+    """The row's cells in COLUMNS' order; objectives the evaluator did not give are empty."""
+    objectives: list[object] = list(row.objectives) or [""] * len(OBJECTIVES)
+    values: list[object] = [getattr(row, name) for name in COLUMNS if name not in OBJECTIVES]
+    at = COLUMNS.index(OBJECTIVES[0])
+    cells = values[:at] + objectives + values[at:]
     return [repr(c) if isinstance(c, float) else c for c in cells]  # repr: exact round trip
 
 

@@ -1,10 +1,15 @@
-"""The steady-state loop (docs/model.md §9): breed a child, evaluate it, insert it at random.
+"""The steady-state loop (docs/model.md §9): breed a child, evaluate it, insert it.
 
 To keep ``workers`` busy and the run a function of its parameters and seed only, child i
 (the evaluation ``population + i``) is bred from the population as it stands once children
 ``0 .. i - breed_ahead`` have been inserted, and results are inserted strictly in
 evaluation order, whatever order the workers finish in. ``breed_ahead = 1`` is the
 thesis's pure steady state. The initial population is evaluated all at once.
+
+Parents and the member a child replaces are chosen by the run's ``selection``
+(:mod:`gp.selection`: the fitness tournament and uniform replacement, or steady-state
+NSGA-II); with ``islands`` > 1 each child is bred on and joins one island in turn, and
+migration follows every ``migration_interval`` insertions (:mod:`gp.islands`).
 
 All the loop's state is a :class:`State`; :mod:`gp.checkpoint` saves and restores it.
 """
@@ -17,10 +22,11 @@ from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+from gp import islands, selection
 from gp.errors import GPError
 from gp.evaluate import Evaluator, Job, Result, evaluation_seed
 from gp.init import initial_population
-from gp.operators import breed, replacement
+from gp.operators import breed
 from gp.params import Params
 from gp.tree import Tree, depth, size
 from primitives import primitive_set
@@ -32,13 +38,14 @@ class Member:
     fitness: float
     evaluation: int
     seed: int
+    objectives: tuple[float, ...] = ()  # gp.objectives.NAMES; () if the evaluator gave none
 
 
 @dataclass
 class State:
     """Everything the loop needs to go on: a checkpoint holds exactly this."""
 
-    population: list[Member]
+    population: list[Member]  # island k's members at k·population … (gp.islands)
     pending: list[Job]  # bred, not yet inserted, in evaluation order
     next_evaluation: int  # the number of the next child to breed
     inserted: int = 0  # evaluations done and inserted
@@ -62,6 +69,8 @@ class Row:
     size: int
     seed: int
     origin: str
+    island: int
+    objectives: tuple[float, ...]  # gp.objectives.NAMES, or () if the evaluator gave none
     seconds: float
     sim_seconds: float
 
@@ -70,7 +79,7 @@ def start(params: Params, rng: random.Random) -> State:
     """The initial population, all pending evaluation."""
     pset = primitive_set(params.primitive_set)
     trees = initial_population(
-        pset, params.population, params.init_min_depth, params.init_max_depth, rng,
+        pset, params.total_population, params.init_min_depth, params.init_max_depth, rng,
         params.init_redraws,
     )  # fmt: skip
     jobs = [Job(i, tree, evaluation_seed(params.seed, i)) for i, tree in enumerate(trees)]
@@ -106,41 +115,64 @@ def run(
 
 def breed_allowed(params: Params, rng: random.Random, state: State) -> list[Job]:
     """Breed every child the breed-ahead rule allows now; add them to ``state.pending``."""
-    if state.inserted < params.population:
+    if state.inserted < params.total_population:
         return []
     pset, rules = primitive_set(params.primitive_set), params.breeding
-    trees = [m.tree for m in state.population]
-    fitnesses = [m.fitness for m in state.population]
+    sources: dict[int, _Source] = {}  # each island as it stands now
     jobs = []
     while (
         state.next_evaluation < params.evaluations
         and state.next_evaluation - state.inserted < params.breed_ahead
     ):
-        tree, origin = breed(trees, fitnesses, pset, rules, rng)
         number = state.next_evaluation
+        island = islands.island_of(number, params)
+        if island not in sources:
+            sources[island] = _source(
+                islands.members(state.population, island, params), params, rng
+            )
+        trees, fitnesses, choose = sources[island]
+        tree, origin = breed(trees, fitnesses, pset, rules, rng, choose)
         jobs.append(Job(number, tree, evaluation_seed(params.seed, number), origin))
         state.next_evaluation += 1
     state.pending.extend(jobs)
     return jobs
 
 
+_Source = tuple[list[Tree], list[float], Callable[[], int] | None]
+
+
+def _source(members: list[Member], params: Params, rng: random.Random) -> _Source:
+    """What breeding on one island reads: its trees, fitnesses and parent chooser."""
+    trees, fitnesses = [m.tree for m in members], [m.fitness for m in members]
+    return trees, fitnesses, selection.chooser(members, params, rng)
+
+
 def insert(params: Params, rng: random.Random, state: State, job: Job, result: Result) -> Row:
-    """Put an evaluated individual into the population; the row that records it."""
-    member = Member(job.tree, result.fitness, job.evaluation, job.seed)
-    if len(state.population) < params.population:
-        state.population.append(member)
+    """Put an evaluated individual into its island; the row that records it."""
+    objectives = selection.member_objectives(params, job, result)
+    member = Member(job.tree, result.fitness, job.evaluation, job.seed, objectives)
+    island = islands.island_of(job.evaluation, params)
+    if len(state.population) < params.total_population:
+        state.population.append(member)  # in evaluation order: island by island
     else:
-        state.population[replacement(params.population, rng)] = member
+        start = islands.offset(island, params)
+        members = islands.members(state.population, island, params)
+        index = selection.replaced(members, member, params, rng)
+        if index is not None:
+            state.population[start + index] = member
     if state.best is None or member.fitness < state.best.fitness:
         state.best = member
     state.inserted += 1
     state.failures += not result.ok
     state.sim_seconds += result.sim_seconds
     state.eval_seconds += result.seconds
+    if islands.migration_due(state.inserted, params):
+        islands.migrate(state.population, params, rng)
     mean = sum(m.fitness for m in state.population) / len(state.population)
     return Row(
         job.evaluation, member.fitness, state.best.fitness, mean, depth(job.tree),
-        size(job.tree), job.seed, job.origin, result.seconds, result.sim_seconds,
+        size(job.tree), job.seed, job.origin, island, objectives, result.seconds,
+        result.sim_seconds,
     )  # fmt: skip
 
 

@@ -50,7 +50,10 @@ def _possible(state: State, params: Params, where: str) -> None:
     pending = [job.evaluation for job in state.pending]
     rules = [
         (0 <= inserted <= bred <= params.evaluations, "0 <= inserted <= bred <= evaluations"),
-        (len(state.population) == min(inserted, params.population), "one member per insertion"),
+        (
+            len(state.population) == min(inserted, params.total_population),
+            "one member per insertion up to population × islands",
+        ),
         (pending == list(range(inserted, bred)), "pending evaluations inserted .. bred - 1"),
         (0 <= state.failures <= inserted, "0 <= failures <= inserted"),
         ((state.best is None) == (inserted == 0), "a best once anything is inserted"),

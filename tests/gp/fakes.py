@@ -1,5 +1,6 @@
 """Shared helpers of the GP engine's tests: small parameters and a fake evaluator."""
 
+import dataclasses
 import random
 import threading
 import time
@@ -34,6 +35,35 @@ class CountingEvaluator(FunctionEvaluator):
         return super().evaluate(job)
 
 
+def toy_objectives(tree, seed):
+    """Four objectives (crashes, C, D, targets reached) that pull apart: no tree is best at
+    all of them, so fronts have several members."""
+    nodes, levels = size(tree), depth(tree)
+    return (
+        float(nodes % 7),
+        abs(nodes - 15) + (seed % 5) / 10,
+        levels * 10.0 + (seed % 3),
+        float(min(nodes, 30)),
+    )
+
+
+class ObjectiveEvaluator(CountingEvaluator):
+    """CountingEvaluator whose results carry toy_objectives too (as simulate's report)."""
+
+    def evaluate(self, job: Job) -> Result:
+        result = super().evaluate(job)
+        return dataclasses.replace(result, objectives=toy_objectives(job.tree, job.seed))
+
+
 def small_params():
     """A run of a few seconds with the fake evaluator."""
     return Params(population=20, evaluations=80, trials=1, workers=2)
+
+
+# small_params() changes that switch on the options of issue 12: NSGA-II, islands, both
+MODES = {
+    "nsga2": {"selection": "nsga2"},
+    "islands": {"islands": 2, "population": 10, "migration_interval": 7, "migrants": 2},
+    "nsga2-islands": {"selection": "nsga2", "islands": 3, "population": 8, "migrants": 1,
+                      "migration_interval": 5},
+}  # fmt: skip

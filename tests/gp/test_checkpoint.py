@@ -8,20 +8,20 @@ import pytest
 from gp import checkpoint
 from gp.errors import GPError
 from gp.steady_state import run, start
-from tests.gp.fakes import CountingEvaluator, small_params
+from tests.gp.fakes import MODES, CountingEvaluator, ObjectiveEvaluator, small_params
 
 
-def half_run(params):
+def half_run(params, evaluator=None):
     rng = random.Random(params.seed)
     state = start(params, rng)
-    stop_at = params.population + 7
+    stop_at = params.total_population + 7
 
     def stop(row, result, state):
         if state.inserted == stop_at:
             raise StopIteration
 
     with pytest.raises(StopIteration):
-        run(params, CountingEvaluator(), rng, state, stop)
+        run(params, evaluator or CountingEvaluator(), rng, state, stop)
     return state, rng
 
 
@@ -39,6 +39,17 @@ def test_round_trip_keeps_population_pending_counters_best_and_rng(tmp_path):
     assert [again.random() for _ in range(5)] == [rng.random() for _ in range(5)]
 
 
+@pytest.mark.parametrize("mode", MODES)
+def test_round_trip_keeps_every_islands_members_and_their_objectives(tmp_path, mode):
+    params = small_params().replace(**MODES[mode])
+    state, _ = half_run(params, ObjectiveEvaluator())
+    checkpoint.save(tmp_path / "checkpoint.json", state, params)
+    loaded = checkpoint.load(tmp_path / "checkpoint.json").state
+    assert loaded == state
+    assert all(len(m.objectives) == 4 for m in loaded.population)
+    assert len(loaded.population) == params.total_population
+
+
 def test_writes_leave_no_temporary_files(tmp_path):
     state, _ = half_run(small_params())
     for _ in range(3):
@@ -50,10 +61,11 @@ def test_writes_leave_no_temporary_files(tmp_path):
     ("text", "message"),
     [
         ("{not json", "unreadable checkpoint"),
-        ('{"version": 99}', "version 99, expected 2"),
+        ('{"version": 99}', "version 99, expected 3"),
         ("[1, 2, 3]", "expected a JSON object, got list"),  # issue 8: was a traceback
-        ('{"version": 2}', "unreadable checkpoint .*: 'params'"),
-        ('{"version": 2, "params": {}, "params_sha256": "0"}', "do not match their digest"),
+        ('{"version": 2}', "version 2, expected 3 \\(another version of gp wrote it"),
+        ('{"version": 3}', "unreadable checkpoint .*: 'params'"),
+        ('{"version": 3, "params": {}, "params_sha256": "0"}', "do not match their digest"),
     ],
 )
 def test_a_bad_checkpoint_is_a_gp_error(tmp_path, text, message):

@@ -37,7 +37,15 @@ FAKE = textwrap.dedent(
             raise click.ClickException("the swarm fell over")
         if word != "nofile":
             fitness = float("nan") if word == "nan" else float(len(word))
-            open(out, "w").write(json.dumps({{"fitness": fitness, "seconds": 1000.0}}))
+            report = {{"fitness": fitness, "seconds": 1000.0}}
+            if word in ("flown", "badtrials"):  # as the real simulate: each trial's parts
+                report["trials"] = [
+                    {{"crashes": c, "center_dist": 10.0 * c, "target_dist": 100.0,
+                      "targets_reached": 3}} for c in (2, 4)
+                ]
+                if word == "badtrials":
+                    report["trials"][1]["center_dist"] = None
+            open(out, "w").write(json.dumps(report))
 
     main()
     """
@@ -82,6 +90,25 @@ def test_each_outcome(tmp_path, programs, pipeline, word, fitness, failure):
     assert (tmp_path / "ind-000007.sexpr").read_text() == word + "\n"
     if result.ok:  # the simulate call's time, whatever keys the JSON holds
         assert 0 < result.sim_seconds <= result.seconds < 1000.0
+
+
+@pytest.mark.parametrize(
+    ("word", "objectives", "failure"),
+    [
+        ("flown", (3.0, 30.0, 100.0, 3.0), ""),  # crashes, C, D, targets: the trials' means
+        ("unitVector", (), ""),  # a report of a fitness alone: no objectives
+        ("badtrials", (), "simulate wrote no usable ind-000007.json"),
+    ],
+)
+def test_the_objectives_are_the_means_of_the_reports_trials(tmp_path, programs, word,
+                                                            objectives, failure):  # fmt: skip
+    evaluator = FileEvaluator(tmp_path, Params(workers=1, timeout=30.0), programs)
+    try:
+        result = evaluator.evaluate(Job(7, word, 123))
+    finally:
+        evaluator.close()
+    assert result.objectives == objectives
+    assert result.failure.startswith(failure)
 
 
 def test_a_stale_report_from_before_a_resume_is_not_read(tmp_path, programs):

@@ -66,7 +66,24 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name):
         ({"population": True}, "population must be int"),
         ({"population": 1}, "population: expected an integer from 2 to 1,000,000, got 1"),
         ({"population": 10**7}, "population: expected an integer from 2 to"),
-        ({"evaluations": 10}, "evaluations: expected an integer from the population (350) to"),
+        (
+            {"evaluations": 10},
+            "evaluations: expected an integer from the population (350) to",
+        ),
+        # issue 12: selection and the island model
+        ({"selection": "pareto"}, "selection: expected 'fitness' or 'nsga2', got 'pareto'"),
+        ({"islands": 0}, "islands: expected an integer from 1 to 10,000, got 0"),
+        (
+            {"islands": 7},
+            "evaluations: expected an integer from the population × islands (2,450) to",
+        ),
+        (
+            {"islands": 4, "population": 300_000, "evaluations": 2_000_000},
+            "population × islands: expected at most 1,000,000 trees, got 1,200,000",
+        ),
+        ({"migration_interval": 0}, "migration_interval: expected an integer from 1 to"),
+        ({"migrants": 351}, "migrants: expected an integer from 0 to 350, got 351"),
+        ({"migrants": -1}, "migrants: expected an integer from 0 to 350, got -1"),
         ({"primitive_set": "T9"}, "unknown primitive set 'T9'"),
         ({"init_max_depth": 20}, "init_max_depth: expected an integer from 2 to 17, got 20"),
         ({"breed_ahead": 0}, "breed_ahead: expected an integer from 1 to"),

@@ -20,7 +20,7 @@ from gp.errors import GPError
 from gp.evolve import execute, new_run, reopen_run
 from gp.lock import DirectoryLock
 from gp.rundir import TIMING_COLUMNS, RunDir
-from tests.gp.fakes import CountingEvaluator, small_params
+from tests.gp.fakes import MODES, CountingEvaluator, ObjectiveEvaluator, small_params
 from tests.processes import descendants, gone
 
 GP = str(Path(sys.executable).parent / "gp")
@@ -75,6 +75,27 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, ch
     execute(run_dir, params_again, state, CountingEvaluator(), show_progress=False)
     assert rows_without_timing(run_dir.path) == rows_without_timing(whole)
     assert best_of(run_dir.path) == best_of(whole)
+
+
+@pytest.mark.parametrize(("kill_at", "checkpoint_seconds"), [(20, 0.0), (45, 1e9), (79, 0.0)])
+@pytest.mark.parametrize("mode", MODES)
+def test_a_killed_nsga2_or_island_run_resumes_to_the_same_end(
+    tmp_path, monkeypatch, mode, kill_at, checkpoint_seconds
+):
+    params = small_params().replace(**MODES[mode])
+    whole, state = new_run(tmp_path / "whole", params)
+    execute(whole, params, state, ObjectiveEvaluator(), show_progress=False)
+    monkeypatch.setattr(evolve_module, "CHECKPOINT_SECONDS", checkpoint_seconds)
+    run_dir, state = new_run(tmp_path / "killed", params)
+    kill_after(run_dir, kill_at)
+    with pytest.raises(KilledError):
+        execute(run_dir, params, state, ObjectiveEvaluator(jitter=0.002), show_progress=False)
+    run_dir, params_again, state = reopen_run(tmp_path / "killed", {"workers": 1})
+    execute(run_dir, params_again, state, ObjectiveEvaluator(), show_progress=False)
+    assert rows_without_timing(run_dir.path) == rows_without_timing(whole.path)
+    assert best_of(run_dir.path) == best_of(whole.path)
+    if params.selection == "nsga2":
+        assert (run_dir.path / "front.csv").read_text() == (whole.path / "front.csv").read_text()
 
 
 def test_a_resumed_run_logs_each_failure_once(tmp_path, monkeypatch):

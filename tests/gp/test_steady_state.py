@@ -1,16 +1,25 @@
 """The steady-state loop: invariants, determinism whatever the workers, breed_ahead."""
 
+import hashlib
 import random
 from dataclasses import astuple
 
 import pytest
 
+from gp.errors import GPError
 from gp.evaluate import Job, evaluation_seed
 from gp.init import initial_population
 from gp.operators import breed, replacement
 from gp.steady_state import run, start
+from gp.tree import to_sexpr
 from primitives import primitive_set
-from tests.gp.fakes import CountingEvaluator, small_params, toy_fitness
+from tests.gp.fakes import (
+    MODES,
+    CountingEvaluator,
+    ObjectiveEvaluator,
+    small_params,
+    toy_fitness,
+)
 
 
 def evolve(params, evaluator=None):
@@ -124,3 +133,58 @@ def test_evaluation_seeds_depend_on_run_seed_and_number_only():
     assert evaluation_seed(4357, 5) != evaluation_seed(4358, 5)
     assert all(0 <= evaluation_seed(4357, i) < 2**31 - 2**16 for i in range(1000))
     assert isinstance(Job(0, "unitVector", evaluation_seed(1, 0)).seed, int)
+
+
+# --- issue 12: the options beyond the thesis leave the default run as it was, bit for bit
+
+
+def fingerprint(params):
+    """A digest of everything a run decides: its rows, final population and generator."""
+    rng = random.Random(params.seed)
+    state = start(params, rng)
+    rows = []
+    run(params, CountingEvaluator(), rng, state, lambda row, result, s: rows.append(row))
+    decided = [(r.evaluation, r.fitness, r.best_so_far, r.population_mean, r.depth, r.size,
+                r.seed, r.origin) for r in rows]  # fmt: skip
+    text = repr(decided) + repr([to_sexpr(m.tree) for m in state.population])
+    return hashlib.sha256((text + repr(rng.getstate())).encode()).hexdigest()[:16]
+
+
+@pytest.mark.parametrize(
+    ("changes", "digest"),
+    [  # made with the engine before selection, objectives and islands were added
+        ({}, "b605a3866fd4deb4"),
+        ({"breed_ahead": 1}, "3384a7266b8b09e8"),
+        ({"parsimony": True, "mutation_prob": 0.2, "crossover_prob": 0.7}, "cf393564752ba189"),
+        ({"max_size": 15, "seed": 7}, "4fe4033058fa751c"),
+    ],
+)
+def test_the_default_selection_and_one_island_run_exactly_as_before(small, changes, digest):
+    assert fingerprint(small.replace(**changes)) == digest
+
+
+@pytest.mark.parametrize("breed_ahead", [1, 3])
+@pytest.mark.parametrize("mode", MODES)
+def test_nsga2_and_islands_same_seed_same_run_whatever_the_workers(small, mode, breed_ahead):
+    params = small.replace(breed_ahead=breed_ahead, **MODES[mode])
+    _, one, _, _ = evolve(params.replace(workers=1), ObjectiveEvaluator())
+    _, two, _, _ = evolve(params.replace(workers=2), ObjectiveEvaluator(jitter=0.004))
+    assert without_timing(one) == without_timing(two)
+    _, plain, _, _ = evolve(small.replace(breed_ahead=breed_ahead), ObjectiveEvaluator())
+    assert [r.fitness for r in one] != [r.fitness for r in plain]  # the option did something
+    _, other_seed, _, _ = evolve(params.replace(seed=1), ObjectiveEvaluator())
+    assert without_timing(other_seed) != without_timing(one)
+
+
+def test_nsga2_refuses_an_evaluator_that_reports_no_objectives(small):
+    with pytest.raises(GPError, match="selection nsga2: expected the objectives of evaluation"):
+        evolve(small.replace(selection="nsga2"), CountingEvaluator())
+
+
+def test_rows_carry_the_objectives_and_a_failure_the_worst(small):
+    _, rows, _, _ = evolve(small, ObjectiveEvaluator(fail_every=10))
+    for row in rows:
+        if row.evaluation % 10 == 3:
+            assert row.objectives == (20.0, small.worst_fitness, small.worst_fitness, 0.0)
+        else:
+            assert len(row.objectives) == 4
