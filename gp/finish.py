@@ -1,4 +1,5 @@
-"""The end of a run: best.sexpr, best.py, summary.json and fitness.png.
+"""The end of a run: best.sexpr, best.py, summary.json and fitness.png (and under NSGA-II
+the final non-dominated front: :mod:`gp.front`).
 
 ``summary.json`` holds Table 10's columns for the best of run, the run's counters, the
 command line that flies the best again and gives its recorded fitness exactly
@@ -36,6 +37,10 @@ def finish(
         if module.exists():
             write_atomically(best_py, module.read_bytes())
         summary = _summary(state, best, params) | (validated or {})
+        if params.selection == "nsga2":
+            from gp.front import write_front
+
+            summary["front_size"] = write_front(run_dir, state, params)
         summary["reproduce"] = reproduce_line(best_py, params, best.seed)
         write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")
     except OSError as exc:

@@ -6,6 +6,8 @@
 - ``best.sexpr``, ``best.py``: the best of run and its controller module;
 - ``summary.json``: the best's fitness, depth, size, evaluation and seed (Table 10's columns);
 - ``fitness.png``: best so far and population mean over evaluations (Figures 16–17);
+- ``front.csv``, ``front/``, ``front.png``: under NSGA-II, the final non-dominated front
+  (:mod:`gp.front`);
 - ``failures.log``: every failed evaluation with the programs' stderr;
 - ``individuals/ind-NNNNNN.sexpr|.py|.json``: every evaluation's files;
 - ``checkpoint.json``: what ``gp evolve --resume`` goes on from;

@@ -1,0 +1,81 @@
+"""The end of an NSGA-II run: the non-dominated front of its final population.
+
+Over every island's final members together (a member that migrated counts once):
+
+- ``front.csv``: one row per member of the front, best fitness first — its evaluation,
+  island (of its evaluation), objectives (:data:`gp.objectives.NAMES`), fitness, size,
+  depth and s-expression;
+- ``front/ind-NNNNNN.sexpr``: each one's tree, ready for ``convert`` (its module is
+  ``individuals/ind-NNNNNN.py``);
+- ``front.png``: every pair of objectives, the population in grey, the front highlighted
+  and the best fitness marked (:mod:`gp.front_plot`).
+"""
+
+from __future__ import annotations
+
+from gp.errors import GPError
+from gp.experiments.report import csv_text
+from gp.islands import island_of
+from gp.nsga2 import non_dominated
+from gp.objectives import NAMES
+from gp.params import Params
+from gp.rundir import RunDir
+from gp.steady_state import Member, State
+from gp.tree import depth, size, to_sexpr
+from primitives.atomic_write import write_atomically
+
+FIELDS = ("evaluation", "island", *NAMES, "fitness", "size", "depth", "sexpr")
+
+
+def final_members(state: State) -> list[Member]:
+    """The final population, each evaluation once (a migrant lives on two islands)."""
+    seen: dict[int, Member] = {}
+    for member in state.population:
+        seen.setdefault(member.evaluation, member)
+    return list(seen.values())
+
+
+def front_of(members: list[Member]) -> list[Member]:
+    """The non-dominated members, best fitness first (then evaluation)."""
+    chosen = [members[i] for i in non_dominated([m.objectives for m in members])]
+    return sorted(chosen, key=lambda m: (m.fitness, m.evaluation))
+
+
+def write_front(run_dir: RunDir, state: State, params: Params) -> int:
+    """front.csv, front/ and front.png; the number of members of the front."""
+    members = final_members(state)
+    front = front_of(members)
+    folder = run_dir.path / "front"
+    try:
+        folder.mkdir(exist_ok=True)
+        names = {f"ind-{m.evaluation:06d}.sexpr" for m in front}
+        for stale in folder.glob("ind-*.sexpr"):  # from the end of a run since extended
+            if stale.name not in names:
+                stale.unlink()
+        for member in front:
+            write_atomically(folder / f"ind-{member.evaluation:06d}.sexpr", _sexpr(member))
+        rows = [_row(m, params) for m in front]
+        write_atomically(run_dir.path / "front.csv", csv_text(FIELDS, rows))
+        from gp.front_plot import plot_front  # matplotlib: only when drawing
+
+        png = plot_front(members, front, run_dir.path, params.worst_fitness)
+        write_atomically(run_dir.path / "front.png", png)
+    except OSError as exc:
+        raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None
+    return len(front)
+
+
+def _sexpr(member: Member) -> str:
+    return to_sexpr(member.tree) + "\n"
+
+
+def _row(member: Member, params: Params) -> dict:
+    row: dict[str, object] = {"evaluation": member.evaluation}
+    row["island"] = island_of(member.evaluation, params)
+    row |= dict(zip(NAMES, member.objectives, strict=True))
+    return row | {
+        "fitness": member.fitness,
+        "size": size(member.tree),
+        "depth": depth(member.tree),
+        "sexpr": to_sexpr(member.tree),
+    }
