@@ -15,6 +15,7 @@ from gp.params import Params, build, load_file, preset_names, resolve, to_toml
 
 def test_defaults_are_spec_section_8():
     p = Params()
+    assert (p.selection, p.islands, p.parsimony, p.max_size) == ("fitness", 1, False, 0)
     assert (p.population, p.evaluations, p.trials, p.seed) == (350, 2100, 5, 4357)
     assert (p.init_min_depth, p.init_max_depth, p.init_redraws) == (2, 6, 100)
     assert (p.tournament_size, p.max_depth, p.internal_point_prob) == (7, 17, 0.9)
@@ -29,6 +30,18 @@ def test_defaults_are_spec_section_8():
         ("thesis-test6", {"primitive_set": "T1", "trials": 5, "time": 160.0}),
         ("thesis-table1", {"crossover_prob": 0.1, "reproduction_prob": 0.9}),
         ("quick", {"population": 50, "evaluations": 300, "trials": 3}),
+        ("nsga2", {"selection": "nsga2", "population": 350, "islands": 1}),
+        (
+            "islands",
+            {
+                "islands": 5,
+                "population": 70,
+                "total_population": 350,
+                "migration_interval": 100,
+                "migrants": 2,
+                "selection": "fitness",
+            },
+        ),
     ],
 )
 def test_presets(preset, expected):
