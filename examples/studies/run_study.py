@@ -65,7 +65,11 @@ def main() -> None:
     args = parser.parse_args()
     preset = SMOKE if args.smoke else PRESET
     for name in STUDIES if args.study == "all" else [args.study]:
-        run_study(STUDIES[name], args.runs, args.workers, args.root, args.docs, preset)
+        try:
+            run_study(STUDIES[name], args.runs, args.workers, args.root, args.docs, preset)
+        except subprocess.CalledProcessError as exc:  # the program has said why
+            sys.exit(f"{name}: {Path(exc.cmd[0]).name} failed (exit {exc.returncode}); "
+                     "run the study again to go on from what is made")  # fmt: skip
 
 
 def run_study(

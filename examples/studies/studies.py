@@ -15,9 +15,10 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 RUNS = 6
-PRESET = ("--preset", "quick", "--evaluations", "600")  # population 50, 3 trials, baseline
+PRESET = ("--preset", "quick", "--evaluations", "1000")  # population 50, 3 trials, baseline
 # run_study.py --smoke: a few seconds a run, to try the script (its numbers mean nothing)
-SMOKE = ("--preset", "quick", "--population", "6", "--evaluations", "12", "--trials", "1",
+# (60 evaluations: the islands arm's two islands of 25 must fit)
+SMOKE = ("--preset", "quick", "--population", "6", "--evaluations", "60", "--trials", "1",
          "--set", "time=8", "--set", "validation_trials=5")  # fmt: skip
 NOISE = "sensor_noise=0.05, actuator_noise=0.05"  # docs/model.md §5's example level
 
@@ -117,7 +118,7 @@ STUDIES = {
         Study(
             "islands",
             "Do two islands of 25 with ring migration do better than one population of 50 "
-            "(the same 600 evaluations)?",
+            "(the same 1000 evaluations)?",
             (
                 DEFAULT,
                 Arm(
