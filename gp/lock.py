@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import os
+import shutil
 from pathlib import Path
 
 from gp.errors import GPError
@@ -101,3 +102,21 @@ def _holder(fd: int) -> int | None:
     with contextlib.suppress(OSError, ValueError):
         return int(os.pread(fd, 32, 0).decode().strip() or "x")
     return None
+
+
+def occupied(path: Path) -> bool:
+    """Whether ``path`` holds anything but a lock file (or is not a directory)."""
+    if not path.is_dir():
+        return path.exists() or path.is_symlink()
+    return any(entry.name != LOCK_NAME for entry in path.iterdir())
+
+
+def clear_but_lock(path: Path) -> None:
+    """Remove everything in ``path`` but its lock file (which the caller holds)."""
+    for entry in path.iterdir():
+        if entry.name == LOCK_NAME:
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()

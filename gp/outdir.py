@@ -5,12 +5,11 @@ written), reopened as it is with ``--resume``."""
 
 from __future__ import annotations
 
-import shutil
 from collections.abc import Callable
 from pathlib import Path
 
 from gp.errors import GPError
-from gp.lock import LOCK_NAME, DirectoryLock
+from gp.lock import DirectoryLock, clear_but_lock, occupied
 
 
 def claim(
@@ -34,18 +33,11 @@ def claim(
         try:
             _refuse_to_replace(directory, what, ours, force)
             _refuse_held(directory)
-            _clear(directory)
+            clear_but_lock(directory)
         except BaseException:
             lock.release()
             raise
     return lock
-
-
-def occupied(path: Path) -> bool:
-    """Whether ``path`` holds anything but a lock file (or is not a directory)."""
-    if not path.is_dir():
-        return path.exists() or path.is_symlink()
-    return any(entry.name != LOCK_NAME for entry in path.iterdir())
 
 
 def _refuse_to_replace(
@@ -70,13 +62,3 @@ def _refuse_held(directory: Path) -> None:
         holder = DirectoryLock(run, "run").holder() if run.is_dir() else None
         if holder is not None:
             raise GPError(f"--force will not remove {run}: process {holder} is writing it")
-
-
-def _clear(directory: Path) -> None:
-    for entry in directory.iterdir():
-        if entry.name == LOCK_NAME:
-            continue
-        if entry.is_dir() and not entry.is_symlink():
-            shutil.rmtree(entry)
-        else:
-            entry.unlink()

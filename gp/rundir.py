@@ -23,12 +23,11 @@ import contextlib
 import csv
 import io
 import re
-import shutil
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 from gp.errors import GPError
-from gp.lock import LOCK_NAME, DirectoryLock
+from gp.lock import DirectoryLock, clear_but_lock, occupied
 from gp.objectives import NAMES as OBJECTIVES
 from gp.params import Params, load_file, resolve, to_toml
 from gp.steady_state import Row
@@ -89,10 +88,11 @@ class RunDir:
         with _naming_the_file():
             self.path.mkdir(parents=True, exist_ok=True)
         self.lock.acquire()
-        if _occupied(self.path):  # what is there now that it is ours
+        if occupied(self.path):  # what is there now that it is ours
             try:
                 _refuse_to_replace(self.path, force)
-                _clear(self.path)
+                with _naming_the_file():
+                    clear_but_lock(self.path)
             except BaseException:
                 self.release()
                 raise
@@ -160,16 +160,10 @@ def _cells(row: Row) -> list[object]:
     return [repr(c) if isinstance(c, float) else c for c in cells]  # repr: exact round trip
 
 
-def _occupied(path: Path) -> bool:
-    if not path.is_dir():
-        return path.exists() or path.is_symlink()
-    return any(entry.name != LOCK_NAME for entry in path.iterdir())
-
-
 def _refuse_to_replace(path: Path, force: bool) -> None:
     """Refuse an occupied ``path`` unless ``force``, and refuse to force anything but a run
     directory (a symbolic link, a file, a folder without params.toml)."""
-    if not _occupied(path):
+    if not occupied(path):
         return
     if not force:
         raise GPError(
@@ -178,15 +172,3 @@ def _refuse_to_replace(path: Path, force: bool) -> None:
         )
     if path.is_symlink() or not path.is_dir() or not (path / "params.toml").exists():
         raise GPError(f"--force will not remove {path}: it is not a run directory")
-
-
-def _clear(path: Path) -> None:
-    """Remove everything in ``path`` but its lock file (which the caller holds)."""
-    with _naming_the_file():
-        for entry in path.iterdir():
-            if entry.name == LOCK_NAME:
-                continue
-            if entry.is_dir() and not entry.is_symlink():
-                shutil.rmtree(entry)
-            else:
-                entry.unlink()
