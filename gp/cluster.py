@@ -15,7 +15,9 @@ from __future__ import annotations
 import contextlib
 import itertools
 import logging
+import os
 import re
+import signal
 import threading
 import uuid
 from collections.abc import Callable, Iterator
@@ -33,6 +35,7 @@ from primitives.workers import worker_count
 CONNECT_SECONDS = 20.0  # to reach a scheduler, and to reconnect before giving up
 WORKER_SECONDS = 60.0  # how long a scheduler without workers is waited on
 IN_FLIGHT_PER_THREAD = 2  # tasks on the cluster per worker thread, by default
+LOCAL_PER_CORE = 4  # local:N beyond N = 4 per core starts processes that only wait (and hung)
 _TCP = re.compile(r"tcp://(?P<host>[^\s:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d{1,5})")
 _LOCAL = re.compile(r"local(?::(?P<workers>\d+))?")
 T = TypeVar("T")
@@ -62,11 +65,13 @@ def parse_address(text: str) -> Address:
     tcp, local = _TCP.fullmatch(text), _LOCAL.fullmatch(text)
     if tcp and 0 < int(tcp["port"]) < 65536:
         return Address(text, local=False)
-    if local and (local["workers"] is None or int(local["workers"]) >= 1):
+    cores = os.cpu_count() or 1
+    if local and 1 <= int(local["workers"] or 1) <= LOCAL_PER_CORE * cores:
         return Address(text, local=True, workers=worker_count(int(local["workers"] or 0)))
     raise GPError(
         "--cluster: expected tcp://HOST:PORT (a running Dask scheduler) or local[:N] "
-        f"(N >= 1 worker processes on this machine), got {text!r}"
+        f"(N from 1 to {LOCAL_PER_CORE * cores} worker processes on this machine of {cores} "
+        f"cores), got {text!r}"
     )
 
 
@@ -165,7 +170,7 @@ def open_cluster(
     address = parse_address(text)
     cluster = _start_local(address.workers) if address.local else _connect(address.text)
     try:
-        _prepare(cluster, programs)
+        _prepare(cluster, programs, ignore_interrupt=address.local)
         if show:
             click.echo(cluster.describe(), err=True)
         yield cluster
@@ -179,15 +184,33 @@ def _start_local(workers: int) -> Cluster:
 
     _quiet_dask_logs()
     dask.config.set(LOCAL_CONFIG)
-    local = LocalCluster(
-        n_workers=workers,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address="127.0.0.1:0",  # a free port: never a clash with another cluster
-        silence_logs=logging.CRITICAL,
-    )
+    with _interrupts_ignored():  # inherited by the workers: see _interrupts_ignored
+        local = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address="127.0.0.1:0",  # a free port: never a clash with another cluster
+            silence_logs=logging.CRITICAL,
+        )
     return Cluster(Client(local), local.scheduler_address, local)
+
+
+@contextlib.contextmanager
+def _interrupts_ignored() -> Iterator[None]:
+    """SIGINT ignored while a local cluster's worker processes start. They share the
+    terminal's process group, so Ctrl-C reached them too: they died mid-task and the GP
+    process, stopping as after Ctrl-C, waited on their tasks. An ignored signal stays
+    ignored in a spawned process (and Python then installs no KeyboardInterrupt), so Ctrl-C
+    is the GP process's alone, as with the local pool's servers (their own process group)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _connect(address: str) -> Cluster:
@@ -212,8 +235,9 @@ def _quiet_dask_logs() -> None:
             logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
-def _prepare(cluster: Cluster, programs: tuple[str, str]) -> None:
-    """Wait for a worker, then give every worker (now and later) its programs."""
+def _prepare(cluster: Cluster, programs: tuple[str, str], ignore_interrupt: bool) -> None:
+    """Wait for a worker, then give every worker (now and later) its programs; a local
+    cluster's workers (a restarted one too) ignore SIGINT, which is the GP process's."""
     from gp.cluster_worker import ProgramsPlugin
 
     try:
@@ -224,7 +248,7 @@ def _prepare(cluster: Cluster, programs: tuple[str, str]) -> None:
             f"{WORKER_SECONDS:g} s: start some with `dask worker {cluster.address}`"
         ) from None
     try:
-        cluster.client.register_plugin(ProgramsPlugin(programs))
+        cluster.client.register_plugin(ProgramsPlugin(programs, ignore_interrupt))
     except GPError as exc:
         raise GPError(f"a worker of {cluster.address} cannot run the programs: {exc}") from None
 

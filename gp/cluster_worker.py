@@ -17,7 +17,9 @@ import dataclasses
 import functools
 import os
 import shutil
+import signal
 import tempfile
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -89,10 +91,15 @@ class ProgramsPlugin(WorkerPlugin):
     name = PLUGIN
     idempotent = True  # a second client (another run of a multirun) keeps the servers
 
-    def __init__(self, programs: tuple[str, str] = ("convert", "simulate")) -> None:
+    def __init__(
+        self, programs: tuple[str, str] = ("convert", "simulate"), ignore_interrupt: bool = False
+    ) -> None:
         self.programs = dict(zip(("convert", "simulate"), programs, strict=True))
+        self.ignore_interrupt = ignore_interrupt  # a local cluster's worker: Ctrl-C is not ours
 
     def setup(self, worker: Any) -> None:
+        if self.ignore_interrupt and threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
         threads, programs = worker.state.nthreads, self.programs.items()
         self.servers = {r: ServerPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
         self.processes = {r: ProcessPool(p, threads, SERVER_TIMEOUT) for r, p in programs}

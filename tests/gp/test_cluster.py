@@ -3,6 +3,7 @@
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -14,7 +15,7 @@ from gp.cluster import open_cluster, parse_address
 from gp.errors import GPError
 from gp.evaluate import FileEvaluator
 from gp.evolve import execute, new_run
-from tests.gp.dask_processes import DaskProcesses, free_port
+from tests.gp.dask_processes import DaskProcesses, free_port, rows, until
 from tests.gp.test_end_to_end import FAILING, failing_simulate
 from tests.gp.test_resume import best_of, rows_without_timing
 
@@ -62,7 +63,9 @@ def test_cluster_addresses(text, expected):
     assert parse_address("local").workers >= 1  # one per core
 
 
-@pytest.mark.parametrize("text", ["local:0", "tcp://host", "tcp://h:99999", "8786", "udp://h:1"])
+@pytest.mark.parametrize(
+    "text", ["local:0", "local:100000", "tcp://host", "tcp://h:99999", "8786", "udp://h:1"]
+)
 def test_a_bad_cluster_address_is_refused_with_what_was_expected(text):
     with pytest.raises(GPError, match=r"expected tcp://HOST:PORT .* or local\[:N\]"):
         parse_address(text)
@@ -187,3 +190,30 @@ def test_a_task_that_raises_on_a_worker_is_an_error_saying_so(one_worker):
 def test_a_task_that_every_worker_dies_under_stops_with_a_message(one_worker):
     with pytest.raises(GPError, match="the deadly task was running on every worker that died"):
         one_worker.run(os._exit, 1, "exit", "the deadly task")
+
+
+@pytest.mark.slow  # a local cluster, a run stopped by Ctrl-C and resumed: about 30 s
+def test_ctrl_c_stops_a_local_cluster_run_at_once_and_resume_ends_as_uninterrupted(
+    tmp_path, longer_local_run
+):
+    out = tmp_path / "run"
+    command = [str(BIN / "gp"), "evolve", *LONGER, "--cluster", "local:2", "--out", str(out)]
+    run = subprocess.Popen(  # a session of its own: Ctrl-C goes to its whole group, as a tty's
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
+    until(lambda: rows(out / "evolution.csv") >= 12, "12 rows")
+    os.killpg(run.pid, signal.SIGINT)
+    stdout, stderr = run.communicate(timeout=30)  # it hung when the workers took Ctrl-C too
+    assert run.returncode == 1
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr
+    last = stderr.strip().splitlines()[-1]
+    assert last == f"Error: interrupted; go on with: gp evolve --resume {out}"
+    gp_evolve("--resume", str(out), "--workers", "2")
+    assert_same_run(out, longer_local_run)
+
+
+def test_a_local_cluster_is_at_most_four_processes_a_core(monkeypatch):
+    monkeypatch.setattr(cluster_module.os, "cpu_count", lambda: 2)
+    assert parse_address("local:8").workers == 8
+    with pytest.raises(GPError, match=r"N from 1 to 8 worker processes on this machine of 2 cores"):
+        parse_address("local:9")
