@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import random
 
-from gp.tree import Tree
+from gp.errors import GPError
+from gp.tree import Tree, size
 from primitives import FUNCTIONS, PrimitiveSet
 
 
@@ -50,16 +51,26 @@ def initial_population(
     max_depth: int,
     rng: random.Random,
     redraws: int = 100,
+    max_size: int = 0,
 ) -> list[Tree]:
-    """``count`` trees; a duplicate of one already drawn is redrawn up to ``redraws`` times."""
+    """``count`` trees; a duplicate of one already drawn, or a tree of more than
+    ``max_size`` nodes (0: no limit), is redrawn up to ``redraws`` times. The size limit
+    holds here too: oversized initial members, whose children the limit replaces by
+    copies of them, took over the population."""
     trees: list[Tree] = []
     seen: set[Tree] = set()
     for _ in range(count):
         tree = half_and_half(pset, min_depth, max_depth, rng)
         for _ in range(redraws):
-            if tree not in seen:
+            if tree not in seen and (max_size == 0 or size(tree) <= max_size):
                 break
             tree = half_and_half(pset, min_depth, max_depth, rng)
+        if max_size and size(tree) > max_size:
+            raise GPError(
+                f"max_size = {max_size}: no initial tree of at most {max_size} nodes in "
+                f"{redraws + 1} draws (depths {min_depth}-{max_depth}); expected a larger "
+                "max_size or a smaller init_max_depth"
+            )
         trees.append(tree)
         seen.add(tree)
     return trees

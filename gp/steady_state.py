@@ -80,7 +80,7 @@ def start(params: Params, rng: random.Random) -> State:
     pset = primitive_set(params.primitive_set)
     trees = initial_population(
         pset, params.total_population, params.init_min_depth, params.init_max_depth, rng,
-        params.init_redraws,
+        params.init_redraws, params.max_size,
     )  # fmt: skip
     jobs = [Job(i, tree, evaluation_seed(params.seed, i)) for i, tree in enumerate(trees)]
     return State(population=[], pending=jobs, next_evaluation=len(jobs))

@@ -5,8 +5,9 @@ from collections import Counter
 
 import pytest
 
+from gp.errors import GPError
 from gp.init import full, grow, half_and_half, initial_population
-from gp.tree import depth, is_terminal, paths
+from gp.tree import depth, is_terminal, paths, size
 from primitives import PrimitiveSet, primitive_set
 
 T0 = primitive_set("T0")
@@ -71,3 +72,16 @@ def test_the_same_seed_gives_the_same_population():
     two = initial_population(T0, 50, 2, 6, random.Random(9))
     assert one == two
     assert one != initial_population(T0, 50, 2, 6, random.Random(10))
+
+
+@pytest.mark.parametrize("max_size", [3, 10, 40])
+def test_a_size_limit_holds_for_the_initial_population_too(max_size):
+    trees = initial_population(T0, 200, 2, 6, random.Random(3), max_size=max_size)
+    assert max(size(t) for t in trees) <= max_size
+    unlimited = initial_population(T0, 200, 2, 6, random.Random(3))
+    assert max(size(t) for t in unlimited) > max_size  # the limit did something
+
+
+def test_a_size_limit_no_initial_tree_can_meet_is_refused():
+    with pytest.raises(GPError, match=r"max_size = 2: no initial tree of at most 2 nodes"):
+        initial_population(T0, 5, 2, 6, random.Random(3), max_size=2)

@@ -156,7 +156,8 @@ def fingerprint(params):
         ({}, "b605a3866fd4deb4"),
         ({"breed_ahead": 1}, "3384a7266b8b09e8"),
         ({"parsimony": True, "mutation_prob": 0.2, "crossover_prob": 0.7}, "cf393564752ba189"),
-        ({"max_size": 15, "seed": 7}, "4fe4033058fa751c"),
+        # re-pinned when the size limit began to hold for the initial population too
+        ({"max_size": 15, "seed": 7}, "0ca9ce3309beb9c2"),
     ],
 )
 def test_the_default_selection_and_one_island_run_exactly_as_before(small, changes, digest):
