@@ -33,6 +33,7 @@ from gp.programs import Answer, ProcessPool
 
 PLUGIN = "swarm-gp-programs"
 SERVER_TIMEOUT = 300.0  # a call's own timeout (the run's --timeout) is always given
+SCRATCH = "swarm-gp-"  # a worker's scratch folder: swarm-gp-PID-RANDOM
 
 
 @dataclass(frozen=True)
@@ -103,7 +104,9 @@ class ProgramsPlugin(WorkerPlugin):
         threads, programs = worker.state.nthreads, self.programs.items()
         self.servers = {r: ServerPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
         self.processes = {r: ProcessPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
-        self.scratch = Path(tempfile.mkdtemp(prefix="swarm-gp-", dir=_scratch_root()))
+        root = _scratch_root()
+        _remove_orphaned_scratch(Path(root or tempfile.gettempdir()))
+        self.scratch = Path(tempfile.mkdtemp(prefix=f"{SCRATCH}{os.getpid()}-", dir=root))
 
     def calls(self, params: Params) -> tuple[Call, Call]:
         """convert's and simulate's calls for a run's pipeline and timeout."""
@@ -119,6 +122,25 @@ class ProgramsPlugin(WorkerPlugin):
         for pool in self.servers.values():
             pool.close()
         shutil.rmtree(self.scratch, ignore_errors=True)
+
+
+def _remove_orphaned_scratch(root: Path) -> None:
+    """The scratch folders of workers that died without their teardown (SIGKILL, a lost
+    scheduler): in /dev/shm they hold memory until the machine restarts."""
+    for folder in root.glob(f"{SCRATCH}*-*"):
+        pid = folder.name[len(SCRATCH) :].split("-", 1)[0]
+        if pid.isdigit() and folder.stat().st_uid == os.getuid() and not _alive(int(pid)):
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 def _scratch_root() -> str | None:

@@ -217,3 +217,20 @@ def test_a_local_cluster_is_at_most_four_processes_a_core(monkeypatch):
     assert parse_address("local:8").workers == 8
     with pytest.raises(GPError, match=r"N from 1 to 8 worker processes on this machine of 2 cores"):
         parse_address("local:9")
+
+
+def test_a_dead_workers_scratch_folder_is_removed_and_a_live_ones_kept(tmp_path):
+    from gp.cluster_worker import SCRATCH, _remove_orphaned_scratch
+
+    gone = subprocess.Popen(["true"])  # a pid that has exited
+    gone.wait()
+    folders = {
+        "dead": tmp_path / f"{SCRATCH}{gone.pid}-abc",
+        "alive": tmp_path / f"{SCRATCH}{os.getpid()}-def",
+        "other": tmp_path / f"{SCRATCH}notapid",
+    }
+    for folder in folders.values():
+        folder.mkdir()
+        (folder / "ind-000001.py").write_text("x\n")
+    _remove_orphaned_scratch(tmp_path)
+    assert {name for name, f in folders.items() if f.exists()} == {"alive", "other"}
