@@ -5,18 +5,20 @@ from __future__ import annotations
 import json
 import math
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import click
 
-from gp.cluster import cluster_option
+from gp.cluster import cluster_option, parse_address
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
 from gp.experiments.compare_cluster import simulator
 from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
 from gp.experiments.controllers import (
     controller_labels,
+    keep_controllers,
     resolve_controllers,
     speeds_by_controller,
 )
@@ -24,6 +26,8 @@ from gp.experiments.report import write_report
 from gp.outdir import claim
 from gp.params_check import MAX_WORKERS
 from primitives.atomic_write import write_atomically
+
+MARKER = ".comparison"  # written by claim as soon as --out is ours (gp.outdir)
 
 
 @click.command("compare")
@@ -101,19 +105,27 @@ def compare(
     gives the same report. Controller modules are Python code and are run as such.
     """
     with reported_on_the_command_line():
+        if cluster is not None:
+            parse_address(cluster)  # a typo found before --out is made
         setup = _setup(configs, inline)
         names = controller_labels(controllers, labels)
         speeds = speeds_by_controller(
             controllers, names, setup.max_speed, _parse_speeds(max_speeds)
         )
-        with claim(out, "comparison directory", _is_comparison, force):
-            resolved = resolve_controllers(controllers, labels, out / "controllers", speeds)
-            trials = trials or setup.trials
-            comparison = Comparison(resolved, setup.configurations, trials, _or(seed, setup.seed))
-            _fly(comparison, workers, timeout, out, cluster)
+        with tempfile.TemporaryDirectory(prefix="gp-compare-") as staging:
+            # converted before --out is claimed: a bad controller leaves no --out behind
+            staged = resolve_controllers(controllers, labels, Path(staging), speeds)
+            with claim(out, "comparison directory", MARKER, _is_comparison, force):
+                resolved = keep_controllers(staged, out / "controllers")
+                trials = trials or setup.trials
+                comparison = Comparison(
+                    resolved, setup.configurations, trials, _or(seed, setup.seed)
+                )
+                _fly(comparison, workers, timeout, out, cluster)
 
 
 def _is_comparison(directory: Path) -> bool:
+    """A comparison directory written before claim's marker (MARKER) was."""
     return any((directory / name).exists() for name in ("report.md", "trials.csv", "timing.json"))
 
 

@@ -15,6 +15,7 @@ the comparison is refused (a file may also name a shipped controller it does not
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 from pathlib import Path
 
@@ -32,14 +33,33 @@ def resolve_controllers(
     """Each named controller as a module simulate can fly, labelled, with its max speed
     (``speeds`` keyed by the controller as named in ``specs``)."""
     names = controller_labels(specs, labels)
-    try:
-        workdir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise GPError(f"cannot make {workdir}: {exc.strerror}") from None
+    _make(workdir)
     return tuple(
         Contender(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(spec))
         for spec, label in zip(specs, names, strict=True)
     )
+
+
+def keep_controllers(contenders: tuple[Contender, ...], workdir: Path) -> tuple[Contender, ...]:
+    """``contenders`` with every module copied into ``workdir`` (the output's
+    ``controllers/``) and flown from there; a shipped controller as it is."""
+    _make(workdir)
+    return tuple(_kept(c, workdir) for c in contenders)
+
+
+def _kept(contender: Contender, workdir: Path) -> Contender:
+    if contender.path == contender.source and contender.path in SHIPPED:
+        return contender
+    module = workdir / Path(contender.path).name
+    write_atomically(module, Path(contender.path).read_bytes())
+    return dataclasses.replace(contender, path=str(module))
+
+
+def _make(workdir: Path) -> None:
+    try:
+        workdir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise GPError(f"cannot make {workdir}: {exc.strerror}") from None
 
 
 def controller_labels(specs: tuple[str, ...], labels: tuple[str, ...]) -> list[str]:

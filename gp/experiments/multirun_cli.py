@@ -10,7 +10,7 @@ from typing import Any
 import click
 
 from gp.cli_options import evolve_options, given_options, params_from_options, run_name
-from gp.cluster import cluster_option, open_cluster
+from gp.cluster import cluster_option, open_cluster, parse_address
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.experiments.multirun import multirun as run_many
 from gp.outdir import claim
@@ -18,6 +18,8 @@ from gp.params import to_toml
 from gp.preflight import check_simulation
 from primitives.lifeline import watch_parent
 from primitives.workers import worker_count
+
+MARKER = ".multirun"  # written by claim as soon as the directory is ours (gp.outdir)
 
 
 @click.command("multirun")
@@ -59,8 +61,11 @@ def multirun(
     multidir = None
     try:
         with reported_on_the_command_line(), terminate_as_interrupt():
+            if cluster is not None:
+                parse_address(cluster)  # a typo found before --out is made
             multidir, params_toml, seed, count = _setup(runs, out, resume, options)
-            with claim(multidir, "multirun directory", _is_multirun, force, resume is not None):
+            mine = "multirun directory", MARKER, _is_multirun, force, resume is not None
+            with claim(multidir, *mine):
                 result = _run(multidir, params_toml, seed, count, options, quiet, cluster)
     except KeyboardInterrupt:
         where = f"; go on with: gp multirun --resume {multidir}" if multidir else ""
@@ -107,6 +112,7 @@ def _setup(
 
 
 def _is_multirun(directory: Path) -> bool:
+    """A multirun directory written before claim's marker (MARKER) was."""
     return (directory / "multirun.json").is_file()
 
 

@@ -3,9 +3,11 @@
 import csv
 import json
 import re
+import signal
 import statistics
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -151,6 +153,61 @@ def test_cli_refuses_bad_input_with_exit_1_and_a_message(
     assert re.search(message, result.output), result.output
     assert "Traceback" not in result.output
     assert not (tmp_path / "out" / "old.txt").exists() or "out/old.txt" in files
+    assert not (tmp_path / "out" / ".comparison").exists() or "out/old.txt" not in files
+
+
+GP = str(Path(sys.executable).parent / "gp")
+SMALL = ["--config", "baseline:3:2", "--trials", "2", "--workers", "1", "--out", "out"]
+LONG = ["handcoded", "--config", "baseline:20:160", "--trials", "100", "--workers", "1"]
+
+
+def interrupted(cwd):
+    """A comparison stopped by Ctrl-C once it is flying (its controllers kept)."""
+    process = subprocess.Popen([GP, "compare", *LONG, "--out", "out"], cwd=cwd, text=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
+    deadline = time.monotonic() + 60
+    while not (cwd / "out" / "controllers").is_dir() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    process.send_signal(signal.SIGINT)
+    process.communicate(timeout=60)
+    assert process.returncode != 0
+
+
+# issue 10: a failed or interrupted comparison left an --out that blocked --force
+@pytest.mark.parametrize(
+    ("files", "args", "half_made"),
+    [
+        ({}, ["nosuch.sexpr", *SMALL], False),
+        ({"bad.sexpr": "(vAdd unitVector)"}, ["bad.sexpr", *SMALL], False),
+        ({}, ["handcoded", "--cluster", "bogus", *SMALL], False),
+        ({}, ["handcoded", "--config", "nomap", "--out", "out"], False),
+        ({"exits.py": "import sys\nsys.exit(3)\n"}, ["exits.py", *SMALL], True),
+        ({}, None, True),  # Ctrl-C
+    ],
+)
+def test_a_failed_comparison_leaves_nothing_or_what_force_replaces(
+    tmp_path, files, args, half_made
+):
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    if args is None:
+        interrupted(tmp_path)
+    else:
+        failed = subprocess.run([GP, "compare", *args], cwd=tmp_path, capture_output=True)
+        assert failed.returncode == 1
+    out = tmp_path / "out"
+    if not half_made:  # a user error found before any work
+        assert not out.exists()
+        return
+    assert (out / ".comparison").is_file() and (out / "controllers").is_dir()
+    again = [GP, "compare", "handcoded", *SMALL]
+    refused = subprocess.run(again, cwd=tmp_path, capture_output=True, text=True)
+    assert refused.returncode == 1 and "already exists" in refused.stderr
+    done = subprocess.run([*again, "--force"], cwd=tmp_path, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (out / "report.md").is_file()
+    assert sorted(p.name for p in (out / "controllers").iterdir()) == []  # the old ones gone
 
 
 @pytest.mark.parametrize(

@@ -157,6 +157,31 @@ def test_a_small_multirun_through_the_real_programs(tmp_path):
     assert result["best_of_run_fitness"]["min"] == best["best_fitness"]
 
 
+# issue 10: a multirun stopped after claiming --out left a directory --force refused
+@pytest.mark.parametrize(
+    ("args", "left"),
+    [
+        (["--cluster", "bogus"], None),  # a user error found before any work: nothing made
+        (None, [".lock", ".multirun", "logs/", "logs/run-001.log"]),  # before multirun.json
+    ],
+)
+def test_a_failed_multirun_leaves_nothing_or_what_force_replaces(tmp_path, args, left):
+    out = tmp_path / "out"
+    if args is not None:
+        result = CliRunner().invoke(
+            main, ["multirun", "--runs", "2", *TINY, *args, "--out", str(out)]
+        )
+        assert result.exit_code == 1 and "Traceback" not in result.output
+        assert not out.exists()
+        return
+    out.mkdir()
+    for entry in left:  # what an interrupted multirun leaves in that moment
+        (out / entry).mkdir(parents=True) if entry.endswith("/") else (out / entry).touch()
+    gp_multirun("--runs", "1", *TINY, "--workers", "1", "--out", str(out), "--force")
+    assert (out / "aggregate.json").is_file()
+    assert sorted(p.name for p in (out / "logs").iterdir()) == ["run-000.log"]
+
+
 @pytest.mark.slow
 def test_a_resumed_multirun_redoes_a_lost_run_identically(tmp_path):
     gp_multirun("--runs", "2", *TINY, "--workers", "2", "--out", str(tmp_path))
