@@ -13,6 +13,8 @@ import math
 from collections.abc import Iterator
 from typing import Any
 
+from gp.simulate_command import settings_problems
+
 MAX_POPULATION = 1_000_000  # trees held in memory at once
 MAX_EVALUATIONS = 1_000_000_000
 MAX_SEED = 2**63 - 1
@@ -63,6 +65,7 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     yield from _positive(p, "timeout")  # finite: a time-out of inf waits for ever
     if p.get("pipeline", "serve") not in ("serve", "process"):
         yield f"pipeline: expected 'serve' or 'process', got {p['pipeline']!r}"
+    yield from settings_problems(p.get("simulate_settings", ""))
 
 
 def _integer(p: dict[str, Any], name: str, low: int, high: int, low_is: str = "") -> Iterator[str]:

@@ -12,7 +12,11 @@ very same float (``f"{x:g}"`` keeps six digits: a time of 160.0000001 would fly 
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator, Mapping
 from pathlib import Path
+
+# simulate's options simulate_args passes on every command line, by the setting they are
+OWNED = {"vehicles": "--vehicles", "time": "--time", "max_speed": "--max-speed"}
 
 
 def exact(value: float) -> str:
@@ -54,6 +58,38 @@ def split_settings(text: str) -> tuple[str, ...]:
     ('sensor_noise=0.1', 'noise_scale=relative')
     """
     return tuple(part.strip() for part in text.split(",") if part.strip())
+
+
+def settings_problems(text: str, instead: Mapping[str, str] | None = None) -> Iterator[str]:
+    """What is wrong with ``text`` as ``simulate_settings`` (a GP parameter, a comparison's
+    configuration key), first first: a setting not NAME=VALUE, a name given twice, or one
+    of OWNED, which simulate_args sets itself (a --set of it would override what gp
+    records, in params.toml or a report's n and T); ``instead`` says where each of OWNED
+    is given (default: the run parameter of its name). Names simulate does not know are
+    left to simulate --describe, which every run and comparison asks first.
+
+    >>> list(settings_problems("sensor_noise=0.1, time=5"))  # doctest: +NORMALIZE_WHITESPACE
+    ["simulate_settings: time is gp's own (it passes --time to every simulate): expected
+      it as the parameter time, got 'time=5'"]
+    """
+    seen: dict[str, str] = {}
+    where = instead or {}
+    for setting in split_settings(text):
+        name, equals, _ = (word.strip() for word in setting.partition("="))
+        if not equals or not name:
+            yield f"simulate_settings: expected NAME=VALUE, ..., got {setting!r}"
+        elif name in OWNED:
+            yield (
+                f"simulate_settings: {name} is gp's own (it passes {OWNED[name]} to every "
+                f"simulate): expected it as {where.get(name, f'the parameter {name}')}, got "
+                f"{setting!r}"
+            )
+        elif name in seen:
+            yield (
+                f"simulate_settings: expected each name once, got {name} twice "
+                f"({seen[name]!r}, {setting!r})"
+            )
+        seen.setdefault(name, setting)
 
 
 def is_map_name(text: str) -> bool:

@@ -22,7 +22,7 @@ from typing import TypeGuard
 from gp.errors import GPError
 from gp.experiments.compare import CHUNK_TRIALS, Configuration
 from gp.programs import program_path
-from gp.simulate_command import describe_args, is_map_name, split_settings
+from gp.simulate_command import describe_args, is_map_name, settings_problems, split_settings
 from primitives.config_files import field_error, load_toml, reject_unknown
 
 PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
@@ -33,6 +33,11 @@ DEFAULT_VEHICLES = 20
 MAX_TRIALS = 1_000_000  # per controller and configuration: more is a typo, not a study
 _FILE_KEYS = ("configuration", "max_speed", "seed", "trials")
 _CONFIG_KEYS = ("map", "name", "simulate_settings", "time", "vehicles")
+_GIVEN_AS = {  # where a comparison takes what simulate_settings may not set
+    "vehicles": "the configuration's vehicles",
+    "time": "the configuration's time",
+    "max_speed": "[max_speed] or --max-speed",
+}
 
 
 @dataclass(frozen=True)
@@ -103,6 +108,8 @@ def _configuration(table: object, where: str, base: Path, facts: dict) -> Config
     settings = table.get("simulate_settings", "")
     if not isinstance(settings, str):
         raise field_error(where, "simulate_settings", '"NAME=VALUE, ..."', settings, GPError)
+    for problem in settings_problems(settings, _GIVEN_AS):
+        raise GPError(f"{where}: {problem}")
     return configuration(
         map_name, vehicles, table.get("time"), table.get("name"), where, facts,
         split_settings(settings),

@@ -47,6 +47,18 @@ def test_evolve_help_lists_the_issues_options():
         (["--set", "seed=-1"], 1, "Error: bad parameters: seed: expected an integer from 0"),
         (["--set", "max_speed=-3"], 1, "max_speed: expected a finite number > 0 (or 0"),
         (["--set", "mutation_prob=0.1"], 1, "expected a sum of 1 (they are not rescaled)"),
+        # issue 10: the flights used time 5 and 3 vehicles, params.toml said 20 and 20
+        (
+            ["--set", "time=20", "--set", "simulate_settings=time=5, vehicles=3"],
+            1,
+            "Error: bad parameters: simulate_settings: time is gp's own",
+        ),
+        (["--set", "simulate_settings=actuator_noise=0.1, actuator_noise=0"], 1, "name once"),
+        (
+            ["--set", "simulate_settings=sensor_nois=0.1"],
+            1,
+            "Error: simulate refuses the run's simulations: --set: unknown parameter 'sensor_nois'",
+        ),
     ],
 )
 def test_bad_options_are_refused_before_anything_runs(tmp_path, args, exit_code, message):

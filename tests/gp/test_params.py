@@ -123,11 +123,37 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name):
             "crossover_prob + reproduction_prob + mutation_prob: expected a sum of 1 (they are "
             "not rescaled), got 0.9 + 0.1 + 0.1 = 1.1",
         ),
+        # issue 10: simulate_settings overrode what gp passes simulate and records
+        (
+            {"simulate_settings": "sensor_noise=0.1, time=5"},
+            "simulate_settings: time is gp's own (it passes --time to every simulate): "
+            "expected it as the parameter time, got 'time=5'",
+        ),
+        ({"simulate_settings": " vehicles = 3"}, "vehicles is gp's own (it passes --vehicles"),
+        ({"simulate_settings": "max_speed=3"}, "max_speed is gp's own (it passes --max-speed"),
+        (
+            {"simulate_settings": "sensor_noise=0.05, sensor_noise=0.1"},
+            "simulate_settings: expected each name once, got sensor_noise twice "
+            "('sensor_noise=0.05', 'sensor_noise=0.1')",
+        ),
+        (
+            {"simulate_settings": "sensor_noise"},
+            "simulate_settings: expected NAME=VALUE, ..., got 'sensor_noise'",
+        ),
+        ({"simulate_settings": "=0.1"}, "expected NAME=VALUE, ..., got '=0.1'"),
     ],
 )
 def test_bad_parameters_say_what_is_wrong(changes, message):
     with pytest.raises(GPError, match=re.escape(message)):
         resolve(Params(), changes)
+
+
+@pytest.mark.parametrize(
+    "settings",
+    ["", "sensor_noise=0.05, actuator_noise=0.05", " dt = 0.1 ,", "noise_scale=relative"],
+)
+def test_simulate_settings_of_what_gp_does_not_set_are_accepted(settings):
+    assert resolve(Params(), {"simulate_settings": settings}).simulate_settings == settings
 
 
 def test_an_int_is_accepted_for_a_float():

@@ -80,6 +80,29 @@ def test_bad_inline_configurations_are_refused(specs, message):
             "[[configuration]]\nmap = 'baseline'\nsimulate_settings = 'sensor_noise=-1'\n",
             "sensor_noise",
         ),
+        # issue 10: vehicles = 10 was reported (n = 10) while 3 vehicles flew for 5
+        (
+            "[[configuration]]\nmap = 'baseline'\nvehicles = 10\n"
+            "simulate_settings = 'vehicles=3, time=5'\n",
+            "configuration 1: simulate_settings: vehicles is gp's own \\(it passes --vehicles "
+            "to every simulate\\): expected it as the configuration's vehicles, got 'vehicles=3'",
+        ),
+        (
+            "[[configuration]]\nmap = 'baseline'\nsimulate_settings = 'time=5'\n",
+            "time is gp's own .*the configuration's time",
+        ),
+        (
+            "[[configuration]]\nmap = 'baseline'\nsimulate_settings = 'max_speed=1.0'\n",
+            "max_speed is gp's own .*\\[max_speed\\] or --max-speed",
+        ),
+        (
+            "[[configuration]]\nmap = 'baseline'\nsimulate_settings = 'beta=0.2, beta=0.3'\n",
+            "expected each name once, got beta twice",
+        ),
+        (
+            "[[configuration]]\nmap = 'baseline'\nsimulate_settings = 'betta=0.2'\n",
+            "configuration 1: --set: unknown parameter 'betta'",
+        ),
     ],
 )
 def test_bad_configurations_files_are_refused(tmp_path, text, message):
@@ -189,6 +212,7 @@ def test_a_configurations_simulate_settings_reach_every_chunk_it_flies(tmp_path)
     )
     noisy, clean = load_configurations(str(path)).configurations
     assert noisy.settings == ("sensor_noise=0.1", "noise_scale=relative")
+    assert (noisy.vehicles, noisy.time) == (20, 160.0)  # gp's own, never a setting's
     assert clean.settings == ()
     contender = Contender("hc", "handcoded", "handcoded")
     args = Comparison((contender,), (noisy,), 2, 0).plan()[0].args(0)
