@@ -6,7 +6,10 @@ each member's objectives), the children bred but
 not yet inserted, the counters, the best of run and the Mersenne Twister's state. Trees are
 stored as s-expressions. It also records the parameters the run was made with and their
 SHA-256 digest, so that ``--resume`` can tell a ``params.toml`` edited since
-(:mod:`gp.verify`).
+(:mod:`gp.verify`), and, when the map is a file, that file's SHA-256 as it was when the run
+started: params.toml holds only its path, and an edited map would change the run's results
+silently. A checkpoint written before the map's digest was recorded has none (it still
+loads; its map is then taken as it is at the resume).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from typing import Any
 from gp.errors import GPError
 from gp.evaluate import Job
 from gp.params import Params
+from gp.simulate_command import is_map_name
 from gp.steady_state import Member, State
 from gp.tree import parse, to_sexpr
 from primitives.atomic_write import write_atomically
@@ -32,6 +36,7 @@ SPEED_ONLY = ("workers", "timeout", "pipeline")  # parameters that change only t
 class Checkpoint:
     state: State
     params: dict[str, Any]  # the result-affecting parameters the run was made with
+    map_sha256: str | None = None  # the map file's digest at the start; None: a shipped map
 
 
 def recorded(params: Params) -> dict[str, Any]:
@@ -43,10 +48,24 @@ def digest(values: dict[str, Any]) -> str:
     return hashlib.sha256(json.dumps(values, sort_keys=True).encode()).hexdigest()
 
 
-def save(path: Path, state: State, params: Params) -> None:
+def map_sha256(map_name: str) -> str | None:
+    """The SHA-256 of the map file ``map_name`` names; None for a shipped map's name (its
+    content comes with the program)."""
+    if is_map_name(map_name):
+        return None
+    try:
+        return hashlib.sha256(Path(map_name).read_bytes()).hexdigest()
+    except OSError as exc:
+        raise GPError(f"cannot read the map file {map_name}: {exc.strerror or exc}") from None
+
+
+def save(path: Path, state: State, params: Params, map_digest: str | None = None) -> None:
+    """Write the checkpoint; ``map_digest`` is the map file's digest taken when the run
+    started (never the file's now: it may have been edited under the run)."""
     data = _to_dict(state)
     data["params"] = recorded(params)
     data["params_sha256"] = digest(data["params"])
+    data["map_sha256"] = map_digest
     write_atomically(path, json.dumps(data))
 
 
@@ -63,7 +82,10 @@ def load(path: Path) -> Checkpoint:
         params = data["params"]
         if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
             raise ValueError("its parameters do not match their digest (edited by hand?)")
-        return Checkpoint(_from_dict(data), params)
+        map_digest = data.get("map_sha256")  # absent from checkpoints written before it
+        if map_digest is not None and not isinstance(map_digest, str):
+            raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
+        return Checkpoint(_from_dict(data), params, map_digest)
     except FileNotFoundError:
         raise GPError(f"no checkpoint at {path}: was the run started?") from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:

@@ -33,12 +33,14 @@ EXTENSIBLE = ("evaluations",)  # what --resume may raise, to extend a run
 
 def new_run(path: Path, params: Params, force: bool = False) -> tuple[RunDir, State]:
     """A fresh run directory with its initial population and first checkpoint."""
+    map_digest = checkpoint.map_sha256(params.map)  # an unreadable map: refused before writing
     run_dir = RunDir.create(path, params, force)
+    run_dir.map_sha256 = map_digest
     try:
         rng = random.Random(params.seed)
         state = start(params, rng)
         state.rng_state = rng.getstate()
-        checkpoint.save(run_dir.checkpoint, state, params)
+        _save(run_dir, state, params)
     except BaseException:
         run_dir.release()
         raise
@@ -59,6 +61,8 @@ def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[RunDir, Params, Sta
         stored = run_dir.params()
         point = checkpoint.load(run_dir.checkpoint)
         verify(run_dir, stored, point)
+        # a checkpoint older than the map's digest has none: guard the map from now on
+        run_dir.map_sha256 = point.map_sha256 or checkpoint.map_sha256(stored.map)
         params = stored.replace(**changes)
         if params.evaluations != stored.evaluations:
             _extend(run_dir, point.state, stored, params)
@@ -76,9 +80,13 @@ def _extend(run_dir: RunDir, state: State, stored: Params, params: Params) -> No
             f"--resume {run_dir.path} --evaluations: expected at least the run's "
             f"{stored.evaluations}, got {params.evaluations}: a run is extended, never cut"
         )
-    checkpoint.save(run_dir.checkpoint, state, params)
+    _save(run_dir, state, params)
     run_dir.write_params(params)
     run_dir.summary.unlink(missing_ok=True)  # no longer finished
+
+
+def _save(run_dir: RunDir, state: State, params: Params) -> None:
+    checkpoint.save(run_dir.checkpoint, state, params, run_dir.map_sha256)
 
 
 def execute(
@@ -105,7 +113,7 @@ def execute(
             evaluator.close()
             bookkeeper.close()
         state.elapsed = bookkeeper.elapsed()
-        checkpoint.save(run_dir.checkpoint, state, params)
+        _save(run_dir, state, params)
         return finish(run_dir, state, params, _validated(run_dir, params, state, validate, real))
     finally:
         run_dir.release()
@@ -153,7 +161,7 @@ class _Bookkeeper:
         now = time.monotonic()
         if now - self.last_save >= CHECKPOINT_SECONDS:
             state.elapsed = self.elapsed()
-            checkpoint.save(self.run_dir.checkpoint, state, self.params)
+            _save(self.run_dir, state, self.params)
             self.last_save = now
         if now - self.last_plot >= PLOT_SECONDS:
             _redraw(self.run_dir, self.params)

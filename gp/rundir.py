@@ -54,6 +54,7 @@ class RunDir:
         self.individuals = path / "individuals"
         self.summary = path / "summary.json"
         self.lock = DirectoryLock(path, "run directory")
+        self.map_sha256: str | None = None  # the map file's digest at the start, for checkpoints
 
     @classmethod
     def create(cls, path: Path, params: Params, force: bool = False) -> RunDir:

@@ -5,6 +5,7 @@ A resume that trusted a mismatched directory lost rows for good (a truncated
 with parameters edited since. Each check refuses with what differs:
 
 - ``params.toml`` holds the parameters the checkpoint records (speed-only ones aside);
+- a map file has the content it had when the run started (its SHA-256);
 - the checkpoint's counters are possible for those parameters;
 - ``evolution.csv`` has a row for every evaluation the checkpoint accounts for, in order;
 - ``individuals/`` exists and, for a run evaluated through files, holds the s-expression
@@ -17,7 +18,7 @@ import csv
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from gp.checkpoint import Checkpoint, recorded
+from gp.checkpoint import Checkpoint, map_sha256, recorded
 from gp.errors import GPError
 from gp.params import Params
 from gp.steady_state import State
@@ -30,6 +31,7 @@ def verify(run_dir: RunDir, params: Params, point: Checkpoint) -> None:
     """GPError unless ``run_dir`` (whose params.toml gave ``params``) matches ``point``."""
     where = f"--resume {run_dir.path}"
     _same_parameters(recorded(params), point.params, where)
+    _same_map(params.map, point.map_sha256, where)
     _possible(point.state, params, f"{where}: the checkpoint")
     _rows(run_dir.csv, point.state.inserted, where)
     _individuals(run_dir.individuals, point.state.inserted, where)
@@ -43,6 +45,18 @@ def _same_parameters(now: dict, then: dict, where: str) -> None:
     ]
     if differ:
         raise GPError(f"{where}: params.toml differs from the checkpoint: {'; '.join(differ)}")
+
+
+def _same_map(map_file: str, then: str | None, where: str) -> None:
+    if then is None:
+        return  # a shipped map, or a checkpoint older than the map's digest
+    now = map_sha256(map_file)
+    if now != then:
+        raise GPError(
+            f"{where}: the map file {map_file} changed since the run started (SHA-256 "
+            f"{then[:12]}… then, {now and now[:12]}… now): the rest of the run would fly "
+            "another map; put the file back as it was, or start a new run"
+        )
 
 
 def _possible(state: State, params: Params, where: str) -> None:

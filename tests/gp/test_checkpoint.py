@@ -93,6 +93,7 @@ def test_a_bad_tree_in_a_checkpoint_is_a_gp_error(tmp_path):
         lambda d: d.update(rng_state=[3, "x", None]),
         lambda d: d.update(pending=[[1, 2]]),
         lambda d: d.update(population=7),
+        lambda d: d.update(map_sha256=5),
     ],
 )
 def test_damaged_fields_are_a_gp_error_not_a_traceback(tmp_path, damage):

@@ -301,3 +301,79 @@ def test_a_real_run_refuses_a_second_writer_and_stops_cleanly_on_sigterm(tmp_pat
     evaluations = [int(r["evaluation"]) for r in rows_without_timing(run)]
     assert evaluations == list(range(len(evaluations)))  # no row twice
     assert DirectoryLock(run, "run directory").holder() is None
+
+
+# --- a map file edited between a kill and --resume (params.toml holds only its path)
+
+BASELINE = Path(__file__).parents[2] / "simulator" / "maps" / "baseline.toml"
+
+
+def move_start(path):
+    path.write_text(path.read_text().replace("start = [0.0, 0.0, 0.0]", "start = [5.0, 0.0, 0.0]"))
+
+
+def forget_map_digest(run):
+    """A checkpoint as gp wrote it before it recorded the map's digest."""
+    data = json.loads((run / "checkpoint.json").read_text())
+    del data["map_sha256"]
+    (run / "checkpoint.json").write_text(json.dumps(data))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda arena, run: None, None),
+        (lambda arena, run: arena.write_text(arena.read_text()), None),  # rewritten, same bytes
+        (lambda arena, run: forget_map_digest(run), None),  # an older checkpoint still loads
+        (lambda arena, run: move_start(arena), "the map file {arena} changed since the run"),
+        (lambda arena, run: arena.unlink(), "cannot read the map file {arena}: No such file"),
+    ],
+)  # fmt: skip
+def test_a_map_file_edited_before_resume_is_refused(tmp_path, change, message):
+    arena = tmp_path / "arena.toml"
+    shutil.copy(BASELINE, arena)
+    params = small_params().replace(map=str(arena))
+    whole = uninterrupted(tmp_path, params)
+    run_dir, state = new_run(tmp_path / "killed", params)
+    assert json.loads(run_dir.checkpoint.read_text())["map_sha256"] is not None
+    kill_after(run_dir, 30)
+    with pytest.raises(KilledError):
+        execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    change(arena, run_dir.path)
+    result = CliRunner().invoke(gp_main, ["evolve", "--resume", str(run_dir.path), "--dry-run"])
+    assert result.exit_code == 0  # --dry-run only prints the parameters
+    if message is not None:
+        with pytest.raises(GPError, match=re.escape(message.format(arena=arena))):
+            reopen_run(run_dir.path, {})
+        return
+    run_dir, params, state = reopen_run(run_dir.path, {})
+    execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    assert rows_without_timing(run_dir.path) == rows_without_timing(whole)
+    recorded = json.loads(run_dir.checkpoint.read_text())["map_sha256"]
+    assert recorded == json.loads((whole / "checkpoint.json").read_text())["map_sha256"]
+
+
+def test_a_shipped_map_records_no_digest(tmp_path):
+    run_dir, _ = new_run(tmp_path / "run", small_params())
+    run_dir.release()
+    assert json.loads(run_dir.checkpoint.read_text())["map_sha256"] is None
+
+
+@pytest.mark.slow  # about 15 s: the in-process test above covers the same logic by default
+def test_a_real_run_refuses_a_map_file_edited_after_sigkill(tmp_path):
+    arena = tmp_path / "arena.toml"
+    shutil.copy(BASELINE, arena)
+    killed = tmp_path / "killed"
+    process = subprocess.Popen(
+        [GP, "evolve", *LONG, "--workers", "1", "--map", str(arena), "--out", str(killed)],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    _wait_for_rows(killed / "evolution.csv", 8, process)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    move_start(arena)
+    resumed = subprocess.run([GP, "evolve", "--resume", str(killed)], capture_output=True,
+                             text=True)  # fmt: skip
+    assert resumed.returncode == 1
+    assert f"the map file {arena} changed since the run started" in resumed.stderr
+    assert "Traceback" not in resumed.stderr
