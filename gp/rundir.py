@@ -166,6 +166,8 @@ def _refuse_to_replace(path: Path, force: bool) -> None:
     directory (a symbolic link, a file, a folder without params.toml)."""
     if not occupied(path):
         return
+    if not path.is_dir():  # a file: no run directory to resume or replace
+        raise GPError(f"--out {path} is not a directory: choose another --out")
     if not force:
         raise GPError(
             f"run directory {path} already exists: choose another --out, "

@@ -111,13 +111,22 @@ def test_force_replaces_a_run_directory(tmp_path):
     assert (out / "summary.json").is_file()
 
 
-@pytest.mark.parametrize("target", ["folder", "folder/precious.txt"])
-def test_force_does_not_remove_what_is_not_a_run_directory(tmp_path, target):
+@pytest.mark.parametrize(
+    ("target", "force", "message"),
+    [
+        ("folder", ["--force"], "--force will not remove {out}: it is not a run directory"),
+        ("folder/precious.txt", ["--force"], "--out {out} is not a directory"),
+        ("folder/precious.txt", [], "--out {out} is not a directory: choose another --out"),
+    ],
+)
+def test_what_is_not_a_run_directory_is_refused_and_kept(tmp_path, target, force, message):
     (tmp_path / "folder").mkdir()
     (tmp_path / "folder" / "precious.txt").write_text("keep me")
-    result = gp("evolve", *TINY, "--out", str(tmp_path / target), "--force", "--quiet")
+    out = tmp_path / target
+    result = gp("evolve", *TINY, "--out", str(out), *force, "--quiet")
     assert result.exit_code == 1
-    assert "not a run directory" in result.output
+    assert message.format(out=out) in result.output
+    assert "--resume" not in result.output
     assert (tmp_path / "folder" / "precious.txt").read_text() == "keep me"
 
 
