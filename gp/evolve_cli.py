@@ -35,7 +35,9 @@ CHANGEABLE = ("workers", "timeout", "pipeline", *EXTENSIBLE)  # options --resume
 )
 @click.option("--force", is_flag=True, help="Replace an existing run directory.")
 @click.option("--dry-run", is_flag=True, help="Print the resolved parameters and exit.")
-@click.option("--quiet", is_flag=True, help="No progress on stderr.")
+@click.option(
+    "--quiet", is_flag=True, help="Nothing on stderr but errors (no progress, no cluster line)."
+)
 @cluster_option
 def evolve(
     out: Path | None,
@@ -61,7 +63,7 @@ def evolve(
             if cluster is not None:
                 parse_address(cluster)  # a mistyped address is refused before any work
             fresh = _fresh_params(options) if resume is None else None
-            with open_cluster(cluster) as shared:
+            with open_cluster(cluster, show=not quiet) as shared:
                 if resume is not None:
                     run_dir, params, state = _reopen(resume, out, options)
                     params = with_cluster_workers(params, shared)

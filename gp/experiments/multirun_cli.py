@@ -36,7 +36,9 @@ MARKER = ".multirun"  # written by claim as soon as the directory is ours (gp.ou
     help="Go on with the multirun in this directory: finished runs are kept.",
 )
 @click.option("--force", is_flag=True, help="Replace an existing multirun directory.")
-@click.option("--quiet", is_flag=True, help="No progress on stderr.")
+@click.option(
+    "--quiet", is_flag=True, help="Nothing on stderr but errors (no progress, no cluster line)."
+)
 @cluster_option
 def multirun(
     runs: int | None,
@@ -89,7 +91,7 @@ def _run(
 ) -> dict[str, Any]:
     """The runs, on the cluster (``local:N`` started here, for all of them) or locally."""
     progress = None if quiet else sys.stderr
-    with open_cluster(cluster) as shared:
+    with open_cluster(cluster, show=not quiet) as shared:
         workers = options.get("workers") or (shared.in_flight() if shared else worker_count())
         address = shared.address if shared else None
         return run_many(multidir, params_toml, seed, count, workers, progress, address)

@@ -78,6 +78,25 @@ def test_a_bad_address_on_the_command_line_is_one_line_and_no_run_directory(tmp_
     assert len(done.stderr.splitlines()) == 1 and not (tmp_path / "run").exists()
 
 
+TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5"]
+
+
+@pytest.mark.parametrize(
+    ("options", "shown"),
+    [(["--quiet"], []), ([], ["dask cluster tcp://127.0.0.1:", "1 workers, 1 threads"])],
+)
+def test_quiet_prints_nothing_on_stderr_not_even_the_cluster(tmp_path, options, shown):
+    done = subprocess.run(
+        [str(BIN / "gp"), "evolve", *TINY, "--set", "validation_trials=0", "--cluster",
+         "local:1", "--out", str(tmp_path / "run"), *options],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert all(text in done.stderr for text in shown)
+    assert (done.stderr == "") == (not shown)
+    assert "best fitness" in done.stdout  # the result is not progress: --quiet keeps it
+
+
 def test_an_unreachable_scheduler_is_an_error_naming_it(monkeypatch):
     monkeypatch.setattr(cluster_module, "CONNECT_SECONDS", 1.0)
     address = f"tcp://127.0.0.1:{free_port()}"  # nobody listens there
@@ -165,8 +184,7 @@ def test_a_scheduler_that_goes_away_stops_the_run_and_resume_goes_on_locally(
         dask.scheduler.kill()
         stdout, stderr = run.communicate(timeout=120)
     assert run.returncode == 1
-    shown, error = stderr.strip().splitlines()  # the cluster's address, then the error
-    assert shown.startswith(f"dask cluster {dask.address}: 1 workers, 2 threads")
+    (error,) = stderr.strip().splitlines()  # --quiet: the error alone, no cluster line
     assert error.startswith(f"Error: lost the Dask scheduler at {dask.address}")
     assert f"gp evolve --resume {out} (on a cluster or locally)" in error
     gp_evolve("--resume", str(out), "--workers", "2")

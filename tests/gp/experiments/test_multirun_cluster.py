@@ -38,5 +38,4 @@ def test_a_multirun_on_a_local_cluster_makes_the_runs_gp_evolve_makes(tmp_path):
         alone = tmp_path / f"alone-{r}"
         gp_evolve(*SMALL, "--seed", str(seed), "--workers", "2", "--out", str(alone))
         assert_same_run(out / f"run-{r:03d}", alone)
-        log = (out / "logs" / f"run-{r:03d}.log").read_text()
-        assert "dask cluster tcp://127.0.0.1:" in log  # the multirun's own scheduler
+        assert "dask cluster" not in (out / "logs" / f"run-{r:03d}.log").read_text()  # --quiet
