@@ -58,7 +58,8 @@ def write_front(run_dir: RunDir, state: State, params: Params) -> int:
         write_atomically(run_dir.path / "front.csv", csv_text(FIELDS, rows))
         from gp.front_plot import plot_front  # matplotlib: only when drawing
 
-        png = plot_front(members, front, run_dir.path, params.worst_fitness)
+        population, failed = len(state.population), params.worst_fitness
+        png = plot_front(members, front, run_dir.path, failed, population, params.islands)
         write_atomically(run_dir.path / "front.png", png)
     except OSError as exc:
         raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None

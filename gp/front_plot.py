@@ -25,12 +25,22 @@ LABELS = {
 }
 
 
-def plot_front(members: list[Member], front: list[Member], run: Path, failed: float) -> bytes:
-    """PNG bytes: a panel per pair of objectives (mean per trial of an evaluation); members
-    whose evaluation failed (fitness ``failed``) are left out, as their objectives are
-    only placeholders."""
-    flown = [m for m in members if m.fitness < failed]
-    members = flown or members
+def plot_front(
+    members: list[Member],
+    front: list[Member],
+    run: Path,
+    failed: float,
+    population: int | None = None,
+    islands: int = 1,
+) -> bytes:
+    """PNG bytes: a panel per pair of objectives (mean per trial of an evaluation) of
+    ``members``, the distinct members of a final population of ``population`` (default:
+    as many) over ``islands``; members whose evaluation failed (fitness ``failed``) are
+    left out, as their objectives are only placeholders. The title is also the PNG's."""
+    flown = [m for m in members if m.fitness < failed] or members
+    title = front_title(run.name, population or len(members), islands, len(members),
+                        len(flown), len(front))  # fmt: skip
+    members = flown
     pairs = list(combinations(range(len(NAMES)), 2))
     figure = Figure(figsize=(12, 7.5), dpi=80)
     FigureCanvasAgg(figure)
@@ -39,14 +49,31 @@ def plot_front(members: list[Member], front: list[Member], run: Path, failed: fl
     for axes, (x, y) in zip(grid.flat, pairs, strict=True):
         _panel(axes, members, front, best, x, y)
     grid.flat[0].legend(fontsize="small", loc="best")
-    figure.suptitle(
-        f"{run.name}: final population ({len(members)}) and its non-dominated front "
-        f"({len(front)}); means over each evaluation's trials"
-    )
+    figure.suptitle(title)
     figure.tight_layout()
     buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", metadata={"Software": None})
+    figure.savefig(buffer, format="png", metadata={"Software": None, "Title": title})
     return buffer.getvalue()
+
+
+def front_title(
+    name: str, population: int, islands: int, distinct: int, drawn: int, front: int
+) -> str:
+    """The members counted as a reader counts them: a migrant is a member of two islands
+    but one point, and a failed member is no point at all.
+
+    >>> front_title("run", 30, 2, 19, 19, 7).splitlines()[0]
+    'run: final population of 30 members on 2 islands, 19 distinct (a migrant counts once)'
+    """
+    parts = [f"{population} members" + (f" on {islands} islands" if islands > 1 else "")]
+    if distinct != population:
+        parts.append(f"{distinct} distinct (a migrant counts once)")
+    if drawn != distinct:
+        parts.append(f"{distinct - drawn} failed, not drawn")
+    return (
+        f"{name}: final population of {', '.join(parts)}\n"
+        f"its non-dominated front: {front}; means over each evaluation's trials"
+    )
 
 
 def _panel(axes: Axes, members: list[Member], front: list[Member], best: Member, x: int,

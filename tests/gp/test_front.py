@@ -4,9 +4,11 @@ import csv
 import json
 
 import pytest
+from PIL import Image
 
 from gp.evolve import execute, new_run
 from gp.front import front_of
+from gp.front_plot import front_title
 from gp.objectives import NAMES, WEIGHTS
 from gp.steady_state import Member
 from tests.gp.fakes import MODES, ObjectiveEvaluator, small_params
@@ -47,6 +49,33 @@ def test_the_front_is_the_final_populations_non_dominated_members(tmp_path, mode
         )
     assert (run / "front.png").read_bytes()[:4] == b"\x89PNG"
     assert json.loads((run / "summary.json").read_text())["selection"] == "nsga2"
+
+
+@pytest.mark.parametrize("mode", ["nsga2", "nsga2-islands"])
+def test_front_png_counts_the_members_and_the_distinct_ones(tmp_path, mode):
+    run, summary, state = finished(tmp_path, mode)
+    title = Image.open(run / "front.png").text["Title"]
+    islands = MODES[mode].get("islands", 1)
+    members = len(state.population)
+    distinct = len({m.evaluation for m in state.population})
+    assert members == islands * (MODES[mode].get("population") or 20)
+    where = f" on {islands} islands" if islands > 1 else ""
+    assert f"final population of {members} members{where}" in title
+    assert (f"{distinct} distinct" in title) == (distinct != members)
+    assert f"its non-dominated front: {summary['front_size']};" in title
+
+
+@pytest.mark.parametrize(
+    ("counts", "expected"),
+    [
+        ((20, 1, 20, 20, 5), "final population of 20 members\n"),
+        ((30, 2, 19, 19, 5), "30 members on 2 islands, 19 distinct (a migrant counts once)\n"),
+        ((30, 2, 19, 17, 5), "19 distinct (a migrant counts once), 2 failed, not drawn\n"),
+        ((20, 1, 20, 18, 5), "of 20 members, 2 failed, not drawn\n"),
+    ],
+)
+def test_the_front_title_says_what_is_counted(counts, expected):
+    assert expected in front_title("run", *counts)
 
 
 def test_a_fitness_run_writes_no_front(tmp_path):
