@@ -12,7 +12,7 @@ from converter.module import convert_text
 from primitives.atomic_write import write_atomically
 from primitives.lifeline import watch_parent
 from primitives.serve import serve_forever
-from primitives.streams import write_stdout
+from primitives.streams import reader_gone, write_stdout
 
 
 @click.command()
@@ -74,5 +74,7 @@ def _write(module: str, output: Path | None) -> None:
         else:
             write_atomically(output, module)
     except OSError as exc:
+        if output is None and reader_gone(exc):
+            raise  # `convert ... | head`: click ends it quietly, as Unix tools do
         where = output if output is not None else exc.filename
         raise click.ClickException(f"cannot write {where}: {exc.strerror}") from None

@@ -8,6 +8,8 @@ from collections.abc import Iterator
 
 import click
 
+from primitives.streams import reader_gone
+
 
 class GPError(Exception):
     """A GP run cannot go on: bad parameters, a bad run directory, an unreadable checkpoint.
@@ -20,12 +22,15 @@ class GPError(Exception):
 @contextlib.contextmanager
 def reported_on_the_command_line() -> Iterator[None]:
     """A GPError, or a file the user named that cannot be written or read, ends the command
-    with ``Error: ...`` and exit 1, never a traceback."""
+    with ``Error: ...`` and exit 1, never a traceback; standard output closed by its reader
+    ends it quietly."""
     try:
         yield
     except GPError as exc:
         raise click.ClickException(str(exc)) from None
     except OSError as exc:
+        if reader_gone(exc):
+            raise  # `gp report DIR | head`: click ends the command quietly, as Unix tools do
         where = f"{exc.filename}: " if exc.filename else ""
         raise click.ClickException(f"{where}{exc.strerror or exc}") from None
 

@@ -16,6 +16,7 @@ from gp.preflight import check_simulation
 from gp.rundir import RunDir
 from gp.steady_state import State
 from primitives.lifeline import watch_parent
+from primitives.streams import write_stdout
 
 CHANGEABLE = ("workers", "timeout", "pipeline", *EXTENSIBLE)  # options --resume takes
 
@@ -58,7 +59,7 @@ def evolve(
     try:
         with reported_on_the_command_line(), terminate_as_interrupt():
             if dry_run:
-                click.echo(to_toml(_dry_run(resume, out, options)), nl=False)
+                write_stdout(to_toml(_dry_run(resume, out, options)))
                 return
             if cluster is not None:
                 parse_address(cluster)  # a mistyped address is refused before any work
@@ -87,16 +88,17 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
             f"every one of the {total} evaluations failed (see {run_dir.failures}); "
             f"the best fitness {summary['best_fitness']:.6g} is the failures' worst_fitness"
         )
-    click.echo(
+    write_stdout(
         f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
         f"(depth {summary['best_depth']}, size {summary['best_size']}, "
-        f"seed {summary['best_seed']}) in {run_dir.path}; {failed} of {total} evaluations failed"
+        f"seed {summary['best_seed']}) in {run_dir.path}; {failed} of {total} evaluations "
+        "failed\n"
     )
     if summary.get("validated_fitness") is not None:
         spread = summary["validated_std"]
-        click.echo(
+        write_stdout(
             f"validated on {summary['validation_trials']} fresh trials: mean "
-            f"{summary['validated_fitness']:.6g}" + (f", std {spread:.6g}" if spread else "")
+            f"{summary['validated_fitness']:.6g}" + (f", std {spread:.6g}" if spread else "") + "\n"
         )
     elif summary.get("validation_failure"):
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)

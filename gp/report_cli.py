@@ -17,6 +17,7 @@ import click
 from gp import checkpoint
 from gp.errors import GPError, reported_on_the_command_line
 from gp.rundir import FAILURE_ENTRY, RunDir
+from primitives.streams import write_stdout
 
 
 @click.command("report")
@@ -29,11 +30,11 @@ def report(run_dir: Path) -> None:
         if not run.params_file.is_file():
             raise GPError(f"{run_dir} is not a run directory: it has no params.toml")
         for line in state_lines(run):
-            click.echo(line)
+            write_stdout(f"{line}\n")
         from gp.fitness_plot import redraw  # matplotlib: slow to import
 
         redraw(run, run.params().total_population)
-        click.echo(f"redrew {run.path / 'fitness.png'}")
+        write_stdout(f"redrew {run.path / 'fitness.png'}\n")
 
 
 def state_lines(run: RunDir) -> list[str]:

@@ -44,6 +44,13 @@ def write_stdout(text: str, stream: TextIO | None = None) -> None:
         raise OSError(errno.EBADF, "it is closed", STDOUT) from None
 
 
+def reader_gone(exc: OSError) -> bool:
+    """Whether ``exc`` (from :func:`write_stdout`) is standard output's reader having gone
+    (``| head``): a Unix tool then stops quietly, so the program lets click end it (exit 1,
+    no message) rather than report it as an error."""
+    return exc.errno == errno.EPIPE and exc.filename == STDOUT
+
+
 def _discard_the_rest(stream: TextIO) -> None:
     """Point the failed stream's descriptor at /dev/null, so that Python's own flush at
     exit does not fail a second time with a traceback-like complaint."""

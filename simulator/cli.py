@@ -15,7 +15,7 @@ from primitives.lifeline import watch_parent
 from primitives.resources import available_memory, size
 from primitives.serve import serve_forever
 from primitives.settings import parse_settings
-from primitives.streams import private_stdout, write_stdout
+from primitives.streams import private_stdout, reader_gone, write_stdout
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.loading import controller_output_to_stderr, load_controller
@@ -192,6 +192,8 @@ def _emit(out: TextIO, text: str) -> None:
     try:
         write_stdout(text, out)
     except OSError as exc:
+        if reader_gone(exc):
+            raise  # `simulate ... | head`: click ends it quietly, as Unix tools do
         raise SimulationError(f"cannot write standard output: {exc.strerror}") from None
 
 

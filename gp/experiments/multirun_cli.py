@@ -17,6 +17,7 @@ from gp.outdir import claim
 from gp.params import to_toml
 from gp.preflight import check_simulation
 from primitives.lifeline import watch_parent
+from primitives.streams import write_stdout
 from primitives.workers import worker_count
 
 MARKER = ".multirun"  # written by claim as soon as the directory is ours (gp.outdir)
@@ -73,10 +74,10 @@ def multirun(
         where = f"; go on with: gp multirun --resume {multidir}" if multidir else ""
         raise click.ClickException(f"interrupted: the runs were stopped{where}") from None
     spread = result["best_of_run_fitness"]
-    click.echo(
+    write_stdout(
         f"{result['runs']} runs: best-of-run fitness mean {spread['mean']:.6g}, "
         f"best {spread['min']:.6g} (run {result['best_run']['run']}) in {multidir}; "
-        f"{result['failures']} of {result['evaluations']} evaluations failed"
+        f"{result['failures']} of {result['evaluations']} evaluations failed\n"
     )
 
 

@@ -1,12 +1,16 @@
 """Standard output a program can trust: loud failures and a private fd 1."""
 
+import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 
+from gp.evolve import execute, new_run
 from primitives.streams import write_stdout
+from tests.gp.fakes import CountingEvaluator, small_params
 
 PRIVATE = textwrap.dedent(
     """\
@@ -46,3 +50,46 @@ def test_a_failed_write_names_standard_output(monkeypatch, stream, reason):
     with pytest.raises(OSError) as caught:
         write_stdout("text")
     assert (caught.value.filename, caught.value.strerror) == ("standard output", reason)
+
+
+BIN = Path(sys.executable).parent
+EXAMPLE = Path(__file__).parents[2] / "examples" / "appendix-d.sexpr"
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    params = small_params()
+    run_dir, state = new_run(tmp_path_factory.mktemp("report") / "run", params)
+    execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    return run_dir.path
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["gp", "report", "RUN"],
+        ["gp", "evolve", "--preset", "quick", "--dry-run"],
+        ["simulate", "handcoded", "--time", "0.5", "--trials", "3"],
+        ["simulate", "handcoded", "--time", "0.5", "--json"],
+        ["simulate", "--describe"],
+        ["convert", str(EXAMPLE)],
+    ],
+)
+def test_a_reader_that_has_gone_ends_a_program_quietly(run_dir, command):
+    """`gp report DIR | head`: no `Error: Broken pipe`, as a Unix tool (exit 1, click's)."""
+    read, write = os.pipe()
+    os.close(read)  # the reader gone before the first line: every write is EPIPE
+    try:
+        args = [str(BIN / command[0]), *(str(run_dir) if a == "RUN" else a for a in command[1:])]
+        done = subprocess.run(args, stdout=write, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write)
+    assert (done.returncode, done.stderr) == (1, "")
+
+
+def test_a_full_disk_is_still_an_error_for_gp(run_dir):
+    with open("/dev/full", "w") as full:
+        done = subprocess.run([str(BIN / "gp"), "report", str(run_dir)], stdout=full,
+                              stderr=subprocess.PIPE, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 1
+    assert done.stderr == "Error: standard output: No space left on device\n"
