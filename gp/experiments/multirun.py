@@ -12,12 +12,19 @@ to die with the multirun (:mod:`primitives.lifeline`), even after ``kill -9`` of
 interrupted multirun stops them all (SIGTERM: each saves its checkpoint and closes its
 servers). The multirun directory is locked for one multirun at a time, and a resume
 refuses to start while any of its runs is still held by a process.
+
+A run that ends unfinished (its scheduler lost, a failure) is reported with its log's
+error line, and the multirun's message says how to go on with the runs that stopped;
+each start of a run is appended to its log under a header, so a resume keeps the
+earlier attempts' output.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import re
+import time
 import tomllib
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
@@ -34,6 +41,7 @@ from primitives.atomic_write import write_atomically
 from primitives.progress import Progress
 
 POLL_SECONDS = 10.0  # how often progress is reported while runs go on
+LOST_SCHEDULER = re.compile(r"lost the Dask scheduler at \S+ \([^)]*\)")  # gp.cluster's words
 
 
 def run_seeds(base_seed: int, runs: int) -> list[int]:
@@ -102,7 +110,7 @@ def run_all(
     progress: TextIO | None = None,
     evaluations: int = 0,
     cluster: str | None = None,
-) -> list[str]:
+) -> list[Failure]:
     """Run every unfinished run through ``gp evolve`` (on the scheduler at ``cluster``, if
     given); the failures' messages. Progress counts the ``evaluations`` of every run. An
     interruption stops every run it started."""
@@ -118,11 +126,11 @@ def run_all(
     with ThreadPoolExecutor(max_workers=at_once) as executor:
         commands = [(r, evolve_args(r, params_file, per_run, cluster)) for r in todo]
         futures = [executor.submit(_evolve, children, r, args, logs) for r, args in commands]
-        pending, failures = set(futures), []
+        pending, failures = set(futures), list[Failure]()
         try:
             while pending:
                 done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_COMPLETED)
-                failures += [f.result() for f in done if f.result()]
+                failures += [r for f in done if (r := f.result()) is not None]
                 if shown:
                     shown.update(_evaluations_done(runs), _detail(runs))
         except BaseException:
@@ -134,12 +142,69 @@ def run_all(
     return failures
 
 
-def _evolve(children: Children, run: Run, args: list[str], logs: Path) -> str:
+@dataclass(frozen=True)
+class Failure:
+    """A run that did not end well: ``stopped`` if it can go on (no summary yet)."""
+
+    run: Run
+    exit_code: int
+    error: str  # its log's last ``Error:`` line of this attempt, if any
+    log: Path
+
+    @property
+    def stopped(self) -> bool:
+        return not self.run.finished
+
+    def __str__(self) -> str:
+        verb = "stopped" if self.stopped else "failed"
+        why = f": {self.error}" if self.error else f" with exit {self.exit_code}"
+        return f"run {self.run.index} (seed {self.run.seed}) {verb}{why} (see {self.log})"
+
+
+def _evolve(children: Children, run: Run, args: list[str], logs: Path) -> Failure | None:
     log = logs / f"{run.path.name}.log"
+    start = _begin_log(log, args)
     exit_code = children.run(args, log)
-    if exit_code != 0 or not run.finished:
-        return f"run {run.index} (seed {run.seed}) failed with exit {exit_code}; see {log}"
-    return ""
+    if exit_code == 0 and run.finished:
+        return None
+    return Failure(run, exit_code, _last_error(log, start), log)
+
+
+def _begin_log(log: Path, args: list[str]) -> int:
+    """Append this attempt's header to ``log`` (a resume keeps the earlier ones); where
+    this attempt's output begins."""
+    with open(log, "a") as out:
+        out.write(f"--- {time.strftime('%Y-%m-%d %H:%M:%S')}: {' '.join(args[1:])}\n")
+        out.flush()
+        return out.tell()
+
+
+def _last_error(log: Path, start: int) -> str:
+    try:
+        with open(log, errors="replace") as handle:
+            handle.seek(start)
+            lines = [line.strip() for line in handle if line.startswith("Error: ")]
+    except OSError:
+        return ""
+    return lines[-1].removeprefix("Error: ") if lines else ""
+
+
+def failure_message(failures: list[Failure], runs: int, finished: int, multidir: Path) -> str:
+    """What a multirun says of its runs that did not end well, and how to go on: one line
+    for a lost scheduler (every stopped run's log says the same), else each run's error."""
+    stopped = [f for f in failures if f.stopped]
+    lost = {m.group(0) if (m := LOST_SCHEDULER.search(f.error)) else "" for f in stopped}
+    kept = f"; the {finished} finished are aggregated" if finished else ""
+    go_on = f"; go on with: gp multirun --resume {multidir}" if stopped else ""
+    if len(lost) == 1 and "" not in lost:
+        others = "".join(f"; {f}" for f in failures if not f.stopped)
+        where = f"see {failures[0].log.parent}"
+        return (
+            f"the runs stopped: {lost.pop()}; {len(stopped)} of {runs} runs unfinished "
+            f"({where}){others}{kept}{go_on}"
+        )
+    head = "no run finished" if not finished else f"{len(failures)} of {runs} runs did not end well"
+    return f"{head}: {'; '.join(str(f) for f in failures)}{kept}{go_on}"
 
 
 def _detail(runs: list[Run]) -> str:
@@ -191,10 +256,7 @@ def multirun(
     evaluations = tomllib.loads(params_toml).get("evaluations", Params().evaluations)
     failures = run_all(all_runs, params_file, workers, progress, evaluations, cluster)
     finished = [run for run in all_runs if run.finished]
-    if not finished:
-        raise GPError("no run finished: " + "; ".join(failures))
-    result = aggregate(multidir, finished)
+    result = aggregate(multidir, finished) if finished else {}
     if failures:
-        failed = f"{len(failures)} of {runs} runs failed (the others are aggregated): "
-        raise GPError(failed + "; ".join(failures))
+        raise GPError(failure_message(failures, runs, len(finished), multidir))
     return result

@@ -14,6 +14,8 @@ import pytest
 from click.testing import CliRunner
 
 from gp.cli import main
+from gp.errors import GPError
+from gp.experiments import multirun as multirun_module
 from gp.experiments.multirun import evolve_args, plan_runs, run_seeds, share_workers
 from gp.experiments.multirun_children import Children
 from gp.lock import DirectoryLock
@@ -237,3 +239,65 @@ def test_kill_9_of_a_multirun_ends_its_runs_and_the_resume_finishes_them(tmp_pat
     for run in ("run-000", "run-001"):
         rows = (tmp_path / run / "evolution.csv").read_text().splitlines()[1:]
         assert [int(r.split(",")[0]) for r in rows] == list(range(200))
+
+
+# --- runs that stop (a lost scheduler): say so, say how to go on, keep the earlier logs
+
+LOST = ("Error: lost the Dask scheduler at tcp://127.0.0.1:9 (scheduler-connection-lost); the "
+        "run stopped at its last checkpoint: go on with gp evolve --resume RUN")  # fmt: skip
+
+
+def failure(tmp_path, index, error, finished=False):
+    run = plan_runs(tmp_path, 100, 3)[index]
+    run.path.mkdir(exist_ok=True)
+    if finished:
+        (run.path / "summary.json").write_text("{}")
+    return multirun_module.Failure(run, 1, error.removeprefix("Error: "), tmp_path / "logs" / "x")
+
+
+@pytest.mark.parametrize(
+    ("made", "finished", "expected"),
+    [
+        ([(0, LOST), (1, LOST)], 0,
+         "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9 "
+         "(scheduler-connection-lost); 2 of 3 runs unfinished (see DIR/logs); "
+         "go on with: gp multirun --resume DIR"),
+        ([(0, LOST)], 2, "1 of 3 runs unfinished (see DIR/logs); the 2 finished are aggregated"),
+        ([(0, LOST), (1, "Error: every one of the 6 evaluations failed")], 0,
+         "no run finished: run 0 (seed 100) stopped: lost the Dask scheduler"),
+        ([(0, "")], 0, "no run finished: run 0 (seed 100) stopped with exit 1 (see DIR/logs/x); "
+                       "go on with: gp multirun --resume DIR"),
+        ([(0, "Error: every one of the 6 evaluations failed", True)], 2,
+         "1 of 3 runs did not end well: run 0 (seed 100) failed: every one of the 6 evaluations "
+         "failed (see DIR/logs/x); the 2 finished are aggregated"),
+    ],
+)  # fmt: skip
+def test_a_multirun_says_which_runs_stopped_and_how_to_go_on(tmp_path, made, finished, expected):
+    failures = [failure(tmp_path, *entry) for entry in made]
+    message = multirun_module.failure_message(failures, 3, finished, tmp_path)
+    assert expected.replace("DIR", str(tmp_path)) in message
+    assert ("go on with" in message) == any(f.stopped for f in failures)
+
+
+def test_runs_that_lose_their_scheduler_stop_the_multirun_and_their_logs_are_kept(
+    tmp_path, monkeypatch
+):
+    """Each run a real program that prints what gp evolve prints when its scheduler goes."""
+    lost = f"import sys; sys.stderr.write({LOST!r} + '\\n'); sys.exit(1)"
+
+    def stand_in(run, params_file, workers, cluster=None):
+        run.path.mkdir(exist_ok=True)
+        return [sys.executable, "-c", lost]
+
+    monkeypatch.setattr(multirun_module, "evolve_args", stand_in)
+    for _ in range(2):  # the second is a resume: the first attempt's log stays
+        with pytest.raises(GPError) as caught:
+            multirun_module.multirun(tmp_path, to_toml(Params()), 100, 2, 2)
+        assert str(caught.value) == (
+            "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9 "
+            f"(scheduler-connection-lost); 2 of 2 runs unfinished (see {tmp_path / 'logs'}); "
+            f"go on with: gp multirun --resume {tmp_path}"
+        )
+    log = (tmp_path / "logs" / "run-001.log").read_text().splitlines()
+    assert [line.startswith("--- ") for line in log] == [True, False, True, False]
+    assert log[1] == log[3] == LOST and log[0].endswith(f": -c {lost}")

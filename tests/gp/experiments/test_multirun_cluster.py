@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from gp.experiments.multirun import evolve_args, plan_runs, share_workers
+from tests.gp.dask_processes import DaskProcesses
 from tests.gp.test_cluster import SMALL, assert_same_run, gp_evolve
 
 BIN = Path(sys.executable).parent
@@ -39,3 +40,31 @@ def test_a_multirun_on_a_local_cluster_makes_the_runs_gp_evolve_makes(tmp_path):
         gp_evolve(*SMALL, "--seed", str(seed), "--workers", "2", "--out", str(alone))
         assert_same_run(out / f"run-{r:03d}", alone)
         assert "dask cluster" not in (out / "logs" / f"run-{r:03d}.log").read_text()  # --quiet
+
+
+@pytest.mark.slow  # a scheduler, a worker, two runs stopped and resumed locally: about 40 s
+def test_a_lost_scheduler_stops_the_multirun_saying_how_to_go_on(tmp_path):
+    out = tmp_path / "multi"
+    longer = ["--population", "6", "--evaluations", "60", "--trials", "1", "--set", "time=8",
+              "--set", "validation_trials=0"]  # fmt: skip
+    with DaskProcesses() as dask:
+        dask.worker(nanny=True, threads=2)
+        command = [str(BIN / "gp"), "multirun", "--runs", "2", *longer, "--out", str(out),
+                   "--cluster", dask.address, "--quiet"]  # fmt: skip
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                   text=True)  # fmt: skip
+        dask.processes.append(process)
+        dask.wait_for_rows(out / "run-000" / "evolution.csv", 8)
+        dask.scheduler.kill()
+        _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 1
+    assert stderr.splitlines()[-1].startswith(
+        f"Error: the runs stopped: lost the Dask scheduler at {dask.address}"
+    ), stderr
+    assert stderr.rstrip().endswith(f"; go on with: gp multirun --resume {out}")
+    resumed = subprocess.run([str(BIN / "gp"), "multirun", "--resume", str(out), "--quiet"],
+                             capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert resumed.returncode == 0, resumed.stderr
+    log = (out / "logs" / "run-000.log").read_text()
+    assert log.count("\n--- ") + log.startswith("--- ") == 2  # both attempts kept
+    assert "lost the Dask scheduler" in log
