@@ -19,6 +19,7 @@ import os
 import re
 import signal
 import threading
+import time
 import uuid
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -140,7 +141,9 @@ class Cluster:
         """Why the cluster gave no result. The scheduler went away: say so once, and close
         the client at once (no waiting for reconnection while other threads submit)."""
         why = getattr(exc, "reason", None) or " ".join(str(exc).split()) or type(exc).__name__
-        if self.client.status == "running":
+        # A closed connection (Dask's CommClosedError is an OSError) is the scheduler gone,
+        # though the client may not know it yet
+        if not isinstance(exc, OSError) and self._still_connected():
             return f"the Dask scheduler at {self.address} cancelled {what} ({why})"
         with self._lock:
             if not self.lost:
@@ -148,6 +151,14 @@ class Cluster:
                 with contextlib.suppress(Exception):
                     self.client.close(timeout=2)
         return self.lost
+
+    def _still_connected(self, seconds: float = 1.0) -> bool:
+        """Whether the client still has its scheduler after a moment: when the scheduler
+        dies, its futures can fail before the client sees the connection go."""
+        deadline = time.monotonic() + seconds
+        while self.client.status == "running" and time.monotonic() < deadline:
+            time.sleep(0.05)
+        return self.client.status == "running"
 
     def close(self) -> None:
         with contextlib.suppress(Exception):

@@ -41,7 +41,8 @@ from primitives.atomic_write import write_atomically
 from primitives.progress import Progress
 
 POLL_SECONDS = 10.0  # how often progress is reported while runs go on
-LOST_SCHEDULER = re.compile(r"lost the Dask scheduler at \S+ \([^)]*\)")  # gp.cluster's words
+# gp.cluster's words; the reason after the address differs from run to run (logs keep it)
+LOST_SCHEDULER = re.compile(r"lost the Dask scheduler at \S+")
 
 
 def run_seeds(base_seed: int, runs: int) -> list[int]:

@@ -259,9 +259,10 @@ def failure(tmp_path, index, error, finished=False):
     ("made", "finished", "expected"),
     [
         ([(0, LOST), (1, LOST)], 0,
-         "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9 "
-         "(scheduler-connection-lost); 2 of 3 runs unfinished (see DIR/logs); "
-         "go on with: gp multirun --resume DIR"),
+         "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9; 2 of 3 runs "
+         "unfinished (see DIR/logs); go on with: gp multirun --resume DIR"),
+        ([(0, LOST), (1, LOST.replace("scheduler-connection-lost", "in <TCP (closed)>: reset"))],
+         0, "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9; 2 of 3 runs"),
         ([(0, LOST)], 2, "1 of 3 runs unfinished (see DIR/logs); the 2 finished are aggregated"),
         ([(0, LOST), (1, "Error: every one of the 6 evaluations failed")], 0,
          "no run finished: run 0 (seed 100) stopped: lost the Dask scheduler"),
@@ -294,8 +295,8 @@ def test_runs_that_lose_their_scheduler_stop_the_multirun_and_their_logs_are_kep
         with pytest.raises(GPError) as caught:
             multirun_module.multirun(tmp_path, to_toml(Params()), 100, 2, 2)
         assert str(caught.value) == (
-            "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9 "
-            f"(scheduler-connection-lost); 2 of 2 runs unfinished (see {tmp_path / 'logs'}); "
+            "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9; 2 of 2 runs "
+            f"unfinished (see {tmp_path / 'logs'}); "
             f"go on with: gp multirun --resume {tmp_path}"
         )
     log = (tmp_path / "logs" / "run-001.log").read_text().splitlines()
