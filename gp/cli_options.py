@@ -17,6 +17,14 @@ from gp.errors import GPError
 from gp.params import Params, build, preset_names
 from primitives.settings import parse_settings
 
+
+def quiet_option(command: Callable) -> Callable:
+    """``--quiet``, for the long-running commands."""
+    return click.option(
+        "--quiet", is_flag=True, help="Nothing on stderr but errors (no progress, no cluster line)."
+    )(command)
+
+
 # Options that map one to one onto a Params field.
 _FIELD_OPTIONS = [
     click.option("--population", type=click.IntRange(min=2), help="Population size (default 350)."),

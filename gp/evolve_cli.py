@@ -7,7 +7,13 @@ from typing import Any
 
 import click
 
-from gp.cli_options import evolve_options, given_options, params_from_options, run_name
+from gp.cli_options import (
+    evolve_options,
+    given_options,
+    params_from_options,
+    quiet_option,
+    run_name,
+)
 from gp.cluster import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evolve import EXTENSIBLE, execute, new_run, reopen_run
@@ -36,9 +42,7 @@ CHANGEABLE = ("workers", "timeout", "pipeline", *EXTENSIBLE)  # options --resume
 )
 @click.option("--force", is_flag=True, help="Replace an existing run directory.")
 @click.option("--dry-run", is_flag=True, help="Print the resolved parameters and exit.")
-@click.option(
-    "--quiet", is_flag=True, help="Nothing on stderr but errors (no progress, no cluster line)."
-)
+@quiet_option
 @cluster_option
 def evolve(
     out: Path | None,

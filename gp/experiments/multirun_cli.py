@@ -9,7 +9,13 @@ from typing import Any
 
 import click
 
-from gp.cli_options import evolve_options, given_options, params_from_options, run_name
+from gp.cli_options import (
+    evolve_options,
+    given_options,
+    params_from_options,
+    quiet_option,
+    run_name,
+)
 from gp.cluster import cluster_option, open_cluster, parse_address
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.experiments.multirun import multirun as run_many
@@ -37,9 +43,7 @@ MARKER = ".multirun"  # written by claim as soon as the directory is ours (gp.ou
     help="Go on with the multirun in this directory: finished runs are kept.",
 )
 @click.option("--force", is_flag=True, help="Replace an existing multirun directory.")
-@click.option(
-    "--quiet", is_flag=True, help="Nothing on stderr but errors (no progress, no cluster line)."
-)
+@quiet_option
 @cluster_option
 def multirun(
     runs: int | None,
