@@ -181,7 +181,7 @@ def open_cluster(
     address = parse_address(text)
     cluster = _start_local(address.workers) if address.local else _connect(address.text)
     try:
-        _prepare(cluster, programs, ignore_interrupt=address.local)
+        _prepare(cluster, programs, ignore_interrupt=address.local, show=show)
         if show:
             click.echo(cluster.describe(), err=True)
         yield cluster
@@ -246,11 +246,20 @@ def _quiet_dask_logs() -> None:
             logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
-def _prepare(cluster: Cluster, programs: tuple[str, str], ignore_interrupt: bool) -> None:
-    """Wait for a worker, then give every worker (now and later) its programs; a local
-    cluster's workers (a restarted one too) ignore SIGINT, which is the GP process's."""
+def _prepare(
+    cluster: Cluster, programs: tuple[str, str], ignore_interrupt: bool, show: bool = True
+) -> None:
+    """Wait for a worker (saying so, when there is none yet), then give every worker (now
+    and later) its programs; a local cluster's workers (a restarted one too) ignore SIGINT,
+    which is the GP process's."""
     from gp.cluster_worker import ProgramsPlugin
 
+    if show and not cluster.client.nthreads():
+        click.echo(
+            f"waiting for a worker of the Dask scheduler at {cluster.address} "
+            f"(up to {WORKER_SECONDS:g} s)",
+            err=True,
+        )
     try:
         cluster.client.wait_for_workers(1, timeout=WORKER_SECONDS)
     except TimeoutError:

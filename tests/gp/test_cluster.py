@@ -252,3 +252,17 @@ def test_a_dead_workers_scratch_folder_is_removed_and_a_live_ones_kept(tmp_path)
         (folder / "ind-000001.py").write_text("x\n")
     _remove_orphaned_scratch(tmp_path)
     assert {name for name, f in folders.items() if f.exists()} == {"alive", "other"}
+
+
+@pytest.mark.slow  # a real scheduler with no worker, waited on for 2 s
+def test_a_scheduler_without_workers_is_waited_on_saying_so_then_refused(monkeypatch, capsys):
+    monkeypatch.setattr(cluster_module, "WORKER_SECONDS", 2.0)
+    with (
+        DaskProcesses() as dask,
+        pytest.raises(GPError) as caught,
+        open_cluster(dask.address, show=True),
+    ):
+        pass
+    assert str(caught.value).startswith(f"the Dask scheduler at {dask.address} has no worker")
+    waiting = f"waiting for a worker of the Dask scheduler at {dask.address} (up to 2 s)"
+    assert waiting in capsys.readouterr().err
