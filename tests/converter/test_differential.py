@@ -51,14 +51,19 @@ def spine_trees(draw) -> Node:
 
 
 @st.composite
-def swarm_sensors(draw) -> SimpleNamespace:
-    """Random (n, 3) sensor arrays in which some rows are zero, as for an empty neighbourhood."""
+def swarm_sensors(draw, awkward: bool = False) -> SimpleNamespace:
+    """Random (n, 3) sensor arrays in which some rows are zero, as for an empty neighbourhood;
+    ``awkward``: huge values too, and NaN, infinities and subnormals among the entries."""
     n = draw(st.integers(1, 6))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    scales = [1e-13, 1.0, 50.0, 1e200] if awkward else [1e-13, 1.0, 50.0]
     arrays = {}
     for name in TERMINAL_NAMES:
-        values = rng.normal(scale=draw(st.sampled_from([1e-13, 1.0, 50.0])), size=(n, 3))
+        values = rng.normal(scale=draw(st.sampled_from(scales)), size=(n, 3))
         values[rng.random(n) < 0.3] = 0.0
+        if awkward:
+            special = rng.random((n, 3)) < 0.1
+            values[special] = rng.choice([np.nan, np.inf, -np.inf, 1e-300], special.sum())
         arrays[name] = np.tile(CONSTANTS[name], (n, 1)) if name in CONSTANTS else values
     return SimpleNamespace(**arrays)
 

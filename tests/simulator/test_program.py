@@ -12,14 +12,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from converter import Node, convert_text, render_module
-from primitives import CONSTANTS, TERMINALS
+from primitives import TERMINALS
 from simulator import SimConfig, load_controller, load_map, run_trials
 from simulator.errors import SimulationError
 from simulator.kernels.program import run_program
 from simulator.program import program_of, slots
-from tests.converter.test_differential import grown_trees, spine_trees
+from tests.converter.test_differential import grown_trees, spine_trees, swarm_sensors
 
-TERMINAL_NAMES = sorted(TERMINALS)
 APPENDIX_D = Path(__file__).parents[2] / "examples" / "appendix-d.sexpr"
 
 
@@ -43,21 +42,6 @@ def machine(module: types.ModuleType, sensors: SimpleNamespace) -> np.ndarray:
     return values[program.result]
 
 
-@st.composite
-def awkward_sensors(draw) -> SimpleNamespace:
-    """(n, 3) sensors with zero, tiny, huge, infinite and NaN rows among ordinary ones."""
-    n = draw(st.integers(1, 6))
-    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
-    arrays = {}
-    for name in TERMINAL_NAMES:
-        values = rng.normal(scale=draw(st.sampled_from([1e-13, 1.0, 50.0, 1e200])), size=(n, 3))
-        values[rng.random(n) < 0.3] = 0.0
-        special = rng.random((n, 3)) < 0.1
-        values[special] = rng.choice([np.nan, np.inf, -np.inf, 1e-300], special.sum())
-        arrays[name] = np.tile(CONSTANTS[name], (n, 1)) if name in CONSTANTS else values
-    return SimpleNamespace(**arrays)
-
-
 def same_bits(got: np.ndarray, expected: np.ndarray) -> None:
     np.testing.assert_array_equal(got, expected)  # NaN where NaN
     finite = np.isfinite(expected)
@@ -65,7 +49,7 @@ def same_bits(got: np.ndarray, expected: np.ndarray) -> None:
 
 
 @settings(max_examples=200, deadline=None)
-@given(root=st.one_of(grown_trees(), spine_trees()), sensors=awkward_sensors())
+@given(root=st.one_of(grown_trees(), spine_trees()), sensors=swarm_sensors(awkward=True))
 def test_the_machine_gives_control_s_bits(root, sensors):
     module = module_of(render_module(root))
     with np.errstate(all="ignore"):
@@ -74,7 +58,7 @@ def test_the_machine_gives_control_s_bits(root, sensors):
 
 
 @settings(max_examples=50, deadline=None)
-@given(sensors=awkward_sensors())
+@given(sensors=swarm_sensors(awkward=True))
 def test_appendix_d_on_the_machine(sensors):
     module = module_of(convert_text(APPENDIX_D.read_text()))
     assert len(module.PROGRAM) == 23
@@ -84,7 +68,7 @@ def test_appendix_d_on_the_machine(sensors):
 
 
 @settings(max_examples=20, deadline=None)
-@given(sensors=awkward_sensors())
+@given(sensors=swarm_sensors(awkward=True))
 def test_a_lone_terminal_program_returns_that_terminal(sensors):
     module = module_of(render_module(Node("getTargetPosition")))
     assert module.PROGRAM == () and module.RESULT == "getTargetPosition"
