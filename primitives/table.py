@@ -24,7 +24,6 @@ class Primitive:
     arity: int
     doc: str
     fn: Callable[..., np.ndarray] | None = None  # None for terminals: the simulator senses them
-    row: Callable[..., tuple[float, float, float]] | None = None  # the compiled row form
 
     @property
     def is_terminal(self) -> bool:
@@ -50,7 +49,7 @@ TERMINALS: dict[str, Primitive] = {
 }
 
 FUNCTIONS: dict[str, Primitive] = {
-    f.name: Primitive(f.name, f.arity, f.doc, ARRAY_FORMS[f.name], f.row) for f in FORMS
+    f.name: Primitive(f.name, f.arity, f.doc, ARRAY_FORMS[f.name]) for f in FORMS
 }
 
 PRIMITIVES: dict[str, Primitive] = {**TERMINALS, **FUNCTIONS}

@@ -21,7 +21,7 @@ from simulator.errors import SimulationError
 from simulator.loading import controller_output_to_stderr, load_controller
 from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.output import checked_finite, report, summary, to_json
-from simulator.trial import run_trials
+from simulator.trial import flight_steps, run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
 
@@ -127,21 +127,21 @@ def _simulate(
     files: list[tuple[str, str | bytes]] = (
         [(options["out"], to_json(obj))] if options["out"] else []
     )
-    if trace:
-        files += render.pictures(trace.arrays(), world, config, obj, options)
+    arrays = trace.arrays() if trace else None
+    if arrays is not None:
+        files += render.pictures(arrays, world, config, obj, options)
     written = [_write(path, data) for path, data in files]  # all files before the output
     _emit(out, to_json(obj) if options["as_json"] else summary(obj) + "\n")
     for path in written:
         click.echo(f"wrote {path}", err=True)
-    if options["gui"] and trace is not None:
-        render.show_gui(trace.arrays(), world, config)
+    if options["gui"] and arrays is not None:
+        render.show_gui(arrays, world, config)
 
 
 def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) -> None:
     """Refuse, before anything is allocated, a flight of no step, one too long to end, or
     one larger than the memory available (the worst case: every pair in sensor range)."""
-    end = config.time if config.time is not None else world.time
-    steps = round(end / config.dt)  # as run_trials counts them
+    end, steps = flight_steps(config, world)
     if steps < 1 or steps > MAX_STEPS:
         raise SimulationError(
             f"time {end:g} at dt {config.dt:g} is {steps:.4g} steps: expected a simulation "

@@ -147,7 +147,7 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.sensor_noise,
         config.actuator_noise,
         config.noise_scale == "relative",
-        np.zeros(0, np.int64),  # drawn per trial by draw_noise_keys
+        np.zeros(0, np.int64),  # drawn per trial by with_noise_keys
     )
     return Inputs(motion, body, sensing, solids, scoring, pair_radius, world.start.copy(), noise)
 

@@ -40,15 +40,20 @@ def run_trials(
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
     inputs = with_noise_keys(inputs, rngs)
-    end = config.time if config.time is not None else world.time
+    end, steps = flight_steps(config, world)
     tally = new_tally(state.alive.shape)
-    steps = round(end / config.dt)
     program = program_of(controller.module, controller.name)
     if program is not None and watcher is None:
         _fly_compiled(controller, program, inputs, state, tally, config, steps)
     else:
         _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher)
     return results(tally, state, seeds, world, config, end)
+
+
+def flight_steps(config: SimConfig, world: WorldMap) -> tuple[float, int]:
+    """The flight's end time (the configuration's, else the map's) and its control steps."""
+    end = config.time if config.time is not None else world.time
+    return end, round(end / config.dt)
 
 
 def _fly_compiled(
@@ -63,9 +68,7 @@ def _fly_compiled(
     """The whole batch in compiled code: the controller's PROGRAM on the register machine."""
     wants = Senses(controller.terminals, state.alive.size).wants
     static_dist = kernels.static_distances(state.pos.reshape(-1, 3), inputs.solids)
-    kernels.fly_program(
-        state, inputs, config.uses_grid, wants, program, steps, config.dt, static_dist, tally
-    )
+    kernels.fly_program(state, inputs, config.uses_grid, wants, program, steps, static_dist, tally)
 
 
 def _fly_stepwise(

@@ -29,12 +29,11 @@ def fly_program(
     wants: Array,
     program: tuple,
     steps: int,
-    dt: float,
     static_dist: Array,
     tally: Tally,
-) -> int:
-    """Fly up to ``steps`` steps (fewer once every vehicle has crashed); the steps flown.
-    ``program`` is a simulator.program.Program; its slots follow simulator.program.slots."""
+) -> None:
+    """Fly up to ``steps`` steps (fewer once every vehicle has crashed). ``program`` is a
+    simulator.program.Program; its slots follow simulator.program.slots."""
     ops, dest, operands, result, registers, constants = program
     rows = state.alive.size
     values = np.zeros((registers + _SENSES + 2 + constants.shape[0], rows, 3))
@@ -43,11 +42,10 @@ def fly_program(
             for k in range(3):
                 values[registers + _SENSES + 2 + c, m, k] = constants[c, k]
     table = values[registers : registers + _SENSES]
-    desired = np.empty((rows, 3))
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
     for step in range(steps):
         if not state.alive.any():
-            return step
+            return
         for row in range(_SENSES):
             if wants[row]:
                 table[row] = 0.0
@@ -57,10 +55,8 @@ def fly_program(
         if inputs.noise.sensor > 0:
             _sense_noise(values, registers, wants, inputs, state.alive.shape[1], step + 1)
         run_program(ops, dest, operands, values, state.alive.reshape(-1))
-        desired[:] = values[result]
-        fly_step(state, desired, inputs, pair_first, pair_second, (step + 1) * dt, static_dist,
-                 tally)  # fmt: skip
-    return steps
+        now = (step + 1) * inputs.motion.dt
+        fly_step(state, values[result], inputs, pair_first, pair_second, now, static_dist, tally)
 
 
 @njit(cache=True)

@@ -56,7 +56,7 @@ def test_an_unknown_code_writes_nothing():
 
 def test_the_served_functions_are_the_array_forms():
     assert vector.vDiv is compiled.vDiv and vector.vAdd is functions.vAdd
-    assert FUNCTIONS["vDiv"].fn is vector.vDiv and FUNCTIONS["vDiv"].row is functions._vDiv
+    assert FUNCTIONS["vDiv"].fn is vector.vDiv
 
 
 def test_the_generated_module_is_written_from_the_declarations(tmp_path):

@@ -6,6 +6,7 @@ import pytest
 
 from converter import convert_text
 from simulator import SimConfig, SimulationError, load_controller, load_map, run_trials
+from simulator.inputs import build_inputs, with_noise_keys
 from simulator.kernels.noise import normal, perturb
 from tests.simulator.test_program import APPENDIX_D
 
@@ -39,8 +40,12 @@ def test_noise_changes_the_flight_and_a_noiseless_one_draws_nothing(appendix_d):
     quiet = run_trials(appendix_d, world, SimConfig(time=15.0), 4, 2)
     noisy = run_trials(appendix_d, world, NOISY, 4, 2)
     assert [r.fitness for r in quiet] != [r.fitness for r in noisy]
-    again = run_trials(appendix_d, world, SimConfig(time=15.0, sensor_noise=0.0), 4, 2)
-    assert again == quiet
+    rng = np.random.default_rng(4)
+    before = rng.bit_generator.state
+    with_noise_keys(build_inputs(SimConfig(time=15.0), world), [rng])
+    assert rng.bit_generator.state == before  # noiseless: the trial's own draws untouched
+    with_noise_keys(build_inputs(NOISY, world), [rng])
+    assert rng.bit_generator.state != before
 
 
 @pytest.mark.parametrize("controller", ["appendix_d", "handcoded-unit"])
