@@ -18,7 +18,7 @@ from gp import checkpoint
 from gp.checkpoint import SPEED_ONLY
 from gp.cluster import Cluster, evaluator_for
 from gp.errors import GPError
-from gp.evaluate import Evaluator, Result
+from gp.evaluate import Evaluator, Result, individual_files
 from gp.finish import finish
 from gp.params import Params
 from gp.rundir import RunDir
@@ -123,7 +123,8 @@ def _validated(
     run_dir: RunDir, params: Params, state: State, asked: bool | None, real: bool
 ) -> dict[str, Any] | None:
     wanted = real if asked is None else asked
-    module = run_dir.individuals / f"ind-{state.best.evaluation:06d}.py" if state.best else None
+    best = state.best
+    module = individual_files(run_dir.individuals, best.evaluation)[1] if best else None
     if not (wanted and params.validation_trials > 0 and module and module.is_file()):
         return None
     from gp.validate import validate

@@ -7,6 +7,7 @@ from typing import Any
 
 import click
 
+from gp.checkpoint import SPEED_ONLY
 from gp.cli_options import (
     evolve_options,
     given_options,
@@ -17,6 +18,7 @@ from gp.cli_options import (
 from gp.cluster import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evolve import EXTENSIBLE, execute, new_run, reopen_run
+from gp.finish import validation_line
 from gp.params import Params, to_toml
 from gp.preflight import check_simulation
 from gp.rundir import RunDir
@@ -24,7 +26,7 @@ from gp.steady_state import State
 from primitives.lifeline import watch_parent
 from primitives.streams import write_stdout
 
-CHANGEABLE = ("workers", "timeout", "pipeline", *EXTENSIBLE)  # options --resume takes
+CHANGEABLE = (*SPEED_ONLY, *EXTENSIBLE)  # options --resume takes
 
 
 @click.command()
@@ -98,12 +100,8 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
         f"seed {summary['best_seed']}) in {run_dir.path}; {failed} of {total} evaluations "
         "failed\n"
     )
-    if summary.get("validated_fitness") is not None:
-        spread = summary["validated_std"]
-        write_stdout(
-            f"validated on {summary['validation_trials']} fresh trials: mean "
-            f"{summary['validated_fitness']:.6g}" + (f", std {spread:.6g}" if spread else "") + "\n"
-        )
+    if (validated := validation_line(summary)) is not None:
+        write_stdout(validated + "\n")
     elif summary.get("validation_failure"):
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)
 

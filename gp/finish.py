@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from gp.errors import GPError
-from gp.evaluate import evaluation_args
+from gp.evaluate import evaluation_args, individual_files
 from gp.params import Params
 from gp.programs import program_path
 from gp.rundir import RunDir
@@ -30,7 +30,7 @@ def finish(
 ) -> dict[str, Any]:
     """Write the finished run's files; its summary."""
     best = best_of(state)
-    module = run_dir.individuals / f"ind-{best.evaluation:06d}.py"
+    module = individual_files(run_dir.individuals, best.evaluation)[1]
     best_py = run_dir.path / "best.py"
     try:
         write_atomically(run_dir.path / "best.sexpr", to_sexpr(best.tree) + "\n")
@@ -88,3 +88,14 @@ def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
         "workers": params.worker_count,
         "pipeline": params.pipeline,
     }
+
+
+def validation_line(summary: dict[str, Any]) -> str | None:
+    """A finished run's "validated on N fresh trials: mean M, std S", if it was validated."""
+    if summary.get("validated_fitness") is None:
+        return None
+    std = summary.get("validated_std")
+    return (
+        f"validated on {summary['validation_trials']} fresh trials: mean "
+        f"{summary['validated_fitness']:.6g}" + (f", std {std:.6g}" if std else "")
+    )

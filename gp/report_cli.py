@@ -10,12 +10,12 @@ from __future__ import annotations
 import csv
 import json
 from pathlib import Path
-from typing import Any
 
 import click
 
 from gp import checkpoint
 from gp.errors import GPError, reported_on_the_command_line
+from gp.finish import validation_line
 from gp.rundir import FAILURE_ENTRY, RunDir
 from primitives.streams import write_stdout
 
@@ -89,11 +89,5 @@ def _where(run: RunDir) -> str:
 def _validated(run: RunDir) -> list[str]:
     if not run.summary.is_file():
         return []
-    summary: dict[str, Any] = json.loads(run.summary.read_text())
-    if summary.get("validated_fitness") is None:
-        return []
-    std = summary.get("validated_std")
-    return [
-        f"validated on {summary['validation_trials']} fresh trials: mean "
-        f"{summary['validated_fitness']:.6g}" + (f", std {std:.6g}" if std else "")
-    ]
+    line = validation_line(json.loads(run.summary.read_text()))
+    return [] if line is None else [line]

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 
 from gp.checkpoint import Checkpoint, map_sha256, recorded
 from gp.errors import GPError
+from gp.evaluate import individual_files
 from gp.params import Params
 from gp.steady_state import State
 
@@ -106,7 +107,8 @@ def _individuals(folder: Path, inserted: int, where: str) -> None:
         raise GPError(f"{where}: {folder} is missing: the run's individuals are gone")
     if not any(folder.iterdir()):
         return  # evaluated in-process (tests): no files were written
-    missing = [e for e in range(inserted) if not (folder / f"ind-{e:06d}.sexpr").is_file()]
+    missing = [e for e in range(inserted) if not individual_files(folder, e)[0].is_file()]
     if missing:
         more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
-        raise GPError(f"{where}: {folder.name}/ind-{missing[0]:06d}.sexpr is missing{more}")
+        name = individual_files(folder, missing[0])[0].name
+        raise GPError(f"{where}: {folder.name}/{name} is missing{more}")

@@ -1,7 +1,5 @@
 """fitness.png: drawn as the run goes, with pseudo-generation marks and the bloat panel."""
 
-from pathlib import Path
-
 from gp import evolve as evolve_module
 from gp.evolve import execute, new_run
 from gp.fitness_plot import _trailing_mean, plot_fitness
@@ -39,7 +37,6 @@ def test_the_picture_is_a_png_of_both_panels(tmp_path):
     execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
     png = plot_fitness(run_dir.csv, params.population, "run")
     assert png[:4] == b"\x89PNG" and png == (run_dir.path / "fitness.png").read_bytes()
-    (Path("/tmp") / "wt89-fitness.png").write_bytes(png)
 
 
 def test_the_bloat_curve_is_the_mean_of_the_last_population():
