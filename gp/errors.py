@@ -48,3 +48,12 @@ def terminate_as_interrupt() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+@contextlib.contextmanager
+def naming_the_file() -> Iterator[None]:
+    """An OSError becomes a GPError that names the file (never 'cannot write None')."""
+    try:
+        yield
+    except OSError as exc:
+        raise GPError(f"cannot write {exc.filename}: {exc.strerror or exc}") from None

@@ -17,7 +17,7 @@ import click
 from gp import checkpoint
 from gp.checkpoint import SPEED_ONLY
 from gp.cluster import Cluster, evaluator_for
-from gp.errors import GPError
+from gp.errors import GPError, naming_the_file
 from gp.evaluate import Evaluator, Result, individual_files
 from gp.finish import finish
 from gp.params import Params
@@ -187,7 +187,5 @@ def _failed(state: State) -> str:
 def _redraw(run_dir: RunDir, params: Params) -> None:
     from gp.fitness_plot import redraw  # matplotlib: imported at the first redraw
 
-    try:
+    with naming_the_file():
         redraw(run_dir, params.total_population)
-    except OSError as exc:
-        raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None

@@ -15,7 +15,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
-from gp.errors import GPError
+from gp.errors import GPError, naming_the_file
 from gp.evaluate import evaluation_args, individual_files
 from gp.params import Params
 from gp.programs import program_path
@@ -32,7 +32,7 @@ def finish(
     best = best_of(state)
     module = individual_files(run_dir.individuals, best.evaluation)[1]
     best_py = run_dir.path / "best.py"
-    try:
+    with naming_the_file():
         write_atomically(run_dir.path / "best.sexpr", to_sexpr(best.tree) + "\n")
         if module.exists():
             write_atomically(best_py, module.read_bytes())
@@ -43,11 +43,9 @@ def finish(
             summary["front_size"] = write_front(run_dir, state, params)
         summary["reproduce"] = reproduce_line(best_py, params, best.seed)
         write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")
-    except OSError as exc:
-        raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None
-    from gp.fitness_plot import redraw  # matplotlib is slow to import: only when drawing
+        from gp.fitness_plot import redraw  # matplotlib is slow to import: only when drawing
 
-    redraw(run_dir, params.total_population)
+        redraw(run_dir, params.total_population)
     return summary
 
 

@@ -13,7 +13,8 @@ Over every island's final members together (a member that migrated counts once):
 
 from __future__ import annotations
 
-from gp.errors import GPError
+from gp.errors import naming_the_file
+from gp.evaluate import individual_files
 from gp.experiments.report import csv_text
 from gp.islands import island_of
 from gp.nsga2 import non_dominated
@@ -46,14 +47,14 @@ def write_front(run_dir: RunDir, state: State, params: Params) -> int:
     members = final_members(state)
     front = front_of(members)
     folder = run_dir.path / "front"
-    try:
+    with naming_the_file():
         folder.mkdir(exist_ok=True)
-        names = {f"ind-{m.evaluation:06d}.sexpr" for m in front}
+        names = {individual_files(folder, m.evaluation)[0].name for m in front}
         for stale in folder.glob("ind-*.sexpr"):  # from the end of a run since extended
             if stale.name not in names:
                 stale.unlink()
         for member in front:
-            write_atomically(folder / f"ind-{member.evaluation:06d}.sexpr", _sexpr(member))
+            write_atomically(individual_files(folder, member.evaluation)[0], _sexpr(member))
         rows = [_row(m, params) for m in front]
         write_atomically(run_dir.path / "front.csv", csv_text(FIELDS, rows))
         from gp.front_plot import plot_front  # matplotlib: only when drawing
@@ -61,8 +62,6 @@ def write_front(run_dir: RunDir, state: State, params: Params) -> int:
         population, failed = len(state.population), params.worst_fitness
         png = plot_front(members, front, run_dir.path, failed, population, params.islands)
         write_atomically(run_dir.path / "front.png", png)
-    except OSError as exc:
-        raise GPError(f"cannot write {exc.filename}: {exc.strerror}") from None
     return len(front)
 
 

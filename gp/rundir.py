@@ -19,14 +19,13 @@ a write that fails names its file.
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import re
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
-from gp.errors import GPError
+from gp.errors import GPError, naming_the_file
 from gp.lock import DirectoryLock, clear_but_lock, occupied
 from gp.objectives import NAMES as OBJECTIVES
 from gp.params import Params, load_file, resolve, to_toml
@@ -63,7 +62,7 @@ class RunDir:
         run = cls(path)
         run._claim(force)
         try:
-            with _naming_the_file():
+            with naming_the_file():
                 run.individuals.mkdir(exist_ok=True)
                 write_atomically(run.params_file, to_toml(params))
                 write_atomically(run.csv, _csv_line(COLUMNS))
@@ -86,13 +85,13 @@ class RunDir:
 
     def _claim(self, force: bool) -> None:
         _refuse_to_replace(self.path, force)
-        with _naming_the_file():
+        with naming_the_file():
             self.path.mkdir(parents=True, exist_ok=True)
         self.lock.acquire()
         if occupied(self.path):  # what is there now that it is ours
             try:
                 _refuse_to_replace(self.path, force)
-                with _naming_the_file():
+                with naming_the_file():
                     clear_but_lock(self.path)
             except BaseException:
                 self.release()
@@ -102,21 +101,21 @@ class RunDir:
         return resolve(Params(), load_file(self.params_file), str(self.params_file))
 
     def write_params(self, params: Params) -> None:
-        with _naming_the_file():
+        with naming_the_file():
             write_atomically(self.params_file, to_toml(params))
 
     def truncate_csv(self, rows: int) -> None:
         """Keep the header and the first ``rows`` rows: those the checkpoint accounts for."""
-        with _naming_the_file(), open(self.csv, newline="") as handle:
+        with naming_the_file(), open(self.csv, newline="") as handle:
             lines = list(csv.reader(handle))[: rows + 1]
-        with _naming_the_file():
+        with naming_the_file():
             write_atomically(self.csv, "".join(_csv_line(line) for line in lines))
 
     def truncate_failures(self, rows: int) -> None:
         """Drop the entries of evaluations from ``rows`` on: a resumed run redoes them."""
         if not self.failures.is_file():
             return
-        with _naming_the_file():
+        with naming_the_file():
             text = self.failures.read_text()
             for entry in FAILURE_ENTRY.finditer(text):
                 if int(entry.group(1)) >= rows:  # entries are written in evaluation order
@@ -135,15 +134,6 @@ class RunDir:
                 out.write(text)
         except OSError as exc:
             raise GPError(f"cannot write {path}: {exc.strerror}") from None
-
-
-@contextlib.contextmanager
-def _naming_the_file() -> Iterator[None]:
-    """An OSError becomes a GPError that names the file (never 'cannot write None')."""
-    try:
-        yield
-    except OSError as exc:
-        raise GPError(f"cannot write {exc.filename}: {exc.strerror or exc}") from None
 
 
 def _csv_line(cells: Sequence[object]) -> str:
