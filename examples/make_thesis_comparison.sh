@@ -40,4 +40,4 @@ cp runs/thesis-test6/summary.json "$OUT/test6-summary.json"
     --configs thesis --workers "$WORKERS" --out runs/thesis-comparison --force
 rm -rf "$OUT/controllers"
 cp -r runs/thesis-comparison/. "$OUT/"
-rm -f "$OUT/.lock"
+rm -f "$OUT/.lock" "$OUT/.comparison"  # runs/thesis-comparison's own, not the example's

@@ -70,13 +70,13 @@ def _fitness(axes: Axes, x: np.ndarray, rows: list[dict]) -> None:
 def _bloat(axes: Axes, x: np.ndarray, rows: list[dict], population: int) -> None:
     for column, colour in (("size", "tab:green"), ("depth", "tab:purple")):
         values = np.array([float(r[column]) for r in rows])
-        axes.plot(x, _trailing_mean(values, population), color=colour, label=f"mean {column}")
+        axes.plot(x, trailing_mean(values, population), color=colour, label=f"mean {column}")
     axes.set_ylabel("nodes / levels")
     axes.legend(loc="upper left", title=f"last {population} evaluations", fontsize="small")
     axes.grid(alpha=0.3)
 
 
-def _trailing_mean(values: np.ndarray, window: int) -> np.ndarray:
+def trailing_mean(values: np.ndarray, window: int) -> np.ndarray:
     """The mean of each value and the ``window - 1`` before it (fewer at the start)."""
     sums = np.cumsum(np.concatenate([[0.0], values]))
     ends = np.arange(1, len(values) + 1)

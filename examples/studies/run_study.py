@@ -31,6 +31,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from studies import PRESET, RUNS, SMOKE, STUDIES, Arm, Flight, Study  # noqa: E402
 from study_report import write_doc  # noqa: E402
 
+from gp.simulate_command import split_settings  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
 
@@ -59,14 +61,16 @@ def main() -> None:
     parser.add_argument("study", choices=[*STUDIES, "all"])
     parser.add_argument("--runs", type=int, default=RUNS)
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--root", type=Path, default=ROOT / "runs" / "studies")
+    parser.add_argument("--root", type=Path, help="[default: runs/studies, runs/studies-smoke]")
     parser.add_argument("--docs", type=Path, default=ROOT / "docs" / "experiments")
     parser.add_argument("--smoke", action="store_true", help="tiny runs, to try the script")
     args = parser.parse_args()
     preset = SMOKE if args.smoke else PRESET
+    # tiny runs apart: a finished arm is reused, and a smoke arm must never stand for a real one
+    root = args.root or ROOT / "runs" / ("studies-smoke" if args.smoke else "studies")
     for name in STUDIES if args.study == "all" else [args.study]:
         try:
-            run_study(STUDIES[name], args.runs, args.workers, args.root, args.docs, preset)
+            run_study(STUDIES[name], args.runs, args.workers, root, args.docs, preset)
         except subprocess.CalledProcessError as exc:  # the program has said why
             sys.exit(f"{name}: {Path(exc.cmd[0]).name} failed (exit {exc.returncode}); "
                      "run the study again to go on from what is made")  # fmt: skip
@@ -82,9 +86,7 @@ def run_study(
     compare_dir = root / f"{study.name}-compare"
     compare_command, compare_seconds = compare(study, arms, workers, compare_dir)
     seconds = time.monotonic() - started
-    timing = {"this_session": seconds, "compare": compare_seconds,
-              "arms": {a.arm.name: (a.seconds, a.reused) for a in arms}}  # fmt: skip
-    write_doc(study, arms, compare_dir, compare_command, timing, docs, preset)
+    write_doc(study, arms, compare_dir, compare_command, compare_seconds, docs, preset)
     print(f"{study.name}: {seconds / 60:.1f} min; {docs / study.name}.md", file=sys.stderr)
 
 
@@ -123,7 +125,7 @@ def refly(run: Path, summary: dict, flight: Flight) -> float:
         args = [str(run / "best.py"), "--map", summary["map"], "--trials", "100",
                 "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
                 "--time", repr(summary["time"]), "--json", "--out", str(cached)]  # fmt: skip
-        for setting in _split(flight.settings):
+        for setting in split_settings(flight.settings):
             args += ["--set", setting]
         _run(["simulate", *args], quiet=True)
     return float(json.loads(cached.read_text())["fitness"])
@@ -158,12 +160,8 @@ def _shown(path: Path) -> Path:
     return path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
 
 
-def _split(settings: str) -> list[str]:
-    return [part.strip() for part in settings.split(",") if part.strip()]
-
-
 def _same(a: str, b: str) -> bool:
-    return _split(a) == _split(b)
+    return split_settings(a) == split_settings(b)
 
 
 if __name__ == "__main__":

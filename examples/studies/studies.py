@@ -10,7 +10,7 @@ two hand-coded controllers at maximum speed 1.0.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -49,7 +49,6 @@ class Study:
     arms: tuple[Arm, ...]
     flights: tuple[Flight, ...] = (Flight("baseline-20"),)
     judged_on: str = "baseline-20"  # the flight that ranks the runs' bests
-    notes: tuple[str, ...] = field(default=())
 
     @property
     def configs(self) -> Path:

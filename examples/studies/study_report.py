@@ -16,6 +16,7 @@ from studies import Study
 
 from gp.experiments.effects import a12, holm, mann_whitney
 from gp.experiments.stats import welch
+from gp.fitness_plot import trailing_mean
 from primitives.atomic_write import write_atomically
 
 if TYPE_CHECKING:
@@ -27,7 +28,7 @@ MEASURES = ("fitness", "targets_reached", "crashes", "target_dist", "center_dist
 
 
 def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_command: list[str],
-              timing: dict, docs: Path, preset: tuple[str, ...]) -> None:  # fmt: skip
+              compare_seconds: float, docs: Path, preset: tuple[str, ...]) -> None:  # fmt: skip
     folder = docs / study.name
     folder.mkdir(parents=True, exist_ok=True)
     for chart in CHARTS:
@@ -35,7 +36,7 @@ def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_co
     shutil.copyfile(compare_dir / "report.md", folder / "compare-report.md")
     write_atomically(folder / "runs.png", runs_chart(study, arms))
     sections = [
-        _what(study, arms, compare_command, timing, preset),
+        _what(study, arms, compare_command, compare_seconds, preset),
         _runs_table(study, arms),
         _arms_table(study, arms),
         _compare_tables(study, compare_dir),
@@ -48,8 +49,8 @@ def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_co
     write_atomically(path, head + block + tail)
 
 
-def _what(study: Study, arms: list[ArmResult], compare_command: list[str], timing: dict,
-          preset: tuple[str, ...]) -> str:  # fmt: skip
+def _what(study: Study, arms: list[ArmResult], compare_command: list[str],
+          compare_seconds: float, preset: tuple[str, ...]) -> str:  # fmt: skip
     runs = len(arms[0].runs)
     first, last = (arms[0].runs[i].summary["seed"] for i in (0, -1))
     s = arms[0].runs[0].summary
@@ -59,15 +60,16 @@ def _what(study: Study, arms: list[ArmResult], compare_command: list[str], timin
               f"evaluations, {s['trials']} trials each, map {s['map']}, {s['vehicles']} "
               f"vehicles, {s['time']:g} time units) with the arm's options:", ""]  # fmt: skip
     lines += ["| arm | what | options |", "|---|---|---|"]
-    lines += [f"| {a.arm.name} | {a.arm.what} | `{' '.join(a.arm.options) or '—'}` |" for a in arms]
+    lines += [f"| {a.arm.name} | {a.arm.what} | `{' '.join(_quoted(list(a.arm.options))) or '—'}` |"
+              for a in arms]  # fmt: skip
     lines += ["", f"Regenerate: `.venv/bin/python examples/studies/run_study.py {study.name}`, "
               "which runs:", "", "```"]  # fmt: skip
     lines += [" ".join(_quoted(a.command)) for a in arms] + [" ".join(compare_command), "```", ""]
     made = [f"{a.arm.name} {a.seconds / 60:.1f} min" + (" (reused)" if a.reused else "")
             for a in arms]  # fmt: skip
-    total = sum(a.seconds for a in arms) + timing["compare"]
+    total = sum(a.seconds for a in arms) + compare_seconds
     lines += [f"Time on the project's 2-core machine (shared): arms {', '.join(made)}; gp "
-              f"compare {timing['compare'] / 60:.1f} min; from scratch about "
+              f"compare {compare_seconds / 60:.1f} min; from scratch about "
               f"{total / 60:.0f} min (the default arm is made once and reused by the "
               "other studies).", ""]  # fmt: skip
     return "\n".join(lines)
@@ -131,7 +133,9 @@ def _compare_tables(study: Study, compare_dir: Path) -> str:
     lines += [f"Each arm's best run by its validated fitness on {study.judged_on}, flown with "
               "`handcoded` and `handcoded-unit` (maximum speed 1.0, as the thesis flew them; "
               "the evolved at 2.0) on 100 trials from seed 0, every controller on the same "
-              "starts. Mean (sample std) per trial; the full report with every statistic: "
+              "starts. Mean (sample std) per trial; A12 = P(a's fitness > b's), so below 0.5 "
+              "a is better (unlike the table above, where it is the arm's chance to beat "
+              "the default); the full report with every statistic: "
               f"[compare-report.md]({study.name}/compare-report.md).", ""]  # fmt: skip
     for flight in (f.name for f in study.flights):
         lines += [f"**{flight}**", "", "| controller | " + " | ".join(MEASURES) + " |",
@@ -168,7 +172,7 @@ def runs_chart(study: Study, arms: list[ArmResult]) -> bytes:
         left.hlines(statistics.fmean(values), k - 0.25, k + 0.25, color="black")
         curves = [_column(r.path, "best_so_far") for r in arm.runs]
         middle.plot(np.mean(curves, axis=0), label=arm.arm.name)
-        sizes = [_trailing(_column(r.path, "size"), _window(arms)) for r in arm.runs]
+        sizes = [trailing_mean(_column(r.path, "size"), _window(arms)) for r in arm.runs]
         right.plot(np.mean(sizes, axis=0), label=arm.arm.name)
     left.set_xticks(range(len(arms)), [a.arm.name for a in arms])
     left.set_title(f"validated fitness, {study.judged_on} (bar: mean)", fontsize="medium")
@@ -189,13 +193,6 @@ def runs_chart(study: Study, arms: list[ArmResult]) -> bytes:
 
 def _column(run: Path, name: str) -> np.ndarray:
     return np.array([float(r[name]) for r in _read_csv(run / "evolution.csv")])
-
-
-def _trailing(values: np.ndarray, window: int) -> np.ndarray:
-    sums = np.cumsum(np.concatenate([[0.0], values]))
-    ends = np.arange(1, len(values) + 1)
-    starts = np.maximum(ends - window, 0)
-    return (sums[ends] - sums[starts]) / (ends - starts)
 
 
 def _window(arms: list[ArmResult]) -> int:

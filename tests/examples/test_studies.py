@@ -3,6 +3,7 @@ simulate and gp compare, and the generated part of a study's page."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -35,8 +36,8 @@ def test_a_study_writes_its_page_and_keeps_the_text_around_the_generated_part(tm
     for heading in ("## What was run", "## Each run's best on 100 fresh trials",
                     "## The arms compared, runs as the unit", "## gp compare"):  # fmt: skip
         assert heading in text
-    rows = [line for line in text.splitlines() if line.startswith(("| default |", "| islands |"))]
-    assert len(rows) >= 4  # two runs an arm, plus the arms' rows
+    runs = [line for line in text.splitlines() if re.match(r"\| (default|islands) \| \d \|", line)]
+    assert len(runs) == 4  # the runs table: two runs an arm
     assert {p.name for p in (docs / "islands").iterdir()} >= {"runs.png", "compare-report.md"}
     again = _study("islands", tmp_path / "runs", docs)  # the arms are reused, not remade
     assert again.returncode == 0 and "(reused)" in page.read_text()

@@ -2,7 +2,7 @@
 
 from gp import evolve as evolve_module
 from gp.evolve import execute, new_run
-from gp.fitness_plot import _trailing_mean, plot_fitness
+from gp.fitness_plot import plot_fitness, trailing_mean
 from tests.gp.fakes import CountingEvaluator, small_params
 
 
@@ -40,4 +40,4 @@ def test_the_picture_is_a_png_of_both_panels(tmp_path):
 
 
 def test_the_bloat_curve_is_the_mean_of_the_last_population():
-    assert _trailing_mean([1.0, 3.0, 5.0, 7.0], 2).tolist() == [1.0, 2.0, 4.0, 6.0]
+    assert trailing_mean([1.0, 3.0, 5.0, 7.0], 2).tolist() == [1.0, 2.0, 4.0, 6.0]
