@@ -1,5 +1,6 @@
 """gp evolve on a real Dask cluster: the same run as the local pool's, whatever happens to it."""
 
+import contextlib
 import json
 import math
 import os
@@ -219,9 +220,13 @@ def test_ctrl_c_stops_a_local_cluster_run_at_once_and_resume_ends_as_uninterrupt
     run = subprocess.Popen(  # a session of its own: Ctrl-C goes to its whole group, as a tty's
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
     )
-    until(lambda: rows(out / "evolution.csv") >= 12, "12 rows")
-    os.killpg(run.pid, signal.SIGINT)
-    stdout, stderr = run.communicate(timeout=30)  # it hung when the workers took Ctrl-C too
+    try:
+        until(lambda: rows(out / "evolution.csv") >= 12, "12 rows")
+        os.killpg(run.pid, signal.SIGINT)
+        stdout, stderr = run.communicate(timeout=30)  # it hung when the workers took Ctrl-C too
+    finally:  # a hung run must not outlive the test
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(run.pid, signal.SIGKILL)
     assert run.returncode == 1
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr
     last = stderr.strip().splitlines()[-1]
