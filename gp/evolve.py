@@ -151,7 +151,7 @@ class _Bookkeeper:
         if not result.ok:
             self.run_dir.log_failure(row, result.failure)
             self._warn_once(row, result.failure)
-        if state.inserted == self.params.population and state.failures == state.inserted:
+        if state.inserted == self.params.total_population and state.failures == state.inserted:
             raise GPError(
                 f"all {state.inserted} evaluations of the initial population failed, the "
                 f"first with: {self.first_failure} (all in {self.run_dir.failures})"

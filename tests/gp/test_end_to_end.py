@@ -130,6 +130,15 @@ def test_a_run_whose_initial_population_all_fails_stops_with_an_error(tmp_path):
         execute(run_dir, FAILING, state, evaluator, show_progress=False)
 
 
+def test_with_islands_the_initial_population_is_every_islands(tmp_path):
+    params = FAILING.replace(population=2, islands=2)  # island 0: evaluations 0 and 1
+    run_dir, state = new_run(tmp_path / "run", params)
+    simulate = failing_simulate(tmp_path, "*[01].py")
+    evaluator = FileEvaluator(run_dir.individuals, params, ("convert", simulate))
+    summary = execute(run_dir, params, state, evaluator, show_progress=False)
+    assert summary["failures"] == 2 and summary["evaluations"] == 8  # island 1 flew: it goes on
+
+
 def engine_trees(seed):
     """Trees as the engine makes them: an initial population, then bred children."""
     rng = random.Random(seed)
