@@ -28,7 +28,7 @@ from distributed import WorkerPlugin, get_worker
 
 from gp.evaluate import Call, Job, Result, evaluate_in, individual_files
 from gp.params import Params
-from gp.pool import ServerPool
+from gp.pool import ServerPool, close_all
 from gp.programs import Answer, ProcessPool
 
 PLUGIN = "swarm-gp-programs"
@@ -119,8 +119,7 @@ class ProgramsPlugin(WorkerPlugin):
         )
 
     def teardown(self, worker: Any) -> None:
-        for pool in self.servers.values():
-            pool.close()
+        close_all(list(self.servers.values()))
         shutil.rmtree(self.scratch, ignore_errors=True)
 
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from gp.objectives import from_report
 from gp.params import Params
-from gp.pool import make_pool
+from gp.pool import close_all, make_pool
 from gp.programs import Answer
 from gp.simulate_command import simulate_args, split_settings
 from gp.tree import Tree, to_sexpr
@@ -101,8 +101,7 @@ class FileEvaluator:
         return evaluate_in(self.directory, job, self.params, self.convert.run, self.simulate.run)
 
     def close(self) -> None:
-        self.convert.close()
-        self.simulate.close()
+        close_all([self.convert, self.simulate])
 
 
 def individual_files(directory: Path, evaluation: int) -> tuple[Path, Path, Path]:

@@ -37,7 +37,7 @@ from gp.errors import GPError
 from gp.programs import DIED, Answer, ProcessPool, kill_tree, program_path, start_owned
 from primitives.serve import parse_answer, request_line
 
-__all__ = ["ServerPool", "make_pool"]
+__all__ = ["ServerPool", "close_all", "make_pool"]
 
 ANSWER_START = '{"exit": '  # how primitives.serve.answer_line begins every answer
 
@@ -100,15 +100,16 @@ class _Server:
     def kill(self) -> None:
         """Kill the server and whatever it started (its process group)."""
         kill_tree(self.process)
-        self._close_stdin()
+        self.end_input()
 
     def close(self, grace: float = 5.0) -> None:
-        self._close_stdin()  # end of input ends the server
+        self.end_input()
         with contextlib.suppress(subprocess.TimeoutExpired):
             self.process.wait(timeout=grace)
         self.kill()  # what it started, too
 
-    def _close_stdin(self) -> None:
+    def end_input(self) -> None:
+        """End of input ends the server (it takes a fraction of a second to exit)."""
         with contextlib.suppress(OSError):
             self.stdin.close()
 
@@ -153,16 +154,29 @@ class ServerPool:
         return server
 
     def close(self) -> None:
+        close_all([self])
+
+    def take_servers(self) -> list[_Server]:
+        """The pool's servers, now no longer the pool's (a later call starts new ones)."""
         with self._lock:
             servers, self._all = self._all, []
-        for server in servers:
-            server.close()
+        return servers
 
     def __enter__(self) -> ServerPool:
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def close_all(pools: Sequence[ServerPool | ProcessPool]) -> None:
+    """Close the pools' servers together: each is told to end first, then each is waited
+    for, so they exit at the same time rather than one after the other."""
+    servers = [s for pool in pools if isinstance(pool, ServerPool) for s in pool.take_servers()]
+    for server in servers:
+        server.end_input()
+    for server in servers:
+        server.close()
 
 
 def make_pool(

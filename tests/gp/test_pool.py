@@ -6,7 +6,7 @@ import threading
 
 import pytest
 
-from gp.pool import ServerPool, make_pool
+from gp.pool import ServerPool, close_all, make_pool
 from gp.programs import DIED, ProcessPool
 from tests.processes import gone
 
@@ -136,3 +136,46 @@ def test_a_time_out_kills_what_the_call_started_too(fake, kind, tmp_path):
     assert hung.timed_out
     grandchild = int(pidfile.read_text())
     assert gone(grandchild), f"process {grandchild}, started by the call, outlived its time-out"
+
+
+SLOW_EXIT = textwrap.dedent(
+    """\
+    #!{python}
+    import os, sys, time
+    import click
+    from primitives.serve import serve
+
+    @click.command()
+    @click.argument("word", required=False)
+    @click.option("--serve", "serving", is_flag=True)
+    def main(word, serving):
+        if serving:
+            serve(main, sys.stdin, sys.stdout)
+            with open(os.path.join({folder!r}, str(os.getpid())), "w") as out:
+                out.write(repr(time.time()))  # when its input ended
+            time.sleep(1.0)
+            return
+        click.echo(word)
+
+    main()
+    """
+)
+
+
+def test_close_all_ends_every_server_before_waiting_for_any(tmp_path):
+    """Servers that take 1 s to exit: all are told to end before the first has exited."""
+    script = tmp_path / "slow-exit"
+    script.write_text(SLOW_EXIT.format(python=sys.executable, folder=str(tmp_path)))
+    script.chmod(0o755)
+    pools = [ServerPool(str(script), workers=2, timeout=20) for _ in range(2)]
+    for pool in pools:  # two servers each: two calls at once
+        threads = [threading.Thread(target=pool.run, args=([w],)) for w in ("a", "b")]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+    servers = sum(len(pool._all) for pool in pools)
+    close_all(pools)
+    ended = [float(path.read_text()) for path in tmp_path.iterdir() if path.name.isdigit()]
+    assert servers >= 3 and len(ended) == servers
+    assert max(ended) - min(ended) < 1.0  # one after the other, they would be 1 s apart
