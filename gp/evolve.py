@@ -18,7 +18,7 @@ from gp import checkpoint
 from gp.checkpoint import SPEED_ONLY
 from gp.cluster import Cluster, evaluator_for
 from gp.errors import GPError, naming_the_file
-from gp.evaluate import Evaluator, Result, individual_files
+from gp.evaluate import Evaluator, FileEvaluator, Result, individual_files
 from gp.finish import finish
 from gp.params import Params
 from gp.rundir import RunDir
@@ -27,7 +27,9 @@ from gp.verify import verify
 from primitives.progress import Progress
 
 CHECKPOINT_SECONDS = 1.0  # a kill loses at most about this much work (and never correctness)
-PLOT_SECONDS = 5.0  # fitness.png is redrawn at most this often while the run goes
+PLOT_SECONDS = 10.0  # fitness.png is redrawn at most this often while the run goes,
+PLOT_SHARE = 0.02  # and its redraws take at most this share of the time (the engine's
+# thread draws it, so the workers wait meanwhile; a long run's picture costs more)
 EXTENSIBLE = ("evaluations",)  # what --resume may raise, to extend a run
 
 
@@ -108,20 +110,30 @@ def execute(
         evaluator = evaluator or evaluator_for(run_dir.individuals, params, cluster)
         bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
         try:
-            run(params, evaluator, rng, state, bookkeeper.on_insert)
+            try:
+                run(params, evaluator, rng, state, bookkeeper.on_insert)
+            finally:
+                bookkeeper.close()
+            state.elapsed = bookkeeper.elapsed()
+            _save(run_dir, state, params)
+            validated = _validated(run_dir, params, state, validate, real, evaluator)
         finally:
             evaluator.close()
-            bookkeeper.close()
-        state.elapsed = bookkeeper.elapsed()
-        _save(run_dir, state, params)
-        return finish(run_dir, state, params, _validated(run_dir, params, state, validate, real))
+        return finish(run_dir, state, params, validated)
     finally:
         run_dir.release()
 
 
 def _validated(
-    run_dir: RunDir, params: Params, state: State, asked: bool | None, real: bool
+    run_dir: RunDir,
+    params: Params,
+    state: State,
+    asked: bool | None,
+    real: bool,
+    evaluator: Evaluator,
 ) -> dict[str, Any] | None:
+    """The best's validation fields, flown by the run's own simulate servers when it has
+    them (no new process to start, the workers' share each), else by a process."""
     wanted = real if asked is None else asked
     best = state.best
     module = individual_files(run_dir.individuals, best.evaluation)[1] if best else None
@@ -129,7 +141,8 @@ def _validated(
         return None
     from gp.validate import validate
 
-    return validate(module, params, state.inserted)
+    servers = evaluator.simulate.run if isinstance(evaluator, FileEvaluator) else None
+    return validate(module, params, state.inserted, servers)
 
 
 class _Bookkeeper:
@@ -139,6 +152,7 @@ class _Bookkeeper:
         self.run_dir, self.params = run_dir, params
         self.earlier = state.elapsed
         self.started = self.last_save = self.last_plot = time.monotonic()
+        self.plot_wait = PLOT_SECONDS
         total, done = params.evaluations, state.inserted
         self.progress = Progress(total, "evaluations", sys.stderr, done) if show else None
         self.first_failure = ""  # shown on stderr; all of them go to failures.log
@@ -164,9 +178,10 @@ class _Bookkeeper:
             state.elapsed = self.elapsed()
             _save(self.run_dir, state, self.params)
             self.last_save = now
-        if now - self.last_plot >= PLOT_SECONDS:
+        if now - self.last_plot >= self.plot_wait:
             _redraw(self.run_dir, self.params)
             self.last_plot = time.monotonic()
+            self.plot_wait = max(PLOT_SECONDS, (self.last_plot - now) / PLOT_SHARE)
 
     def _warn_once(self, row: Row, failure: str) -> None:
         if not self.first_failure:

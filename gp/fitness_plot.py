@@ -6,7 +6,8 @@ together: the best of any island so far, the mean of every member); the bottom o
 mean size and depth of the last population's worth of evaluations (bloat). Dotted lines
 mark the pseudo-generations (one population's worth of evaluations each, every island's
 members counted). ``gp evolve`` redraws it as the run goes (at most every
-``gp.evolve.PLOT_SECONDS``), and ``gp report`` on demand; it is replaced atomically.
+``gp.evolve.PLOT_SECONDS``, and so that redrawing takes at most ``gp.evolve.PLOT_SHARE``
+of the run's time), and ``gp report`` on demand; it is replaced atomically.
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ def plot_fitness(evolution_csv: Path, population: int, title: str = "") -> bytes
         _generations(axes, len(rows), population)
     top.set_title(f"{title}: {len(rows)} evaluations" if title else "")
     bottom.set_xlabel("evaluation (dotted: pseudo-generations of population size)")
-    figure.tight_layout()
+    figure.subplots_adjust(left=0.1, right=0.97, top=0.95, bottom=0.08, hspace=0.06)
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", metadata=PNG_METADATA)
     return buffer.getvalue()

@@ -13,6 +13,8 @@ from __future__ import annotations
 import json
 import math
 import statistics
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -20,9 +22,10 @@ import numpy as np
 
 from gp.evaluate import SEED_RANGE, evaluation_args, evaluation_seed
 from gp.params import Params
-from gp.programs import ProcessPool
+from gp.programs import Answer, ProcessPool
 
 VALIDATION_STREAM = 2**32  # beyond every evaluation number
+Simulate = Callable[[list[str], float], Answer]  # a command line and its timeout: a pool's run
 
 
 def validation_seed(run_seed: int, evaluations: int, trials: int, count: int) -> int:
@@ -37,26 +40,51 @@ def validation_seed(run_seed: int, evaluations: int, trials: int, count: int) ->
     raise AssertionError("no fresh seeds in 1000 attempts")  # needs about 10**8 evaluations
 
 
-def validate(best_py: Path, params: Params, evaluations: int) -> dict[str, Any]:
+def validate(
+    best_py: Path, params: Params, evaluations: int, simulate: Simulate | None = None
+) -> dict[str, Any]:
     """``summary.json``'s validation fields: the fresh trials' mean and spread, or why they
-    could not be flown (the run's own result stands either way)."""
+    could not be flown (the run's own result stands either way). ``simulate`` (the run's
+    own servers) flies them in ``params.worker_count`` chunks at once, trials S .. S + a − 1,
+    S + a .. and so on, which fly as they would in one call (trial k depends on S + k
+    alone); without it, one ``simulate`` process flies them all."""
     count = params.validation_trials
     seed = validation_seed(params.seed, evaluations, params.trials, count)
     fields: dict[str, Any] = {"validation_trials": count, "validation_seed": seed}
-    args = [*evaluation_args(best_py, params.replace(trials=count), seed, out=None), "--json"]
-    timeout = params.timeout * max(1.0, count / params.trials)
-    answer = ProcessPool("simulate", 1, timeout).run(args)
+    chunks = _chunks(seed, count, params.worker_count if simulate else 1)
+    call = simulate or ProcessPool("simulate", 1, params.timeout).run
     try:
-        if not answer.ok:
-            raise ValueError(answer.stderr.strip() or f"exit {answer.exit}")
-        values = [float(t["fitness"]) for t in json.loads(answer.stdout)["trials"]]
-        if len(values) != count or not all(math.isfinite(v) for v in values):
-            raise ValueError(f"expected {count} finite fitnesses")
-    except (ValueError, KeyError, TypeError) as exc:
+        with ThreadPoolExecutor(len(chunks)) as executor:
+            flown = list(executor.map(lambda chunk: _fly(best_py, params, call, *chunk), chunks))
+    except ValueError as exc:
         return fields | {"validated_fitness": None, "validation_failure": str(exc)}
+    values = [value for chunk in flown for value in chunk]
     return fields | {
         "validated_fitness": statistics.fmean(values),
         "validated_std": statistics.stdev(values) if count > 1 else None,
         "validated_min": min(values),
         "validated_max": max(values),
     }
+
+
+def _chunks(seed: int, count: int, parts: int) -> list[tuple[int, int]]:
+    """(first seed, trials) of ``parts`` runs of seeds covering seed .. seed + count − 1."""
+    parts = max(1, min(parts, count))
+    sizes = [count // parts + (i < count % parts) for i in range(parts)]
+    starts = [seed + sum(sizes[:i]) for i in range(parts)]
+    return list(zip(starts, sizes, strict=True))
+
+
+def _fly(best_py: Path, params: Params, call: Simulate, seed: int, count: int) -> list[float]:
+    """The fitnesses of trials seed .. seed + count − 1; a ValueError saying what failed."""
+    args = [*evaluation_args(best_py, params.replace(trials=count), seed, out=None), "--json"]
+    answer = call(args, params.timeout * max(1.0, count / params.trials))
+    try:
+        if not answer.ok:
+            raise ValueError(answer.stderr.strip() or f"exit {answer.exit}")
+        values = [float(t["fitness"]) for t in json.loads(answer.stdout)["trials"]]
+        if len(values) != count or not all(math.isfinite(v) for v in values):
+            raise ValueError(f"expected {count} finite fitnesses")
+    except (KeyError, TypeError) as exc:
+        raise ValueError(str(exc)) from None
+    return values

@@ -1,5 +1,7 @@
 """fitness.png: drawn as the run goes, with pseudo-generation marks and the bloat panel."""
 
+import pytest
+
 from gp import evolve as evolve_module
 from gp.evolve import execute, new_run
 from gp.fitness_plot import plot_fitness, trailing_mean
@@ -20,6 +22,7 @@ class Watching(CountingEvaluator):
 
 def test_fitness_png_is_redrawn_while_the_run_goes(tmp_path, monkeypatch):
     monkeypatch.setattr(evolve_module, "PLOT_SECONDS", 0.0)
+    monkeypatch.setattr(evolve_module, "PLOT_SHARE", float("inf"))
     drawn = []
     real = evolve_module._redraw
     monkeypatch.setattr(evolve_module, "_redraw", lambda *a: drawn.append(len(drawn) or real(*a)))
@@ -29,6 +32,46 @@ def test_fitness_png_is_redrawn_while_the_run_goes(tmp_path, monkeypatch):
     execute(run_dir, params, state, watching, show_progress=False)
     assert not watching.seen[0] and watching.seen[40]  # before the end of the run
     assert len(drawn) == params.evaluations  # asked at every insertion when 0 s apart
+
+
+class Clock:
+    """time.monotonic for gp.evolve (its main thread alone reads it, about once an
+    insertion): 0.1 s pass between two readings, and a redraw takes 1 s."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def monotonic(self):
+        self.now += 0.1
+        return self.now
+
+
+@pytest.mark.parametrize(
+    ("seconds", "share", "redraws"), [(0.0, 0.1, 1), (0.0, 0.5, 4), (5.0, 0.5, 1)]
+)
+def test_redraws_take_at_most_their_share_of_the_time(tmp_path, monkeypatch, seconds, share,
+                                                      redraws):  # fmt: skip
+    """80 insertions 0.1 s apart, redraws of 1 s: the first once ``seconds`` have passed,
+    each next one once the wait since the last one's end is both ``seconds`` and
+    1 s / ``share``."""
+    clock = Clock()
+    monkeypatch.setattr(evolve_module, "time", clock)
+    monkeypatch.setattr(evolve_module, "PLOT_SECONDS", seconds)
+    monkeypatch.setattr(evolve_module, "PLOT_SHARE", share)
+    drawn = []
+
+    def redraw(*args):
+        drawn.append(clock.now)
+        clock.now += 1.0
+
+    monkeypatch.setattr(evolve_module, "_redraw", redraw)
+
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    gaps = [b - a for a, b in zip(drawn, drawn[1:], strict=False)]
+    assert drawn[0] >= seconds and all(gap >= 1.0 + max(seconds, 1.0 / share) for gap in gaps)
+    assert len(drawn) == redraws
 
 
 def test_the_picture_is_a_png_of_both_panels(tmp_path):
