@@ -52,19 +52,34 @@ def sense_all(
     if not (wants[:8].any()):
         return
     rows = pos.shape[0]
+    sums_wanted = wants[0] or wants[1] or wants[5] or wants[3] or wants[4] or wants[6] or wants[7]
     counts = np.zeros((rows, 5))  # all, then the four subsets
-    sums = np.zeros((rows, 7, 3))  # position, velocity, heading, then the four subsets
+    sums = np.zeros((rows if sums_wanted else 1, 7, 3))  # position, velocity, heading, subsets
     best = np.full(rows, np.inf)
     nearest = np.full(rows, -1)
-    _accumulate(pos, state.vel.reshape(-1, 3), sensing, wants, first, second, counts, sums, best,
-                nearest)  # fmt: skip
+    headings = _headings(state.vel.reshape(-1, 3), wants[5])
+    _accumulate(pos, state.vel.reshape(-1, 3), headings, sensing, wants, first, second, counts,
+                sums, best, nearest)  # fmt: skip
     _finish(pos, wants, counts, sums, nearest, out)
+
+
+@njit(cache=True)
+def _headings(vel: Array, wanted: bool) -> Array:
+    """Each row's unit velocity (what getAvgHeading averages), once a step rather than
+    once a pair; an empty table when it is not wanted."""
+    units = np.empty((vel.shape[0] if wanted else 0, 3))
+    for m in range(units.shape[0]):
+        speed = math.sqrt(vel[m, 0] ** 2 + vel[m, 1] ** 2 + vel[m, 2] ** 2)
+        for c in range(3):
+            units[m, c] = vel[m, c] / speed
+    return units
 
 
 @njit(cache=True)
 def _accumulate(
     pos: Array,
     vel: Array,
+    headings: Array,
     sensing: Sensing,
     wants: Array,
     first: Array,
@@ -79,15 +94,14 @@ def _accumulate(
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
     centre, velocity, heading = wants[1], wants[0], wants[5]
     subsets = wants[3] or wants[4] or wants[6] or wants[7]
-    inside = np.empty(4, np.bool_)  # the four subsets: away, closer, avoid, center
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
         d2 = dx * dx + dy * dy + dz * dz
         if d2 > r2:
             continue  # (a sum not asked for stays zero: its row is not read)
-        inside[0], inside[1] = d2 < crowded, d2 > isolated
-        inside[2], inside[3] = d2 < d_min, d2 > d_comfort
+        # the four subsets: away, closer, avoid, center
+        inside = (d2 < crowded, d2 > isolated, d2 < d_min, d2 > d_comfort)
         for side in range(2):
             me, other = (a, b) if side == 0 else (b, a)
             if d2 < best[me] or (d2 == best[me] and other < nearest[me]):
@@ -101,9 +115,8 @@ def _accumulate(
                 for c in range(3):
                     sums[me, 1, c] += vel[other, c]
             if heading:
-                speed = math.sqrt(vel[other, 0] ** 2 + vel[other, 1] ** 2 + vel[other, 2] ** 2)
                 for c in range(3):
-                    sums[me, 2, c] += vel[other, c] / speed
+                    sums[me, 2, c] += headings[other, c]
             if not subsets:
                 continue
             for subset in range(4):
@@ -118,19 +131,20 @@ def _finish(
     pos: Array, wants: Array, counts: Array, sums: Array, nearest: Array, out: Array
 ) -> None:
     """The wanted neighbour senses from the sums (an unwanted row stays as it was)."""
+    velocity, centre, closest, heading = wants[0], wants[1], wants[2], wants[5]
     subsets = wants[3] or wants[4] or wants[6] or wants[7]
     for m in range(counts.shape[0]):
         count = counts[m, 0]
         if count == 0:
             continue
         for c in range(3):
-            if wants[0]:
+            if velocity:
                 out[0, m, c] = sums[m, 1, c] / count
-            if wants[1]:
+            if centre:
                 out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
-            if wants[2]:
+            if closest:
                 out[2, m, c] = pos[nearest[m], c] - pos[m, c]
-            if wants[5]:
+            if heading:
                 out[5, m, c] = sums[m, 2, c] / count
         if not subsets:
             continue
