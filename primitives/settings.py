@@ -19,6 +19,7 @@ the same whichever program reads them.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import types
 import typing
 from collections.abc import Iterable
@@ -67,8 +68,15 @@ def parse_value(name: str, text: str, kind: type, error: type[Exception] = Value
 
 def field_types(target: type) -> dict[str, type]:
     """The declared type of every field of the dataclass ``target`` (``X | None`` as X)."""
+    return dict(_field_types(target))
+
+
+@functools.cache
+def _field_types(target: type) -> tuple[tuple[str, type], ...]:
+    """Read once per class: typing.get_type_hints evaluates every annotation's text, about
+    half a millisecond of each ``simulate`` call in a server."""
     hints = typing.get_type_hints(target)
-    return {f.name: _without_none(hints[f.name]) for f in dataclasses.fields(target)}
+    return tuple((f.name, _without_none(hints[f.name])) for f in dataclasses.fields(target))
 
 
 def _without_none(hint: Any) -> Any:
