@@ -69,6 +69,12 @@ class Evaluator(Protocol):
     def close(self) -> None: ...
 
 
+def threads_for(evaluator: Evaluator, params: Params) -> int:
+    """How many evaluations the engine hands ``evaluator`` at once: its ``threads`` if it
+    says, else one per worker."""
+    return int(getattr(evaluator, "threads", params.worker_count))
+
+
 class FunctionEvaluator:
     """In-process evaluation by ``fitness(tree, seed)``; for tests and experiments."""
 
@@ -96,6 +102,9 @@ class FileEvaluator:
         workers, timeout = params.worker_count, params.timeout
         self.convert = make_pool(programs[0], workers, timeout, params.pipeline)
         self.simulate = make_pool(programs[1], workers, timeout, params.pipeline)
+        # two evaluations a worker: the next one writes and converts while this one flies,
+        # so a simulate server finds its next module ready (the pools keep workers servers)
+        self.threads = 2 * workers
 
     def evaluate(self, job: Job) -> Result:
         return evaluate_in(self.directory, job, self.params, self.convert.run, self.simulate.run)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 from gp import islands, selection
 from gp.errors import GPError
-from gp.evaluate import Evaluator, Job, Result, evaluation_seed
+from gp.evaluate import Evaluator, Job, Result, evaluation_seed, threads_for
 from gp.init import initial_population
 from gp.operators import breed
 from gp.params import Params
@@ -94,7 +94,7 @@ def run(
     on_insert: Callable[[Row, Result, State], None] = lambda row, result, state: None,
 ) -> State:
     """Go on from ``state`` until ``params.evaluations`` evaluations are inserted."""
-    with ThreadPoolExecutor(params.worker_count) as executor:
+    with ThreadPoolExecutor(threads_for(evaluator, params)) as executor:
         futures = {
             job.evaluation: executor.submit(evaluator.evaluate, job) for job in state.pending
         }

@@ -2,6 +2,7 @@
 
 import hashlib
 import random
+import time
 from dataclasses import astuple
 
 import pytest
@@ -189,3 +190,40 @@ def test_rows_carry_the_objectives_and_a_failure_the_worst(small):
             assert row.objectives == (20.0, small.worst_fitness, small.worst_fitness, 0.0)
         else:
             assert len(row.objectives) == 4
+
+
+class Overlapping(CountingEvaluator):
+    """Says how many evaluations it takes at once (``threads``) and records how many ran
+    together at most."""
+
+    def __init__(self, threads):
+        super().__init__(jitter=0.0)
+        self.threads, self.running, self.most = threads, 0, 0
+
+    def evaluate(self, job):
+        with self.lock:
+            self.running += 1
+            self.most = max(self.most, self.running)
+        try:
+            time.sleep(0.02)
+            return super().evaluate(job)
+        finally:
+            with self.lock:
+                self.running -= 1
+
+
+@pytest.mark.parametrize("threads", [1, 3])
+def test_an_evaluator_that_says_its_threads_gets_that_many_at_once(small, threads):
+    params = small.replace(workers=1, breed_ahead=4, evaluations=30)
+    evaluator = Overlapping(threads)
+    _, rows, _, _ = evolve(params, evaluator)
+    assert evaluator.most == threads
+    assert without_timing(rows) == without_timing(evolve(params)[1])  # and the same run
+
+
+def test_the_file_evaluator_converts_the_next_while_each_worker_flies(tmp_path, small):
+    from gp.evaluate import FileEvaluator, threads_for
+
+    evaluator = FileEvaluator(tmp_path, small.replace(workers=3))
+    assert threads_for(evaluator, small) == 6 and threads_for(CountingEvaluator(), small) == 2
+    evaluator.close()
