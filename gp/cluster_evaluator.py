@@ -23,6 +23,7 @@ from gp.cluster_worker import Evaluated, EvaluationTask, Shipped, evaluate_task,
 from gp.errors import GPError
 from gp.evaluate import Job, Result, individual_files
 from gp.params import Params
+from gp.programs import Answer
 from primitives.atomic_write import write_atomically
 
 
@@ -57,6 +58,12 @@ class ClusterEvaluator:
             else:
                 write_atomically(path, localise(text, pairs, as_json=path.suffix == ".json"))
         return dataclasses.replace(done.result, failure=localise(done.result.failure, pairs))
+
+    def fly(self, args: list[str], timeout: float) -> Answer:
+        """One simulate command line on a worker (the best's validation trials)."""
+        from gp.experiments.compare_cluster import RemoteSimulate
+
+        return RemoteSimulate(self.cluster, timeout)(args)
 
     def close(self) -> None:
         pass  # the cluster belongs to the command that opened it

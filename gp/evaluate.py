@@ -109,6 +109,10 @@ class FileEvaluator:
     def evaluate(self, job: Job) -> Result:
         return evaluate_in(self.directory, job, self.params, self.convert.run, self.simulate.run)
 
+    def fly(self, args: list[str], timeout: float) -> Answer:
+        """One simulate command line on the run's servers (the best's validation trials)."""
+        return self.simulate.run(args, timeout)
+
     def close(self) -> None:
         close_all([self.convert, self.simulate])
 

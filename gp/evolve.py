@@ -18,7 +18,7 @@ from gp import checkpoint
 from gp.checkpoint import SPEED_ONLY
 from gp.cluster import Cluster, evaluator_for
 from gp.errors import GPError, naming_the_file
-from gp.evaluate import Evaluator, FileEvaluator, Result, individual_files
+from gp.evaluate import Evaluator, Result, individual_files
 from gp.finish import finish
 from gp.params import Params
 from gp.rundir import RunDir
@@ -132,8 +132,9 @@ def _validated(
     real: bool,
     evaluator: Evaluator,
 ) -> dict[str, Any] | None:
-    """The best's validation fields, flown by the run's own simulate servers when it has
-    them (no new process to start, the workers' share each), else by a process."""
+    """The best's validation fields, flown where the run flew its evaluations (its own
+    servers or its cluster's workers, each a share) when the evaluator can fly a simulate
+    command line (``fly``), else by a process."""
     wanted = real if asked is None else asked
     best = state.best
     module = individual_files(run_dir.individuals, best.evaluation)[1] if best else None
@@ -141,8 +142,7 @@ def _validated(
         return None
     from gp.validate import validate
 
-    servers = evaluator.simulate.run if isinstance(evaluator, FileEvaluator) else None
-    return validate(module, params, state.inserted, servers)
+    return validate(module, params, state.inserted, getattr(evaluator, "fly", None))
 
 
 class _Bookkeeper:

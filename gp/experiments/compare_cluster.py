@@ -33,10 +33,10 @@ def simulator(
         return
     with open_cluster(cluster) as opened:
         assert opened is not None
-        yield _RemoteSimulate(opened, timeout), workers or opened.in_flight()
+        yield RemoteSimulate(opened, timeout), workers or opened.in_flight()
 
 
-class _RemoteSimulate:
+class RemoteSimulate:
     """One simulate command line on a worker, its files sent along."""
 
     def __init__(self, cluster: Cluster, timeout: float) -> None:

@@ -131,7 +131,11 @@ def test_a_local_cluster_gives_the_local_pools_run(tmp_path, local_run, map_file
     assert "dask cluster tcp://127.0.0.1:" in done.stderr and "2 workers, 2 threads" in done.stderr
     assert "dashboard http://127.0.0.1:" in done.stderr
     assert_same_run(out, local_run)
-    assert json.loads((out / "summary.json").read_text())["workers"] == 4  # 2 per thread
+    summary, local = (json.loads((r / "summary.json").read_text()) for r in (out, local_run))
+    assert summary["workers"] == 4  # 2 per thread
+    validation = {k: v for k, v in summary.items() if k.startswith("validat")}
+    assert validation["validated_fitness"] is not None  # flown on the workers, 4 chunks
+    assert validation == {k: v for k, v in local.items() if k.startswith("validat")}
     report = json.loads((out / "individuals" / "ind-000003.json").read_text())
     assert report["controller"] == str(out / "individuals" / "ind-000003.py")
     assert report["map"]["name"] == "arena"  # the user's map, flown on the worker
