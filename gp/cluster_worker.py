@@ -30,6 +30,7 @@ from gp.evaluate import Call, Job, Result, evaluate_in, individual_files
 from gp.params import Params
 from gp.pool import ServerPool, close_all
 from gp.programs import Answer, ProcessPool
+from gp.simulate_command import is_map_name
 
 PLUGIN = "swarm-gp-programs"
 SERVER_TIMEOUT = 300.0  # a call's own timeout (the run's --timeout) is always given
@@ -53,11 +54,11 @@ class Shipped:
 
 
 def ship(value: str) -> Shipped | None:
-    """``value`` (a ``--map`` or a controller) as a file to send, if it names one: a path
-    (with a ``/`` or a ``.toml``/``.py`` suffix) of an existing file. Names simulate ships
-    (``baseline``, ``handcoded``) stay names."""
+    """``value`` (a ``--map`` or a controller) as a file to send, if it names one: an
+    existing file's path. Names simulate ships (``baseline``, ``handcoded``: plain words,
+    :func:`gp.simulate_command.is_map_name`) stay names."""
     path = Path(value)
-    if ("/" in value or path.suffix in (".toml", ".py")) and path.is_file():
+    if not is_map_name(value) and path.is_file():
         return Shipped(str(path.absolute()), path.name, path.read_text())
     return None
 

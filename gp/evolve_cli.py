@@ -88,12 +88,8 @@ def evolve(
 
 
 def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
-    failed, total = summary["failures"], summary["evaluations"]
-    if failed == total:
-        raise GPError(
-            f"every one of the {total} evaluations failed (see {run_dir.failures}); "
-            f"the best fitness {summary['best_fitness']:.6g} is the failures' worst_fitness"
-        )
+    failed, total = summary["failures"], summary["evaluations"]  # not all: the engine stops
+    # a run whose whole initial population failed
     write_stdout(
         f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
         f"(depth {summary['best_depth']}, size {summary['best_size']}, "

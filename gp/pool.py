@@ -39,8 +39,6 @@ from primitives.serve import parse_answer, request_line
 
 __all__ = ["ServerPool", "close_all", "make_pool"]
 
-ANSWER_START = '{"exit": '  # how primitives.serve.answer_line begins every answer
-
 
 class _Server:
     """One ``PROGRAM --serve`` process, its answers read by a thread into a queue."""
@@ -116,8 +114,6 @@ class _Server:
 
 def _parse_answer(line: str, seconds: float) -> Answer | None:
     parsed = parse_answer(line)
-    if parsed is None and ANSWER_START in line:  # noise without a newline, then the answer
-        parsed = parse_answer(line[line.rindex(ANSWER_START) :])
     return None if parsed is None else Answer(*parsed, timed_out=False, seconds=seconds)
 
 

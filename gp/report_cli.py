@@ -55,7 +55,8 @@ def state_lines(run: RunDir) -> list[str]:
     if point.state.elapsed > 0:
         rate = point.state.inserted / point.state.elapsed
         lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
-    lines.append(f"failures {_failures(run)} of {done}" + _where(run))
+    failed = _failures(run)
+    lines.append(f"failures {failed} of {done}" + (f" (see {run.failures})" if failed else ""))
     return lines + _validated(run)
 
 
@@ -80,10 +81,6 @@ def _failures(run: RunDir) -> int:
     if not run.failures.is_file():
         return 0
     return len(FAILURE_ENTRY.findall(run.failures.read_text()))
-
-
-def _where(run: RunDir) -> str:
-    return f" (see {run.failures})" if _failures(run) else ""
 
 
 def _validated(run: RunDir) -> list[str]:

@@ -52,9 +52,19 @@ def answer_line(exit_code: int, stdout: str, stderr: str) -> str:
     return json.dumps({"exit": exit_code, "stdout": stdout, "stderr": stderr}) + "\n"
 
 
+ANSWER_START = '{"exit": '  # how answer_line begins every answer
+
+
 def parse_answer(line: str) -> tuple[int, str, str] | None:
-    """``(exit, stdout, stderr)`` of an answer line; None for any other line (noise a C
-    library printed on the server's stdout, say)."""
+    """``(exit, stdout, stderr)`` of an answer line, also one that follows noise without a
+    newline (a C library's printf on the server's stdout); None for any other line."""
+    parsed = _parsed(line)
+    if parsed is None and ANSWER_START in line:
+        parsed = _parsed(line[line.rindex(ANSWER_START) :])
+    return parsed
+
+
+def _parsed(line: str) -> tuple[int, str, str] | None:
     try:
         data = json.loads(line)
         return int(data["exit"]), str(data["stdout"]), str(data["stderr"])

@@ -83,6 +83,7 @@ def test_an_answer_line_reads_back(answer):
     line = answer_line(*answer)
     assert line.count("\n") == 1
     assert parse_answer(line) == answer
+    assert parse_answer("no newline here" + line) == answer  # a C library's printf first
 
 
 @pytest.mark.parametrize(
