@@ -3,7 +3,8 @@ register machine's input, checked.
 
 The machine (kernels/program.py) keeps every value a line may read in one array of rows,
 ``values`` (slots, rows, 3): the registers first, then the sense table's rows
-(kernels.SENSE_ROWS), the velocities, the positions and the constant terminals. Each line
+(kernels.SENSE_ROWS), the velocities, the positions and the constant terminals
+(kernels.program.layout). Each line
 is (function code, destination slot, four operand slots: the function's, the first repeated
 past its arity); the result is a slot.
 """
@@ -19,6 +20,7 @@ from primitives import CONSTANTS, FUNCTIONS, TERMINALS
 from primitives.operations import CODES
 from simulator.errors import SimulationError
 from simulator.kernels import SENSE_ROWS
+from simulator.kernels.program import layout
 
 MAX_REGISTERS = 10_000  # a depth-17 tree needs at most 17
 _CONSTANTS = tuple(CONSTANTS)
@@ -34,11 +36,11 @@ class Program(NamedTuple):
 
 
 def slots(registers: int) -> dict[str, int]:
-    """Each terminal's slot after ``registers`` registers."""
-    table = {name: registers + row for row, name in enumerate(SENSE_ROWS)}
-    after = registers + len(SENSE_ROWS)
-    table |= {"myCurVelocity": after, "myCurPosition": after + 1}
-    table |= {name: after + 2 + c for c, name in enumerate(_CONSTANTS)}
+    """Each terminal's slot after ``registers`` registers (kernels.program.layout)."""
+    senses, velocity, position, first_constant = layout(registers)
+    table = {name: senses + row for row, name in enumerate(SENSE_ROWS)}
+    table |= {"myCurVelocity": velocity, "myCurPosition": position}
+    table |= {name: first_constant + c for c, name in enumerate(_CONSTANTS)}
     return table
 
 

@@ -13,7 +13,7 @@ from numba import njit
 
 from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.noise import POSITION, VELOCITY, perturb
-from simulator.kernels.program import run_program
+from simulator.kernels.program import layout, run_program
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.kernels.step import fly_step, sense_step
 from simulator.kernels.types import Array
@@ -33,15 +33,16 @@ def fly_program(
     tally: Tally,
 ) -> None:
     """Fly up to ``steps`` steps (fewer once every vehicle has crashed). ``program`` is a
-    simulator.program.Program; its slots follow simulator.program.slots."""
+    simulator.program.Program; its slots follow kernels.program.layout."""
     ops, dest, operands, result, registers, constants = program
+    senses, velocity, position, first_constant = layout(registers)
     rows = state.alive.size
-    values = np.zeros((registers + _SENSES + 2 + constants.shape[0], rows, 3))
+    values = np.zeros((first_constant + constants.shape[0], rows, 3))
     for c in range(constants.shape[0]):
         for m in range(rows):
             for k in range(3):
-                values[registers + _SENSES + 2 + c, m, k] = constants[c, k]
-    table = values[registers : registers + _SENSES]
+                values[first_constant + c, m, k] = constants[c, k]
+    table = values[senses : senses + _SENSES]
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
     for step in range(steps):
         if not state.alive.any():
@@ -50,8 +51,8 @@ def fly_program(
             if wants[row]:
                 table[row] = 0.0
         pair_first, pair_second = sense_step(state, inputs, grid, wants, table)
-        values[registers + _SENSES] = vel
-        values[registers + _SENSES + 1] = pos
+        values[velocity] = vel
+        values[position] = pos
         if inputs.noise.sensor > 0:
             _sense_noise(values, registers, wants, inputs, state.alive.shape[1], step + 1)
         run_program(ops, dest, operands, values, state.alive.reshape(-1))
@@ -66,9 +67,9 @@ def _sense_noise(
     """Every sensed slot the program may read, perturbed (channel: its sense row, or
     velocity, position), as senses.Senses perturbs them for control(s)."""
     noise = inputs.noise
+    senses, velocity, position, _ = layout(registers)
     for row in range(_SENSES):
         if wants[row]:
-            perturb(values[registers + row], noise.keys, n, tick, row, noise.sensor, noise.relative)
-    for channel in (VELOCITY, POSITION):
-        slot = registers + _SENSES + channel - VELOCITY
+            perturb(values[senses + row], noise.keys, n, tick, row, noise.sensor, noise.relative)
+    for channel, slot in ((VELOCITY, velocity), (POSITION, position)):
         perturb(values[slot], noise.keys, n, tick, channel, noise.sensor, noise.relative)

@@ -4,7 +4,7 @@ Every line applies one function of the primitive set (its row form, through
 primitives.operations.apply_line) to up to four slots of ``values`` row by row and writes
 another;
 the lines run in order, as control(s) runs them, and give the same bits (a test holds them
-to control(s)). simulator/program.py lays out the slots.
+to control(s)). ``layout`` is where the slots are.
 """
 
 from __future__ import annotations
@@ -12,7 +12,18 @@ from __future__ import annotations
 from numba import njit
 
 from primitives.operations import apply_line
+from simulator.kernels.sense import SENSE_ROWS
 from simulator.kernels.types import Array
+
+_SENSES = len(SENSE_ROWS)
+
+
+@njit(cache=True)
+def layout(registers: int) -> tuple[int, int, int, int]:
+    """Where ``values`` holds what a line may read, after ``registers`` registers: the
+    first sense row (then SENSE_ROWS in order), the velocities, the positions and the
+    first constant terminal (then primitives.CONSTANTS in order)."""
+    return registers, registers + _SENSES, registers + _SENSES + 1, registers + _SENSES + 2
 
 
 @njit(cache=True, error_model="numpy")
