@@ -23,6 +23,10 @@ FAKE = textwrap.dedent(
     def main(word, serving):
         if serving:
             serve(main, sys.stdin, sys.stdout)
+            if "FAKE_SLOW_EXIT" in os.environ:  # note when the input ended, then take 1 s
+                with open(os.path.join(os.environ["FAKE_SLOW_EXIT"], str(os.getpid())), "w") as out:
+                    out.write(repr(time.time()))
+                time.sleep(1.0)
             return
         if word == "hang":
             time.sleep(60)
@@ -138,36 +142,10 @@ def test_a_time_out_kills_what_the_call_started_too(fake, kind, tmp_path):
     assert gone(grandchild), f"process {grandchild}, started by the call, outlived its time-out"
 
 
-SLOW_EXIT = textwrap.dedent(
-    """\
-    #!{python}
-    import os, sys, time
-    import click
-    from primitives.serve import serve
-
-    @click.command()
-    @click.argument("word", required=False)
-    @click.option("--serve", "serving", is_flag=True)
-    def main(word, serving):
-        if serving:
-            serve(main, sys.stdin, sys.stdout)
-            with open(os.path.join({folder!r}, str(os.getpid())), "w") as out:
-                out.write(repr(time.time()))  # when its input ended
-            time.sleep(1.0)
-            return
-        click.echo(word)
-
-    main()
-    """
-)
-
-
-def test_close_all_ends_every_server_before_waiting_for_any(tmp_path):
+def test_close_all_ends_every_server_before_waiting_for_any(fake, tmp_path, monkeypatch):
     """Servers that take 1 s to exit: all are told to end before the first has exited."""
-    script = tmp_path / "slow-exit"
-    script.write_text(SLOW_EXIT.format(python=sys.executable, folder=str(tmp_path)))
-    script.chmod(0o755)
-    pools = [ServerPool(str(script), workers=2, timeout=20) for _ in range(2)]
+    monkeypatch.setenv("FAKE_SLOW_EXIT", str(tmp_path))
+    pools = [ServerPool(fake, workers=2, timeout=20) for _ in range(2)]
     for pool in pools:  # two servers each: two calls at once
         threads = [threading.Thread(target=pool.run, args=([w],)) for w in ("a", "b")]
         for thread in threads:
