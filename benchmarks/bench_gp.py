@@ -58,7 +58,9 @@ def report(summary: dict, wall: float, workers: int, out: Path) -> None:
         "evaluations_per_second": round(evaluations / wall, 2),
         "simulate_call_seconds_per_evaluation": round(simulating / evaluations, 3),
         "outside_simulation_share_of_worker_time": round(1 - simulating / (workers * wall), 4),
-        "convert_and_files_share_of_evaluation_time": round(1 - simulating / evaluating, 4),
+        # an evaluation's time holds its wait for a simulate server (two are in flight per
+        # worker): this share is the time each evaluation spends not in its simulate call
+        "outside_simulate_share_of_evaluation_time": round(1 - simulating / evaluating, 4),
         "engine_cpu_seconds": round(engine.ru_utime + engine.ru_stime, 1),
         "server_cpu_seconds": round(servers.ru_utime + servers.ru_stime, 1),
         "best_fitness": summary["best_fitness"],
