@@ -276,7 +276,9 @@ def test_a_finished_run_is_extended_by_a_larger_evaluations(tmp_path):
     reopen_run(whole, {})[0].release()  # the checkpoint agrees with params.toml
 
 
-LONG = ["--population", "6", "--evaluations", "400", "--trials", "1", "--set", "time=8"]
+# long enough to outlast the gp commands run beside it (the tests stop it with a signal):
+# 400 evaluations ended within those commands' own start-up once a run got faster
+LONG = ["--population", "6", "--evaluations", "4000", "--trials", "1", "--set", "time=8"]
 
 
 @pytest.mark.slow  # about 11 s; test_a_second_writer_is_refused_naming_the_holder is in-process
