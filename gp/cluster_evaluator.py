@@ -65,7 +65,7 @@ class ClusterEvaluator:
 
         return RemoteSimulate(self.cluster, timeout)(args)
 
-    def close(self) -> None:
+    def close(self, now: bool = False) -> None:
         pass  # the cluster belongs to the command that opened it
 
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from gp.objectives import from_report
 from gp.params import Params
-from gp.pool import close_all, make_pool
+from gp.pool import GRACE, close_all, make_pool
 from gp.programs import Answer
 from gp.simulate_command import simulate_args, split_settings
 from gp.tree import Tree, to_sexpr
@@ -52,7 +52,7 @@ class Job:
 @dataclass(frozen=True)
 class Result:
     fitness: float
-    seconds: float = 0.0  # wall time of the whole evaluation
+    seconds: float = 0.0  # wall time of the whole evaluation, waits for a free server aside
     sim_seconds: float = 0.0  # wall time of the simulate call (simulate reports no time)
     failure: str = ""  # empty when the evaluation worked
     objectives: tuple[float, ...] = ()  # gp.objectives.NAMES, mean of the trials; () if none
@@ -66,7 +66,9 @@ class Evaluator(Protocol):
     def evaluate(self, job: Job) -> Result:
         """Never raises: a failure is a Result with the worst fitness and a message."""
 
-    def close(self) -> None: ...
+    def close(self, now: bool = False) -> None:
+        """Release what it holds; ``now``: the run is being interrupted, so programs still
+        at work are killed rather than waited for."""
 
 
 def threads_for(evaluator: Evaluator, params: Params) -> int:
@@ -84,7 +86,7 @@ class FunctionEvaluator:
     def evaluate(self, job: Job) -> Result:
         return Result(float(self.fitness(job.tree, job.seed)))
 
-    def close(self) -> None:
+    def close(self, now: bool = False) -> None:
         pass
 
 
@@ -113,8 +115,8 @@ class FileEvaluator:
         """One simulate command line on the run's servers (the best's validation trials)."""
         return self.simulate.run(args, timeout)
 
-    def close(self) -> None:
-        close_all([self.convert, self.simulate])
+    def close(self, now: bool = False) -> None:
+        close_all([self.convert, self.simulate], grace=0.0 if now else GRACE)
 
 
 def individual_files(directory: Path, evaluation: int) -> tuple[Path, Path, Path]:
@@ -135,13 +137,24 @@ def evaluate_in(directory: Path, job: Job, params: Params, convert: Call, simula
             stale.unlink(missing_ok=True)
     except OSError as exc:
         return _failure(f"cannot write {exc.filename}: {exc.strerror}", start, params)
-    converted = convert([str(sexpr), "-o", str(controller)])
+    converted, start = _waits_aside(convert, [str(sexpr), "-o", str(controller)], start)
     if not converted.ok:
         return _failed("convert", converted, start, params)
-    simulated = simulate(evaluation_args(controller, params, job.seed, report))
+    args = evaluation_args(controller, params, job.seed, report)
+    simulated, start = _waits_aside(simulate, args, start)
     if not simulated.ok:
         return _failed("simulate", simulated, start, params)
     return _read(report, start, simulated.seconds, params)
+
+
+def _waits_aside(call: Call, args: list[str], start: float) -> tuple[Answer, float]:
+    """The call's answer, and ``start`` moved on by the time the call waited for a free
+    server (two evaluations a worker share its servers): an evaluation's seconds are
+    its own work."""
+    before = time.monotonic()
+    answer = call(args)
+    waited = max(0.0, time.monotonic() - before - answer.seconds)
+    return answer, start + waited
 
 
 def _read(report: Path, start: float, call_seconds: float, params: Params) -> Result:

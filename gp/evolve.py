@@ -117,8 +117,10 @@ def execute(
             state.elapsed = bookkeeper.elapsed()
             _save(run_dir, state, params)
             validated = _validated(run_dir, params, state, validate, real, evaluator)
-        finally:
-            evaluator.close()
+        except BaseException:
+            evaluator.close(now=True)  # Ctrl-C in a long validation: kill, do not wait
+            raise
+        evaluator.close()
         return finish(run_dir, state, params, validated)
     finally:
         run_dir.release()

@@ -39,6 +39,8 @@ from primitives.serve import parse_answer, request_line
 
 __all__ = ["ServerPool", "close_all", "make_pool"]
 
+GRACE = 5.0  # seconds a server may take to end once its input has ended
+
 
 class _Server:
     """One ``PROGRAM --serve`` process, its answers read by a thread into a queue."""
@@ -100,7 +102,7 @@ class _Server:
         kill_tree(self.process)
         self.end_input()
 
-    def close(self, grace: float = 5.0) -> None:
+    def close(self, grace: float = GRACE) -> None:
         self.end_input()
         with contextlib.suppress(subprocess.TimeoutExpired):
             self.process.wait(timeout=grace)
@@ -165,14 +167,15 @@ class ServerPool:
         self.close()
 
 
-def close_all(pools: Sequence[ServerPool | ProcessPool]) -> None:
+def close_all(pools: Sequence[ServerPool | ProcessPool], grace: float = GRACE) -> None:
     """Close the pools' servers together: each is told to end first, then each is waited
-    for, so they exit at the same time rather than one after the other."""
+    for (up to ``grace`` seconds, then killed), so they exit at the same time rather than
+    one after the other."""
     servers = [s for pool in pools if isinstance(pool, ServerPool) for s in pool.take_servers()]
     for server in servers:
         server.end_input()
     for server in servers:
-        server.close()
+        server.close(grace)
 
 
 def make_pool(

@@ -67,8 +67,9 @@ class ProcessPool:
         self._slots = threading.BoundedSemaphore(max(1, workers))
 
     def run(self, args: list[str], timeout: float | None = None) -> Answer:
-        start, timeout = time.monotonic(), timeout or self.timeout
+        timeout = timeout or self.timeout
         with self._slots:
+            start = time.monotonic()  # the call's own time: the wait for a slot aside
             process = start_owned([self.path, *args], stdin=subprocess.DEVNULL)
             try:
                 stdout, stderr = process.communicate(timeout=timeout)

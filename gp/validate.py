@@ -13,13 +13,14 @@ from __future__ import annotations
 import json
 import math
 import statistics
+import threading
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gp.errors import GPError
 from gp.evaluate import SEED_RANGE, evaluation_args, evaluation_seed
 from gp.params import Params
 from gp.programs import Answer, ProcessPool
@@ -54,8 +55,7 @@ def validate(
     chunks = _chunks(seed, count, params.worker_count if simulate else 1)
     call = simulate or ProcessPool("simulate", 1, params.timeout).run
     try:
-        with ThreadPoolExecutor(len(chunks)) as executor:
-            flown = list(executor.map(lambda chunk: _fly(best_py, params, call, *chunk), chunks))
+        flown = _fly_all(best_py, params, call, chunks)
     except ValueError as exc:
         return fields | {"validated_fitness": None, "validation_failure": str(exc)}
     values = [value for chunk in flown for value in chunk]
@@ -75,16 +75,45 @@ def _chunks(seed: int, count: int, parts: int) -> list[tuple[int, int]]:
     return list(zip(starts, sizes, strict=True))
 
 
+def _fly_all(
+    best_py: Path, params: Params, call: Simulate, chunks: list[tuple[int, int]]
+) -> list[list[float]]:
+    """Each chunk's fitnesses, flown at once from daemon threads: Ctrl-C stops the waiting
+    here at once (a thread pool would wait for its chunks to finish), and the servers the
+    run then kills end the threads' calls."""
+    flown: list[list[float] | BaseException] = [ValueError("not flown")] * len(chunks)
+
+    def fly(i: int) -> None:
+        try:
+            flown[i] = _fly(best_py, params, call, *chunks[i])
+        except BaseException as exc:  # noqa: BLE001 - handed to the waiting thread
+            flown[i] = exc
+
+    threads = [threading.Thread(target=fly, args=(i,), daemon=True) for i in range(len(chunks))]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    for result in flown:
+        if isinstance(result, BaseException):
+            raise result
+    return [result for result in flown if not isinstance(result, BaseException)]
+
+
 def _fly(best_py: Path, params: Params, call: Simulate, seed: int, count: int) -> list[float]:
     """The fitnesses of trials seed .. seed + count − 1; a ValueError saying what failed."""
     args = [*evaluation_args(best_py, params.replace(trials=count), seed, out=None), "--json"]
-    answer = call(args, params.timeout * max(1.0, count / params.trials))
+    where = f"trials {seed} .. {seed + count - 1}"
+    try:
+        answer = call(args, params.timeout * max(1.0, count / params.trials))
+    except GPError as exc:  # a cluster that went away: the run's own result stands
+        raise ValueError(f"{where}: {exc}") from None
     try:
         if not answer.ok:
             raise ValueError(answer.stderr.strip() or f"exit {answer.exit}")
         values = [float(t["fitness"]) for t in json.loads(answer.stdout)["trials"]]
         if len(values) != count or not all(math.isfinite(v) for v in values):
-            raise ValueError(f"expected {count} finite fitnesses")
+            raise ValueError(f"{where}: expected {count} finite fitnesses")
     except (KeyError, TypeError) as exc:
-        raise ValueError(str(exc)) from None
+        raise ValueError(f"{where}: {exc}") from None
     return values

@@ -1,7 +1,10 @@
 """One evaluation through files: every way convert or simulate can fail is a worst fitness."""
 
+import json
 import sys
 import textwrap
+import time
+from pathlib import Path
 
 import pytest
 
@@ -137,3 +140,31 @@ def test_simulator_settings_reach_simulate_as_set_options():
     at = [i for i, a in enumerate(args) if a == "--set"]
     assert [args[i + 1] for i in at] == ["sensor_noise=0.1", "noise_scale=relative"]
     assert "--set" not in evaluation_args("ind.py", Params(), 5, None)
+
+
+def test_an_evaluations_seconds_leave_out_its_waits_for_a_free_server(tmp_path):
+    """Two evaluations a worker share its servers: the time one waits for a server is not
+    its own (sim_seconds is the call's, seconds the whole evaluation's, both without it)."""
+    from gp.evaluate import evaluate_in
+    from gp.programs import Answer
+    from gp.tree import parse
+
+    def busy_then(seconds, write=None):
+        def call(args):
+            time.sleep(0.4)  # waiting for a server another evaluation holds
+            if write:
+                write(args)
+            time.sleep(seconds)
+            return Answer(0, "", "", False, seconds)
+
+        return call
+
+    def report(args):
+        out = args[args.index("--out") + 1]
+        Path(out).write_text(json.dumps({"fitness": 3.0}))
+
+    job = Job(7, parse("(unitVector myCurVelocity)"), seed=1)
+    result = evaluate_in(tmp_path, job, Params(), busy_then(0.05), busy_then(0.1, report))
+    assert result.ok and result.fitness == 3.0
+    assert result.sim_seconds == 0.1
+    assert 0.15 <= result.seconds < 0.5  # the two waits (0.8 s) aside
