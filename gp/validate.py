@@ -46,9 +46,9 @@ def validate(
 ) -> dict[str, Any]:
     """``summary.json``'s validation fields: the fresh trials' mean and spread, or why they
     could not be flown (the run's own result stands either way). ``simulate`` (the run's
-    own servers) flies them in ``params.worker_count`` chunks at once, trials S .. S + a − 1,
-    S + a .. and so on, which fly as they would in one call (trial k depends on S + k
-    alone); without it, one ``simulate`` process flies them all."""
+    own servers, or its cluster) flies them in ``params.worker_count`` chunks at once,
+    trials S .. S + a − 1, S + a .. and so on, which fly as they would in one call (trial
+    k depends on S + k alone); without it, one ``simulate`` process flies them all."""
     count = params.validation_trials
     seed = validation_seed(params.seed, evaluations, params.trials, count)
     fields: dict[str, Any] = {"validation_trials": count, "validation_seed": seed}
