@@ -88,8 +88,7 @@ def evolve(
 
 
 def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
-    failed, total = summary["failures"], summary["evaluations"]  # not all: the engine stops
-    # a run whose whole initial population failed
+    failed, total = summary["failures"], summary["evaluations"]
     write_stdout(
         f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
         f"(depth {summary['best_depth']}, size {summary['best_size']}, "

@@ -16,7 +16,7 @@ import statistics
 import threading
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -97,7 +97,7 @@ def _fly_all(
     for result in flown:
         if isinstance(result, BaseException):
             raise result
-    return [result for result in flown if not isinstance(result, BaseException)]
+    return cast(list[list[float]], flown)  # every chunk flown: none is an exception
 
 
 def _fly(best_py: Path, params: Params, call: Simulate, seed: int, count: int) -> list[float]:

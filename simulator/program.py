@@ -4,9 +4,8 @@ register machine's input, checked.
 The machine (kernels/program.py) keeps every value a line may read in one array of rows,
 ``values`` (slots, rows, 3): the registers first, then the sense table's rows
 (kernels.SENSE_ROWS), the velocities, the positions and the constant terminals
-(kernels.program.layout). Each line
-is (function code, destination slot, four operand slots: the function's, the first repeated
-past its arity); the result is a slot.
+(kernels.program.layout). Each line is (function code, destination slot, four operand
+slots: the function's, the first repeated past its arity); the result is a slot.
 """
 
 from __future__ import annotations

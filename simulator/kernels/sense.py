@@ -51,15 +51,15 @@ def sense_all(
         _target_offsets(pos, state.reached.reshape(-1), scoring.targets, out[9])
     if not (wants[:8].any()):
         return
-    rows = pos.shape[0]
-    sums_wanted = wants[0] or wants[1] or wants[5] or wants[3] or wants[4] or wants[6] or wants[7]
+    rows, vel = pos.shape[0], state.vel.reshape(-1, 3)
+    subsets = wants[3] or wants[4] or wants[6] or wants[7]
+    sums_wanted = wants[0] or wants[1] or wants[5] or subsets
     counts = np.zeros((rows, 5))  # all, then the four subsets
     sums = np.zeros((rows if sums_wanted else 1, 7, 3))  # position, velocity, heading, subsets
     best = np.full(rows, np.inf)
     nearest = np.full(rows, -1)
-    headings = _headings(state.vel.reshape(-1, 3), wants[5])
-    _accumulate(pos, state.vel.reshape(-1, 3), headings, sensing, wants, first, second, counts,
-                sums, best, nearest)  # fmt: skip
+    headings = _headings(vel, wants[5])
+    _accumulate(pos, vel, headings, sensing, wants, first, second, counts, sums, best, nearest)
     _finish(pos, wants, counts, sums, nearest, out)
 
 
