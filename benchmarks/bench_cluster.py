@@ -31,6 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run as a scri
 
 from benchmarks.yardstick import yardstick  # noqa: E402
 from gp.cluster import open_cluster, with_cluster_workers  # noqa: E402
+from gp.cluster_worker import Evaluated  # noqa: E402
 from gp.evaluate import FileEvaluator  # noqa: E402
 from gp.evolve import execute, new_run  # noqa: E402
 from gp.params import Params, build  # noqa: E402
@@ -94,6 +95,11 @@ def _one_run(params: Params, out: Path, on_cluster: bool) -> tuple[float, float]
         begin = time.perf_counter()
         execute(run_dir, params, state, show_progress=False, validate=False, cluster=cluster)
         wall = time.perf_counter() - begin
+        if cluster is not None:
+            from gp.cluster_worker import Evaluations
+
+            fallbacks = cluster.actors(Evaluations).fallbacks
+            print(f"  (evaluations through the scheduler, not an actor: {fallbacks})")
     return wall, _cpu() - before
 
 
@@ -109,27 +115,34 @@ def per_evaluation(params: Params, count: int) -> None:
         local.evaluate(jobs[0])  # servers started and warm
         local_ms = [_ms(lambda job=job: local.evaluate(job)) for job in jobs]
         local.close()
-        trip, worker, files = _cluster_evaluations(params, Path(folder), jobs)
+        print(f"one evaluation at a time, {len(jobs)} evaluations, medians:")
+        print(f"  {'local evaluation (FileEvaluator)':50s} {statistics.median(local_ms):7.1f} ms")
+        for through_scheduler in (False, True):
+            timed = _cluster_evaluations(params, Path(folder), jobs, through_scheduler)
+            _print_cluster(*timed, "task through the scheduler" if through_scheduler else "actor")
+
+
+def _print_cluster(trip: list[float], worker: list[float], files: list[float], way: str) -> None:
     whole = [t + f for t, f in zip(trip, files, strict=True)]
     figures = {
-        "local evaluation (FileEvaluator)": local_ms,
-        "cluster: submission to files written": whole,
+        f"cluster, {way}: call to files written": whole,
         "  the worker's evaluation (Figure 11 in its folder)": worker,
-        "  submission, scheduling, transfer": [t - w for t, w in zip(trip, worker, strict=True)],
+        "  the call: sending, transfer, answer": [t - w for t, w in zip(trip, worker, strict=True)],
         "  writing the three files here (atomically)": files,
         "  overhead: all but the worker's evaluation": [
             a - w for a, w in zip(whole, worker, strict=True)
         ],
     }
-    print(f"one evaluation at a time, {len(jobs)} evaluations, medians:")
     for name, values in figures.items():
         print(f"  {name:50s} {statistics.median(values):7.1f} ms")
 
 
 def _cluster_evaluations(
-    params: Params, folder: Path, jobs: list
+    params: Params, folder: Path, jobs: list, through_scheduler: bool
 ) -> tuple[list[float], list[float], list[float]]:
-    """(round trip to the result, the worker's evaluation, writing the files) per job, ms."""
+    """(round trip to the result, the worker's evaluation, writing the files) per job, ms:
+    each a call of the workers' actors (as a run makes them) or a task through the
+    scheduler (as a failed call is made again)."""
     from gp.cluster_evaluator import ClusterEvaluator
     from gp.cluster_worker import EvaluationTask, evaluate_task
 
@@ -139,14 +152,22 @@ def _cluster_evaluations(
         evaluator = ClusterEvaluator(cluster, folder, params)
         evaluator.evaluate(jobs[0])  # the workers' servers started and warm
         for job in jobs:
+            task = EvaluationTask(job, params)
             begin = time.perf_counter()
-            done = cluster.run(evaluate_task, EvaluationTask(job, params), "bench", "bench")
+            if through_scheduler:
+                done = cluster.run(evaluate_task, task, "bench", "bench")
+            else:
+                done = evaluator.actors.call("evaluate", task, _no_fallback)
             middle = time.perf_counter()
             evaluator.keep(job, done)
             trip.append((middle - begin) * 1e3)
             files.append((time.perf_counter() - middle) * 1e3)
             worker.append(done.result.seconds * 1e3)
     return trip, worker, files
+
+
+def _no_fallback() -> Evaluated:
+    raise RuntimeError("an actor's call failed: the figures would not be the actor's")
 
 
 def _ms(action: object) -> float:

@@ -28,6 +28,7 @@ from typing import Any, TypeVar
 
 import click
 
+from gp.cluster_actors import Actors
 from gp.errors import GPError
 from gp.evaluate import Evaluator, FileEvaluator
 from gp.params import Params
@@ -95,6 +96,7 @@ class Cluster:
         self._lock = threading.Lock()
         self.token = uuid.uuid4().hex[:12]  # makes this client's task keys its own
         self._calls = itertools.count()  # and each call's: the same key is the same task
+        self._actors: dict[type, Actors] = {}
 
     def threads(self) -> int:
         """The threads of all the cluster's workers now."""
@@ -136,6 +138,13 @@ class Cluster:
                 why = f"{type(exc).__name__}: {exc}"
                 raise GPError(f"a worker could not run {what}: {why}") from None
             raise GPError(self._gone(exc, what)) from None
+
+    def actors(self, kind: type) -> Actors:
+        """This client's actors of ``kind`` on the workers (gp.cluster_actors), made once."""
+        with self._lock:
+            if kind not in self._actors:
+                self._actors[kind] = Actors(self.client, kind, self.token)
+            return self._actors[kind]
 
     def _gone(self, exc: BaseException, what: str = "a task") -> str:
         """Why the cluster gave no result. The scheduler went away: say so once, and close

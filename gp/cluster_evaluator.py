@@ -1,11 +1,13 @@
 """A GP run's evaluations on a Dask cluster, its files written here as a local run writes them.
 
-Each evaluation is a task (:func:`gp.cluster_worker.evaluate_task`): the worker runs
-Figure 11 in a folder of its own and sends back the ``.sexpr``, ``.py`` and ``.json``; this
-side writes them into the run's ``individuals/`` (atomically, only once the task is done, so
-a task run again on another worker is never written twice) and returns the worker's result.
-Paths of the worker's folder in what came back (the JSON's ``controller``, a program's
-message) are replaced by the run's own, so the files are the ones a local run writes.
+Each evaluation is a call of this process's actor on a worker
+(:class:`gp.cluster_worker.Evaluations`, :mod:`gp.cluster_actors`), or, if that fails, a task
+(:func:`gp.cluster_worker.evaluate_task`): the worker runs Figure 11 in a folder of its own
+and sends back the ``.sexpr``, ``.py`` and ``.json``; this side writes them into the run's
+``individuals/`` (atomically, only once the evaluation is done, so one made again on another
+worker is never written twice) and returns the worker's result. Paths of the worker's folder
+in what came back (the JSON's ``controller``, a program's message) are replaced by the run's
+own, so the files are the ones a local run writes.
 
 A failed evaluation (convert or simulate failing) is a result with the worst fitness, as
 locally; a cluster that cannot evaluate at all (its scheduler gone) is a GPError that stops
@@ -19,7 +21,14 @@ import json
 from pathlib import Path
 
 from gp.cluster import Cluster
-from gp.cluster_worker import Evaluated, EvaluationTask, Shipped, evaluate_task, ship
+from gp.cluster_worker import (
+    Evaluated,
+    Evaluations,
+    EvaluationTask,
+    Shipped,
+    evaluate_task,
+    ship,
+)
 from gp.errors import GPError
 from gp.evaluate import Job, Result, individual_files
 from gp.params import Params
@@ -35,12 +44,15 @@ class ClusterEvaluator:
         self.directory = directory.absolute()
         self.params = params
         self.map_file = ship(params.map)  # no shared file system: a map file goes along
+        self.actors = cluster.actors(Evaluations)
 
     def evaluate(self, job: Job) -> Result:
         task = EvaluationTask(job, self.params, self.map_file)
-        what = f"evaluation {job.evaluation}"
+        what, key = f"evaluation {job.evaluation}", f"evaluate-{job.evaluation:06d}"
         try:
-            done = self.cluster.run(evaluate_task, task, f"evaluate-{job.evaluation:06d}", what)
+            done = self.actors.call(
+                "evaluate", task, lambda: self.cluster.run(evaluate_task, task, key, what)
+            )
         except GPError as exc:
             raise GPError(
                 f"{exc}; the run stopped at its last checkpoint: go on with "

@@ -9,10 +9,15 @@ and sends back the files' contents.
 - :func:`evaluate_task`: one GP evaluation, Figure 11 by :func:`gp.evaluate.evaluate_in`
   (the same code as a local run), answered with the ``.sexpr``, ``.py`` and ``.json``;
 - :func:`simulate_task`: one ``simulate`` command line (gp compare's chunks of trials).
+
+:class:`Evaluations` is the same evaluation as a Dask actor's method, which the GP process
+calls on the worker without the scheduler in between (:mod:`gp.cluster_actors`); its calls
+run in the plugin's threads, two per worker thread, as a local worker's do.
 """
 
 from __future__ import annotations
 
+import asyncio
 import dataclasses
 import functools
 import os
@@ -20,6 +25,7 @@ import shutil
 import signal
 import tempfile
 import threading
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,6 +41,7 @@ from gp.simulate_command import is_map_name
 PLUGIN = "swarm-gp-programs"
 SERVER_TIMEOUT = 300.0  # a call's own timeout (the run's --timeout) is always given
 SCRATCH = "swarm-gp-"  # a worker's scratch folder: swarm-gp-PID-RANDOM
+CALLS_PER_THREAD = 2  # an actor's calls at once per worker thread: the next converts meanwhile
 
 
 @dataclass(frozen=True)
@@ -105,6 +112,7 @@ class ProgramsPlugin(WorkerPlugin):
         threads, programs = worker.state.nthreads, self.programs.items()
         self.servers = {r: ServerPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
         self.processes = {r: ProcessPool(p, threads, SERVER_TIMEOUT) for r, p in programs}
+        self.calls_pool = ThreadPoolExecutor(CALLS_PER_THREAD * threads, "swarm-gp-call")
         root = _scratch_root()
         _remove_orphaned_scratch(Path(root or tempfile.gettempdir()))
         self.scratch = Path(tempfile.mkdtemp(prefix=f"{SCRATCH}{os.getpid()}-", dir=root))
@@ -120,6 +128,7 @@ class ProgramsPlugin(WorkerPlugin):
         )
 
     def teardown(self, worker: Any) -> None:
+        self.calls_pool.shutdown(wait=False, cancel_futures=True)
         close_all(list(self.servers.values()))
         shutil.rmtree(self.scratch, ignore_errors=True)
 
@@ -156,9 +165,24 @@ def _programs() -> ProgramsPlugin:
     return plugin
 
 
+class Evaluations:
+    """A GP process's actor on this worker: :func:`evaluate_task`, called directly."""
+
+    def __init__(self) -> None:
+        self.programs = _programs()  # now, in the task that makes the actor
+
+    async def evaluate(self, task: EvaluationTask) -> Evaluated:
+        """The evaluation in one of the plugin's threads (the worker's event loop goes on)."""
+        loop = asyncio.get_running_loop()
+        return await loop.run_in_executor(self.programs.calls_pool, _evaluate, self.programs, task)
+
+
 def evaluate_task(task: EvaluationTask) -> Evaluated:
     """One evaluation in a folder of this worker's; the folder is gone when it returns."""
-    programs = _programs()
+    return _evaluate(_programs(), task)
+
+
+def _evaluate(programs: ProgramsPlugin, task: EvaluationTask) -> Evaluated:
     with tempfile.TemporaryDirectory(dir=programs.scratch) as name:
         folder = Path(name)
         params = task.params
