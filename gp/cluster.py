@@ -121,6 +121,8 @@ class Cluster:
 
         if self.lost:
             raise GPError(self.lost)
+        if self.client.status != "running":  # reconnecting: a task now would wait it out (20 s)
+            raise GPError(self._gone(ConnectionError("scheduler-connection-lost")))
         unique = f"{key}-{self.token}-{next(self._calls)}"
         try:
             future = self.client.submit(function, argument, key=unique, pure=False)

@@ -7,6 +7,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -183,12 +184,16 @@ def test_a_scheduler_that_goes_away_stops_the_run_and_resume_goes_on_locally(
 ):
     out = tmp_path / "run"
     with DaskProcesses() as dask:
-        dask.worker(nanny=True, threads=2)
-        run = dask.start_evolve([*LONGER, "--out", str(out)], BIN)
+        dask.worker(nanny=True)
+        dask.worker(nanny=True)
+        run = dask.start_evolve([*LONGER, "--workers", "4", "--out", str(out)], BIN)
         dask.wait_for_rows(out / "evolution.csv", 12)
         dask.scheduler.kill()
+        killed = time.monotonic()
         stdout, stderr = run.communicate(timeout=120)
+        stopped = time.monotonic() - killed
     assert run.returncode == 1
+    assert stopped < 10  # at once, not after the client's 20 s of reconnecting (it took 21 s)
     (error,) = stderr.strip().splitlines()  # --quiet: the error alone, no cluster line
     assert error.startswith(f"Error: lost the Dask scheduler at {dask.address}")
     assert f"gp evolve --resume {out} (on a cluster or locally)" in error
