@@ -37,6 +37,7 @@ from gp.params import Params
 from gp.pool import ServerPool, close_all
 from gp.programs import Answer, ProcessPool
 from gp.simulate_command import is_map_name
+from primitives.lifeline import process_alive
 
 PLUGIN = "swarm-gp-programs"
 SERVER_TIMEOUT = 300.0  # a call's own timeout (the run's --timeout) is always given
@@ -138,18 +139,8 @@ def _remove_orphaned_scratch(root: Path) -> None:
     scheduler): in /dev/shm they hold memory until the machine restarts."""
     for folder in root.glob(f"{SCRATCH}*-*"):
         pid = folder.name[len(SCRATCH) :].split("-", 1)[0]
-        if pid.isdigit() and folder.stat().st_uid == os.getuid() and not _alive(int(pid)):
+        if pid.isdigit() and folder.stat().st_uid == os.getuid() and not process_alive(int(pid)):
             shutil.rmtree(folder, ignore_errors=True)
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's process
-        return True
-    return True
 
 
 def _scratch_root() -> str | None:

@@ -30,7 +30,7 @@ from gp.lock import DirectoryLock, clear_but_lock, occupied
 from gp.objectives import NAMES as OBJECTIVES
 from gp.params import Params, load_file, resolve, to_toml
 from gp.steady_state import Row
-from primitives.atomic_write import write_atomically
+from primitives.atomic_write import remove_stale_temporaries, write_atomically
 
 COLUMNS = (
     "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",
@@ -78,6 +78,8 @@ class RunDir:
         if not run.params_file.is_file():
             raise GPError(f"{path} is not a run directory: it has no params.toml")
         run.lock.acquire()
+        for folder in (run.path, run.individuals):  # what a killed run was writing
+            remove_stale_temporaries(folder)
         return run
 
     def release(self) -> None:

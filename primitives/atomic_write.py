@@ -11,7 +11,8 @@ renamed over the target. Like an ordinary ``open(path, "w")``:
 Unlike it, anything but a regular file (a directory, ``/dev/full``, a FIFO) is refused:
 renaming over it would replace the device or fail half-way. Every error is an
 :class:`OSError` whose ``filename`` is the path asked for, never the temporary file's, and
-no temporary file is left behind.
+no temporary file is left behind, except by a writer killed between writing and renaming:
+:func:`remove_stale_temporaries` removes those once their process is gone.
 
 >>> import pathlib, tempfile
 >>> folder = pathlib.Path(tempfile.mkdtemp())
@@ -26,9 +27,13 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
+import re
 import stat
 from pathlib import Path
 
+from primitives.lifeline import process_alive
+
+_TEMPORARY = re.compile(r"\.(?P<target>.+)\.(?P<pid>\d+)\.(?P<attempt>\d+)\.tmp")  # _temporary_name
 _TEMPORARY_FLAGS = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
 
 
@@ -75,7 +80,7 @@ def _mode_to_keep(target: Path, asked: Path) -> int | None:
 def _write_temporary(target: Path, payload: bytes, mode: int | None) -> Path:
     """The data in a new file beside ``target``, flushed to the disk."""
     for attempt in range(100):
-        temporary = target.with_name(f".{target.name}.{os.getpid()}.{attempt}.tmp")
+        temporary = target.with_name(_temporary_name(target.name, os.getpid(), attempt))
         try:
             fd = os.open(temporary, _TEMPORARY_FLAGS, 0o666)  # the umask applies, as for open()
         except FileExistsError:
@@ -92,6 +97,22 @@ def _write_temporary(target: Path, payload: bytes, mode: int | None) -> Path:
             raise
         return temporary
     raise FileExistsError(errno.EEXIST, "no free temporary file name beside it", str(target))
+
+
+def _temporary_name(name: str, pid: int, attempt: int) -> str:
+    return f".{name}.{pid}.{attempt}.tmp"
+
+
+def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
+    """Remove from ``folder`` the temporary files of writers that were killed between
+    writing and renaming (their process is gone); the paths removed."""
+    removed = []
+    for path in Path(folder).glob(".*.tmp"):
+        named = _TEMPORARY.fullmatch(path.name)
+        if named and path.is_file() and not process_alive(int(named["pid"])):
+            _remove(path)
+            removed.append(path)
+    return removed
 
 
 def _about(exc: OSError, asked: Path) -> OSError:

@@ -27,6 +27,17 @@ PARENT_VARIABLE = "SWARM_GP_PARENT"
 POLL_SECONDS = 0.25
 
 
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` exists (another user's counts)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
 def child_environment() -> dict[str, str]:
     """This process's environment, naming it as the parent to watch."""
     return {**os.environ, PARENT_VARIABLE: str(os.getpid())}

@@ -145,6 +145,23 @@ def test_resume_needs_a_run_directory(tmp_path):
         reopen_run(tmp_path / "run", {})
 
 
+def test_reopening_a_run_removes_what_a_killed_run_was_writing(tmp_path):
+    run = RunDir.create(tmp_path / "run", small_params())
+    run.release()
+    ended = subprocess.Popen(["true"])
+    ended.wait()  # a writer killed between writing and renaming, say
+    stale = [
+        run.individuals / f".ind-000025.json.{ended.pid}.0.tmp",
+        run.path / f".evolution.csv.{ended.pid}.0.tmp",
+    ]
+    for path in stale:
+        path.write_text("half")
+    reopened = RunDir.open(run.path)
+    reopened.release()
+    assert not any(path.exists() for path in stale)
+    assert run.csv.is_file() and run.params_file.is_file()
+
+
 REAL = ["--population", "6", "--evaluations", "30", "--trials", "1", "--set", "time=8"]
 
 

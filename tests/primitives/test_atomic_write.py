@@ -4,6 +4,7 @@ refused, and never a temporary file left, whatever fails."""
 import errno
 import os
 import stat
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -124,3 +125,28 @@ def test_an_interruption_leaves_no_temporary(tmp_path, monkeypatch):
         write_atomically(tmp_path / "f", "new")
     monkeypatch.undo()
     assert names(tmp_path) == []
+
+
+def dead_pid():
+    """The pid of a process that has ended."""
+    done = subprocess.Popen(["true"])
+    done.wait()
+    return done.pid
+
+
+def test_a_killed_writers_temporary_is_removed_a_live_ones_and_other_files_kept(tmp_path):
+    dead, live = dead_pid(), os.getpid()
+    files = {
+        f".ind-000025.json.{dead}.0.tmp": False,  # its writer was killed before renaming
+        f".evolution.csv.{dead}.3.tmp": False,
+        f".ind-000026.json.{live}.0.tmp": True,  # being written now
+        ".notes.tmp": True,  # not one of ours
+        f"ind-000025.json.{dead}.0.tmp": True,  # not hidden: not one of ours
+        "ind-000025.json": True,
+    }
+    for name in files:
+        (tmp_path / name).write_text("x")
+    removed = atomic_write.remove_stale_temporaries(tmp_path)
+    assert sorted(p.name for p in removed) == sorted(n for n, kept in files.items() if not kept)
+    assert names(tmp_path) == sorted(n for n, kept in files.items() if kept)
+    assert atomic_write.remove_stale_temporaries(tmp_path / "absent") == []
