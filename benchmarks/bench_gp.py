@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_gp.py                       # thesis-test5, 2 workers
     .venv/bin/python benchmarks/bench_gp.py --evaluations 700 --pipeline process
+    .venv/bin/python benchmarks/bench_gp.py --validation-trials 0  # the evolution alone
 
 Prints the wall time, evaluations per second, and the share of the workers' time spent
 outside simulation: 1 - (sum of the simulate calls' times) / (workers x wall time). That
@@ -33,8 +34,10 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--evaluations", type=int)
     parser.add_argument("--pipeline", choices=["serve", "process"], default="serve")
+    parser.add_argument("--validation-trials", type=int, help="the best's (the preset's)")
     args = parser.parse_args()
     options = {"workers": args.workers, "pipeline": args.pipeline}
+    options["validation_trials"] = args.validation_trials
     params = build(args.preset, options=options | {"evaluations": args.evaluations})
     out = Path("runs") / f"bench-{args.preset}-{args.pipeline}"
     run_dir, state = new_run(out, params, force=True)
