@@ -113,7 +113,7 @@ def _fly(best_py: Path, params: Params, call: Simulate, seed: int, count: int) -
             raise ValueError(answer.stderr.strip() or f"exit {answer.exit}")
         values = [float(t["fitness"]) for t in json.loads(answer.stdout)["trials"]]
         if len(values) != count or not all(math.isfinite(v) for v in values):
-            raise ValueError(f"{where}: expected {count} finite fitnesses")
-    except (KeyError, TypeError) as exc:
+            raise ValueError(f"expected {count} finite fitnesses")
+    except (ValueError, KeyError, TypeError) as exc:
         raise ValueError(f"{where}: {exc}") from None
     return values

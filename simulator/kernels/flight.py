@@ -54,7 +54,8 @@ def fly_program(
         values[velocity] = vel
         values[position] = pos
         if inputs.noise.sensor > 0:
-            _sense_noise(values, registers, wants, inputs, state.alive.shape[1], step + 1)
+            slots = (senses, velocity, position)
+            _sense_noise(values, slots, wants, inputs, state.alive.shape[1], step + 1)
         run_program(ops, dest, operands, values, state.alive.reshape(-1))
         now = (step + 1) * inputs.motion.dt
         fly_step(state, values[result], inputs, pair_first, pair_second, now, static_dist, tally)
@@ -62,12 +63,13 @@ def fly_program(
 
 @njit(cache=True)
 def _sense_noise(
-    values: Array, registers: int, wants: Array, inputs: Inputs, n: int, tick: int
+    values: Array, slots: tuple[int, int, int], wants: Array, inputs: Inputs, n: int, tick: int
 ) -> None:
     """Every sensed slot the program may read, perturbed (channel: its sense row, or
-    velocity, position), as senses.Senses perturbs them for control(s)."""
+    velocity, position), as senses.Senses perturbs them for control(s); ``slots``: the
+    first sense row's, the velocities' and the positions' (kernels.program.layout)."""
     noise = inputs.noise
-    senses, velocity, position, _ = layout(registers)
+    senses, velocity, position = slots
     for row in range(_SENSES):
         if wants[row]:
             perturb(values[senses + row], noise.keys, n, tick, row, noise.sensor, noise.relative)

@@ -59,8 +59,10 @@ def sense_all(
     best = np.full(rows, np.inf)
     nearest = np.full(rows, -1)
     headings = _headings(vel, wants[5])
-    _accumulate(pos, vel, headings, sensing, wants, first, second, counts, sums, best, nearest)
-    _finish(pos, wants, counts, sums, nearest, out)
+    _accumulate(
+        pos, vel, headings, sensing, wants, subsets, first, second, counts, sums, best, nearest
+    )
+    _finish(pos, wants, subsets, counts, sums, nearest, out)
 
 
 @njit(cache=True)
@@ -82,6 +84,7 @@ def _accumulate(
     headings: Array,
     sensing: Sensing,
     wants: Array,
+    subsets: bool,
     first: Array,
     second: Array,
     counts: Array,
@@ -93,7 +96,6 @@ def _accumulate(
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
     centre, velocity, heading = wants[1], wants[0], wants[5]
-    subsets = wants[3] or wants[4] or wants[6] or wants[7]
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
@@ -128,11 +130,17 @@ def _accumulate(
 
 @njit(cache=True)
 def _finish(
-    pos: Array, wants: Array, counts: Array, sums: Array, nearest: Array, out: Array
+    pos: Array,
+    wants: Array,
+    subsets: bool,
+    counts: Array,
+    sums: Array,
+    nearest: Array,
+    out: Array,
 ) -> None:
-    """The wanted neighbour senses from the sums (an unwanted row stays as it was)."""
+    """The wanted neighbour senses from the sums (an unwanted row stays as it was);
+    ``subsets``: any of the four subset senses is wanted."""
     velocity, centre, closest, heading = wants[0], wants[1], wants[2], wants[5]
-    subsets = wants[3] or wants[4] or wants[6] or wants[7]
     for m in range(counts.shape[0]):
         count = counts[m, 0]
         if count == 0:

@@ -56,6 +56,7 @@ def test_a_chunk_that_fails_is_the_validation_failure(tmp_path):
     with ServerPool("simulate", workers=2, timeout=60) as pool:
         fields = validate(broken, PARAMS, evaluations=10, simulate=pool.run)
     assert fields["validated_fitness"] is None and "nope" in fields["validation_failure"]
+    assert fields["validation_failure"].startswith(f"trials {fields['validation_seed']} .. ")
 
 
 def test_a_cluster_that_goes_away_during_the_validation_is_its_failure():
