@@ -27,6 +27,7 @@ CONE, BOX, POINT = (
     2,
 )  # shape kinds: (a, b, r) = (tip, base centre, radius) / (lo, hi, 0) / (c, c, 0)
 TOUCH = 1e-9  # shapes closer than this touch: far below any figure, far above rounding
+CAPSULE_MARGIN = 1e-6  # the capsule test proves a gap above this: far above GJK's TOUCH
 _MAX_ITERATIONS = 128
 _REL_GAP = 1e-10  # converged when the bounds on the distance agree to this share
 
@@ -225,7 +226,37 @@ def cone_ends(x: Vec3, v: Vec3, body: Body) -> tuple[Vec3, Vec3]:
 
 @njit(cache=True)
 def cones_touch(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius: float) -> bool:
+    """GJK's verdict, unless the cones' capsules already prove them apart (most pairs
+    within the bounding spheres' reach are: a cone is long and thin)."""
+    if _capsules_apart(tip_a, base_a, tip_b, base_b, radius):
+        return False
     return distance(CONE, tip_a, base_a, radius, CONE, tip_b, base_b, radius, TOUCH) <= TOUCH
+
+
+@njit(inline="always")
+def _capsules_apart(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius: float) -> bool:
+    """True only when a plane proves the cones more than CAPSULE_MARGIN apart: every point
+    of a cone lies within ``radius`` of its axis, so a plane that keeps the two axes more
+    than 2·radius apart separates them. The plane is normal to the axes' nearest points
+    (Ericson 2005, 5.1.9); however those points round, the plane proves only what it
+    proves, so the verdict is GJK's whenever this returns False."""
+    d1, d2, r = _sub(base_a, tip_a), _sub(base_b, tip_b), _sub(tip_a, tip_b)
+    a, e, f = _dot(d1, d1), _dot(d2, d2), _dot(d2, r)
+    if not (a > 0 and e > 0):
+        return False
+    b, c = _dot(d1, d2), _dot(d1, r)
+    denom = a * e - b * b
+    s = min(max((b * f - c * e) / denom, 0.0), 1.0) if denom > 0 else 0.0
+    t = (b * s + f) / e
+    if t < 0:
+        t, s = 0.0, min(max(-c / a, 0.0), 1.0)
+    elif t > 1:
+        t, s = 1.0, min(max((b - c) / a, 0.0), 1.0)
+    n = _sub(_add(tip_a, _scale(d1, s)), _add(tip_b, _scale(d2, t)))  # from B's axis to A's
+    size = math.sqrt(_dot(n, n))
+    low_a = min(_dot(n, tip_a), _dot(n, base_a))
+    high_b = max(_dot(n, tip_b), _dot(n, base_b))
+    return size > 0 and low_a - high_b > (2 * radius + CAPSULE_MARGIN) * size
 
 
 @njit(inline="always")

@@ -49,6 +49,40 @@ def test_cone_touch_test_stops_early_with_the_same_answer():
                                                       ref.cones(tip_b, base_b, R)))  # fmt: skip
 
 
+def near_parallel_cones(seed: int, m: int):
+    """Pairs of cones side by side, their axes a hair from parallel, gaps about 2·R: the
+    case where the axes' nearest points are worst conditioned."""
+    rng = np.random.default_rng(seed)
+    axis = rng.normal(size=(m, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    other = axis + rng.normal(scale=1e-9, size=(m, 3))
+    other /= np.linalg.norm(other, axis=1, keepdims=True)
+    side = np.cross(axis, rng.normal(size=(m, 3)))
+    side /= np.linalg.norm(side, axis=1, keepdims=True)
+    centre = rng.uniform(-50, 50, (m, 3))
+    shift = centre + side * rng.uniform(0.17, 0.23, (m, 1)) + axis * rng.uniform(-0.2, 0.2, (m, 1))
+    return (centre + axis * H / 2, centre - axis * H / 2), (shift + other * H / 2,
+                                                            shift - other * H / 2)  # fmt: skip
+
+
+@pytest.mark.parametrize("case", ["random, spread", "near parallel"])
+def test_the_capsule_proof_leaves_every_verdict_to_gjk(case):
+    """cones_touch skips GJK where the capsules around the axes prove a gap: it must give
+    GJK's verdict in every case, and skip it in most separated ones."""
+    if case == "near parallel":
+        (tip_a, base_a), (tip_b, base_b) = near_parallel_cones(7, 400)
+    else:
+        (tip_a, base_a), (tip_b, base_b) = random_cones(5, 600, 0.6), random_cones(6, 600, 0.6)
+    gaps = kernel_cone_gap(tip_a, base_a, tip_b, base_b)
+    cases = [tuple(map(tuple, c)) for c in zip(tip_a, base_a, tip_b, base_b, strict=True)]
+    quick = np.array([gjk.cones_touch(*c, R) for c in cases])
+    proved = np.array([gjk._capsules_apart(*c, R) for c in cases])
+    np.testing.assert_array_equal(quick, gaps <= gjk.TOUCH)
+    assert (gaps[proved] > gjk.CAPSULE_MARGIN).all()  # a proof is never wrong
+    assert 0.3 < proved.sum() / (gaps > 0.01).sum() <= 1  # and it is often given
+    assert 20 < (gaps <= gjk.TOUCH).sum() < len(gaps) - 20  # touching and apart both there
+
+
 def test_cone_to_box_and_ball_distances_equal_the_reference():
     tip, base = random_cones(5, 200, spread=0.8)
     lo, hi = np.array([-0.5, -1.0, -0.2]), np.array([0.5, -0.4, 0.8])
