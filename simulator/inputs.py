@@ -103,6 +103,7 @@ class Inputs(NamedTuple):
     solids: Solids
     scoring: Scoring
     pair_radius: float  # pairs farther apart than this neither sense nor touch each other
+    touch_radius: float  # pairs farther apart than this at a step's start cannot touch in it
     start: np.ndarray  # (3,) the start cube's centre
     noise: Noise
 
@@ -149,7 +150,8 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.noise_scale == "relative",
         np.zeros(0, np.int64),  # drawn per trial by with_noise_keys
     )
-    return Inputs(motion, body, sensing, solids, scoring, pair_radius, world.start.copy(), noise)
+    start = world.start.copy()
+    return Inputs(motion, body, sensing, solids, scoring, pair_radius, reach, start, noise)
 
 
 def with_noise_keys(inputs: Inputs, rngs: list[np.random.Generator]) -> Inputs:

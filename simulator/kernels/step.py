@@ -26,12 +26,31 @@ from simulator.kernels.types import Array
 def sense_step(
     state: State, inputs: Inputs, grid: bool, wants: Array, table: Array
 ) -> tuple[Array, Array]:
-    """The part of a step before the controller: the pair list at the step's start (for
-    this step's senses and contacts) and the senses asked for (``wants``) in ``table``."""
+    """The part of a step before the controller: the senses asked for (``wants``) in
+    ``table`` from the pair list at the step's start, and the pairs of that list that can
+    touch during the step (for fly_step's contacts)."""
     first, second = find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
     if wants.any():
         sense_all(state, inputs.scoring, inputs.sensing, inputs.solids, wants, first, second, table)
-    return first, second
+    return _within(state.pos.reshape(-1, 3), first, second, inputs.touch_radius)
+
+
+@njit(cache=True)
+def _within(pos: Array, first: Array, second: Array, radius: float) -> tuple[Array, Array]:
+    """The pairs (in their order) whose centres are within ``radius``: a vehicle moves at
+    most max_speed · dt in a step, so only these may touch in it; pair_contacts skips the
+    others anyway, at a cost per pair (most of the list in a swarm that senses far)."""
+    reach2 = (radius * (1 + 1e-9)) ** 2  # rounding never drops a pair pair_contacts keeps
+    keep = np.empty(first.shape[0], np.int64)
+    count = 0
+    for p in range(first.shape[0]):
+        a, b = first[p], second[p]
+        gap2 = (pos[b, 0] - pos[a, 0]) ** 2 + (pos[b, 1] - pos[a, 1]) ** 2
+        gap2 += (pos[b, 2] - pos[a, 2]) ** 2
+        keep[count] = p
+        count += gap2 <= reach2
+    keep = keep[:count]
+    return first[keep], second[keep]
 
 
 @njit(cache=True)
@@ -46,7 +65,7 @@ def fly_step(
     tally: Tally,
 ) -> None:
     """One control step ending at ``time``; updates state, static_dist and tally in place.
-    first/second: the pair list at the step's start (kernels.pairs, inputs.pair_radius)."""
+    first/second: the pairs that can touch in the step (sense_step)."""
     motion, body = inputs.motion, inputs.body
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
     alive = state.alive.reshape(-1)

@@ -30,7 +30,10 @@ def fly_one_step(engine, state, desired, inputs):
     state = copy.deepcopy(state)
     tally = new_tally(state.alive.shape)
     static = np.random.default_rng(0).uniform(0, 0.6, state.alive.size)  # as if last step's
-    pairs = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, False)
+    table = np.zeros((len(kernels.SENSE_ROWS), state.alive.size, 3))
+    wants = np.zeros(len(kernels.SENSE_ROWS), bool)
+    # each engine's own pairs: the kernel's are only those that can touch in the step
+    pairs = engine.sense_step(state, inputs, False, wants, table)
     with np.errstate(all="ignore"):
         engine.fly_step(state, desired, inputs, *pairs, 0.05, static, tally)
     return state, tally, static
@@ -66,3 +69,20 @@ def test_the_random_states_crash_by_every_cause():
         )
         causes |= set(tally.crash_cause.reshape(-1).tolist())
     assert causes == {0, 1, 2, 3}
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_step_gets_the_pairs_near_enough_to_touch_in_their_order(seed):
+    inputs = build_inputs(SimConfig(), OBSTACLE_WORLD)
+    state = random_state(seed)
+    table = np.zeros((len(kernels.SENSE_ROWS), state.alive.size, 3))
+    wants = np.zeros(len(kernels.SENSE_ROWS), bool)
+    first, second = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, False)
+    pos = state.pos.reshape(-1, 3)
+    near = np.linalg.norm(pos[second] - pos[first], axis=1) <= inputs.touch_radius
+    got = kernels.sense_step(state, inputs, False, wants, table)
+    assert 0 < near.sum() < near.size  # some pairs kept, some dropped
+    np.testing.assert_array_equal(got[0], first[near])
+    np.testing.assert_array_equal(got[1], second[near])
+    vmax_dt = inputs.motion.max_speed * inputs.motion.dt  # the most a vehicle moves in a step
+    assert inputs.touch_radius == pytest.approx(2 * inputs.body.bound + 2 * vmax_dt)
