@@ -56,7 +56,7 @@ def {name}({args}):
 
 _LINE = '''
 
-@njit(cache=True, error_model="numpy", nogil=True)
+@njit(cache=True, error_model="numpy", nogil=True, inline="always")
 def apply_line(code, values, d, a, b, c, e, live):
     """values[d] = function number ``code`` of values[a], values[b], … row by row, for the
     rows where ``live`` (a register machine's line; one loop per function, so each loop

@@ -6,6 +6,10 @@ and tallies; ``bind`` fixes a kernel to its argument types for a flight's thousa
 calls; ``fly_program`` flies a whole batch with a controller's PROGRAM compiled.
 simulator/reference holds the same functions, module for module, in plain numpy: the
 oracle the tests hold these to.
+
+The kernels a step calls are ``inline="always"``: a compiled call increfs every array it
+receives on entry and decrefs it on exit (each field of State, Inputs, Tally: an atomic
+operation each), some 250 a step, 16 % of a flight's time before they were inlined.
 """
 
 from pathlib import Path

@@ -29,7 +29,7 @@ from simulator.kernels.types import Array
 GROUND, OBSTACLE, VEHICLE = 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def static_contacts(
     last: Array,
     now: Array,
@@ -81,7 +81,7 @@ def static_contacts(
                 break
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pair_contacts(
     now: Array,
     vel: Array,

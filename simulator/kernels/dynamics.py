@@ -16,7 +16,7 @@ from simulator.inputs import Motion
 from simulator.kernels.types import Array, Vec3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def constrain_all(vel: Array, desired: Array, motion: Motion, out: Array, live: Array) -> None:
     """out[m] = the velocity flown by row m where ``live`` (vel and desired are (rows, 3));
     other rows of out are left as they were."""

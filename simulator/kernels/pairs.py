@@ -21,7 +21,7 @@ _FAR = 2.0**40  # cell coordinates are clamped here: no float-to-int overflow, s
 _ROOM = 1 << 20  # pairs the all-pairs search makes room for at once (16 MB), else it counts
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def find_pairs(pos: Array, alive: Array, radius: float, grid: bool) -> tuple[Array, Array]:
     """(first, second) flat rows of the pairs within ``radius``, as the module says."""
     n_trials, n = alive.shape
@@ -44,7 +44,7 @@ def find_pairs(pos: Array, alive: Array, radius: float, grid: bool) -> tuple[Arr
     return first[:count], second[:count]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _all_pairs(
     pos: Array,
     alive: Array,

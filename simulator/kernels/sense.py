@@ -30,7 +30,7 @@ SENSE_ROWS = (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sense_all(
     state: State,
     scoring: Scoring,
@@ -65,7 +65,7 @@ def sense_all(
     _finish(pos, wants, subsets, counts, sums, nearest, out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _headings(vel: Array, wanted: bool) -> Array:
     """Each row's unit velocity (what getAvgHeading averages), once a step rather than
     once a pair; an empty table when it is not wanted."""
@@ -77,7 +77,7 @@ def _headings(vel: Array, wanted: bool) -> Array:
     return units
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _accumulate(
     pos: Array,
     vel: Array,
@@ -128,7 +128,7 @@ def _accumulate(
                         sums[me, 3 + subset, c] += pos[other, c]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _finish(
     pos: Array,
     wants: Array,
@@ -165,7 +165,7 @@ def _finish(
                     out[row, m, c] = sign * (mean - pos[m, c])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _target_offsets(pos: Array, reached: Array, targets: Array, table: Array) -> None:
     last = targets.shape[0] - 1
     for m in range(pos.shape[0]):
@@ -174,7 +174,7 @@ def _target_offsets(pos: Array, reached: Array, targets: Array, table: Array) ->
             table[m, c] = targets[g, c] - pos[m, c]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _obstacle_offsets(pos: Array, radius: float, solids: Solids, table: Array) -> None:
     near, dist = np.empty_like(pos), np.empty(pos.shape[0])
     nearest_solid(pos, solids, near, dist)

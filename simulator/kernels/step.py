@@ -22,7 +22,7 @@ from simulator.kernels.tally import accumulate, reach_targets
 from simulator.kernels.types import Array
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sense_step(
     state: State, inputs: Inputs, grid: bool, wants: Array, table: Array
 ) -> tuple[Array, Array]:
@@ -35,7 +35,7 @@ def sense_step(
     return _within(state.pos.reshape(-1, 3), first, second, inputs.touch_radius)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _within(pos: Array, first: Array, second: Array, radius: float) -> tuple[Array, Array]:
     """The pairs (in their order) whose centres are within ``radius``: a vehicle moves at
     most max_speed · dt in a step, so only these may touch in it; pair_contacts skips the
@@ -53,7 +53,7 @@ def _within(pos: Array, first: Array, second: Array, radius: float) -> tuple[Arr
     return first[keep], second[keep]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def fly_step(
     state: State,
     desired: Array,
@@ -95,7 +95,7 @@ def fly_step(
     accumulate(state, inputs.scoring, tally)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _retire(
     testing: Array, cause: Array, last: Array, now: Array, at: float, tally: Tally, rows: int
 ) -> None:
@@ -112,7 +112,7 @@ def _retire(
                 last[m, c] = now[m, c]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _settle(
     pos: Array, vel: Array, alive: Array, last: Array, new_vel: Array, cause: Array
 ) -> None:

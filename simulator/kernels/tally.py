@@ -13,7 +13,7 @@ from numba import njit
 from simulator.inputs import Scoring, State, Tally
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reach_targets(state: State, scoring: Scoring) -> None:
     """A live vehicle within the target radius of its current target moves on to the next."""
     pos, alive, reached, targets = state.pos, state.alive, state.reached, scoring.targets
@@ -30,7 +30,7 @@ def reach_targets(state: State, scoring: Scoring) -> None:
                     reached[k, i] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     pos, alive, reached, targets = state.pos, state.alive, state.reached, scoring.targets
     last = targets.shape[0] - 1
