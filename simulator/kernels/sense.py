@@ -96,20 +96,28 @@ def _accumulate(
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
     centre, velocity, heading = wants[1], wants[0], wants[5]
+    summing = centre or velocity or heading or subsets
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
         d2 = dx * dx + dy * dy + dz * dz
         if d2 > r2:
             continue  # (a sum not asked for stays zero: its row is not read)
+        # each side written out: most programs sense only the nearest, and this loop then
+        # runs in a third less time than one over the two sides (no helper: an inlined
+        # function rebinds its arrays, a reference count each, per pair)
+        if d2 < best[a] or (d2 == best[a] and b < nearest[a]):
+            best[a], nearest[a] = d2, b
+        if d2 < best[b] or (d2 == best[b] and a < nearest[b]):
+            best[b], nearest[b] = d2, a
+        counts[a, 0] += 1
+        counts[b, 0] += 1
+        if not summing:
+            continue
         # the four subsets: away, closer, avoid, center
         inside = (d2 < crowded, d2 > isolated, d2 < d_min, d2 > d_comfort)
         for side in range(2):
             me, other = (a, b) if side == 0 else (b, a)
-            if d2 < best[me] or (d2 == best[me] and other < nearest[me]):
-                best[me] = d2
-                nearest[me] = other
-            counts[me, 0] += 1
             if centre:
                 for c in range(3):
                     sums[me, 0, c] += pos[other, c]
