@@ -54,7 +54,7 @@ def sense_all(
     rows, vel = pos.shape[0], state.vel.reshape(-1, 3)
     subsets = wants[3] or wants[4] or wants[6] or wants[7]
     sums_wanted = wants[0] or wants[1] or wants[5] or subsets
-    counts = np.zeros((rows, 5))  # all, then the four subsets
+    counts = np.zeros((rows, 5 if subsets else 1))  # all, then the four subsets
     sums = np.zeros((rows if sums_wanted else 1, 7, 3))  # position, velocity, heading, subsets
     best = np.full(rows, np.inf)
     nearest = np.full(rows, -1)
@@ -149,17 +149,19 @@ def _finish(
     """The wanted neighbour senses from the sums (an unwanted row stays as it was);
     ``subsets``: any of the four subset senses is wanted."""
     velocity, centre, closest, heading = wants[0], wants[1], wants[2], wants[5]
+    means = velocity or centre or heading
     for m in range(counts.shape[0]):
         count = counts[m, 0]
         if count == 0:
             continue
-        for c in range(3):
+        if closest:  # (most programs: then the loop below is skipped whole)
+            for c in range(3):
+                out[2, m, c] = pos[nearest[m], c] - pos[m, c]
+        for c in range(3 if means else 0):
             if velocity:
                 out[0, m, c] = sums[m, 1, c] / count
             if centre:
                 out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
-            if closest:
-                out[2, m, c] = pos[nearest[m], c] - pos[m, c]
             if heading:
                 out[5, m, c] = sums[m, 2, c] / count
         if not subsets:
