@@ -35,6 +35,7 @@ bench: setup
 	$(BIN)/python benchmarks/bench_simulator.py
 	$(BIN)/python benchmarks/bench_compare.py
 	$(BIN)/python benchmarks/bench_gp.py
+	$(BIN)/python benchmarks/bench_flight_parts.py
 	$(BIN)/python benchmarks/bench_cluster.py
 
 fidelity: setup  # docs/fidelity.md: the hand-coded controllers against the thesis's figures
