@@ -38,7 +38,7 @@ from simulator.inputs import build_inputs, with_noise_keys  # noqa: E402
 from simulator.kernels.collide import pair_contacts, static_contacts  # noqa: E402
 from simulator.kernels.dynamics import constrain_all  # noqa: E402
 from simulator.kernels.pairs import find_pairs  # noqa: E402
-from simulator.kernels.program import layout, run_program  # noqa: E402
+from simulator.kernels.program import layout, machine_values, run_program  # noqa: E402
 from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
 from simulator.kernels.step import _retire, _settle, _within  # noqa: E402
 from simulator.kernels.tally import accumulate, reach_targets  # noqa: E402
@@ -79,13 +79,9 @@ def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, count
     """kernels.fly_program with the counter read between its parts (no grid, no noise);
     counts[part] gathers cycles, counts[-1] the steps."""
     ops, dest, operands, result, registers, constants = program
-    senses, velocity, position, first_constant = layout(registers)
+    senses, velocity, position, _ = layout(registers)
+    values = machine_values(registers, constants, state.alive.size)
     rows = state.alive.size
-    values = np.zeros((first_constant + constants.shape[0], rows, 3))
-    for c in range(constants.shape[0]):
-        for m in range(rows):
-            for k in range(3):
-                values[first_constant + c, m, k] = constants[c, k]
     table = values[senses : senses + _SENSES]
     pos, vel, alive = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3), state.alive.reshape(-1)
     motion, body = inputs.motion, inputs.body

@@ -8,12 +8,11 @@ step (pictures, traces), go through trial.Flight.
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.noise import POSITION, VELOCITY, perturb
-from simulator.kernels.program import layout, run_program
+from simulator.kernels.program import layout, machine_values, run_program
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.kernels.step import fly_step, sense_step
 from simulator.kernels.types import Array
@@ -35,13 +34,8 @@ def fly_program(
     """Fly up to ``steps`` steps (fewer once every vehicle has crashed). ``program`` is a
     simulator.program.Program; its slots follow kernels.program.layout."""
     ops, dest, operands, result, registers, constants = program
-    senses, velocity, position, first_constant = layout(registers)
-    rows = state.alive.size
-    values = np.zeros((first_constant + constants.shape[0], rows, 3))
-    for c in range(constants.shape[0]):
-        for m in range(rows):
-            for k in range(3):
-                values[first_constant + c, m, k] = constants[c, k]
+    senses, velocity, position, _ = layout(registers)
+    values = machine_values(registers, constants, state.alive.size)
     table = values[senses : senses + _SENSES]
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
     for step in range(steps):

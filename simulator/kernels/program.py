@@ -9,6 +9,7 @@ to control(s)). ``layout`` is where the slots are.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from primitives.operations import apply_line
@@ -24,6 +25,19 @@ def layout(registers: int) -> tuple[int, int, int, int]:
     first sense row (then SENSE_ROWS in order), the velocities, the positions and the
     first constant terminal (then primitives.CONSTANTS in order)."""
     return registers, registers + _SENSES, registers + _SENSES + 1, registers + _SENSES + 2
+
+
+@njit(cache=True)
+def machine_values(registers: int, constants: Array, rows: int) -> Array:
+    """The machine's ``values`` (slots, rows, 3) for a program of ``registers`` registers:
+    zeros, but for the constant terminals (``constants``, (C, 3)) in their slots."""
+    first_constant = layout(registers)[3]
+    values = np.zeros((first_constant + constants.shape[0], rows, 3))
+    for c in range(constants.shape[0]):
+        for m in range(rows):
+            for k in range(3):
+                values[first_constant + c, m, k] = constants[c, k]
+    return values
 
 
 @njit(cache=True, error_model="numpy")
