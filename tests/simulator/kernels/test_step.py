@@ -8,7 +8,7 @@ import pytest
 from simulator import kernels, reference
 from simulator.config import SimConfig
 from simulator.fitness import new_tally
-from simulator.inputs import build_inputs
+from simulator.inputs import State, build_inputs
 from tests.simulator.conftest import OBSTACLE_WORLD, random_state
 
 VARIANTS = {
@@ -86,3 +86,25 @@ def test_the_step_gets_the_pairs_near_enough_to_touch_in_their_order(seed):
     np.testing.assert_array_equal(got[1], second[near])
     vmax_dt = inputs.motion.max_speed * inputs.motion.dt  # the most a vehicle moves in a step
     assert inputs.touch_radius == pytest.approx(2 * inputs.body.bound + 2 * vmax_dt)
+
+
+def test_a_pair_just_out_of_reach_that_rounding_brings_together_still_crashes():
+    """Two cones head on near 1e8 (found by an adversarial test): the rounded start gap,
+    2.0000000064, exceeds touch_radius (2.0) by more than a relative 1e-9, yet the rounded
+    move brings them to 1.5999999961, within 2·bound (1.6), and they touch. The kernel must
+    crash one as the reference, which tests every pair, does."""
+    config = SimConfig(cone_extent="breve", min_speed=1.0, max_speed=1.0, dt=0.2, max_accel=1.0)
+    inputs = build_inputs(config, OBSTACLE_WORLD)
+    assert inputs.touch_radius == 2.0
+    pos = [[99999999.75936641, 30000008.916019853, -100000001.4683973],
+           [100000000.00016667, 30000009.85396794, -99999999.7184634]]  # fmt: skip
+    u = [0.12040012733430996, 0.4689740438319874, 0.8749669454040852]
+    state = State(
+        np.array([pos]), np.array([[u, [-x for x in u]]]), np.ones((1, 2), bool),
+        np.zeros((1, 2), np.int64),
+    )  # fmt: skip
+    crashed = []
+    for engine in (reference, kernels):
+        _, tally, _ = fly_one_step(engine, state, state.vel.reshape(-1, 3).copy(), inputs)
+        crashed.append(tally.crash_cause[0].tolist())
+    assert crashed == [[3, 0], [3, 0]]  # the lower-indexed one, by the other vehicle
