@@ -167,8 +167,8 @@ def _finish(
         if not subsets:
             continue
         for subset in range(4):
-            if counts[m, 1 + subset] > 0:
-                row = (3, 4, 6, 7)[subset]  # away, closer, avoid, center
+            row = (3, 4, 6, 7)[subset]  # away, closer, avoid, center
+            if counts[m, 1 + subset] > 0 and wants[row]:
                 sign = -1.0 if subset in (0, 2) else 1.0  # away and avoid point from the others
                 for c in range(3):
                     mean = sums[m, 3 + subset, c] / counts[m, 1 + subset]

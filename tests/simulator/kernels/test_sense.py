@@ -38,3 +38,15 @@ def test_a_sense_asked_alone_is_the_same(name):
     row = ROWS.index(name)
     np.testing.assert_array_equal(ours[row], every[row])
     assert ours[row].any()
+
+
+@pytest.mark.parametrize("name", ROWS)
+def test_a_sense_not_asked_for_is_left_as_it_was(name):
+    state = random_state(12)
+    wants = np.array([row == name for row in ROWS])
+    pairs = kernels.find_pairs(state.pos, state.alive, INPUTS.pair_radius, False)
+    out = np.full((len(ROWS), state.alive.size, 3), 7.0)
+    out[ROWS.index(name)] = 0.0  # the caller zeroes the rows it asks for
+    kernels.sense_all(state, INPUTS.scoring, INPUTS.sensing, INPUTS.solids, wants, *pairs, out)
+    others = [row for row in range(len(ROWS)) if row != ROWS.index(name)]
+    assert (out[others] == 7.0).all()
