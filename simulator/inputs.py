@@ -144,6 +144,12 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     )
     reach = 2 * bound + 2 * config.max_speed * config.dt  # a pair that can touch this step
     pair_radius = max(config.sensor_radius, reach)
+    # with a margin for the rounding of positions as far out as a flight can go (a
+    # position's last bit is 1.5e-8 at 1e8): a pair the rounded move brings within reach is
+    # never dropped
+    farthest = float(np.abs(world.start).max()) + config.start_side
+    farthest += config.max_speed * flight_end(config, world)
+    touch_radius = reach * (1 + 1e-9) + 1e-14 * farthest
     noise = Noise(
         config.sensor_noise,
         config.actuator_noise,
@@ -151,7 +157,12 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         np.zeros(0, np.int64),  # drawn per trial by with_noise_keys
     )
     start = world.start.copy()
-    return Inputs(motion, body, sensing, solids, scoring, pair_radius, reach, start, noise)
+    return Inputs(motion, body, sensing, solids, scoring, pair_radius, touch_radius, start, noise)
+
+
+def flight_end(config: SimConfig, world: WorldMap) -> float:
+    """The flight's end time: the configuration's, else the map's."""
+    return config.time if config.time is not None else world.time
 
 
 def with_noise_keys(inputs: Inputs, rngs: list[np.random.Generator]) -> Inputs:

@@ -15,7 +15,7 @@ import numpy as np
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.fitness import TrialResult, new_tally, results
-from simulator.inputs import Inputs, State, Tally, build_inputs, with_noise_keys
+from simulator.inputs import Inputs, State, Tally, build_inputs, flight_end, with_noise_keys
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
 from simulator.program import Program, program_of
@@ -52,7 +52,7 @@ def run_trials(
 
 def flight_steps(config: SimConfig, world: WorldMap) -> tuple[float, int]:
     """The flight's end time (the configuration's, else the map's) and its control steps."""
-    end = config.time if config.time is not None else world.time
+    end = flight_end(config, world)
     return end, round(end / config.dt)
 
 

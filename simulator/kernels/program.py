@@ -27,7 +27,7 @@ def layout(registers: int) -> tuple[int, int, int, int]:
     return registers, registers + _SENSES, registers + _SENSES + 1, registers + _SENSES + 2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def machine_values(registers: int, constants: Array, rows: int) -> Array:
     """The machine's ``values`` (slots, rows, 3) for a program of ``registers`` registers:
     zeros, but for the constant terminals (``constants``, (C, 3)) in their slots."""

@@ -40,13 +40,7 @@ def _within(pos: Array, first: Array, second: Array, radius: float) -> tuple[Arr
     """The pairs (in their order) whose centres are within ``radius``: a vehicle moves at
     most max_speed · dt in a step, so only these may touch in it; pair_contacts skips the
     others anyway, at a cost per pair (most of the list in a swarm that senses far)."""
-    # with a margin for rounding, which grows with the coordinates (a position's last bit
-    # is 1.5e-8 at 1e8): a pair the rounded move brings within reach is never dropped
-    scale = 0.0
-    for m in range(pos.shape[0]):
-        for c in range(3):
-            scale = max(scale, abs(pos[m, c]))
-    reach2 = (radius * (1 + 1e-9) + 1e-14 * scale) ** 2
+    reach2 = radius * radius  # (inputs.touch_radius has the margin for rounding)
     keep = np.empty(first.shape[0], np.int64)
     count = 0
     for p in range(first.shape[0]):

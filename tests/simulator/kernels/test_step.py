@@ -9,7 +9,7 @@ from simulator import kernels, reference
 from simulator.config import SimConfig
 from simulator.fitness import new_tally
 from simulator.inputs import State, build_inputs
-from tests.simulator.conftest import OBSTACLE_WORLD, random_state
+from tests.simulator.conftest import OBSTACLE_WORLD, make_map, random_state
 
 VARIANTS = {
     "default": {},
@@ -94,8 +94,9 @@ def test_a_pair_just_out_of_reach_that_rounding_brings_together_still_crashes():
     move brings them to 1.5999999961, within 2·bound (1.6), and they touch. The kernel must
     crash one as the reference, which tests every pair, does."""
     config = SimConfig(cone_extent="breve", min_speed=1.0, max_speed=1.0, dt=0.2, max_accel=1.0)
-    inputs = build_inputs(config, OBSTACLE_WORLD)
-    assert inputs.touch_radius == 2.0
+    far = (1e8, 3e7, -1e8)  # a map whose start is that far out
+    inputs = build_inputs(config, make_map([(1e8, 3e7 + 50, -1e8)], start=far))
+    assert inputs.touch_radius == pytest.approx(2.0)
     pos = [[99999999.75936641, 30000008.916019853, -100000001.4683973],
            [100000000.00016667, 30000009.85396794, -99999999.7184634]]  # fmt: skip
     u = [0.12040012733430996, 0.4689740438319874, 0.8749669454040852]
