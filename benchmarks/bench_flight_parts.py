@@ -112,8 +112,7 @@ def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, count
         cause = np.zeros(alive.shape[0], np.int64)
         testing = alive.copy()
         last, now = pos.copy(), np.empty_like(pos)
-        moved, solid, cones, settled = 0, 0, 0, 0
-        t0 = _cycles()
+        t0 = _cycles()  # the substeps' parts (5 to 8) are counted as they go
         for s in range(1, body.substeps + 1):
             along = motion.dt * (s / body.substeps)
             for m in range(pos.shape[0]):
@@ -128,25 +127,18 @@ def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, count
             t3 = _cycles()
             _retire(testing, cause, last, now, now_time - motion.dt + along, tally, rows)
             t4 = _cycles()
-            moved, solid, cones, settled = (
-                moved + t1 - t0,
-                solid + t2 - t1,
-                cones + t3 - t2,
-                settled + t4 - t3,
-            )
+            counts[5] += t1 - t0
+            counts[6] += t2 - t1
+            counts[7] += t3 - t2
+            counts[8] += t4 - t3
             t0 = t4
         _settle(pos, vel, alive, last, new_vel, cause)
         marks[9] = _cycles()
-        settled += marks[9] - t0
-        marks[6], marks[7], marks[8] = (
-            marks[5] + moved,
-            marks[5] + moved + solid,
-            marks[9] - settled,
-        )
+        counts[8] += marks[9] - t0
         reach_targets(state, inputs.scoring)
         accumulate(state, inputs.scoring, tally)
         marks[10] = _cycles()
-        for part in range(len(PARTS)):
+        for part in (0, 1, 2, 3, 4, 9):
             counts[part] += marks[part + 1] - marks[part]
         counts[-1] += 1
 

@@ -59,8 +59,9 @@ def sense_all(
     best = np.full(rows, np.inf)
     nearest = np.full(rows, -1)
     headings = _headings(vel, wants[5])
+    flags = (subsets, sums_wanted)
     _accumulate(
-        pos, vel, headings, sensing, wants, subsets, first, second, counts, sums, best, nearest
+        pos, vel, headings, sensing, wants, flags, first, second, counts, sums, best, nearest
     )
     _finish(pos, wants, subsets, counts, sums, nearest, out)
 
@@ -84,7 +85,7 @@ def _accumulate(
     headings: Array,
     sensing: Sensing,
     wants: Array,
-    subsets: bool,
+    flags: tuple[bool, bool],
     first: Array,
     second: Array,
     counts: Array,
@@ -92,11 +93,12 @@ def _accumulate(
     best: Array,
     nearest: Array,
 ) -> None:
+    """``flags``: whether a subset sense is wanted, and whether any sum is (sense_all)."""
+    subsets, summing = flags
     r2 = sensing.radius**2
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
     centre, velocity, heading = wants[1], wants[0], wants[5]
-    summing = centre or velocity or heading or subsets
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
@@ -154,16 +156,17 @@ def _finish(
         count = counts[m, 0]
         if count == 0:
             continue
-        if closest:  # (most programs: then the loop below is skipped whole)
+        if closest:  # (most programs sense only this: then the means are skipped whole)
             for c in range(3):
                 out[2, m, c] = pos[nearest[m], c] - pos[m, c]
-        for c in range(3 if means else 0):
-            if velocity:
-                out[0, m, c] = sums[m, 1, c] / count
-            if centre:
-                out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
-            if heading:
-                out[5, m, c] = sums[m, 2, c] / count
+        if means:
+            for c in range(3):
+                if velocity:
+                    out[0, m, c] = sums[m, 1, c] / count
+                if centre:
+                    out[1, m, c] = sums[m, 0, c] / count - pos[m, c]
+                if heading:
+                    out[5, m, c] = sums[m, 2, c] / count
         if not subsets:
             continue
         for subset in range(4):
