@@ -14,6 +14,10 @@ from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
 
 CHOICES = {
+    "zeta": ("eq15", "eq15-velocity", "capped-acceleration"),
+    "center_sign": ("printed", "toward"),
+    "obstacle_sense": ("position", "surface"),
+    "tally_over": ("live", "all"),
     "noise_scale": ("absolute", "relative"),
     "pair_crash": ("one", "both"),
     "cone_extent": ("midpoint", "breve"),
@@ -32,6 +36,7 @@ class SimConfig:
     max_speed: float = 2.0
     max_accel: float = 2.0
     max_turn: float = 0.25  # radians per control step
+    zeta: str = "eq15"  # the thesis's ζ as printed; "eq15-velocity", "capped-acceleration"
     sensor_radius: float = 8.0
     r_crowded: float = 1.0  # getAwayVector
     r_isolated: float = 4.0  # getCloserVector
@@ -42,6 +47,9 @@ class SimConfig:
     start_side: float = 6.0  # side of the start cube
     d_min: float = 1.5  # hand-coded controller: avoid closer than this
     d_comfort: float = 3.0  # hand-coded controller: close in beyond this
+    center_sign: str = "printed"  # equation 13's (own − other); "toward": (other − own)
+    obstacle_sense: str = "position"  # the nearest solid's position; "surface": its nearest point
+    tally_over: str = "live"  # C and D averaged over the live vehicles; "all": over all n
     contact_substeps: int = 1  # contact tests per control step (Breve's 0.005: 10)
     pair_crash: str = "one"  # a touching pair crashes "one" (the lower index) or "both"
     cone_extent: str = "midpoint"  # the position is the axis midpoint; "breve": −h/2 … +h

@@ -17,6 +17,7 @@ from simulator.maps import WorldMap
 
 BREVE_STEP = 0.05  # the thesis's accumulation step: weights and penalties are per 0.05
 CAUSES = ("ground", "obstacle", "vehicle")  # crash_cause 1, 2, 3 (0: not crashed)
+ZETA_RULES = ("eq15", "eq15-velocity", "capped-acceleration")  # Motion.zeta 0, 1, 2
 
 
 class Motion(NamedTuple):
@@ -29,6 +30,7 @@ class Motion(NamedTuple):
     max_speed: float
     cos_turn: float  # cos(max_turn), computed once rather than per vehicle and step
     sin_turn: float
+    zeta: int  # which reading of ζ: an index of ZETA_RULES
 
 
 class Body(NamedTuple):
@@ -50,6 +52,8 @@ class Sensing(NamedTuple):
     r_isolated: float
     d_min: float
     d_comfort: float
+    center_sign: float  # centerVector is center_sign · mean(other − own): −1 as printed
+    obstacle_position: bool  # getClosestObstacle: the solid's position, else its nearest point
 
 
 class Solids(NamedTuple):
@@ -59,6 +63,7 @@ class Solids(NamedTuple):
     box_max: np.ndarray  # (B, 3)
     sphere_center: np.ndarray  # (S, 3)
     sphere_radius: np.ndarray  # (S,)
+    position: np.ndarray  # (B + S, 3): each solid's position, a box's centre, a sphere's centre
 
 
 class Scoring(NamedTuple):
@@ -67,6 +72,7 @@ class Scoring(NamedTuple):
     targets: np.ndarray  # (G, 3)
     target_radius: float
     weight: float  # dt / 0.05
+    over_all: bool  # C and D averaged over all n vehicles (the crashed adding 0), else the live
 
 
 class State(NamedTuple):
@@ -127,20 +133,23 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.max_speed,
         math.cos(config.max_turn),
         math.sin(config.max_turn),
+        ZETA_RULES.index(config.zeta),
     )
     sensing = Sensing(
-        config.sensor_radius, config.r_crowded, config.r_isolated, config.d_min, config.d_comfort
+        config.sensor_radius,
+        config.r_crowded,
+        config.r_isolated,
+        config.d_min,
+        config.d_comfort,
+        -1.0 if config.center_sign == "printed" else 1.0,
+        config.obstacle_sense == "position",
     )
-    solids = Solids(
-        np.ascontiguousarray(world.box_min, dtype=float),
-        np.ascontiguousarray(world.box_max, dtype=float),
-        np.ascontiguousarray(world.sphere_center.reshape(-1, 3), dtype=float),
-        np.ascontiguousarray(world.sphere_radius, dtype=float),
-    )
+    solids = build_solids(world)
     scoring = Scoring(
         np.ascontiguousarray(world.targets, dtype=float),
         config.target_radius,
         config.dt / BREVE_STEP,
+        config.tally_over == "all",
     )
     reach = 2 * bound + 2 * config.max_speed * config.dt  # a pair that can touch this step
     pair_radius = max(config.sensor_radius, reach)
@@ -158,6 +167,15 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     )
     start = world.start.copy()
     return Inputs(motion, body, sensing, solids, scoring, pair_radius, touch_radius, start, noise)
+
+
+def build_solids(world: WorldMap) -> Solids:
+    box_min = np.ascontiguousarray(world.box_min, dtype=float)
+    box_max = np.ascontiguousarray(world.box_max, dtype=float)
+    sphere_center = np.ascontiguousarray(world.sphere_center.reshape(-1, 3), dtype=float)
+    position = np.concatenate([(box_min + box_max) / 2, sphere_center])
+    radius = np.ascontiguousarray(world.sphere_radius, dtype=float)
+    return Solids(box_min, box_max, sphere_center, radius, position)
 
 
 def flight_end(config: SimConfig, world: WorldMap) -> float:

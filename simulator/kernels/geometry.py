@@ -44,22 +44,25 @@ def ball_point(x: Vec3, c: Vec3, r: float) -> tuple[float, float, float, float]:
 
 
 @njit(cache=True)
-def nearest_solid(points: Array, solids: Solids, near: Array, dist: Array) -> None:
-    """For each row of points: the nearest point of any solid and its distance (ties: the
-    lower solid, the ground first)."""
+def nearest_solid(points: Array, solids: Solids, near: Array, dist: Array, which: Array) -> None:
+    """For each row of points: the nearest point of any solid, its distance and which solid
+    it is (box s, or sphere B + t; ties: the lower solid, the ground first)."""
     box_min, box_max = solids.box_min, solids.box_max
     sph_c, sph_r = solids.sphere_center, solids.sphere_radius
+    boxes = box_min.shape[0]
     for m in range(points.shape[0]):
         x = row3(points, m)
         best = np.inf
-        for s in range(box_min.shape[0]):
+        for s in range(boxes):
             q = box_point(x, row3(box_min, s), row3(box_max, s))
             if q[3] < best:
                 best, near[m, 0], near[m, 1], near[m, 2] = q[3], q[0], q[1], q[2]
+                which[m] = s
         for s in range(sph_r.shape[0]):
             q = ball_point(x, row3(sph_c, s), sph_r[s])
             if q[3] < best:
                 best, near[m, 0], near[m, 1], near[m, 2] = q[3], q[0], q[1], q[2]
+                which[m] = boxes + s
         dist[m] = best
 
 
@@ -67,7 +70,7 @@ def nearest_solid(points: Array, solids: Solids, near: Array, dist: Array) -> No
 def static_distances(points: Array, solids: Solids) -> Array:
     """Each point's distance to the nearest solid, (rows,)."""
     near, dist = np.empty_like(points), np.empty(points.shape[0])
-    nearest_solid(points, solids, near, dist)
+    nearest_solid(points, solids, near, dist, np.empty(points.shape[0], np.int64))
     return dist
 
 

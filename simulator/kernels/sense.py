@@ -46,7 +46,7 @@ def sense_all(
     them; the nearest neighbour among equals is the lowest index."""
     pos = state.pos.reshape(-1, 3)
     if wants[8]:
-        _obstacle_offsets(pos, sensing.radius, solids, out[8])
+        _obstacle_offsets(pos, sensing, solids, out[8])
     if wants[9]:
         _target_offsets(pos, state.reached.reshape(-1), scoring.targets, out[9])
     if not (wants[:8].any()):
@@ -63,7 +63,7 @@ def sense_all(
     _accumulate(
         pos, vel, headings, sensing, wants, flags, first, second, counts, sums, best, nearest
     )
-    _finish(pos, wants, subsets, counts, sums, nearest, out)
+    _finish(pos, wants, subsets, sensing.center_sign, counts, sums, nearest, out)
 
 
 @njit(cache=True, inline="always")
@@ -143,13 +143,15 @@ def _finish(
     pos: Array,
     wants: Array,
     subsets: bool,
+    center_sign: float,
     counts: Array,
     sums: Array,
     nearest: Array,
     out: Array,
 ) -> None:
     """The wanted neighbour senses from the sums (an unwanted row stays as it was);
-    ``subsets``: any of the four subset senses is wanted."""
+    ``subsets``: any of the four subset senses is wanted; ``center_sign``: centerVector's
+    sign, −1 for equation 13's (own − other)."""
     velocity, centre, closest, heading = wants[0], wants[1], wants[2], wants[5]
     means = velocity or centre or heading
     for m in range(counts.shape[0]):
@@ -172,7 +174,8 @@ def _finish(
         for subset in range(4):
             row = (3, 4, 6, 7)[subset]  # away, closer, avoid, center
             if counts[m, 1 + subset] > 0 and wants[row]:
-                sign = -1.0 if subset in (0, 2) else 1.0  # away and avoid point from the others
+                # away and avoid point from the others; center as equation 13 is read
+                sign = -1.0 if subset in (0, 2) else (center_sign if subset == 3 else 1.0)
                 for c in range(3):
                     mean = sums[m, 3 + subset, c] / counts[m, 1 + subset]
                     out[row, m, c] = sign * (mean - pos[m, c])
@@ -188,10 +191,17 @@ def _target_offsets(pos: Array, reached: Array, targets: Array, table: Array) ->
 
 
 @njit(cache=True, inline="always")
-def _obstacle_offsets(pos: Array, radius: float, solids: Solids, table: Array) -> None:
+def _obstacle_offsets(pos: Array, sensing: Sensing, solids: Solids, table: Array) -> None:
+    """getClosestObstacle: for the solid whose surface is nearest and within the sensor
+    radius, its position (or, with obstacle_sense "surface", that nearest point) less own."""
     near, dist = np.empty_like(pos), np.empty(pos.shape[0])
-    nearest_solid(pos, solids, near, dist)
+    which = np.empty(pos.shape[0], np.int64)
+    nearest_solid(pos, solids, near, dist, which)
+    if sensing.obstacle_position:
+        for m in range(pos.shape[0]):
+            for c in range(3):
+                near[m, c] = solids.position[which[m], c]
     for m in range(pos.shape[0]):
-        if dist[m] <= radius:
+        if dist[m] <= sensing.radius:
             for c in range(3):
                 table[m, c] = near[m, c] - pos[m, c]

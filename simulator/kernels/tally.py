@@ -1,7 +1,8 @@
 """Compiled docs/model.md §5 steps 6–7: targets reached, and each trial's objectives accumulated.
 
 C adds w · mean over live i of ‖p_i − centre‖, D adds w · mean ‖p_i − target_i‖ (w = dt /
-0.05); reference/tally.py is the same in numpy.
+0.05; with tally_over "all" the means are over all n vehicles, a crashed one adding 0; the
+centre is the live vehicles' either way); reference/tally.py is the same in numpy.
 """
 
 from __future__ import annotations
@@ -46,12 +47,13 @@ def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
                 cy += share * pos[k, i, 1]
                 cz += share * pos[k, i, 2]
         c_sum, d_sum = 0.0, 0.0
+        part = 1.0 / alive.shape[1] if scoring.over_all else share  # a vehicle's part of a mean
         for i in range(alive.shape[1]):
             if alive[k, i]:
                 x, y, z = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
                 g = min(reached[k, i], last)
-                c_sum += share * math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
+                c_sum += part * math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
                 tx, ty, tz = targets[g, 0], targets[g, 1], targets[g, 2]
-                d_sum += share * math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+                d_sum += part * math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
         tally.center[k] += scoring.weight * c_sum
         tally.target[k] += scoring.weight * d_sum

@@ -15,15 +15,20 @@ def static_distances(points: np.ndarray, world: Any) -> np.ndarray:
     return closest_static(points, world)[1]
 
 
-def closest_static(points: np.ndarray, world: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Nearest point of any solid to each point, and its distance: (n, 3), (n,)."""
-    best = np.clip(points, world.box_min[0], world.box_max[0])
-    best_d = _row_norm(points - best)
-    for lo, hi in zip(world.box_min[1:], world.box_max[1:], strict=True):
-        best, best_d = _keep_nearer(points, best, best_d, np.clip(points, lo, hi))
-    for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True):
-        best, best_d = _keep_nearer(points, best, best_d, _sphere_point(points, centre, radius))
-    return best, best_d
+def closest_static(points: np.ndarray, world: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nearest point of any solid to each point, its distance, and which solid (box s, or
+    sphere B + t; ties: the lower): (n, 3), (n,), (n,)."""
+    candidates = [
+        np.clip(points, lo, hi) for lo, hi in zip(world.box_min, world.box_max, strict=True)
+    ]
+    candidates += [
+        _sphere_point(points, centre, radius)
+        for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True)
+    ]
+    gaps = np.stack([_row_norm(points - c) for c in candidates], axis=1)
+    which = gaps.argmin(axis=1)  # argmin: the lowest index of equals
+    rows = np.arange(len(points))
+    return np.stack(candidates, axis=1)[rows, which], gaps[rows, which], which
 
 
 def _sphere_point(points: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
@@ -31,14 +36,6 @@ def _sphere_point(points: np.ndarray, centre: np.ndarray, radius: float) -> np.n
     dist = _row_norm(offset)[:, None]
     unit = np.divide(offset, dist, out=np.zeros_like(offset), where=dist > 0)
     return np.where(dist <= radius, points, centre + radius * unit)
-
-
-def _keep_nearer(
-    points: np.ndarray, best: np.ndarray, best_d: np.ndarray, candidate: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    d = _row_norm(points - candidate)
-    nearer = d < best_d
-    return np.where(nearer[:, None], candidate, best), np.where(nearer, d, best_d)
 
 
 def _row_norm(a: np.ndarray) -> np.ndarray:

@@ -3,8 +3,9 @@
 The pair list is not used: every pair of each trial is measured here, so the kernels' pair
 search is tested too. Sets are the other live vehicles within the sensor radius (≤), the
 away set closer than r_crowded (<), the closer set farther than r_isolated (>), the same
-for d_min and d_comfort; means are zero for an empty set; the nearest neighbour among
-equals is the lowest index.
+for d_min and d_comfort (centerVector's sign is sensing.center_sign); means are zero for an
+empty set; the nearest neighbour among equals is the lowest index; getClosestObstacle is the
+nearest solid's position (or nearest point) less own, within the sensor radius.
 """
 
 from __future__ import annotations
@@ -44,10 +45,12 @@ def sense_all(
         "getCloserVector": _towards(mask & (d2 > sensing.r_isolated**2), pos),
         "getAvgHeading": _mean(mask, vel / speed)[0],
         "avoidVector": -_towards(mask & (d2 < sensing.d_min**2), pos),
-        "centerVector": _towards(mask & (d2 > sensing.d_comfort**2), pos),
+        "centerVector": sensing.center_sign * _towards(mask & (d2 > sensing.d_comfort**2), pos),
     }
     flat = pos.reshape(-1, 3)
-    near, dist = closest_static(flat, solids)
+    near, dist, which = closest_static(flat, solids)
+    if sensing.obstacle_position:  # the solid's position, not the nearest point of it
+        near = solids.position[which]
     values["getClosestObstacle"] = np.where((dist <= sensing.radius)[:, None], near - flat, 0.0)
     aim = scoring.targets[np.minimum(state.reached, len(scoring.targets) - 1)]
     values["getTargetPosition"] = aim - pos

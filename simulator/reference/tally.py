@@ -20,6 +20,8 @@ def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     count = alive.sum(axis=1)
     share = alive / np.maximum(count, 1)[:, None]  # mean weights, 0 for the dead
     centre = np.einsum("kn,knc->kc", share, state.pos)
+    if scoring.over_all:  # every vehicle counts, a crashed one adding 0
+        share = alive / alive.shape[1]
     tally.center[...] += scoring.weight * np.einsum(
         "kn,kn->k", share, _norm(state.pos - centre[:, None])
     )

@@ -16,6 +16,13 @@ def test_defaults_are_the_spec_s():
     assert (c.r_crowded, c.r_isolated, c.target_radius, c.start_side) == (1.0, 4.0, 2.5, 6.0)
     assert (c.d_min, c.d_comfort) == (1.5, 3.0)
     assert (c.contact_substeps, c.pair_crash, c.cone_extent) == (1, "one", "midpoint")
+    # the thesis's printed readings (docs/model.md §2, §5, §7, §8)
+    assert (c.zeta, c.center_sign, c.obstacle_sense, c.tally_over) == (
+        "eq15",
+        "printed",
+        "position",
+        "live",
+    )
     assert c.cone_offsets == (0.4, 0.4) and c.replace(cone_extent="breve").cone_offsets == (
         0.8,
         0.4,
@@ -37,6 +44,10 @@ def test_round_trip_through_json():
         ({"pair_search": "kdtree"}, "pair_search: expected one of 'auto', 'all', 'grid'"),
         ({"pair_crash": "none"}, "pair_crash"),
         ({"cone_extent": "sphere"}, "cone_extent"),
+        ({"zeta": "eq16"}, "zeta: expected one of 'eq15', 'eq15-velocity', 'capped-acceleration'"),
+        ({"center_sign": "away"}, "center_sign: expected one of 'printed', 'toward', got 'away'"),
+        ({"obstacle_sense": "centre"}, "obstacle_sense: expected one of 'position', 'surface'"),
+        ({"tally_over": "dead"}, "tally_over: expected one of 'live', 'all', got 'dead'"),
         ({"contact_substeps": 0}, "contact_substeps: expected a positive number"),
         ({"contact_substeps": 2.5}, "contact_substeps: expected a whole number, got 2.5"),
         ({"vehicles": True}, "vehicles: expected a whole number"),
@@ -53,6 +64,8 @@ def test_bad_values_are_refused(changes, message):
         ("beta", "0.3", 0.3),
         ("vehicles", "40", 40),
         ("pair_crash", "both", "both"),
+        ("zeta", "capped-acceleration", "capped-acceleration"),
+        ("tally_over", "all", "all"),
         ("contact_substeps", "10", 10),
     ],
 )

@@ -57,14 +57,28 @@ def test_unit_urges_are_each_scaled_to_length_one_before_weighting():
     np.testing.assert_allclose(ctl(s, 2), [[1 + 2.1, 1.7, 0.5], [1 + 0.6, -2.3, 0.5]])
 
 
-def test_unit_urges_crash_less_than_the_literal_reading():
-    """docs/model.md §8: written literally the target term swamps avoidance; with unit urges the
-    weights "minimize crashing" as the thesis says they were chosen to."""
-    world, config = load_map("baseline"), SimConfig(max_speed=1.0)
+def crashes(controller: str, config: SimConfig) -> float:
+    trials = run_trials(load_controller(controller), load_map("baseline"), config, 0, 5)
+    return float(np.mean([r.crashes for r in trials]))
 
-    def crashes(controller: str) -> float:
-        return np.mean(
-            [r.crashes for r in run_trials(load_controller(controller), world, config, 0, 5)]
-        )
 
-    assert crashes("handcoded-unit") < crashes("handcoded") - 3
+EARLIER = SimConfig(
+    max_speed=1.0, zeta="capped-acceleration", center_sign="toward", obstacle_sense="surface"
+)
+
+
+def test_with_the_earlier_readings_unit_urges_crash_less_than_the_literal_reading():
+    """docs/model.md §8: written literally the target term swamps avoidance; with unit urges
+    the weights "minimize crashing" as the thesis says they were chosen to — on the earlier
+    model (fidelity.md: on the printed readings they no longer do)."""
+    assert crashes("handcoded-unit", EARLIER) < crashes("handcoded", EARLIER) - 3
+
+
+def test_equation_13_s_printed_sign_crashes_the_literal_controller_less():
+    """docs/model.md §8: centring away from the far neighbours, as equation 13 prints it,
+    spreads the literal controller's swarm, which converges on each target's centre."""
+    printed = SimConfig(max_speed=1.0)
+    assert (
+        crashes("handcoded", printed)
+        < crashes("handcoded", printed.replace(center_sign="toward")) - 2
+    )

@@ -28,7 +28,7 @@ def scene():
 
 def kernel_nearest(points):
     near, dist = np.empty_like(points), np.empty(len(points))
-    nearest_solid(points, SOLIDS, near, dist)
+    nearest_solid(points, SOLIDS, near, dist, np.empty(len(points), np.int64))
     return near, dist
 
 

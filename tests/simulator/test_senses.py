@@ -37,14 +37,22 @@ EXPECTED = {
     "getAwayVector": {0: (0, -0.5, 0), 2: (0, 0.5, 0), 1: (0, 0, 0)},
     "getCloserVector": {0: (5, 0, 0), 1: (-5, 0.25, 0), 3: (0, 0, 0)},
     "avoidVector": {0: (0, -0.5, 0), 1: (0, 0, 0)},  # d_min 1.5
-    "centerVector": {0: (5, 0, 0), 2: (5, -0.5, 0)},  # d_comfort 3.0
+    # d_comfort 3.0; equation 13 as printed: from the far ones toward the vehicle
+    "centerVector": {0: (-5, 0, 0), 2: (-5, 0.5, 0)},
     "getTargetPosition": {0: (3, 4, 0), 1: (-2, 4, 0), 3: (-27, 4, 0)},
     "myCurVelocity": {1: (0, 2, 0)},
     "myCurPosition": {3: (30, 0, 0)},
     "unitVector": {0: (1, 1, 1)},
     "doubleVector": {2: (2, 2, 2)},
-    # the ground's top is y = -3: 3 below everyone, within the sensor radius 8
-    "getClosestObstacle": {0: (0, -3, 0), 2: (0, -3.5, 0)},
+    # the ground's top is y = -3: 3 below everyone, within the sensor radius 8; the sense is
+    # the ground box's position, its centre (0, -5, 0), less own
+    "getClosestObstacle": {0: (0, -5, 0), 2: (0, -5.5, 0)},
+}
+# the other readings (center_sign "toward", obstacle_sense "surface"): the earlier model's
+OTHER_READINGS = SimConfig(center_sign="toward", obstacle_sense="surface")
+OTHER_EXPECTED = {
+    "centerVector": {0: (5, 0, 0), 2: (5, -0.5, 0)},
+    "getClosestObstacle": {0: (0, -3, 0), 2: (0, -3.5, 0)},  # the nearest point of the ground
 }
 CASES = [(name, row, value) for name, rows in EXPECTED.items() for row, value in rows.items()]
 
@@ -55,6 +63,41 @@ def test_sense_by_hand(name, row, value, engine):
     np.testing.assert_allclose(got[row], value, atol=1e-12)
 
 
+@pytest.mark.parametrize(
+    ("name", "row", "value"),
+    [(name, row, value) for name, rows in OTHER_EXPECTED.items() for row, value in rows.items()],
+)
+def test_the_other_readings_by_hand(name, row, value, engine):
+    got = getattr(sense([name], engine, config=OTHER_READINGS), name)
+    np.testing.assert_allclose(got[row], value, atol=1e-12)
+
+
+SOLID_MAP = make_map(
+    [TARGET],
+    boxes=[{"min": [4, -1, -1], "max": [6, 1, 3]}],  # centre (5, 0, 1)
+    spheres=[{"center": [0, 0, -6], "radius": 1.5}],
+)
+
+
+@pytest.mark.parametrize(
+    ("where", "position", "surface"),
+    [
+        ((2.5, 0, 0), (5, 0, 1), (4, 0, 0)),  # the box is nearest (1.5 away; the ground 3)
+        ((0, 0, -3), (0, 0, -6), (0, 0, -4.5)),  # the sphere (1.5 away)
+        ((0, -1, 0), (0, -5, 0), (0, -3, 0)),  # the ground (2 away)
+    ],
+)
+def test_closest_obstacle_is_the_nearest_solid_s_position(engine, where, position, surface):
+    for reading, point in (("position", position), ("surface", surface)):
+        inputs = build_inputs(SimConfig(obstacle_sense=reading), SOLID_MAP)
+        state = swarm([where])
+        senses = Senses(("getClosestObstacle",), 1)
+        table = senses.table()
+        engine.sense_step(state, inputs, False, senses.wants, table)
+        got = senses.namespace(state, table, [np.random.default_rng(0)]).getClosestObstacle
+        np.testing.assert_allclose(got[0], np.subtract(point, where), atol=1e-12, err_msg=reading)
+
+
 def test_every_known_sense_is_tested_by_hand():
     assert set(EXPECTED) | {"noise"} == set(KNOWN_SENSES)
 
@@ -63,7 +106,8 @@ def test_closest_obstacle_out_of_range_is_zero(engine):
     got = sense(
         ["getClosestObstacle"], engine, pos=[[0, 5.5, 0], [0, 4.9, 0]], vel=None, alive=None
     )
-    np.testing.assert_array_equal(got.getClosestObstacle, [[0, 0, 0], [0, -7.9, 0]])
+    # 8.5 and 7.9 above the ground's top: the first senses nothing, the second its centre
+    np.testing.assert_allclose(got.getClosestObstacle, [[0, 0, 0], [0, -9.9, 0]], atol=1e-12)
 
 
 def test_dead_vehicle_is_nobody_s_neighbour(engine):

@@ -1,4 +1,13 @@
-"""Whole trials: the compiled engine flies what the numpy reference flies."""
+"""Whole trials: the compiled engine flies what the numpy reference flies, step by step.
+
+The two engines add their sums in different orders (and numpy's reductions in an order
+that depends on the CPU's vector units), so their last bits differ, and a flight of
+thousands of steps amplifies any difference: a whole trial cannot be compared between
+them at a tolerance that holds on every machine. So the engines fly in lockstep: each step
+starts both from the kernels' state, and what one step makes is compared. One step's
+arithmetic is a few hundred roundings on values below 10³, a few 1e-11 at most; 1e-9 leaves
+a margin of a hundredfold, and a wrong rule moves a value by far more.
+"""
 
 import numpy as np
 import pytest
@@ -11,46 +20,104 @@ from simulator.loading import load_controller
 from simulator.maps import load_map
 from simulator.swarm import start_state
 from simulator.trial import Flight, run_trials
-from tests.simulator.conftest import controller_path
+from tests.simulator.conftest import OBSTACLE_WORLD, controller_path
+
+TOLERANCE = 1e-9
 
 
-def fly(engine, controller, world, config, seed, trials):
+def new_flight(engine, controller, world, config, seed, trials):
     rngs = [np.random.default_rng(seed + k) for k in range(trials)]
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
     inputs = with_noise_keys(inputs, rngs)
     tally = new_tally(state.alive.shape)
-    flight = Flight(controller, inputs, state, rngs, tally, engine=engine)
+    return Flight(controller, inputs, state, rngs, tally, engine=engine)
+
+
+def copy_into(target, source):
+    """``target`` flight's state, tally, generators and static distances set to ``source``'s."""
+    for mine, theirs in [
+        *zip(target.state, source.state, strict=True),
+        *zip(target.tally, source.tally, strict=True),
+    ]:
+        mine[...] = theirs
+    target.static_dist[...] = source.static_dist
+    for mine, theirs in zip(target.rngs, source.rngs, strict=True):
+        mine.bit_generator.state = theirs.bit_generator.state
+
+
+def lockstep(controller, world, config, seed=3, trials=2):
+    """Both engines, one step at a time from the same state; the steps' events counted."""
+    ours = new_flight(kernels, controller, world, config, seed, trials)
+    theirs = new_flight(reference, controller, world, config, seed, trials)
+    events = {"crashes": 0, "reached": 0}
+    for step in range(round(config.time / config.dt)):
+        copy_into(theirs, ours)
+        before = ours.state.alive.sum(), ours.state.reached.sum()
+        with np.errstate(all="ignore"):
+            for flight in (ours, theirs):
+                flight.advance((step + 1) * config.dt)
+        a, b = ours.state, theirs.state
+        np.testing.assert_array_equal(a.alive, b.alive, err_msg=f"step {step}")
+        np.testing.assert_array_equal(a.reached, b.reached, err_msg=f"step {step}")
+        np.testing.assert_array_equal(ours.tally.crash_cause, theirs.tally.crash_cause)
+        np.testing.assert_allclose(a.pos, b.pos, rtol=0, atol=TOLERANCE, err_msg=f"step {step}")
+        np.testing.assert_allclose(a.vel, b.vel, rtol=0, atol=TOLERANCE, err_msg=f"step {step}")
+        for mine, other in zip(ours.tally[:2], theirs.tally[:2], strict=True):
+            np.testing.assert_allclose(mine, other, rtol=TOLERANCE, err_msg=f"step {step}")
+        events["crashes"] += before[0] - a.alive.sum()
+        events["reached"] += a.reached.sum() - before[1]
+    return events
+
+
+EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sense": "surface"}
+CASES = [
+    ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0)),
+    ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0, **EARLIER)),
+    ("handcoded-unit", "baseline", SimConfig(time=20.0, max_speed=1.0, contact_substeps=2)),
+    ("handcoded-unit", "baseline", SimConfig(time=12.0, zeta="eq15-velocity", tally_over="all")),
+    ("handcoded-unit", "baseline", SimConfig(time=12.0, max_speed=1.0, actuator_noise=0.1)),
+    ("appendix_d", "baseline", SimConfig(time=10.0)),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, obstacle_sense="surface")),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, zeta="eq15-velocity")),
+]
+
+
+@pytest.mark.parametrize(("controller", "world", "config"), CASES)
+def test_both_engines_make_the_same_step_from_the_same_state(controller, world, config):
+    path = controller_path(controller) if controller == "appendix_d" else controller
+    world = OBSTACLE_WORLD if world == "obstacles" else load_map(world)
+    events = lockstep(load_controller(path), world, config)
+    assert events["crashes"] > 0  # the flights test contact
+
+
+def fly(engine, controller, world, config, seed, trials):
+    flight = new_flight(engine, controller, world, config, seed, trials)
     for step in range(round(config.time / config.dt)):
         flight.advance((step + 1) * config.dt)
-    return results(tally, state, [seed + k for k in range(trials)], world, config, config.time)
-
-
-@pytest.mark.parametrize(
-    ("controller", "config"),
-    [
-        ("handcoded", SimConfig(time=12.0, max_speed=1.0)),
-        ("handcoded-unit", SimConfig(time=20.0, max_speed=1.0, contact_substeps=2)),
-        (controller_path("appendix_d"), SimConfig(time=10.0)),
-        ("handcoded-unit", SimConfig(time=12.0, max_speed=1.0, actuator_noise=0.1)),
-    ],
-)
-def test_whole_trials_agree_between_engines(controller, config):
-    ctl, world = load_controller(controller), load_map("baseline")
-    ours = fly(kernels, ctl, world, config, 3, 2)
-    theirs = fly(reference, ctl, world, config, 3, 2)
-    assert sum(r.crashes for r in ours) > 0  # the flights test contact
-    for a, b in zip(ours, theirs, strict=True):
-        assert (a.targets_reached, a.crashes, a.crashes_vehicle) == (
-            b.targets_reached,
-            b.crashes,
-            b.crashes_vehicle,
-        )
-        # the engines add sums in different orders: last bits differ, the flights do not
-        assert a.fitness == pytest.approx(b.fitness, rel=1e-6)
+    seeds = [seed + k for k in range(trials)]
+    return results(flight.tally, flight.state, seeds, world, config, config.time)
 
 
 def test_run_trials_is_the_kernels_flight():
     ctl, world = load_controller("handcoded"), load_map("baseline")
     config = SimConfig(time=12.0, max_speed=1.0)
     assert run_trials(ctl, world, config, 3, 2) == fly(kernels, ctl, world, config, 3, 2)
+
+
+@pytest.mark.xfail(strict=True, reason="the reference's alternating projections stall")
+def test_the_reference_sees_a_sliver_contact_of_a_cone_and_a_box():
+    # found by flying appendix_d on OBSTACLE_WORLD (seed 3, capped-acceleration, step 24):
+    # the base disc's rim dips 1.2e-3 into the box's top edge; GJK says touching, sampling
+    # the cone finds points inside the box, and the walk of simulator.reference.contact
+    # still stands 9e-6 apart after its 50,000 rounds (the sets meet at a grazing angle)
+    from simulator.kernels.contact import BOX, CONE, TOUCH, cone_ends, distance
+    from simulator.reference import contact
+
+    body = build_inputs(SimConfig(), OBSTACLE_WORLD).body
+    x, v = (1.31090001, 1.05138846, 0.10115725), (0.96438398, -0.11395518, 0.23870015)
+    tip, base = cone_ends(x, v, body)
+    lo, hi = (1.0, -3.0, -1.0), (2.0, 1.0, 1.0)
+    assert distance(CONE, tip, base, 0.1, BOX, lo, hi, 0.0, TOUCH) <= TOUCH
+    cone = contact.cones(np.array([tip]), np.array([base]), 0.1)
+    assert contact.touching(cone, contact.boxes(np.array([lo]), np.array([hi])))[0]

@@ -34,6 +34,20 @@ def test_segment_box_distance_is_the_least_along_the_segment(p0, p1, corner, siz
     assert sampled - step - 1e-9 <= exact <= sampled + 1e-9
 
 
+def far_apart(points):
+    """The points whose nearest solid is nearer than the next by more than rounding."""
+    gaps = np.sort(np.stack([static_distance_to(points, s) for s in range(3)], axis=1), axis=1)
+    return gaps[:, 1] - gaps[:, 0] > 1e-9
+
+
+def static_distance_to(points, solid):
+    if solid < len(SOLIDS.box_min):
+        lo, hi = SOLIDS.box_min[solid], SOLIDS.box_max[solid]
+        return np.linalg.norm(points - np.clip(points, lo, hi), axis=1)
+    centre = SOLIDS.sphere_center[solid - len(SOLIDS.box_min)]
+    return np.maximum(np.linalg.norm(points - centre, axis=1) - SOLIDS.sphere_radius[0], 0)
+
+
 def test_compiled_geometry_equals_the_reference():
     rng = np.random.default_rng(3)
     p0 = rng.uniform([-5, -8, -5], [5, 4, 5], (500, 3))
@@ -43,9 +57,11 @@ def test_compiled_geometry_equals_the_reference():
     np.testing.assert_allclose([g for g, _ in ours], ref_gap, atol=1e-12)
     far = ref_gap > 1e-9  # where two solids are both touched, either may be named
     np.testing.assert_array_equal(np.array([w for _, w in ours])[far], ref_which[far])
-    near, dist = np.empty_like(p0), np.empty(len(p0))
-    nearest_solid(p0, SOLIDS, near, dist)
-    ref_near, ref_dist = closest_static(p0, SOLIDS)
+    near, dist, which = np.empty_like(p0), np.empty(len(p0)), np.empty(len(p0), np.int64)
+    nearest_solid(p0, SOLIDS, near, dist, which)
+    ref_near, ref_dist, ref_which = closest_static(p0, SOLIDS)
     np.testing.assert_allclose(dist, ref_dist, atol=1e-12)
     np.testing.assert_allclose(near, ref_near, atol=1e-12)
+    assert len(set(which)) == 3  # the ground, the box and the sphere are each the nearest
+    np.testing.assert_array_equal(which[far_apart(p0)], ref_which[far_apart(p0)])
     np.testing.assert_allclose(kernels.static_distances(p0, SOLIDS), ref_dist, atol=1e-12)
