@@ -6,8 +6,10 @@ Run: .venv/bin/python benchmarks/fidelity.py [--trials N] [--out docs/fidelity.m
 the thesis flew its hand-coded controller, on its five comparison configurations, N trials
 each (seeds 0 … N − 1), and writes a Markdown report beside the thesis's figures
 (benchmarks/reference/thesis-handcoded.toml): each measure, its ratio to the thesis's, the
-crash causes and times, the crash time the thesis's own means imply, and how the figures
-move with the model's contact options.
+crash causes and times, the crash time the thesis's own means imply, how the figures move
+with each reading of the thesis's text (docs/model.md's options ``zeta``, ``center_sign``,
+``tally_over``) and with the contact options, and the D of a swarm flying straight from
+target to target.
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+import numpy as np  # noqa: E402
+
 from primitives.atomic_write import write_atomically  # noqa: E402
 from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
 
@@ -37,13 +41,26 @@ LABELS = {
     "center_dist": "distance to centre C",
 }
 BETA = 0.1
-SENSITIVITY = {  # baseline-20, handcoded-unit: one model option changed at a time
+SENSITIVITY = {  # baseline-20, handcoded-unit: one contact option changed at a time
     "the model (end-of-step tests, one crash per pair, midpoint cone)": {},
     "contact_substeps = 10 (Breve's 0.005 integration step)": {"contact_substeps": 10},
     "pair_crash = both": {"pair_crash": "both"},
     "cone_extent = breve (−h/2 … +h)": {"cone_extent": "breve"},
-    "not the model: speed 0.6 (min_speed = max_speed = 0.6)": {"min_speed": 0.6, "max_speed": 0.6},
 }
+# The readings of the thesis's text, each changed alone from the model, and the earlier
+# model's. obstacle_sense is not among them: neither hand-coded controller senses obstacles.
+READINGS = {
+    "the model: ζ eq15, centring as printed, C and D over the live": {},
+    "zeta = eq15-velocity": {"zeta": "eq15-velocity"},
+    "zeta = capped-acceleration": {"zeta": "capped-acceleration"},
+    "center_sign = toward": {"center_sign": "toward"},
+    "tally_over = all": {"tally_over": "all"},
+    "the earlier model: capped-acceleration and toward": {
+        "zeta": "capped-acceleration",
+        "center_sign": "toward",
+    },
+}
+READING_CONFIGS = ("baseline-20", "map2-20", "map3-20")
 
 
 def fly(job: tuple) -> dict:
@@ -128,6 +145,51 @@ def sensitivity_table(cells: dict, thesis: dict) -> list[str]:
     return lines
 
 
+def readings_tables(cells: dict, thesis: dict) -> list[str]:
+    """One table per configuration and controller: each reading's means and their ratios to
+    the thesis's, and its mean crash time."""
+    lines: list[str] = []
+    order = MEASURES[1:] + MEASURES[:1]
+    for name in READING_CONFIGS:
+        for c in CONTROLLERS:
+            lines += [f"#### {name}, {c}", ""]
+            lines += ["| reading | targets | crashes | D | C | fitness | mean crash time |"]
+            lines.append("|---|---:|---:|---:|---:|---:|---:|")
+            ref = thesis[name]
+            thesis_row = " | ".join(_num(ref[m]["mean"]) for m in order)
+            lines.append(f"| the thesis | {thesis_row} | – |")
+            for label in READINGS:
+                cell = cells[(name, c, label)]
+                values = []
+                for m in order:
+                    ours = statistics.mean(cell[m])
+                    values.append(f"{_num(ours)} ({ours / ref[m]['mean']:.2f})")
+                lines.append(
+                    f"| {label} | " + " | ".join(values) + f" | {_opt(cell['crash_time'])} |"
+                )
+            lines.append("")
+    return lines
+
+
+def straight_line_target_distance(map_name: str, end: float, config: SimConfig) -> float:
+    """D of one vehicle flying straight at the minimum speed from the start to each target
+    in turn (the next once within the target radius), then holding at the last target's
+    radius: what a swarm that flew the path as a point, without a detour, would score."""
+    world = load_map(map_name)
+    pos, goal, total = np.array(world.start, float), 0, 0.0
+    targets = np.asarray(world.targets, float)
+    last = len(targets) - 1
+    for _ in range(round(end / config.dt)):
+        offset = targets[goal] - pos
+        gap = float(np.linalg.norm(offset))
+        if goal < last or gap > config.target_radius:
+            pos = pos + offset / gap * config.min_speed * config.dt
+        if goal < last and np.linalg.norm(targets[goal] - pos) <= config.target_radius:
+            goal += 1
+        total += float(np.linalg.norm(targets[goal] - pos)) * config.dt / 0.05
+    return total
+
+
 def _num(x: float) -> str:
     return f"{x:,.0f}" if abs(x) >= 100 else f"{x:.2f}"
 
@@ -151,17 +213,35 @@ def main() -> None:
         ("sensitivity", label): ("handcoded-unit", "baseline", 20, 160.0, args.trials, changes)
         for label, changes in SENSITIVITY.items()
     }
+    jobs |= {
+        (name, c, label): (c, *configs[name], args.trials, changes)
+        for name in READING_CONFIGS
+        for c in CONTROLLERS
+        for label, changes in READINGS.items()
+        if changes  # the model itself is flown above
+    }
     start = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
         done = dict(zip(jobs, pool.map(fly, jobs.values()), strict=True))
     seconds = time.perf_counter() - start
     cells = {name: {c: done[(name, c)] for c in CONTROLLERS} for name in configs}
     sensitivity = {label: done[("sensitivity", label)] for label in SENSITIVITY}
-    write_atomically(args.out, report(configs, cells, sensitivity, thesis, args.trials, seconds))
+    readings = {
+        (name, c, label): done.get((name, c, label), done[(name, c)])
+        for name in READING_CONFIGS
+        for c in CONTROLLERS
+        for label in READINGS
+    }
+    straight = {
+        name: straight_line_target_distance(configs[name][0], configs[name][2], SimConfig())
+        for name in READING_CONFIGS
+    }
+    text = report(configs, cells, sensitivity, readings, straight, thesis, args.trials)
+    write_atomically(args.out, text)
     print(f"wrote {args.out} ({seconds:.0f} s)")
 
 
-def report(configs, cells, sensitivity, thesis, trials: int, seconds: float) -> str:
+def report(configs, cells, sensitivity, readings, straight, thesis, trials: int) -> str:
     from benchmarks.fidelity_text import render
 
     tables = {
@@ -172,8 +252,9 @@ def report(configs, cells, sensitivity, thesis, trials: int, seconds: float) -> 
         ],
         "crashes": crash_table(configs, cells, thesis),
         "sensitivity": sensitivity_table(sensitivity, thesis),
+        "readings": readings_tables(readings, thesis),
     }
-    return render(tables, cells, sensitivity, thesis, trials, seconds)
+    return render(tables, cells, sensitivity, readings, straight, thesis, trials)
 
 
 if __name__ == "__main__":

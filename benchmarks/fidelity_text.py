@@ -42,11 +42,26 @@ def verdicts(cells, thesis) -> list[str]:
     return lines
 
 
-def render(tables, cells, sensitivity, thesis, trials, seconds) -> str:
+def _reading_ratio(readings, thesis, controller, label, measure) -> list[float]:
+    return [
+        statistics.mean(readings[(name, controller, label)][measure])
+        / thesis[name][measure]["mean"]
+        for name in ("baseline-20", "map2-20", "map3-20")
+    ]
+
+
+def render(tables, cells, sensitivity, readings, straight, thesis, trials) -> str:
     r = {(c, m): _span(ratios(cells, thesis, c, m)) for c in CONTROLLERS for m in CHECKED}
-    s = list(sensitivity.values())
-    base, substeps, both, breve, slow = s
+    base, substeps, both, breve = sensitivity.values()
     mean = statistics.mean
+    earlier = "the earlier model: capped-acceleration and toward"
+    crash_now = _span(ratios(cells, thesis, "handcoded", "crashes"))
+    crash_before = _span(_reading_ratio(readings, thesis, "handcoded", earlier, "crashes"))
+    d_ours = {
+        name: mean(cells[name]["handcoded"]["target_dist"]) for name in ("baseline-20", "map2-20")
+    }
+    d_straight = {name: straight[name] for name in ("baseline-20", "map2-20")}
+    d_thesis = {name: thesis[name]["target_dist"]["mean"] for name in ("baseline-20", "map2-20")}
     out = f"""# Fidelity: our world against the thesis's
 
 The thesis published, for its hand-coded controller, 100-trial figures on its five
@@ -56,9 +71,10 @@ thesis-handcoded.toml`). This report flies our two readings of that controller
 {trials} trials per configuration (seeds 0 … {trials - 1}), and puts our figures beside
 the thesis's: where they agree, the model is the thesis's world; where they do not, this
 says by how much and, where it is known, why. Nothing here was tuned to the thesis's
-figures: every option below is at the value docs/model.md gives and justifies.
+figures: every option below is at the value docs/model.md gives and justifies, and each
+reading of the thesis's text is at its printed form unless said otherwise.
 
-Regenerate with `make fidelity` (`.venv/bin/python benchmarks/fidelity.py`, {seconds:.0f} s
+Regenerate with `make fidelity` (`.venv/bin/python benchmarks/fidelity.py`; a few minutes
 on the project's 2-core machine).
 
 ## Summary
@@ -67,27 +83,38 @@ Within 25 % of the thesis's mean, configurations out of five:
 
 {chr(10).join(verdicts(cells, thesis))}
 
-- **`handcoded`** (equation 27 written literally) reaches the thesis's share of targets
-  (ratios {r["handcoded", "targets_reached"]}) but crashes {r["handcoded", "crashes"]} times
-  as often: its raw target term (up to ≈ 60 before the acceleration cap) outweighs
-  avoidance (at most 7.5), so the swarm converges on each target's centre and collides there; its C
-  ({r["handcoded", "center_dist"]}) shows the same collapse.
-- **`handcoded-unit`** (Breve's demonstration's reading: each urge of unit length) keeps
-  its distance to the swarm's centre C near the thesis's on 20 vehicles
-  ({r["handcoded-unit", "center_dist"]} over all five), crashes {
-        r["handcoded-unit", "crashes"]
-    } times as often as the thesis's, and reaches more targets
-  ({r["handcoded-unit", "targets_reached"]}).
+- **`handcoded`** (equation 27 written literally) crashes {crash_now} times as often as
+  the thesis's hand-coded controller on the model's printed readings, against
+  {crash_before} on the three configurations of 20 vehicles with the earlier model's
+  readings (capped acceleration, centring toward the others: the readings table below).
+  It reaches {r["handcoded", "targets_reached"]} of the thesis's targets and keeps
+  {r["handcoded", "center_dist"]} of its distance to the swarm's centre C.
+- **`handcoded-unit`** (Breve's demonstration's reading: each urge of unit length)
+  crashes {r["handcoded-unit", "crashes"]} times as often as the thesis's, reaches
+  {r["handcoded-unit", "targets_reached"]} of its targets, and keeps
+  {r["handcoded-unit", "center_dist"]} of its C.
 - **D**, the distance to target, is {r["handcoded", "target_dist"]} (literal) and
-  {r["handcoded-unit", "target_dist"]} (unit) of the thesis's everywhere: the known limit
-  below.
+  {r["handcoded-unit", "target_dist"]} (unit) of the thesis's: below the thesis's on
+  every configuration (the last section).
 - **Fitness** is not a measure to hold to the thesis's: it multiplies the crash penalty,
   which depends on *when* vehicles crash, by the share of targets missed; both differ
-  (the next two sections).
+  (the crash section).
 
+## The readings of the thesis's text
+
+Three rules of the model follow what the thesis prints, each with the earlier reading kept
+as an option (docs/model.md): ζ as equation 15 (the desired velocity constrained, then an
+acceleration 2 (v2 − v0) toward it; `zeta`), flock centring as equation 13 prints it (from
+the far neighbours toward the vehicle; `center_sign`), and C and D averaged over the live
+vehicles (`tally_over`; `all` counts a crashed vehicle as 0). Each row changes one reading
+of the model; the last is the earlier model. Ratios to the thesis's means in brackets.
+(`obstacle_sense` is not flown here: neither hand-coded controller senses obstacles.)
+
+{chr(10).join(tables["readings"])}
 ## Each configuration
 
-Means over the trials; "ratio" is ours over the thesis's; ✓ marks a measure within 25 %.
+Means over the trials with the model's readings; "ratio" is ours over the thesis's; ✓
+marks a measure within 25 %.
 
 {chr(10).join(tables["comparison"])}
 ## Crashes: causes and times
@@ -95,19 +122,20 @@ Means over the trials; "ratio" is ours over the thesis's; ✓ marks a measure wi
 Mean crashes per trial by cause, and their mean time. The thesis gives no crash times; its
 own means imply one: with F ≈ (C + D + CP)·(nG − R)/(nG + 1), its mean F, C, D and R give
 its mean crash penalty CP, and at β = 0.1 (CP = β·L·Σ(T − t)/0.05) its mean crashes must
-have come at the time in the second-last column. That is near the start everywhere
-(before t = 35 of 160 or 260): either the thesis's vehicles crashed mostly in the first
-seconds, or its β was larger than 0.1 (the thesis does not give it). The last column is
-the β that would put the thesis's crashes at our mean crash time. (Means of products are
-not products of means: the implied time is a rough figure, the thesis's fitness ranges
-from 0 to several times its mean.)
+have come at the time in the second-last column. The last column is the β that would put
+the thesis's crashes at our mean crash time. (Means of products are not products of means:
+the implied time is a rough figure, the thesis's fitness ranges from 0 to several times
+its mean. A negative implied time says that at β = 0.1 even crashes at the start would not
+cost what the thesis's means imply: its β was larger.)
 
 {chr(10).join(tables["crashes"])}
 
-Ours crash late and at each other: vehicle contacts near the targets, where the swarm
-gathers, outnumber the ground by far; obstacles are absent from the thesis's maps. On the
-baseline, whose start cube touches the ground (y from −3 to 3, the ground's top at −3), a
-few vehicles that start low and heading down reach the ground in their first second.
+With ζ as equation 15 a vehicle turns at most about 0.5 rad per time unit. The literal
+controller's target term, much the largest urge, turns every vehicle toward its target at
+that rate from the start, and its crashes are mostly between vehicles near the targets. The
+unit reading's urges are of equal length and point every way, so a vehicle that starts low
+in the start cube (which touches the ground on the baseline) and heading down pulls out of
+its dive too slowly: most of its crashes are on the ground, early.
 
 ## How the figures move with the contact model
 
@@ -117,28 +145,30 @@ few vehicles that start low and heading down reach the ground in their first sec
 
 - Testing contact at Breve's 10 integration steps per control step instead of once at its
   end changes the crashes by {mean(substeps["crashes"]) - mean(base["crashes"]):+.2f} a
-  trial: within the trials' noise, so one test per step is the default, as docs/model.md
-  says.
+  trial.
 - Crashing both vehicles of a touching pair adds
   {mean(both["crashes"]) - mean(base["crashes"]):+.2f} crashes a trial; Breve's own cone
   shape (its tip h ahead of the position, not h/2) adds
   {mean(breve["crashes"]) - mean(base["crashes"]):+.2f}. Both readings are options; the
   defaults follow Breve's collision handling and the thesis's description of the cone.
-- **The known limit, D.** At a constant speed of 0.6 (not the model: the thesis flew at
-  1.0, and min_speed is 1.0) D comes to {mean(slow["target_dist"]):,.0f} against the
-  thesis's {thesis["baseline-20"]["target_dist"]["mean"]:,.0f}: the thesis's vehicles
-  covered ground at about 0.6 of the speed its text gives them. An earlier session found
-  every reading of the constraint ζ at 1.0 to give D between 33,000 and 38,000 (not
-  re-measured here); no choice the thesis or Breve justifies closes the gap, so the model
-  keeps the stated speeds and scoring, and the gap stands.
 
-## Readings tried that did not help
+## D, the distance to target
 
-Recorded by an earlier session while building the model, on the hand-coded controller,
-and not re-measured here; none is an option now, since none is justified by the thesis's
-text or Breve's behaviour and none brought the figures nearer: a swarm-wide current target
-instead of each vehicle's own, absolute sensor positions instead of offsets, sensors read
-from the previous step, velocities updated one vehicle after another instead of together,
-and the turn limit per time unit instead of per control step.
+A vehicle that flew the path as a point — straight at speed 1 from the start to each
+target in turn, turning to the next once within its radius, and holding at the last one's
+radius — scores D = {d_straight["baseline-20"]:,.0f} on the baseline and
+{d_straight["map2-20"]:,.0f} on map2 (`straight_line_target_distance` in
+benchmarks/fidelity.py). No swarm that reaches its targets can score much less. The
+literal controller scores {d_ours["baseline-20"] / d_straight["baseline-20"]:.2f} and
+{d_ours["map2-20"] / d_straight["map2-20"]:.2f} times that; the thesis's figures are
+{d_thesis["baseline-20"] / d_straight["baseline-20"]:.2f} and
+{d_thesis["map2-20"] / d_straight["map2-20"]:.2f} times it, on both maps about the factor
+5/3 that accumulating every 0.03 time units instead of every 0.05 would give.
+
+That is an observation, not a choice of the model: the thesis says its objectives were
+accumulated once per Breve iteration, and the model does so. Slower vehicles are ruled out
+by the thesis's own targets reached: on map2 the third target lies at least about 105
+units of flight from the start, more than 0.6 × 160 = 96, yet the thesis reports 57.16 of
+80 pairs reached (at most 77), so its vehicles covered ground at its stated speed.
 """
     return out
