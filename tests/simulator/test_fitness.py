@@ -8,9 +8,10 @@ import pytest
 from simulator.config import SimConfig
 from simulator.fitness import fitness_value, new_tally, results
 from simulator.inputs import build_inputs
-from simulator import kernels, reference
+from simulator.kernels import tally as compiled_tally
 from simulator.kernels.tally import accumulate
 from simulator.loading import load_controller
+from simulator.reference import tally as reference_tally
 from simulator.trial import run_trials
 from tests.simulator.conftest import controller_path, make_map, swarm
 
@@ -50,17 +51,13 @@ def test_distances_average_over_the_live_and_weigh_by_the_step():
     assert tally.target[0] == pytest.approx(2 * 5.0)
 
 
-@pytest.mark.parametrize("engine", [kernels, reference], ids=["kernels", "reference"])
+@pytest.mark.parametrize("rule", [compiled_tally, reference_tally], ids=["kernels", "reference"])
 @pytest.mark.parametrize(
     ("over", "expected_c", "expected_d"), [("live", 5.0, 9.0), ("all", 10 / 3, 6.0)]
 )
-def test_tally_over_the_live_or_every_vehicle(engine, over, expected_c, expected_d):
+def test_tally_over_the_live_or_every_vehicle(rule, over, expected_c, expected_d):
     # two live vehicles 10 apart (centre between them: 5 each) and one crashed: averaged over
     # the live, or over all three with the crashed adding 0; the centre is the live ones'
-    from simulator.kernels import tally as compiled
-    from simulator.reference import tally as plain
-
-    rule = compiled if engine is kernels else plain
     tally = new_tally((1, 3))
     scoring = build_inputs(SimConfig(tally_over=over), WORLD).scoring
     pos, alive = [[0, 0, 0], [6, 8, 0], [50, 0, 0]], [True, True, False]
