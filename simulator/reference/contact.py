@@ -1,8 +1,9 @@
 """Contact of reference: alternating projections, an unrelated method to kernels/contact.py.
 
 For two closed convex sets A and B, x ← P_A(P_B(x)) converges to a point of A nearest B
-(Cheney and Goldstein 1959); |x − P_B(x)| is an upper bound of their distance, and the
-plane normal to x − P_B(x) gives a lower bound through the shapes' support functions. The
+(Cheney and Goldstein 1959; here with momentum, ``_accelerated_step``); for any x of A,
+|x − P_B(x)| is an upper bound of their distance, and the plane normal to x − P_B(x) gives
+a lower bound through the shapes' support functions. The
 walk goes on until the bounds settle the question: the distance to 1e-12, or whether the
 shapes touch (within ``TOUCH``). Every shape here has a closed-form projection: a solid
 cone is a solid of revolution, so the point of it nearest x lies in the half-plane through
@@ -86,20 +87,45 @@ def bounds(a: Shapes, b: Shapes, touch_only: bool = False) -> tuple[np.ndarray, 
     lower, upper = np.zeros(m), np.full(m, np.inf)
     rows = np.arange(m)
     x = a.project(b.inner, rows)
+    previous, last_gap, t = x.copy(), np.full(m, np.inf), np.ones(m)
     for _ in range(MAX_ROUNDS):
         y = b.project(x, rows)
         gap = x - y
-        upper[rows] = np.minimum(upper[rows], np.linalg.norm(gap, axis=-1))
+        size = np.linalg.norm(gap, axis=-1)
+        upper[rows] = np.minimum(upper[rows], size)
         lower[rows] = np.maximum(lower[rows], _separation(a, b, gap, rows))
         if touch_only:
             done = (upper[rows] <= TOUCH) | (lower[rows] > TOUCH)
         else:
             done = upper[rows] - lower[rows] <= SETTLED
-        rows, x, y = rows[~done], x[~done], y[~done]
+        keep = ~done
+        rows, x, y, previous = rows[keep], x[keep], y[keep], previous[keep]
+        size, last_gap, t = size[keep], last_gap[keep], t[keep]
         if not len(rows):
             break
-        x = a.project(y, rows)
+        x, previous, t = _accelerated_step(a, b, rows, x, previous, t, size > last_gap)
+        last_gap = size
     return lower, upper
+
+
+def _accelerated_step(
+    a: Shapes,
+    b: Shapes,
+    rows: np.ndarray,
+    x: np.ndarray,
+    previous: np.ndarray,
+    t: np.ndarray,
+    worse: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The next point of A: x ← P_A(P_B(z)) from z = x + momentum (Beck and Teboulle's
+    FISTA on ½ d_B(x)² over A, whose gradient step is exactly that), the momentum dropped
+    where the gap grew (O'Donoghue and Candès's restart). Plain alternating projections
+    crawl where the shapes meet at a grazing angle (50,000 rounds left a 1.2e-3-deep
+    cone–box contact 9e-6 apart); the bounds stay proofs whatever x is, since x lies in A."""
+    t = np.where(worse, 1.0, t)
+    t_next = (1 + np.sqrt(1 + 4 * t * t)) / 2
+    z = x + ((t - 1) / t_next)[:, None] * (x - previous)
+    return a.project(b.project(z, rows), rows), x, t_next
 
 
 def distance(a: Shapes, b: Shapes) -> np.ndarray:

@@ -80,6 +80,7 @@ CASES = [
     ("appendix_d", "baseline", SimConfig(time=10.0)),
     ("appendix_d", "obstacles", SimConfig(time=10.0, obstacle_sense="surface")),
     ("appendix_d", "obstacles", SimConfig(time=10.0, zeta="eq15-velocity")),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, zeta="capped-acceleration")),
 ]
 
 
@@ -105,12 +106,11 @@ def test_run_trials_is_the_kernels_flight():
     assert run_trials(ctl, world, config, 3, 2) == fly(kernels, ctl, world, config, 3, 2)
 
 
-@pytest.mark.xfail(strict=True, reason="the reference's alternating projections stall")
 def test_the_reference_sees_a_sliver_contact_of_a_cone_and_a_box():
     # found by flying appendix_d on OBSTACLE_WORLD (seed 3, capped-acceleration, step 24):
     # the base disc's rim dips 1.2e-3 into the box's top edge; GJK says touching, sampling
-    # the cone finds points inside the box, and the walk of simulator.reference.contact
-    # still stands 9e-6 apart after its 50,000 rounds (the sets meet at a grazing angle)
+    # the cone finds points inside the box, and plain alternating projections stood 9e-6
+    # apart after 50,000 rounds (the sets meet at a grazing angle)
     from simulator.kernels.contact import BOX, CONE, TOUCH, cone_ends, distance
     from simulator.reference import contact
 
