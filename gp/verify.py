@@ -63,18 +63,27 @@ def _same_map(map_file: str, then: str | None, where: str) -> None:
 def _possible(state: State, params: Params, where: str) -> None:
     inserted, bred = state.inserted, state.next_evaluation
     pending = [job.evaluation for job in state.pending]
+    # checked in order, each only once the ones before it hold: the pending range is
+    # built only when bred is known to be at most the run's evaluations (an edited
+    # checkpoint's 10**9 would build a list of 10**9 numbers)
     rules = [
-        (0 <= inserted <= bred <= params.evaluations, "0 <= inserted <= bred <= evaluations"),
         (
-            len(state.population) == min(inserted, params.total_population),
+            lambda: 0 <= inserted <= bred <= params.evaluations,
+            "0 <= inserted <= bred <= evaluations",
+        ),
+        (
+            lambda: len(state.population) == min(inserted, params.total_population),
             "one member per insertion up to population × islands",
         ),
-        (pending == list(range(inserted, bred)), "pending evaluations inserted .. bred - 1"),
-        (0 <= state.failures <= inserted, "0 <= failures <= inserted"),
-        ((state.best is None) == (inserted == 0), "a best once anything is inserted"),
+        (
+            lambda: pending == list(range(inserted, bred)),
+            "pending evaluations inserted .. bred - 1",
+        ),
+        (lambda: 0 <= state.failures <= inserted, "0 <= failures <= inserted"),
+        (lambda: (state.best is None) == (inserted == 0), "a best once anything is inserted"),
     ]
-    for ok, rule in rules:
-        if not ok:
+    for holds, rule in rules:
+        if not holds():
             raise GPError(
                 f"{where} has impossible counters: expected {rule}, got inserted {inserted}, "
                 f"bred {bred}, {len(state.population)} members, pending {pending[:5]}, "

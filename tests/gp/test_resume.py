@@ -241,6 +241,9 @@ def edit_checkpoint(change):
          "expected a JSON object, got list"),
         (edit_checkpoint(lambda d: d.update(inserted=1000)), "impossible counters"),
         (edit_checkpoint(lambda d: d.update(failures=-2)), "impossible counters"),
+        # a huge next evaluation is refused at once (it built a list of that many numbers)
+        (edit_checkpoint(lambda d: d.update(next_evaluation=10**9)), "impossible counters"),
+        (edit_checkpoint(lambda d: d.update(next_evaluation=10**20)), "impossible counters"),
         (edit_checkpoint(lambda d: d["params"].update(seed=1)), "do not match their digest"),
         (lambda run: (run / "evolution.csv").unlink(), "cannot read"),
         (lambda run: (run / "checkpoint.json").unlink(), "no checkpoint"),
