@@ -197,11 +197,17 @@ def _emit(out: TextIO, text: str) -> None:
         raise SimulationError(f"cannot write standard output: {exc.strerror}") from None
 
 
+_OWN_OPTIONS = {"vehicles": "vehicles", "end_time": "time", "max_speed": "max_speed", "dt": "dt"}
+
+
 def _config(options: dict) -> SimConfig:
-    config = SimConfig()
-    for name, key in (("vehicles", "vehicles"), ("end_time", "time"), ("max_speed", "max_speed")):
-        if options[name] is not None:
-            config = config.replace(**{key: options[name]})
-    if options["dt"] is not None:
-        config = config.replace(dt=options["dt"])
-    return config.replace(**parse_settings(options["settings"], SimConfig, SimulationError))
+    """The options, then --set; a parameter given both ways is refused (neither would win
+    silently)."""
+    given = {key: options[name] for name, key in _OWN_OPTIONS.items() if options[name] is not None}
+    settings = parse_settings(options["settings"], SimConfig, SimulationError)
+    for key in given.keys() & settings.keys():
+        flag = "--" + key.replace("_", "-")
+        raise SimulationError(
+            f"--set {key}={settings[key]} and {flag} {given[key]}: expected {key} once, got both"
+        )
+    return SimConfig().replace(**given, **settings)

@@ -14,6 +14,7 @@ import numpy as np
 
 from simulator import kernels
 from simulator.config import SimConfig
+from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import Inputs, State, Tally, build_inputs, flight_end, with_noise_keys
 from simulator.loading import LoadedController
@@ -51,9 +52,17 @@ def run_trials(
 
 
 def flight_steps(config: SimConfig, world: WorldMap) -> tuple[float, int]:
-    """The flight's end time (the configuration's, else the map's) and its control steps."""
+    """The flight's end time (the configuration's, else the map's) and its control steps;
+    a SimulationError where the time is not a whole number of steps (the flight would end
+    at another time than the one its results are reported for)."""
     end = flight_end(config, world)
-    return end, round(end / config.dt)
+    steps = round(end / config.dt)
+    if steps >= 1 and abs(steps * config.dt - end) > 1e-9 * end:  # (simulate refuses 0 steps)
+        raise SimulationError(
+            f"time {end:g} at dt {config.dt:g}: expected a whole number of control steps, "
+            f"got {end / config.dt:.6g}"
+        )
+    return end, steps
 
 
 def _fly_compiled(

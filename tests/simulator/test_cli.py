@@ -129,6 +129,13 @@ def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
         (["--set", "contact_substeps=1000000000"], "contact tests each: expected at most"),
         (["--trials", str(10**18)], "may need"),
         (["--vehicles", "1000", "--trace", "t.npz", "--time", "1e5"], "with pictures or a trace"),
+        # one step of 3.0001 is not a flight of 2 (it flew one while reporting time 2)
+        (["--time", "2", "--dt", "3.0001"], "expected a whole number of control steps, got 0.666"),
+        (["--time", "10", "--dt", "0.3"], "time 10 at dt 0.3: expected a whole number"),
+        # a parameter given twice: neither may win silently
+        (["--set", "vehicles=8", "--vehicles", "4"], "--set vehicles=8 and --vehicles 4: expected"),
+        (["--set", "time=5", "--time", "3"], "--set time=5.0 and --time 3.0: expected time once"),
+        (["--set", "dt=0.1", "--dt", "0.1"], "expected dt once, got both"),
     ],
 )
 @pytest.mark.parametrize("describe", [False, True])
