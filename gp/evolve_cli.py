@@ -64,11 +64,11 @@ def evolve(
     run_dir = None
     try:
         with reported_on_the_command_line(), terminate_as_interrupt():
+            if cluster is not None:
+                parse_address(cluster)  # a mistyped address is refused before any work
             if dry_run:
                 write_stdout(to_toml(_dry_run(resume, out, options)))
                 return
-            if cluster is not None:
-                parse_address(cluster)  # a mistyped address is refused before any work
             fresh = _fresh_params(options) if resume is None else None
             with open_cluster(cluster, show=not quiet) as shared:
                 if resume is not None:
