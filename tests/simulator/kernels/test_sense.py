@@ -12,19 +12,27 @@ INPUTS = build_inputs(SimConfig(target_radius=1.5), OBSTACLE_WORLD)
 ROWS = kernels.SENSE_ROWS
 
 
-def table(engine, state, wants, grid=False):
-    pairs = kernels.find_pairs(state.pos, state.alive, INPUTS.pair_radius, grid)
+# the readings of the senses (docs/model.md §2, §8): the defaults, then the earlier model's
+OTHER_READINGS = build_inputs(
+    SimConfig(target_radius=1.5, center_sign="toward", obstacle_sense="surface"), OBSTACLE_WORLD
+)
+
+
+def table(engine, state, wants, grid=False, inputs=INPUTS):
+    pairs = kernels.find_pairs(state.pos, state.alive, inputs.pair_radius, grid)
     out = np.zeros((len(ROWS), state.alive.size, 3))
-    engine.sense_all(state, INPUTS.scoring, INPUTS.sensing, INPUTS.solids, wants, *pairs, out)
+    engine.sense_all(state, inputs.scoring, inputs.sensing, inputs.solids, wants, *pairs, out)
     return out
 
 
+@pytest.mark.parametrize("inputs", [INPUTS, OTHER_READINGS], ids=["printed", "earlier"])
 @pytest.mark.parametrize("grid", [False, True], ids=["all", "grid"])
 @pytest.mark.parametrize("seed", range(4))
-def test_every_sense_equals_the_reference(seed, grid):
+def test_every_sense_equals_the_reference(seed, grid, inputs):
     state = random_state(seed, k=3, n=40, side=4.0)
     wants = np.ones(len(ROWS), bool)
-    ours, theirs = table(kernels, state, wants, grid), table(reference, state, wants)
+    ours = table(kernels, state, wants, grid, inputs)
+    theirs = table(reference, state, wants, inputs=inputs)
     assert (np.abs(theirs) > 0).any(axis=(1, 2)).all()  # every sense has something to say
     for row, name in enumerate(ROWS):
         np.testing.assert_allclose(ours[row], theirs[row], atol=1e-12, err_msg=name)

@@ -16,6 +16,9 @@ VARIANTS = {
     "substeps": {"contact_substeps": 10},
     "both crash": {"pair_crash": "both"},
     "breve cone": {"cone_extent": "breve"},
+    "eq15-velocity": {"zeta": "eq15-velocity"},
+    "capped-acceleration": {"zeta": "capped-acceleration"},
+    "tally over all": {"tally_over": "all"},
 }
 
 
