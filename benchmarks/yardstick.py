@@ -11,7 +11,8 @@ import numpy as np
 
 
 def yardstick(repeats: int = 7) -> float:
-    """Median seconds of a fixed mix of Python loops and small numpy calls (≈ 0.1 s)."""
+    """Median seconds of a fixed mix of Python loops and small numpy calls (≈ 0.006 s on
+    a quiet machine)."""
     rng = np.random.default_rng(0)
     a = rng.normal(size=(100, 3))
     times = []

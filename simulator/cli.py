@@ -51,7 +51,11 @@ BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, 
 @click.option("--dt", type=float, help="control step [0.05]")
 @click.option("--set", "settings", multiple=True, metavar="NAME=VALUE", help="any parameter")
 @click.option("--json", "as_json", is_flag=True, help="print the JSON object instead")
-@click.option("--out", type=click.Path(dir_okay=False), help="write the JSON object here")
+@click.option(
+    "--out",
+    type=click.Path(dir_okay=False),
+    help="write the JSON object here too (the table, or with --json the object, is printed)",
+)
 @click.option("--render", "png", type=click.Path(dir_okay=False), help="picture of trial 0")
 @click.option("--animate", "gif", type=click.Path(dir_okay=False), help="GIF of trial 0")
 @click.option(
@@ -81,7 +85,8 @@ def main(
         world, config = checked_map(load_map(map_name)), _config(options)
         check_size(config, world, trials, _wants_pictures(options))
         if describe:
-            _emit(out, to_json({"map": world.to_dict(), "config": config.to_dict()}))
+            flown = config.replace(time=flight_steps(config, world)[0])  # the map's, if unset
+            _emit(out, to_json({"map": world.to_dict(), "config": flown.to_dict()}))
             return
         if controller is None:
             raise click.UsageError("Missing argument 'CONTROLLER'.")

@@ -2,6 +2,8 @@
 
     .venv/bin/python examples/studies/run_study.py noise        # or conditional, bloat, nsga2,
     .venv/bin/python examples/studies/run_study.py all          # islands; all: the five
+    .venv/bin/python examples/studies/run_study.py all --smoke  # tiny runs in runs/studies-smoke,
+                                                                # to try the script (minutes)
 
 1. Each arm is a ``gp multirun`` in runs/studies/ARM (studies.py says which); a finished
    arm is reused (runs are functions of their parameters and seeds: remaking one gives

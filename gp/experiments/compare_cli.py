@@ -96,8 +96,9 @@ def compare(
     force: bool,
     cluster: str | None,
 ) -> None:
-    """Compare CONTROLLERS (s-expression files, controller modules .py, run directories or
-    the name handcoded) on configurations of map, swarm size and simulation time.
+    """Compare CONTROLLERS (s-expression files, controller modules .py, run directories, or
+    the names handcoded and handcoded-unit) on configurations of map, swarm size and
+    simulation time.
 
     Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (Welch tests
     of every pair of controllers), report.md and a bar chart PNG per measure. Trial k of

@@ -249,6 +249,8 @@ def test_describe_prints_the_map_and_parameters_without_flying(args, name, n_tar
     obj = json.loads(result.stdout)
     assert obj["map"]["name"] == name and len(obj["map"]["targets"]) == n_targets
     assert obj["map"]["time"] == time and obj["config"]["beta"] == 0.3
+    assert obj["config"]["time"] == time  # the time flown, not null for "the map's"
+    assert obj["config"]["zeta"] == "eq15"  # every parameter of the model, its readings too
     assert obj["map"]["path_length"] > 0 and "trials" not in obj
 
 
