@@ -21,7 +21,7 @@ test: setup
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy $(TYPED)
-	$(BIN)/pytest
+	$(BIN)/pytest -n 2
 
 typecheck: setup
 	$(BIN)/mypy $(TYPED)

@@ -54,10 +54,16 @@ def run_trials(
 def flight_steps(config: SimConfig, world: WorldMap) -> tuple[float, int]:
     """The flight's end time (the configuration's, else the map's) and its control steps;
     a SimulationError where the time is not a whole number of steps (the flight would end
-    at another time than the one its results are reported for)."""
+    at another time than the one its results are reported for).
+
+    >>> from simulator.maps import load_map
+    >>> flight_steps(SimConfig(time=5.0000001), load_map("baseline"))  # within 2e-6 of 100
+    (5.0000001, 100)
+    """
     end = flight_end(config, world)
     steps = round(end / config.dt)
-    if steps >= 1 and abs(steps * config.dt - end) > 1e-9 * end:  # (simulate refuses 0 steps)
+    # to within a ten-thousandth of a step (0 steps: simulate refuses the flight itself)
+    if steps >= 1 and abs(end / config.dt - steps) > 1e-4:
         raise SimulationError(
             f"time {end:g} at dt {config.dt:g}: expected a whole number of control steps, "
             f"got {end / config.dt:.6g}"

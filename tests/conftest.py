@@ -1,0 +1,32 @@
+"""The suite runs on both cores (pytest-xdist, ``make test``): before the workers start, the
+controller process compiles the simulator's kernels once and caches them, so that two
+workers never compile and write the same cache files at once."""
+
+import os
+
+
+def pytest_configure(config):
+    if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
+        return  # a worker, or a run on one process: it compiles on first use, as ever
+    if os.environ.get("SWARM_GP_NO_WARMUP"):
+        return
+    _fly_once()
+
+
+def _fly_once() -> None:
+    """One step of a converted program and of a hand-coded controller, and the grid's pair
+    search: the kernels every flight calls, compiled (or read from the cache)."""
+    import tempfile
+    from pathlib import Path
+
+    from converter import convert_text
+    from simulator import SimConfig, load_controller, load_map, run_trials
+
+    world = load_map("baseline")
+    with tempfile.TemporaryDirectory() as folder:
+        module = Path(folder) / "warm.py"
+        module.write_text(convert_text("(vAdd getTargetPosition getClosestObstacle)"))
+        for name in (str(module), "handcoded"):
+            for search in ("all", "grid"):
+                config = SimConfig(time=0.05, pair_search=search)
+                run_trials(load_controller(name), world, config, 0, 1)
