@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 from typing import Any, TextIO
 
 import click
@@ -82,6 +83,7 @@ def main(
     watch_parent()  # started by gp: dies with it
     try:
         out = _output_stream()
+        check_outputs(options)
         world, config = checked_map(load_map(map_name)), _config(options)
         check_size(config, world, trials, _wants_pictures(options))
         if describe:
@@ -179,6 +181,31 @@ def checked_map(world: WorldMap) -> WorldMap:
             "are finite numbers"
         )
     return world
+
+
+# each output file's option and the endings its format takes (--out: the JSON object, any name)
+_ENDINGS = {"png": (".png",), "gif": (".gif",), "trace": (".npz", ".csv")}
+_FLAGS = {"out": "--out", "png": "--render", "gif": "--animate", "trace": "--trace"}
+
+
+def check_outputs(options: dict) -> None:
+    """Refuse, before flying, two outputs on one path (one would overwrite the other) and a
+    picture or trace whose name ends otherwise than its format."""
+    paths = {key: options[key] for key in _FLAGS if options[key]}
+    for key, path in paths.items():
+        endings = _ENDINGS.get(key)
+        if endings and not path.lower().endswith(endings):
+            raise SimulationError(
+                f"{_FLAGS[key]} {path}: expected a file name ending in {' or '.join(endings)}"
+            )
+    seen: dict[str, str] = {}
+    for key, path in paths.items():
+        where = str(Path(path).resolve())
+        if where in seen:
+            raise SimulationError(
+                f"{seen[where]} and {_FLAGS[key]} both name {path}: expected a file each"
+            )
+        seen[where] = _FLAGS[key]
 
 
 def _wants_pictures(options: dict) -> bool:

@@ -132,6 +132,12 @@ def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
         # one step of 3.0001 is not a flight of 2 (it flew one while reporting time 2)
         (["--time", "2", "--dt", "3.0001"], "expected a whole number of control steps, got 0.666"),
         (["--time", "10", "--dt", "0.3"], "time 10 at dt 0.3: expected a whole number"),
+        # two outputs on one path, or a file named otherwise than its format
+        (["--out", "same.png", "--render", "same.png"], "--out and --render both name same.png"),
+        (["--render", "r.png", "--animate", "./r.png"], "expected a file name ending in .gif"),
+        (["--animate", "a.png"], "--animate a.png: expected a file name ending in .gif"),
+        (["--trace", "t.txt"], "--trace t.txt: expected a file name ending in .npz or .csv"),
+        (["--render", "r.txt"], "--render r.txt: expected a file name ending in .png"),
         # a parameter given twice: neither may win silently
         (["--set", "vehicles=8", "--vehicles", "4"], "--set vehicles=8 and --vehicles 4: expected"),
         (["--set", "time=5", "--time", "3"], "--set time=5.0 and --time 3.0: expected time once"),
@@ -231,9 +237,11 @@ def test_serve_answers_like_the_command_line():
     )
 
 
-@pytest.mark.parametrize("option", ["--out", "--render", "--trace"])
-def test_unwritable_output_is_an_error_not_a_traceback(tmp_path, option):
-    target = tmp_path / "no-such-dir" / "file.out"
+@pytest.mark.parametrize(
+    ("option", "name"), [("--out", "file.json"), ("--render", "file.png"), ("--trace", "f.npz")]
+)
+def test_unwritable_output_is_an_error_not_a_traceback(tmp_path, option, name):
+    target = tmp_path / "no-such-dir" / name
     result = run("handcoded", "--time", "0.5", option, str(target))
     assert result.exit_code == 1 and "Error: cannot write" in result.stderr
     assert "no-such-dir" in result.stderr
