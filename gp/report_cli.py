@@ -42,6 +42,11 @@ def state_lines(run: RunDir) -> list[str]:
     params = run.params()
     point = checkpoint.load(run.checkpoint)
     rows = _rows(run.csv)
+    if len(rows) < point.state.inserted:
+        raise GPError(
+            f"{run.csv} has {len(rows)} rows, the checkpoint accounts for "
+            f"{point.state.inserted}: rows were lost"
+        )
     done, total, population = len(rows), params.evaluations, params.total_population
     lines = [f"run {run.path}: {_status(run)}"]
     lines.append(
@@ -49,9 +54,8 @@ def state_lines(run: RunDir) -> list[str]:
         f"{-(-total // population)})"
     )
     if rows:
-        last = rows[-1]
-        lines.append(f"best fitness {float(last['best_so_far']):.6g}, population mean "
-                     f"{float(last['population_mean']):.6g}")  # fmt: skip
+        best, mean = (_number(run.csv, len(rows), rows[-1], key) for key in _COLUMNS)
+        lines.append(f"best fitness {best:.6g}, population mean {mean:.6g}")
     if point.state.elapsed > 0:
         rate = point.state.inserted / point.state.elapsed
         lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
@@ -69,12 +73,31 @@ def _status(run: RunDir) -> str:
     return f"stopped; go on with: gp evolve --resume {run.path}"
 
 
+_COLUMNS = ("best_so_far", "population_mean")  # of evolution.csv, that the report reads
+
+
 def _rows(path: Path) -> list[dict[str, str]]:
     try:
         with open(path, newline="") as handle:
-            return list(csv.DictReader(handle))
+            reader = csv.DictReader(handle)
+            rows = list(reader)
+            header = reader.fieldnames or []
     except OSError as exc:
         raise GPError(f"cannot read {path}: {exc.strerror}") from None
+    missing = [name for name in _COLUMNS if name not in header]
+    if missing:
+        raise GPError(
+            f"{path}: expected the columns {', '.join(_COLUMNS)}, got "
+            f"{', '.join(header) or 'no header'}"
+        )
+    return rows
+
+
+def _number(path: Path, row: int, values: dict[str, str], key: str) -> float:
+    try:
+        return float(values[key])
+    except (TypeError, ValueError):
+        raise GPError(f"{path} row {row}: {key} expected a number, got {values[key]!r}") from None
 
 
 def _failures(run: RunDir) -> int:
@@ -86,5 +109,11 @@ def _failures(run: RunDir) -> int:
 def _validated(run: RunDir) -> list[str]:
     if not run.summary.is_file():
         return []
-    line = validation_line(json.loads(run.summary.read_text()))
+    try:
+        summary = json.loads(run.summary.read_text())
+    except (OSError, ValueError) as exc:
+        raise GPError(f"cannot read {run.summary}: {exc}") from None
+    if not isinstance(summary, dict):
+        raise GPError(f"{run.summary}: expected a JSON object, got {type(summary).__name__}")
+    line = validation_line(summary)
     return [] if line is None else [line]

@@ -58,3 +58,36 @@ def test_what_is_not_a_run_directory_is_refused(tmp_path):
     result = report(tmp_path)
     assert result.exit_code == 1
     assert result.stderr == f"Error: {tmp_path} is not a run directory: it has no params.toml\n"
+
+
+def _finished(tmp_path):
+    params = small_params()
+    run_dir, state = new_run(tmp_path / "run", params)
+    execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
+    return run_dir
+
+
+def _drop_column(run):
+    lines = run.csv.read_text().splitlines()
+    keep = [i for i, name in enumerate(lines[0].split(",")) if name != "best_so_far"]
+    run.csv.write_text("\n".join(",".join(line.split(",")[i] for i in keep) for line in lines))
+
+
+@pytest.mark.parametrize(
+    ("damage", "message"),
+    [
+        (_drop_column, "expected the columns best_so_far, population_mean, got evaluation,"),
+        (lambda run: run.csv.write_text(""), "expected the columns best_so_far, population_mean"),
+        (lambda run: run.csv.write_text(run.csv.read_text().splitlines()[0] + "\n"),
+         "has 0 rows, the checkpoint accounts for 80: rows were lost"),
+        (lambda run: run.summary.write_text("{not json"), "cannot read"),
+        (lambda run: run.summary.write_text("[1]"), "expected a JSON object, got list"),
+    ],
+)  # fmt: skip
+def test_a_damaged_run_is_one_line_of_error_not_a_traceback(tmp_path, damage, message):
+    run = _finished(tmp_path)
+    damage(run)
+    result = report(run.path)
+    assert result.exit_code == 1, result.output
+    assert result.stderr.startswith("Error: ") and message in result.stderr
+    assert len(result.stderr.splitlines()) == 1 and result.stdout == ""
