@@ -2,8 +2,8 @@
 shipped ones by name; and calling it so that foreign code cannot break the simulator.
 
 A controller module is Python code and is run as such: load only files you trust. What it
-prints goes to stderr (:func:`controller_output_to_stderr`), an exception or ``sys.exit``
-inside it is a :class:`SimulationError`, and what ``control(s)`` returns is checked for
+prints goes to stderr (:func:`controller_output_to_stderr`), an exception, ``sys.exit`` or
+``os._exit`` inside it is a :class:`SimulationError`, and what ``control(s)`` returns is checked for
 type and shape before numpy converts it.
 """
 
@@ -12,8 +12,10 @@ from __future__ import annotations
 import contextlib
 import importlib.util
 import numbers
+import os
 import shlex
 import sys
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -86,7 +88,13 @@ def _short(value: object) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+class _HardExit(SystemExit):
+    """A controller's os._exit(code), turned into an exception that can be reported."""
+
+
 def _raised(exc: BaseException) -> str:
+    if isinstance(exc, _HardExit):
+        return f"called os._exit({exc.code!r}); a controller must return, not exit"
     if isinstance(exc, SystemExit):
         return f"called sys.exit({exc.code!r}); a controller must return, not exit"
     return f"raised {type(exc).__name__}: {exc}"
@@ -94,9 +102,23 @@ def _raised(exc: BaseException) -> str:
 
 @contextlib.contextmanager
 def controller_output_to_stderr() -> Iterator[None]:
-    """While foreign code runs, what it prints goes to stderr, never into the output."""
-    with contextlib.redirect_stdout(sys.stderr):
-        yield
+    """While foreign code runs, what it prints goes to stderr, never into the output, and
+    an os._exit of the main thread is an exception: the process would end at once, with
+    nothing written and exit 0 for os._exit(0). Other threads (the lifeline that ends a
+    server with its parent) exit as ever."""
+    real_exit, main = os._exit, threading.main_thread()
+
+    def exit_of_main_thread(code: int) -> None:
+        if threading.current_thread() is main:
+            raise _HardExit(code)
+        real_exit(code)
+
+    os._exit = exit_of_main_thread  # type: ignore[assignment]
+    try:
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+    finally:
+        os._exit = real_exit
 
 
 def load_controller(name_or_path: str | Path) -> LoadedController:

@@ -9,8 +9,8 @@ from simulator.inputs import State
 from simulator.maps import parse_map
 
 CONTROLLERS = Path(__file__).parent / "controllers"
-# --doctest-modules imports every module; this one calls sys.exit at import, by design.
-collect_ignore = ["controllers/exits_on_import.py"]
+# --doctest-modules imports every module; these exit at import, by design.
+collect_ignore = ["controllers/exits_on_import.py", "controllers/hard_exit_on_import.py"]
 
 
 def controller_path(name: str) -> str:

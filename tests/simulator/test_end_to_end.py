@@ -91,3 +91,37 @@ def test_standard_output_that_cannot_be_written_is_exit_1(redirect, message):
     done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=120)
     assert done.returncode == 1
     assert done.stderr.splitlines() == [message]
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("hard_exit", "called os._exit(0); a controller must return, not exit"),
+        ("hard_exit_on_import", "loading the module called os._exit(0)"),
+    ],
+)
+def test_a_controller_s_os_exit_is_an_error_not_a_silent_end(tmp_path, name, message):
+    # a real process (in-process, the old behaviour would end the test run itself): it
+    # exited 0 with nothing written
+    report = tmp_path / "fitness.json"
+    controller = ROOT / "tests" / "simulator" / "controllers" / f"{name}.py"
+    args = [program("simulate"), str(controller), "--time", "1", "--out", str(report)]
+    done = subprocess.run(args, capture_output=True, text=True)
+    assert done.returncode == 1, done.stderr
+    assert done.stderr.startswith("Error: ") and message in done.stderr
+    assert not report.exists()
+
+
+def test_a_server_answers_a_controller_s_os_exit_and_goes_on():
+    controller = ROOT / "tests" / "simulator" / "controllers" / "hard_exit.py"
+    lines = [
+        json.dumps({"args": [str(controller), "--time", "1", "--json"]}),
+        json.dumps({"args": ["handcoded", "--time", "1", "--json"]}),
+    ]
+    done = subprocess.run(
+        [program("simulate"), "--serve"], input="\n".join(lines) + "\n",
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    answers = [json.loads(line) for line in done.stdout.splitlines()]
+    assert [a["exit"] for a in answers] == [1, 0]
+    assert "os._exit(0)" in answers[0]["stderr"]
