@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 from typing import Any, TextIO
@@ -84,7 +83,8 @@ def main(
     try:
         out = _output_stream()
         check_outputs(options)
-        world, config = checked_map(load_map(map_name)), _config(options)
+        world, config = load_map(map_name), _config(options)
+        check_targets(world, config)
         check_size(config, world, trials, _wants_pictures(options))
         if describe:
             flown = config.replace(time=flight_steps(config, world)[0])  # the map's, if unset
@@ -171,16 +171,30 @@ def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) ->
         )
 
 
-def checked_map(world: WorldMap) -> WorldMap:
-    """``world``, refused if its distances overflow (a target at 1e308)."""
-    with np.errstate(all="ignore"):
-        length = world.path_length
-    if not math.isfinite(length):
-        raise SimulationError(
-            f"map {world.name}: path length {length}: expected coordinates whose distances "
-            "are finite numbers"
-        )
-    return world
+def check_targets(world: WorldMap, config: SimConfig) -> None:
+    """Refuse a target that no vehicle can reach without crashing: every point within the
+    target radius of its centre lies inside a solid (the ground, a box or a sphere)."""
+    for k, target in enumerate(world.targets):
+        for what, depth in _depths(world, target):
+            if depth >= config.target_radius:
+                raise SimulationError(
+                    f"map {world.name}: target {k + 1} at {target.tolist()} lies {depth:g} "
+                    f"inside {what}: expected a target a vehicle can reach without crashing "
+                    f"(within the target radius {config.target_radius:g} of a point outside)"
+                )
+
+
+def _depths(world: WorldMap, point: np.ndarray) -> list[tuple[str, float]]:
+    """How far inside each solid ``point`` lies (≤ 0 outside it)."""
+    depths = []
+    for s, (lo, hi) in enumerate(zip(world.box_min, world.box_max, strict=True)):
+        depth = float(np.minimum(point - lo, hi - point).min())
+        depths.append(("the ground" if s == 0 else f"box {s}", depth))
+    for s, (centre, radius) in enumerate(
+        zip(world.sphere_center, world.sphere_radius, strict=True)
+    ):
+        depths.append((f"sphere {s + 1}", float(radius - np.linalg.norm(point - centre))))
+    return depths
 
 
 # each output file's option and the endings its format takes (--out: the JSON object, any name)

@@ -108,9 +108,17 @@ def _positive(value: object, where: str) -> float:
     return float(value)
 
 
+MAX_COORDINATE = 1e6  # beyond this a position's last bits exceed the contact tolerance
+
+
 def _vector(value: object, where: str) -> np.ndarray:
     if not (isinstance(value, list) and len(value) == 3 and all(map(_finite_number, value))):
         raise SimulationError(f"{where}: expected a list of 3 numbers, got {value!r}")
+    if max(abs(x) for x in value) > MAX_COORDINATE:
+        raise SimulationError(
+            f"{where}: expected coordinates within ±{MAX_COORDINATE:g} (a position's rounding "
+            f"grows with its size), got {value!r}"
+        )
     return np.array(value, dtype=float)
 
 

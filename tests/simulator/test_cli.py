@@ -96,11 +96,15 @@ def test_options_reach_the_simulation():
         ([controller_path("returns_text")], "returned an array of <U4, expected numbers"),
         ([controller_path("returns_none")], "returned NoneType, expected an array of shape"),
         (["handcoded", "--set", "beta=1e308"], "fitness inf, C"),
-        (["handcoded", "--map", "FARAWAY"], "path length inf: expected coordinates whose"),
+        (["handcoded", "--map", "FARAWAY"], "field 'targets[0]': expected coordinates within"),
         (["handcoded", "--out", "FILE/x.json"], "x.json: Not a directory"),
         (["handcoded", "--out", "/sys/x.json"], "cannot write /sys/x.json: Permission denied"),
         (["handcoded", "--out", "/dev/full"], "cannot write /dev/full: expected a regular file"),
         (["handcoded", "--render", "FILE/x.png"], "x.png: Not a directory"),
+        # a target only a crash can reach, and coordinates past the contact's precision
+        (["handcoded", "--map", "BURIED"], "target 1 at [0.0, -10.0, 0.0] lies 7 inside the"),
+        (["handcoded", "--map", "INBALL"], "target 2 at [9.0, 0.0, 0.0] lies 5.5 inside sphere 1"),
+        (["handcoded", "--map", "FAR"], "field 'start': expected coordinates within ±1e+06"),
     ],
 )  # fmt: skip
 def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
@@ -109,6 +113,15 @@ def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
     (tmp_path / "NOTES").write_text("not a module")
     (tmp_path / "FILE").write_text("a file, not a directory")
     (tmp_path / "FARAWAY").write_text("time = 10\nstart = [0, 0, 0]\ntargets = [[1e308, 0, 0]]\n")
+    (tmp_path / "BURIED").write_text(  # 2 below the ground's top is within reach: 7 is not
+        "time = 10\nstart = [0, 0, 0]\ntargets = [[0, -10, 0]]\n"
+        "ground = { min = [-100, -20, -100], max = [100, -3, 100] }\n"
+    )
+    (tmp_path / "INBALL").write_text(
+        "time = 10\nstart = [0, 0, 0]\ntargets = [[3, 0, 0], [9, 0, 0]]\n"
+        "[[spheres]]\ncenter = [9, 0, 0]\nradius = 5.5\n"
+    )
+    (tmp_path / "FAR").write_text("time = 10\nstart = [1e20, 0, 0]\ntargets = [[9, 0, 0]]\n")
     monkeypatch.chdir(tmp_path)
     result = run(*args, "--time", "1")
     assert result.exit_code == 1, result.output
