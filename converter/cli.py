@@ -55,7 +55,7 @@ def _read(input_path: str) -> tuple[str, str]:
     if input_path == "-":
         if sys.stdin is None:
             raise click.ClickException("cannot read standard input: it is closed")
-        return sys.stdin.read(), "<stdin>"
+        return sys.stdin.read().removeprefix("\ufeff"), "<stdin>"  # a BOM, as in a file
     try:
         return Path(input_path).read_text(encoding="utf-8-sig"), input_path
     except OSError as exc:

@@ -70,7 +70,7 @@ def _describe(
         at = exc.pos_in_stream or 0
         match = re.match(r"[^\s()]+", text[at:])
         word = match.group() if match else text[at : at + 1]
-        what = f"expected {_expected(exc.allowed)}, got {word!r}, which is not a primitive"
+        what = f"expected {_expected(exc.allowed)}, got {_shown(word)}, which is not a primitive"
         return exc.line, exc.column, what + _suggestion(word, primitives)
     assert isinstance(exc, UnexpectedToken)
     # `accepts` (lark's, which runs the pending reductions) is exact where `expected` is not.
@@ -88,10 +88,22 @@ def _got(token: Token, primitives: Mapping[str, Primitive]) -> str:
     if word in primitives:  # the lexer of this parser state may have seen it as UNKNOWN
         return ("terminal " if primitives[word].is_terminal else "function ") + repr(word)
     if token.type == "UNKNOWN":
-        return f"{word!r}, which is not a primitive" + _suggestion(word, primitives)
-    return repr(word)
+        return f"{_shown(word)}, which is not a primitive" + _suggestion(word, primitives)
+    return _shown(word)
+
+
+SHOWN = 40  # characters of an unexpected word that a message repeats
+
+
+def _shown(word: str) -> str:
+    """The word as a message quotes it: clipped, so that a 5 MB token is not echoed whole."""
+    if len(word) <= SHOWN:
+        return repr(word)
+    return f"{word[:SHOWN]!r}… ({len(word):,} characters)"
 
 
 def _suggestion(word: str, primitives: Mapping[str, Primitive]) -> str:
+    if len(word) > 2 * SHOWN:  # no primitive name is near it (and difflib would take long)
+        return ""
     close = difflib.get_close_matches(word, primitives, n=1, cutoff=0.75)
     return f"; did you mean {close[0]!r}?" if close else ""

@@ -106,6 +106,19 @@ def test_a_byte_order_mark_is_not_part_of_the_program(tmp_path):
     assert result.exit_code == 0, result.stderr
 
 
+def test_a_byte_order_mark_on_stdin_is_not_part_of_the_program_either():
+    result = run("-", stdin="\ufeff(vAdd unitVector unitVector)")
+    assert result.exit_code == 0, result.stderr  # a file's was skipped, stdin's refused
+
+
+def test_a_huge_unknown_token_is_quoted_clipped():
+    word = "x" * 5_000_000
+    result = run("-", stdin=f"(vAdd {word} unitVector)")
+    assert result.exit_code == 1
+    assert "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx'… (5,000,000 characters)" in result.stderr
+    assert len(result.stderr) < 1_000  # it was echoed whole, twice: 10 MB
+
+
 def test_undecodable_input_is_refused(tmp_path):
     (tmp_path / "binary.sexpr").write_bytes(b"(vAdd \xff)")
     result = run(str(tmp_path / "binary.sexpr"))
