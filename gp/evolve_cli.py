@@ -24,7 +24,7 @@ from gp.preflight import check_simulation
 from gp.rundir import RunDir
 from gp.steady_state import State
 from primitives.lifeline import watch_parent
-from primitives.streams import write_stdout
+from primitives.streams import stderr_is_a_terminal, write_stdout
 
 CHANGEABLE = (*SPEED_ONLY, *EXTENSIBLE)  # options --resume takes
 
@@ -69,7 +69,7 @@ def evolve(
             if dry_run:
                 write_stdout(to_toml(_dry_run(resume, out, options)))
                 return
-            fresh = _fresh_params(options) if resume is None else None
+            fresh = _fresh_params(options, tell=not quiet) if resume is None else None
             with open_cluster(cluster, show=not quiet) as shared:
                 if resume is not None:
                     run_dir, params, state = _reopen(resume, out, options)
@@ -101,11 +101,17 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)
 
 
-def _fresh_params(options: dict[str, Any]) -> Params:
-    """A new run's parameters, checked by simulate itself."""
+def _fresh_params(options: dict[str, Any], tell: bool = False) -> Params:
+    """A new run's parameters, checked by simulate itself; ``tell``: say on stderr when the
+    first flights will wait for simulate to compile its kernels."""
     params = params_from_options(options)
-    check_simulation(params)
+    check_simulation(params, _tell if tell else None)
     return params
+
+
+def _tell(message: str) -> None:
+    if stderr_is_a_terminal():  # a person is watching (logs stay as they were)
+        click.echo(message, err=True)
 
 
 def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> Params:

@@ -32,7 +32,7 @@ class Progress:
         self.stream, self.tty = stream, stream.isatty()
         self.total, self.unit, self.prefix = total, unit, prefix
         self.first = done
-        self.started = time.monotonic()
+        self.warm: tuple[int, float] | None = None  # units done, and when, at the first update
         self.last_draw = -math.inf
         self.last_tenth = self._tenth(done)
         self.last_written: tuple[int, str] | None = None
@@ -50,13 +50,21 @@ class Progress:
         self.stream.flush()
 
     def line(self, done: int, detail: str = "", now: float | None = None) -> str:
-        """``3/10 chunks  DETAIL  0.50/s  left 0:14``, the rate since the start."""
+        """``3/10 chunks  DETAIL  0.50/s  left 0:14``, the rate since the first unit done
+        (the wait for the first, a compile or a start-up, would make the rest look slow)."""
         now = time.monotonic() if now is None else now
-        rate = (done - self.first) / max(now - self.started, 1e-9)
-        left = (self.total - done) / rate if rate > 0 else math.nan
+        if self.warm is None and done > self.first:
+            self.warm = (done, now)
+        if self.warm is None or done == self.warm[0]:
+            rate = math.nan  # not known before a second unit is done
+        else:
+            rate = (done - self.warm[0]) / max(now - self.warm[1], 1e-9)
+        left = (self.total - done) / rate if rate > 0 else math.nan  # (NaN > 0 is False)
+        left = 0.0 if done >= self.total else left
         shown = f"{self.prefix}{done}/{self.total} {self.unit}"
         shown += f"  {detail}" if detail else ""
-        return shown + f"  {rate:.2f}/s  left {duration(left)}"
+        shown_rate = f"{rate:.2f}/s" if math.isfinite(rate) else "?/s"
+        return shown + f"  {shown_rate}  left {duration(left)}"
 
     def close(self) -> None:
         """End a terminal's redrawn line."""

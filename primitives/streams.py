@@ -71,3 +71,8 @@ def private_stdout() -> TextIO:
     os.dup2(2, 1)
     sys.stdout = sys.stderr
     return open(kept, "w", buffering=1, encoding="utf-8", closefd=True)  # noqa: SIM115
+
+
+def stderr_is_a_terminal() -> bool:
+    """Whether a person is likely watching stderr (notices for them, not for logs)."""
+    return sys.stderr is not None and sys.stderr.isatty()

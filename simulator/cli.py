@@ -15,7 +15,8 @@ from primitives.lifeline import watch_parent
 from primitives.resources import available_memory, size
 from primitives.serve import serve_forever
 from primitives.settings import parse_settings
-from primitives.streams import private_stdout, reader_gone, write_stdout
+from primitives.streams import private_stdout, reader_gone, stderr_is_a_terminal, write_stdout
+from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.loading import controller_output_to_stderr, load_controller
@@ -88,7 +89,9 @@ def main(
         check_size(config, world, trials, _wants_pictures(options))
         if describe:
             flown = config.replace(time=flight_steps(config, world)[0])  # the map's, if unset
-            _emit(out, to_json({"map": world.to_dict(), "config": flown.to_dict()}))
+            described: dict[str, object] = {"map": world.to_dict(), "config": flown.to_dict()}
+            described["kernels_compiled"] = kernels.compiled_before()  # gp tells its user
+            _emit(out, to_json(described))
             return
         if controller is None:
             raise click.UsageError("Missing argument 'CONTROLLER'.")
@@ -127,6 +130,8 @@ def _simulate(
         if options["gui"]:
             render.check_display()
     trace = render.Trace() if pictures else None
+    if not kernels.compiled_before() and stderr_is_a_terminal():  # (logs stay as they were)
+        click.echo(f"simulate: {kernels.COMPILE_NOTICE}", err=True)
     with controller_output_to_stderr():
         controller = load_controller(name)
         results = run_trials(controller, world, config, seed, trials, trace)

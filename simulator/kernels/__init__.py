@@ -22,6 +22,16 @@ _PRIMITIVES = Path(__file__).parents[2] / "primitives"
 _GENERATED_FROM = [_PRIMITIVES / "functions.py", _PRIMITIVES / "operations.py"]
 refresh(_HERE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM])  # before loading
 
+COMPILE_NOTICE = "compiling the simulator's kernels, once: about a minute, then cached"
+
+
+def compiled_before() -> bool:
+    """Whether the kernels a flight calls are in numba's cache (else the first flight
+    compiles them, for 20-60 s)."""
+    cache = _HERE / "__pycache__"
+    return any(cache.glob("step.fly_step-*.nbi")) and any(cache.glob("flight.fly_program-*.nbi"))
+
+
 from simulator.kernels.bind import bind  # noqa: E402
 from simulator.kernels.collide import touching_rows  # noqa: E402
 from simulator.kernels.flight import fly_program  # noqa: E402
@@ -31,8 +41,10 @@ from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
 from simulator.kernels.step import fly_step, sense_step  # noqa: E402
 
 __all__ = [
+    "COMPILE_NOTICE",
     "SENSE_ROWS",
     "bind",
+    "compiled_before",
     "find_pairs",
     "fly_program",
     "fly_step",

@@ -213,3 +213,19 @@ def test_every_file_of_a_run_has_the_mode_the_umask_gives(finished):
              "individuals/ind-000000.py", "individuals/ind-000000.json")  # fmt: skip
     modes = {name: stat.S_IMODE((finished / name).stat().st_mode) for name in names}
     assert modes == dict.fromkeys(names, 0o666 & ~umask)
+
+
+@pytest.mark.parametrize(("terminal", "told"), [(True, True), (False, False)])
+def test_a_run_whose_simulate_must_compile_first_says_so(monkeypatch, terminal, told):
+    monkeypatch.setattr("gp.preflight._kernels_compiled", lambda described: False)
+    monkeypatch.setattr("gp.evolve_cli.stderr_is_a_terminal", lambda: terminal)
+    result = gp("evolve", *TINY, "--evaluations", "4", "--out", "/nonexistent/run")
+    assert ("simulate compiles its kernels on its first flight, once" in result.stderr) is told
+
+
+def test_simulate_s_description_says_whether_its_kernels_are_compiled():
+    from gp.preflight import _kernels_compiled
+
+    assert _kernels_compiled('{"kernels_compiled": false}') is False
+    assert _kernels_compiled('{"map": {}}') is True  # an older simulate: nothing to say
+    assert _kernels_compiled("not json") is True

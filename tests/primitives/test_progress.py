@@ -67,11 +67,19 @@ def test_nothing_drawn_means_nothing_to_end():
 
 @pytest.mark.parametrize(
     ("done", "seconds", "shown"),
-    [(50, 60.0, "50/100 runs  0.83/s  left 1:00"), (0, 60.0, "0/100 runs  0.00/s  left ?")],
+    [(51, 60.0, "51/100 runs  0.83/s  left 0:59"), (1, 60.0, "1/100 runs  ?/s  left ?")],
 )
-def test_rate_and_time_left_follow_the_work_done_since_the_start(done, seconds, shown):
+def test_rate_and_time_left_follow_the_work_done_since_the_first_unit(done, seconds, shown):
+    # the first unit took 100 s (a compile, say): the rate is measured from it on
     progress = Progress(100, "runs", io.StringIO())
-    assert progress.line(done, now=progress.started + seconds) == shown
+    assert progress.line(0, now=0.0).endswith("?/s  left ?")
+    assert progress.line(1, now=100.0) == "1/100 runs  ?/s  left ?"
+    assert progress.line(done, now=100.0 + seconds) == shown
+
+
+def test_the_end_is_left_0_whatever_the_rate():
+    progress = Progress(1, "runs", io.StringIO())
+    assert progress.line(1, now=5.0) == "1/1 runs  ?/s  left 0:00"
 
 
 @pytest.mark.parametrize(

@@ -278,3 +278,19 @@ def test_describe_prints_the_map_and_parameters_without_flying(args, name, n_tar
 def test_describe_refuses_an_unknown_map():
     result = run("--describe", "--map", "atlantis")
     assert result.exit_code == 1 and "map 'atlantis'" in result.output
+
+
+@pytest.mark.parametrize(("compiled", "told"), [(False, True), (True, False)])
+def test_a_first_flight_says_the_kernels_are_being_compiled(monkeypatch, compiled, told):
+    # on a terminal only (a log or a test's capture stays as it was)
+    monkeypatch.setattr("simulator.cli.stderr_is_a_terminal", lambda: True)
+    monkeypatch.setattr("simulator.kernels.compiled_before", lambda: compiled)
+    result = run("handcoded", "--time", "1")
+    assert result.exit_code == 0, result.output
+    notice = "simulate: compiling the simulator's kernels, once: about a minute, then cached"
+    assert (notice in result.stderr) is told
+
+
+def test_describe_says_whether_the_kernels_are_compiled(monkeypatch):
+    monkeypatch.setattr("simulator.kernels.compiled_before", lambda: False)
+    assert json.loads(run("--describe").stdout)["kernels_compiled"] is False
