@@ -83,29 +83,63 @@ def _title(obj: dict) -> str:
     return f"{where}: trial seed {trial['seed']}, fitness {trial['fitness']:,.1f}"
 
 
+# One colour per meaning, in every picture: trails never take the markers' colours.
+TRAIL, FLYING, CRASHED, TARGET, OUTSIDE = "steelblue", "navy", "red", "orange", "purple"
+MARGIN = 0.25  # of the map's extent, on each side, around the map (at least MIN_MARGIN)
+MIN_MARGIN = 5.0
+
+
+def view_box(world: WorldMap, start_side: float = 6.0) -> tuple[np.ndarray, np.ndarray]:
+    """The cube a picture shows: the map (start cube, targets, obstacles, the ground's top)
+    with a margin; vehicles that fly out of it are drawn at its edge (``inside_view``), so
+    one that flies off to 200 does not squeeze the map into a few pixels."""
+    half_start = start_side / 2
+    points = [world.start - half_start, world.start + half_start, *world.targets]
+    points += [*world.box_min[1:], *world.box_max[1:]]
+    for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True):
+        points += [centre - radius, centre + radius]
+    cloud = np.array(points)
+    lo, hi = cloud.min(axis=0), cloud.max(axis=0)
+    lo[1] = min(lo[1], world.box_max[0, 1])  # the ground's top
+    margin = max(MARGIN * float((hi - lo).max()), MIN_MARGIN)
+    lo, hi = lo - margin, hi + margin
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2  # a cube: every axis the same scale
+    return centre - half, centre + half
+
+
+def inside_view(pos: np.ndarray, box: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """Positions clipped into the view: one outside it is shown at the edge it crossed."""
+    return np.clip(pos, box[0], box[1])
+
+
 def _axes(
     world: WorldMap, pos: np.ndarray, size: tuple[float, float] = (8, 7.2)
 ) -> tuple[Figure, Any]:
     fig = Figure(figsize=size, dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
-    points = np.vstack([pos.reshape(-1, 3), world.targets, world.start])
-    lo, hi = points.min(axis=0) - 3, points.max(axis=0) + 3
+    ax.computed_zorder = False  # drawn in the order given: labels last, above the trails
+    lo, hi = view_box(world)
     ground_top = world.box_max[0, 1]
-    lo[1] = min(lo[1], ground_top)
-    centre, half = (lo + hi) / 2, (hi - lo).max() / 2  # a cube: every axis the same scale
-    lo, hi = centre - half, centre + half
     gx, gz = np.meshgrid([lo[0], hi[0]], [lo[2], hi[2]])
     if lo[1] <= ground_top:
         ax.plot_surface(gx, gz, np.full_like(gx, ground_top), color="olivedrab", alpha=0.3)
     _obstacles(ax, world)
-    for number, t in enumerate(world.targets, start=1):
-        ax.scatter(t[0], t[2], t[1], s=300, color="orange", alpha=0.5)
-        ax.text(t[0], t[2], t[1] + 1.5, str(number), color="darkorange", fontsize=12)
+    for t in world.targets:
+        ax.scatter(t[0], t[2], t[1], s=300, color=TARGET, alpha=0.5)
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[2], hi[2]), zlim=(lo[1], hi[1]))
     ax.set_box_aspect((1, 1, 1))
     ax.set(xlabel="x", ylabel="z", zlabel="y (up)")
     return fig, ax
+
+
+def _target_labels(ax: Any, world: WorldMap) -> None:
+    """Each target's number, above what is drawn before it (call it last)."""
+    for number, t in enumerate(world.targets, start=1):
+        ax.text(
+            t[0], t[2], t[1] + 1.5, str(number), color="darkorange", fontsize=12, zorder=20,
+            bbox={"facecolor": "white", "alpha": 0.7, "edgecolor": "none", "pad": 1},
+        )  # fmt: skip
 
 
 def _obstacles(ax: Any, world: WorldMap) -> None:
@@ -123,31 +157,42 @@ def _obstacles(ax: Any, world: WorldMap) -> None:
         ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
-def _legend(ax: Any, crashed: int, flying: int, flying_marker: str) -> None:
+def _legend(ax: Any, crashed: int, flying: int, flying_marker: str, outside: int) -> None:
     handles = [
         Line2D(
-            [], [], color="navy", marker=flying_marker, linestyle="", label=f"flying ({flying})"
+            [], [], color=FLYING, marker=flying_marker, linestyle="", label=f"flying ({flying})"
         ),
-        Line2D([], [], color="red", marker="x", linestyle="", label=f"crashed ({crashed})"),
-        Line2D([], [], color="orange", marker="o", alpha=0.5, linestyle="", label="target"),
+        Line2D([], [], color=CRASHED, marker="x", linestyle="", label=f"crashed ({crashed})"),
+        Line2D([], [], color=TARGET, marker="o", alpha=0.5, linestyle="", label="target"),
     ]
+    if outside:
+        label = f"outside the view, at its edge ({outside})"
+        handles.append(Line2D([], [], color=OUTSIDE, marker="s", linestyle="", label=label))
     ax.legend(handles=handles, loc="upper left", fontsize="small")
 
 
+def _outside(pos: np.ndarray, shown: np.ndarray) -> np.ndarray:
+    return (pos != shown).any(axis=-1)
+
+
 def render_png(trace: dict, world: WorldMap, title: str) -> bytes:
-    """Every vehicle's trail, crash points as red ×, survivors as arrows along their heading."""
+    """Every vehicle's trail, crash points as red ×, survivors as arrows along their heading;
+    a vehicle outside the view is drawn at its edge and counted."""
     pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
     fig, ax = _axes(world, pos)
+    shown = inside_view(pos, view_box(world))
     for v in range(pos.shape[1]):
         last = int(alive[:, v].sum())  # alive until this record, then frozen
-        ax.plot(pos[: last + 1, v, 0], pos[: last + 1, v, 2], pos[: last + 1, v, 1], lw=0.7)
-    dead = ~alive[-1]
-    end = pos[-1]
-    ax.scatter(end[dead, 0], end[dead, 2], end[dead, 1], marker="x", color="red", s=40)
-    live = ~dead
+        path = shown[: last + 1, v]
+        ax.plot(path[:, 0], path[:, 2], path[:, 1], lw=0.7, color=TRAIL, alpha=0.6)
+    dead, end, away = ~alive[-1], shown[-1], _outside(pos[-1], shown[-1])
+    ax.scatter(*end[dead & ~away][:, [0, 2, 1]].T, marker="x", color=CRASHED, s=40)
+    live = ~dead & ~away
     head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
-    ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color="navy")
-    _legend(ax, int(dead.sum()), int(live.sum()), ">")
+    ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color=FLYING)
+    ax.scatter(*end[away][:, [0, 2, 1]].T, marker="s", color=OUTSIDE, s=30)
+    _legend(ax, int(dead.sum()), int((~dead).sum()), ">", int(away.sum()))
+    _target_labels(ax, world)
     ax.set_title(title, fontsize="medium")
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", metadata=PNG_METADATA)  # whatever the name ends with
@@ -161,23 +206,43 @@ def animate_gif(trace: dict, world: WorldMap, config: SimConfig, title: str) -> 
     pos, alive = trace["position"][:, 0], trace["alive"][:, 0]
     frames = np.unique(np.linspace(0, len(pos) - 1, MAX_FRAMES).astype(int))
     fig, ax = _axes(world, pos, GIF_SIZE)
-    dots = ax.scatter([], [], [], s=12, color="navy")
-    crosses = ax.scatter([], [], [], marker="x", s=40, color="red")
+    shown = inside_view(pos, view_box(world))
+    dots = ax.scatter([], [], [], s=12, color=FLYING)
+    crosses = ax.scatter([], [], [], marker="x", s=40, color=CRASHED)
+    edges = ax.scatter([], [], [], marker="s", s=20, color=OUTSIDE)
+    _target_labels(ax, world)
     images = []
     for frame in frames:
-        here, gone = pos[frame][alive[frame]], pos[frame][~alive[frame]]
+        away = _outside(pos[frame], shown[frame])
+        here = shown[frame][alive[frame] & ~away]
+        gone = shown[frame][~alive[frame] & ~away]
+        out = shown[frame][away]
         dots._offsets3d = (here[:, 0], here[:, 2], here[:, 1])
         crosses._offsets3d = (gone[:, 0], gone[:, 2], gone[:, 1])
+        edges._offsets3d = (out[:, 0], out[:, 2], out[:, 1])
         ax.set_title(frame_title(title, int(trace["step"][frame]), config.dt), fontsize="medium")
-        _legend(ax, len(gone), len(here), "o")
+        flying, crashed = int(alive[frame].sum()), int((~alive[frame]).sum())
+        _legend(ax, crashed, flying, "o", int(away.sum()))
         fig.canvas.draw()
         rgba = fig.canvas.buffer_rgba()  # type: ignore[attr-defined]  # an Agg canvas
         images.append(Image.fromarray(np.asarray(rgba)[..., :3]))
     buffer = io.BytesIO()
-    palette = Image.Palette.ADAPTIVE  # per frame, so the few red and navy pixels keep their hue
-    first, *rest = [image.convert("P", palette=palette, colors=255) for image in images]
+    first, *rest = [_paletted(image) for image in images]
     first.save(buffer, format="GIF", save_all=True, append_images=rest, duration=FRAME_MS, loop=0)
     return buffer.getvalue()
+
+
+def _paletted(image: Any) -> Any:
+    """A frame in 255 colours that keep the markers' own: the markers' colours first, then
+    the frame's adaptive palette (which merged the few red pixels into the targets' orange)."""
+    from PIL import Image, ImageColor
+
+    marks = [ImageColor.getrgb(c) for c in ("red", "navy", "orange", "purple", "white", "black")]
+    adaptive = image.convert("P", palette=Image.Palette.ADAPTIVE, colors=255 - len(marks))
+    colours = [c for rgb in marks for c in rgb] + adaptive.getpalette()[: 3 * (255 - len(marks))]
+    palette = Image.new("P", (1, 1))
+    palette.putpalette(colours)
+    return image.quantize(palette=palette, dither=Image.Dither.NONE)
 
 
 def frame_title(title: str, step: int, dt: float) -> str:

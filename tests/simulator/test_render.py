@@ -12,6 +12,7 @@ from simulator.loading import load_controller
 from simulator.maps import load_map
 from simulator.output import report
 from simulator.trial import run_trials
+from tests.simulator.conftest import controller_path
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +50,7 @@ def test_the_png_has_a_legend_for_flying_and_crashed_vehicles(flight, monkeypatc
     monkeypatch.setattr(render, "_legend", lambda ax, *a: legends.append(a) or real(ax, *a))
     png = render.render_png(trace, world, render._title(obj))
     crashed = int((~trace["alive"][-1, 0]).sum())
-    assert legends == [(crashed, 6 - crashed, ">")]
+    assert legends == [(crashed, 6 - crashed, ">", 0)]  # nobody outside the view
     assert Image.open(io.BytesIO(png)).size == (800, 720)
 
 
@@ -58,3 +59,49 @@ def test_the_gif_is_at_least_800_pixels_wide(flight):
     gif = Image.open(io.BytesIO(render.animate_gif(trace, world, config, render._title(obj))))
     assert gif.format == "GIF" and gif.size[0] >= 800
     assert gif.n_frames == min(render.MAX_FRAMES, len(trace["step"]))
+
+
+def test_the_view_fits_the_map_whatever_a_vehicle_does():
+    world = load_map("map3")
+    lo, hi = render.view_box(world)
+    points = np.vstack([world.targets, world.start])
+    assert (points >= lo).all() and (points <= hi).all()
+    assert np.ptp([lo[0], hi[0]]) < 100  # map3 spans about 35: a vehicle at 200 is not in it
+    far = np.array([[200.0, 0, 0], [0.0, 1, 2]])
+    shown = render.inside_view(far, (lo, hi))
+    assert shown[0, 0] == hi[0] and (shown[1] == far[1]).all()  # at the edge; the other as is
+
+
+def _flight_away():
+    """Vehicles that keep their start headings for 100 time units, traced: most leave."""
+    world, config = load_map("map3"), SimConfig(time=100.0, vehicles=4)
+    trace = render.Trace()
+    controller = load_controller(controller_path("keep_velocity"))
+    results = run_trials(controller, world, config, 3, 1, trace)
+    return trace.arrays(), world, config, report(results, controller, world, config)
+
+
+def test_a_vehicle_outside_the_view_is_counted_in_the_legend(monkeypatch):
+    trace, world, config, obj = _flight_away()
+    labels = []
+    real = render._legend
+
+    def spy(ax, crashed, flying, marker, outside):
+        labels.append(outside)
+        real(ax, crashed, flying, marker, outside)
+
+    monkeypatch.setattr(render, "_legend", spy)
+    render.render_png(trace, world, render._title(obj))
+    pos = trace["position"][-1, 0]
+    expected = int(render._outside(pos, render.inside_view(pos, render.view_box(world))).sum())
+    assert expected > 0 and labels == [expected]
+
+
+def test_the_gif_keeps_the_crashes_red(flight):
+    trace, world, config, obj = flight
+    crashed = ~trace["alive"][-1, 0]
+    assert crashed.any()  # the fixture's flight crashes some
+    gif = Image.open(io.BytesIO(render.animate_gif(trace, world, config, render._title(obj))))
+    gif.seek(gif.n_frames - 1)
+    pixels = np.asarray(gif.convert("RGB")).reshape(-1, 3)
+    assert ((pixels == (255, 0, 0)).all(axis=1)).any()  # the palette kept pure red
