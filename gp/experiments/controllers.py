@@ -63,10 +63,14 @@ def _make(workdir: Path) -> None:
 
 
 def controller_labels(specs: tuple[str, ...], labels: tuple[str, ...]) -> list[str]:
-    """The label of each controller: ``labels`` in order, then file stems and run names."""
-    if len(labels) > len(specs):
-        raise GPError(f"--label: {len(labels)} labels for {len(specs)} controllers")
-    names = [*labels, *(_default_label(s) for s in specs[len(labels) :])]
+    """The label of each controller: ``labels`` in order (one for each controller, or none),
+    else file stems and run names."""
+    if labels and len(labels) != len(specs):
+        raise GPError(
+            f"--label: expected one label for each of the {len(specs)} controllers (or "
+            f"none), got {len(labels)}"
+        )
+    names = list(labels) if labels else [_default_label(s) for s in specs]
     for label in names:
         if not label or "/" in label or label.startswith("."):
             raise GPError(f"controller label {label!r}: expected a plain name")

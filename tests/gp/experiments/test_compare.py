@@ -226,7 +226,16 @@ def test_cli_refuses_a_missing_configurations_file(tmp_path):
 
 def gp_compare(out, *extra):
     gp = Path(sys.executable).parent / "gp"
-    args = [str(gp), "compare", "handcoded", "examples/appendix-d.sexpr", "--label", "hand"]
+    args = [
+        str(gp),
+        "compare",
+        "handcoded",
+        "examples/appendix-d.sexpr",
+        "--label",
+        "hand",
+        "--label",
+        "appendix-d",
+    ]
     args += ["--config", "baseline:6:15", "--trials", "12", "--seed", "40", "--out", str(out)]
     done = subprocess.run([*args, *extra], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr

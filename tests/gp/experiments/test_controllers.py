@@ -37,7 +37,8 @@ def test_controllers_resolve_from_every_kind_of_source(tmp_path):
         ({"bad.sexpr": "(vAdd unitVector"}, ("bad.sexpr",), (), "bad.sexpr: convert failed"),
         ({"run/x": ""}, ("run",), (), "needs best.py or best.sexpr"),
         ({"a/b.py": "", "c/b.py": ""}, ("a/b.py", "c/b.py"), (), "labels must differ"),
-        ({"b.py": ""}, ("b.py",), ("x", "y"), "2 labels for 1"),
+        ({"b.py": ""}, ("b.py",), ("x", "y"), "one label for each of the 1 controllers"),
+        ({"b.py": "", "c.py": ""}, ("b.py", "c.py"), ("x",), r"\(or none\), got 1"),
         ({"b.py": ""}, ("b.py",), ("a/b",), "plain name"),
     ],
 )
