@@ -27,6 +27,11 @@ def report(run_dir: Path) -> None:
     failures; running, stopped or finished) and redraw its fitness.png."""
     with reported_on_the_command_line():
         run = RunDir(run_dir)
+        if (run_dir / "multirun.json").is_file():
+            raise GPError(
+                f"{run_dir} is a gp multirun directory: its report is {run_dir / 'report.md'}; "
+                f"gp report takes one of its runs, e.g. {run_dir / 'run-000'}"
+            )
         if not run.params_file.is_file():
             raise GPError(f"{run_dir} is not a run directory: it has no params.toml")
         for line in state_lines(run):

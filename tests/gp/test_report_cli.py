@@ -91,3 +91,13 @@ def test_a_damaged_run_is_one_line_of_error_not_a_traceback(tmp_path, damage, me
     assert result.exit_code == 1, result.output
     assert result.stderr.startswith("Error: ") and message in result.stderr
     assert len(result.stderr.splitlines()) == 1 and result.stdout == ""
+
+
+def test_a_multirun_directory_is_told_apart_from_a_run(tmp_path):
+    # it has a params.toml too: it was told "no checkpoint ... was the run started?"
+    (tmp_path / "params.toml").write_text("population = 4\n")
+    (tmp_path / "multirun.json").write_text("{}")
+    result = report(tmp_path)
+    assert result.exit_code == 1
+    assert "is a gp multirun directory: its report is" in result.stderr
+    assert f"e.g. {tmp_path / 'run-000'}" in result.stderr
