@@ -108,7 +108,7 @@ def _positive(value: object, where: str) -> float:
     return float(value)
 
 
-MAX_COORDINATE = 1e6  # beyond this a position's last bits exceed the contact tolerance
+MAX_COORDINATE = 1e9  # beyond this a position's rounding (1e-7 at 1e9) swamps the contact tests
 
 
 def _vector(value: object, where: str) -> np.ndarray:

@@ -104,7 +104,7 @@ def test_options_reach_the_simulation():
         # a target only a crash can reach, and coordinates past the contact's precision
         (["handcoded", "--map", "BURIED"], "target 1 at [0.0, -10.0, 0.0] lies 7 inside the"),
         (["handcoded", "--map", "INBALL"], "target 2 at [9.0, 0.0, 0.0] lies 5.5 inside sphere 1"),
-        (["handcoded", "--map", "FAR"], "field 'start': expected coordinates within ±1e+06"),
+        (["handcoded", "--map", "FAR"], "field 'start': expected coordinates within ±1e+09"),
     ],
 )  # fmt: skip
 def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
