@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 # Packages the type checker covers.
 TYPED := primitives converter simulator gp templates
 
-.PHONY: setup run test lint typecheck bench fidelity
+.PHONY: setup run test test-slow lint typecheck bench fidelity
 setup: $(VENV)/.installed
 
 $(VENV)/.installed: pyproject.toml
@@ -14,14 +14,17 @@ $(VENV)/.installed: pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $@
 
-run: setup  # a small GP run (about a minute); --force: make run twice replaces runs/quick
+run: setup  # a small GP run: 1 min 52 s the first time (setup, the kernels' compile), 12 s after; --force: make run twice replaces runs/quick
 	$(BIN)/gp evolve --preset quick --out runs/quick --force
 
-test: setup
+test: setup  # about 4 1/2 min the first time (setup, compile), 3 min after; test-slow: 5 min more
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy $(TYPED)
 	$(BIN)/pytest -n 2
+
+test-slow: setup  # the tests marked slow, which make test leaves out
+	$(BIN)/pytest -n 2 -m slow
 
 typecheck: setup
 	$(BIN)/mypy $(TYPED)

@@ -90,6 +90,7 @@ def test_a_dry_run_refuses_a_bad_cluster_address_too(text):
 TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5"]
 
 
+@pytest.mark.slow  # a local cluster, twice: about 18 s
 @pytest.mark.parametrize(
     ("options", "shown"),
     [(["--quiet"], []), ([], ["dask cluster tcp://127.0.0.1:", "1 workers, 1 threads"])],
@@ -129,6 +130,7 @@ def local_run(tmp_path_factory, map_file):
     return out
 
 
+@pytest.mark.slow  # a local cluster and a local run: about 19 s
 def test_a_local_cluster_gives_the_local_pools_run(tmp_path, local_run, map_file):
     out = tmp_path / "run"
     done = subprocess.run(

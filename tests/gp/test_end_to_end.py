@@ -108,6 +108,7 @@ def failing_simulate(tmp_path, pattern):
 FAILING = Params(population=4, evaluations=8, trials=1, time=5.0, workers=1, pipeline="process")
 
 
+@pytest.mark.slow  # a real run with failing simulations: about 12 s
 def test_failing_simulations_get_the_worst_fitness_are_logged_and_the_run_goes_on(tmp_path):
     run_dir, state = new_run(tmp_path / "run", FAILING)
     simulate = failing_simulate(tmp_path, "*[13579].py")
@@ -130,6 +131,7 @@ def test_a_run_whose_initial_population_all_fails_stops_with_an_error(tmp_path):
         execute(run_dir, FAILING, state, evaluator, show_progress=False)
 
 
+@pytest.mark.slow  # a real island run: about 12 s
 def test_with_islands_the_initial_population_is_every_islands(tmp_path):
     params = FAILING.replace(population=2, islands=2)  # island 0: evaluations 0 and 1
     run_dir, state = new_run(tmp_path / "run", params)

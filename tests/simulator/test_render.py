@@ -97,6 +97,7 @@ def test_a_vehicle_outside_the_view_is_counted_in_the_legend(monkeypatch):
     assert expected > 0 and labels == [expected]
 
 
+@pytest.mark.slow  # a whole GIF drawn: about 9 s
 def test_the_gif_keeps_the_crashes_red(flight):
     trace, world, config, obj = flight
     crashed = ~trace["alive"][-1, 0]

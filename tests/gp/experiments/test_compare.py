@@ -182,8 +182,14 @@ def interrupted(cwd):
         ({"bad.sexpr": "(vAdd unitVector)"}, ["bad.sexpr", *SMALL], False),
         ({}, ["handcoded", "--cluster", "bogus", *SMALL], False),
         ({}, ["handcoded", "--config", "nomap", "--out", "out"], False),
-        ({"exits.py": "import sys\nsys.exit(3)\n"}, ["exits.py", *SMALL], True),
-        ({}, None, True),  # Ctrl-C
+        # the two that fly before they fail: about 12 s each
+        pytest.param(
+            {"exits.py": "import sys\nsys.exit(3)\n"},
+            ["exits.py", *SMALL],
+            True,
+            marks=pytest.mark.slow,
+        ),
+        pytest.param({}, None, True, marks=pytest.mark.slow),  # Ctrl-C
     ],
 )
 def test_a_failed_comparison_leaves_nothing_or_what_force_replaces(
@@ -242,6 +248,7 @@ def gp_compare(out, *extra):
     return done
 
 
+@pytest.mark.slow  # two real comparisons through convert and simulate: about 18 s
 def test_end_to_end_through_the_real_programs_is_deterministic(tmp_path):
     gp_compare(tmp_path / "a", "--workers", "2")
     gp_compare(tmp_path / "b", "--workers", "1")

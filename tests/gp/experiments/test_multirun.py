@@ -139,6 +139,7 @@ def gp_multirun(*args):
     return done
 
 
+@pytest.mark.slow  # a real multirun: about 12 s
 def test_a_small_multirun_through_the_real_programs(tmp_path):
     (tmp_path / "multirun.json").write_text("{}")  # an old multirun, replaced by --force
     (tmp_path / "old.txt").write_text("old")
