@@ -17,7 +17,7 @@ $(VENV)/.installed: pyproject.toml
 run: setup  # a small GP run: 1 min 52 s the first time (setup, the kernels' compile), 12 s after; --force: make run twice replaces runs/quick
 	$(BIN)/gp evolve --preset quick --out runs/quick --force
 
-test: setup  # about 4 1/2 min the first time (setup, compile), 3 min after; test-slow: 5 min more
+test: setup  # about 5 min the first time (setup, compile), 3 min after; test-slow: 5 min more
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy $(TYPED)
