@@ -217,15 +217,23 @@ def test_every_file_of_a_run_has_the_mode_the_umask_gives(finished):
 
 @pytest.mark.parametrize(("terminal", "told"), [(True, True), (False, False)])
 def test_a_run_whose_simulate_must_compile_first_says_so(monkeypatch, terminal, told):
-    monkeypatch.setattr("gp.preflight._kernels_compiled", lambda described: False)
+    monkeypatch.setattr("gp.preflight._described", lambda text: {"kernels_compiled": False})
     monkeypatch.setattr("gp.evolve_cli.stderr_is_a_terminal", lambda: terminal)
     result = gp("evolve", *TINY, "--evaluations", "4", "--out", "/nonexistent/run")
     assert ("simulate compiles its kernels on its first flight, once" in result.stderr) is told
 
 
-def test_simulate_s_description_says_whether_its_kernels_are_compiled():
-    from gp.preflight import _kernels_compiled
+def test_simulate_s_description_is_read_or_set_aside():
+    from gp.preflight import _described
 
-    assert _kernels_compiled('{"kernels_compiled": false}') is False
-    assert _kernels_compiled('{"map": {}}') is True  # an older simulate: nothing to say
-    assert _kernels_compiled("not json") is True
+    assert _described('{"kernels_compiled": false}') == {"kernels_compiled": False}
+    assert _described("not json") == {} and _described("[1]") == {}
+
+
+@pytest.mark.parametrize("worst", ["1.0", "1e4"])
+def test_a_worst_fitness_a_simulation_could_beat_is_refused(worst):
+    # TINY flies 5 time units of the baseline: a trial's fitness stays below about 3e4
+    result = gp("evolve", *TINY, "--set", f"worst_fitness={worst}", "--dry-run")
+    assert result.exit_code == 1
+    assert f"worst_fitness {float(worst):g}: expected a fitness above any" in result.stderr
+    assert "at most" in result.stderr and "Traceback" not in result.output
