@@ -29,6 +29,7 @@ import numpy as np  # noqa: E402
 
 from primitives.atomic_write import write_atomically  # noqa: E402
 from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
+from simulator.inputs import BREVE_STEP  # noqa: E402
 
 THESIS = ROOT / "benchmarks" / "reference" / "thesis-handcoded.toml"
 CONTROLLERS = ("handcoded", "handcoded-unit")
@@ -186,7 +187,7 @@ def straight_line_target_distance(map_name: str, end: float, config: SimConfig) 
             pos = pos + offset / gap * config.min_speed * config.dt
         if goal < last and np.linalg.norm(targets[goal] - pos) <= config.target_radius:
             goal += 1
-        total += float(np.linalg.norm(targets[goal] - pos)) * config.dt / 0.05
+        total += float(np.linalg.norm(targets[goal] - pos)) * config.dt / BREVE_STEP
     return total
 
 

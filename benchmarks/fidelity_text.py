@@ -43,10 +43,11 @@ def verdicts(cells, thesis) -> list[str]:
 
 
 def _reading_ratio(readings, thesis, controller, label, measure) -> list[float]:
+    configs = dict.fromkeys(name for name, _, _ in readings)  # the readings' configurations
     return [
         statistics.mean(readings[(name, controller, label)][measure])
         / thesis[name][measure]["mean"]
-        for name in ("baseline-20", "map2-20", "map3-20")
+        for name in configs
     ]
 
 

@@ -22,6 +22,7 @@ from gp.params import Params
 from gp.programs import ProcessPool
 
 DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and answers
+BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
 
 
 COMPILE_NOTICE = (
@@ -77,9 +78,9 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
         start, targets = np.array(world["start"], float), np.array(world["targets"], float)
         end, dt = float(config["time"]), float(config["dt"])
         reach = math.sqrt(3) * float(config["start_side"]) / 2 + float(config["max_speed"]) * end
-        weight = round(end / dt) * dt / 0.05  # the steps' weights, summed
+        weight = round(end / dt) * dt / BREVE_STEP  # the steps' weights, summed
         target = float(np.linalg.norm(targets - start, axis=1).max()) + reach
-        lost = float(config["beta"]) * float(world["path_length"]) * end / 0.05
+        lost = float(config["beta"]) * float(world["path_length"]) * end / BREVE_STEP
         return weight * (target + 2 * reach) + lost * int(config["vehicles"])
     except (KeyError, TypeError, ValueError):
         return None

@@ -130,7 +130,8 @@ def _simulate(
         if options["gui"]:
             render.check_display()
     trace = render.Trace() if pictures else None
-    if not kernels.compiled_before() and stderr_is_a_terminal():  # (logs stay as they were)
+    # a terminal first: a --serve request (a GP evaluation) never looks at the cache
+    if stderr_is_a_terminal() and not kernels.compiled_before():
         click.echo(f"simulate: {kernels.COMPILE_NOTICE}", err=True)
     with controller_output_to_stderr():
         controller = load_controller(name)

@@ -20,7 +20,9 @@ _HERE = Path(__file__).parent
 # the machine calls the generated operations: their sources count too (numba#1833)
 _PRIMITIVES = Path(__file__).parents[2] / "primitives"
 _GENERATED_FROM = [_PRIMITIVES / "functions.py", _PRIMITIVES / "operations.py"]
-refresh(_HERE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM])  # before loading
+# and the kernels read simulator/inputs.py's constants (ZETA_RULES) besides its types
+_INPUTS = _HERE.parent / "inputs.py"
+refresh(_HERE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM, _INPUTS])  # before loading
 
 COMPILE_NOTICE = "compiling the simulator's kernels, once: about a minute, then cached"
 

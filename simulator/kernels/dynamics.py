@@ -21,8 +21,11 @@ import math
 
 from numba import njit
 
-from simulator.inputs import Motion
+from simulator.inputs import ZETA_RULES, Motion
 from simulator.kernels.types import Array, Vec3
+
+EQ15_VELOCITY = ZETA_RULES.index("eq15-velocity")  # motion.zeta's values
+CAPPED_ACCELERATION = ZETA_RULES.index("capped-acceleration")
 
 
 @njit(cache=True, inline="always")
@@ -42,12 +45,12 @@ def constrain_one(v0: Vec3, v1: Vec3, motion: Motion) -> Vec3:
     """One vehicle's velocity flown, as a 3-tuple."""
     bad = not (math.isfinite(v1[0]) and math.isfinite(v1[1]) and math.isfinite(v1[2]))
     bad = bad or (v1[0] == 0 and v1[1] == 0 and v1[2] == 0)
-    if motion.zeta == 2:
+    if motion.zeta == CAPPED_ACCELERATION:
         return _capped_acceleration(v0, v0 if bad else v1, motion)
     if bad:
         return v0
     v2 = zeta(v0, v1, motion)
-    if motion.zeta == 1:
+    if motion.zeta == EQ15_VELOCITY:
         return v2
     f = min(1.0, 2.0 * motion.dt)  # a = 2 (v2 − v0) over dt, never past v2
     v = (v0[0] + f * (v2[0] - v0[0]), v0[1] + f * (v2[1] - v0[1]), v0[2] + f * (v2[2] - v0[2]))

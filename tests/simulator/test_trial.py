@@ -47,13 +47,13 @@ def copy_into(target, source):
 
 
 def lockstep(controller, world, config, seed=3, trials=2):
-    """Both engines, one step at a time from the same state; the steps' events counted."""
+    """Both engines, one step at a time from the same state; the crashes counted."""
     ours = new_flight(kernels, controller, world, config, seed, trials)
     theirs = new_flight(reference, controller, world, config, seed, trials)
-    events = {"crashes": 0, "reached": 0}
+    crashes = 0
     for step in range(round(config.time / config.dt)):
         copy_into(theirs, ours)
-        before = ours.state.alive.sum(), ours.state.reached.sum()
+        before = ours.state.alive.sum()
         with np.errstate(all="ignore"):
             for flight in (ours, theirs):
                 flight.advance((step + 1) * config.dt)
@@ -65,9 +65,8 @@ def lockstep(controller, world, config, seed=3, trials=2):
         np.testing.assert_allclose(a.vel, b.vel, rtol=0, atol=TOLERANCE, err_msg=f"step {step}")
         for mine, other in zip(ours.tally[:2], theirs.tally[:2], strict=True):
             np.testing.assert_allclose(mine, other, rtol=TOLERANCE, err_msg=f"step {step}")
-        events["crashes"] += before[0] - a.alive.sum()
-        events["reached"] += a.reached.sum() - before[1]
-    return events
+        crashes += before - a.alive.sum()
+    return crashes
 
 
 EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sense": "surface"}
@@ -88,8 +87,7 @@ CASES = [
 def test_both_engines_make_the_same_step_from_the_same_state(controller, world, config):
     path = controller_path(controller) if controller == "appendix_d" else controller
     world = OBSTACLE_WORLD if world == "obstacles" else load_map(world)
-    events = lockstep(load_controller(path), world, config)
-    assert events["crashes"] > 0  # the flights test contact
+    assert lockstep(load_controller(path), world, config) > 0  # the flights test contact
 
 
 def fly(engine, controller, world, config, seed, trials):
