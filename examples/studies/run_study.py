@@ -2,24 +2,27 @@
 
     .venv/bin/python examples/studies/run_study.py noise        # or conditional, bloat, nsga2,
     .venv/bin/python examples/studies/run_study.py all          # islands; all: the five
-    .venv/bin/python examples/studies/run_study.py all --smoke  # tiny runs in runs/studies-smoke,
-                                                                # to try the script (minutes)
+    .venv/bin/python examples/studies/run_study.py all --smoke  # tiny runs in runs/studies-smoke
+                                                                # and docs in its docs/, to try
+                                                                # the script (about 2 min)
 
 1. Each arm is a ``gp multirun`` in runs/studies/ARM (studies.py says which); a finished
    arm is reused (runs are functions of their parameters and seeds: remaking one gives
    the same files), an interrupted one resumed.
-2. Each run's best is judged on 100 fresh trials: its summary.json's validated fitness
-   when the run was evolved under the flight's settings, else ``simulate`` re-flies it on
-   the same seeds (the validation seed of the run) under them.
+2. Each run's best is judged on its validation trials (100, fresh): its summary.json's
+   validated fitness when the run was evolved under the flight's settings, else
+   ``simulate`` re-flies it on the same seeds under them.
 3. ``gp compare`` flies each arm's best (by that figure) with ``handcoded`` and
    ``handcoded-unit`` (maximum speed 1.0) on the study's configurations, 100 trials.
 4. docs/experiments/OPTION.md's generated part is rewritten (the text outside the
-   markers is kept), with its charts in docs/experiments/OPTION/.
+   markers is kept), with its charts in docs/experiments/OPTION/. The time each step took
+   is printed, not written there: a page must not change with the machine that made it.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import subprocess
@@ -30,7 +33,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from studies import PRESET, RUNS, SMOKE, STUDIES, Arm, Flight, Study  # noqa: E402
+from studies import FULL, SMOKE, STUDIES, Arm, Flight, Scale, Study  # noqa: E402
 from study_report import write_doc  # noqa: E402
 
 from gp.simulate_command import split_settings  # noqa: E402
@@ -61,40 +64,45 @@ class ArmResult:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=[*STUDIES, "all"])
-    parser.add_argument("--runs", type=int, default=RUNS)
+    parser.add_argument("--runs", type=int, help="runs per arm [default: 6, smoke 2]")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--root", type=Path, help="[default: runs/studies, runs/studies-smoke]")
-    parser.add_argument("--docs", type=Path, default=ROOT / "docs" / "experiments")
+    parser.add_argument("--docs", type=Path, help="[default: docs/experiments, ROOT/docs]")
     parser.add_argument("--smoke", action="store_true", help="tiny runs, to try the script")
     args = parser.parse_args()
-    preset = SMOKE if args.smoke else PRESET
-    # tiny runs apart: a finished arm is reused, and a smoke arm must never stand for a real one
+    scale = SMOKE if args.smoke else FULL
+    if args.runs:
+        scale = dataclasses.replace(scale, runs=args.runs)
+    # tiny runs apart: a finished arm is reused, and a smoke arm must never stand for a real
+    # one; nor may a smoke page replace a real one
     root = args.root or ROOT / "runs" / ("studies-smoke" if args.smoke else "studies")
+    docs = args.docs or (root / "docs" if args.smoke else ROOT / "docs" / "experiments")
     for name in STUDIES if args.study == "all" else [args.study]:
         try:
-            run_study(STUDIES[name], args.runs, args.workers, root, args.docs, preset)
+            run_study(STUDIES[name], scale, args.workers, root, docs)
         except subprocess.CalledProcessError as exc:  # the program has said why
             sys.exit(f"{name}: {Path(exc.cmd[0]).name} failed (exit {exc.returncode}); "
                      "run the study again to go on from what is made")  # fmt: skip
 
 
-def run_study(
-    study: Study, runs: int, workers: int, root: Path, docs: Path, preset: tuple[str, ...]
-) -> None:
+def run_study(study: Study, scale: Scale, workers: int, root: Path, docs: Path) -> None:
     started = time.monotonic()
-    arms = [make_arm(arm, runs, workers, root, preset) for arm in study.arms]
+    arms = [make_arm(arm, scale, workers, root) for arm in study.arms]
     for arm in arms:
-        arm.runs = [judge(study, arm.arm, i, arm.path / f"run-{i:03d}") for i in range(runs)]
+        arm.runs = [judge(study, arm.arm, i, arm.path / f"run-{i:03d}") for i in range(scale.runs)]
     compare_dir = root / f"{study.name}-compare"
-    compare_command, compare_seconds = compare(study, arms, workers, compare_dir)
-    seconds = time.monotonic() - started
-    write_doc(study, arms, compare_dir, compare_command, compare_seconds, docs, preset)
-    print(f"{study.name}: {seconds / 60:.1f} min; {docs / study.name}.md", file=sys.stderr)
+    compare_command, compare_seconds = compare(study, arms, workers, compare_dir, scale)
+    write_doc(study, arms, compare_dir, compare_command, docs, scale.preset)
+    made = [f"{a.arm.name} {a.seconds / 60:.1f} min" + (" (reused)" if a.reused else "")
+            for a in arms]  # fmt: skip
+    print(f"{study.name}: arms {', '.join(made)}; gp compare {compare_seconds / 60:.1f} min; "
+          f"this call {(time.monotonic() - started) / 60:.1f} min; {docs / study.name}.md",
+          file=sys.stderr)  # fmt: skip
 
 
-def make_arm(arm: Arm, runs: int, workers: int, root: Path, preset: tuple[str, ...]) -> ArmResult:
+def make_arm(arm: Arm, scale: Scale, workers: int, root: Path) -> ArmResult:
     path = root / arm.name
-    command = arm.command(runs, workers, _shown(path), preset)
+    command = arm.command(scale.runs, workers, _shown(path), scale.preset)
     timing = path / "study-time.json"
     if timing.is_file():
         return ArmResult(arm, path, json.loads(timing.read_text())["seconds"], True, command, [])
@@ -124,7 +132,8 @@ def refly(run: Path, summary: dict, flight: Flight) -> float:
     """The run's best on its validation trials, under the flight's settings."""
     cached = run / f"refly-{flight.name}.json"
     if not cached.is_file():
-        args = [str(run / "best.py"), "--map", summary["map"], "--trials", "100",
+        args = [str(run / "best.py"), "--map", summary["map"],
+                "--trials", str(summary["validation_trials"]),
                 "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
                 "--time", repr(summary["time"]), "--json", "--out", str(cached)]  # fmt: skip
         for setting in split_settings(flight.settings):
@@ -134,7 +143,7 @@ def refly(run: Path, summary: dict, flight: Flight) -> float:
 
 
 def compare(
-    study: Study, arms: list[ArmResult], workers: int, out: Path
+    study: Study, arms: list[ArmResult], workers: int, out: Path, scale: Scale
 ) -> tuple[list[str], float]:
     """gp compare of each arm's best run (by the judged flight) and the hand-coded ones."""
     bests = [min(a.runs, key=lambda r: (r.judged[study.judged_on], r.index)) for a in arms]
@@ -143,7 +152,7 @@ def compare(
     command = ["gp", "compare", *controllers]
     for label in labels:
         command += ["--label", label]
-    command += ["--configs", str(_shown(study.configs)), "--workers", str(workers),
+    command += ["--configs", str(_shown(study.configs)), *scale.compare, "--workers", str(workers),
                 "--out", str(_shown(out)), "--force"]  # fmt: skip
     started = time.monotonic()
     _run(command)

@@ -14,12 +14,26 @@ from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-RUNS = 6
-PRESET = ("--preset", "quick", "--evaluations", "1000")  # population 50, 3 trials, baseline
-# run_study.py --smoke: a few seconds a run, to try the script (its numbers mean nothing)
-# (60 evaluations: the islands arm's two islands of 25 must fit)
-SMOKE = ("--preset", "quick", "--population", "6", "--evaluations", "60", "--trials", "1",
-         "--set", "time=8", "--set", "validation_trials=5")  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Scale:
+    """How much each study flies: its arms' runs and the gp compare's trials."""
+
+    runs: int
+    preset: tuple[str, ...]  # every arm's gp multirun options, before its own
+    compare: tuple[str, ...] = ()  # gp compare options beside the configurations file's
+
+
+FULL = Scale(6, ("--preset", "quick", "--evaluations", "1000"))  # population 50, 3 trials
+# run_study.py --smoke: a second or two a run, to try the script (its numbers mean nothing);
+# 60 evaluations: the islands arm's two islands of 25 must fit
+SMOKE = Scale(
+    2,
+    ("--preset", "quick", "--population", "6", "--evaluations", "60", "--trials", "1",
+     "--set", "time=8", "--set", "validation_trials=3"),
+    ("--trials", "3"),
+)  # fmt: skip
 NOISE = "sensor_noise=0.05, actuator_noise=0.05"  # docs/model.md §5's example level
 
 

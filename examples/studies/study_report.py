@@ -28,7 +28,7 @@ MEASURES = ("fitness", "targets_reached", "crashes", "target_dist", "center_dist
 
 
 def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_command: list[str],
-              compare_seconds: float, docs: Path, preset: tuple[str, ...]) -> None:  # fmt: skip
+              docs: Path, preset: tuple[str, ...]) -> None:  # fmt: skip
     folder = docs / study.name
     folder.mkdir(parents=True, exist_ok=True)
     for chart in CHARTS:
@@ -36,7 +36,7 @@ def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_co
     shutil.copyfile(compare_dir / "report.md", folder / "compare-report.md")
     write_atomically(folder / "runs.png", runs_chart(study, arms))
     sections = [
-        _what(study, arms, compare_command, compare_seconds, preset),
+        _what(study, arms, compare_command, preset),
         _runs_table(study, arms),
         _arms_table(study, arms),
         _compare_tables(study, compare_dir),
@@ -50,7 +50,7 @@ def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_co
 
 
 def _what(study: Study, arms: list[ArmResult], compare_command: list[str],
-          compare_seconds: float, preset: tuple[str, ...]) -> str:  # fmt: skip
+          preset: tuple[str, ...]) -> str:  # fmt: skip
     runs = len(arms[0].runs)
     first, last = (arms[0].runs[i].summary["seed"] for i in (0, -1))
     s = arms[0].runs[0].summary
@@ -65,13 +65,8 @@ def _what(study: Study, arms: list[ArmResult], compare_command: list[str],
     lines += ["", f"Regenerate: `.venv/bin/python examples/studies/run_study.py {study.name}`, "
               "which runs:", "", "```"]  # fmt: skip
     lines += [" ".join(_quoted(a.command)) for a in arms] + [" ".join(compare_command), "```", ""]
-    made = [f"{a.arm.name} {a.seconds / 60:.1f} min" + (" (reused)" if a.reused else "")
-            for a in arms]  # fmt: skip
-    total = sum(a.seconds for a in arms) + compare_seconds
-    lines += [f"Time on the project's 2-core machine (shared): arms {', '.join(made)}; gp "
-              f"compare {compare_seconds / 60:.1f} min; from scratch about "
-              f"{total / 60:.0f} min (the default arm is made once and reused by the "
-              "other studies).", ""]  # fmt: skip
+    lines += ["The default arm is made once and reused by the other studies; "
+              "docs/performance.md says how long a study takes.", ""]  # fmt: skip
     return "\n".join(lines)
 
 
@@ -81,11 +76,12 @@ def _quoted(command: list[str]) -> list[str]:
 
 def _runs_table(study: Study, arms: list[ArmResult]) -> str:
     flights = [f.name for f in study.flights]
-    lines = ["## Each run's best on 100 fresh trials", ""]
+    fresh = arms[0].runs[0].summary["validation_trials"]
+    lines = [f"## Each run's best on {fresh} fresh trials", ""]
     trials, window = arms[0].runs[0].summary["trials"], _window(arms)
     lines += [f"Best-of-run fitness is on its {trials} evaluation trials (optimistic: it won "
               "on them); "
-              "the validated figures fly it on 100 trials no evaluation used (summary.json's "
+              f"the validated figures fly it on {fresh} trials no evaluation used (summary.json's "
               "validated fitness, or re-flown on the same seeds under the flight's settings). "
               "Lower is better.", ""]  # fmt: skip
     header = ["arm", "run", f"best of run ({trials} trials)",
@@ -129,10 +125,11 @@ def _arms_table(study: Study, arms: list[ArmResult]) -> str:
 def _compare_tables(study: Study, compare_dir: Path) -> str:
     summary = _read_csv(compare_dir / "summary.csv")
     tests = _read_csv(compare_dir / "ttests.csv")
+    trials = int(summary[0]["n"])
     lines = ["## gp compare: each arm's best run with the hand-coded controllers", ""]
     lines += [f"Each arm's best run by its validated fitness on {study.judged_on}, flown with "
               "`handcoded` and `handcoded-unit` (maximum speed 1.0, as the thesis flew them; "
-              "the evolved at 2.0) on 100 trials from seed 0, every controller on the same "
+              f"the evolved at 2.0) on {trials} trials from seed 0, every controller on the same "
               "starts. Mean (sample std) per trial; A12 = P(a's fitness > b's), so below 0.5 "
               "a is better (unlike the table above, where it is the arm's chance to beat "
               "the default); the full report with every statistic: "

@@ -15,8 +15,8 @@ SCRIPT = ROOT / "examples" / "studies" / "run_study.py"
 
 
 def _study(name: str, root: Path, docs: Path) -> subprocess.CompletedProcess[str]:
-    command = [sys.executable, str(SCRIPT), name, "--smoke", "--runs", "2",
-               "--root", str(root), "--docs", str(docs)]  # fmt: skip
+    command = [sys.executable, str(SCRIPT), name, "--smoke", "--root", str(root),
+               "--docs", str(docs)]  # fmt: skip
     return subprocess.run(command, capture_output=True, text=True, timeout=600)
 
 
@@ -33,14 +33,16 @@ def test_a_study_writes_its_page_and_keeps_the_text_around_the_generated_part(tm
     assert done.returncode == 0, done.stderr[-2000:]
     text = page.read_text()
     assert "hand-written before" in text and "hand-written after" in text and "\nold\n" not in text
-    for heading in ("## What was run", "## Each run's best on 100 fresh trials",
+    for heading in ("## What was run", "## Each run's best on 3 fresh trials",
                     "## The arms compared, runs as the unit", "## gp compare"):  # fmt: skip
         assert heading in text
     runs = [line for line in text.splitlines() if re.match(r"\| (default|islands) \| \d \|", line)]
-    assert len(runs) == 4  # the runs table: two runs an arm
+    assert len(runs) == 4  # the runs table: two runs an arm (smoke)
+    assert "on 3 trials from seed 0" in text  # the smoke's gp compare, as flown
     assert {p.name for p in (docs / "islands").iterdir()} >= {"runs.png", "compare-report.md"}
     again = _study("islands", tmp_path / "runs", docs)  # the arms are reused, not remade
-    assert again.returncode == 0 and "(reused)" in page.read_text()
+    assert again.returncode == 0 and "(reused)" in again.stderr
+    assert page.read_text() == text  # nothing of the machine's timing in the page
 
 
 def test_a_failing_arm_is_a_message_not_a_traceback(tmp_path):
