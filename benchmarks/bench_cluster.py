@@ -30,13 +30,13 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run as a script
 
 from benchmarks.yardstick import yardstick  # noqa: E402
-from gp.cluster import open_cluster, with_cluster_workers  # noqa: E402
-from gp.cluster_worker import Evaluated  # noqa: E402
-from gp.evaluate import FileEvaluator  # noqa: E402
-from gp.evolve import execute, new_run  # noqa: E402
+from gp.cluster.client import open_cluster, with_cluster_workers  # noqa: E402
+from gp.cluster.worker import Evaluated  # noqa: E402
+from gp.engine.steady_state import start  # noqa: E402
+from gp.evaluation.individual import FileEvaluator  # noqa: E402
 from gp.params import Params, build  # noqa: E402
-from gp.steady_state import start  # noqa: E402
-from tests.gp.test_resume import best_of, rows_without_timing  # noqa: E402
+from gp.run.runner import execute, new_run  # noqa: E402
+from tests.gp.run.test_resume import best_of, rows_without_timing  # noqa: E402
 
 
 def main() -> None:
@@ -96,7 +96,7 @@ def _one_run(params: Params, out: Path, on_cluster: bool) -> tuple[float, float]
         execute(run_dir, params, state, show_progress=False, validate=False, cluster=cluster)
         wall = time.perf_counter() - begin
         if cluster is not None:
-            from gp.cluster_worker import Evaluations
+            from gp.cluster.worker import Evaluations
 
             fallbacks = cluster.actors(Evaluations).fallbacks
             print(f"  (evaluations through the scheduler, not an actor: {fallbacks})")
@@ -143,8 +143,8 @@ def _cluster_evaluations(
     """(round trip to the result, the worker's evaluation, writing the files) per job, ms:
     each a call of the workers' actors (as a run makes them) or a task through the
     scheduler (as a failed call is made again)."""
-    from gp.cluster_evaluator import ClusterEvaluator
-    from gp.cluster_worker import EvaluationTask, evaluate_task
+    from gp.cluster.evaluator import ClusterEvaluator
+    from gp.cluster.worker import EvaluationTask, evaluate_task
 
     trip, worker, files = [], [], []
     with open_cluster("local:2", show=False) as cluster:

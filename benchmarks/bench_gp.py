@@ -24,8 +24,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run as a script
 
 from benchmarks.yardstick import yardstick  # noqa: E402
-from gp.evolve import execute, new_run  # noqa: E402
 from gp.params import build  # noqa: E402
+from gp.run.runner import execute, new_run  # noqa: E402
 
 
 def main() -> None:

@@ -13,8 +13,8 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from gp.engine.operators import Breeding
 from gp.errors import GPError
-from gp.operators import Breeding
 from gp.params_check import problems
 from gp.simulate_command import map_path
 from primitives.config_files import load_toml, reject_unknown
@@ -49,7 +49,7 @@ class Params:
     init_min_depth: int = 2
     init_max_depth: int = 6
     init_redraws: int = 100
-    # breeding: the defaults are the operators' own (gp.operators.Breeding), declared once
+    # breeding: the defaults are the operators' own (gp.engine.operators.Breeding), declared once
     tournament_size: int = Breeding.tournament_size
     crossover_prob: float = Breeding.crossover_prob
     reproduction_prob: float = Breeding.reproduction_prob
@@ -60,9 +60,9 @@ class Params:
     parsimony: bool = Breeding.parsimony
     max_size: int = Breeding.max_size
     # "fitness": tournament on the fitness, uniform replacement (the thesis's); "nsga2":
-    # steady-state NSGA-II over gp.objectives.NAMES (gp.nsga2)
+    # steady-state NSGA-II over gp.engine.objectives.NAMES (gp.engine.nsga2)
     selection: str = "fitness"
-    # island model (gp.islands): `islands` populations of `population` each, evaluations
+    # island model (gp.engine.islands): `islands` populations of `population` each, evaluations
     # counted over all of them; every migration_interval evaluations each island's best
     # `migrants` replace random members of the next island (a ring). 1: one population
     islands: int = 1

@@ -8,7 +8,7 @@ A request that is not valid JSON gets exit 2 and the reason. End of input ends t
 
 Both ends are here: :func:`serve` (with :func:`parse_request` and :func:`answer_line`) for
 the programs, :func:`request_line` and :func:`parse_answer` for the client
-(:mod:`gp.pool`).
+(:mod:`gp.evaluation.pool`).
 
 >>> parse_request(request_line(["ind.sexpr", "-o", "ind.py"]))
 ['ind.sexpr', '-o', 'ind.py']

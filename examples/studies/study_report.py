@@ -16,7 +16,7 @@ from studies import Study
 
 from gp.experiments.effects import a12, holm, mann_whitney
 from gp.experiments.stats import welch
-from gp.fitness_plot import trailing_mean
+from gp.plots.fitness import trailing_mean
 from primitives.atomic_write import write_atomically
 
 if TYPE_CHECKING:

@@ -16,7 +16,7 @@ from dataclasses import dataclass, fields
 from typing import TextIO
 
 from gp.errors import GPError
-from gp.programs import Answer
+from gp.evaluation.programs import Answer
 from gp.simulate_command import simulate_args
 from primitives.progress import Progress
 

@@ -1,7 +1,7 @@
 """Where ``gp compare`` flies its chunks of trials: local ``simulate --serve`` servers, or a
 Dask cluster's workers (``--cluster``).
 
-On a cluster each chunk is a task (:func:`gp.cluster_worker.simulate_task`): the controller
+On a cluster each chunk is a task (:func:`gp.cluster.worker.simulate_task`): the controller
 module and a map file go to the worker as text (no shared file system), the worker's own
 ``simulate --serve`` flies them, and simulate's JSON comes back as its standard output, so
 the comparison reads the very answer a local server gives, and its report is the same.
@@ -13,10 +13,10 @@ import contextlib
 import dataclasses
 from collections.abc import Iterator
 
-from gp.cluster import Cluster, open_cluster
-from gp.evaluate import Call
-from gp.pool import ServerPool
-from gp.programs import Answer
+from gp.cluster.client import Cluster, open_cluster
+from gp.evaluation.individual import Call
+from gp.evaluation.pool import ServerPool
+from gp.evaluation.programs import Answer
 from primitives.workers import worker_count
 
 
@@ -25,7 +25,7 @@ def simulator(
     cluster: str | None, workers: int | None, timeout: float
 ) -> Iterator[tuple[Call, int]]:
     """simulate's call and how many chunks go at once: ``workers``, by default the cores
-    (on a cluster, twice its workers' threads: :meth:`gp.cluster.Cluster.in_flight`)."""
+    (on a cluster, twice its workers' threads: :meth:`gp.cluster.client.Cluster.in_flight`)."""
     if cluster is None:
         count = worker_count(workers)
         with ServerPool("simulate", count, timeout) as pool:
@@ -43,8 +43,8 @@ class RemoteSimulate:
         self.cluster, self.timeout = cluster, timeout
 
     def __call__(self, args: list[str]) -> Answer:
-        from gp.cluster_evaluator import local_paths, localise
-        from gp.cluster_worker import SimulateTask, ship, simulate_task
+        from gp.cluster.evaluator import local_paths, localise
+        from gp.cluster.worker import SimulateTask, ship, simulate_task
 
         files = [0, args.index("--map") + 1] if "--map" in args else [0]  # controller, map
         shipped = {i: s for i in files if (s := ship(args[i])) is not None}

@@ -20,8 +20,8 @@ from pathlib import Path
 from typing import TypeGuard
 
 from gp.errors import GPError
+from gp.evaluation.programs import program_path
 from gp.experiments.compare import CHUNK_TRIALS, Configuration
-from gp.programs import program_path
 from gp.simulate_command import describe_args, is_map_name, settings_problems, split_settings
 from primitives.config_files import field_error, load_toml, reject_unknown
 

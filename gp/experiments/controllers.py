@@ -20,8 +20,8 @@ import subprocess
 from pathlib import Path
 
 from gp.errors import GPError
+from gp.evaluation.programs import program_path
 from gp.experiments.compare import Contender
-from gp.programs import program_path
 from primitives.atomic_write import write_atomically
 
 SHIPPED = ("handcoded", "handcoded-unit")  # simulate's own controllers, by name

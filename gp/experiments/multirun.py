@@ -32,16 +32,16 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from gp.errors import GPError
+from gp.evaluation.programs import program_path
 from gp.experiments.multirun_aggregate import aggregate
 from gp.experiments.multirun_children import Children
-from gp.lock import DirectoryLock
 from gp.params import Params
-from gp.programs import program_path
+from gp.run.lock import DirectoryLock
 from primitives.atomic_write import write_atomically
 from primitives.progress import Progress
 
 POLL_SECONDS = 10.0  # how often progress is reported while runs go on
-# gp.cluster's words; the reason after the address differs from run to run (logs keep it)
+# gp.cluster.client's words; the reason after the address differs from run to run (logs keep it)
 LOST_SCHEDULER = re.compile(r"lost the Dask scheduler at \S+")
 
 
@@ -247,7 +247,7 @@ def multirun(
 ) -> dict:
     """Set up (or go on with) ``multidir``, run every run (on the scheduler at ``cluster``,
     if given), and aggregate the finished ones. The caller holds ``multidir``'s lock
-    (:func:`gp.outdir.claim`)."""
+    (:func:`gp.run.outdir.claim`)."""
     params_file = multidir / "params.toml"
     all_runs = plan_runs(multidir, base_seed, runs)
     refuse_held(all_runs)

@@ -5,9 +5,9 @@ import random
 import threading
 import time
 
-from gp.evaluate import FunctionEvaluator, Job, Result
+from gp.engine.tree import depth, size
+from gp.evaluation.individual import FunctionEvaluator, Job, Result
 from gp.params import Params
-from gp.tree import depth, size
 
 
 def toy_fitness(tree, seed):

@@ -13,16 +13,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from gp.engine.init import initial_population
+from gp.engine.operators import Breeding, breed, replacement
+from gp.engine.tree import to_sexpr
 from gp.errors import GPError
-from gp.evaluate import FileEvaluator
-from gp.evolve import execute, new_run
-from gp.init import initial_population
-from gp.operators import Breeding, breed, replacement
+from gp.evaluation.individual import FileEvaluator
+from gp.evaluation.pool import ServerPool
 from gp.params import Params
-from gp.pool import ServerPool
-from gp.tree import to_sexpr
+from gp.run.runner import execute, new_run
 from primitives import TERMINALS, primitive_set
-from tests.gp.test_resume import best_of, rows_without_timing
+from tests.gp.run.test_resume import best_of, rows_without_timing
 
 BIN = Path(sys.executable).parent
 SMALL = ["--population", "6", "--evaluations", "16", "--trials", "2", "--set", "time=10"]

@@ -8,7 +8,7 @@ from dataclasses import fields
 
 import pytest
 
-from gp.cli_options import params_from_options
+from gp.cli.options import params_from_options
 from gp.errors import GPError
 from gp.params import Params, build, load_file, preset_names, resolve, to_toml
 

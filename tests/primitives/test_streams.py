@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from gp.evolve import execute, new_run
+from gp.run.runner import execute, new_run
 from primitives.streams import write_stdout
 from tests.gp.fakes import CountingEvaluator, small_params
 

@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from gp.errors import GPError
+from gp.evaluation.programs import Answer
 from gp.experiments.compare import Comparison, Configuration, Contender, parse_chunk, run_chunks
-from gp.programs import Answer
 from tests.gp.experiments.test_report import markdown_table, samples_from_trials_csv
 
 HANDCODED = Contender("handcoded", "handcoded", "handcoded", max_speed=1.0)

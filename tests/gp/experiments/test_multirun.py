@@ -18,8 +18,8 @@ from gp.errors import GPError
 from gp.experiments import multirun as multirun_module
 from gp.experiments.multirun import evolve_args, plan_runs, run_seeds, share_workers
 from gp.experiments.multirun_children import Children
-from gp.lock import DirectoryLock
 from gp.params import Params, to_toml
+from gp.run.lock import DirectoryLock
 from tests.processes import descendants, gone
 
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from gp.experiments.multirun import evolve_args, plan_runs, share_workers
+from tests.gp.cluster.test_client import SMALL, assert_same_run, gp_evolve
 from tests.gp.dask_processes import DaskProcesses
-from tests.gp.test_cluster import SMALL, assert_same_run, gp_evolve
 
 BIN = Path(sys.executable).parent
 

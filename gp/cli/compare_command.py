@@ -1,0 +1,169 @@
+"""``gp compare``: fly controllers on configurations and write the comparison's report."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import click
+
+from gp.cluster.client import cluster_option, parse_address
+from gp.errors import GPError, reported_on_the_command_line
+from gp.experiments.compare import Comparison, run_chunks
+from gp.experiments.compare_cluster import simulator
+from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
+from gp.experiments.controllers import (
+    controller_labels,
+    keep_controllers,
+    resolve_controllers,
+    speeds_by_controller,
+)
+from gp.experiments.report import write_report
+from gp.params_check import MAX_WORKERS
+from gp.run.outdir import claim
+from primitives.atomic_write import write_atomically
+
+MARKER = ".comparison"  # written by claim as soon as --out is ours (gp.run.outdir)
+
+
+@click.command("compare")
+@click.argument("controllers", nargs=-1, required=True)
+@click.option(
+    "--label",
+    "labels",
+    multiple=True,
+    help="Label of the controllers in order (default: file stem, run directory name).",
+)
+@click.option(
+    "--configs",
+    help="Configurations file (TOML), or a shipped name: thesis, the thesis's five "
+    "[default: thesis, unless --config is given].",
+)
+@click.option(
+    "--config",
+    "inline",
+    multiple=True,
+    metavar="MAP[:VEHICLES[:TIME]]",
+    help="A configuration instead of --configs (repeatable), e.g. baseline:20 or map3:20:260.",
+)
+@click.option(
+    "--trials",
+    type=click.IntRange(2, MAX_TRIALS),
+    help="Trials per controller and configuration [default: the configurations file's, or 100].",
+)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    help="Trial k uses seed SEED + k [default: the configurations file's, or 0].",
+)
+@click.option(
+    "--max-speed",
+    "max_speeds",
+    multiple=True,
+    metavar="CONTROLLER=V",
+    help="Maximum speed of one controller, named as on the command line or by its label "
+    "(repeatable); overrides the configurations file.",
+)
+@click.option(
+    "--workers", type=click.IntRange(1, MAX_WORKERS), help="Simulators in parallel [cores]."
+)
+@click.option("--timeout", type=click.FloatRange(min=1, max=1e6), default=900.0, show_default=True,
+              help="Seconds one chunk of trials may take.")  # fmt: skip
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=Path("runs/comparison"),
+    show_default=True,
+    help="Output directory.",
+)
+@click.option("--force", is_flag=True, help="Replace an existing comparison directory.")
+@cluster_option
+def compare(
+    controllers: tuple[str, ...],
+    labels: tuple[str, ...],
+    configs: str | None,
+    inline: tuple[str, ...],
+    trials: int | None,
+    seed: int | None,
+    max_speeds: tuple[str, ...],
+    workers: int | None,
+    timeout: float,
+    out: Path,
+    force: bool,
+    cluster: str | None,
+) -> None:
+    """Compare CONTROLLERS (s-expression files, controller modules .py, run directories, or
+    the names handcoded and handcoded-unit) on configurations of map, swarm size and
+    simulation time.
+
+    Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (Welch tests
+    of every pair of controllers), report.md and a bar chart PNG per measure. Trial k of
+    every configuration starts from seed SEED + k for every controller, so the same seed
+    gives the same report. Controller modules are Python code and are run as such.
+    """
+    with reported_on_the_command_line():
+        if cluster is not None:
+            parse_address(cluster)  # a typo found before --out is made
+        setup = _setup(configs, inline)
+        names = controller_labels(controllers, labels)
+        speeds = speeds_by_controller(
+            controllers, names, setup.max_speed, _parse_speeds(max_speeds)
+        )
+        with tempfile.TemporaryDirectory(prefix="gp-compare-") as staging:
+            # converted before --out is claimed: a bad controller leaves no --out behind
+            staged = resolve_controllers(controllers, labels, Path(staging), speeds)
+            with claim(out, "comparison directory", MARKER, _is_comparison, force):
+                resolved = keep_controllers(staged, out / "controllers")
+                trials = trials or setup.trials
+                comparison = Comparison(
+                    resolved, setup.configurations, trials, _or(seed, setup.seed)
+                )
+                _fly(comparison, workers, timeout, out, cluster)
+
+
+def _is_comparison(directory: Path) -> bool:
+    """A comparison directory written before claim's marker (MARKER) was."""
+    return any((directory / name).exists() for name in ("report.md", "trials.csv", "timing.json"))
+
+
+def _setup(configs: str | None, inline: tuple[str, ...]) -> Setup:
+    if inline and configs:
+        raise GPError("give a configurations file (--configs) or --config options, not both")
+    return parse_inline(inline) if inline else load_configurations(configs or "thesis")
+
+
+def _or(value: int | None, default: int) -> int:
+    return default if value is None else value
+
+
+def _fly(
+    comparison: Comparison, workers: int | None, timeout: float, out: Path, cluster: str | None
+) -> None:
+    """Every trial of ``comparison``, then the report and timing.json in ``out``."""
+    start = time.monotonic()
+    with simulator(cluster, workers, timeout) as (simulate, workers):
+        results = run_chunks(comparison.plan(), comparison.seed, simulate, workers, sys.stderr)
+    write_report(out, comparison, results)
+    seconds = time.monotonic() - start
+    timing = {"trials": len(results), "workers": workers, "wall_seconds": round(seconds, 3)}
+    write_atomically(out / "timing.json", json.dumps(timing, indent=2) + "\n")
+    click.echo(f"{len(results)} trials in {seconds:.1f} s; report in {out / 'report.md'}", err=True)
+
+
+def _parse_speeds(options: tuple[str, ...]) -> dict[str, float]:
+    speeds: dict[str, float] = {}
+    for option in options:
+        name, _, value = option.partition("=")
+        try:
+            speeds[name] = float(value)
+        except ValueError:
+            speeds[name] = 0.0
+        if not name or not (math.isfinite(speeds[name]) and speeds[name] > 0):
+            raise GPError(
+                f"--max-speed: expected CONTROLLER=V with a finite speed V > 0, got {option!r}"
+            )
+    return speeds

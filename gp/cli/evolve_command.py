@@ -1,0 +1,143 @@
+"""``gp evolve``: one GP run, new or resumed, on the command line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from gp.cli.options import (
+    evolve_options,
+    given_options,
+    params_from_options,
+    quiet_option,
+    run_name,
+)
+from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
+from gp.engine.steady_state import State
+from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
+from gp.evaluation.preflight import check_simulation
+from gp.params import Params, to_toml
+from gp.run.checkpoint import SPEED_ONLY
+from gp.run.finish import validation_line
+from gp.run.rundir import RunDir
+from gp.run.runner import EXTENSIBLE, execute, new_run, reopen_run
+from primitives.lifeline import watch_parent
+from primitives.streams import stderr_is_a_terminal, write_stdout
+
+CHANGEABLE = (*SPEED_ONLY, *EXTENSIBLE)  # options --resume takes
+
+
+@click.command()
+@evolve_options
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    help="Run directory [default: runs/NAME-SEED, NAME the preset or parameter file].",
+)
+@click.option(
+    "--resume",
+    type=click.Path(exists=True, file_okay=False, path_type=Path),
+    help="Go on with the run in this directory, killed or not; with a larger --evaluations, "
+    "extend a finished run.",
+)
+@click.option("--force", is_flag=True, help="Replace an existing run directory.")
+@click.option("--dry-run", is_flag=True, help="Print the resolved parameters and exit.")
+@quiet_option
+@cluster_option
+def evolve(
+    out: Path | None,
+    resume: Path | None,
+    force: bool,
+    dry_run: bool,
+    quiet: bool,
+    cluster: str | None,
+    **options: Any,
+) -> None:
+    """Evolve a controller: every individual is converted and simulated by the real programs.
+
+    \b
+    Example:  gp evolve --preset quick --out runs/quick
+    """
+    watch_parent()  # started by gp multirun: dies with it
+    run_dir = None
+    try:
+        with reported_on_the_command_line(), terminate_as_interrupt():
+            if cluster is not None:
+                parse_address(cluster)  # a mistyped address is refused before any work
+            if dry_run:
+                write_stdout(to_toml(_dry_run(resume, out, options)))
+                return
+            fresh = _fresh_params(options, tell=not quiet) if resume is None else None
+            with open_cluster(cluster, show=not quiet) as shared:
+                if resume is not None:
+                    run_dir, params, state = _reopen(resume, out, options)
+                    params = with_cluster_workers(params, shared)
+                else:
+                    assert fresh is not None
+                    params = with_cluster_workers(fresh, shared)
+                    run_dir, state = new_run(
+                        out or _default_out(options, params.seed), params, force
+                    )
+                summary = execute(run_dir, params, state, show_progress=not quiet, cluster=shared)
+            _report(summary, run_dir)
+    except KeyboardInterrupt:
+        where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
+        raise click.ClickException(f"interrupted{where}") from None
+
+
+def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
+    failed, total = summary["failures"], summary["evaluations"]
+    write_stdout(
+        f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
+        f"(depth {summary['best_depth']}, size {summary['best_size']}, "
+        f"seed {summary['best_seed']}) in {run_dir.path}; {failed} of {total} evaluations "
+        "failed\n"
+    )
+    if (validated := validation_line(summary)) is not None:
+        write_stdout(validated + "\n")
+    elif summary.get("validation_failure"):
+        click.echo(f"validation failed: {summary['validation_failure']}", err=True)
+
+
+def _fresh_params(options: dict[str, Any], tell: bool = False) -> Params:
+    """A new run's parameters, checked by simulate itself; ``tell``: say on stderr when the
+    first flights will wait for simulate to compile its kernels."""
+    params = params_from_options(options)
+    check_simulation(params, _tell if tell else None)
+    return params
+
+
+def _tell(message: str) -> None:
+    if stderr_is_a_terminal():  # a person is watching (logs stay as they were)
+        click.echo(message, err=True)
+
+
+def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> Params:
+    if resume is None:
+        return _fresh_params(options)
+    return RunDir(resume).params().replace(**_resume_changes(out, options))
+
+
+def _reopen(
+    resume: Path, out: Path | None, options: dict[str, Any]
+) -> tuple[RunDir, Params, State]:
+    return reopen_run(resume, _resume_changes(out, options))
+
+
+def _resume_changes(out: Path | None, options: dict[str, Any]) -> dict[str, Any]:
+    if out is not None:
+        raise GPError("--resume takes the run directory itself; do not give --out too")
+    given = given_options(options)
+    refused = [name for name in given if name not in CHANGEABLE]
+    if refused:
+        option = "--" + refused[0].removesuffix("_file").replace("_", "-")
+        raise GPError(
+            f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
+        )
+    return {name: options[name] for name in given}
+
+
+def _default_out(options: dict[str, Any], seed: int) -> Path:
+    return Path("runs") / f"{run_name(options)}-{seed}"

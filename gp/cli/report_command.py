@@ -1,0 +1,124 @@
+"""``gp report RUN_DIR``: the state of a running or finished run, and its plot redrawn.
+
+It only reads the run (params.toml, checkpoint.json, evolution.csv, failures.log,
+summary.json) and replaces fitness.png atomically, so it may be used while the run goes
+on: it is no second writer of the run's results.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import click
+
+from gp.errors import GPError, reported_on_the_command_line
+from gp.run import checkpoint
+from gp.run.finish import validation_line
+from gp.run.rundir import FAILURE_ENTRY, RunDir
+from primitives.streams import write_stdout
+
+
+@click.command("report")
+@click.argument("run_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
+def report(run_dir: Path) -> None:
+    """Print the state of the run in RUN_DIR (evaluations, best and mean fitness, rate,
+    failures; running, stopped or finished) and redraw its fitness.png."""
+    with reported_on_the_command_line():
+        run = RunDir(run_dir)
+        if (run_dir / "multirun.json").is_file():
+            raise GPError(
+                f"{run_dir} is a gp multirun directory: its report is {run_dir / 'report.md'}; "
+                f"gp report takes one of its runs, e.g. {run_dir / 'run-000'}"
+            )
+        if not run.params_file.is_file():
+            raise GPError(f"{run_dir} is not a run directory: it has no params.toml")
+        for line in state_lines(run):
+            write_stdout(f"{line}\n")
+        from gp.plots.fitness import redraw  # matplotlib: slow to import
+
+        redraw(run, run.params().total_population)
+        write_stdout(f"redrew {run.path / 'fitness.png'}\n")
+
+
+def state_lines(run: RunDir) -> list[str]:
+    """What ``gp report`` prints of ``run``."""
+    params = run.params()
+    point = checkpoint.load(run.checkpoint)
+    rows = _rows(run.csv)
+    if len(rows) < point.state.inserted:
+        raise GPError(
+            f"{run.csv} has {len(rows)} rows, the checkpoint accounts for "
+            f"{point.state.inserted}: rows were lost"
+        )
+    done, total, population = len(rows), params.evaluations, params.total_population
+    lines = [f"run {run.path}: {_status(run)}"]
+    lines.append(
+        f"evaluations {done} of {total} (pseudo-generation {done // population} of "
+        f"{-(-total // population)})"
+    )
+    if rows:
+        best, mean = (_number(run.csv, len(rows), rows[-1], key) for key in _COLUMNS)
+        lines.append(f"best fitness {best:.6g}, population mean {mean:.6g}")
+    if point.state.elapsed > 0:
+        rate = point.state.inserted / point.state.elapsed
+        lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
+    failed = _failures(run)
+    lines.append(f"failures {failed} of {done}" + (f" (see {run.failures})" if failed else ""))
+    return lines + _validated(run)
+
+
+def _status(run: RunDir) -> str:
+    holder = run.lock.holder()
+    if holder is not None:
+        return f"running (process {holder})"
+    if run.summary.is_file():
+        return "finished"
+    return f"stopped; go on with: gp evolve --resume {run.path}"
+
+
+_COLUMNS = ("best_so_far", "population_mean")  # of evolution.csv, that the report reads
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    try:
+        with open(path, newline="") as handle:
+            reader = csv.DictReader(handle)
+            rows = list(reader)
+            header = reader.fieldnames or []
+    except OSError as exc:
+        raise GPError(f"cannot read {path}: {exc.strerror}") from None
+    missing = [name for name in _COLUMNS if name not in header]
+    if missing:
+        raise GPError(
+            f"{path}: expected the columns {', '.join(_COLUMNS)}, got "
+            f"{', '.join(header) or 'no header'}"
+        )
+    return rows
+
+
+def _number(path: Path, row: int, values: dict[str, str], key: str) -> float:
+    try:
+        return float(values[key])
+    except (TypeError, ValueError):
+        raise GPError(f"{path} row {row}: {key} expected a number, got {values[key]!r}") from None
+
+
+def _failures(run: RunDir) -> int:
+    if not run.failures.is_file():
+        return 0
+    return len(FAILURE_ENTRY.findall(run.failures.read_text()))
+
+
+def _validated(run: RunDir) -> list[str]:
+    if not run.summary.is_file():
+        return []
+    try:
+        summary = json.loads(run.summary.read_text())
+    except (OSError, ValueError) as exc:
+        raise GPError(f"cannot read {run.summary}: {exc}") from None
+    if not isinstance(summary, dict):
+        raise GPError(f"{run.summary}: expected a JSON object, got {type(summary).__name__}")
+    line = validation_line(summary)
+    return [] if line is None else [line]

@@ -1,0 +1,1 @@
+"""Evaluations and flights on a Dask cluster (``--cluster``)."""

@@ -1,0 +1,187 @@
+"""The steady-state loop (docs/model.md §9): breed a child, evaluate it, insert it.
+
+To keep ``workers`` busy and the run a function of its parameters and seed only, child i
+(the evaluation ``population + i``) is bred from the population as it stands once children
+``0 .. i - breed_ahead`` have been inserted, and results are inserted strictly in
+evaluation order, whatever order the workers finish in. ``breed_ahead = 1`` is the
+thesis's pure steady state. The initial population is evaluated all at once.
+
+Parents and the member a child replaces are chosen by the run's ``selection``
+(:mod:`gp.engine.selection`: the fitness tournament and uniform replacement, or steady-state
+NSGA-II); with ``islands`` > 1 each child is bred on and joins one island in turn, and
+migration follows every ``migration_interval`` insertions (:mod:`gp.engine.islands`).
+
+All the loop's state is a :class:`State`; :mod:`gp.run.checkpoint` saves and restores it.
+"""
+
+from __future__ import annotations
+
+import random
+import traceback
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+from gp.engine import islands, selection
+from gp.engine.init import initial_population
+from gp.engine.operators import breed
+from gp.engine.tree import Tree, depth, size
+from gp.errors import GPError
+from gp.evaluation.individual import Evaluator, Job, Result, evaluation_seed, threads_for
+from gp.params import Params
+from primitives import primitive_set
+
+
+@dataclass
+class Member:
+    tree: Tree
+    fitness: float
+    evaluation: int
+    seed: int
+    objectives: tuple[float, ...] = ()  # gp.engine.objectives.NAMES; () if the evaluator gave none
+
+
+@dataclass
+class State:
+    """Everything the loop needs to go on: a checkpoint holds exactly this."""
+
+    population: list[Member]  # island k's members at k·population … (gp.engine.islands)
+    pending: list[Job]  # bred, not yet inserted, in evaluation order
+    next_evaluation: int  # the number of the next child to breed
+    inserted: int = 0  # evaluations done and inserted
+    best: Member | None = None  # best of run so far
+    elapsed: float = 0.0  # wall seconds of earlier sessions of this run
+    sim_seconds: float = 0.0
+    eval_seconds: float = 0.0
+    failures: int = 0
+    rng_state: tuple = field(default=())
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of evolution.csv: an evaluation as it was inserted."""
+
+    evaluation: int
+    fitness: float
+    best_so_far: float
+    population_mean: float
+    depth: int
+    size: int
+    seed: int
+    origin: str
+    island: int
+    objectives: tuple[float, ...]  # gp.engine.objectives.NAMES, or () if the evaluator gave none
+    seconds: float
+    sim_seconds: float
+
+
+def start(params: Params, rng: random.Random) -> State:
+    """The initial population, all pending evaluation."""
+    pset = primitive_set(params.primitive_set)
+    trees = initial_population(
+        pset, params.total_population, params.init_min_depth, params.init_max_depth, rng,
+        params.init_redraws, params.max_size,
+    )  # fmt: skip
+    jobs = [Job(i, tree, evaluation_seed(params.seed, i)) for i, tree in enumerate(trees)]
+    return State(population=[], pending=jobs, next_evaluation=len(jobs))
+
+
+def run(
+    params: Params,
+    evaluator: Evaluator,
+    rng: random.Random,
+    state: State,
+    on_insert: Callable[[Row, Result, State], None] = lambda row, result, state: None,
+) -> State:
+    """Go on from ``state`` until ``params.evaluations`` evaluations are inserted."""
+    with ThreadPoolExecutor(threads_for(evaluator, params)) as executor:
+        futures = {
+            job.evaluation: executor.submit(evaluator.evaluate, job) for job in state.pending
+        }
+        try:
+            while state.inserted < params.evaluations:
+                for job in breed_allowed(params, rng, state):
+                    futures[job.evaluation] = executor.submit(evaluator.evaluate, job)
+                job = state.pending.pop(0)
+                result = _result(futures.pop(job.evaluation), params)
+                row = insert(params, rng, state, job, result)
+                state.rng_state = rng.getstate()
+                on_insert(row, result, state)
+        finally:
+            for future in futures.values():
+                future.cancel()
+    return state
+
+
+def breed_allowed(params: Params, rng: random.Random, state: State) -> list[Job]:
+    """Breed every child the breed-ahead rule allows now; add them to ``state.pending``."""
+    if state.inserted < params.total_population:
+        return []
+    pset, rules = primitive_set(params.primitive_set), params.breeding
+    sources: dict[int, _Source] = {}  # each island as it stands now
+    jobs = []
+    while (
+        state.next_evaluation < params.evaluations
+        and state.next_evaluation - state.inserted < params.breed_ahead
+    ):
+        number = state.next_evaluation
+        island = islands.island_of(number, params)
+        if island not in sources:
+            sources[island] = _source(
+                islands.members(state.population, island, params), params, rng
+            )
+        trees, fitnesses, choose = sources[island]
+        tree, origin = breed(trees, fitnesses, pset, rules, rng, choose)
+        jobs.append(Job(number, tree, evaluation_seed(params.seed, number), origin))
+        state.next_evaluation += 1
+    state.pending.extend(jobs)
+    return jobs
+
+
+_Source = tuple[list[Tree], list[float], Callable[[], int] | None]
+
+
+def _source(members: list[Member], params: Params, rng: random.Random) -> _Source:
+    """What breeding on one island reads: its trees, fitnesses and parent chooser."""
+    trees, fitnesses = [m.tree for m in members], [m.fitness for m in members]
+    return trees, fitnesses, selection.chooser(members, params, rng)
+
+
+def insert(params: Params, rng: random.Random, state: State, job: Job, result: Result) -> Row:
+    """Put an evaluated individual into its island; the row that records it."""
+    objectives = selection.member_objectives(params, job, result)
+    member = Member(job.tree, result.fitness, job.evaluation, job.seed, objectives)
+    island = islands.island_of(job.evaluation, params)
+    if len(state.population) < params.total_population:
+        state.population.append(member)  # in evaluation order: island by island
+    else:
+        start = islands.offset(island, params)
+        members = islands.members(state.population, island, params)
+        index = selection.replaced(members, member, params, rng)
+        if index is not None:
+            state.population[start + index] = member
+    if state.best is None or member.fitness < state.best.fitness:
+        state.best = member
+    state.inserted += 1
+    state.failures += not result.ok
+    state.sim_seconds += result.sim_seconds
+    state.eval_seconds += result.seconds
+    if islands.migration_due(state.inserted, params):
+        islands.migrate(state.population, params, rng)
+    mean = sum(m.fitness for m in state.population) / len(state.population)
+    return Row(
+        job.evaluation, member.fitness, state.best.fitness, mean, depth(job.tree),
+        size(job.tree), job.seed, job.origin, island, objectives, result.seconds,
+        result.sim_seconds,
+    )  # fmt: skip
+
+
+def _result(future: Future, params: Params) -> Result:
+    """The evaluator's result; an exception it should not have raised counts as a failure."""
+    try:
+        return future.result()
+    except GPError:
+        raise  # the run cannot go on (say, its cluster went away): not the individual's doing
+    except Exception as exc:  # noqa: BLE001 - a run must survive a broken evaluation
+        trace = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        return Result(params.worst_fitness, failure=f"the evaluator raised:\n{trace}")

@@ -1,0 +1,86 @@
+"""Before a run starts: simulate itself judges the simulation every evaluation will ask for.
+
+``simulate --describe`` with an evaluation's arguments checks the map, every simulation
+parameter, the number of steps and the memory the flight needs, and flies nothing. A run
+that simulate would refuse is refused at once with simulate's own message, instead of
+failing every one of its evaluations.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gp.errors import GPError
+from gp.evaluation.individual import evaluation_args
+from gp.evaluation.programs import ProcessPool
+from gp.params import Params
+
+DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and answers
+BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
+
+
+COMPILE_NOTICE = (
+    "gp: simulate compiles its kernels on its first flight, once: the first evaluations "
+    "wait about a minute (then they are cached)"
+)
+
+
+def check_simulation(params: Params, say: Callable[[str], None] | None = None) -> None:
+    """GPError with simulate's message if it refuses the run's simulations; ``say`` is
+    told when the first flights will wait for simulate to compile its kernels."""
+    controller, *flight = evaluation_args(Path("controller.py"), params, params.seed, out=None)
+    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(["--describe", *flight])
+    if not answer.ok:
+        message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
+        raise GPError(f"simulate refuses the run's simulations: {message}")
+    described = _described(answer.stdout)
+    bound = fitness_bound(described) if described else None
+    if bound is not None and not params.worst_fitness > bound:
+        raise GPError(
+            f"worst_fitness {params.worst_fitness:g}: expected a fitness above any that this "
+            f"run's simulations can give (at most {bound:.4g}), so that a failed evaluation "
+            "never beats a flown one"
+        )
+    if say is not None and not described.get("kernels_compiled", True):
+        say(COMPILE_NOTICE)
+
+
+def _described(text: str) -> dict[str, Any]:
+    """simulate --describe's object, or {} if the answer is not one (say nothing of it)."""
+    try:
+        described = json.loads(text)
+    except ValueError:
+        return {}
+    return described if isinstance(described, dict) else {}
+
+
+def fitness_bound(described: dict[str, Any]) -> float | None:
+    """An upper bound of any trial's fitness F (and of its C and D) in the described
+    simulation (docs/model.md §7): F ≤ C + D + CP, every vehicle within the start cube
+    plus max_speed · T of the start, so within that reach of each other and of the
+    start's farthest target; CP at most every vehicle lost at t = 0. None if the
+    description lacks a field.
+
+    >>> described = {"map": {"start": [0, 0, 0], "targets": [[3, 4, 0]], "path_length": 5},
+    ...     "config": {"time": 1.0, "dt": 0.5, "max_speed": 1.0, "vehicles": 2, "beta": 0.1,
+    ...     "start_side": 2.0}}
+    >>> round(fitness_bound(described), 1)  # 20 · ((5 + r) + 2r) + 2 · 10, r = √3 + 1
+    283.9
+    """
+    try:
+        world, config = described["map"], described["config"]
+        start, targets = np.array(world["start"], float), np.array(world["targets"], float)
+        end, dt = float(config["time"]), float(config["dt"])
+        reach = math.sqrt(3) * float(config["start_side"]) / 2 + float(config["max_speed"]) * end
+        weight = round(end / dt) * dt / BREVE_STEP  # the steps' weights, summed
+        target = float(np.linalg.norm(targets - start, axis=1).max()) + reach
+        lost = float(config["beta"]) * float(world["path_length"]) * end / BREVE_STEP
+        return weight * (target + 2 * reach) + lost * int(config["vehicles"])
+    except (KeyError, TypeError, ValueError):
+        return None

@@ -1,0 +1,138 @@
+"""The run's checkpoint: a JSON file replaced atomically, so a kill at any moment leaves
+either the previous checkpoint or the new one, never a torn file.
+
+It holds the whole :class:`gp.engine.steady_state.State`: the population (every island's, with
+each member's objectives), the children bred but
+not yet inserted, the counters, the best of run and the Mersenne Twister's state. Trees are
+stored as s-expressions. It also records the parameters the run was made with and their
+SHA-256 digest, so that ``--resume`` can tell a ``params.toml`` edited since
+(:mod:`gp.run.verify`), and, when the map is a file, that file's SHA-256 as it was when the run
+started: params.toml holds only its path, and an edited map would change the run's results
+silently. A checkpoint written before the map's digest was recorded has none (it still
+loads; its map is then taken as it is at the resume).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from gp.engine.steady_state import Member, State
+from gp.engine.tree import parse, to_sexpr
+from gp.errors import GPError
+from gp.evaluation.individual import Job
+from gp.params import Params
+from gp.simulate_command import is_map_name
+from primitives.atomic_write import write_atomically
+
+VERSION = 3  # 2: the parameters and their digest are recorded; 3: members' objectives
+SPEED_ONLY = ("workers", "timeout", "pipeline")  # parameters that change only the speed
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    state: State
+    params: dict[str, Any]  # the result-affecting parameters the run was made with
+    map_sha256: str | None = None  # the map file's digest at the start; None: a shipped map
+
+
+def recorded(params: Params) -> dict[str, Any]:
+    """The parameters a run's results depend on, as the checkpoint records them."""
+    return {f.name: getattr(params, f.name) for f in fields(Params) if f.name not in SPEED_ONLY}
+
+
+def digest(values: dict[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(values, sort_keys=True).encode()).hexdigest()
+
+
+def map_sha256(map_name: str) -> str | None:
+    """The SHA-256 of the map file ``map_name`` names; None for a shipped map's name (its
+    content comes with the program)."""
+    if is_map_name(map_name):
+        return None
+    try:
+        return hashlib.sha256(Path(map_name).read_bytes()).hexdigest()
+    except OSError as exc:
+        raise GPError(f"cannot read the map file {map_name}: {exc.strerror or exc}") from None
+
+
+def save(path: Path, state: State, params: Params, map_digest: str | None = None) -> None:
+    """Write the checkpoint; ``map_digest`` is the map file's digest taken when the run
+    started (never the file's now: it may have been edited under the run)."""
+    data = _to_dict(state)
+    data["params"] = recorded(params)
+    data["params_sha256"] = digest(data["params"])
+    data["map_sha256"] = map_digest
+    write_atomically(path, json.dumps(data))
+
+
+def load(path: Path) -> Checkpoint:
+    try:
+        data = json.loads(path.read_text())
+        if not isinstance(data, dict):
+            raise ValueError(f"expected a JSON object, got {type(data).__name__}")
+        if data.get("version") != VERSION:
+            raise ValueError(
+                f"version {data.get('version')!r}, expected {VERSION} (another version of "
+                "gp wrote it: this one cannot resume it)"
+            )
+        params = data["params"]
+        if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
+            raise ValueError("its parameters do not match their digest (edited by hand?)")
+        map_digest = data.get("map_sha256")  # absent from checkpoints written before it
+        if map_digest is not None and not isinstance(map_digest, str):
+            raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
+        return Checkpoint(_from_dict(data), params, map_digest)
+    except FileNotFoundError:
+        raise GPError(f"no checkpoint at {path}: was the run started?") from None
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
+        raise GPError(f"unreadable checkpoint {path}: {exc}") from None
+
+
+def _member(m: Member) -> list:
+    return [to_sexpr(m.tree), m.fitness, m.evaluation, m.seed, list(m.objectives)]
+
+
+def _to_dict(state: State) -> dict:
+    version, internal, gauss = state.rng_state
+    return {
+        "version": VERSION,
+        "population": [_member(m) for m in state.population],
+        "pending": [[j.evaluation, to_sexpr(j.tree), j.seed, j.origin] for j in state.pending],
+        "next_evaluation": state.next_evaluation,
+        "inserted": state.inserted,
+        "best": _member(state.best) if state.best else None,
+        "elapsed": state.elapsed,
+        "sim_seconds": state.sim_seconds,
+        "eval_seconds": state.eval_seconds,
+        "failures": state.failures,
+        "rng_state": [version, list(internal), gauss],
+    }
+
+
+def _from_dict(data: dict) -> State:
+    def member(entry: list) -> Member:
+        sexpr, fitness, evaluation, seed, objectives = entry
+        values = tuple(float(v) for v in objectives)
+        return Member(parse(sexpr), float(fitness), int(evaluation), int(seed), values)
+
+    def job(entry: list) -> Job:
+        evaluation, sexpr, seed, origin = entry
+        return Job(int(evaluation), parse(sexpr), int(seed), str(origin))
+
+    version, internal, gauss = data["rng_state"]
+    return State(
+        population=[member(m) for m in data["population"]],
+        pending=[job(j) for j in data["pending"]],
+        next_evaluation=int(data["next_evaluation"]),
+        inserted=int(data["inserted"]),
+        best=member(data["best"]) if data["best"] else None,
+        elapsed=float(data["elapsed"]),
+        sim_seconds=float(data["sim_seconds"]),
+        eval_seconds=float(data["eval_seconds"]),
+        failures=int(data["failures"]),
+        rng_state=(int(version), tuple(int(x) for x in internal), gauss),
+    )

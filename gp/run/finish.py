@@ -1,0 +1,99 @@
+"""The end of a run: best.sexpr, best.py, summary.json and fitness.png (and under NSGA-II
+the final non-dominated front: :mod:`gp.run.front`).
+
+``summary.json`` holds Table 10's columns for the best of run, the run's counters, the
+command line that flies the best again and gives its recorded fitness exactly
+(``reproduce``, with absolute paths, so it works as printed from anywhere), and, when the
+run validated its best (:mod:`gp.evaluation.validate`), the validated fitness on fresh trials.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shlex
+from pathlib import Path
+from typing import Any
+
+from gp.engine.steady_state import Member, State
+from gp.engine.tree import depth, size, to_sexpr
+from gp.errors import GPError, naming_the_file
+from gp.evaluation.individual import evaluation_args, individual_files
+from gp.evaluation.programs import program_path
+from gp.params import Params
+from gp.run.rundir import RunDir
+from primitives.atomic_write import write_atomically
+
+
+def finish(
+    run_dir: RunDir, state: State, params: Params, validated: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Write the finished run's files; its summary."""
+    best = best_of(state)
+    module = individual_files(run_dir.individuals, best.evaluation)[1]
+    best_py = run_dir.path / "best.py"
+    with naming_the_file():
+        write_atomically(run_dir.path / "best.sexpr", to_sexpr(best.tree) + "\n")
+        if module.exists():
+            write_atomically(best_py, module.read_bytes())
+        summary = _summary(state, best, params) | (validated or {})
+        if params.selection == "nsga2":
+            from gp.run.front import write_front
+
+            summary["front_size"] = write_front(run_dir, state, params)
+        summary["reproduce"] = reproduce_line(best_py, params, best.seed)
+        write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")
+        from gp.plots.fitness import redraw  # matplotlib is slow to import: only when drawing
+
+        redraw(run_dir, params.total_population)
+    return summary
+
+
+def reproduce_line(best_py: Path, params: Params, seed: int) -> str:
+    """The simulate command that gives the best's recorded fitness, as printed."""
+    args = evaluation_args(Path(os.path.abspath(best_py)), params, seed, out=None)
+    return shlex.join([os.path.abspath(program_path("simulate")), *args])
+
+
+def best_of(state: State) -> Member:
+    if state.best is None:
+        raise GPError("the run has no best individual: no evaluation was inserted")
+    return state.best
+
+
+def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
+    return {
+        "best_fitness": best.fitness,
+        "best_depth": depth(best.tree),
+        "best_size": size(best.tree),
+        "best_evaluation": best.evaluation,
+        "best_pseudo_generation": best.evaluation // params.total_population,
+        "best_seed": best.seed,
+        "best_sexpr": to_sexpr(best.tree),
+        "evaluations": state.inserted,
+        "population": params.population,
+        "islands": params.islands,
+        "selection": params.selection,
+        "trials": params.trials,
+        "map": params.map,
+        "vehicles": params.vehicles,
+        "time": params.time,
+        "seed": params.seed,
+        "failures": state.failures,
+        "wall_seconds": state.elapsed,
+        "evaluation_seconds": state.eval_seconds,
+        "simulation_seconds": state.sim_seconds,
+        "workers": params.worker_count,
+        "pipeline": params.pipeline,
+    }
+
+
+def validation_line(summary: dict[str, Any]) -> str | None:
+    """A finished run's "validated on N fresh trials: mean M, std S", if it was validated."""
+    if summary.get("validated_fitness") is None:
+        return None
+    std = summary.get("validated_std")
+    return (
+        f"validated on {summary['validation_trials']} fresh trials: mean "
+        f"{summary['validated_fitness']:.6g}" + (f", std {std:.6g}" if std else "")
+    )

@@ -1,0 +1,169 @@
+"""The run directory ``runs/NAME/`` and everything written into it.
+
+- ``params.toml``: the parameters fully resolved, the seed included;
+- ``evolution.csv``: one row per evaluation (see :data:`COLUMNS`): its island and its
+  objectives (:mod:`gp.engine.objectives`) too;
+- ``best.sexpr``, ``best.py``: the best of run and its controller module;
+- ``summary.json``: the best's fitness, depth, size, evaluation and seed (Table 10's columns);
+- ``fitness.png``: best so far and population mean over evaluations (Figures 16–17);
+- ``front.csv``, ``front/``, ``front.png``: under NSGA-II, the final non-dominated front
+  (:mod:`gp.run.front`);
+- ``failures.log``: every failed evaluation with the programs' stderr;
+- ``individuals/ind-NNNNNN.sexpr|.py|.json``: every evaluation's files;
+- ``checkpoint.json``: what ``gp evolve --resume`` goes on from;
+- ``.lock``: held by the one process writing the directory (:mod:`gp.run.lock`).
+
+Every file is replaced atomically, except the rows and failures appended as the run goes;
+a write that fails names its file.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+from gp.engine.objectives import NAMES as OBJECTIVES
+from gp.engine.steady_state import Row
+from gp.errors import GPError, naming_the_file
+from gp.params import Params, load_file, resolve, to_toml
+from gp.run.lock import DirectoryLock, clear_but_lock, occupied
+from primitives.atomic_write import remove_stale_temporaries, write_atomically
+
+COLUMNS = (
+    "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",
+    "origin", "island", *OBJECTIVES, "seconds", "sim_seconds",
+)  # fmt: skip
+TIMING_COLUMNS = ("seconds", "sim_seconds")  # wall-clock figures: the only columns a rerun changes
+
+
+# The start of one failures.log entry, as log_failure writes it.
+FAILURE_ENTRY = re.compile(r"^evaluation (\d+) \(seed ", re.MULTILINE)
+
+
+class RunDir:
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.params_file = path / "params.toml"
+        self.csv = path / "evolution.csv"
+        self.checkpoint = path / "checkpoint.json"
+        self.failures = path / "failures.log"
+        self.individuals = path / "individuals"
+        self.summary = path / "summary.json"
+        self.lock = DirectoryLock(path, "run directory")
+        self.map_sha256: str | None = None  # the map file's digest at the start, for checkpoints
+
+    @classmethod
+    def create(cls, path: Path, params: Params, force: bool = False) -> RunDir:
+        """A new run directory, locked; an existing one is replaced only with ``force``,
+        and only if it is a run directory that no process is writing."""
+        run = cls(path)
+        run._claim(force)
+        try:
+            with naming_the_file():
+                run.individuals.mkdir(exist_ok=True)
+                write_atomically(run.params_file, to_toml(params))
+                write_atomically(run.csv, _csv_line(COLUMNS))
+        except BaseException:
+            run.release()
+            raise
+        return run
+
+    @classmethod
+    def open(cls, path: Path) -> RunDir:
+        """An existing run directory, locked."""
+        run = cls(path)
+        if not run.params_file.is_file():
+            raise GPError(f"{path} is not a run directory: it has no params.toml")
+        run.lock.acquire()
+        for folder in (run.path, run.individuals):  # what a killed run was writing
+            remove_stale_temporaries(folder)
+        return run
+
+    def release(self) -> None:
+        self.lock.release()
+
+    def _claim(self, force: bool) -> None:
+        _refuse_to_replace(self.path, force)
+        with naming_the_file():
+            self.path.mkdir(parents=True, exist_ok=True)
+        self.lock.acquire()
+        if occupied(self.path):  # what is there now that it is ours
+            try:
+                _refuse_to_replace(self.path, force)
+                with naming_the_file():
+                    clear_but_lock(self.path)
+            except BaseException:
+                self.release()
+                raise
+
+    def params(self) -> Params:
+        return resolve(Params(), load_file(self.params_file), str(self.params_file))
+
+    def write_params(self, params: Params) -> None:
+        with naming_the_file():
+            write_atomically(self.params_file, to_toml(params))
+
+    def truncate_csv(self, rows: int) -> None:
+        """Keep the header and the first ``rows`` rows: those the checkpoint accounts for."""
+        with naming_the_file(), open(self.csv, newline="") as handle:
+            lines = list(csv.reader(handle))[: rows + 1]
+        with naming_the_file():
+            write_atomically(self.csv, "".join(_csv_line(line) for line in lines))
+
+    def truncate_failures(self, rows: int) -> None:
+        """Drop the entries of evaluations from ``rows`` on: a resumed run redoes them."""
+        if not self.failures.is_file():
+            return
+        with naming_the_file():
+            text = self.failures.read_text()
+            for entry in FAILURE_ENTRY.finditer(text):
+                if int(entry.group(1)) >= rows:  # entries are written in evaluation order
+                    write_atomically(self.failures, text[: entry.start()])
+                    return
+
+    def append(self, row: Row) -> None:
+        self._append(self.csv, _csv_line(_cells(row)))
+
+    def log_failure(self, row: Row, message: str) -> None:
+        self._append(self.failures, f"evaluation {row.evaluation} (seed {row.seed}): {message}\n\n")
+
+    def _append(self, path: Path, text: str) -> None:
+        try:
+            with open(path, "a", newline="") as out:
+                out.write(text)
+        except OSError as exc:
+            raise GPError(f"cannot write {path}: {exc.strerror}") from None
+
+
+def _csv_line(cells: Sequence[object]) -> str:
+    buffer = io.StringIO()
+    csv.writer(buffer).writerow(cells)
+    return buffer.getvalue()
+
+
+def _cells(row: Row) -> list[object]:
+    """The row's cells in COLUMNS' order; objectives the evaluator did not give are empty."""
+    objectives: list[object] = list(row.objectives) or [""] * len(OBJECTIVES)
+    values: list[object] = [getattr(row, name) for name in COLUMNS if name not in OBJECTIVES]
+    at = COLUMNS.index(OBJECTIVES[0])
+    cells = values[:at] + objectives + values[at:]
+    return [repr(c) if isinstance(c, float) else c for c in cells]  # repr: exact round trip
+
+
+def _refuse_to_replace(path: Path, force: bool) -> None:
+    """Refuse an occupied ``path`` unless ``force``, and refuse to force anything but a run
+    directory (a symbolic link, a file, a folder without params.toml)."""
+    if not occupied(path):
+        return
+    if not path.is_dir():  # a file: no run directory to resume or replace
+        raise GPError(f"--out {path} is not a directory: choose another --out")
+    if not force:
+        raise GPError(
+            f"run directory {path} already exists: choose another --out, "
+            f"--resume {path} to go on with it, or --force to replace it"
+        )
+    if path.is_symlink() or not path.is_dir() or not (path / "params.toml").exists():
+        raise GPError(f"--force will not remove {path}: it is not a run directory")

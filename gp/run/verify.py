@@ -1,0 +1,123 @@
+"""Before ``--resume`` goes on, the run directory must match its checkpoint.
+
+A resume that trusted a mismatched directory lost rows for good (a truncated
+``evolution.csv``), failed every remaining evaluation (``individuals/`` deleted) or ran on
+with parameters edited since. Each check refuses with what differs:
+
+- ``params.toml`` holds the parameters the checkpoint records (speed-only ones aside);
+- a map file has the content it had when the run started (its SHA-256);
+- the checkpoint's counters are possible for those parameters;
+- ``evolution.csv`` has a row for every evaluation the checkpoint accounts for, in order;
+- ``individuals/`` exists and, for a run evaluated through files, holds the s-expression
+  of every one of them.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from gp.engine.steady_state import State
+from gp.errors import GPError
+from gp.evaluation.individual import individual_files
+from gp.params import Params
+from gp.run.checkpoint import Checkpoint, map_sha256, recorded
+
+if TYPE_CHECKING:
+    from gp.run.rundir import RunDir
+
+
+def verify(run_dir: RunDir, params: Params, point: Checkpoint) -> None:
+    """GPError unless ``run_dir`` (whose params.toml gave ``params``) matches ``point``."""
+    where = f"--resume {run_dir.path}"
+    _same_parameters(recorded(params), point.params, where)
+    _same_map(params.map, point.map_sha256, where)
+    _possible(point.state, params, f"{where}: the checkpoint")
+    _rows(run_dir.csv, point.state.inserted, where)
+    _individuals(run_dir.individuals, point.state.inserted, where)
+
+
+def _same_parameters(now: dict, then: dict, where: str) -> None:
+    differ = [
+        f"{name} {now.get(name)!r} (the run was made with {then.get(name)!r})"
+        for name in sorted(set(now) | set(then))
+        if now.get(name) != then.get(name)
+    ]
+    if differ:
+        raise GPError(f"{where}: params.toml differs from the checkpoint: {'; '.join(differ)}")
+
+
+def _same_map(map_file: str, then: str | None, where: str) -> None:
+    if then is None:
+        return  # a shipped map, or a checkpoint older than the map's digest
+    now = map_sha256(map_file)
+    if now != then:
+        raise GPError(
+            f"{where}: the map file {map_file} changed since the run started (SHA-256 "
+            f"{then[:12]}… then, {now and now[:12]}… now): the rest of the run would fly "
+            "another map; put the file back as it was, or start a new run"
+        )
+
+
+def _possible(state: State, params: Params, where: str) -> None:
+    inserted, bred = state.inserted, state.next_evaluation
+    pending = [job.evaluation for job in state.pending]
+    # checked in order, each only once the ones before it hold: the pending range is
+    # built only when bred is known to be at most the run's evaluations (an edited
+    # checkpoint's 10**9 would build a list of 10**9 numbers)
+    rules = [
+        (
+            lambda: 0 <= inserted <= bred <= params.evaluations,
+            "0 <= inserted <= bred <= evaluations",
+        ),
+        (
+            lambda: len(state.population) == min(inserted, params.total_population),
+            "one member per insertion up to population × islands",
+        ),
+        (
+            lambda: pending == list(range(inserted, bred)),
+            "pending evaluations inserted .. bred - 1",
+        ),
+        (lambda: 0 <= state.failures <= inserted, "0 <= failures <= inserted"),
+        (lambda: (state.best is None) == (inserted == 0), "a best once anything is inserted"),
+    ]
+    for holds, rule in rules:
+        if not holds():
+            raise GPError(
+                f"{where} has impossible counters: expected {rule}, got inserted {inserted}, "
+                f"bred {bred}, {len(state.population)} members, pending {pending[:5]}, "
+                f"failures {state.failures}"
+            )
+
+
+def _rows(path: Path, inserted: int, where: str) -> None:
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as exc:
+        raise GPError(f"{where}: cannot read {path}: {exc.strerror}") from None
+    numbers = [row[0] if row else "" for row in rows[1 : inserted + 1]]
+    if len(numbers) < inserted:
+        raise GPError(
+            f"{where}: {path.name} has {len(numbers)} rows, the checkpoint accounts for "
+            f"{inserted}: rows were lost, and a resume would not redo them"
+        )
+    for expected, number in enumerate(numbers):
+        if number != str(expected):
+            raise GPError(
+                f"{where}: {path.name} row {expected + 1} is evaluation {number!r}, expected "
+                f"{expected}"
+            )
+
+
+def _individuals(folder: Path, inserted: int, where: str) -> None:
+    if not folder.is_dir():
+        raise GPError(f"{where}: {folder} is missing: the run's individuals are gone")
+    if not any(folder.iterdir()):
+        return  # evaluated in-process (tests): no files were written
+    missing = [e for e in range(inserted) if not individual_files(folder, e)[0].is_file()]
+    if missing:
+        more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+        name = individual_files(folder, missing[0])[0].name
+        raise GPError(f"{where}: {folder.name}/{name} is missing{more}")
