@@ -21,6 +21,7 @@ test: setup  # about 5 min the first time (setup, compile), 3 min after; test-sl
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy $(TYPED)
+	$(BIN)/lint-imports
 	$(BIN)/pytest -n 2
 
 test-slow: setup  # the tests marked slow, which make test leaves out

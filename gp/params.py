@@ -13,7 +13,6 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from gp.engine.operators import Breeding
 from gp.errors import GPError
 from gp.params_check import problems
 from gp.simulate_command import map_path
@@ -22,6 +21,24 @@ from primitives.settings import field_types
 from primitives.workers import worker_count
 
 PRESETS = Path(__file__).parent / "presets"
+
+
+@dataclass(frozen=True)
+class Breeding:
+    """The breeding parameters the operators read (a view of :class:`Params`;
+    the operators of :mod:`gp.engine.operators` take it)."""
+
+    tournament_size: int = 7
+    crossover_prob: float = 0.9
+    reproduction_prob: float = 0.1
+    mutation_prob: float = 0.0
+    internal_point_prob: float = 0.9
+    max_depth: int = 17
+    mutation_depth: int = 5
+    # bloat control, off by default (docs/model.md §9)
+    parsimony: bool = False  # lexicographic parsimony: of equal fitness, the smaller wins
+    max_size: int = 0  # a child of more nodes is replaced by a copy of its parent; 0: none
+
 
 # Fitness of an individual whose conversion or simulation failed: finite, so that means,
 # CSV files and plots stay numeric, and far above any fitness a simulation gives.
@@ -49,7 +66,7 @@ class Params:
     init_min_depth: int = 2
     init_max_depth: int = 6
     init_redraws: int = 100
-    # breeding: the defaults are the operators' own (gp.engine.operators.Breeding), declared once
+    # breeding: the defaults are Breeding's, declared once
     tournament_size: int = Breeding.tournament_size
     crossover_prob: float = Breeding.crossover_prob
     reproduction_prob: float = Breeding.reproduction_prob

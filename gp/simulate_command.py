@@ -25,25 +25,29 @@ def exact(value: float) -> str:
 
 
 def simulate_args(
-    controller: str | Path,
+    controller: str | Path | None,
     *,
     map_name: str,
-    seed: int,
+    seed: int | None,
     trials: int,
-    vehicles: int,
-    time: float,
+    vehicles: int | None,
+    time: float | None,
     max_speed: float | None = None,
     settings: tuple[str, ...] = (),
     out: str | Path | None = None,
     as_json: bool = False,
 ) -> list[str]:
-    """``simulate``'s arguments (without the program): ``max_speed`` None keeps its default,
-    ``settings`` are passed as ``--set NAME=VALUE``, ``out`` writes the JSON object to a
-    file, ``as_json`` prints it."""
-    args = [str(controller), "--map", map_name, "--trials", str(trials), "--seed", str(seed)]
-    args += ["--vehicles", str(vehicles), "--time", exact(time)]
-    if max_speed is not None:
-        args += ["--max-speed", exact(max_speed)]
+    """``simulate``'s arguments (without the program): ``controller`` None asks for
+    ``--describe`` (the checks and the map's JSON object, no flight); ``seed``,
+    ``vehicles``, ``time`` or ``max_speed`` None keep simulate's defaults, ``settings``
+    are passed as ``--set NAME=VALUE``, ``out`` writes the JSON object to a file,
+    ``as_json`` prints it."""
+    args = ["--describe" if controller is None else str(controller), "--map", map_name]
+    args += ["--trials", str(trials)]
+    args += ["--seed", str(seed)] if seed is not None else []
+    args += ["--vehicles", str(vehicles)] if vehicles is not None else []
+    args += ["--time", exact(time)] if time is not None else []
+    args += ["--max-speed", exact(max_speed)] if max_speed is not None else []
     for setting in settings:
         args += ["--set", setting]
     if out is not None:
@@ -123,7 +127,7 @@ def describe_args(
     >>> describe_args("map3", 40, trials=10, settings=("sensor_noise=0.1",))[4:]
     ['10', '--vehicles', '40', '--set', 'sensor_noise=0.1']
     """
-    args = ["--describe", "--map", map_name, "--trials", str(trials)]
-    args += ["--vehicles", str(vehicles)] if vehicles is not None else []
-    args += ["--time", exact(time)] if time is not None else []
-    return args + [word for setting in settings for word in ("--set", setting)]
+    return simulate_args(
+        None, map_name=map_name, seed=None, trials=trials, vehicles=vehicles, time=time,
+        settings=settings,
+    )  # fmt: skip

@@ -10,8 +10,9 @@ importing the kernels. A folder that cannot be written is left as it is.
 from __future__ import annotations
 
 import hashlib
-import os
 from pathlib import Path
+
+from primitives.atomic_write import write_atomically
 
 STAMP = "numba-sources.sha256"
 
@@ -33,9 +34,7 @@ def refresh(folder: Path, sources: list[Path]) -> bool:
         cache.mkdir(exist_ok=True)
         for stale in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
             stale.unlink(missing_ok=True)
-        tmp = cache / f".{STAMP}.{os.getpid()}"
-        tmp.write_text(digest.hexdigest(), encoding="ascii")
-        os.replace(tmp, stamp)
+        write_atomically(stamp, digest.hexdigest())
     except OSError:
         return False  # a read-only install: numba compiles in memory
     return True

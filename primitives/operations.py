@@ -23,6 +23,7 @@ from pathlib import Path
 from types import ModuleType
 
 from primitives import functions
+from primitives.atomic_write import write_atomically
 from primitives.functions import FORMS
 
 CODES: dict[str, int] = {f.name: code for code, f in enumerate(FORMS)}
@@ -123,9 +124,7 @@ def _write(text: str, filename: str) -> Path:
             if path.is_file() and path.read_text(encoding="utf-8") == text:
                 return path
             folder.mkdir(parents=True, exist_ok=True)
-            tmp = folder / f".{filename}.{os.getpid()}"
-            tmp.write_text(text, encoding="utf-8")
-            os.replace(tmp, path)
+            write_atomically(path, text)
             _forget_others(folder, filename)
             return path
         except OSError:

@@ -20,6 +20,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from primitives.png import png_bytes
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.inputs import State
@@ -30,7 +31,6 @@ MAX_FRAMES = 60
 GIF_SIZE = (8.4, 7.2)  # inches at 100 dpi: 840 × 720 pixels
 FRAME_MS = 100
 GUI_STRIDE = 4  # the GUI shows every 4th step, at real time
-PNG_METADATA = {"Software": None}
 
 
 class Trace:
@@ -194,9 +194,7 @@ def render_png(trace: dict, world: WorldMap, title: str) -> bytes:
     _legend(ax, int(dead.sum()), int((~dead).sum()), ">", int(away.sum()))
     _target_labels(ax, world)
     ax.set_title(title, fontsize="medium")
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", metadata=PNG_METADATA)  # whatever the name ends with
-    return buffer.getvalue()
+    return png_bytes(fig)  # whatever the name ends with
 
 
 def animate_gif(trace: dict, world: WorldMap, config: SimConfig, title: str) -> bytes:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import io
 import shutil
 import statistics
 from pathlib import Path
@@ -18,6 +17,7 @@ from gp.experiments.effects import a12, holm, mann_whitney
 from gp.experiments.stats import welch
 from gp.plots.fitness import trailing_mean
 from primitives.atomic_write import write_atomically
+from primitives.png import png_bytes
 
 if TYPE_CHECKING:
     from run_study import ArmResult
@@ -183,9 +183,7 @@ def runs_chart(study: Study, arms: list[ArmResult]) -> bytes:
     for axes in (left, middle, right):
         axes.grid(alpha=0.3)
     figure.tight_layout()
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", metadata={"Software": None})
-    return buffer.getvalue()
+    return png_bytes(figure)
 
 
 def _column(run: Path, name: str) -> np.ndarray:

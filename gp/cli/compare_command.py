@@ -12,9 +12,9 @@ from pathlib import Path
 import click
 
 from gp.cluster.client import cluster_option, parse_address
+from gp.cluster.simulate import simulator
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
-from gp.experiments.compare_cluster import simulator
 from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
 from gp.experiments.controllers import (
     controller_labels,

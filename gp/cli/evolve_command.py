@@ -15,7 +15,7 @@ from gp.cli.options import (
     run_name,
 )
 from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
-from gp.engine.steady_state import State
+from gp.engine.population import State
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation
 from gp.params import Params, to_toml

@@ -71,7 +71,8 @@ def multirun(
             if cluster is not None:
                 parse_address(cluster)  # a typo found before --out is made
             multidir, params_toml, seed, count = _setup(runs, out, resume, options)
-            mine = "multirun directory", MARKER, _is_multirun, force, resume is not None
+            resuming = resume is not None
+            mine = "multirun directory", MARKER, _is_multirun, force, resuming, True
             with claim(multidir, *mine):
                 result = _run(multidir, params_toml, seed, count, options, quiet, cluster)
     except KeyboardInterrupt:

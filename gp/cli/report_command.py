@@ -36,9 +36,7 @@ def report(run_dir: Path) -> None:
             raise GPError(f"{run_dir} is not a run directory: it has no params.toml")
         for line in state_lines(run):
             write_stdout(f"{line}\n")
-        from gp.plots.fitness import redraw  # matplotlib: slow to import
-
-        redraw(run, run.params().total_population)
+        run.redraw_fitness(run.params().total_population)
         write_stdout(f"redrew {run.path / 'fitness.png'}\n")
 
 

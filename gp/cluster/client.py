@@ -23,14 +23,12 @@ import time
 import uuid
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, TypeVar
 
 import click
 
 from gp.cluster.actors import Actors
 from gp.errors import GPError
-from gp.evaluation.individual import Evaluator, FileEvaluator
 from gp.params import Params
 from primitives.workers import worker_count
 
@@ -282,16 +280,6 @@ def _prepare(
         cluster.client.register_plugin(ProgramsPlugin(programs, ignore_interrupt))
     except GPError as exc:
         raise GPError(f"a worker of {cluster.address} cannot run the programs: {exc}") from None
-
-
-def evaluator_for(directory: Path, params: Params, cluster: Cluster | None) -> Evaluator:
-    """The evaluator of a run whose ``individuals/`` is ``directory``: the local programs'
-    (:class:`gp.evaluation.individual.FileEvaluator`), or the cluster's."""
-    if cluster is None:
-        return FileEvaluator(directory, params)
-    from gp.cluster.evaluator import ClusterEvaluator
-
-    return ClusterEvaluator(cluster, directory, params)
 
 
 def with_cluster_workers(params: Params, cluster: Cluster | None) -> Params:

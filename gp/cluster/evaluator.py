@@ -17,7 +17,6 @@ the run, whose checkpoint ``gp evolve --resume`` goes on from, on the cluster or
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 
 from gp.cluster.client import Cluster
@@ -25,12 +24,14 @@ from gp.cluster.worker import (
     Evaluated,
     Evaluations,
     EvaluationTask,
-    Shipped,
     evaluate_task,
+    local_paths,
+    localise,
     ship,
 )
+from gp.engine.jobs import Job, Result
 from gp.errors import GPError
-from gp.evaluation.individual import Job, Result, individual_files
+from gp.evaluation.individual import FileEvaluator, ProgramEvaluator, individual_files
 from gp.evaluation.programs import Answer
 from gp.params import Params
 from primitives.atomic_write import write_atomically
@@ -39,6 +40,8 @@ from primitives.atomic_write import write_atomically
 class ClusterEvaluator:
     """The :class:`gp.engine.jobs.Evaluator` of a run whose ``individuals/`` is
     ``directory``."""
+
+    threads: int | None = None  # one evaluation in flight per worker of the run's params
 
     def __init__(self, cluster: Cluster, directory: Path, params: Params) -> None:
         self.cluster = cluster
@@ -74,7 +77,7 @@ class ClusterEvaluator:
 
     def fly(self, args: list[str], timeout: float) -> Answer:
         """One simulate command line on a worker (the best's validation trials)."""
-        from gp.experiments.compare_cluster import RemoteSimulate
+        from gp.cluster.simulate import RemoteSimulate
 
         return RemoteSimulate(self.cluster, timeout)(args)
 
@@ -82,23 +85,9 @@ class ClusterEvaluator:
         pass  # the cluster belongs to the command that opened it
 
 
-def local_paths(
-    folder: str, shipped: list[Shipped | None], local: str | None = None
-) -> list[tuple[str, str]]:
-    """(worker path, local path) pairs: the shipped files', then the worker's folder's
-    (as ``local``, if given)."""
-    pairs = [(str(Path(folder) / "shipped" / s.name), s.local) for s in shipped if s]
-    return pairs + ([(folder, local)] if local is not None else [])
-
-
-def localise(text: str, pairs: list[tuple[str, str]], as_json: bool = False) -> str:
-    """``text`` with each worker path replaced by its local one (as JSON strings in JSON).
-
-    >>> localise('{"controller": "/w/ind.py"}', [("/w", "/run/individuals")], as_json=True)
-    '{"controller": "/run/individuals/ind.py"}'
-    """
-    for worker, local in pairs:
-        if as_json:
-            worker, local = json.dumps(worker)[1:-1], json.dumps(local)[1:-1]
-        text = text.replace(worker, local)
-    return text
+def evaluator_for(directory: Path, params: Params, cluster: Cluster | None) -> ProgramEvaluator:
+    """The evaluator of a run whose ``individuals/`` is ``directory``: the local programs'
+    (:class:`gp.evaluation.individual.FileEvaluator`), or the cluster's."""
+    if cluster is None:
+        return FileEvaluator(directory, params)
+    return ClusterEvaluator(cluster, directory, params)

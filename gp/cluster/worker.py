@@ -21,6 +21,7 @@ from __future__ import annotations
 import asyncio
 import dataclasses
 import functools
+import json
 import os
 import shutil
 import signal
@@ -33,7 +34,8 @@ from typing import Any
 
 from distributed import WorkerPlugin, get_worker
 
-from gp.evaluation.individual import Call, Job, Result, evaluate_in, individual_files
+from gp.engine.jobs import Job, Result
+from gp.evaluation.individual import Call, evaluate_in, individual_files
 from gp.evaluation.pool import ServerPool, close_all
 from gp.evaluation.programs import Answer, ProcessPool
 from gp.params import Params
@@ -70,6 +72,28 @@ def ship(value: str) -> Shipped | None:
     if not is_map_name(value) and path.is_file():
         return Shipped(str(path.absolute()), path.name, path.read_text())
     return None
+
+
+def local_paths(
+    folder: str, shipped: list[Shipped | None], local: str | None = None
+) -> list[tuple[str, str]]:
+    """(worker path, local path) pairs: the shipped files', then the worker's folder's
+    (as ``local``, if given)."""
+    pairs = [(str(Path(folder) / "shipped" / s.name), s.local) for s in shipped if s]
+    return pairs + ([(folder, local)] if local is not None else [])
+
+
+def localise(text: str, pairs: list[tuple[str, str]], as_json: bool = False) -> str:
+    """``text`` with each worker path replaced by its local one (as JSON strings in JSON).
+
+    >>> localise('{"controller": "/w/ind.py"}', [("/w", "/run/individuals")], as_json=True)
+    '{"controller": "/run/individuals/ind.py"}'
+    """
+    for worker, local in pairs:
+        if as_json:
+            worker, local = json.dumps(worker)[1:-1], json.dumps(local)[1:-1]
+        text = text.replace(worker, local)
+    return text
 
 
 @dataclass(frozen=True)

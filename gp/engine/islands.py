@@ -25,7 +25,7 @@ from gp.engine.selection import best_first
 from gp.params import Params
 
 if TYPE_CHECKING:
-    from gp.engine.steady_state import Member
+    from gp.engine.population import Member
 
 
 def island_of(evaluation: int, params: Params) -> int:

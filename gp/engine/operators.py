@@ -8,27 +8,11 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 from gp.engine.init import grow
 from gp.engine.tree import Path, Tree, depth, is_terminal, paths, replace, size, subtree
+from gp.params import Breeding
 from primitives import PrimitiveSet
-
-
-@dataclass(frozen=True)
-class Breeding:
-    """The breeding parameters the operators read (a view of :class:`gp.params.Params`)."""
-
-    tournament_size: int = 7
-    crossover_prob: float = 0.9
-    reproduction_prob: float = 0.1
-    mutation_prob: float = 0.0
-    internal_point_prob: float = 0.9
-    max_depth: int = 17
-    mutation_depth: int = 5
-    # bloat control, off by default (docs/model.md §9)
-    parsimony: bool = False  # lexicographic parsimony: of equal fitness, the smaller wins
-    max_size: int = 0  # a child of more nodes is replaced by a copy of its parent; 0: none
 
 
 def tournament(

@@ -15,15 +15,15 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 from gp.engine import nsga2
+from gp.engine.jobs import Job, Result
 from gp.engine.objectives import worst
 from gp.engine.operators import replacement
 from gp.engine.tree import size
 from gp.errors import GPError
-from gp.evaluation.individual import Job, Result
 from gp.params import Params
 
 if TYPE_CHECKING:
-    from gp.engine.steady_state import Member
+    from gp.engine.population import Member
 
 
 def chooser(

@@ -20,59 +20,16 @@ import random
 import traceback
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass, field
 
 from gp.engine import islands, selection
 from gp.engine.init import initial_population
+from gp.engine.jobs import Evaluator, Job, Result, evaluation_seed
 from gp.engine.operators import breed
+from gp.engine.population import Member, Row, State
 from gp.engine.tree import Tree, depth, size
 from gp.errors import GPError
-from gp.evaluation.individual import Evaluator, Job, Result, evaluation_seed, threads_for
 from gp.params import Params
 from primitives import primitive_set
-
-
-@dataclass
-class Member:
-    tree: Tree
-    fitness: float
-    evaluation: int
-    seed: int
-    objectives: tuple[float, ...] = ()  # gp.engine.objectives.NAMES; () if the evaluator gave none
-
-
-@dataclass
-class State:
-    """Everything the loop needs to go on: a checkpoint holds exactly this."""
-
-    population: list[Member]  # island k's members at k·population … (gp.engine.islands)
-    pending: list[Job]  # bred, not yet inserted, in evaluation order
-    next_evaluation: int  # the number of the next child to breed
-    inserted: int = 0  # evaluations done and inserted
-    best: Member | None = None  # best of run so far
-    elapsed: float = 0.0  # wall seconds of earlier sessions of this run
-    sim_seconds: float = 0.0
-    eval_seconds: float = 0.0
-    failures: int = 0
-    rng_state: tuple = field(default=())
-
-
-@dataclass(frozen=True)
-class Row:
-    """One line of evolution.csv: an evaluation as it was inserted."""
-
-    evaluation: int
-    fitness: float
-    best_so_far: float
-    population_mean: float
-    depth: int
-    size: int
-    seed: int
-    origin: str
-    island: int
-    objectives: tuple[float, ...]  # gp.engine.objectives.NAMES, or () if the evaluator gave none
-    seconds: float
-    sim_seconds: float
 
 
 def start(params: Params, rng: random.Random) -> State:
@@ -94,7 +51,7 @@ def run(
     on_insert: Callable[[Row, Result, State], None] = lambda row, result, state: None,
 ) -> State:
     """Go on from ``state`` until ``params.evaluations`` evaluations are inserted."""
-    with ThreadPoolExecutor(threads_for(evaluator, params)) as executor:
+    with ThreadPoolExecutor(evaluator.threads or params.worker_count) as executor:
         futures = {
             job.evaluation: executor.submit(evaluator.evaluate, job) for job in state.pending
         }

@@ -5,8 +5,9 @@ fitness read back from the JSON file. Anything that goes wrong (a non-zero exit,
 no result file, a non-finite fitness) gives the run's worst fitness and a failure message;
 it never raises.
 
-The engine sees only the :class:`Evaluator` protocol, so tests can put an in-process
-function of the tree behind it (:class:`FunctionEvaluator`).
+:class:`FileEvaluator` is the :class:`gp.engine.jobs.Evaluator` of a local run; it can fly
+other simulate command lines on its servers too (:class:`ProgramEvaluator`: the best's
+validation).
 """
 
 from __future__ import annotations
@@ -15,82 +16,27 @@ import json
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
-import numpy as np
-
+from gp.engine.jobs import Evaluator, Job, Result
 from gp.engine.objectives import from_report
-from gp.engine.tree import Tree, to_sexpr
+from gp.engine.tree import to_sexpr
 from gp.evaluation.pool import GRACE, close_all, make_pool
 from gp.evaluation.programs import Answer
 from gp.params import Params
 from gp.simulate_command import simulate_args, split_settings
 from primitives.atomic_write import write_atomically
 
-SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
-
-
-def evaluation_seed(run_seed: int, evaluation: int) -> int:
-    """The ``simulate --seed`` of evaluation number ``evaluation`` (0-based) of a run:
-    ``SeedSequence([run_seed, evaluation]).generate_state(1)[0] % (2**31 - 2**16)``."""
-    state = np.random.SeedSequence([run_seed, evaluation]).generate_state(1)[0]
-    return int(state) % SEED_RANGE
-
-
-@dataclass(frozen=True)
-class Job:
-    """One evaluation to do: its number in the run, the tree, the simulation seed."""
-
-    evaluation: int
-    tree: Tree
-    seed: int
-    origin: str = "init"  # the operator that bred it
-
-
-@dataclass(frozen=True)
-class Result:
-    fitness: float
-    seconds: float = 0.0  # wall time of the whole evaluation, waits for a free server aside
-    sim_seconds: float = 0.0  # wall time of the simulate call (simulate reports no time)
-    failure: str = ""  # empty when the evaluation worked
-    objectives: tuple[float, ...] = ()  # gp.engine.objectives.NAMES, mean of the trials; () if none
-
-    @property
-    def ok(self) -> bool:
-        return not self.failure
-
-
-class Evaluator(Protocol):
-    def evaluate(self, job: Job) -> Result:
-        """Never raises: a failure is a Result with the worst fitness and a message."""
-
-    def close(self, now: bool = False) -> None:
-        """Release what it holds; ``now``: the run is being interrupted, so programs still
-        at work are killed rather than waited for."""
-
-
-def threads_for(evaluator: Evaluator, params: Params) -> int:
-    """How many evaluations the engine hands ``evaluator`` at once: its ``threads`` if it
-    says, else one per worker."""
-    return int(getattr(evaluator, "threads", params.worker_count))
-
-
-class FunctionEvaluator:
-    """In-process evaluation by ``fitness(tree, seed)``; for tests and experiments."""
-
-    def __init__(self, fitness: Callable[[Tree, int], float]) -> None:
-        self.fitness = fitness
-
-    def evaluate(self, job: Job) -> Result:
-        return Result(float(self.fitness(job.tree, job.seed)))
-
-    def close(self, now: bool = False) -> None:
-        pass
-
-
 Call = Callable[[list[str]], Answer]  # one command line of a program: ServerPool.run
+
+
+class ProgramEvaluator(Evaluator, Protocol):
+    """An evaluator of the real programs (local or a cluster's), which flies any simulate
+    command line where it flies its evaluations."""
+
+    def fly(self, args: list[str], timeout: float) -> Answer:
+        """One simulate command line, answered as :class:`gp.evaluation.programs.Answer`."""
 
 
 class FileEvaluator:
@@ -106,7 +52,7 @@ class FileEvaluator:
         self.simulate = make_pool(programs[1], workers, timeout, params.pipeline)
         # two evaluations a worker: the next one writes and converts while this one flies,
         # so a simulate server finds its next module ready (the pools keep workers servers)
-        self.threads = 2 * workers
+        self.threads: int | None = 2 * workers
 
     def evaluate(self, job: Job) -> Result:
         return evaluate_in(self.directory, job, self.params, self.convert.run, self.simulate.run)
@@ -178,8 +124,11 @@ def _failure(message: str, start: float, params: Params) -> Result:
     return Result(params.worst_fitness, time.monotonic() - start, 0.0, message)
 
 
-def evaluation_args(controller: Path, params: Params, seed: int, out: Path | None) -> list[str]:
-    """The ``simulate`` command line (without the program) of one evaluation."""
+def evaluation_args(
+    controller: Path | None, params: Params, seed: int, out: Path | None
+) -> list[str]:
+    """The ``simulate`` command line (without the program) of one evaluation; ``controller``
+    None: the same line with ``--describe``, which checks it without flying."""
     return simulate_args(
         controller,
         map_name=params.map,

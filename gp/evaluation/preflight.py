@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -34,8 +33,8 @@ COMPILE_NOTICE = (
 def check_simulation(params: Params, say: Callable[[str], None] | None = None) -> None:
     """GPError with simulate's message if it refuses the run's simulations; ``say`` is
     told when the first flights will wait for simulate to compile its kernels."""
-    controller, *flight = evaluation_args(Path("controller.py"), params, params.seed, out=None)
-    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(["--describe", *flight])
+    described_flight = evaluation_args(None, params, params.seed, out=None)
+    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
     if not answer.ok:
         message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
         raise GPError(f"simulate refuses the run's simulations: {message}")

@@ -20,8 +20,9 @@ from typing import Any, cast
 
 import numpy as np
 
+from gp.engine.jobs import SEED_RANGE, evaluation_seed
 from gp.errors import GPError
-from gp.evaluation.individual import SEED_RANGE, evaluation_args, evaluation_seed
+from gp.evaluation.individual import evaluation_args
 from gp.evaluation.programs import Answer, ProcessPool
 from gp.params import Params
 

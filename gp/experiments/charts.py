@@ -7,8 +7,6 @@ rendered to PNG bytes without a timestamp, so the same numbers give the same fil
 
 from __future__ import annotations
 
-import io
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -20,8 +18,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from gp.experiments.compare import Comparison  # noqa: E402
 from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
-
-PNG_METADATA = {"Software": None}  # no version string: files compare equal across installs
+from primitives.png import png_bytes  # noqa: E402
 
 
 def bar_charts(comparison: Comparison, descriptions: list[dict]) -> dict[str, bytes]:
@@ -60,10 +57,9 @@ def _decorate(ax: Axes, names: list[str], measure: str, trials: int) -> None:
 
 
 def _png(fig: Figure) -> bytes:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", metadata=PNG_METADATA)
+    png = png_bytes(fig)
     plt.close(fig)
-    return buffer.getvalue()
+    return png
 
 
 def runs_chart(curves: dict[int, tuple[list[int], list[float]]]) -> bytes:

@@ -29,14 +29,14 @@ import tomllib
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TextIO
 
 from gp.errors import GPError
 from gp.evaluation.programs import program_path
 from gp.experiments.multirun_aggregate import aggregate
 from gp.experiments.multirun_children import Children
+from gp.experiments.multirun_plan import Run, plan_runs
 from gp.params import Params
-from gp.run.lock import DirectoryLock
 from primitives.atomic_write import write_atomically
 from primitives.progress import Progress
 
@@ -45,41 +45,12 @@ POLL_SECONDS = 10.0  # how often progress is reported while runs go on
 LOST_SCHEDULER = re.compile(r"lost the Dask scheduler at \S+")
 
 
-def run_seeds(base_seed: int, runs: int) -> list[int]:
-    """The seed of every run: S + r."""
-    return [base_seed + r for r in range(runs)]
-
-
 def share_workers(workers: int, runs: int, cluster: bool = False) -> tuple[int, int]:
     """(runs at once, workers per run): as many runs at once as workers allow, each >= 1.
     On a cluster the workers are not split: each run may keep all of them busy, and the
     scheduler shares them out between the runs as they go."""
     at_once = max(1, min(workers, runs))
     return at_once, workers if cluster else max(1, workers // at_once)
-
-
-@dataclass(frozen=True)
-class Run:
-    """One run of a multirun: its number, seed and directory."""
-
-    index: int
-    seed: int
-    path: Path
-
-    @property
-    def finished(self) -> bool:
-        return (self.path / "summary.json").is_file()
-
-    def summary(self) -> dict[str, Any]:
-        return json.loads((self.path / "summary.json").read_text())
-
-    def holder(self) -> int | None:
-        """The pid of a process writing this run now, if any."""
-        return DirectoryLock(self.path, "run").holder() if self.path.is_dir() else None
-
-
-def plan_runs(multidir: Path, base_seed: int, runs: int) -> list[Run]:
-    return [Run(r, s, multidir / f"run-{r:03d}") for r, s in enumerate(run_seeds(base_seed, runs))]
 
 
 def evolve_args(run: Run, params_file: Path, workers: int, cluster: str | None = None) -> list[str]:

@@ -15,12 +15,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from gp.experiments import charts
-from gp.experiments.report import csv_text, num
+from gp.experiments.report import num
 from gp.experiments.stats import describe
 from primitives.atomic_write import write_atomically
+from primitives.csv_text import csv_text
 
-if TYPE_CHECKING:  # multirun.py plans the runs and calls aggregate()
-    from gp.experiments.multirun import Run
+if TYPE_CHECKING:
+    from gp.experiments.multirun_plan import Run
 
 RUN_FIELDS = (
     "run", "seed", "best_fitness", "validated_fitness", "best_evaluation", "best_depth",

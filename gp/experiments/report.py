@@ -8,8 +8,6 @@ and nothing in them depends on timing, so the same seed gives identical files.
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict
@@ -25,26 +23,9 @@ from gp.experiments.stats import (
     ttest_rows,
 )
 from primitives.atomic_write import write_atomically
+from primitives.csv_text import csv_text
 
 STATISTICS = ("mean", "median", "min", "max", "variance", "std")
-
-
-def csv_text(fieldnames: Sequence[str], rows: Iterable[dict]) -> str:
-    """Rows as CSV; floats in full precision (repr), None as an empty cell."""
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=fieldnames, lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: _csv_cell(row[k]) for k in fieldnames})
-    return buffer.getvalue()
-
-
-def _csv_cell(value: object) -> object:
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    return repr(value) if isinstance(value, float) else value
 
 
 def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None:

@@ -16,6 +16,7 @@ import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from itertools import combinations
+from typing import Any
 
 import numpy as np
 from scipy import stats as scipy_stats
@@ -177,7 +178,7 @@ def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str
     rows = []
     for cfg in comparison.configurations:
         for measure in MEASURES:
-            family = []
+            family: list[dict[str, Any]] = []
             for a, b in combinations([c.label for c in comparison.controllers], 2):
                 x, y = cells[a, cfg.name][measure], cells[b, cfg.name][measure]
                 family.append(_ttest_row(cfg.name, measure, a, b, x, y) | _effects(x, y))

@@ -6,14 +6,14 @@ together: the best of any island so far, the mean of every member); the bottom o
 mean size and depth of the last population's worth of evaluations (bloat). Dotted lines
 mark the pseudo-generations (one population's worth of evaluations each, every island's
 members counted). ``gp evolve`` redraws it as the run goes (at most every
-``gp.run.runner.PLOT_SECONDS``, and so that redrawing takes at most ``gp.run.runner.PLOT_SHARE``
-of the run's time), and ``gp report`` on demand; it is replaced atomically.
+``gp.run.runner.PLOT_SECONDS``, and so that redrawing takes at most
+``gp.run.runner.PLOT_SHARE`` of the run's time), and ``gp report`` on demand; it is
+replaced atomically.
 """
 
 from __future__ import annotations
 
 import csv
-import io
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -21,20 +21,10 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from primitives.atomic_write import write_atomically
+from primitives.png import png_bytes
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
-
-    from gp.run.rundir import RunDir
-
-PNG_METADATA = {"Software": None}
-
-
-def redraw(run_dir: RunDir, population: int) -> None:
-    """Draw ``run_dir``'s evolution.csv into its fitness.png."""
-    png = plot_fitness(run_dir.csv, population, title=run_dir.path.name)
-    write_atomically(run_dir.path / "fitness.png", png)
 
 
 def plot_fitness(evolution_csv: Path, population: int, title: str = "") -> bytes:
@@ -52,9 +42,7 @@ def plot_fitness(evolution_csv: Path, population: int, title: str = "") -> bytes
     top.set_title(f"{title}: {len(rows)} evaluations" if title else "")
     bottom.set_xlabel("evaluation (dotted: pseudo-generations of population size)")
     figure.subplots_adjust(left=0.1, right=0.97, top=0.95, bottom=0.08, hspace=0.06)
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", metadata=PNG_METADATA)
-    return buffer.getvalue()
+    return png_bytes(figure)
 
 
 def _fitness(axes: Axes, x: np.ndarray, rows: list[dict]) -> None:

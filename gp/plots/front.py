@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 from itertools import combinations
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -11,11 +10,12 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from gp.engine.objectives import NAMES, WEIGHTS
+from primitives.png import png_bytes
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-    from gp.engine.steady_state import Member
+    from gp.engine.population import Member
 
 LABELS = {
     "crashes": "crashes",
@@ -51,9 +51,7 @@ def plot_front(
     grid.flat[0].legend(fontsize="small", loc="best")
     figure.suptitle(title)
     figure.tight_layout()
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", metadata={"Software": None, "Title": title})
-    return buffer.getvalue()
+    return png_bytes(figure, title)
 
 
 def front_title(

@@ -20,10 +20,10 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from gp.engine.steady_state import Member, State
+from gp.engine.jobs import Job
+from gp.engine.population import Member, State
 from gp.engine.tree import parse, to_sexpr
 from gp.errors import GPError
-from gp.evaluation.individual import Job
 from gp.params import Params
 from gp.simulate_command import is_map_name
 from primitives.atomic_write import write_atomically

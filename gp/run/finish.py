@@ -15,7 +15,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
-from gp.engine.steady_state import Member, State
+from gp.engine.population import Member, State
 from gp.engine.tree import depth, size, to_sexpr
 from gp.errors import GPError, naming_the_file
 from gp.evaluation.individual import evaluation_args, individual_files
@@ -43,9 +43,7 @@ def finish(
             summary["front_size"] = write_front(run_dir, state, params)
         summary["reproduce"] = reproduce_line(best_py, params, best.seed)
         write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")
-        from gp.plots.fitness import redraw  # matplotlib is slow to import: only when drawing
-
-        redraw(run_dir, params.total_population)
+        run_dir.redraw_fitness(params.total_population)
     return summary
 
 

@@ -16,14 +16,14 @@ from __future__ import annotations
 from gp.engine.islands import island_of
 from gp.engine.nsga2 import non_dominated
 from gp.engine.objectives import NAMES
-from gp.engine.steady_state import Member, State
+from gp.engine.population import Member, State
 from gp.engine.tree import depth, size, to_sexpr
 from gp.errors import naming_the_file
 from gp.evaluation.individual import individual_files
-from gp.experiments.report import csv_text
 from gp.params import Params
 from gp.run.rundir import RunDir
 from primitives.atomic_write import write_atomically
+from primitives.csv_text import csv_text
 
 FIELDS = ("evaluation", "island", *NAMES, "fitness", "size", "depth", "sexpr")
 

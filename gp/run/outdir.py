@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from gp.errors import GPError
+from gp.errors import GPError, naming_the_file
 from gp.run.lock import LOCK_NAME, DirectoryLock, clear_but_lock
 from primitives.atomic_write import write_atomically
 
@@ -21,15 +21,17 @@ from primitives.atomic_write import write_atomically
 def claim(
     directory: Path,
     what: str,
-    marker: str,
+    marker: str | None,
     ours: Callable[[Path], bool] = lambda _: False,
     force: bool = False,
     resume: bool = False,
+    resumable: bool = False,
 ) -> DirectoryLock:
     """The held lock of ``directory`` (``what``: "multirun directory"), made ready for new
-    output and marked with the file ``marker``: cleared with ``force`` when it has that
-    marker or ``ours(directory)`` says it is of its kind (made before markers were)."""
-    kind = _Kind(what, marker, ours)
+    output and marked with the file ``marker`` (None: no marker): cleared with ``force``
+    when it has that marker or ``ours(directory)`` says it is of its kind (made before
+    markers were). ``resumable``: the refusal offers ``--resume``."""
+    kind = _Kind(what, marker, ours, resumable)
     if not resume:
         kind.refuse_to_replace(directory, force)
     try:
@@ -42,8 +44,10 @@ def claim(
         if not resume and kind.occupied(directory):
             kind.refuse_to_replace(directory, force)
             _refuse_held(directory)
-            clear_but_lock(directory)
-        write_atomically(directory / marker, f"{what}\n")
+            with naming_the_file():
+                clear_but_lock(directory)
+        if marker is not None:
+            write_atomically(directory / marker, f"{what}\n")
     except BaseException:
         lock.release()
         raise
@@ -53,8 +57,10 @@ def claim(
 class _Kind:
     """What claim knows of the directories of one kind."""
 
-    def __init__(self, what: str, marker: str, ours: Callable[[Path], bool]) -> None:
-        self.what, self.marker, self._ours = what, marker, ours
+    def __init__(
+        self, what: str, marker: str | None, ours: Callable[[Path], bool], resumable: bool
+    ) -> None:
+        self.what, self.marker, self._ours, self.resumable = what, marker, ours, resumable
 
     def occupied(self, directory: Path) -> bool:
         """Whether ``directory`` holds anything but its lock and marker (or is no directory):
@@ -64,17 +70,19 @@ class _Kind:
         return any(e.name not in (LOCK_NAME, self.marker) for e in directory.iterdir())
 
     def ours(self, directory: Path) -> bool:
-        return (directory / self.marker).is_file() or self._ours(directory)
+        marked = self.marker is not None and (directory / self.marker).is_file()
+        return marked or self._ours(directory)
 
     def refuse_to_replace(self, directory: Path, force: bool) -> None:
         if not self.occupied(directory):
             return
         if not directory.is_dir():
-            raise GPError(f"{directory} is not a directory: choose another --out")
+            raise GPError(f"--out {directory} is not a directory: choose another --out")
         if not force:
-            resume = f", --resume {directory} to go on with it," if "multirun" in self.what else ""
+            resume = f", --resume {directory} to go on with it," if self.resumable else ""
             raise GPError(
-                f"{directory} already exists: choose another --out{resume} or --force to replace it"
+                f"{self.what} {directory} already exists: "
+                f"choose another --out{resume} or --force to replace it"
             )
         if directory.is_symlink() or not self.ours(directory):
             raise GPError(f"--force will not remove {directory}: it is not a {self.what}")

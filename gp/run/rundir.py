@@ -20,17 +20,17 @@ a write that fails names its file.
 from __future__ import annotations
 
 import csv
-import io
 import re
-from collections.abc import Sequence
 from pathlib import Path
 
 from gp.engine.objectives import NAMES as OBJECTIVES
-from gp.engine.steady_state import Row
+from gp.engine.population import Row
 from gp.errors import GPError, naming_the_file
 from gp.params import Params, load_file, resolve, to_toml
-from gp.run.lock import DirectoryLock, clear_but_lock, occupied
+from gp.run.lock import DirectoryLock
+from gp.run.outdir import claim
 from primitives.atomic_write import remove_stale_temporaries, write_atomically
+from primitives.csv_text import csv_line
 
 COLUMNS = (
     "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",
@@ -60,12 +60,12 @@ class RunDir:
         """A new run directory, locked; an existing one is replaced only with ``force``,
         and only if it is a run directory that no process is writing."""
         run = cls(path)
-        run._claim(force)
+        run.lock = claim(path, "run directory", None, _is_run_directory, force, resumable=True)
         try:
             with naming_the_file():
                 run.individuals.mkdir(exist_ok=True)
                 write_atomically(run.params_file, to_toml(params))
-                write_atomically(run.csv, _csv_line(COLUMNS))
+                write_atomically(run.csv, csv_line(COLUMNS))
         except BaseException:
             run.release()
             raise
@@ -85,20 +85,6 @@ class RunDir:
     def release(self) -> None:
         self.lock.release()
 
-    def _claim(self, force: bool) -> None:
-        _refuse_to_replace(self.path, force)
-        with naming_the_file():
-            self.path.mkdir(parents=True, exist_ok=True)
-        self.lock.acquire()
-        if occupied(self.path):  # what is there now that it is ours
-            try:
-                _refuse_to_replace(self.path, force)
-                with naming_the_file():
-                    clear_but_lock(self.path)
-            except BaseException:
-                self.release()
-                raise
-
     def params(self) -> Params:
         return resolve(Params(), load_file(self.params_file), str(self.params_file))
 
@@ -111,7 +97,7 @@ class RunDir:
         with naming_the_file(), open(self.csv, newline="") as handle:
             lines = list(csv.reader(handle))[: rows + 1]
         with naming_the_file():
-            write_atomically(self.csv, "".join(_csv_line(line) for line in lines))
+            write_atomically(self.csv, "".join(csv_line(line) for line in lines))
 
     def truncate_failures(self, rows: int) -> None:
         """Drop the entries of evaluations from ``rows`` on: a resumed run redoes them."""
@@ -125,10 +111,17 @@ class RunDir:
                     return
 
     def append(self, row: Row) -> None:
-        self._append(self.csv, _csv_line(_cells(row)))
+        self._append(self.csv, csv_line(_cells(row)))
 
     def log_failure(self, row: Row, message: str) -> None:
         self._append(self.failures, f"evaluation {row.evaluation} (seed {row.seed}): {message}\n\n")
+
+    def redraw_fitness(self, population: int) -> None:
+        """Draw evolution.csv into fitness.png."""
+        from gp.plots.fitness import plot_fitness  # matplotlib is slow to import: only to draw
+
+        png = plot_fitness(self.csv, population, title=self.path.name)
+        write_atomically(self.path / "fitness.png", png)
 
     def _append(self, path: Path, text: str) -> None:
         try:
@@ -138,32 +131,14 @@ class RunDir:
             raise GPError(f"cannot write {path}: {exc.strerror}") from None
 
 
-def _csv_line(cells: Sequence[object]) -> str:
-    buffer = io.StringIO()
-    csv.writer(buffer).writerow(cells)
-    return buffer.getvalue()
-
-
 def _cells(row: Row) -> list[object]:
     """The row's cells in COLUMNS' order; objectives the evaluator did not give are empty."""
     objectives: list[object] = list(row.objectives) or [""] * len(OBJECTIVES)
     values: list[object] = [getattr(row, name) for name in COLUMNS if name not in OBJECTIVES]
     at = COLUMNS.index(OBJECTIVES[0])
     cells = values[:at] + objectives + values[at:]
-    return [repr(c) if isinstance(c, float) else c for c in cells]  # repr: exact round trip
+    return cells
 
 
-def _refuse_to_replace(path: Path, force: bool) -> None:
-    """Refuse an occupied ``path`` unless ``force``, and refuse to force anything but a run
-    directory (a symbolic link, a file, a folder without params.toml)."""
-    if not occupied(path):
-        return
-    if not path.is_dir():  # a file: no run directory to resume or replace
-        raise GPError(f"--out {path} is not a directory: choose another --out")
-    if not force:
-        raise GPError(
-            f"run directory {path} already exists: choose another --out, "
-            f"--resume {path} to go on with it, or --force to replace it"
-        )
-    if path.is_symlink() or not path.is_dir() or not (path / "params.toml").exists():
-        raise GPError(f"--force will not remove {path}: it is not a run directory")
+def _is_run_directory(path: Path) -> bool:
+    return (path / "params.toml").exists()

@@ -14,10 +14,13 @@ from typing import Any
 
 import click
 
-from gp.cluster.client import Cluster, evaluator_for
-from gp.engine.steady_state import Row, State, run, start
+from gp.cluster.client import Cluster
+from gp.cluster.evaluator import evaluator_for
+from gp.engine.jobs import Evaluator, Result
+from gp.engine.population import Row, State
+from gp.engine.steady_state import run, start
 from gp.errors import GPError, naming_the_file
-from gp.evaluation.individual import Evaluator, Result, individual_files
+from gp.evaluation.individual import ProgramEvaluator, individual_files
 from gp.params import Params
 from gp.run import checkpoint
 from gp.run.checkpoint import SPEED_ONLY
@@ -102,13 +105,14 @@ def execute(
 ) -> dict[str, Any]:
     """Run ``state`` to the end (on ``cluster``, if given); the summary of the finished run.
     The best is validated on fresh trials (:mod:`gp.evaluation.validate`) when ``validate``
-    says so; by
-    default when the real programs evaluate (``evaluator`` None) and ``validation_trials`` > 0."""
+    says so; by default when the real programs evaluate (``evaluator`` None) and
+    ``validation_trials`` > 0."""
     try:
         rng = random.Random()
         rng.setstate(state.rng_state)
-        real = evaluator is None
-        evaluator = evaluator or evaluator_for(run_dir.individuals, params, cluster)
+        programs: ProgramEvaluator | None = None
+        if evaluator is None:  # the real programs': they fly the validation too
+            evaluator = programs = evaluator_for(run_dir.individuals, params, cluster)
         bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
         try:
             try:
@@ -117,7 +121,7 @@ def execute(
                 bookkeeper.close()
             state.elapsed = bookkeeper.elapsed()
             _save(run_dir, state, params)
-            validated = _validated(run_dir, params, state, validate, real, evaluator)
+            validated = _validated(run_dir, params, state, validate, programs)
         except BaseException:
             evaluator.close(now=True)  # Ctrl-C in a long validation: kill, do not wait
             raise
@@ -132,20 +136,19 @@ def _validated(
     params: Params,
     state: State,
     asked: bool | None,
-    real: bool,
-    evaluator: Evaluator,
+    programs: ProgramEvaluator | None,
 ) -> dict[str, Any] | None:
-    """The best's validation fields, flown where the run flew its evaluations (its own
-    servers or its cluster's workers, each a share) when the evaluator can fly a simulate
-    command line (``fly``), else by a process."""
-    wanted = real if asked is None else asked
+    """The best's validation fields, flown where the run flew its evaluations (the real
+    programs' servers or its cluster's workers, each a share), else (a caller's own
+    evaluator) by a process. By default validated when the real programs evaluated."""
+    wanted = programs is not None if asked is None else asked
     best = state.best
     module = individual_files(run_dir.individuals, best.evaluation)[1] if best else None
     if not (wanted and params.validation_trials > 0 and module and module.is_file()):
         return None
     from gp.evaluation.validate import validate
 
-    return validate(module, params, state.inserted, getattr(evaluator, "fly", None))
+    return validate(module, params, state.inserted, programs.fly if programs else None)
 
 
 class _Bookkeeper:
@@ -203,7 +206,5 @@ def _failed(state: State) -> str:
 
 
 def _redraw(run_dir: RunDir, params: Params) -> None:
-    from gp.plots.fitness import redraw  # matplotlib: imported at the first redraw
-
     with naming_the_file():
-        redraw(run_dir, params.total_population)
+        run_dir.redraw_fitness(params.total_population)

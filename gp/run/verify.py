@@ -18,7 +18,7 @@ import csv
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from gp.engine.steady_state import State
+from gp.engine.population import State
 from gp.errors import GPError
 from gp.evaluation.individual import individual_files
 from gp.params import Params

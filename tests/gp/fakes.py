@@ -5,8 +5,8 @@ import random
 import threading
 import time
 
+from gp.engine.jobs import FunctionEvaluator, Job, Result
 from gp.engine.tree import depth, size
-from gp.evaluation.individual import FunctionEvaluator, Job, Result
 from gp.params import Params
 
 

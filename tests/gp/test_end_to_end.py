@@ -14,12 +14,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gp.engine.init import initial_population
-from gp.engine.operators import Breeding, breed, replacement
+from gp.engine.operators import breed, replacement
 from gp.engine.tree import to_sexpr
 from gp.errors import GPError
 from gp.evaluation.individual import FileEvaluator
 from gp.evaluation.pool import ServerPool
-from gp.params import Params
+from gp.params import Breeding, Params
 from gp.run.runner import execute, new_run
 from primitives import TERMINALS, primitive_set
 from tests.gp.run.test_resume import best_of, rows_without_timing

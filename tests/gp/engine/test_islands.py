@@ -5,7 +5,8 @@ import random
 import pytest
 
 from gp.engine import islands
-from gp.engine.steady_state import Member, run, start
+from gp.engine.population import Member
+from gp.engine.steady_state import run, start
 from gp.params import Params
 from tests.gp.fakes import CountingEvaluator, ObjectiveEvaluator
 

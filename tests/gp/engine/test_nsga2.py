@@ -11,7 +11,7 @@ import pytest
 
 from gp.engine import nsga2, selection
 from gp.engine.nsga2 import Ranking
-from gp.engine.steady_state import Member
+from gp.engine.population import Member
 from gp.params import Params
 
 INF = math.inf

@@ -8,11 +8,11 @@ from dataclasses import astuple
 import pytest
 
 from gp.engine.init import initial_population
+from gp.engine.jobs import Job, evaluation_seed
 from gp.engine.operators import breed, replacement
 from gp.engine.steady_state import run, start
 from gp.engine.tree import to_sexpr
 from gp.errors import GPError
-from gp.evaluation.individual import Job, evaluation_seed
 from primitives import primitive_set
 from tests.gp.fakes import (
     MODES,
@@ -212,18 +212,18 @@ class Overlapping(CountingEvaluator):
                 self.running -= 1
 
 
-@pytest.mark.parametrize("threads", [1, 3])
-def test_an_evaluator_that_says_its_threads_gets_that_many_at_once(small, threads):
-    params = small.replace(workers=1, breed_ahead=4, evaluations=30)
+@pytest.mark.parametrize(("threads", "at_once"), [(1, 1), (3, 3), (None, 2)])
+def test_an_evaluator_that_says_its_threads_gets_that_many_at_once(small, threads, at_once):
+    params = small.replace(workers=2, breed_ahead=4, evaluations=30)  # None: one per worker
     evaluator = Overlapping(threads)
     _, rows, _, _ = evolve(params, evaluator)
-    assert evaluator.most == threads
+    assert evaluator.most == at_once
     assert without_timing(rows) == without_timing(evolve(params)[1])  # and the same run
 
 
 def test_the_file_evaluator_converts_the_next_while_each_worker_flies(tmp_path, small):
-    from gp.evaluation.individual import FileEvaluator, threads_for
+    from gp.evaluation.individual import FileEvaluator
 
     evaluator = FileEvaluator(tmp_path, small.replace(workers=3))
-    assert threads_for(evaluator, small) == 6 and threads_for(CountingEvaluator(), small) == 2
+    assert evaluator.threads == 6 and CountingEvaluator().threads is None  # None: the workers
     evaluator.close()

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from gp.evaluation.individual import FileEvaluator, Job, evaluation_args
+from gp.engine.jobs import Job
+from gp.evaluation.individual import FileEvaluator, evaluation_args
 from gp.params import Params
 
 # A stand-in for both programs: `convert IN -o OUT` copies the file; `simulate CONTROLLER ...
@@ -76,11 +77,12 @@ def programs(tmp_path_factory):
         ("crash", 1e12, "simulate failed (exit 1):\nError: the swarm fell over"),
         ("nofile", 1e12, "simulate wrote no usable ind-000007.json"),
         ("nan", 1e12, "simulate reported a non-finite fitness nan"),
-        ("hang", 1e12, "simulate failed (timed out):\nno answer within 1.5 s"),
+        ("hang", 1e12, "simulate failed (timed out):\nno answer within 3.5 s"),
     ],
 )
 def test_each_outcome(tmp_path, programs, pipeline, word, fitness, failure):
-    timeout = 1.5 if word == "hang" else 30.0  # a loaded machine may start servers slowly
+    # a loaded machine may start programs slowly: a fresh convert took 1.5 s on a busy one
+    timeout = 3.5 if word == "hang" else 30.0
     params = Params(workers=1, timeout=timeout, pipeline=pipeline)
     evaluator = FileEvaluator(tmp_path, params, programs)
     try:

@@ -130,7 +130,8 @@ def run_cli(args):
         (
             {"a.py": "", "out/old.txt": ""},
             ["a.py"],
-            "Error: out already exists: choose another --out or --force to replace it",
+            "Error: comparison directory out already exists: "
+            "choose another --out or --force to replace it",
         ),
         (
             {"a.py": "", "out/old.txt": ""},

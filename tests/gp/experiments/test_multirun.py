@@ -16,8 +16,9 @@ from click.testing import CliRunner
 from gp.cli import main
 from gp.errors import GPError
 from gp.experiments import multirun as multirun_module
-from gp.experiments.multirun import evolve_args, plan_runs, run_seeds, share_workers
+from gp.experiments.multirun import evolve_args, share_workers
 from gp.experiments.multirun_children import Children
+from gp.experiments.multirun_plan import plan_runs, run_seeds
 from gp.params import Params, to_toml
 from gp.run.lock import DirectoryLock
 from tests.processes import descendants, gone

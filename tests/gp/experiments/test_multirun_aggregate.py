@@ -6,8 +6,8 @@ import statistics
 
 import pytest
 
-from gp.experiments.multirun import plan_runs
 from gp.experiments.multirun_aggregate import aggregate
+from gp.experiments.multirun_plan import plan_runs
 
 FITNESSES = [[90.0, 50.0, 50.0, 20.0], [80.0, 80.0, 30.0, 10.0], [70.0, 60.0, 40.0, 40.0]]
 

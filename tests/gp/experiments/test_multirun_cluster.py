@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from gp.experiments.multirun import evolve_args, plan_runs, share_workers
+from gp.experiments.multirun import evolve_args, share_workers
+from gp.experiments.multirun_plan import plan_runs
 from tests.gp.cluster.test_client import SMALL, assert_same_run, gp_evolve
 from tests.gp.dask_processes import DaskProcesses
 

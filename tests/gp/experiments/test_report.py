@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gp.experiments.compare import Comparison, Configuration, Contender, Trial
-from gp.experiments.report import csv_text, num, write_report
+from gp.experiments.report import num, write_report
 
 CONTROLLERS = (
     Contender("handcoded", "handcoded", "handcoded", max_speed=1.0),
@@ -196,11 +196,6 @@ def test_charts_are_png_images(written):
 )
 def test_num_formats_table_cells(value, digits, shown):
     assert num(value, digits) == shown
-
-
-def test_csv_keeps_full_precision_and_blanks_none():
-    text = csv_text(("a", "b", "c"), [{"a": 0.1 + 0.2, "b": None, "c": True}])
-    assert text.splitlines()[1] == "0.30000000000000004,,yes"
 
 
 def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):

@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 from gp.engine.objectives import NAMES, WEIGHTS
-from gp.engine.steady_state import Member
+from gp.engine.population import Member
 from gp.plots.front import front_title
 from gp.run.front import front_of
 from gp.run.runner import execute, new_run

@@ -1,5 +1,5 @@
-"""Where ``gp compare`` flies its chunks of trials: local ``simulate --serve`` servers, or a
-Dask cluster's workers (``--cluster``).
+"""Where simulate command lines fly (``gp compare``'s chunks of trials, a cluster run's
+validation): local ``simulate --serve`` servers, or a Dask cluster's workers (``--cluster``).
 
 On a cluster each chunk is a task (:func:`gp.cluster.worker.simulate_task`): the controller
 module and a map file go to the worker as text (no shared file system), the worker's own
@@ -43,8 +43,7 @@ class RemoteSimulate:
         self.cluster, self.timeout = cluster, timeout
 
     def __call__(self, args: list[str]) -> Answer:
-        from gp.cluster.evaluator import local_paths, localise
-        from gp.cluster.worker import SimulateTask, ship, simulate_task
+        from gp.cluster.worker import SimulateTask, local_paths, localise, ship, simulate_task
 
         files = [0, args.index("--map") + 1] if "--map" in args else [0]  # controller, map
         shipped = {i: s for i in files if (s := ship(args[i])) is not None}
