@@ -22,6 +22,8 @@ CHOICES = {
     "pair_crash": ("one", "both"),
     "cone_extent": ("midpoint", "breve"),
     "pair_search": ("auto", "all", "grid"),
+    "fitness": ("eq25", "eq31"),
+    "ground": ("solid", "penetrable"),
 }
 INTEGERS = ("vehicles", "contact_substeps", "grid_from")
 MAY_BE_ZERO = ("sensor_noise", "actuator_noise")  # off at zero
@@ -58,6 +60,8 @@ class SimConfig:
     sensor_noise: float = 0.0  # σ of the Gaussian noise on every sensed value (0: none)
     actuator_noise: float = 0.0  # σ of the Gaussian noise on the velocity flown (0: none)
     noise_scale: str = "absolute"  # σ itself, or "relative": σ times the vector's length
+    fitness: str = "eq25"  # equations 25–26 (F); "eq31": the initial tests' (C + D)·…·(crashes + 1)
+    ground: str = "solid"  # a crash on touch; "penetrable": no obstacle, no crash (tests 1–2)
 
     def __post_init__(self) -> None:
         for f in fields(self):

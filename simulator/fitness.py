@@ -2,7 +2,10 @@
 
 C = Σ steps w · mean‖p_i − centre‖, D = Σ steps w · mean‖p_i − target_i‖ (w = dt / 0.05),
 CP = β · L · Σ crashed (T − t_crash) / 0.05, R = (vehicle, target) pairs reached, and
-F = (C + D + CP) · (n·|G| − R) / (n·|G| + 1).
+F = (C + D + CP) · (n·|G| − R) / (n·|G| + 1) (equations 25–26, ``fitness = "eq25"``), or
+the initial tests' equation 31 (``"eq31"``): F = (C + D) · (n·|G| − R) / (n·|G| + 1) ·
+(crashes + 1), a crash counted whenever it happens. The crash penalty CP is reported under
+both.
 """
 
 from __future__ import annotations
@@ -34,8 +37,20 @@ class TrialResult:
         return asdict(self)
 
 
-def fitness_value(c: float, d: float, cp: float, reached: int, n: int, n_targets: int) -> float:
+def fitness_value(
+    c: float,
+    d: float,
+    cp: float,
+    reached: int,
+    n: int,
+    n_targets: int,
+    crashes: int = 0,
+    rule: str = "eq25",
+) -> float:
+    """F of one trial by ``rule`` (SimConfig.fitness): equation 25 or equation 31."""
     pairs = n * n_targets
+    if rule == "eq31":
+        return (c + d) * (pairs - reached) / (pairs + 1) * (crashes + 1)
     return (c + d + cp) * (pairs - reached) / (pairs + 1)
 
 
@@ -51,11 +66,21 @@ def results(
     n, n_targets = state.alive.shape[1], len(world.targets)
     lost = np.nan_to_num(end - tally.crash_time, nan=0.0).sum(axis=1) / BREVE_STEP
     penalty = config.beta * world.path_length * lost
-    return [_trial(k, seed, tally, state, penalty[k], n, n_targets) for k, seed in enumerate(seeds)]
+    return [
+        _trial(k, seed, tally, state, penalty[k], n, n_targets, config.fitness)
+        for k, seed in enumerate(seeds)
+    ]
 
 
 def _trial(
-    k: int, seed: int, tally: Tally, state: State, penalty: float, n: int, n_targets: int
+    k: int,
+    seed: int,
+    tally: Tally,
+    state: State,
+    penalty: float,
+    n: int,
+    n_targets: int,
+    rule: str,
 ) -> TrialResult:
     reached = int(state.reached[k].sum())
     c, d, cp = float(tally.center[k]), float(tally.target[k]), float(penalty)
@@ -63,7 +88,7 @@ def _trial(
     ground, obstacle, vehicle = (int((tally.crash_cause[k] == 1 + i).sum()) for i in range(3))
     return TrialResult(
         seed=seed,
-        fitness=fitness_value(c, d, cp, reached, n, n_targets),
+        fitness=fitness_value(c, d, cp, reached, n, n_targets, len(times), rule),
         targets_reached=reached,
         crashes=len(times),
         center_dist=c,

@@ -57,13 +57,15 @@ class Sensing(NamedTuple):
 
 
 class Solids(NamedTuple):
-    """The map's solids: boxes (row 0 the ground) and spheres."""
+    """The map's solids: boxes (row 0 the ground, unless it is penetrable and left out) and
+    spheres; there may be none."""
 
     box_min: np.ndarray  # (B, 3)
     box_max: np.ndarray  # (B, 3)
     sphere_center: np.ndarray  # (S, 3)
     sphere_radius: np.ndarray  # (S,)
     position: np.ndarray  # (B + S, 3): each solid's position, a box's centre, a sphere's centre
+    ground: bool  # box 0 is the ground (a crash on it is a ground crash)
 
 
 class Scoring(NamedTuple):
@@ -144,7 +146,7 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         -1.0 if config.center_sign == "printed" else 1.0,
         config.obstacle_sense == "position",
     )
-    solids = build_solids(world)
+    solids = build_solids(world, config.ground == "solid")
     scoring = Scoring(
         np.ascontiguousarray(world.targets, dtype=float),
         config.target_radius,
@@ -169,13 +171,15 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     return Inputs(motion, body, sensing, solids, scoring, pair_radius, touch_radius, start, noise)
 
 
-def build_solids(world: WorldMap) -> Solids:
-    box_min = np.ascontiguousarray(world.box_min, dtype=float)
-    box_max = np.ascontiguousarray(world.box_max, dtype=float)
+def build_solids(world: WorldMap, solid_ground: bool = True) -> Solids:
+    """The map's solids; without the ground (box 0) when ``solid_ground`` is False."""
+    first = 0 if solid_ground else 1
+    box_min = np.ascontiguousarray(world.box_min[first:], dtype=float).reshape(-1, 3)
+    box_max = np.ascontiguousarray(world.box_max[first:], dtype=float).reshape(-1, 3)
     sphere_center = np.ascontiguousarray(world.sphere_center.reshape(-1, 3), dtype=float)
     position = np.concatenate([(box_min + box_max) / 2, sphere_center])
     radius = np.ascontiguousarray(world.sphere_radius, dtype=float)
-    return Solids(box_min, box_max, sphere_center, radius, position)
+    return Solids(box_min, box_max, sphere_center, radius, position, solid_ground)
 
 
 def flight_end(config: SimConfig, world: WorldMap) -> float:

@@ -60,7 +60,7 @@ def static_contacts(
         if d_last - step <= TOUCH:  # near enough for the path to cross a solid
             gap, which = swept_distance(x0, delta, solids)
             if gap <= TOUCH:
-                cause[m] = GROUND if which == 0 else OBSTACLE
+                cause[m] = GROUND if which == 0 and solids.ground else OBSTACLE
                 continue
         if d_now > body.bound:
             continue
@@ -69,7 +69,7 @@ def static_contacts(
             lo, hi = row3(box_min, s), row3(box_max, s)
             near = box_point(x, lo, hi)[3] <= body.bound
             if near and cone_touches_box(tip, base, body.radius, lo, hi):
-                cause[m] = GROUND if s == 0 else OBSTACLE
+                cause[m] = GROUND if s == 0 and solids.ground else OBSTACLE
                 break
         if cause[m] > 0:
             continue

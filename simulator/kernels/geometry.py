@@ -53,6 +53,7 @@ def nearest_solid(points: Array, solids: Solids, near: Array, dist: Array, which
     for m in range(points.shape[0]):
         x = row3(points, m)
         best = np.inf
+        which[m] = -1  # no solid at all (a map without obstacles and a penetrable ground)
         for s in range(boxes):
             q = box_point(x, row3(box_min, s), row3(box_max, s))
             if q[3] < best:

@@ -197,11 +197,8 @@ def _obstacle_offsets(pos: Array, sensing: Sensing, solids: Solids, table: Array
     near, dist = np.empty_like(pos), np.empty(pos.shape[0])
     which = np.empty(pos.shape[0], np.int64)
     nearest_solid(pos, solids, near, dist, which)
-    if sensing.obstacle_position:
-        for m in range(pos.shape[0]):
-            for c in range(3):
-                near[m, c] = solids.position[which[m], c]
     for m in range(pos.shape[0]):
-        if dist[m] <= sensing.radius:
+        if dist[m] <= sensing.radius:  # so a solid there is (which[m] ≥ 0)
             for c in range(3):
-                table[m, c] = near[m, c] - pos[m, c]
+                at = solids.position[which[m], c] if sensing.obstacle_position else near[m, c]
+                table[m, c] = at - pos[m, c]

@@ -39,7 +39,7 @@ def static_contacts(
     if len(near):
         gap, which = swept_solid(last[near], now[near], solids)
         crossed = gap <= contact.TOUCH
-        cause[near[crossed]] = np.where(which[crossed] == 0, GROUND, OBSTACLE)
+        cause[near[crossed]] = np.where((which[crossed] == 0) & solids.ground, GROUND, OBSTACLE)
     candidates = rows[(d_now <= body.bound) & (cause[rows] == 0)]
     for s, shapes in enumerate(_solid_shapes(solids)):
         open_rows = candidates[cause[candidates] == 0]
@@ -50,7 +50,7 @@ def static_contacts(
         tip, base = cone_ends(now[tested], vel[tested], body)
         cones = contact.cones(tip, base, body.radius)
         hit = contact.touching(cones, shapes(len(tested)))
-        cause[tested[hit]] = GROUND if s == 0 else OBSTACLE
+        cause[tested[hit]] = GROUND if s == 0 and solids.ground else OBSTACLE
 
 
 def pair_contacts(

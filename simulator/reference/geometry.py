@@ -25,6 +25,8 @@ def closest_static(points: np.ndarray, world: Any) -> tuple[np.ndarray, np.ndarr
         _sphere_point(points, centre, radius)
         for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True)
     ]
+    if not candidates:  # no solid at all: nothing near, infinitely far
+        return np.zeros_like(points), np.full(len(points), np.inf), np.full(len(points), -1)
     gaps = np.stack([_row_norm(points - c) for c in candidates], axis=1)
     which = gaps.argmin(axis=1)  # argmin: the lowest index of equals
     rows = np.arange(len(points))
@@ -58,6 +60,8 @@ def swept_solid(p0: np.ndarray, p1: np.ndarray, world: Any) -> tuple[np.ndarray,
         segment_sphere_distance(p0, delta, centre, radius)
         for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True)
     ]
+    if not gaps:  # no solid at all
+        return np.full(len(p0), np.inf), np.full(len(p0), -1)
     table = np.stack(gaps, axis=1)
     which = table.argmin(axis=1)
     return table[np.arange(len(p0)), which], which

@@ -49,7 +49,7 @@ def sense_all(
     }
     flat = pos.reshape(-1, 3)
     near, dist, which = closest_static(flat, solids)
-    if sensing.obstacle_position:  # the solid's position, not the nearest point of it
+    if sensing.obstacle_position and len(solids.position):  # the solid's, not its nearest point
         near = solids.position[which]
     values["getClosestObstacle"] = np.where((dist <= sensing.radius)[:, None], near - flat, 0.0)
     aim = scoring.targets[np.minimum(state.reached, len(scoring.targets) - 1)]

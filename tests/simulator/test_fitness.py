@@ -79,6 +79,39 @@ def test_fitness_formula(c, d, cp, reached, n, g, expected):
     assert fitness_value(c, d, cp, reached, n, g) == pytest.approx(expected)
 
 
+@pytest.mark.parametrize(
+    ("c", "d", "cp", "reached", "crashes", "expected"),
+    [
+        (10, 20, 30, 0, 0, 30 * 80 / 81),  # no crash term inside: CP is not part of it
+        (10, 20, 30, 0, 3, 30 * 80 / 81 * 4),  # a factor crashes + 1, whenever they crashed
+        (10, 20, 30, 80, 5, 0.0),  # every target by every vehicle: perfect all the same
+    ],
+)
+def test_equation_31(c, d, cp, reached, crashes, expected):
+    got = fitness_value(c, d, cp, reached, 20, 4, crashes, "eq31")
+    assert got == pytest.approx(expected)
+
+
+def test_equation_31_ignores_when_a_vehicle_crashed():
+    """The thesis's reason for equations 25–26: under equation 31 an early crash costs no more
+    than a late one; under equation 25 it costs the time left."""
+    config = SimConfig(fitness="eq31")
+    figures = {}
+    for when in (0.05, 0.1):
+        tally = new_tally((1, 2))
+        tally.crash_time[0, 1], tally.crash_cause[0, 1] = when, 1
+        state = swarm([[0, 0, 0], [2, 0, 0]], alive=[True, False])
+        tally.center[0], tally.target[0] = 3.0, 4.0
+        early_or_late = {
+            rule: results(tally, state, [0], WORLD, SimConfig(fitness=rule), 0.1)[0].fitness
+            for rule in ("eq25", "eq31")
+        }
+        figures[when] = early_or_late
+    assert figures[0.05]["eq31"] == figures[0.1]["eq31"] == (3 + 4) * 4 / 5 * 2
+    assert figures[0.05]["eq25"] > figures[0.1]["eq25"]
+    assert config.fitness == "eq31"
+
+
 def test_a_trial_without_crashes_has_no_mean_crash_time():
     tally = new_tally((1, 1))
     (r,) = results(tally, swarm([[0, 0, 0]]), [0], WORLD, SimConfig(), 0.1)

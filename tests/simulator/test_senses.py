@@ -130,3 +130,26 @@ def test_constants_cannot_be_changed_by_a_controller():
     value = sense(["unitVector"]).unitVector
     with pytest.raises(ValueError):
         value[0, 0] = 5.0
+
+
+_TO_SPHERE = np.array([0, 2.5, -3.0])  # from (0, −2.5, −3) to the sphere's centre (0, 0, −6)
+
+
+@pytest.mark.parametrize(
+    ("world", "where", "position", "surface"),
+    [
+        (make_map([TARGET]), (0, -1, 0), (0, 0, 0), (0, 0, 0)),  # no solid: nothing sensed
+        # 0.5 above the ground's top, 2.4 from the sphere: the sphere
+        (SOLID_MAP, (0, -2.5, -3), _TO_SPHERE, _TO_SPHERE * (1 - 1.5 / np.linalg.norm(_TO_SPHERE))),
+        (SOLID_MAP, (2.5, 0, 0), (2.5, 0, 1), (1.5, 0, 0)),  # the box, as over a solid ground
+    ],
+)
+def test_a_penetrable_ground_is_no_obstacle_to_sense(engine, world, where, position, surface):
+    for reading, expected in (("position", position), ("surface", surface)):
+        inputs = build_inputs(SimConfig(ground="penetrable", obstacle_sense=reading), world)
+        state = swarm([where])
+        senses = Senses(("getClosestObstacle",), 1)
+        table = senses.table()
+        engine.sense_step(state, inputs, False, senses.wants, table)
+        got = senses.namespace(state, table, [np.random.default_rng(0)]).getClosestObstacle
+        np.testing.assert_allclose(got[0], expected, atol=1e-12, err_msg=reading)

@@ -70,6 +70,7 @@ def lockstep(controller, world, config, seed=3, trials=2):
 
 
 EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sense": "surface"}
+UNLIMITED = {"zeta": "eq15-velocity", "max_turn": np.pi, "max_accel": 8.0}  # tests 1–2's flight
 CASES = [
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0)),
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0, **EARLIER)),
@@ -80,6 +81,8 @@ CASES = [
     ("appendix_d", "obstacles", SimConfig(time=10.0, obstacle_sense="surface")),
     ("appendix_d", "obstacles", SimConfig(time=10.0, zeta="eq15-velocity")),
     ("appendix_d", "obstacles", SimConfig(time=10.0, zeta="capped-acceleration")),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, ground="penetrable", fitness="eq31")),
+    ("handcoded", "baseline", SimConfig(time=12.0, ground="penetrable", **UNLIMITED)),
 ]
 
 

@@ -98,3 +98,23 @@ def test_a_solid_is_tested_before_the_vehicles(engine):
     pos, vel = [[0, -2.92, 0], [0, -2.77, 0]], [FLAT, FLAT]
     alive, causes, _ = step_once(engine, pos, vel)
     assert alive == [False, True] and causes == ["ground", None]
+
+
+@pytest.mark.parametrize(
+    ("y", "vel", "why"),
+    [
+        (-2.57, DOWN, "tip in the ground after the step"),
+        (-5.0, FLAT, "level inside the ground"),
+        (-1.0, (0, -200.0, 0), "straight through the ground within one step"),
+    ],
+)
+def test_a_penetrable_ground_is_flown_through(engine, y, vel, why):
+    assert step_once(engine, [[0, y, 0]], [vel])[0] == [False], why  # the solid ground
+    alive, causes, _ = step_once(engine, [[0, y, 0]], [vel], ground="penetrable")
+    assert (alive, causes) == ([True], [None]), why
+
+
+def test_an_obstacle_is_still_an_obstacle_over_a_penetrable_ground(engine):
+    """The plate becomes the first box of the solids, and a crash on it is still an obstacle's."""
+    alive, causes, _ = step_once(engine, [[4.8, 20, 0]], [X], world=PLATE, ground="penetrable")
+    assert (alive, causes) == ([False], ["obstacle"])
