@@ -63,8 +63,8 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
     """An upper bound of any trial's fitness F (and of its C and D) in the described
     simulation (docs/model.md §7): F ≤ C + D + CP, every vehicle within the start cube
     plus max_speed · T of the start, so within that reach of each other and of the
-    start's farthest target; CP at most every vehicle lost at t = 0. None if the
-    description lacks a field.
+    start's farthest target; CP at most every vehicle lost at t = 0. Under equation 31
+    (``fitness = "eq31"``) F ≤ (C + D) · (n + 1). None if the description lacks a field.
 
     >>> described = {"map": {"start": [0, 0, 0], "targets": [[3, 4, 0]], "path_length": 5},
     ...     "config": {"time": 1.0, "dt": 0.5, "max_speed": 1.0, "vehicles": 2, "beta": 0.1,
@@ -80,6 +80,9 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
         weight = round(end / dt) * dt / BREVE_STEP  # the steps' weights, summed
         target = float(np.linalg.norm(targets - start, axis=1).max()) + reach
         lost = float(config["beta"]) * float(world["path_length"]) * end / BREVE_STEP
-        return weight * (target + 2 * reach) + lost * int(config["vehicles"])
+        vehicles = int(config["vehicles"])
+        if config.get("fitness", "eq25") == "eq31":
+            return weight * (target + 2 * reach) * (vehicles + 1)
+        return weight * (target + 2 * reach) + lost * vehicles
     except (KeyError, TypeError, ValueError):
         return None

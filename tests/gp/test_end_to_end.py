@@ -2,7 +2,9 @@
 
 import csv
 import json
+import math
 import random
+import shlex
 import subprocess
 import sys
 import types
@@ -177,3 +179,22 @@ def test_every_tree_the_engine_makes_converts_and_evaluates(convert, tmp_path_fa
         with np.errstate(all="ignore"):
             velocities = module.control(s)
         assert np.shape(velocities) == (5, 3)
+
+
+@pytest.mark.parametrize(
+    ("preset", "ground"), [("thesis-test1", "penetrable"), ("thesis-test3", "solid")]
+)
+def test_an_initial_test_s_model_options_reach_simulate_and_reproduce(tmp_path, preset, ground):
+    """Equation 31, the penetrable ground and the unlimited turns are what every evaluation
+    flew, and the recorded reproduce line gives the recorded best."""
+    out = tmp_path / "run"
+    gp_evolve("--preset", preset, "--population", "6", "--evaluations", "10", "--out", str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    flown = out / "individuals" / f"ind-{summary['best_evaluation']:06d}.json"
+    config = json.loads(flown.read_text())["config"]
+    assert (config["fitness"], config["ground"], config["time"]) == ("eq31", ground, 130.0)
+    assert (config["max_turn"] == math.pi) == (ground == "penetrable")
+    again = subprocess.run(
+        [*shlex.split(summary["reproduce"]), "--json"], capture_output=True, text=True, check=True
+    )
+    assert json.loads(again.stdout)["fitness"] == summary["best_fitness"]

@@ -30,6 +30,12 @@ def test_defaults_are_spec_section_8():
         ("thesis-test6", {"primitive_set": "T1", "trials": 5, "time": 160.0}),
         ("thesis-table1", {"crossover_prob": 0.1, "reproduction_prob": 0.9}),
         ("quick", {"population": 50, "evaluations": 300, "trials": 3}),
+        # the thesis's initial tests (§5.4.1, Tables 6–8)
+        ("thesis-test1", {"primitive_set": "test1", "population": 500, "evaluations": 5500}),
+        ("thesis-test1", {"trials": 1, "time": 130.0}),
+        ("thesis-test2", {"primitive_set": "test1", "population": 350, "trials": 3}),
+        ("thesis-test3", {"primitive_set": "T0", "trials": 5, "simulate_settings": "fitness=eq31"}),
+        ("thesis-test4", {"primitive_set": "T0", "trials": 5, "simulate_settings": ""}),
         ("nsga2", {"selection": "nsga2", "population": 350, "islands": 1}),
         (
             "islands",
@@ -48,6 +54,15 @@ def test_presets(preset, expected):
     params = build(preset)
     for key, value in expected.items():
         assert getattr(params, key) == value
+
+
+@pytest.mark.parametrize("test", [1, 2])
+def test_tests_1_and_2_fly_through_the_ground_under_equation_31(test):
+    settings = dict(s.split("=") for s in build(f"thesis-test{test}").simulate_settings.split(", "))
+    assert (settings["fitness"], settings["ground"], settings["zeta"]) == (
+        "eq31", "penetrable", "eq15-velocity",
+    )  # fmt: skip
+    assert float(settings["max_turn"]) == math.pi and float(settings["max_accel"]) == 8.0
 
 
 def test_presets_are_listed():
