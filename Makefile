@@ -11,7 +11,7 @@ setup: $(VENV)/.installed
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet -e '.[dev,env]'
 	touch $@
 
 run: setup  # a small GP run: 1 min 52 s the first time (setup, the kernels' compile), 12 s after; --force: make run twice replaces runs/quick

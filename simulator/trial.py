@@ -8,7 +8,7 @@ step is three calls of the engine (simulator.kernels): pairs, senses, flight.
 from __future__ import annotations
 
 from collections.abc import Callable
-from types import ModuleType
+from types import ModuleType, SimpleNamespace
 
 import numpy as np
 
@@ -112,40 +112,60 @@ def _fly_stepwise(
 
 class Flight:
     """docs/model.md §5 for the whole batch, one step at a time; ``engine`` is simulator.kernels, or
-    simulator.reference in the tests that hold the kernels to it."""
+    simulator.reference in the tests that hold the kernels to it. A step is :meth:`sense`
+    (what the controller sees) then :meth:`fly` (its desired velocities): :meth:`advance`
+    asks ``controller``, an environment (simulator.episode) its policy. ``terminals``: the
+    senses to give, by default the controller's."""
 
     def __init__(
         self,
-        controller: LoadedController,
+        controller: LoadedController | None,
         inputs: Inputs,
         state: State,
         rngs: list[np.random.Generator],
         tally: Tally,
         grid: bool = False,
         engine: ModuleType = kernels,
+        terminals: tuple[str, ...] | None = None,
     ) -> None:
         self.controller, self.inputs, self.state = controller, inputs, state
         self.rngs, self.tally, self.grid = rngs, tally, grid
         self.rows = state.alive.size
-        self.senses = Senses(controller.terminals, self.rows)
+        if terminals is None:
+            assert controller is not None, (
+                "a Flight senses its controller's terminals, or those given"
+            )
+            terminals = controller.terminals
+        self.senses = Senses(terminals, self.rows)
         self.static_dist = engine.static_distances(state.pos.reshape(-1, 3), inputs.solids)
         table = self.senses.table()
         self.sense_step = engine.bind(
             engine.sense_step, state, inputs, grid, self.senses.wants, table
         )
-        pairs = engine.sense_step(state, inputs, grid, self.senses.wants, table)
+        self.pairs = engine.sense_step(state, inputs, grid, self.senses.wants, table)
         example = np.zeros((self.rows, 3))
         self.fly_step = engine.bind(
-            engine.fly_step, state, example, inputs, *pairs, 0.0, self.static_dist, tally
+            engine.fly_step, state, example, inputs, *self.pairs, 0.0, self.static_dist, tally
         )
 
     def advance(self, time: float) -> None:
-        """One step ending at ``time``."""
+        """One step ending at ``time``, flown by the controller."""
+        assert self.controller is not None, "advance flies a controller; else sense and fly"
+        self.fly(self.controller(self.sense(time), self.rows), time)
+
+    def sense(self, time: float) -> SimpleNamespace:
+        """What the controller sees at the start of the step ending at ``time``; the pairs
+        found on the way are kept for :meth:`fly`."""
         st, inputs = self.state, self.inputs
         table = self.senses.table()
-        pairs = self.sense_step(st, inputs, self.grid, self.senses.wants, table)
-        s = self.senses.namespace(
+        self.pairs = self.sense_step(st, inputs, self.grid, self.senses.wants, table)
+        return self.senses.namespace(
             st, table, self.rngs, inputs.noise, round(time / inputs.motion.dt)
         )
-        desired = np.ascontiguousarray(self.controller(s, self.rows), dtype=np.float64)
-        self.fly_step(st, desired, inputs, *pairs, float(time), self.static_dist, self.tally)
+
+    def fly(self, desired: np.ndarray, time: float) -> None:
+        """The step ending at ``time`` with the desired velocities ``desired`` (rows, 3),
+        from the state :meth:`sense` saw."""
+        desired = np.ascontiguousarray(desired, dtype=np.float64)
+        st, inputs = self.state, self.inputs
+        self.fly_step(st, desired, inputs, *self.pairs, float(time), self.static_dist, self.tally)

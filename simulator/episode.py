@@ -1,0 +1,137 @@
+"""One trial flown a step at a time by a policy outside the simulator: the core of the
+learning environments (simulator/env.py), with no dependency of theirs.
+
+The trial is simulate's trial 0 of ``--seed SEED`` (the same start, the same generator, the
+same kernels, through :class:`simulator.trial.Flight`), so a policy that returns what a
+controller module returns flies exactly simulate's trial. Observations are the sensor
+terminals of the primitive table (all, or a chosen subset, in the order given), each three
+numbers, as a controller sees them; the action is each vehicle's desired velocity, which
+ζ constrains as every controller's (docs/model.md §5).
+
+**Rewards** (docs/model.md §7). Each step's rewards sum to minus what the step adds to the
+trial's C + D + CP, so that an episode's return, summed over the vehicles, is
+−(C + D + CP) of simulate's record (to rounding):
+
+- C and D are the swarm's (each a mean over its vehicles), so what a step adds to them is
+  shared equally by the vehicles alive after it: each gets −(ΔC + ΔD) / live;
+- a vehicle that crashes in a step gets its own crash penalty, −β·L·(T − t_crash) / 0.05,
+  and nothing of C and D from that step on.
+
+F itself is not a sum over steps (its factor (n·|G| − R) / (n·|G| + 1) is known only at the
+end): the last step's record (:meth:`Episode.record`) is simulate's, F included.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+
+from primitives import TERMINALS
+from simulator.config import SimConfig
+from simulator.errors import SimulationError
+from simulator.fitness import TrialResult, new_tally, results
+from simulator.inputs import BREVE_STEP, build_inputs, with_noise_keys
+from simulator.maps import WorldMap
+from simulator.swarm import start_state
+from simulator.trial import Flight, flight_steps
+
+
+@dataclass(frozen=True)
+class Step:
+    """What one step gives: every vehicle's next observation and reward, which vehicles
+    crashed in it, and whether the trial is over."""
+
+    observation: np.ndarray  # (n, 3·k)
+    reward: np.ndarray  # (n,): zero for a vehicle that had crashed before the step
+    crashed: np.ndarray  # (n,) bool: crashed in this step
+    alive: np.ndarray  # (n,) bool: flying after it
+    truncated: bool  # the trial's time is up (T)
+
+
+class Episode:
+    """simulate's trial, a step at a time: :meth:`reset`, then :meth:`step` until every
+    vehicle has crashed or ``truncated``."""
+
+    def __init__(
+        self, world: WorldMap, config: SimConfig, terminals: tuple[str, ...] | None = None
+    ) -> None:
+        self.world, self.config = world, config
+        self.terminals = tuple(TERMINALS) if terminals is None else tuple(terminals)
+        unknown = [t for t in self.terminals if t not in TERMINALS]
+        if unknown or not self.terminals or len(set(self.terminals)) < len(self.terminals):
+            raise SimulationError(
+                f"terminals: expected distinct names of the primitive table "
+                f"({', '.join(TERMINALS)}), got {list(self.terminals)}"
+            )
+        self.end, self.steps = flight_steps(config, world)
+        if self.steps < 1:
+            raise SimulationError(f"time {self.end:g}: expected at least one step of {config.dt:g}")
+        self.inputs = build_inputs(config, world)
+        self.vehicles = config.vehicles
+        self.seed = 0
+        self.count = 0  # steps flown
+        self._flight: Flight | None = None
+
+    def reset(self, seed: int) -> np.ndarray:
+        """The start of simulate's trial of ``--seed seed``; its first observation."""
+        self.seed, self.count = int(seed), 0
+        rngs = [np.random.default_rng(self.seed)]
+        state = start_state(rngs, self.inputs, self.config)
+        inputs = with_noise_keys(self.inputs, rngs)
+        tally = new_tally(state.alive.shape)
+        grid = self.config.uses_grid
+        self._flight = Flight(None, inputs, state, rngs, tally, grid, terminals=self.terminals)
+        return self._observe()
+
+    @property
+    def flight(self) -> Flight:
+        if self._flight is None:
+            raise SimulationError("the episode has not started: call reset first")
+        return self._flight
+
+    def step(self, desired: np.ndarray) -> Step:
+        """Fly one step with every vehicle's desired velocity (n, 3); rows of crashed
+        vehicles are not read."""
+        flight = self.flight
+        if self.count >= self.steps or not flight.state.alive.any():
+            raise SimulationError("the episode is over: call reset to start another")
+        desired = np.asarray(desired, dtype=np.float64)
+        if desired.shape != (self.vehicles, 3):
+            raise SimulationError(
+                f"actions: expected an array of shape ({self.vehicles}, 3), got {desired.shape}"
+            )
+        tally, state = flight.tally, flight.state
+        before, c0, d0 = state.alive[0].copy(), tally.center[0], tally.target[0]
+        self.count += 1
+        with np.errstate(all="ignore"):  # a policy's NaN or overflow is its own (§5 step 2)
+            flight.fly(desired, self.count * self.config.dt)
+        alive = state.alive[0].copy()
+        live = int(np.count_nonzero(alive))
+        share = -((tally.center[0] - c0) + (tally.target[0] - d0)) / live if live else 0.0
+        reward = np.where(alive, share, 0.0)
+        crashed = before ^ alive  # nobody comes back: the crashed of this step
+        if live < np.count_nonzero(before):
+            lost = (self.end - tally.crash_time[0, crashed]) / BREVE_STEP
+            reward[crashed] = -self.config.beta * self.world.path_length * lost
+        return Step(self._observe(), reward, crashed, alive, self.count >= self.steps)
+
+    def record(self) -> TrialResult:
+        """simulate's record of the trial as flown so far (its figures once it is over)."""
+        flight = self.flight
+        return results(flight.tally, flight.state, [self.seed], self.world, self.config, self.end)[
+            0
+        ]
+
+    def senses_of(self, observation: np.ndarray) -> SimpleNamespace:
+        """An observation (n, 3·k) as a controller's ``s``: one (n, 3) array per terminal,
+        so that a controller module can be the policy (``control(senses_of(obs), n)``)."""
+        return SimpleNamespace(**{
+            name: np.ascontiguousarray(observation[:, 3 * i : 3 * i + 3])
+            for i, name in enumerate(self.terminals)
+        })  # fmt: skip
+
+    def _observe(self) -> np.ndarray:
+        s = self.flight.sense((self.count + 1) * self.config.dt)
+        return np.concatenate([getattr(s, name) for name in self.terminals], axis=1)
