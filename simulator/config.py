@@ -24,9 +24,13 @@ CHOICES = {
     "pair_search": ("auto", "all", "grid"),
     "fitness": ("eq25", "eq31"),
     "ground": ("solid", "penetrable"),
+    "dynamics": ("kinematic", "point-mass"),
+    "thrust_below_hover": ("refused", "allowed"),
 }
-INTEGERS = ("vehicles", "contact_substeps", "grid_from")
-MAY_BE_ZERO = ("sensor_noise", "actuator_noise")  # off at zero
+INTEGERS = ("vehicles", "contact_substeps", "grid_from", "physics_substeps")
+MAY_BE_ZERO = ("sensor_noise", "actuator_noise", "gravity", "drag_linear", "drag_quadratic",
+               "gust_sigma")  # off at zero  # fmt: skip
+ANY_SIGN = ("wind_x", "wind_y", "wind_z")  # finite, of either sign
 
 
 @dataclass(frozen=True)
@@ -62,6 +66,21 @@ class SimConfig:
     noise_scale: str = "absolute"  # σ itself, or "relative": σ times the vector's length
     fitness: str = "eq25"  # equations 25–26 (F); "eq31": the initial tests' (C + D)·…·(crashes + 1)
     ground: str = "solid"  # a crash on touch; "penetrable": no obstacle, no crash (tests 1–2)
+    # docs/model.md §5's dynamics: "point-mass" flies a mass under thrust, gravity, drag and
+    # wind (units: 1 length unit = 1 m, 1 time unit = 1 s, the vehicle's mass 1 kg)
+    dynamics: str = "kinematic"
+    mass: float = 1.0  # kg
+    gravity: float = 9.81  # m/s², along −y
+    max_thrust: float = 19.62  # N: twice the hover weight m·g
+    thrust_below_hover: str = "refused"  # "allowed": a max_thrust below m·g on purpose
+    drag_linear: float = 0.1  # N per m/s of air-relative speed
+    drag_quadratic: float = 0.05  # N per (m/s)²
+    wind_x: float = 0.0  # m/s, the constant wind
+    wind_y: float = 0.0
+    wind_z: float = 0.0
+    gust_sigma: float = 0.0  # m/s: σ of each gust component (0: no gusts)
+    gust_period: float = 5.0  # s: the gusts' time scale (their terms' periods 0.3 … 2.4 of it)
+    physics_substeps: int = 4  # integration steps of the point mass per control step
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -70,7 +89,10 @@ class SimConfig:
             value = getattr(self, f.name)
             if f.name in INTEGERS and (isinstance(value, bool) or not isinstance(value, int)):
                 raise SimulationError(f"config {f.name}: expected a whole number, got {value!r}")
-            if f.name in MAY_BE_ZERO:
+            if f.name in ANY_SIGN:
+                if not math.isfinite(value):
+                    raise SimulationError(f"config {f.name}: expected a finite number, got {value}")
+            elif f.name in MAY_BE_ZERO:
                 if not (math.isfinite(value) and value >= 0):
                     raise SimulationError(f"config {f.name}: expected a number ≥ 0, got {value}")
             elif not (math.isfinite(value) and value > 0):
@@ -81,6 +103,17 @@ class SimConfig:
             raise SimulationError(
                 f"config max_speed: expected at least min_speed {self.min_speed}, "
                 f"got {self.max_speed}"
+            )
+        hover = self.mass * self.gravity
+        if (
+            self.dynamics == "point-mass"
+            and self.max_thrust < hover
+            and self.thrust_below_hover == "refused"
+        ):
+            raise SimulationError(
+                f"config max_thrust: expected at least the hover weight mass · gravity = "
+                f'{hover:g}, got {self.max_thrust:g} (thrust_below_hover = "allowed" to fly '
+                "vehicles that cannot hover)"
             )
         for name, allowed in CHOICES.items():
             value = getattr(self, name)

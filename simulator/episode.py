@@ -32,10 +32,10 @@ from primitives import TERMINALS
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
-from simulator.inputs import BREVE_STEP, build_inputs, with_noise_keys
+from simulator.inputs import BREVE_STEP, build_inputs
 from simulator.maps import WorldMap
 from simulator.swarm import start_state
-from simulator.trial import Flight, flight_steps
+from simulator.trial import Flight, flight_steps, seeded_inputs
 
 
 @dataclass(frozen=True)
@@ -79,7 +79,7 @@ class Episode:
         self.seed, self.count = int(seed), 0
         rngs = [np.random.default_rng(self.seed)]
         state = start_state(rngs, self.inputs, self.config)
-        inputs = with_noise_keys(self.inputs, rngs)
+        inputs = seeded_inputs(self.inputs, rngs, self.vehicles)
         tally = new_tally(state.alive.shape)
         grid = self.config.uses_grid
         self._flight = Flight(None, inputs, state, rngs, tally, grid, terminals=self.terminals)

@@ -104,6 +104,24 @@ class Noise(NamedTuple):
     keys: np.ndarray  # (K,) int64: each trial's key, drawn from its generator at the start
 
 
+class Physics(NamedTuple):
+    """docs/model.md §5's point mass (``dynamics = "point-mass"``; off: kinematic)."""
+
+    point_mass: bool
+    mass: float
+    gravity: float  # along −y
+    max_thrust: float
+    drag_linear: (
+        float  # drag force −(drag_linear + drag_quadratic·‖u‖)·u, u the air-relative velocity
+    )
+    drag_quadratic: float
+    wind: np.ndarray  # (3,) the constant wind
+    gust_sigma: float  # σ of each gust component; 0: none
+    gust_omega: np.ndarray  # (GUST_TERMS,) angular frequencies of the gusts' terms
+    gusts: np.ndarray  # (K·n, 2, GUST_TERMS, 3): each row's amplitudes, drawn per trial
+    substeps: int  # integration steps per control step
+
+
 class Inputs(NamedTuple):
     motion: Motion
     body: Body
@@ -114,6 +132,7 @@ class Inputs(NamedTuple):
     touch_radius: float  # pairs farther apart than this at a step's start cannot touch in it
     start: np.ndarray  # (3,) the start cube's centre
     noise: Noise
+    physics: Physics
 
 
 def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
@@ -168,7 +187,35 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         np.zeros(0, np.int64),  # drawn per trial by with_noise_keys
     )
     start = world.start.copy()
-    return Inputs(motion, body, sensing, solids, scoring, pair_radius, touch_radius, start, noise)
+    physics = build_physics(config)
+    if physics.point_mass:  # no speed limit binds a mass: every listed pair is tested
+        touch_radius = pair_radius
+    return Inputs(
+        motion, body, sensing, solids, scoring, pair_radius, touch_radius, start, noise, physics
+    )
+
+
+GUST_FREQUENCIES = (0.41, 0.83, 1.57, 3.11)  # × 2π / gust_period: a gust's terms (kernels/physics)
+GUST_TERMS = len(GUST_FREQUENCIES)
+
+
+def build_physics(config: SimConfig) -> Physics:
+    # periods of about 2.4, 1.2, 0.64 and 0.32 gust_period: roughly octaves apart, and
+    # incommensurate, so that their sum never repeats
+    omega = 2 * math.pi / config.gust_period * np.array(GUST_FREQUENCIES)
+    return Physics(
+        config.dynamics == "point-mass",
+        config.mass,
+        config.gravity,
+        config.max_thrust,
+        config.drag_linear,
+        config.drag_quadratic,
+        np.array([config.wind_x, config.wind_y, config.wind_z], dtype=float),
+        config.gust_sigma,
+        omega,
+        np.zeros((0, 2, GUST_TERMS, 3)),  # drawn per trial by with_noise_keys
+        config.physics_substeps,
+    )
 
 
 def build_solids(world: WorldMap, solid_ground: bool = True) -> Solids:
@@ -189,8 +236,10 @@ def flight_end(config: SimConfig, world: WorldMap) -> float:
 
 def with_noise_keys(inputs: Inputs, rngs: list[np.random.Generator]) -> Inputs:
     """``inputs`` with each trial's noise key, drawn from its generator after its start;
-    nothing is drawn without noise, so a noiseless trial's draws stay as they were."""
-    if inputs.noise.sensor == 0 and inputs.noise.actuator == 0:
+    nothing is drawn without noise or gusts, so a noiseless trial's draws stay as they were
+    (the gusts' amplitudes come from the key: kernels.physics.with_gusts)."""
+    gusty = inputs.physics.point_mass and inputs.physics.gust_sigma > 0
+    if inputs.noise.sensor == 0 and inputs.noise.actuator == 0 and not gusty:
         keys = np.zeros(len(rngs), np.int64)
     else:
         keys = np.array([rng.integers(0, 2**63 - 1) for rng in rngs], np.int64)

@@ -17,6 +17,7 @@ from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import Inputs, State, Tally, build_inputs, flight_end, with_noise_keys
+from simulator.kernels.physics import with_gusts
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
 from simulator.program import Program, program_of
@@ -40,7 +41,7 @@ def run_trials(
     rngs = [np.random.default_rng(s) for s in seeds]
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
-    inputs = with_noise_keys(inputs, rngs)
+    inputs = seeded_inputs(inputs, rngs, config.vehicles)
     end, steps = flight_steps(config, world)
     tally = new_tally(state.alive.shape)
     program = program_of(controller.module, controller.name)
@@ -49,6 +50,12 @@ def run_trials(
     else:
         _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher)
     return results(tally, state, seeds, world, config, end)
+
+
+def seeded_inputs(inputs: Inputs, rngs: list[np.random.Generator], n: int) -> Inputs:
+    """``inputs`` with what each trial draws once its start is drawn: its noise key, and
+    the gusts of its ``n`` vehicles."""
+    return with_gusts(with_noise_keys(inputs, rngs), n)
 
 
 def flight_steps(config: SimConfig, world: WorldMap) -> tuple[float, int]:

@@ -2,12 +2,16 @@
 
 Within a control step every vehicle flies straight at its new velocity with its cone
 along it, so contact is tested at ``body.substeps`` evenly spaced points of that straight
-move, the last at its end (by default that one alone). A vehicle that crashes stays where
-it was at the previous test point and leaves the world; its crash time is the test's.
-reference/step.py is the same in numpy.
+move, the last at its end (by default that one alone). Under ``dynamics = "point-mass"``
+the forces move it (kernels/physics.py) and the test points lie on the chord from its
+start to where they took it, its cone along its velocity at the end. A vehicle that
+crashes stays where it was at the previous test point and leaves the world; its crash
+time is the test's. reference/step.py is the same in numpy.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -17,6 +21,7 @@ from simulator.kernels.collide import pair_contacts, static_contacts
 from simulator.kernels.dynamics import constrain_all
 from simulator.kernels.noise import ACTUATOR, clamp_speeds, perturb
 from simulator.kernels.pairs import find_pairs
+from simulator.kernels.physics import fly_point_masses
 from simulator.kernels.sense import sense_all
 from simulator.kernels.tally import accumulate, reach_targets
 from simulator.kernels.types import Array
@@ -77,14 +82,26 @@ def fly_step(
         n = state.alive.shape[1]
         perturb(new_vel, noise.keys, n, tick, ACTUATOR, noise.actuator, noise.relative)
         clamp_speeds(new_vel, motion.min_speed, motion.max_speed)
+    point_mass = inputs.physics.point_mass
+    end = pos.copy() if point_mass else pos  # where the point mass's forces take it
+    if point_mass:  # new_vel: what ζ asked for, then what the forces gave
+        t0 = time - motion.dt
+        fly_point_masses(pos, vel, new_vel, alive, inputs.physics, motion.dt, t0, end, new_vel)
+        first, second = _within(pos, first, second, _touch_radius(pos, end, alive, body.bound))
     cause = np.zeros(alive.shape[0], np.int64)
     testing = alive.copy()
     last, now = pos.copy(), np.empty_like(pos)
     for s in range(1, body.substeps + 1):
         along = motion.dt * (s / body.substeps)
+        f = s / body.substeps
         for m in range(pos.shape[0]):
             for c in range(3):
-                now[m, c] = pos[m, c] + new_vel[m, c] * along
+                if not point_mass:  # the straight move at the new velocity
+                    now[m, c] = pos[m, c] + new_vel[m, c] * along
+                elif s == body.substeps:
+                    now[m, c] = end[m, c]
+                else:  # test points on the chord of the point mass's path
+                    now[m, c] = pos[m, c] + (end[m, c] - pos[m, c]) * f
         static_contacts(last, now, new_vel, testing, body, inputs.solids, static_dist, cause)
         both = body.both_crash
         pair_contacts(now, new_vel, testing, body, both, first, second, cause)
@@ -93,6 +110,19 @@ def fly_step(
     _settle(pos, vel, alive, last, new_vel, cause)
     reach_targets(state, inputs.scoring)
     accumulate(state, inputs.scoring, tally)
+
+
+@njit(cache=True, inline="always")
+def _touch_radius(pos: Array, end: Array, alive: Array, bound: float) -> float:
+    """Pairs farther apart than this at the step's start cannot touch in it: no vehicle
+    moved farther than the longest move of the step (a point mass has no speed limit to
+    bound it in advance, as inputs.touch_radius does the kinematic one's)."""
+    longest = 0.0
+    for m in range(pos.shape[0]):
+        if alive[m]:
+            move = (end[m, 0] - pos[m, 0]) ** 2 + (end[m, 1] - pos[m, 1]) ** 2
+            longest = max(longest, move + (end[m, 2] - pos[m, 2]) ** 2)
+    return (2 * bound + 2 * math.sqrt(longest)) * (1 + 1e-9) + 1e-9  # with rounding's margin
 
 
 @njit(cache=True, inline="always")

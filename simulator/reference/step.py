@@ -1,5 +1,6 @@
 """One control step of reference, in numpy (kernels/step.py's oracle): the same order of
-constrain, test points along the straight move, retire, settle, targets and tally."""
+constrain, (the point mass's forces,) test points along the move, retire, settle, targets
+and tally."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from simulator.kernels.types import Array
 from simulator.reference.collide import pair_contacts, static_contacts
 from simulator.reference.dynamics import constrain_all
 from simulator.reference.pairs import find_pairs
+from simulator.reference.physics import fly_point_masses
 from simulator.reference.sense import sense_all
 from simulator.reference.tally import accumulate, reach_targets
 
@@ -45,13 +47,23 @@ def fly_step(
         perturb(new_vel, noise.keys, n, tick, ACTUATOR, noise.actuator, noise.relative)
         speed = np.linalg.norm(new_vel, axis=1, keepdims=True)
         new_vel *= np.clip(speed, motion.min_speed, motion.max_speed) / speed
+    point_mass = inputs.physics.point_mass
+    if point_mass:  # the forces move it (reference/physics.py)
+        end = pos.copy()
+        t0 = time - motion.dt
+        fly_point_masses(pos, vel, new_vel, alive, inputs.physics, motion.dt, t0, end, new_vel)
     cause = np.zeros(len(alive), np.int64)
     testing = alive.copy()
     last = pos.copy()
     crash_time, crash_cause = tally.crash_time.reshape(-1), tally.crash_cause.reshape(-1)
     for s in range(1, body.substeps + 1):
         along = motion.dt * (s / body.substeps)
-        now = pos + new_vel * along
+        if not point_mass:
+            now = pos + new_vel * along
+        elif s == body.substeps:
+            now = end.copy()
+        else:  # on the chord of the point mass's path
+            now = pos + (end - pos) * (s / body.substeps)
         static_contacts(last, now, new_vel, testing, body, inputs.solids, static_dist, cause)
         pair_contacts(now, new_vel, testing, body, body.both_crash, first, second, cause)
         new = testing & (cause > 0)

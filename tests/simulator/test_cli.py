@@ -82,7 +82,9 @@ def test_options_reach_the_simulation():
         (["nowhere.py"], "controller nowhere.py: expected a controller module"),
         (["handcoded", "--map", "atlantis"], "map 'atlantis'"),
         (["handcoded", "--max-speed", "0.5"], "max_speed: expected at least min_speed"),
-        (["handcoded", "--set", "gravity=3"], "--set: unknown parameter 'gravity'"),
+        (["handcoded", "--set", "buoyancy=3"], "--set: unknown parameter 'buoyancy'"),
+        (["handcoded", "--set", "dynamics=point-mass", "--set", "mass=0"], "config mass: expected"),
+        (["handcoded", "--set", "wind_x=inf"], "config wind_x: expected a finite number, got inf"),
         (["handcoded", "--set", "beta"], "expected NAME=VALUE"),
         (["handcoded", "--gui"], "--gui: expected a display"),
         (["ind.sexpr"], "an s-expression, not a controller module; convert it first: "

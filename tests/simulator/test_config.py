@@ -1,6 +1,7 @@
 """SimConfig: the model's defaults, saved and rebuilt as a dict, bad values refused."""
 
 import json
+import re
 
 import pytest
 
@@ -29,6 +30,12 @@ def test_defaults_are_the_spec_s():
     )
 
 
+def test_a_thrust_below_hover_flies_only_when_said_so_and_only_matters_for_a_mass():
+    low = {"max_thrust": 9.0, "thrust_below_hover": "allowed"}
+    assert SimConfig(dynamics="point-mass", **low).max_thrust == 9.0
+    assert SimConfig(max_thrust=9.0).dynamics == "kinematic"  # no mass to hold up
+
+
 def test_round_trip_through_json():
     config = SimConfig(vehicles=40, time=260.0, beta=0.2, pair_search="grid", pair_crash="both")
     assert SimConfig.from_dict(json.loads(json.dumps(config.to_dict()))) == config
@@ -51,10 +58,29 @@ def test_round_trip_through_json():
         ({"contact_substeps": 0}, "contact_substeps: expected a positive number"),
         ({"contact_substeps": 2.5}, "contact_substeps: expected a whole number, got 2.5"),
         ({"vehicles": True}, "vehicles: expected a whole number"),
+        ({"fitness": "eq26"}, "fitness: expected one of 'eq25', 'eq31', got 'eq26'"),
+        ({"ground": "soft"}, "ground: expected one of 'solid', 'penetrable', got 'soft'"),
+        ({"dynamics": "rigid"}, "dynamics: expected one of 'kinematic', 'point-mass'"),
+        ({"mass": 0.0}, "config mass: expected a positive number, got 0.0"),
+        ({"mass": -1.0}, "config mass: expected a positive number"),
+        ({"drag_linear": -0.1}, "config drag_linear: expected a number ≥ 0, got -0.1"),
+        ({"drag_quadratic": float("nan")}, "config drag_quadratic: expected a number ≥ 0"),
+        ({"wind_x": float("inf")}, "config wind_x: expected a finite number, got inf"),
+        ({"wind_z": float("nan")}, "config wind_z: expected a finite number, got nan"),
+        ({"gust_sigma": -1.0}, "config gust_sigma: expected a number ≥ 0"),
+        ({"gust_period": 0.0}, "config gust_period: expected a positive number"),
+        ({"physics_substeps": 0}, "config physics_substeps: expected a positive number"),
+        ({"physics_substeps": 1.5}, "physics_substeps: expected a whole number"),
+        (
+            {"dynamics": "point-mass", "max_thrust": 9.0},
+            "max_thrust: expected at least the hover weight mass · gravity = 9.81, got 9 "
+            '(thrust_below_hover = "allowed" to fly vehicles that cannot hover)',
+        ),
+        ({"dynamics": "point-mass", "mass": 3.0}, "hover weight mass · gravity = 29.43, got 19.62"),
     ],
 )
 def test_bad_values_are_refused(changes, message):
-    with pytest.raises(SimulationError, match=message.replace("(", r"\(")):
+    with pytest.raises(SimulationError, match=re.escape(message)):
         SimConfig(**changes)
 
 
@@ -84,5 +110,5 @@ def test_bad_settings_are_refused(setting, message):
 
 
 def test_unknown_key_in_a_saved_dict():
-    with pytest.raises(SimulationError, match="unknown parameter 'gravity'"):
-        SimConfig.from_dict({"gravity": 9.8})
+    with pytest.raises(SimulationError, match="unknown parameter 'buoyancy'"):
+        SimConfig.from_dict({"buoyancy": 9.8})

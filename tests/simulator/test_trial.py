@@ -15,11 +15,11 @@ import pytest
 from simulator import kernels, reference
 from simulator.config import SimConfig
 from simulator.fitness import new_tally, results
-from simulator.inputs import build_inputs, with_noise_keys
+from simulator.inputs import build_inputs
 from simulator.loading import load_controller
 from simulator.maps import load_map
 from simulator.swarm import start_state
-from simulator.trial import Flight, run_trials
+from simulator.trial import Flight, run_trials, seeded_inputs
 from tests.simulator.conftest import OBSTACLE_WORLD, controller_path
 
 TOLERANCE = 1e-9
@@ -29,7 +29,7 @@ def new_flight(engine, controller, world, config, seed, trials):
     rngs = [np.random.default_rng(seed + k) for k in range(trials)]
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
-    inputs = with_noise_keys(inputs, rngs)
+    inputs = seeded_inputs(inputs, rngs, config.vehicles)
     tally = new_tally(state.alive.shape)
     return Flight(controller, inputs, state, rngs, tally, engine=engine)
 
@@ -71,6 +71,7 @@ def lockstep(controller, world, config, seed=3, trials=2):
 
 EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sense": "surface"}
 UNLIMITED = {"zeta": "eq15-velocity", "max_turn": np.pi, "max_accel": 8.0}  # tests 1–2's flight
+POINT_MASS = {"dynamics": "point-mass"}
 CASES = [
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0)),
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0, **EARLIER)),
@@ -83,6 +84,20 @@ CASES = [
     ("appendix_d", "obstacles", SimConfig(time=10.0, zeta="capped-acceleration")),
     ("appendix_d", "obstacles", SimConfig(time=10.0, ground="penetrable", fitness="eq31")),
     ("handcoded", "baseline", SimConfig(time=12.0, ground="penetrable", **UNLIMITED)),
+    ("handcoded-unit", "baseline", SimConfig(time=12.0, **POINT_MASS, wind_x=0.5, gust_sigma=0.5)),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, **POINT_MASS, max_thrust=11.0)),
+    (
+        "handcoded",
+        "baseline",
+        SimConfig(
+            time=12.0,
+            **POINT_MASS,
+            physics_substeps=1,
+            wind_z=-2.0,
+            drag_quadratic=0.3,
+            contact_substeps=3,
+        ),
+    ),
 ]
 
 
