@@ -1,4 +1,4 @@
-"""The five studies of docs/experiments/: what each flies, arm by arm.
+"""The six studies of docs/experiments/: what each flies, arm by arm.
 
 An arm is a ``gp multirun`` of RUNS runs (seeds 4357 … 4357 + RUNS − 1) with the study
 preset and the arm's own options; every study has the thesis's default as its first arm
@@ -35,6 +35,10 @@ SMOKE = Scale(
     ("--trials", "3"),
 )  # fmt: skip
 NOISE = "sensor_noise=0.05, actuator_noise=0.05"  # docs/model.md §5's example level
+# docs/model.md §5's point mass: thrust-to-weight 2 (the default) and 1.2, wind 1 m/s with gusts
+POINT_MASS = "dynamics=point-mass"
+LOW_THRUST = "max_thrust=11.772"  # 1.2 × m·g
+WIND = "wind_x=1.0, gust_sigma=0.5"
 
 
 @dataclass(frozen=True)
@@ -127,6 +131,27 @@ STUDIES = {
                     ("--set", "selection=nsga2"),
                 ),
             ),
+        ),
+        Study(
+            "physics",
+            "Does a controller evolved in the kinematic world still fly as a point mass with "
+            "limited thrust and wind, and does evolving in that world close the gap?",
+            (
+                DEFAULT,
+                Arm(
+                    "point-mass-wind",
+                    f"evolved as point masses in wind: {POINT_MASS}, {WIND}",
+                    ("--set", f"simulate_settings={POINT_MASS}, {WIND}"),
+                ),
+            ),
+            (
+                Flight("baseline-20"),
+                Flight("point-mass", POINT_MASS),
+                Flight("point-mass-low-thrust", f"{POINT_MASS}, {LOW_THRUST}"),
+                Flight("point-mass-wind", f"{POINT_MASS}, {WIND}"),
+                Flight("point-mass-low-thrust-wind", f"{POINT_MASS}, {LOW_THRUST}, {WIND}"),
+            ),
+            judged_on="point-mass-wind",
         ),
         Study(
             "islands",
