@@ -78,7 +78,9 @@ def _cycles(typingctx):
 def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, counts):
     """kernels.fly_program with the counter read between its parts (no grid, no noise);
     counts[part] gathers cycles, counts[-1] the steps."""
-    ops, dest, operands, result, registers, constants = program
+    ops, dest, operands, line_role, results, registers, constants = program
+    result = results[0]  # one role
+    masks = np.zeros((1, state.alive.size), np.bool_)
     senses, velocity, position, _ = layout(registers)
     values = machine_values(registers, constants, state.alive.size)
     rows = state.alive.size
@@ -103,7 +105,8 @@ def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, count
         marks[3] = _cycles()
         values[velocity] = vel
         values[position] = pos
-        run_program(ops, dest, operands, values, alive)
+        masks[0] = alive
+        run_program(ops, dest, operands, line_role, values, masks)
         marks[4] = _cycles()
         now_time = (step + 1) * motion.dt
         new_vel = vel.copy()
@@ -172,7 +175,8 @@ def count(chosen: list, config: SimConfig) -> np.ndarray:
             if fly is None:
                 _fly_counted(st, inputs, wants, program, steps, static, tally, counts)
             else:
-                fly(st, inputs, False, wants, program, steps, static, tally)
+                roles = np.zeros(st.alive.size, np.int64)
+                fly(st, inputs, False, wants, program, roles, steps, static, tally)
             flown.append([*st, *tally])
         for ours, real in zip(*flown, strict=True):
             if not np.array_equal(ours, real, equal_nan=True):

@@ -14,10 +14,7 @@ from converter.errors import ConvertError, line_and_column
 from converter.grammar import ArityError, build_parser
 from converter.tree import Node
 from primitives import PRIMITIVES, Primitive
-
-# ECJ prints an individual as a few lines ("Evaluated: T", "Fitness: ...") and then
-# "Tree 0:" on a line of its own, followed by the s-expression.
-ECJ_TREE_HEADER = re.compile(r"^[ \t]*Tree 0:[ \t]*$", re.MULTILINE)
+from primitives.individual import TreeHeaderError, tree_sections, tree_spans
 
 # How the grammar's token types read in a message, in the order they are listed.
 TOKEN_WORDS = {
@@ -32,28 +29,48 @@ TOKEN_WORDS = {
 def parse(
     text: str, source: str = "<string>", primitives: Mapping[str, Primitive] = PRIMITIVES
 ) -> Node:
-    """The program in ``text`` (plain or ECJ's printed form); ConvertError if it is none.
+    """The program in ``text`` (plain or ECJ's printed form); ConvertError if it is none,
+    or if ``text`` holds several trees (:func:`parse_trees`).
 
     >>> parse("((vAdd unitVector (doubleVector)))").args
     (Node(name='unitVector', args=()), Node(name='doubleVector', args=()))
     """
+    roots = parse_trees(text, source, primitives)
+    if len(roots) > 1:
+        raise ConvertError(f"expected one tree, got {len(roots)}", source)
+    return roots[0]
+
+
+def parse_trees(
+    text: str, source: str = "<string>", primitives: Mapping[str, Primitive] = PRIMITIVES
+) -> list[Node]:
+    """Every tree of the individual in ``text``: a plain s-expression is one; ECJ's
+    printed form has one after each line ``Tree i:`` (primitives.individual)."""
     try:
-        tree = build_parser(primitives).parse(strip_ecj_preamble(text))
-        return cast(Node, tree)  # the parser's transformer (grammar.TreeBuilder) builds Nodes
+        spans, sections = tree_spans(text), tree_sections(text)
+    except TreeHeaderError as exc:
+        line, column = line_and_column(text, exc.offset)
+        raise ConvertError(str(exc), source, line, column, text) from None
+    if len(sections) == 1:
+        return [_parse_one(sections[0], text, source, primitives, "")]
+    return [  # an error is placed in the text up to the tree's end
+        _parse_one(section, text[:end], source, primitives, f"Tree {i}: ")
+        for i, (section, (_, end)) in enumerate(zip(sections, spans, strict=True))
+    ]
+
+
+def _parse_one(
+    section: str, shown: str, source: str, primitives: Mapping[str, Primitive], tree: str
+) -> Node:
+    """One tree's text (blanked around it); errors placed in ``shown``, named ``tree``."""
+    try:
+        parsed = build_parser(primitives).parse(section)
+        return cast(Node, parsed)  # the parser's transformer (grammar.TreeBuilder) builds Nodes
     except ArityError as exc:
-        raise ConvertError(exc.what, source, exc.line, exc.column, text) from None
+        raise ConvertError(tree + exc.what, source, exc.line, exc.column, shown) from None
     except UnexpectedInput as exc:
-        line, column, what = _describe(exc, text, primitives)
-        raise ConvertError(what, source, line, column, text) from None
-
-
-def strip_ecj_preamble(text: str) -> str:
-    """``text`` with everything up to ECJ's "Tree 0:" blanked, keeping line and column."""
-    header = ECJ_TREE_HEADER.search(text)
-    if header is None:
-        return text
-    preamble = re.sub(r"[^\n]", " ", text[: header.end()])
-    return preamble + text[header.end() :]
+        line, column, what = _describe(exc, shown, primitives)
+        raise ConvertError(tree + what, source, line, column, shown) from None
 
 
 def _expected(types: set[str]) -> str:

@@ -3,7 +3,8 @@
 The text after ``=`` is read as the field's declared type: an ``int`` field takes an
 integer, a ``float`` field any number (``20`` is 20.0), a ``bool`` field ``true`` or
 ``false``, a ``str`` field the text itself (one pair of quotes around it is dropped); a
-field declared ``X | None`` is read as X. So ``--set time=80`` and ``--set map=map2`` mean
+field declared ``X | None`` is read as X, a ``tuple[int, ...]`` field comma-separated
+integers (``15,5``, brackets allowed). So ``--set time=80`` and ``--set map=map2`` mean
 the same whichever program reads them.
 
 >>> from dataclasses import dataclass
@@ -53,7 +54,9 @@ def split_setting(setting: str, error: type[Exception] = ValueError) -> tuple[st
 
 
 def parse_value(name: str, text: str, kind: type, error: type[Exception] = ValueError) -> Any:
-    """``text`` read as ``kind`` (int, float, bool or str)."""
+    """``text`` read as ``kind`` (int, float, bool, str, or a tuple of int or float)."""
+    if typing.get_origin(kind) is tuple:
+        return _parse_tuple(name, text, kind, error)
     try:
         if kind is bool:
             return {"true": True, "false": False}[text.lower()]
@@ -64,6 +67,17 @@ def parse_value(name: str, text: str, kind: type, error: type[Exception] = Value
     except (KeyError, ValueError):
         raise error(f"--set {name}: expected {_WORDS[kind]}, got {text!r}") from None
     raise error(f"--set {name}: a field of type {kind!r} cannot be set from the command line")
+
+
+def _parse_tuple(name: str, text: str, kind: Any, error: type[Exception]) -> tuple:
+    item = typing.get_args(kind)[0]
+    inner = text.strip().removeprefix("[").removesuffix("]").strip()
+    words = [w.strip() for w in inner.split(",")] if inner else []
+    try:
+        return tuple(item(w) for w in words)
+    except ValueError:
+        noun = {int: "integers", float: "numbers"}[item]
+        raise error(f"--set {name}: expected comma-separated {noun}, got {text!r}") from None
 
 
 def field_types(target: type) -> dict[str, type]:

@@ -10,6 +10,8 @@ import dataclasses
 import math
 from dataclasses import dataclass, fields
 
+import numpy as np
+
 from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
 
@@ -81,10 +83,13 @@ class SimConfig:
     gust_sigma: float = 0.0  # m/s: σ of each gust component (0: no gusts)
     gust_period: float = 5.0  # s: the gusts' time scale (their terms' periods 0.3 … 2.4 of it)
     physics_substeps: int = 4  # integration steps of the point mass per control step
+    # a swarm of roles (a multi-tree controller's): how many vehicles run each program,
+    # vehicles 0 … roles[0] − 1 the first; () one program for all
+    roles: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            if f.name in CHOICES or f.name == "time":
+            if f.name in CHOICES or f.name in ("time", "roles"):
                 continue
             value = getattr(self, f.name)
             if f.name in INTEGERS and (isinstance(value, bool) or not isinstance(value, int)):
@@ -115,11 +120,38 @@ class SimConfig:
                 f'{hover:g}, got {self.max_thrust:g} (thrust_below_hover = "allowed" to fly '
                 "vehicles that cannot hover)"
             )
+        self._check_roles()
         for name, allowed in CHOICES.items():
             value = getattr(self, name)
             if value not in allowed:
                 expected = ", ".join(repr(a) for a in allowed)
                 raise SimulationError(f"config {name}: expected one of {expected}, got {value!r}")
+
+    def _check_roles(self) -> None:
+        roles = self.roles
+        if not isinstance(roles, tuple) or not all(
+            isinstance(k, int) and not isinstance(k, bool) and k >= 1 for k in roles
+        ):
+            raise SimulationError(
+                f"config roles: expected vehicle counts (whole numbers ≥ 1), one per role, "
+                f"got {roles!r}"
+            )
+        if roles and sum(roles) != self.vehicles:
+            raise SimulationError(
+                f"config roles: expected counts that sum to the swarm's {self.vehicles} "
+                f"vehicles, got {', '.join(map(str, roles))} (sum {sum(roles)})"
+            )
+
+    @property
+    def role_count(self) -> int:
+        """Programs the swarm runs: one per role, one when there are no roles."""
+        return max(len(self.roles), 1)
+
+    def vehicle_roles(self) -> np.ndarray:
+        """Each vehicle's role, (vehicles,) integers."""
+        if not self.roles:
+            return np.zeros(self.vehicles, np.int64)
+        return np.repeat(np.arange(len(self.roles), dtype=np.int64), self.roles)
 
     @property
     def cone_offsets(self) -> tuple[float, float]:
@@ -135,13 +167,20 @@ class SimConfig:
         return self.pair_search == "grid"
 
     def to_dict(self) -> dict:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        """Every parameter; ``roles`` only when set (a one-program swarm's records are
+        those written before roles existed)."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        if not self.roles:
+            del values["roles"]
+        return values
 
     @classmethod
     def from_dict(cls, values: dict) -> SimConfig:
         reject_unknown(
             values, [f.name for f in fields(cls)], "config", SimulationError, "parameter"
         )
+        if isinstance(values.get("roles"), list):  # as JSON and TOML write a tuple
+            values = {**values, "roles": tuple(values["roles"])}
         return cls(**values)
 
     def replace(self, **changes: object) -> SimConfig:

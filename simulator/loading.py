@@ -24,6 +24,7 @@ from types import ModuleType
 import numpy as np
 
 from primitives import TERMINALS
+from primitives.individual import MAX_TREES as MAX_ROLES
 from simulator.errors import SimulationError
 from simulator.senses import KNOWN_SENSES
 
@@ -42,14 +43,28 @@ class LoadedController:
     name: str
     terminals: tuple[str, ...]
     module: ModuleType
+    roles: int = 1  # programs, one per role: a module of several defines ROLES, control(s, role)
 
-    def __call__(self, s: object, rows: int) -> np.ndarray:
-        """The desired velocities, checked: (rows, 3) floats, or a SimulationError."""
+    def __call__(self, s: object, rows: int, row_role: np.ndarray | None = None) -> np.ndarray:
+        """The desired velocities, checked: (rows, 3) floats, or a SimulationError. A
+        controller of several roles is asked once per role; each row keeps the answer of
+        its role (``row_role``)."""
+        if self.roles == 1:
+            return self._ask(s, rows, ())
+        assert row_role is not None, "a controller of roles needs each row's role"
+        out = np.empty((rows, 3))
+        for role in range(self.roles):
+            mine = row_role == role
+            out[mine] = self._ask(s, rows, (role,))[mine]
+        return out
+
+    def _ask(self, s: object, rows: int, role: tuple[int, ...]) -> np.ndarray:
         try:
-            out = self.module.control(s)  # run_trials ignores numpy's float warnings
+            out = self.module.control(s, *role)  # run_trials ignores numpy's float warnings
         except (Exception, SystemExit) as exc:  # foreign code: report, never crash or exit
             raise SimulationError(f"controller {self.name}: {_raised(exc)}") from None
-        return velocities(out, rows, f"controller {self.name}")
+        which = f" role {role[0]}" if role else ""
+        return velocities(out, rows, f"controller {self.name}{which}")
 
 
 def velocities(out: object, rows: int, where: str) -> np.ndarray:
@@ -129,7 +144,7 @@ def load_controller(name_or_path: str | Path) -> LoadedController:
     module = _import(path, text)
     if not callable(getattr(module, "control", None)):
         raise SimulationError(f"controller {text}: expected a function control(s); none defined")
-    return LoadedController(text, _terminals(module, text), module)
+    return LoadedController(text, _terminals(module, text), module, _roles(module, text))
 
 
 def module_path(text: str) -> Path:
@@ -171,6 +186,23 @@ def _import(path: Path, label: str) -> ModuleType:
     finally:
         sys.modules.pop(spec.name, None)
     return module
+
+
+def _roles(module: ModuleType, label: str) -> int:
+    """ROLES, the number of programs a module of several roles holds (1 without it)."""
+    roles = getattr(module, "ROLES", 1)
+    if isinstance(roles, bool) or not isinstance(roles, int) or not 1 <= roles <= MAX_ROLES:
+        raise SimulationError(
+            f"controller {label}: ROLES: expected a number of roles 1 … {MAX_ROLES}, "
+            f"got {roles!r}"
+        )
+    programs = getattr(module, "PROGRAMS", None)
+    if isinstance(programs, tuple | list) and len(programs) != roles:
+        raise SimulationError(
+            f"controller {label}: PROGRAMS: expected one program per role ({roles}), "
+            f"got {len(programs)}"
+        )
+    return roles
 
 
 def _terminals(module: ModuleType, label: str) -> tuple[str, ...]:

@@ -37,6 +37,7 @@ def run_trials(
 ) -> list[TrialResult]:
     """Trials seed, seed + 1, …, seed + trials − 1 on ``world``; ``watcher(step, state)``
     sees the state before the first step and after every step."""
+    check_roles(controller, config)
     seeds = [seed + k for k in range(trials)]
     rngs = [np.random.default_rng(s) for s in seeds]
     inputs = build_inputs(config, world)
@@ -50,6 +51,25 @@ def run_trials(
     else:
         _fly_stepwise(controller, inputs, state, rngs, tally, config, steps, watcher)
     return results(tally, state, seeds, world, config, end)
+
+
+def check_roles(controller: LoadedController, config: SimConfig) -> None:
+    """A SimulationError unless the swarm has as many roles as the controller programs."""
+    if controller.roles == config.role_count:
+        return
+    if config.roles:
+        got = f"roles = {', '.join(map(str, config.roles))} ({len(config.roles)} roles)"
+    else:
+        got = "no roles (set roles, e.g. --set roles=15,5: the vehicles of each role)"
+    raise SimulationError(
+        f"controller {controller.name}: expected a swarm of {controller.roles} role"
+        f"{'s' if controller.roles != 1 else ''} (one per program), got {got}"
+    )
+
+
+def row_roles(config: SimConfig, trials: int) -> np.ndarray:
+    """Each row's role (rows: trial by trial, vehicle by vehicle)."""
+    return np.tile(config.vehicle_roles(), trials)
 
 
 def seeded_inputs(inputs: Inputs, rngs: list[np.random.Generator], n: int) -> Inputs:
@@ -90,7 +110,9 @@ def _fly_compiled(
     """The whole batch in compiled code: the controller's PROGRAM on the register machine."""
     wants = Senses(controller.terminals, state.alive.size).wants
     static_dist = kernels.static_distances(state.pos.reshape(-1, 3), inputs.solids)
-    kernels.fly_program(state, inputs, config.uses_grid, wants, program, steps, static_dist, tally)
+    roles = row_roles(config, state.alive.shape[0])
+    grid = config.uses_grid
+    kernels.fly_program(state, inputs, grid, wants, program, roles, steps, static_dist, tally)
 
 
 def _fly_stepwise(
@@ -105,7 +127,8 @@ def _fly_stepwise(
 ) -> None:
     """Step by step from Python, control(s) called each step (watched flights, and modules
     without a PROGRAM)."""
-    flight = Flight(controller, inputs, state, rngs, tally, grid=config.uses_grid)
+    roles = row_roles(config, len(rngs))
+    flight = Flight(controller, inputs, state, rngs, tally, config.uses_grid, row_role=roles)
     if watcher:
         watcher(0, state)
     with np.errstate(all="ignore"):  # a controller's NaN or overflow is its own (§5 step 2)
@@ -122,7 +145,8 @@ class Flight:
     simulator.reference in the tests that hold the kernels to it. A step is :meth:`sense`
     (what the controller sees) then :meth:`fly` (its desired velocities): :meth:`advance`
     asks ``controller``, an environment (simulator.episode) its policy. ``terminals``: the
-    senses to give, by default the controller's."""
+    senses to give, by default the controller's; ``row_role``: each row's role, for a
+    controller of several."""
 
     def __init__(
         self,
@@ -134,10 +158,12 @@ class Flight:
         grid: bool = False,
         engine: ModuleType = kernels,
         terminals: tuple[str, ...] | None = None,
+        row_role: np.ndarray | None = None,
     ) -> None:
         self.controller, self.inputs, self.state = controller, inputs, state
         self.rngs, self.tally, self.grid = rngs, tally, grid
         self.rows = state.alive.size
+        self.row_role = row_role  # each row's role, for a controller of roles
         if terminals is None:
             assert controller is not None, (
                 "a Flight senses its controller's terminals, or those given"
@@ -158,7 +184,7 @@ class Flight:
     def advance(self, time: float) -> None:
         """One step ending at ``time``, flown by the controller."""
         assert self.controller is not None, "advance flies a controller; else sense and fly"
-        self.fly(self.controller(self.sense(time), self.rows), time)
+        self.fly(self.controller(self.sense(time), self.rows, self.row_role), time)
 
     def sense(self, time: float) -> SimpleNamespace:
         """What the controller sees at the start of the step ending at ``time``; the pairs

@@ -8,11 +8,18 @@ step (pictures, traces), go through trial.Flight.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.noise import POSITION, VELOCITY, perturb
-from simulator.kernels.program import layout, machine_values, run_program
+from simulator.kernels.program import (
+    desired_velocities,
+    layout,
+    machine_values,
+    role_masks,
+    run_program,
+)
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.kernels.step import fly_step, sense_step
 from simulator.kernels.types import Array
@@ -27,17 +34,22 @@ def fly_program(
     grid: bool,
     wants: Array,
     program: tuple,
+    row_role: Array,
     steps: int,
     static_dist: Array,
     tally: Tally,
 ) -> None:
     """Fly up to ``steps`` steps (fewer once every vehicle has crashed). ``program`` is a
-    simulator.program.Program; its slots follow kernels.program.layout."""
-    ops, dest, operands, result, registers, constants = program
+    simulator.program.Program; its slots follow kernels.program.layout. ``row_role``:
+    each row's role, the program whose lines and result are its vehicle's."""
+    ops, dest, operands, line_role, results, registers, constants = program
     senses, velocity, position, _ = layout(registers)
-    values = machine_values(registers, constants, state.alive.size)
+    rows = state.alive.size
+    values = machine_values(registers, constants, rows)
     table = values[senses : senses + _SENSES]
     pos, vel = state.pos.reshape(-1, 3), state.vel.reshape(-1, 3)
+    masks = np.zeros((results.shape[0], rows), np.bool_)
+    desired = np.zeros((rows, 3))
     for step in range(steps):
         if not state.alive.any():
             return
@@ -50,9 +62,11 @@ def fly_program(
         if inputs.noise.sensor > 0:
             slots = (senses, velocity, position)
             _sense_noise(values, slots, wants, inputs, state.alive.shape[1], step + 1)
-        run_program(ops, dest, operands, values, state.alive.reshape(-1))
+        role_masks(state.alive.reshape(-1), row_role, masks)
+        run_program(ops, dest, operands, line_role, values, masks)
+        wanted = desired_velocities(values, results, row_role, desired)
         now = (step + 1) * inputs.motion.dt
-        fly_step(state, values[result], inputs, pair_first, pair_second, now, static_dist, tally)
+        fly_step(state, wanted, inputs, pair_first, pair_second, now, static_dist, tally)
 
 
 @njit(cache=True)

@@ -41,9 +41,33 @@ def machine_values(registers: int, constants: Array, rows: int) -> Array:
 
 
 @njit(cache=True, error_model="numpy")
-def run_program(ops: Array, dest: Array, operands: Array, values: Array, live: Array) -> None:
-    """Run the lines over the rows of ``values`` (slots, rows, 3) where ``live``, in place
-    (a crashed vehicle's rows are left as they were: nobody reads them)."""
+def run_program(
+    ops: Array, dest: Array, operands: Array, line_role: Array, values: Array, masks: Array
+) -> None:
+    """Run the lines over the rows of ``values`` (slots, rows, 3), each line on the rows
+    where ``masks`` (roles, rows) of its role is set, in place (a crashed vehicle's rows,
+    and another role's, are left as they were: nobody reads them)."""
     for line in range(ops.shape[0]):
         a, b, c, e = operands[line, 0], operands[line, 1], operands[line, 2], operands[line, 3]
-        apply_line(ops[line], values, dest[line], a, b, c, e, live)
+        apply_line(ops[line], values, dest[line], a, b, c, e, masks[line_role[line]])
+
+
+@njit(cache=True, inline="always")
+def role_masks(alive: Array, row_role: Array, masks: Array) -> None:
+    """``masks[k, r]``: row r is a live vehicle of role k."""
+    masks[:] = False
+    for r in range(alive.shape[0]):
+        if alive[r]:
+            masks[row_role[r], r] = True
+
+
+@njit(cache=True, inline="always")
+def desired_velocities(values: Array, results: Array, row_role: Array, out: Array) -> Array:
+    """Each row's desired velocity: its role's result slot (``out`` filled for several
+    roles; one role's is its result slot itself)."""
+    if results.shape[0] == 1:
+        return values[results[0]]
+    for r in range(row_role.shape[0]):
+        for k in range(3):
+            out[r, k] = values[results[row_role[r]], r, k]
+    return out

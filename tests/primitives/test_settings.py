@@ -15,6 +15,8 @@ class Target:
     engine: str = "auto"
     verbose: bool = False
     pair: tuple = ()
+    counts: tuple[int, ...] = ()
+    weights: tuple[float, ...] = ()
 
 
 class ProgramError(Exception):
@@ -33,6 +35,9 @@ class ProgramError(Exception):
         (['engine="a b"', "verbose=true"], {"engine": "a b", "verbose": True}),
         (["engine='x'", "verbose=False"], {"engine": "x", "verbose": False}),
         (["engine=", "beta=1", "beta=2"], {"engine": "", "beta": 2.0}),
+        (["counts=15,5"], {"counts": (15, 5)}),
+        (["counts = [3, 2, 1]", "weights=0.5,2"], {"counts": (3, 2, 1), "weights": (0.5, 2.0)}),
+        (["counts=[]"], {"counts": ()}),
         ([], {}),
     ],
 )
@@ -54,6 +59,10 @@ def test_values_take_the_type_of_their_field(settings, expected):
         ("verbose=yes", "--set verbose: expected true or false, got 'yes'"),
         ("speed=2", "--set: unknown parameter 'speed'; expected one of: vehicles, time, beta"),
         ("pair=1,2", "--set pair: a field of type"),
+        ("counts=15;5", "--set counts: expected comma-separated integers, got '15;5'"),
+        ("counts=1.5,2", "--set counts: expected comma-separated integers, got '1.5,2'"),
+        ("weights=a", "--set weights: expected comma-separated numbers, got 'a'"),
+        ("counts=1,,2", "--set counts: expected comma-separated integers, got '1,,2'"),
     ],
 )
 def test_bad_settings_are_the_programs_error_saying_what_came(setting, message):
@@ -65,7 +74,7 @@ def test_bad_settings_are_the_programs_error_saying_what_came(setting, message):
 def test_field_types_read_through_optional():
     assert field_types(Target) == {
         "vehicles": int, "time": float, "beta": float, "engine": str, "verbose": bool,
-        "pair": tuple,
+        "pair": tuple, "counts": tuple[int, ...], "weights": tuple[float, ...],
     }  # fmt: skip
 
 

@@ -36,9 +36,21 @@ def test_a_thrust_below_hover_flies_only_when_said_so_and_only_matters_for_a_mas
     assert SimConfig(max_thrust=9.0).dynamics == "kinematic"  # no mass to hold up
 
 
-def test_round_trip_through_json():
+@pytest.mark.parametrize("roles", [(), (30, 10)])
+def test_round_trip_through_json(roles):
     config = SimConfig(vehicles=40, time=260.0, beta=0.2, pair_search="grid", pair_crash="both")
+    config = config.replace(roles=roles)
     assert SimConfig.from_dict(json.loads(json.dumps(config.to_dict()))) == config
+    assert ("roles" in config.to_dict()) == bool(roles)  # a one-program swarm's as before
+
+
+def test_vehicles_take_their_roles_in_order():
+    assert SimConfig(vehicles=5, roles=(3, 2)).vehicle_roles().tolist() == [0, 0, 0, 1, 1]
+    assert SimConfig(vehicles=3).vehicle_roles().tolist() == [0, 0, 0]
+    assert (
+        SimConfig(vehicles=3).role_count,
+        SimConfig(vehicles=3, roles=(1, 1, 1)).role_count,
+    ) == (1, 3)
 
 
 @pytest.mark.parametrize(
@@ -77,6 +89,18 @@ def test_round_trip_through_json():
             '(thrust_below_hover = "allowed" to fly vehicles that cannot hover)',
         ),
         ({"dynamics": "point-mass", "mass": 3.0}, "hover weight mass · gravity = 29.43, got 19.62"),
+        (
+            {"roles": (15, 4)},
+            "roles: expected counts that sum to the swarm's 20 vehicles, got 15, 4 (sum 19)",
+        ),
+        (
+            {"roles": (20, 0)},
+            "roles: expected vehicle counts (whole numbers ≥ 1), one per role, got (20, 0)",
+        ),
+        ({"roles": (10.0, 10)}, "roles: expected vehicle counts"),
+        ({"roles": (True, 19)}, "roles: expected vehicle counts"),
+        ({"roles": [15, 5]}, "roles: expected vehicle counts"),
+        ({"roles": (5, 5), "vehicles": 4}, "the swarm's 4 vehicles, got 5, 5 (sum 10)"),
     ],
 )
 def test_bad_values_are_refused(changes, message):
@@ -93,6 +117,8 @@ def test_bad_values_are_refused(changes, message):
         ("zeta", "capped-acceleration", "capped-acceleration"),
         ("tally_over", "all", "all"),
         ("contact_substeps", "10", 10),
+        ("roles", "15,5", (15, 5)),
+        ("roles", "[12, 4, 4]", (12, 4, 4)),
     ],
 )
 def test_set_from_text(key, text, expected):

@@ -38,8 +38,9 @@ def machine(module: types.ModuleType, sensors: SimpleNamespace) -> np.ndarray:
     for name, slot in table.items():
         if name in TERMINALS:
             values[slot] = getattr(sensors, name)
-    run_program(program.ops, program.dest, program.operands, values, np.ones(rows, bool))
-    return values[program.result]
+    masks = np.ones((1, rows), bool)
+    run_program(program.ops, program.dest, program.operands, program.line_role, values, masks)
+    return values[program.results[0]]
 
 
 def same_bits(got: np.ndarray, expected: np.ndarray) -> None:

@@ -1,0 +1,162 @@
+"""A swarm of roles: a controller of several programs (a multi-tree individual's module),
+each flown by the vehicles of its role, compiled as step by step and to the same bits."""
+
+import re
+import types
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from converter import convert_text
+from converter.tree import as_tree
+from primitives import TERMINALS
+from primitives.individual import individual_text
+from simulator import SimConfig, load_controller, load_map, run_trials
+from simulator.errors import SimulationError
+from simulator.kernels.program import run_program
+from simulator.program import program_of, slots
+from tests.converter.test_differential import grown_trees, swarm_sensors
+
+SEEK = "(vSub getTargetPosition (normalize myClosestNeighbor))"
+FLOCK = "(vAdd (vAdd getCloserVector getAwayVector) (vMult getAvgVelocity doubleVector))"
+
+
+def module_of(source: str) -> types.ModuleType:
+    module = types.ModuleType("roles_under_test")
+    exec(compile(source, "<controller>", "exec"), module.__dict__)
+    return module
+
+
+def write(tmp_path, name: str, *sexprs: str):
+    path = tmp_path / f"{name}.py"
+    text = (
+        "\n".join(f"Tree {i}:\n{s}" for i, s in enumerate(sexprs)) if len(sexprs) > 1 else sexprs[0]
+    )
+    path.write_text(convert_text(text))
+    return load_controller(path)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    roots=st.lists(grown_trees(max_nodes=40), min_size=2, max_size=3),
+    sensors=swarm_sensors(awkward=True),
+    data=st.data(),
+)
+def test_the_machine_runs_each_row_s_own_program(roots, sensors, data):
+    module = module_of(convert_text(individual_text([as_tree(r) for r in roots])))
+    program = program_of(module, "test")
+    rows = len(sensors.unitVector)
+    row_role = np.array(
+        data.draw(st.lists(st.integers(0, len(roots) - 1), min_size=rows, max_size=rows))
+    )
+    table = slots(program.registers)
+    values = np.full((max(table.values()) + 1, rows, 3), np.nan)
+    for name, slot in table.items():
+        if name in TERMINALS:
+            values[slot] = getattr(sensors, name)
+    masks = np.stack([row_role == k for k in range(len(roots))])
+    run_program(program.ops, program.dest, program.operands, program.line_role, values, masks)
+    for role in range(len(roots)):
+        with np.errstate(all="ignore"):
+            expected = module.control(sensors, role)[row_role == role]
+        got = values[program.results[role]][row_role == role]
+        np.testing.assert_array_equal(got, expected)
+
+
+def test_whole_trials_of_roles_fly_the_same_compiled_or_step_by_step(tmp_path):
+    ctl = write(tmp_path, "two", SEEK, FLOCK)
+    world, config = load_map("map2"), SimConfig(time=20.0, roles=(15, 5))
+    compiled = run_trials(ctl, world, config, 7, 3)
+    stepwise = run_trials(ctl, world, config, 7, 3, watcher=lambda step, state: None)
+    assert compiled == stepwise
+    swapped = run_trials(write(tmp_path, "swapped", FLOCK, SEEK), world, config, 7, 3)
+    assert swapped != compiled  # the roles fly different programs
+
+
+@pytest.mark.parametrize("watched", [False, True])
+def test_one_program_for_every_role_flies_as_the_one_tree_controller(tmp_path, watched):
+    world, config = load_map("baseline"), SimConfig(time=15.0)
+    watcher = (lambda step, state: None) if watched else None
+    alone = run_trials(write(tmp_path, "one", FLOCK), world, config, 3, 2, watcher)
+    twice = write(tmp_path, "twice", FLOCK, FLOCK)
+    assert run_trials(twice, world, config.replace(roles=(12, 8)), 3, 2, watcher) == alone
+
+
+def test_a_python_module_of_roles_flies_through_control(tmp_path):
+    path = tmp_path / "by_hand.py"
+    path.write_text(
+        "ROLES = 2\nTERMINALS = ('getTargetPosition',)\n"
+        "def control(s, role):\n    return s.getTargetPosition * (1.0 if role == 0 else -1.0)\n"
+    )
+    ctl = load_controller(path)
+    assert ctl.roles == 2
+    config = SimConfig(time=5.0, vehicles=4, roles=(2, 2))
+    results = run_trials(ctl, load_map("baseline"), config, 0, 1)
+    assert results[0].center_dist > 0
+
+
+@pytest.mark.parametrize(
+    ("sexprs", "roles", "message"),
+    [
+        (
+            (SEEK, FLOCK),
+            (),
+            "expected a swarm of 2 roles (one per program), got no roles (set roles",
+        ),
+        (
+            (SEEK, FLOCK),
+            (10, 5, 5),
+            "expected a swarm of 2 roles (one per program), got roles = 10, 5, 5",
+        ),
+        (
+            (SEEK,),
+            (15, 5),
+            "expected a swarm of 1 role (one per program), got roles = 15, 5 (2 roles)",
+        ),
+    ],
+)
+def test_a_swarm_of_other_roles_than_the_controller_s_is_refused(tmp_path, sexprs, roles, message):
+    ctl = write(tmp_path, "c", *sexprs)
+    with pytest.raises(SimulationError, match=re.escape(message)):
+        run_trials(ctl, load_map("baseline"), SimConfig(time=1.0, roles=roles), 0, 1)
+
+
+ROWS = "(('vAdd', 0, 'unitVector', 'doubleVector'),)"
+BAD = [
+    ("PROGRAMS = 5", "PROGRAMS: expected a tuple of (rows, result) pairs, one per role, got 5"),
+    ("PROGRAMS = ()", "PROGRAMS: expected a tuple of (rows, result) pairs"),
+    (f"PROGRAMS = (({ROWS}, 0), ({ROWS},))", "got ((("),
+    (f"PROGRAMS = (({ROWS}, 0), (7, 0))", "PROGRAMS[1]: expected a tuple of rows, got int"),
+    (f"PROGRAMS = (({ROWS}, 0), ((), 0))", "PROGRAMS[1]: result: expected a register written"),
+    (
+        f"PROGRAMS = (({ROWS}, 0), ((('normalize', 1, 0),), 1))",
+        "PROGRAMS[1] row 0 (normalize): expected a register written by an earlier row",
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "message"), BAD)
+def test_malformed_programs_of_roles_are_refused(text, message):
+    with pytest.raises(SimulationError, match=re.escape(message)):
+        program_of(module_of(text), "bad.py")
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("ROLES = 0", "ROLES: expected a number of roles 1 … 64, got 0"),
+        ("ROLES = '2'", "ROLES: expected a number of roles 1 … 64, got '2'"),
+        (
+            f"ROLES = 3\nPROGRAMS = (({ROWS}, 0), ({ROWS}, 0))",
+            "expected one program per role (3), got 2",
+        ),
+        (f"PROGRAMS = (({ROWS}, 0), ({ROWS}, 0))", "expected one program per role (1), got 2"),
+    ],
+)
+def test_a_bad_count_of_roles_is_refused_on_loading(tmp_path, text, message):
+    path = tmp_path / "bad.py"
+    path.write_text(text + "\ndef control(s, role=0):\n    return s.unitVector\n")
+    with pytest.raises(SimulationError, match=re.escape(message)):
+        load_controller(path)
