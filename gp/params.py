@@ -9,6 +9,7 @@ the same run. Files are flat TOML: one ``key = value`` per line.
 from __future__ import annotations
 
 import dataclasses
+import typing
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -62,6 +63,10 @@ class Params:
     max_speed: float = 0.0  # 0: the simulator's default
     # any other simulator parameter, as simulate's --set: "sensor_noise=0.1, actuator_noise=0.05"
     simulate_settings: str = ""
+    # a heterogeneous swarm: individuals of `trees` trees, tree k flown by roles[k] of the
+    # vehicles (simulate's roles; they sum to vehicles). 1 and []: the thesis's one program
+    trees: int = 1
+    roles: tuple[int, ...] = ()
     # initialisation
     init_min_depth: int = 2
     init_max_depth: int = 6
@@ -135,12 +140,23 @@ def resolve(base: Params, changes: dict[str, Any], source: str = "options") -> P
     return dataclasses.replace(base, **checked)
 
 
-def _coerce(key: str, value: Any, kind: type, source: str) -> Any:
+def _coerce(key: str, value: Any, kind: Any, source: str) -> Any:
+    if typing.get_origin(kind) is tuple:
+        return _coerce_tuple(key, value, typing.get_args(kind)[0], source)
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     if (isinstance(value, bool) and kind is not bool) or not isinstance(value, kind):
         raise GPError(f"{source}: {key} must be {kind.__name__}, got {value!r}")
     return value
+
+
+def _coerce_tuple(key: str, value: Any, item: type, source: str) -> tuple:
+    """A list of ``item`` (as TOML writes it) or a tuple of them, as a tuple."""
+    if isinstance(value, list | tuple) and all(
+        isinstance(v, item) and not isinstance(v, bool) for v in value
+    ):
+        return tuple(value)
+    raise GPError(f"{source}: {key} must be a list of {item.__name__}, got {value!r}")
 
 
 def load_file(path: Path) -> dict[str, Any]:
@@ -197,6 +213,8 @@ def _toml_value(value: Any) -> str:
         return "true" if value else "false"
     if isinstance(value, str):
         return toml_string(value)
+    if isinstance(value, tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     return repr(value)
 
 

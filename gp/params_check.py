@@ -13,7 +13,8 @@ import math
 from collections.abc import Iterator
 from typing import Any
 
-from gp.simulate_command import settings_problems
+from gp.simulate_command import settings_problems, split_settings
+from primitives.individual import MAX_TREES
 
 MAX_POPULATION = 1_000_000  # trees held in memory at once
 MAX_EVALUATIONS = 1_000_000_000
@@ -66,6 +67,32 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     if p.get("pipeline", "serve") not in ("serve", "process"):
         yield f"pipeline: expected 'serve' or 'process', got {p['pipeline']!r}"
     yield from settings_problems(p.get("simulate_settings", ""))
+    yield from _roles(p)
+
+
+def _roles(p: dict[str, Any]) -> Iterator[str]:
+    """Trees and roles agree: one role per tree, the roles' counts the swarm's vehicles."""
+    yield from _integer(p, "trees", 1, MAX_TREES)
+    trees, roles, vehicles = p.get("trees", 1), p.get("roles", ()), p.get("vehicles", 1)
+    shown = ", ".join(map(str, roles))
+    for setting in split_settings(p.get("simulate_settings", "")):
+        if setting.partition("=")[0].strip() == "roles":
+            yield (
+                "simulate_settings: roles is gp's own (it passes --set roles=… to every "
+                f"simulate): expected it as the parameter roles, got {setting!r}"
+            )
+    if any(k < 1 for k in roles):
+        yield f"roles: expected vehicle counts ≥ 1, one per tree, got [{shown}]"
+    elif roles and sum(roles) != vehicles:
+        yield (
+            f"roles: expected counts that sum to vehicles = {vehicles}, got [{shown}] "
+            f"(sum {sum(roles)})"
+        )
+    elif isinstance(trees, int) and trees > 1 and len(roles) != trees:
+        got = f"[{shown}]" if roles else "none"
+        yield f"roles: expected {trees} counts (trees = {trees}: one role per tree), got {got}"
+    elif roles and len(roles) != trees:
+        yield f"roles: expected one count per tree (trees = {trees}), got [{shown}]"
 
 
 def _integer(p: dict[str, Any], name: str, low: int, high: int, low_is: str = "") -> Iterator[str]:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import random
 
-from gp.engine.tree import Tree, size
+from gp.engine.tree import Tree, Trees, trees_size
 from gp.errors import GPError
 from primitives import FUNCTIONS, PrimitiveSet
 
@@ -52,25 +52,32 @@ def initial_population(
     rng: random.Random,
     redraws: int = 100,
     max_size: int = 0,
-) -> list[Tree]:
-    """``count`` trees; a duplicate of one already drawn, or a tree of more than
-    ``max_size`` nodes (0: no limit), is redrawn up to ``redraws`` times. The size limit
-    holds here too: oversized initial members, whose children the limit replaces by
-    copies of them, took over the population."""
-    trees: list[Tree] = []
-    seen: set[Tree] = set()
+    trees: int = 1,
+) -> list[Trees]:
+    """``count`` individuals of ``trees`` trees each, drawn tree by tree; a duplicate of
+    one already drawn, or one of more than ``max_size`` nodes in all (0: no limit), is
+    redrawn up to ``redraws`` times. The size limit holds here too: oversized initial
+    members, whose children the limit replaces by copies of them, took over the
+    population."""
+
+    def draw() -> Trees:
+        return tuple(half_and_half(pset, min_depth, max_depth, rng) for _ in range(trees))
+
+    individuals: list[Trees] = []
+    seen: set[Trees] = set()
     for _ in range(count):
-        tree = half_and_half(pset, min_depth, max_depth, rng)
+        individual = draw()
         for _ in range(redraws):
-            if tree not in seen and (max_size == 0 or size(tree) <= max_size):
+            if individual not in seen and (max_size == 0 or trees_size(individual) <= max_size):
                 break
-            tree = half_and_half(pset, min_depth, max_depth, rng)
-        if max_size and size(tree) > max_size:
+            individual = draw()
+        if max_size and trees_size(individual) > max_size:
+            what = "tree" if trees == 1 else f"individual of {trees} trees"
             raise GPError(
-                f"max_size = {max_size}: no initial tree of at most {max_size} nodes in "
+                f"max_size = {max_size}: no initial {what} of at most {max_size} nodes in "
                 f"{redraws + 1} draws (depths {min_depth}-{max_depth}); expected a larger "
                 "max_size or a smaller init_max_depth"
             )
-        trees.append(tree)
-        seen.add(tree)
-    return trees
+        individuals.append(individual)
+        seen.add(individual)
+    return individuals

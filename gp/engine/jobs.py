@@ -13,7 +13,7 @@ from typing import Protocol
 
 import numpy as np
 
-from gp.engine.tree import Tree
+from gp.engine.tree import Trees
 
 SEED_RANGE = 2**31 - 2**16  # seeds S .. S + trials - 1 stay below 2**31
 
@@ -27,10 +27,10 @@ def evaluation_seed(run_seed: int, evaluation: int) -> int:
 
 @dataclass(frozen=True)
 class Job:
-    """One evaluation to do: its number in the run, the tree, the simulation seed."""
+    """One evaluation to do: its number in the run, the trees, the simulation seed."""
 
     evaluation: int
-    tree: Tree
+    trees: Trees
     seed: int
     origin: str = "init"  # the operator that bred it
 
@@ -61,15 +61,15 @@ class Evaluator(Protocol):
 
 
 class FunctionEvaluator:
-    """In-process evaluation by ``fitness(tree, seed)``; for tests and experiments."""
+    """In-process evaluation by ``fitness(trees, seed)``; for tests and experiments."""
 
     threads: int | None = None
 
-    def __init__(self, fitness: Callable[[Tree, int], float]) -> None:
+    def __init__(self, fitness: Callable[[Trees, int], float]) -> None:
         self.fitness = fitness
 
     def evaluate(self, job: Job) -> Result:
-        return Result(float(self.fitness(job.tree, job.seed)))
+        return Result(float(self.fitness(job.trees, job.seed)))
 
     def close(self, now: bool = False) -> None:
         pass

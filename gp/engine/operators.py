@@ -10,7 +10,17 @@ import random
 from collections.abc import Callable, Sequence
 
 from gp.engine.init import grow
-from gp.engine.tree import Path, Tree, depth, is_terminal, paths, replace, size, subtree
+from gp.engine.tree import (
+    Path,
+    Tree,
+    Trees,
+    depth,
+    is_terminal,
+    paths,
+    replace,
+    subtree,
+    trees_size,
+)
 from gp.params import Breeding
 from primitives import PrimitiveSet
 
@@ -35,8 +45,19 @@ def tournament(
     return best
 
 
-def _too_big(child: Tree, rules: Breeding) -> bool:
-    return depth(child) > rules.max_depth or (rules.max_size > 0 and size(child) > rules.max_size)
+def _too_big(child: Trees, rules: Breeding) -> bool:
+    deep = any(depth(tree) > rules.max_depth for tree in child)
+    return deep or (rules.max_size > 0 and trees_size(child) > rules.max_size)
+
+
+def _tree_index(individual: Trees, rng: random.Random) -> int:
+    """The tree an operator works on: one drawn uniformly where there are several (ECJ's
+    multi-tree convention); nothing drawn for one, so that such runs stay as they were."""
+    return rng.randrange(len(individual)) if len(individual) > 1 else 0
+
+
+def _with_tree(individual: Trees, index: int, tree: Tree) -> Trees:
+    return (*individual[:index], tree, *individual[index + 1 :])
 
 
 def pick_point(tree: Tree, internal_prob: float, rng: random.Random) -> Path:
@@ -51,43 +72,47 @@ def pick_point(tree: Tree, internal_prob: float, rng: random.Random) -> Path:
     return rng.choice(leaves)
 
 
-def crossover(mother: Tree, father: Tree, rules: Breeding, rng: random.Random) -> Tree:
-    """Koza subtree crossover: ``mother`` with one subtree replaced by one of ``father``'s.
+def crossover(mother: Trees, father: Trees, rules: Breeding, rng: random.Random) -> Trees:
+    """Koza subtree crossover: ``mother`` with one subtree of one of its trees replaced by
+    one of ``father``'s tree of the same index.
 
-    A child deeper than ``rules.max_depth`` (or larger than ``rules.max_size``) is replaced
-    by a copy of ``mother``."""
-    at_mother = pick_point(mother, rules.internal_point_prob, rng)
-    at_father = pick_point(father, rules.internal_point_prob, rng)
-    child = replace(mother, at_mother, subtree(father, at_father))
+    A child with a tree deeper than ``rules.max_depth`` (or larger than ``rules.max_size``
+    in all) is replaced by a copy of ``mother``."""
+    k = _tree_index(mother, rng)
+    at_mother = pick_point(mother[k], rules.internal_point_prob, rng)
+    at_father = pick_point(father[k], rules.internal_point_prob, rng)
+    child = _with_tree(mother, k, replace(mother[k], at_mother, subtree(father[k], at_father)))
     return mother if _too_big(child, rules) else child
 
 
-def mutation(parent: Tree, pset: PrimitiveSet, rules: Breeding, rng: random.Random) -> Tree:
-    """Subtree mutation: a node replaced by a new grow tree (ECJ: depth 5); depth rule as above."""
-    at = pick_point(parent, rules.internal_point_prob, rng)
+def mutation(parent: Trees, pset: PrimitiveSet, rules: Breeding, rng: random.Random) -> Trees:
+    """Subtree mutation: a node of one tree replaced by a new grow tree (ECJ: depth 5);
+    size rules as above."""
+    k = _tree_index(parent, rng)
+    at = pick_point(parent[k], rules.internal_point_prob, rng)
     new = grow(pset, rules.mutation_depth, rng, root_function=False)
-    child = replace(parent, at, new)
+    child = _with_tree(parent, k, replace(parent[k], at, new))
     return parent if _too_big(child, rules) else child
 
 
 def breed(
-    trees: Sequence[Tree],
+    individuals: Sequence[Trees],
     fitnesses: Sequence[float],
     pset: PrimitiveSet,
     rules: Breeding,
     rng: random.Random,
     choose: Callable[[], int] | None = None,
-) -> tuple[Tree, str]:
+) -> tuple[Trees, str]:
     """One child and the name of the operator that made it, parents by tournament on the
     fitness, or each the index ``choose()`` draws (NSGA-II's tournament: gp.engine.selection)."""
     total = rules.crossover_prob + rules.reproduction_prob + rules.mutation_prob
     draw = rng.random() * total
-    sizes = [size(t) for t in trees] if rules.parsimony and choose is None else None
+    sizes = [trees_size(t) for t in individuals] if rules.parsimony and choose is None else None
 
-    def parent() -> Tree:
+    def parent() -> Trees:
         if choose is not None:
-            return trees[choose()]
-        return trees[tournament(fitnesses, rules.tournament_size, rng, sizes)]
+            return individuals[choose()]
+        return individuals[tournament(fitnesses, rules.tournament_size, rng, sizes)]
 
     if draw < rules.crossover_prob:
         return crossover(parent(), parent(), rules, rng), "crossover"

@@ -10,12 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from gp.engine.jobs import Job
-from gp.engine.tree import Tree
+from gp.engine.tree import Trees
 
 
 @dataclass
 class Member:
-    tree: Tree
+    trees: Trees  # one per role (gp.engine.tree.Trees)
     fitness: float
     evaluation: int
     seed: int

@@ -18,7 +18,7 @@ from gp.engine import nsga2
 from gp.engine.jobs import Job, Result
 from gp.engine.objectives import worst
 from gp.engine.operators import replacement
-from gp.engine.tree import size
+from gp.engine.tree import trees_size
 from gp.errors import GPError
 from gp.params import Params
 
@@ -34,7 +34,7 @@ def chooser(
     if params.selection == "fitness":
         return None
     ranking = nsga2.rank([m.objectives for m in members])
-    sizes = [size(m.tree) for m in members] if params.parsimony else None
+    sizes = [trees_size(m.trees) for m in members] if params.parsimony else None
     return lambda: nsga2.tournament(ranking, params.tournament_size, rng, sizes)
 
 

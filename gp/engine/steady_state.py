@@ -26,7 +26,7 @@ from gp.engine.init import initial_population
 from gp.engine.jobs import Evaluator, Job, Result, evaluation_seed
 from gp.engine.operators import breed
 from gp.engine.population import Member, Row, State
-from gp.engine.tree import Tree, depth, size
+from gp.engine.tree import Trees, trees_depth, trees_size
 from gp.errors import GPError
 from gp.params import Params
 from primitives import primitive_set
@@ -35,11 +35,11 @@ from primitives import primitive_set
 def start(params: Params, rng: random.Random) -> State:
     """The initial population, all pending evaluation."""
     pset = primitive_set(params.primitive_set)
-    trees = initial_population(
+    individuals = initial_population(
         pset, params.total_population, params.init_min_depth, params.init_max_depth, rng,
-        params.init_redraws, params.max_size,
+        params.init_redraws, params.max_size, params.trees,
     )  # fmt: skip
-    jobs = [Job(i, tree, evaluation_seed(params.seed, i)) for i, tree in enumerate(trees)]
+    jobs = [Job(i, trees, evaluation_seed(params.seed, i)) for i, trees in enumerate(individuals)]
     return State(population=[], pending=jobs, next_evaluation=len(jobs))
 
 
@@ -87,27 +87,27 @@ def breed_allowed(params: Params, rng: random.Random, state: State) -> list[Job]
             sources[island] = _source(
                 islands.members(state.population, island, params), params, rng
             )
-        trees, fitnesses, choose = sources[island]
-        tree, origin = breed(trees, fitnesses, pset, rules, rng, choose)
-        jobs.append(Job(number, tree, evaluation_seed(params.seed, number), origin))
+        individuals, fitnesses, choose = sources[island]
+        trees, origin = breed(individuals, fitnesses, pset, rules, rng, choose)
+        jobs.append(Job(number, trees, evaluation_seed(params.seed, number), origin))
         state.next_evaluation += 1
     state.pending.extend(jobs)
     return jobs
 
 
-_Source = tuple[list[Tree], list[float], Callable[[], int] | None]
+_Source = tuple[list[Trees], list[float], Callable[[], int] | None]
 
 
 def _source(members: list[Member], params: Params, rng: random.Random) -> _Source:
-    """What breeding on one island reads: its trees, fitnesses and parent chooser."""
-    trees, fitnesses = [m.tree for m in members], [m.fitness for m in members]
-    return trees, fitnesses, selection.chooser(members, params, rng)
+    """What breeding on one island reads: its individuals, fitnesses and parent chooser."""
+    individuals, fitnesses = [m.trees for m in members], [m.fitness for m in members]
+    return individuals, fitnesses, selection.chooser(members, params, rng)
 
 
 def insert(params: Params, rng: random.Random, state: State, job: Job, result: Result) -> Row:
     """Put an evaluated individual into its island; the row that records it."""
     objectives = selection.member_objectives(params, job, result)
-    member = Member(job.tree, result.fitness, job.evaluation, job.seed, objectives)
+    member = Member(job.trees, result.fitness, job.evaluation, job.seed, objectives)
     island = islands.island_of(job.evaluation, params)
     if len(state.population) < params.total_population:
         state.population.append(member)  # in evaluation order: island by island
@@ -127,8 +127,8 @@ def insert(params: Params, rng: random.Random, state: State, job: Job, result: R
         islands.migrate(state.population, params, rng)
     mean = sum(m.fitness for m in state.population) / len(state.population)
     return Row(
-        job.evaluation, member.fitness, state.best.fitness, mean, depth(job.tree),
-        size(job.tree), job.seed, job.origin, island, objectives, result.seconds,
+        job.evaluation, member.fitness, state.best.fitness, mean, trees_depth(job.trees),
+        trees_size(job.trees), job.seed, job.origin, island, objectives, result.seconds,
         result.sim_seconds,
     )  # fmt: skip
 

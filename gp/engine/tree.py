@@ -15,12 +15,16 @@ from collections.abc import Iterator
 
 from gp.errors import GPError
 from primitives import trees
+from primitives.individual import individual_text, parse_individual
 from primitives.trees import Tree, depth, is_terminal, size, to_sexpr
 
 Path = tuple[int, ...]
+# An individual: one tree per role (``trees = K`` trees, docs/model.md §9), one for the
+# thesis's swarm of one program
+Trees = tuple[Tree, ...]
 
-__all__ = ["Path", "Tree", "depth", "is_terminal", "parse", "paths", "replace", "size"]
-__all__ += ["subtree", "to_sexpr"]
+__all__ = ["Path", "Tree", "Trees", "depth", "is_terminal", "parse", "parse_trees", "paths"]
+__all__ += ["replace", "size", "subtree", "text_of", "to_sexpr", "trees_depth", "trees_size"]
 
 
 def paths(tree: Tree, prefix: Path = ()) -> Iterator[tuple[Path, Tree]]:
@@ -50,3 +54,26 @@ def replace(tree: Tree, path: Path, new: Tree) -> Tree:
 def parse(text: str) -> Tree:
     """An s-expression as a tree (primitives.trees.parse), a GPError if it is not one."""
     return trees.parse(text, GPError)
+
+
+def trees_depth(individual: Trees) -> int:
+    """The deepest of the individual's trees (the depth limit holds for each)."""
+    return max(depth(tree) for tree in individual)
+
+
+def trees_size(individual: Trees) -> int:
+    """The nodes of all the individual's trees (the size limit holds for their sum)."""
+    return sum(size(tree) for tree in individual)
+
+
+def text_of(individual: Trees) -> str:
+    """The individual as one text: one tree its s-expression, several the file's form
+    (primitives.individual) without its final newline."""
+    if len(individual) == 1:
+        return to_sexpr(individual[0])
+    return individual_text(individual).removesuffix("\n")
+
+
+def parse_trees(text: str) -> Trees:
+    """:func:`text_of`'s text (or an individual's file) as the individual; a GPError."""
+    return parse_individual(text, GPError)

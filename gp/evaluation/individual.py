@@ -21,12 +21,12 @@ from typing import Protocol
 
 from gp.engine.jobs import Evaluator, Job, Result
 from gp.engine.objectives import from_report
-from gp.engine.tree import to_sexpr
 from gp.evaluation.pool import GRACE, close_all, make_pool
 from gp.evaluation.programs import Answer
 from gp.params import Params
 from gp.simulate_command import simulate_args, split_settings
 from primitives.atomic_write import write_atomically
+from primitives.individual import individual_text
 
 Call = Callable[[list[str]], Answer]  # one command line of a program: ServerPool.run
 
@@ -72,13 +72,13 @@ def individual_files(directory: Path, evaluation: int) -> tuple[Path, Path, Path
 
 
 def evaluate_in(directory: Path, job: Job, params: Params, convert: Call, simulate: Call) -> Result:
-    """Figure 11 in ``directory``: write the tree, ``convert`` it, ``simulate`` the module,
+    """Figure 11 in ``directory``: write the trees, ``convert`` them, ``simulate`` the module,
     read the fitness. The one copy of the sequence: a local run calls it in the run's
     ``individuals/``, a cluster's worker (:mod:`gp.cluster.worker`) in a folder of its own."""
     start = time.monotonic()
     sexpr, controller, report = individual_files(directory, job.evaluation)
     try:
-        write_atomically(sexpr, to_sexpr(job.tree) + "\n")
+        write_atomically(sexpr, individual_text(job.trees))
         for stale in (controller, report):  # from before a resume: must not count
             stale.unlink(missing_ok=True)
     except OSError as exc:
@@ -124,6 +124,12 @@ def _failure(message: str, start: float, params: Params) -> Result:
     return Result(params.worst_fitness, time.monotonic() - start, 0.0, message)
 
 
+def simulate_settings(params: Params) -> tuple[str, ...]:
+    """The run's ``--set``s of simulate: its simulate_settings, and its roles if any."""
+    roles = (f"roles={','.join(map(str, params.roles))}",) if params.roles else ()
+    return split_settings(params.simulate_settings) + roles
+
+
 def evaluation_args(
     controller: Path | None, params: Params, seed: int, out: Path | None
 ) -> list[str]:
@@ -137,6 +143,6 @@ def evaluation_args(
         vehicles=params.vehicles,
         time=params.time,
         max_speed=params.max_speed or None,
-        settings=split_settings(params.simulate_settings),
+        settings=simulate_settings(params),
         out=out,
     )

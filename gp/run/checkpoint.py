@@ -22,7 +22,7 @@ from typing import Any
 
 from gp.engine.jobs import Job
 from gp.engine.population import Member, State
-from gp.engine.tree import parse, to_sexpr
+from gp.engine.tree import parse_trees, text_of
 from gp.errors import GPError
 from gp.params import Params
 from gp.simulate_command import is_map_name
@@ -39,9 +39,21 @@ class Checkpoint:
     map_sha256: str | None = None  # the map file's digest at the start; None: a shipped map
 
 
+# Parameters added after checkpoints existed, recorded only away from their default: a
+# run that does not use them has the checkpoint it had before (and resumes across the change)
+ADDED_LATER = ("trees", "roles")
+
+
 def recorded(params: Params) -> dict[str, Any]:
-    """The parameters a run's results depend on, as the checkpoint records them."""
-    return {f.name: getattr(params, f.name) for f in fields(Params) if f.name not in SPEED_ONLY}
+    """The parameters a run's results depend on, as the checkpoint records them (JSON's
+    values: a tuple as a list)."""
+    values = {}
+    for f in fields(Params):
+        value = getattr(params, f.name)
+        if f.name in SPEED_ONLY or (f.name in ADDED_LATER and value == f.default):
+            continue
+        values[f.name] = list(value) if isinstance(value, tuple) else value
+    return values
 
 
 def digest(values: dict[str, Any]) -> str:
@@ -93,7 +105,7 @@ def load(path: Path) -> Checkpoint:
 
 
 def _member(m: Member) -> list:
-    return [to_sexpr(m.tree), m.fitness, m.evaluation, m.seed, list(m.objectives)]
+    return [text_of(m.trees), m.fitness, m.evaluation, m.seed, list(m.objectives)]
 
 
 def _to_dict(state: State) -> dict:
@@ -101,7 +113,7 @@ def _to_dict(state: State) -> dict:
     return {
         "version": VERSION,
         "population": [_member(m) for m in state.population],
-        "pending": [[j.evaluation, to_sexpr(j.tree), j.seed, j.origin] for j in state.pending],
+        "pending": [[j.evaluation, text_of(j.trees), j.seed, j.origin] for j in state.pending],
         "next_evaluation": state.next_evaluation,
         "inserted": state.inserted,
         "best": _member(state.best) if state.best else None,
@@ -115,13 +127,13 @@ def _to_dict(state: State) -> dict:
 
 def _from_dict(data: dict) -> State:
     def member(entry: list) -> Member:
-        sexpr, fitness, evaluation, seed, objectives = entry
+        text, fitness, evaluation, seed, objectives = entry
         values = tuple(float(v) for v in objectives)
-        return Member(parse(sexpr), float(fitness), int(evaluation), int(seed), values)
+        return Member(parse_trees(text), float(fitness), int(evaluation), int(seed), values)
 
     def job(entry: list) -> Job:
-        evaluation, sexpr, seed, origin = entry
-        return Job(int(evaluation), parse(sexpr), int(seed), str(origin))
+        evaluation, text, seed, origin = entry
+        return Job(int(evaluation), parse_trees(text), int(seed), str(origin))
 
     version, internal, gauss = data["rng_state"]
     return State(

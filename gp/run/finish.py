@@ -16,13 +16,14 @@ from pathlib import Path
 from typing import Any
 
 from gp.engine.population import Member, State
-from gp.engine.tree import depth, size, to_sexpr
+from gp.engine.tree import text_of, trees_depth, trees_size
 from gp.errors import GPError, naming_the_file
 from gp.evaluation.individual import evaluation_args, individual_files
 from gp.evaluation.programs import program_path
 from gp.params import Params
 from gp.run.rundir import RunDir
 from primitives.atomic_write import write_atomically
+from primitives.individual import individual_text
 
 
 def finish(
@@ -33,7 +34,7 @@ def finish(
     module = individual_files(run_dir.individuals, best.evaluation)[1]
     best_py = run_dir.path / "best.py"
     with naming_the_file():
-        write_atomically(run_dir.path / "best.sexpr", to_sexpr(best.tree) + "\n")
+        write_atomically(run_dir.path / "best.sexpr", individual_text(best.trees))
         if module.exists():
             write_atomically(best_py, module.read_bytes())
         summary = _summary(state, best, params) | (validated or {})
@@ -62,12 +63,12 @@ def best_of(state: State) -> Member:
 def _summary(state: State, best: Member, params: Params) -> dict[str, Any]:
     return {
         "best_fitness": best.fitness,
-        "best_depth": depth(best.tree),
-        "best_size": size(best.tree),
+        "best_depth": trees_depth(best.trees),
+        "best_size": trees_size(best.trees),
         "best_evaluation": best.evaluation,
         "best_pseudo_generation": best.evaluation // params.total_population,
         "best_seed": best.seed,
-        "best_sexpr": to_sexpr(best.tree),
+        "best_sexpr": text_of(best.trees),
         "evaluations": state.inserted,
         "population": params.population,
         "islands": params.islands,

@@ -17,13 +17,14 @@ from gp.engine.islands import island_of
 from gp.engine.nsga2 import non_dominated
 from gp.engine.objectives import NAMES
 from gp.engine.population import Member, State
-from gp.engine.tree import depth, size, to_sexpr
+from gp.engine.tree import text_of, trees_depth, trees_size
 from gp.errors import naming_the_file
 from gp.evaluation.individual import individual_files
 from gp.params import Params
 from gp.run.rundir import RunDir
 from primitives.atomic_write import write_atomically
 from primitives.csv_text import csv_text
+from primitives.individual import individual_text
 
 FIELDS = ("evaluation", "island", *NAMES, "fitness", "size", "depth", "sexpr")
 
@@ -66,7 +67,7 @@ def write_front(run_dir: RunDir, state: State, params: Params) -> int:
 
 
 def _sexpr(member: Member) -> str:
-    return to_sexpr(member.tree) + "\n"
+    return individual_text(member.trees)
 
 
 def _row(member: Member, params: Params) -> dict:
@@ -75,7 +76,7 @@ def _row(member: Member, params: Params) -> dict:
     row |= dict(zip(NAMES, member.objectives, strict=True))
     return row | {
         "fitness": member.fitness,
-        "size": size(member.tree),
-        "depth": depth(member.tree),
-        "sexpr": to_sexpr(member.tree),
+        "size": trees_size(member.trees),
+        "depth": trees_depth(member.trees),
+        "sexpr": text_of(member.trees),
     }

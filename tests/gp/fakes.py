@@ -6,13 +6,13 @@ import threading
 import time
 
 from gp.engine.jobs import FunctionEvaluator, Job, Result
-from gp.engine.tree import depth, size
+from gp.engine.tree import trees_depth, trees_size
 from gp.params import Params
 
 
-def toy_fitness(tree, seed):
-    """A fitness landscape with a known optimum: trees of size 21, shallow ones first."""
-    return abs(size(tree) - 21) + depth(tree) / 10 + (seed % 7) / 100
+def toy_fitness(trees, seed):
+    """A fitness landscape with a known optimum: individuals of size 21, shallow ones first."""
+    return abs(trees_size(trees) - 21) + trees_depth(trees) / 10 + (seed % 7) / 100
 
 
 class CountingEvaluator(FunctionEvaluator):
@@ -35,10 +35,10 @@ class CountingEvaluator(FunctionEvaluator):
         return super().evaluate(job)
 
 
-def toy_objectives(tree, seed):
-    """Four objectives (crashes, C, D, targets reached) that pull apart: no tree is best at
-    all of them, so fronts have several members."""
-    nodes, levels = size(tree), depth(tree)
+def toy_objectives(trees, seed):
+    """Four objectives (crashes, C, D, targets reached) that pull apart: no individual is
+    best at all of them, so fronts have several members."""
+    nodes, levels = trees_size(trees), trees_depth(trees)
     return (
         float(nodes % 7),
         abs(nodes - 15) + (seed % 5) / 10,
@@ -52,7 +52,7 @@ class ObjectiveEvaluator(CountingEvaluator):
 
     def evaluate(self, job: Job) -> Result:
         result = super().evaluate(job)
-        return dataclasses.replace(result, objectives=toy_objectives(job.tree, job.seed))
+        return dataclasses.replace(result, objectives=toy_objectives(job.trees, job.seed))
 
 
 def small_params():
@@ -60,10 +60,15 @@ def small_params():
     return Params(population=20, evaluations=80, trials=1, workers=2)
 
 
-# small_params() changes that switch on the options of issue 12: NSGA-II, islands, both
+# small_params() changes that switch on the options of issue 12: NSGA-II, islands, both;
+# and of issue 22: individuals of several trees, alone and with NSGA-II on islands
 MODES = {
     "nsga2": {"selection": "nsga2"},
     "islands": {"islands": 2, "population": 10, "migration_interval": 7, "migrants": 2},
     "nsga2-islands": {"selection": "nsga2", "islands": 3, "population": 8, "migrants": 1,
                       "migration_interval": 5},
+    "trees": {"trees": 2, "roles": (15, 5)},
+    "nsga2-islands-trees": {"selection": "nsga2", "islands": 2, "population": 10,
+                            "migrants": 1, "migration_interval": 7, "trees": 3,
+                            "roles": (10, 5, 5)},
 }  # fmt: skip

@@ -24,6 +24,7 @@ from gp.evaluation.pool import ServerPool
 from gp.params import Breeding, Params
 from gp.run.runner import execute, new_run
 from primitives import TERMINALS, primitive_set
+from primitives.individual import individual_text
 from tests.gp.run.test_resume import best_of, rows_without_timing
 
 BIN = Path(sys.executable).parent
@@ -143,11 +144,12 @@ def test_with_islands_the_initial_population_is_every_islands(tmp_path):
     assert summary["failures"] == 2 and summary["evaluations"] == 8  # island 1 flew: it goes on
 
 
-def engine_trees(seed):
-    """Trees as the engine makes them: an initial population, then bred children."""
+def engine_trees(seed, count=1):
+    """Individuals of ``count`` trees as the engine makes them: an initial population, then
+    bred children."""
     rng = random.Random(seed)
     pset = primitive_set("T0")
-    trees = initial_population(pset, 12, 2, 6, rng)
+    trees = initial_population(pset, 12, 2, 6, rng, trees=count)
     fitnesses = [rng.random() for _ in trees]
     for _ in range(40):
         child, _ = breed(trees, fitnesses, pset, Breeding(mutation_prob=0.2), rng)
@@ -164,21 +166,29 @@ def convert():
 
 
 @settings(max_examples=15, deadline=None)
-@given(st.integers(0, 2**32))
-def test_every_tree_the_engine_makes_converts_and_evaluates(convert, tmp_path_factory, seed):
+@given(st.integers(0, 2**32), st.sampled_from([1, 2, 3]))
+def test_every_individual_the_engine_makes_converts_and_evaluates(
+    convert, tmp_path_factory, seed, count
+):
     sensors = np.random.default_rng(seed)
     s = types.SimpleNamespace(**{name: sensors.normal(size=(5, 3)) for name in TERMINALS})
     source = tmp_path_factory.mktemp("trees") / "tree.sexpr"
-    for tree in engine_trees(seed):
-        source.write_text(to_sexpr(tree) + "\n")
+    for trees in engine_trees(seed, count):
+        source.write_text(individual_text(trees))
         answer = convert.run([str(source)])
         assert answer.ok, answer.stderr
         module = types.ModuleType("controller")
         exec(answer.stdout, module.__dict__)  # noqa: S102 - our own converter's output
-        assert to_sexpr(tree) == module.SEXPR
-        with np.errstate(all="ignore"):
-            velocities = module.control(s)
-        assert np.shape(velocities) == (5, 3)
+        if count == 1:
+            assert to_sexpr(trees[0]) == module.SEXPR
+            calls = [()]
+        else:
+            assert tuple(to_sexpr(t) for t in trees) == module.SEXPRS
+            calls = [(role,) for role in range(count)]
+        for role in calls:
+            with np.errstate(all="ignore"):
+                velocities = module.control(s, *role)
+            assert np.shape(velocities) == (5, 3)
 
 
 @pytest.mark.parametrize(
@@ -194,6 +204,24 @@ def test_an_initial_test_s_model_options_reach_simulate_and_reproduce(tmp_path, 
     config = json.loads(flown.read_text())["config"]
     assert (config["fitness"], config["ground"], config["time"]) == ("eq31", ground, 130.0)
     assert (config["max_turn"] == math.pi) == (ground == "penetrable")
+    again = subprocess.run(
+        [*shlex.split(summary["reproduce"]), "--json"], capture_output=True, text=True, check=True
+    )
+    assert json.loads(again.stdout)["fitness"] == summary["best_fitness"]
+
+
+def test_a_run_of_two_trees_flies_its_roles_and_its_best_reproduces(tmp_path):
+    """Individuals of two trees: each file holds both, each flight the roles, and the
+    reproduce line (which passes the roles) gives the recorded best."""
+    out = tmp_path / "run"
+    gp_evolve(*SMALL, "--set", "trees=2", "--set", "roles=14,6", "--out", str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    best = (out / "best.sexpr").read_text()
+    assert best.startswith("Tree 0:\n") and "\nTree 1:\n" in best
+    assert best.removesuffix("\n") == summary["best_sexpr"]
+    flown = out / "individuals" / f"ind-{summary['best_evaluation']:06d}.json"
+    assert json.loads(flown.read_text())["config"]["roles"] == [14, 6]
+    assert "--set roles=14,6" in summary["reproduce"]
     again = subprocess.run(
         [*shlex.split(summary["reproduce"]), "--json"], capture_output=True, text=True, check=True
     )

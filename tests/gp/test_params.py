@@ -78,8 +78,10 @@ def test_later_layers_win(tmp_path):
 
 
 @pytest.mark.parametrize("map_name", ['my map "x"', "maps/a\nb\\c\t.toml", "carte\x7f\x01é"])
-def test_params_toml_round_trips_every_field(tmp_path, map_name):
+@pytest.mark.parametrize("roles", [(), (12, 8)])
+def test_params_toml_round_trips_every_field(tmp_path, map_name, roles):
     params = Params(map=map_name, seed=12, pipeline="process", time=20.5)
+    params = params.replace(trees=max(len(roles), 1), roles=roles)
     file = tmp_path / "params.toml"
     file.write_text(to_toml(params))
     assert resolve(Params(), load_file(file)) == params
@@ -156,6 +158,31 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name):
             "simulate_settings: expected NAME=VALUE, ..., got 'sensor_noise'",
         ),
         ({"simulate_settings": "=0.1"}, "expected NAME=VALUE, ..., got '=0.1'"),
+        # issue 22: individuals of several trees, one role each
+        ({"trees": 0}, "trees: expected an integer from 1 to 64, got 0"),
+        ({"trees": 65}, "trees: expected an integer from 1 to 64, got 65"),
+        ({"trees": 2}, "roles: expected 2 counts (trees = 2: one role per tree), got none"),
+        (
+            {"trees": 2, "roles": [15, 3, 2]},
+            "roles: expected 2 counts (trees = 2: one role per tree), got [15, 3, 2]",
+        ),
+        ({"roles": [15, 5]}, "roles: expected one count per tree (trees = 1), got [15, 5]"),
+        (
+            {"trees": 2, "roles": [15, 4]},
+            "roles: expected counts that sum to vehicles = 20, got [15, 4] (sum 19)",
+        ),
+        (
+            {"trees": 2, "roles": [20, 0]},
+            "roles: expected vehicle counts ≥ 1, one per tree, got [20, 0]",
+        ),
+        ({"trees": 2, "roles": "15,5"}, "roles must be a list of int, got '15,5'"),
+        ({"trees": 2, "roles": [15.0, 5]}, "roles must be a list of int, got [15.0, 5]"),
+        ({"trees": 2, "roles": [True, 19]}, "roles must be a list of int"),
+        (
+            {"trees": 2, "roles": [15, 5], "simulate_settings": "roles=10"},
+            "simulate_settings: roles is gp's own (it passes --set roles=… to every simulate): "
+            "expected it as the parameter roles, got 'roles=10'",
+        ),
     ],
 )
 def test_bad_parameters_say_what_is_wrong(changes, message):
@@ -200,6 +227,7 @@ def test_unknown_preset():
         (("time = 20", "map=map2"), {"time": 20.0, "map": "map2"}),
         (('map="a b"',), {"map": "a b"}),
         (("map=1",), {"map": "1"}),  # a str parameter takes the text, whatever it looks like
+        (("trees=2", "roles=15,5"), {"trees": 2, "roles": (15, 5)}),
     ],
 )
 def test_set_options_are_typed_by_the_parameter(settings, expected):

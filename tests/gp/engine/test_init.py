@@ -50,7 +50,7 @@ def test_trees_use_only_the_sets_primitives(name):
     pset = primitive_set(name)
     rng = random.Random(4)
     allowed = set(pset.functions) | set(pset.terminals)
-    for tree in initial_population(pset, 100, 2, 6, rng):
+    for (tree,) in initial_population(pset, 100, 2, 6, rng):
         for _, node in paths(tree):
             assert (node if is_terminal(node) else node[0]) in allowed
 
@@ -64,7 +64,7 @@ def test_the_initial_population_has_no_duplicates():
 def test_redraws_are_bounded_when_duplicates_cannot_be_avoided():
     tiny = PrimitiveSet("tiny", ("vAdd",), ("unitVector",))
     trees = initial_population(tiny, 5, 2, 2, random.Random(5), redraws=100)
-    assert trees == [("vAdd", "unitVector", "unitVector")] * 5
+    assert trees == [(("vAdd", "unitVector", "unitVector"),)] * 5
 
 
 def test_the_same_seed_gives_the_same_population():
@@ -77,11 +77,23 @@ def test_the_same_seed_gives_the_same_population():
 @pytest.mark.parametrize("max_size", [3, 10, 40])
 def test_a_size_limit_holds_for_the_initial_population_too(max_size):
     trees = initial_population(T0, 200, 2, 6, random.Random(3), max_size=max_size)
-    assert max(size(t) for t in trees) <= max_size
+    assert max(size(t) for (t,) in trees) <= max_size
     unlimited = initial_population(T0, 200, 2, 6, random.Random(3))
-    assert max(size(t) for t in unlimited) > max_size  # the limit did something
+    assert max(size(t) for (t,) in unlimited) > max_size  # the limit did something
 
 
 def test_a_size_limit_no_initial_tree_can_meet_is_refused():
     with pytest.raises(GPError, match=r"max_size = 2: no initial tree of at most 2 nodes"):
         initial_population(T0, 5, 2, 6, random.Random(3), max_size=2)
+
+
+@pytest.mark.parametrize("count", [2, 3])
+def test_an_individual_of_several_trees_draws_each_as_one_tree(count):
+    individuals = initial_population(T0, 100, 2, 6, random.Random(4), trees=count)
+    assert all(len(i) == count for i in individuals) and len(set(individuals)) == 100
+    assert all(2 <= depth(t) <= 6 for i in individuals for t in i)
+    assert len({t for i in individuals for t in i}) > 150  # trees of one individual differ
+    limited = initial_population(T0, 100, 2, 6, random.Random(4), max_size=12, trees=count)
+    assert max(sum(size(t) for t in i) for i in limited) <= 12
+    with pytest.raises(GPError, match=f"no initial individual of {count} trees of at most 5"):
+        initial_population(T0, 5, 2, 6, random.Random(3), max_size=5, trees=count)

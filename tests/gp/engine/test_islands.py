@@ -36,7 +36,7 @@ def test_migration_is_due_every_interval_of_children(params, inserted, due):
 
 
 def population(*fitnesses):
-    return [Member(f"t{i}", f, i, i, (f, 0.0, 0.0, 0.0)) for i, f in enumerate(fitnesses)]
+    return [Member((f"t{i}",), f, i, i, (f, 0.0, 0.0, 0.0)) for i, f in enumerate(fitnesses)]
 
 
 def test_each_islands_best_replace_random_members_of_the_next_chosen_before_any_arrives():
@@ -50,11 +50,11 @@ def test_each_islands_best_replace_random_members_of_the_next_chosen_before_any_
     assert rng.getstate() == expected.getstate()
     # island 0's best (t1) goes to island 1, island 1's best (t5, not the newcomer t1) to
     # island 2, island 2's best (t8) to island 0
-    assert members[3 + places[0]].tree == "t1"
-    assert members[6 + places[1]].tree == "t5"
-    assert members[0 + places[2]].tree == "t8"
+    assert members[3 + places[0]].trees == ("t1",)
+    assert members[6 + places[1]].trees == ("t5",)
+    assert members[0 + places[2]].trees == ("t8",)
     replaced = {3 + places[0], 6 + places[1], places[2]}
-    untouched = [m.tree for i, m in enumerate(members) if i not in replaced]
+    untouched = [m.trees[0] for i, m in enumerate(members) if i not in replaced]
     assert untouched == [f"t{i}" for i in range(9) if i not in replaced]
 
 
@@ -64,9 +64,9 @@ def test_two_emigrants_replace_two_distinct_members(selection, migrants):
                     selection=selection)  # fmt: skip
     members = population(4.0, 3.0, 2.0, 1.0, 10.0, 11.0, 12.0, 13.0)
     islands.migrate(members, params, random.Random(3))
-    arrived_at_1 = [m.tree for m in members[4:] if m.tree in ("t2", "t3")]
+    arrived_at_1 = [m.trees[0] for m in members[4:] if m.trees[0] in ("t2", "t3")]
     assert sorted(arrived_at_1) == (["t2", "t3"] if migrants else [])
-    arrived_at_0 = [m.tree for m in members[:4] if m.tree in ("t4", "t5")]
+    arrived_at_0 = [m.trees[0] for m in members[:4] if m.trees[0] in ("t4", "t5")]
     assert sorted(arrived_at_0) == (["t4", "t5"] if migrants else [])
 
 
@@ -92,7 +92,7 @@ class Recording(ObjectiveEvaluator):
         self.trees = {}
 
     def evaluate(self, job):
-        self.trees[job.evaluation] = job.tree
+        self.trees[job.evaluation] = job.trees
         return super().evaluate(job)
 
 
@@ -112,7 +112,7 @@ def test_a_child_is_bred_from_its_own_islands_members_and_migrants_arrive(select
         before = snapshots[row.evaluation - 1]  # breed_ahead 1: bred once the one before was in
         own = islands.members(before, row.island, params)
         child = evaluator.trees[row.evaluation]
-        assert child in [m.tree for m in own]  # reproduction copies a parent of its island
+        assert child in [m.trees for m in own]  # reproduction copies a parent of its island
     final = snapshots[-1]
     strangers = [
         m for k in range(params.islands) for m in islands.members(final, k, params)

@@ -85,7 +85,7 @@ def test_tournament_on_the_crowded_comparison(draws, sizes, winner):
 
 
 def members(*objectives):
-    return [Member("unitVector", 1.0, i, i, tuple(o)) for i, o in enumerate(objectives)]
+    return [Member(("unitVector",), 1.0, i, i, tuple(o)) for i, o in enumerate(objectives)]
 
 
 NSGA2 = Params(selection="nsga2")

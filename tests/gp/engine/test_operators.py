@@ -87,7 +87,7 @@ def test_crossover_puts_one_subtree_of_the_father_at_one_point_of_the_mother():
         for at_f, _ in paths(father)
     }
     rng = random.Random(6)
-    children = {crossover(mother, father, RULES, rng) for _ in range(3000)}
+    children = {crossover((mother,), (father,), RULES, rng)[0] for _ in range(3000)}
     assert children <= possible
     assert children == possible  # every pair of points occurs
 
@@ -96,7 +96,7 @@ def test_a_too_deep_crossover_child_is_a_copy_of_the_mother():
     rng = random.Random(7)
     mother, father = full(T0, 4, rng), full(T0, 4, rng)
     deep = Breeding(max_depth=4, internal_point_prob=1.0)
-    results = [crossover(mother, father, deep, rng) for _ in range(300)]
+    results = [crossover((mother,), (father,), deep, rng)[0] for _ in range(300)]
     for child in results:
         assert depth(child) <= 4
     # replacing a depth-3 node of the mother by the father's root (depth 4) is too deep
@@ -113,9 +113,9 @@ trees = st.integers(0, 2**32).map(lambda seed: half_and_half(T0, 2, 6, random.Ra
 def test_the_depth_limit_is_never_exceeded(mother, father, seed, limit):
     rules = Breeding(max_depth=max(limit, depth(mother)))
     rng = random.Random(seed)
-    child = crossover(mother, father, rules, rng)
+    child = crossover((mother,), (father,), rules, rng)[0]
     assert depth(child) <= rules.max_depth
-    mutant = mutation(mother, T0, rules, rng)
+    mutant = mutation((mother,), T0, rules, rng)[0]
     assert depth(mutant) <= rules.max_depth
 
 
@@ -123,13 +123,13 @@ def test_the_depth_limit_is_never_exceeded(mother, father, seed, limit):
 @given(st.integers(0, 2**32))
 def test_many_generations_of_breeding_stay_within_17(seed):
     rng = random.Random(seed)
-    population = [half_and_half(T0, 2, 6, rng) for _ in range(20)]
+    population = [(half_and_half(T0, 2, 6, rng),) for _ in range(20)]
     fitnesses = [rng.random() for _ in population]
     for _ in range(200):
         child, _ = breed(population, fitnesses, T0, RULES, rng)
         index = replacement(len(population), rng)
         population[index], fitnesses[index] = child, rng.random()
-        assert depth(child) <= 17
+        assert depth(child[0]) <= 17
 
 
 @pytest.mark.parametrize(
@@ -145,7 +145,7 @@ def test_many_generations_of_breeding_stay_within_17(seed):
 )
 def test_operators_are_chosen_with_their_probabilities(rules, expected):
     rng = random.Random(8)
-    population = [half_and_half(T0, 2, 6, rng) for _ in range(30)]
+    population = [(half_and_half(T0, 2, 6, rng),) for _ in range(30)]
     fitnesses = list(range(30))
     counts = Counter(breed(population, fitnesses, T0, rules, rng)[1] for _ in range(5000))
     assert set(counts) == set(expected)
@@ -155,7 +155,7 @@ def test_operators_are_chosen_with_their_probabilities(rules, expected):
 
 def test_reproduction_copies_a_tournament_winner():
     rng = random.Random(9)
-    population = [half_and_half(T0, 2, 6, rng) for _ in range(30)]
+    population = [(half_and_half(T0, 2, 6, rng),) for _ in range(30)]
     rules = Breeding(crossover_prob=0.0, reproduction_prob=1.0, tournament_size=30)
     fitnesses = [float(i) for i in range(30)]
     winners = Counter(breed(population, fitnesses, T0, rules, rng)[0] for _ in range(200))
@@ -178,8 +178,56 @@ def test_a_child_over_max_size_is_a_copy_of_its_parent():
         ("vMult", "unitVector", "unitVector"),
     )
     small = Breeding(max_size=3, internal_point_prob=1.0)
-    children = [crossover(mother, father, small, random.Random(s)) for s in range(50)]
+    children = [crossover((mother,), (father,), small, random.Random(s))[0] for s in range(50)]
     assert all(size(c) <= 3 for c in children) and mother in children
-    free = [crossover(mother, father, Breeding(internal_point_prob=1.0), random.Random(s))
+    free = [crossover((mother,), (father,), Breeding(internal_point_prob=1.0), random.Random(s))[0]
             for s in range(50)]  # fmt: skip
     assert max(size(c) for c in free) > 3
+
+
+# --- issue 22: individuals of several trees (ECJ's multi-tree convention)
+
+three_trees = st.tuples(trees, trees, trees)
+
+
+@settings(max_examples=150, deadline=None)
+@given(three_trees, three_trees, st.integers(0, 2**32))
+def test_crossover_of_several_trees_swaps_within_one_tree_of_the_same_index(mother, father, seed):
+    child = crossover(mother, father, RULES, random.Random(seed))
+    changed = [k for k in range(3) if child[k] != mother[k]]
+    assert len(child) == 3 and len(changed) <= 1
+    for k in changed:
+        possible = {
+            replace(mother[k], at_m, subtree(father[k], at_f))
+            for at_m, _ in paths(mother[k])
+            for at_f, _ in paths(father[k])
+        }
+        assert child[k] in possible
+
+
+def test_crossover_and_mutation_reach_every_tree():
+    rng = random.Random(3)
+    mother = tuple(full(T0, 3, rng) for _ in range(3))
+    father = tuple(full(T0, 3, rng) for _ in range(3))
+    crossed, mutated = set(), set()
+    for _ in range(300):
+        crossed |= {
+            k for k, t in enumerate(crossover(mother, father, RULES, rng)) if t != mother[k]
+        }
+        mutant = mutation(mother, T0, RULES, rng)
+        mutated |= {k for k, t in enumerate(mutant) if t != mother[k]}
+    assert crossed == mutated == {0, 1, 2}
+
+
+def test_the_depth_limit_holds_for_each_tree_and_the_size_limit_for_their_sum():
+    rng = random.Random(11)
+    mother = (full(T0, 4, rng), "unitVector")
+    father = (full(T0, 4, rng), full(T0, 4, rng))
+    deep = Breeding(max_depth=4, internal_point_prob=1.0)
+    for _ in range(200):
+        assert all(depth(t) <= 4 for t in crossover(mother, father, deep, rng))
+    total = size(mother[0]) + size(mother[1])
+    tight = Breeding(max_size=total, internal_point_prob=1.0)
+    children = [crossover(mother, father, tight, rng) for _ in range(200)]
+    assert all(size(a) + size(b) <= total for a, b in children)
+    assert mother in children  # growing the lone terminal of tree 1 breaks the sum's limit

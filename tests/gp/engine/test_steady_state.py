@@ -11,7 +11,7 @@ from gp.engine.init import initial_population
 from gp.engine.jobs import Job, evaluation_seed
 from gp.engine.operators import breed, replacement
 from gp.engine.steady_state import run, start
-from gp.engine.tree import to_sexpr
+from gp.engine.tree import text_of
 from gp.errors import GPError
 from primitives import primitive_set
 from tests.gp.fakes import (
@@ -133,7 +133,7 @@ def test_evaluation_seeds_depend_on_run_seed_and_number_only():
     assert evaluation_seed(4357, 5) == evaluation_seed(4357, 5)
     assert evaluation_seed(4357, 5) != evaluation_seed(4358, 5)
     assert all(0 <= evaluation_seed(4357, i) < 2**31 - 2**16 for i in range(1000))
-    assert isinstance(Job(0, "unitVector", evaluation_seed(1, 0)).seed, int)
+    assert isinstance(Job(0, ("unitVector",), evaluation_seed(1, 0)).seed, int)
 
 
 # --- issue 12: the options beyond the thesis leave the default run as it was, bit for bit
@@ -147,7 +147,7 @@ def fingerprint(params):
     run(params, CountingEvaluator(), rng, state, lambda row, result, s: rows.append(row))
     decided = [(r.evaluation, r.fitness, r.best_so_far, r.population_mean, r.depth, r.size,
                 r.seed, r.origin) for r in rows]  # fmt: skip
-    text = repr(decided) + repr([to_sexpr(m.tree) for m in state.population])
+    text = repr(decided) + repr([text_of(m.trees) for m in state.population])
     return hashlib.sha256((text + repr(rng.getstate())).encode()).hexdigest()[:16]
 
 

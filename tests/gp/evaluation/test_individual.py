@@ -86,7 +86,7 @@ def test_each_outcome(tmp_path, programs, pipeline, word, fitness, failure):
     params = Params(workers=1, timeout=timeout, pipeline=pipeline)
     evaluator = FileEvaluator(tmp_path, params, programs)
     try:
-        result = evaluator.evaluate(Job(7, word, 123))
+        result = evaluator.evaluate(Job(7, (word,), 123))
     finally:
         evaluator.close()
     assert result.fitness == fitness
@@ -109,7 +109,7 @@ def test_the_objectives_are_the_means_of_the_reports_trials(tmp_path, programs, 
                                                             objectives, failure):  # fmt: skip
     evaluator = FileEvaluator(tmp_path, Params(workers=1, timeout=30.0), programs)
     try:
-        result = evaluator.evaluate(Job(7, word, 123))
+        result = evaluator.evaluate(Job(7, (word,), 123))
     finally:
         evaluator.close()
     assert result.objectives == objectives
@@ -120,7 +120,7 @@ def test_a_stale_report_from_before_a_resume_is_not_read(tmp_path, programs):
     (tmp_path / "ind-000007.json").write_text('{"fitness": 1.0}')
     evaluator = FileEvaluator(tmp_path, Params(workers=1), programs)
     try:
-        result = evaluator.evaluate(Job(7, "nofile", 123))
+        result = evaluator.evaluate(Job(7, ("nofile",), 123))
     finally:
         evaluator.close()
     assert not result.ok
@@ -165,7 +165,7 @@ def test_an_evaluations_seconds_leave_out_its_waits_for_a_free_server(tmp_path):
         out = args[args.index("--out") + 1]
         Path(out).write_text(json.dumps({"fitness": 3.0}))
 
-    job = Job(7, parse("(unitVector myCurVelocity)"), seed=1)
+    job = Job(7, (parse("(unitVector myCurVelocity)"),), seed=1)
     result = evaluate_in(tmp_path, job, Params(), busy_then(0.05), busy_then(0.1, report))
     assert result.ok and result.fitness == 3.0
     assert result.sim_seconds == 0.1

@@ -85,7 +85,7 @@ def test_a_fitness_run_writes_no_front(tmp_path):
 
 
 def member(evaluation, objectives, fitness=1.0):
-    return Member("unitVector", fitness, evaluation, 0, objectives)
+    return Member(("unitVector",), fitness, evaluation, 0, objectives)
 
 
 def test_front_of_keeps_the_non_dominated_best_fitness_first():
