@@ -1,0 +1,79 @@
+"""One GP evaluation (5 trials, baseline, 20 vehicles, 160 time units, the compiled
+register machine) of a swarm of two roles against the one-tree evaluation, same run.
+
+Run: .venv/bin/python benchmarks/bench_roles.py [--repeats R]
+Three controllers, flown R times each on the same seeds, alternated so that the machine's
+load falls on all alike: Appendix D alone; Appendix D as both trees of a two-role module
+(roles 15/5: the very same flight, so the ratio is the machine's cost of roles alone);
+and a two-role module of Appendix D (15 vehicles) and thesis-test5's best (5). Prints CPU
+medians, the ratio to Appendix D alone, and the same per vehicle-step flown (a flight
+ends when its last vehicle crashes), beside the yardstick.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.bench_physics import vehicle_steps  # noqa: E402
+from benchmarks.yardstick import yardstick  # noqa: E402
+from converter import convert_text  # noqa: E402
+from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
+
+APPENDIX_D = (ROOT / "examples" / "appendix-d.sexpr").read_text()
+TEST5 = (ROOT / "tests" / "simulator" / "programs" / "test5.sexpr").read_text()
+
+
+def two_trees(first: str, second: str) -> str:
+    return f"Tree 0:\n{first.strip()}\nTree 1:\n{second.strip()}\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    world, one, roles = load_map("baseline"), SimConfig(), SimConfig(roles=(15, 5))
+    with tempfile.TemporaryDirectory() as folder:
+        sources = {
+            "Appendix D, one tree": (APPENDIX_D, one),
+            "Appendix D as both roles (15/5)": (two_trees(APPENDIX_D, APPENDIX_D), roles),
+            "Appendix D (15) and test5's best (5)": (two_trees(APPENDIX_D, TEST5), roles),
+        }
+        flights = {}
+        for k, (label, (text, config)) in enumerate(sources.items()):
+            path = Path(folder) / f"c{k}.py"
+            path.write_text(convert_text(text))
+            flights[label] = (load_controller(path), config)
+        for controller, config in flights.values():  # warm: every kernel compiled or loaded
+            run_trials(controller, world, config, 0, 1)
+        sticks = [yardstick(3)]
+        cpu: dict[str, list[float]] = {label: [] for label in flights}
+        flown: dict[str, float] = dict.fromkeys(flights, 0.0)
+        for r in range(args.repeats):
+            for label, (controller, config) in flights.items():
+                start = time.process_time()
+                results = run_trials(controller, world, config, 5 * r, 5)
+                cpu[label].append(time.process_time() - start)
+                flown[label] += vehicle_steps(results, config)
+        sticks.append(yardstick(3))
+    base_label = next(iter(flights))
+    base = statistics.median(cpu[base_label])
+    print(f"one evaluation (5 trials), median CPU of {args.repeats}:")
+    for label, times in cpu.items():
+        median = statistics.median(times)
+        per_step = (median / flown[label]) / (base / flown[base_label])
+        print(f"  {label}: {median * 1e3:.1f} ms, {median / base:.2f}× one tree; "
+              f"{per_step:.2f}× a vehicle-step "
+              f"({flown[label] / args.repeats / 5:,.0f} vehicle-steps a trial)")  # fmt: skip
+    print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
+
+
+if __name__ == "__main__":
+    main()
