@@ -193,8 +193,7 @@ def _roles(module: ModuleType, label: str) -> int:
     roles = getattr(module, "ROLES", 1)
     if isinstance(roles, bool) or not isinstance(roles, int) or not 1 <= roles <= MAX_ROLES:
         raise SimulationError(
-            f"controller {label}: ROLES: expected a number of roles 1 … {MAX_ROLES}, "
-            f"got {roles!r}"
+            f"controller {label}: ROLES: expected a number of roles 1 … {MAX_ROLES}, got {roles!r}"
         )
     programs = getattr(module, "PROGRAMS", None)
     if isinstance(programs, tuple | list) and len(programs) != roles:
