@@ -20,6 +20,7 @@ from gp.experiments.controllers import (
     controller_labels,
     keep_controllers,
     resolve_controllers,
+    roles_by_controller,
     speeds_by_controller,
 )
 from gp.experiments.report import write_report
@@ -69,6 +70,14 @@ MARKER = ".comparison"  # written by claim as soon as --out is ours (gp.run.outd
     "(repeatable); overrides the configurations file.",
 )
 @click.option(
+    "--roles",
+    "roles",
+    multiple=True,
+    metavar="CONTROLLER=N,N,...",
+    help="A controller of several trees: the vehicles that fly each (repeatable; a run "
+    "directory of several trees brings its own).",
+)
+@click.option(
     "--workers", type=click.IntRange(1, MAX_WORKERS), help="Simulators in parallel [cores]."
 )
 @click.option("--timeout", type=click.FloatRange(min=1, max=1e6), default=900.0, show_default=True,
@@ -90,6 +99,7 @@ def compare(
     trials: int | None,
     seed: int | None,
     max_speeds: tuple[str, ...],
+    roles: tuple[str, ...],
     workers: int | None,
     timeout: float,
     out: Path,
@@ -113,9 +123,10 @@ def compare(
         speeds = speeds_by_controller(
             controllers, names, setup.max_speed, _parse_speeds(max_speeds)
         )
+        counts = roles_by_controller(controllers, names, _parse_roles(roles))
         with tempfile.TemporaryDirectory(prefix="gp-compare-") as staging:
             # converted before --out is claimed: a bad controller leaves no --out behind
-            staged = resolve_controllers(controllers, labels, Path(staging), speeds)
+            staged = resolve_controllers(controllers, labels, Path(staging), speeds, counts)
             with claim(out, "comparison directory", MARKER, _is_comparison, force):
                 resolved = keep_controllers(staged, out / "controllers")
                 trials = trials or setup.trials
@@ -152,6 +163,22 @@ def _fly(
     timing = {"trials": len(results), "workers": workers, "wall_seconds": round(seconds, 3)}
     write_atomically(out / "timing.json", json.dumps(timing, indent=2) + "\n")
     click.echo(f"{len(results)} trials in {seconds:.1f} s; report in {out / 'report.md'}", err=True)
+
+
+def _parse_roles(options: tuple[str, ...]) -> dict[str, tuple[int, ...]]:
+    roles: dict[str, tuple[int, ...]] = {}
+    for option in options:
+        name, _, value = option.partition("=")
+        try:
+            counts = tuple(int(word) for word in value.split(","))
+        except ValueError:
+            counts = ()
+        if not name or not counts or min(counts) < 1:
+            raise GPError(
+                f"--roles: expected CONTROLLER=N,N,... with vehicle counts N ≥ 1, got {option!r}"
+            )
+        roles[name] = counts
+    return roles
 
 
 def _parse_speeds(options: tuple[str, ...]) -> dict[str, float]:

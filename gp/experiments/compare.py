@@ -32,6 +32,12 @@ class Contender:
     path: str  # a controller module's path, or a controller simulate ships ("handcoded")
     source: str  # what the user named: an s-expression, module, run directory or name
     max_speed: float | None = None  # None: the simulator's default
+    roles: tuple[int, ...] = ()  # a controller of several programs: the vehicles of each
+
+    @property
+    def settings(self) -> tuple[str, ...]:
+        """The simulate ``--set``s this controller brings to every configuration."""
+        return (f"roles={','.join(map(str, self.roles))}",) if self.roles else ()
 
 
 @dataclass(frozen=True)
@@ -108,7 +114,7 @@ class Chunk:
             vehicles=cfg.vehicles,
             time=cfg.time,
             max_speed=ctl.max_speed,
-            settings=cfg.settings,
+            settings=cfg.settings + ctl.settings,
             as_json=True,
         )
 

@@ -11,6 +11,10 @@ the hand-coded controller must not change how fast it flies): a configurations f
 ``[max_speed]`` names controllers as the command line names them (``handcoded``, a path),
 and ``--max-speed NAME=V`` takes that name or the label. A key that names no controller of
 the comparison is refused (a file may also name a shipped controller it does not fly).
+
+A controller of several trees flies a swarm of roles: ``--roles NAME=15,5`` (by name or
+label, as ``--max-speed``) says how many vehicles fly each tree; a run directory of several
+trees brings its own (its params.toml's ``roles``) unless told otherwise.
 """
 
 from __future__ import annotations
@@ -22,22 +26,81 @@ from pathlib import Path
 from gp.errors import GPError
 from gp.evaluation.programs import program_path
 from gp.experiments.compare import Contender
+from gp.params import load_file
 from primitives.atomic_write import write_atomically
+from primitives.individual import TreeHeaderError, tree_spans
 
 SHIPPED = ("handcoded", "handcoded-unit")  # simulate's own controllers, by name
 
 
 def resolve_controllers(
-    specs: tuple[str, ...], labels: tuple[str, ...], workdir: Path, speeds: dict[str, float]
+    specs: tuple[str, ...],
+    labels: tuple[str, ...],
+    workdir: Path,
+    speeds: dict[str, float],
+    roles: dict[str, tuple[int, ...]] | None = None,
 ) -> tuple[Contender, ...]:
     """Each named controller as a module simulate can fly, labelled, with its max speed
-    (``speeds`` keyed by the controller as named in ``specs``)."""
+    and roles (``speeds`` and ``roles`` keyed by the controller as named in ``specs``)."""
     names = controller_labels(specs, labels)
+    roles = roles or {}
     _make(workdir)
     return tuple(
-        Contender(label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(spec))
+        Contender(
+            label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(spec),
+            _checked_roles(spec, roles.get(spec, run_roles(spec))),
+        )
         for spec, label in zip(specs, names, strict=True)
-    )
+    )  # fmt: skip
+
+
+def _checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:
+    """``roles``, refused unless one count per tree where the trees can be counted (an
+    s-expression file, a run directory's best.sexpr); modules are simulate's to check."""
+    path = Path(spec)
+    source = path / "best.sexpr" if path.is_dir() else path
+    if path.suffix == ".py" or not source.is_file():
+        return roles
+    try:
+        trees = len(tree_spans(source.read_text(encoding="utf-8-sig")))
+    except (OSError, UnicodeDecodeError, TreeHeaderError):
+        return roles  # convert has said, or will say, what is wrong with it
+    if trees > 1 and len(roles) != trees:
+        given = f"got --roles {','.join(map(str, roles))}" if roles else "got none"
+        raise GPError(
+            f"controller {spec}: {trees} trees, flown by a swarm of roles: expected --roles "
+            f"{spec}=N,N,... with {trees} vehicle counts (one per tree), {given}"
+        )
+    if trees == 1 and roles:
+        raise GPError(f"controller {spec}: one tree; --roles is for controllers of several")
+    return roles
+
+
+def run_roles(spec: str) -> tuple[int, ...]:
+    """A run directory's roles (its params.toml's), () for anything else."""
+    params = Path(spec) / "params.toml"
+    if not params.is_file():
+        return ()
+    roles = load_file(params).get("roles", [])
+    if not (isinstance(roles, list) and all(isinstance(k, int) for k in roles)):
+        raise GPError(f"controller {spec}: params.toml roles: expected counts, got {roles!r}")
+    return tuple(roles)
+
+
+def roles_by_controller(
+    specs: tuple[str, ...], labels: list[str], options: dict[str, tuple[int, ...]]
+) -> dict[str, tuple[int, ...]]:
+    """``--roles`` keyed by the controller's name in ``specs`` (given by name or label)."""
+    roles: dict[str, tuple[int, ...]] = {}
+    for key, counts in options.items():
+        if key not in specs and key not in labels:
+            raise GPError(
+                f"--roles {key}={','.join(map(str, counts))}: {key!r} names no controller of "
+                f"this comparison; expected one of {', '.join(specs)} or a label "
+                f"({', '.join(labels)})"
+            )
+        roles[key if key in specs else specs[labels.index(key)]] = counts
+    return roles
 
 
 def keep_controllers(contenders: tuple[Contender, ...], workdir: Path) -> tuple[Contender, ...]:

@@ -87,9 +87,14 @@ def _setup(c: Comparison) -> list[str]:
         ctl.label: num(ctl.max_speed, 1) if ctl.max_speed else "default (2.0)"
         for ctl in c.controllers
     }
+    roles = any(ctl.roles for ctl in c.controllers)  # a column only where one has roles
     lines += _table(
-        ("controller", "source", "max speed"),
-        ((ctl.label, f"`{ctl.source}`", speed[ctl.label]) for ctl in c.controllers),
+        ("controller", "source", "max speed") + (("roles",) if roles else ()),
+        (
+            (ctl.label, f"`{ctl.source}`", speed[ctl.label])
+            + (("/".join(map(str, ctl.roles)) or "—",) if roles else ())
+            for ctl in c.controllers
+        ),
     )
     lines += ["## Configurations", ""]
     header = ("configuration", "map", "vehicles n", "time T", "targets \\|G\\|", "path length L")

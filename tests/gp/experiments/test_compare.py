@@ -100,6 +100,20 @@ def test_a_failed_chunk_is_an_error_naming_the_cell(answer, message):
         parse_chunk(chunk, 3, answer)
 
 
+TWO_TREES = "Tree 0:\ngetTargetPosition\nTree 1:\n(vSub getTargetPosition unitVector)\n"
+
+
+def test_a_controller_of_two_trees_flies_its_roles(tmp_path):
+    (tmp_path / "two.sexpr").write_text(TWO_TREES)
+    out = tmp_path / "out"
+    args = [str(tmp_path / "two.sexpr"), "handcoded", "--roles", "two=3,2"]
+    result = run_cli([*args, "--config", "baseline:5:5", "--trials", "2", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "| two | `" in (out / "report.md").read_text()
+    assert "| 3/2 |" in (out / "report.md").read_text()
+    assert "def control(s, role):" in (out / "controllers" / "two.py").read_text()
+
+
 def run_cli(args):
     from click.testing import CliRunner
 
@@ -140,8 +154,20 @@ def run_cli(args):
         ),
         ({"a.py": ""}, ["a.py", "--configs", "x.toml"], "Error: give a configurations file"),
         ({"a.py": ""}, ["a.py"], "Error: simulate failed for a on baseline-5-5 .*control"),
+        # issue 22: a controller of several trees needs its roles
+        ({"two.sexpr": TWO_TREES}, ["two.sexpr"], "Error: controller two.sexpr: 2 trees, .*"
+         "expected --roles two.sexpr=N,N,... with 2 vehicle counts"),
+        ({"a.py": ""}, ["a.py", "--roles", "a=3;2"], "Error: --roles: expected CONTROLLER=N,N"),
+        ({"a.py": ""}, ["a.py", "--roles", "a=3,0"], "Error: --roles: expected CONTROLLER=N,N"),
+        ({"a.py": ""}, ["a.py", "--roles", "b=3,2"], "Error: --roles b=3,2: 'b' names no"),
+        (
+            {"two.sexpr": TWO_TREES},
+            ["two.sexpr", "--roles", "two=3,3"],
+            "Error: simulate failed for two on baseline-5-5 .*config roles: expected counts "
+            "that sum to the swarm's 5 vehicles, got 3, 3",
+        ),
     ],
-)
+)  # fmt: skip
 def test_cli_refuses_bad_input_with_exit_1_and_a_message(
     tmp_path, monkeypatch, files, args, message
 ):

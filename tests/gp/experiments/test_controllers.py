@@ -5,7 +5,11 @@ from pathlib import Path
 import pytest
 
 from gp.errors import GPError
-from gp.experiments.controllers import resolve_controllers, speeds_by_controller
+from gp.experiments.controllers import (
+    resolve_controllers,
+    roles_by_controller,
+    speeds_by_controller,
+)
 
 
 def test_controllers_resolve_from_every_kind_of_source(tmp_path):
@@ -79,3 +83,45 @@ def test_a_maximum_speed_is_keyed_to_the_controller_not_its_label(labels, option
 def test_a_maximum_speed_for_no_controller_is_refused(from_file, options, message):
     with pytest.raises(GPError, match=message):
         speeds_by_controller(("handcoded", "x.py"), ["hc", "x"], from_file, options)
+
+
+# --- issue 22: controllers of several trees fly a swarm of roles
+
+TWO = "Tree 0:\ngetTargetPosition\nTree 1:\n(vAdd getTargetPosition unitVector)\n"
+
+
+def test_roles_come_from_the_option_or_the_run_directory(tmp_path):
+    (tmp_path / "two.sexpr").write_text(TWO)
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "best.sexpr").write_text(TWO)
+    (run / "params.toml").write_text("trees = 2\nroles = [12, 8]\n")
+    specs = (str(tmp_path / "two.sexpr"), str(run), "handcoded")
+    labels = ["two", "run", "handcoded"]
+    options = roles_by_controller(specs, labels, {"two": (15, 5)})
+    controllers = resolve_controllers(specs, (), tmp_path / "work", {}, options)
+    assert [c.roles for c in controllers] == [(15, 5), (12, 8), ()]
+    assert [c.settings for c in controllers] == [("roles=15,5",), ("roles=12,8",), ()]
+    again = resolve_controllers(specs, (), tmp_path / "w2", {}, {**options, str(run): (10, 10)})
+    assert again[1].roles == (10, 10)  # the option over the run's own
+
+
+@pytest.mark.parametrize(
+    ("text", "roles", "message"),
+    [
+        (TWO, (), "2 trees, flown by a swarm of roles: expected --roles .*=N,N,... with 2 "
+         "vehicle counts \\(one per tree\\), got none"),
+        (TWO, (10, 5, 5), "with 2 vehicle counts \\(one per tree\\), got --roles 10,5,5"),
+        ("unitVector\n", (10, 10), "one tree; --roles is for controllers of several"),
+    ],
+)  # fmt: skip
+def test_roles_that_do_not_fit_the_trees_are_refused(tmp_path, text, roles, message):
+    (tmp_path / "c.sexpr").write_text(text)
+    spec = str(tmp_path / "c.sexpr")
+    with pytest.raises(GPError, match=message):
+        resolve_controllers((spec,), (), tmp_path / "work", {}, {spec: roles} if roles else {})
+
+
+def test_roles_for_no_controller_are_refused():
+    with pytest.raises(GPError, match="--roles x=15,5: 'x' names no controller"):
+        roles_by_controller(("handcoded",), ["handcoded"], {"x": (15, 5)})
