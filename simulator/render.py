@@ -69,10 +69,11 @@ def pictures(
     files = []
     if options.get("trace"):
         files.append((options["trace"], trace_bytes(options["trace"], trace, config)))
+    roles = config.vehicle_roles() if config.roles else None
     if options.get("png"):
-        files.append((options["png"], render_png(trace, world, title)))
+        files.append((options["png"], render_png(trace, world, title, roles)))
     if options.get("gif"):
-        files.append((options["gif"], animate_gif(trace, world, config, title)))
+        files.append((options["gif"], animate_gif(trace, world, config, title, roles)))
     return files
 
 
@@ -85,6 +86,9 @@ def _title(obj: dict) -> str:
 
 # One colour per meaning, in every picture: trails never take the markers' colours.
 TRAIL, FLYING, CRASHED, TARGET, OUTSIDE = "steelblue", "navy", "red", "orange", "purple"
+# A swarm of roles: role k's trails and flying markers (role 0 the one-program swarm's)
+ROLE_TRAILS = (TRAIL, "mediumseagreen", "goldenrod", "orchid", "sienna", "cadetblue")
+ROLE_FLYING = (FLYING, "darkgreen", "darkgoldenrod", "darkmagenta", "saddlebrown", "teal")
 MARGIN = 0.25  # of the map's extent, on each side, around the map (at least MIN_MARGIN)
 MIN_MARGIN = 5.0
 
@@ -157,11 +161,27 @@ def _obstacles(ax: Any, world: WorldMap) -> None:
         ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
-def _legend(ax: Any, crashed: int, flying: int, flying_marker: str, outside: int) -> None:
+def _legend(
+    ax: Any,
+    crashed: int,
+    flying: int | list[int],
+    flying_marker: str,
+    outside: int,
+) -> None:
+    """``flying``: the flying vehicles, or of a swarm of roles those of each role."""
+    counts = flying if isinstance(flying, list) else [flying]
+    names = ["flying"] if len(counts) == 1 else [f"role {k}, flying" for k in range(len(counts))]
     handles = [
         Line2D(
-            [], [], color=FLYING, marker=flying_marker, linestyle="", label=f"flying ({flying})"
-        ),
+            [],
+            [],
+            color=_role_colour(ROLE_FLYING, k),
+            marker=flying_marker,
+            linestyle="",
+            label=f"{name} ({count})",
+        )
+        for k, (name, count) in enumerate(zip(names, counts, strict=True))
+    ] + [
         Line2D([], [], color=CRASHED, marker="x", linestyle="", label=f"crashed ({crashed})"),
         Line2D([], [], color=TARGET, marker="o", alpha=0.5, linestyle="", label="target"),
     ]
@@ -171,34 +191,53 @@ def _legend(ax: Any, crashed: int, flying: int, flying_marker: str, outside: int
     ax.legend(handles=handles, loc="upper left", fontsize="small")
 
 
+def _role_colour(palette: tuple[str, ...], role: int) -> str:
+    return palette[role % len(palette)]
+
+
+def _by_role(alive: np.ndarray, roles: np.ndarray | None) -> int | list[int]:
+    """The flying vehicles, or of a swarm of roles the flying vehicles of each role."""
+    if roles is None:
+        return int(alive.sum())
+    return [int(alive[roles == k].sum()) for k in range(int(roles.max()) + 1)]
+
+
 def _outside(pos: np.ndarray, shown: np.ndarray) -> np.ndarray:
     return (pos != shown).any(axis=-1)
 
 
-def render_png(trace: dict, world: WorldMap, title: str) -> bytes:
+def render_png(trace: dict, world: WorldMap, title: str, roles: np.ndarray | None = None) -> bytes:
     """Every vehicle's trail, crash points as red ×, survivors as arrows along their heading;
-    a vehicle outside the view is drawn at its edge and counted."""
+    a vehicle outside the view is drawn at its edge and counted. ``roles``: each vehicle's
+    role, its trail and arrow coloured by it (None: one program, one colour)."""
     pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
     fig, ax = _axes(world, pos)
     shown = inside_view(pos, view_box(world))
+    role = np.zeros(pos.shape[1], int) if roles is None else roles
     for v in range(pos.shape[1]):
         last = int(alive[:, v].sum())  # alive until this record, then frozen
         path = shown[: last + 1, v]
-        ax.plot(path[:, 0], path[:, 2], path[:, 1], lw=0.7, color=TRAIL, alpha=0.6)
+        colour = _role_colour(ROLE_TRAILS, int(role[v]))
+        ax.plot(path[:, 0], path[:, 2], path[:, 1], lw=0.7, color=colour, alpha=0.6)
     dead, end, away = ~alive[-1], shown[-1], _outside(pos[-1], shown[-1])
     ax.scatter(*end[dead & ~away][:, [0, 2, 1]].T, marker="x", color=CRASHED, s=40)
-    live = ~dead & ~away
-    head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
-    ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color=FLYING)
+    for k in np.unique(role):
+        live = ~dead & ~away & (role == k)
+        head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
+        colour = _role_colour(ROLE_FLYING, int(k))
+        ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color=colour)
     ax.scatter(*end[away][:, [0, 2, 1]].T, marker="s", color=OUTSIDE, s=30)
-    _legend(ax, int(dead.sum()), int((~dead).sum()), ">", int(away.sum()))
+    _legend(ax, int(dead.sum()), _by_role(~dead, roles), ">", int(away.sum()))
     _target_labels(ax, world)
     ax.set_title(title, fontsize="medium")
     return png_bytes(fig)  # whatever the name ends with
 
 
-def animate_gif(trace: dict, world: WorldMap, config: SimConfig, title: str) -> bytes:
-    """Up to MAX_FRAMES frames of the flight: flying vehicles as dots, crashes as red ×."""
+def animate_gif(
+    trace: dict, world: WorldMap, config: SimConfig, title: str, roles: np.ndarray | None = None
+) -> bytes:
+    """Up to MAX_FRAMES frames of the flight: flying vehicles as dots (coloured by their
+    role, ``roles``), crashes as red ×."""
     from PIL import Image  # matplotlib's own dependency
 
     pos, alive = trace["position"][:, 0], trace["alive"][:, 0]
@@ -216,26 +255,32 @@ def animate_gif(trace: dict, world: WorldMap, config: SimConfig, title: str) -> 
         gone = shown[frame][~alive[frame] & ~away]
         out = shown[frame][away]
         dots._offsets3d = (here[:, 0], here[:, 2], here[:, 1])
+        if roles is not None:
+            flying_roles = roles[alive[frame] & ~away]
+            dots.set_color([_role_colour(ROLE_FLYING, int(k)) for k in flying_roles])
         crosses._offsets3d = (gone[:, 0], gone[:, 2], gone[:, 1])
         edges._offsets3d = (out[:, 0], out[:, 2], out[:, 1])
         ax.set_title(frame_title(title, int(trace["step"][frame]), config.dt), fontsize="medium")
-        flying, crashed = int(alive[frame].sum()), int((~alive[frame]).sum())
+        flying, crashed = _by_role(alive[frame], roles), int((~alive[frame]).sum())
         _legend(ax, crashed, flying, "o", int(away.sum()))
         fig.canvas.draw()
         rgba = fig.canvas.buffer_rgba()  # type: ignore[attr-defined]  # an Agg canvas
         images.append(Image.fromarray(np.asarray(rgba)[..., :3]))
     buffer = io.BytesIO()
-    first, *rest = [_paletted(image) for image in images]
+    extra = ROLE_FLYING[1:] if roles is not None else ()
+    first, *rest = [_paletted(image, extra) for image in images]
     first.save(buffer, format="GIF", save_all=True, append_images=rest, duration=FRAME_MS, loop=0)
     return buffer.getvalue()
 
 
-def _paletted(image: Any) -> Any:
-    """A frame in 255 colours that keep the markers' own: the markers' colours first, then
-    the frame's adaptive palette (which merged the few red pixels into the targets' orange)."""
+def _paletted(image: Any, extra: tuple[str, ...] = ()) -> Any:
+    """A frame in 255 colours that keep the markers' own: the markers' colours (and
+    ``extra``: the roles' others) first, then the frame's adaptive palette (which merged
+    the few red pixels into the targets' orange)."""
     from PIL import Image, ImageColor
 
-    marks = [ImageColor.getrgb(c) for c in ("red", "navy", "orange", "purple", "white", "black")]
+    named = ("red", "navy", "orange", "purple", "white", "black", *extra)
+    marks = [ImageColor.getrgb(c) for c in named]
     adaptive = image.convert("P", palette=Image.Palette.ADAPTIVE, colors=255 - len(marks))
     colours = [c for rgb in marks for c in rgb] + adaptive.getpalette()[: 3 * (255 - len(marks))]
     palette = Image.new("P", (1, 1))

@@ -106,3 +106,35 @@ def test_the_gif_keeps_the_crashes_red(flight):
     gif.seek(gif.n_frames - 1)
     pixels = np.asarray(gif.convert("RGB")).reshape(-1, 3)
     assert ((pixels == (255, 0, 0)).all(axis=1)).any()  # the palette kept pure red
+
+
+ROLE_1 = (0, 100, 0)  # darkgreen: role 1's flying marker (render.ROLE_FLYING)
+
+
+@pytest.fixture(scope="module")
+def roles_flight(tmp_path_factory):
+    """A short flight of a two-role module (the same tree twice, so nobody differs but
+    by colour), traced, with the roles 4/2."""
+    from converter import convert_text
+
+    path = tmp_path_factory.mktemp("roles") / "two.py"
+    path.write_text(convert_text("Tree 0:\ngetTargetPosition\nTree 1:\ngetTargetPosition\n"))
+    world, config = load_map("baseline"), SimConfig(time=3.0, vehicles=6, roles=(4, 2))
+    controller, trace = load_controller(path), render.Trace()
+    results = run_trials(controller, world, config, 7, 1, trace)
+    return trace.arrays(), world, config, report(results, controller, world, config)
+
+
+def test_a_swarm_of_roles_is_coloured_and_counted_by_role(roles_flight, monkeypatch):
+    trace, world, config, obj = roles_flight
+    legends = []
+    real = render._legend
+    monkeypatch.setattr(render, "_legend", lambda ax, *a: legends.append(a) or real(ax, *a))
+    files = dict(render.pictures(trace, world, config, obj, {"png": "a.png"}))
+    flying = trace["alive"][-1, 0]
+    assert legends[0][1] == [int(flying[:4].sum()), int(flying[4:].sum())]
+    pixels = np.asarray(Image.open(io.BytesIO(files["a.png"])).convert("RGB")).reshape(-1, 3)
+    plain = render.render_png(trace, world, "one colour")  # the same flight, without roles
+    before = np.asarray(Image.open(io.BytesIO(plain)).convert("RGB")).reshape(-1, 3)
+    has = lambda px, rgb: bool((px == rgb).all(axis=1).any())  # noqa: E731
+    assert has(pixels, ROLE_1) and not has(before, ROLE_1)
