@@ -91,8 +91,6 @@ def _roles(p: dict[str, Any]) -> Iterator[str]:
     elif isinstance(trees, int) and trees > 1 and len(roles) != trees:
         got = f"[{shown}]" if roles else "none"
         yield f"roles: expected {trees} counts (trees = {trees}: one role per tree), got {got}"
-    elif roles and len(roles) != trees:
-        yield f"roles: expected one count per tree (trees = {trees}), got [{shown}]"
 
 
 def _integer(p: dict[str, Any], name: str, low: int, high: int, low_is: str = "") -> Iterator[str]:

@@ -3,8 +3,9 @@
 The text after ``=`` is read as the field's declared type: an ``int`` field takes an
 integer, a ``float`` field any number (``20`` is 20.0), a ``bool`` field ``true`` or
 ``false``, a ``str`` field the text itself (one pair of quotes around it is dropped); a
-field declared ``X | None`` is read as X, a ``tuple[int, ...]`` field comma-separated
-integers (``15,5``, brackets allowed). So ``--set time=80`` and ``--set map=map2`` mean
+field declared ``X | None`` is read as X, a ``tuple[int, ...]`` field integers separated
+by commas or slashes (``15,5`` or ``15/5``, the latter inside a list of settings that
+commas separate; brackets allowed). So ``--set time=80`` and ``--set map=map2`` mean
 the same whichever program reads them.
 
 >>> from dataclasses import dataclass
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import re
 import types
 import typing
 from collections.abc import Iterable
@@ -72,7 +74,7 @@ def parse_value(name: str, text: str, kind: type, error: type[Exception] = Value
 def _parse_tuple(name: str, text: str, kind: Any, error: type[Exception]) -> tuple:
     item = typing.get_args(kind)[0]
     inner = text.strip().removeprefix("[").removesuffix("]").strip()
-    words = [w.strip() for w in inner.split(",")] if inner else []
+    words = [w.strip() for w in re.split("[,/]", inner)] if inner else []
     try:
         return tuple(item(w) for w in words)
     except ValueError:

@@ -33,6 +33,8 @@ INTEGERS = ("vehicles", "contact_substeps", "grid_from", "physics_substeps")
 MAY_BE_ZERO = ("sensor_noise", "actuator_noise", "gravity", "drag_linear", "drag_quadratic",
                "gust_sigma")  # off at zero  # fmt: skip
 ANY_SIGN = ("wind_x", "wind_y", "wind_z")  # finite, of either sign
+ROLE_KINDS = ("role_max_speed", "role_sensor_radius")  # per role: positive numbers
+TUPLES = ("roles", *ROLE_KINDS)
 
 
 @dataclass(frozen=True)
@@ -86,10 +88,13 @@ class SimConfig:
     # a swarm of roles (a multi-tree controller's): how many vehicles run each program,
     # vehicles 0 … roles[0] − 1 the first; () one program for all
     roles: tuple[int, ...] = ()
+    # vehicles of different kinds, one value per role: () every role the model's vehicle
+    role_max_speed: tuple[float, ...] = ()  # each role's max_speed
+    role_sensor_radius: tuple[float, ...] = ()  # each role's sensor_radius
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            if f.name in CHOICES or f.name in ("time", "roles"):
+            if f.name in CHOICES or f.name == "time" or f.name in TUPLES:
                 continue
             value = getattr(self, f.name)
             if f.name in INTEGERS and (isinstance(value, bool) or not isinstance(value, int)):
@@ -141,11 +146,42 @@ class SimConfig:
                 f"config roles: expected counts that sum to the swarm's {self.vehicles} "
                 f"vehicles, got {', '.join(map(str, roles))} (sum {sum(roles)})"
             )
+        for name in ROLE_KINDS:
+            values = getattr(self, name)
+            if not isinstance(values, tuple) or not all(
+                isinstance(v, int | float)
+                and not isinstance(v, bool)
+                and math.isfinite(v)
+                and v > 0
+                for v in values
+            ):
+                raise SimulationError(
+                    f"config {name}: expected positive numbers, one per role, got {values!r}"
+                )
+            if values and len(values) != len(roles):
+                raise SimulationError(
+                    f"config {name}: expected one value per role ({len(roles)} roles), got "
+                    f"{len(values)}: {', '.join(map(str, values))}"
+                )
+        slow = [v for v in self.role_max_speed if v < self.min_speed]
+        if slow:
+            raise SimulationError(
+                f"config role_max_speed: expected at least min_speed {self.min_speed}, got "
+                f"{slow[0]}"
+            )
 
     @property
     def role_count(self) -> int:
         """Programs the swarm runs: one per role, one when there are no roles."""
         return max(len(self.roles), 1)
+
+    def vehicle_values(self, name: str) -> np.ndarray:
+        """Each vehicle's ``name`` (max_speed, sensor_radius) by its role: ``role_NAME``'s
+        value for its role, or NAME's for every vehicle where role_NAME is not set."""
+        per_role = getattr(self, f"role_{name}")
+        if not per_role:
+            return np.full(self.vehicles, float(getattr(self, name)))
+        return np.asarray(per_role, float)[self.vehicle_roles()]
 
     def vehicle_roles(self) -> np.ndarray:
         """Each vehicle's role, (vehicles,) integers."""
@@ -170,8 +206,9 @@ class SimConfig:
         """Every parameter; ``roles`` only when set (a one-program swarm's records are
         those written before roles existed)."""
         values = {f.name: getattr(self, f.name) for f in fields(self)}
-        if not self.roles:
-            del values["roles"]
+        for name in TUPLES:
+            if not values[name]:
+                del values[name]
         return values
 
     @classmethod
@@ -179,8 +216,8 @@ class SimConfig:
         reject_unknown(
             values, [f.name for f in fields(cls)], "config", SimulationError, "parameter"
         )
-        if isinstance(values.get("roles"), list):  # as JSON and TOML write a tuple
-            values = {**values, "roles": tuple(values["roles"])}
+        lists = {k: tuple(v) for k, v in values.items() if k in TUPLES and isinstance(v, list)}
+        values = {**values, **lists}  # as JSON and TOML write a tuple
         return cls(**values)
 
     def replace(self, **changes: object) -> SimConfig:

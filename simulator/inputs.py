@@ -27,10 +27,11 @@ class Motion(NamedTuple):
     max_accel: float
     max_turn: float
     min_speed: float
-    max_speed: float
+    max_speed: float  # the fastest vehicle's (every vehicle's where speeds is empty)
     cos_turn: float  # cos(max_turn), computed once rather than per vehicle and step
     sin_turn: float
     zeta: int  # which reading of ζ: an index of ZETA_RULES
+    speeds: np.ndarray  # (n,) each vehicle's max speed by its role; empty: all max_speed
 
 
 class Body(NamedTuple):
@@ -47,13 +48,14 @@ class Body(NamedTuple):
 class Sensing(NamedTuple):
     """docs/model.md §2 and §8: the radii that define the neighbourhood sets."""
 
-    radius: float
+    radius: float  # the longest sensor's (every vehicle's where radii is empty)
     r_crowded: float
     r_isolated: float
     d_min: float
     d_comfort: float
     center_sign: float  # centerVector is center_sign · mean(other − own): −1 as printed
     obstacle_position: bool  # getClosestObstacle: the solid's position, else its nearest point
+    radii: np.ndarray  # (n,) each vehicle's sensor radius by its role; empty: all radius
 
 
 class Solids(NamedTuple):
@@ -135,6 +137,13 @@ class Inputs(NamedTuple):
     physics: Physics
 
 
+def _by_role(config: SimConfig, name: str) -> np.ndarray:
+    """Each vehicle's ``name`` where its roles' differ (``role_NAME``), else empty."""
+    if not getattr(config, f"role_{name}"):
+        return np.zeros(0)
+    return np.ascontiguousarray(config.vehicle_values(name))
+
+
 def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     tip, base = config.cone_offsets
     bound = max(tip, math.hypot(base, config.cone_radius))
@@ -146,24 +155,27 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.contact_substeps,
         config.pair_crash == "both",
     )
+    speeds, radii = _by_role(config, "max_speed"), _by_role(config, "sensor_radius")
     motion = Motion(
         config.dt,
         config.max_accel,
         config.max_turn,
         config.min_speed,
-        config.max_speed,
+        float(speeds.max()) if speeds.size else config.max_speed,
         math.cos(config.max_turn),
         math.sin(config.max_turn),
         ZETA_RULES.index(config.zeta),
+        speeds,
     )
     sensing = Sensing(
-        config.sensor_radius,
+        float(radii.max()) if radii.size else config.sensor_radius,
         config.r_crowded,
         config.r_isolated,
         config.d_min,
         config.d_comfort,
         -1.0 if config.center_sign == "printed" else 1.0,
         config.obstacle_sense == "position",
+        radii,
     )
     solids = build_solids(world, config.ground == "solid")
     scoring = Scoring(
@@ -172,13 +184,13 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.dt / BREVE_STEP,
         config.tally_over == "all",
     )
-    reach = 2 * bound + 2 * config.max_speed * config.dt  # a pair that can touch this step
-    pair_radius = max(config.sensor_radius, reach)
+    reach = 2 * bound + 2 * motion.max_speed * config.dt  # a pair that can touch this step
+    pair_radius = max(sensing.radius, reach)
     # with a margin for the rounding of positions as far out as a flight can go (a
     # position's last bit is 1.5e-8 at 1e8): a pair the rounded move brings within reach is
     # never dropped
     farthest = float(np.abs(world.start).max()) + config.start_side
-    farthest += config.max_speed * flight_end(config, world)
+    farthest += motion.max_speed * flight_end(config, world)
     touch_radius = reach * (1 + 1e-9) + 1e-14 * farthest
     noise = Noise(
         config.sensor_noise,

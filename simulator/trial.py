@@ -54,8 +54,9 @@ def run_trials(
 
 
 def check_roles(controller: LoadedController, config: SimConfig) -> None:
-    """A SimulationError unless the swarm has as many roles as the controller programs."""
-    if controller.roles == config.role_count:
+    """A SimulationError unless the swarm has as many roles as the controller programs
+    (a controller of one program flies every role: the roles may still differ by kind)."""
+    if controller.roles == config.role_count or controller.roles == 1:
         return
     if config.roles:
         got = f"roles = {', '.join(map(str, config.roles))} ({len(config.roles)} roles)"
@@ -67,8 +68,11 @@ def check_roles(controller: LoadedController, config: SimConfig) -> None:
     )
 
 
-def row_roles(config: SimConfig, trials: int) -> np.ndarray:
-    """Each row's role (rows: trial by trial, vehicle by vehicle)."""
+def row_roles(config: SimConfig, trials: int, programs: int) -> np.ndarray:
+    """Each row's program (rows: trial by trial, vehicle by vehicle): its role's, or the
+    one program of a controller of one (whatever the roles)."""
+    if programs == 1:
+        return np.zeros(trials * config.vehicles, np.int64)
     return np.tile(config.vehicle_roles(), trials)
 
 
@@ -110,7 +114,7 @@ def _fly_compiled(
     """The whole batch in compiled code: the controller's PROGRAM on the register machine."""
     wants = Senses(controller.terminals, state.alive.size).wants
     static_dist = kernels.static_distances(state.pos.reshape(-1, 3), inputs.solids)
-    roles = row_roles(config, state.alive.shape[0])
+    roles = row_roles(config, state.alive.shape[0], controller.roles)
     grid = config.uses_grid
     kernels.fly_program(state, inputs, grid, wants, program, roles, steps, static_dist, tally)
 
@@ -127,7 +131,7 @@ def _fly_stepwise(
 ) -> None:
     """Step by step from Python, control(s) called each step (watched flights, and modules
     without a PROGRAM)."""
-    roles = row_roles(config, len(rngs))
+    roles = row_roles(config, len(rngs), controller.roles)
     flight = Flight(controller, inputs, state, rngs, tally, config.uses_grid, row_role=roles)
     if watcher:
         watcher(0, state)

@@ -71,9 +71,7 @@ def _checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:
             f"controller {spec}: {trees} trees, flown by a swarm of roles: expected --roles "
             f"{spec}=N,N,... with {trees} vehicle counts (one per tree), {given}"
         )
-    if trees == 1 and roles:
-        raise GPError(f"controller {spec}: one tree; --roles is for controllers of several")
-    return roles
+    return roles  # one tree flies every role (which may still differ by kind)
 
 
 def run_roles(spec: str) -> tuple[int, ...]:

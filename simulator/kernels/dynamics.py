@@ -36,8 +36,20 @@ def constrain_all(vel: Array, desired: Array, motion: Motion, out: Array, live: 
         if not live[m]:
             continue
         v0 = (vel[m, 0], vel[m, 1], vel[m, 2])
-        v = constrain_one(v0, (desired[m, 0], desired[m, 1], desired[m, 2]), motion)
+        v = constrain_one(v0, (desired[m, 0], desired[m, 1], desired[m, 2]), row_motion(motion, m))
         out[m, 0], out[m, 1], out[m, 2] = v
+
+
+@njit(cache=True, inline="always")
+def row_motion(motion: Motion, m: int) -> Motion:
+    """The limits row m flies under: its role's max speed where the roles' differ."""
+    speeds = motion.speeds
+    if speeds.shape[0] == 0:
+        return motion
+    return Motion(
+        motion.dt, motion.max_accel, motion.max_turn, motion.min_speed,
+        speeds[m % speeds.shape[0]], motion.cos_turn, motion.sin_turn, motion.zeta, speeds,
+    )  # fmt: skip
 
 
 @njit(cache=True)

@@ -57,11 +57,13 @@ def perturb(
 
 
 @njit(cache=True)
-def clamp_speeds(vel: Array, v_min: float, v_max: float) -> None:
-    """Each row's length back into [v_min, v_max] (after the actuator's noise)."""
+def clamp_speeds(vel: Array, v_min: float, v_max: float, speeds: Array) -> None:
+    """Each row's length back into [v_min, v_max] (after the actuator's noise); v_max its
+    vehicle's in ``speeds`` where that is not empty (inputs.Motion.speeds)."""
+    n = speeds.shape[0]
     for m in range(vel.shape[0]):
         speed = math.sqrt(vel[m, 0] ** 2 + vel[m, 1] ** 2 + vel[m, 2] ** 2)
         if speed > 0:
-            f = min(max(speed, v_min), v_max) / speed
+            f = min(max(speed, v_min), speeds[m % n] if n else v_max) / speed
             for c in range(3):
                 vel[m, c] *= f

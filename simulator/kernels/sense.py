@@ -95,7 +95,8 @@ def _accumulate(
 ) -> None:
     """``flags``: whether a subset sense is wanted, and whether any sum is (sense_all)."""
     subsets, summing = flags
-    r2 = sensing.radius**2
+    r2 = sensing.radius**2  # the longest sensor's
+    radii, kinds = sensing.radii, sensing.radii.shape[0]  # each vehicle's, if they differ
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
     centre, velocity, heading = wants[1], wants[0], wants[5]
@@ -105,21 +106,26 @@ def _accumulate(
         d2 = dx * dx + dy * dy + dz * dz
         if d2 > r2:
             continue  # (a sum not asked for stays zero: its row is not read)
+        # of vehicles of different sensors, one may see the other and not be seen
+        sees_a = kinds == 0 or d2 <= radii[a % kinds] ** 2
+        sees_b = kinds == 0 or d2 <= radii[b % kinds] ** 2
         # each side written out: most programs sense only the nearest, and this loop then
         # runs in a third less time than one over the two sides (no helper: an inlined
         # function rebinds its arrays, a reference count each, per pair)
-        if d2 < best[a] or (d2 == best[a] and b < nearest[a]):
+        if sees_a and (d2 < best[a] or (d2 == best[a] and b < nearest[a])):
             best[a], nearest[a] = d2, b
-        if d2 < best[b] or (d2 == best[b] and a < nearest[b]):
+        if sees_b and (d2 < best[b] or (d2 == best[b] and a < nearest[b])):
             best[b], nearest[b] = d2, a
-        counts[a, 0] += 1
-        counts[b, 0] += 1
+        counts[a, 0] += sees_a
+        counts[b, 0] += sees_b
         if not summing:
             continue
         # the four subsets: away, closer, avoid, center
         inside = (d2 < crowded, d2 > isolated, d2 < d_min, d2 > d_comfort)
         for side in range(2):
             me, other = (a, b) if side == 0 else (b, a)
+            if not (sees_a if side == 0 else sees_b):
+                continue
             if centre:
                 for c in range(3):
                     sums[me, 0, c] += pos[other, c]
@@ -197,8 +203,10 @@ def _obstacle_offsets(pos: Array, sensing: Sensing, solids: Solids, table: Array
     near, dist = np.empty_like(pos), np.empty(pos.shape[0])
     which = np.empty(pos.shape[0], np.int64)
     nearest_solid(pos, solids, near, dist, which)
+    radii, kinds = sensing.radii, sensing.radii.shape[0]  # each vehicle's, if they differ
     for m in range(pos.shape[0]):
-        if dist[m] <= sensing.radius:  # so a solid there is (which[m] ≥ 0)
+        radius = radii[m % kinds] if kinds else sensing.radius
+        if dist[m] <= radius:  # so a solid there is (which[m] ≥ 0)
             for c in range(3):
                 at = solids.position[which[m], c] if sensing.obstacle_position else near[m, c]
                 table[m, c] = at - pos[m, c]

@@ -81,7 +81,7 @@ def fly_step(
         tick = round(time / motion.dt)
         n = state.alive.shape[1]
         perturb(new_vel, noise.keys, n, tick, ACTUATOR, noise.actuator, noise.relative)
-        clamp_speeds(new_vel, motion.min_speed, motion.max_speed)
+        clamp_speeds(new_vel, motion.min_speed, motion.max_speed, motion.speeds)
     point_mass = inputs.physics.point_mass
     end = pos.copy() if point_mass else pos  # where the point mass's forces take it
     if point_mass:  # new_vel: what ζ asked for, then what the forces gave

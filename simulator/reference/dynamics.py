@@ -18,7 +18,15 @@ from simulator.inputs import ZETA_RULES, Motion
 def constrain_all(
     vel: np.ndarray, desired: np.ndarray, motion: Motion, out: np.ndarray, live: np.ndarray
 ) -> None:
-    out[live] = constrain(vel[live], desired[live], motion)
+    limits = motion._replace(max_speed=row_max_speeds(motion, len(live))[live])
+    out[live] = constrain(vel[live], desired[live], limits)
+
+
+def row_max_speeds(motion: Motion, rows: int) -> np.ndarray:
+    """Each row's max speed: its vehicle's by role (motion.speeds), or max_speed for all."""
+    if len(motion.speeds) == 0:
+        return np.full(rows, motion.max_speed)
+    return np.tile(motion.speeds, rows // len(motion.speeds))
 
 
 def constrain(v0: np.ndarray, v1: np.ndarray, config: Motion) -> np.ndarray:

@@ -5,7 +5,9 @@ search is tested too. Sets are the other live vehicles within the sensor radius 
 away set closer than r_crowded (<), the closer set farther than r_isolated (>), the same
 for d_min and d_comfort (centerVector's sign is sensing.center_sign); means are zero for an
 empty set; the nearest neighbour among equals is the lowest index; getClosestObstacle is the
-nearest solid's position (or nearest point) less own, within the sensor radius.
+nearest solid's position (or nearest point) less own, within the sensor radius (each
+vehicle's own, where the roles' sensors differ: a vehicle may then see one that does not
+see it).
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ def sense_all(
     diff = pos[:, None, :, :] - pos[:, :, None, :]  # [k, i, j] = p_j − p_i
     d2 = np.einsum("kijc,kijc->kij", diff, diff)
     live = alive[:, None, :] & alive[:, :, None] & ~np.eye(n, dtype=bool)
-    mask = live & (d2 <= sensing.radius**2)
+    radius = sensing.radii if len(sensing.radii) else np.full(n, sensing.radius)  # vehicle i's
+    mask = live & (d2 <= (radius**2)[None, :, None])  # [k, i, j]: i senses j
     speed = np.linalg.norm(vel, axis=2, keepdims=True)
     values = {
         "getAvgVelocity": _mean(mask, vel)[0],
@@ -51,7 +54,8 @@ def sense_all(
     near, dist, which = closest_static(flat, solids)
     if sensing.obstacle_position and len(solids.position):  # the solid's, not its nearest point
         near = solids.position[which]
-    values["getClosestObstacle"] = np.where((dist <= sensing.radius)[:, None], near - flat, 0.0)
+    within = dist <= np.tile(radius, len(alive))
+    values["getClosestObstacle"] = np.where(within[:, None], near - flat, 0.0)
     aim = scoring.targets[np.minimum(state.reached, len(scoring.targets) - 1)]
     values["getTargetPosition"] = aim - pos
     for name, row in _ROW.items():

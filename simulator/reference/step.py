@@ -10,7 +10,7 @@ from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.noise import ACTUATOR, perturb
 from simulator.kernels.types import Array
 from simulator.reference.collide import pair_contacts, static_contacts
-from simulator.reference.dynamics import constrain_all
+from simulator.reference.dynamics import constrain_all, row_max_speeds
 from simulator.reference.pairs import find_pairs
 from simulator.reference.physics import fly_point_masses
 from simulator.reference.sense import sense_all
@@ -46,7 +46,8 @@ def fly_step(
         n, tick = state.alive.shape[1], round(time / motion.dt)
         perturb(new_vel, noise.keys, n, tick, ACTUATOR, noise.actuator, noise.relative)
         speed = np.linalg.norm(new_vel, axis=1, keepdims=True)
-        new_vel *= np.clip(speed, motion.min_speed, motion.max_speed) / speed
+        limit = row_max_speeds(motion, len(alive))[:, None]
+        new_vel *= np.clip(speed, motion.min_speed, limit) / speed
     point_mass = inputs.physics.point_mass
     if point_mass:  # the forces move it (reference/physics.py)
         end = pos.copy()

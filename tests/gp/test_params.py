@@ -166,7 +166,6 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name, roles):
             {"trees": 2, "roles": [15, 3, 2]},
             "roles: expected 2 counts (trees = 2: one role per tree), got [15, 3, 2]",
         ),
-        ({"roles": [15, 5]}, "roles: expected one count per tree (trees = 1), got [15, 5]"),
         (
             {"trees": 2, "roles": [15, 4]},
             "roles: expected counts that sum to vehicles = 20, got [15, 4] (sum 19)",

@@ -38,6 +38,7 @@ class ProgramError(Exception):
         (["counts=15,5"], {"counts": (15, 5)}),
         (["counts = [3, 2, 1]", "weights=0.5,2"], {"counts": (3, 2, 1), "weights": (0.5, 2.0)}),
         (["counts=[]"], {"counts": ()}),
+        (["counts=15/5", "weights=2/1.5"], {"counts": (15, 5), "weights": (2.0, 1.5)}),
         ([], {}),
     ],
 )

@@ -111,9 +111,9 @@ def test_a_python_module_of_roles_flies_through_control(tmp_path):
             "expected a swarm of 2 roles (one per program), got roles = 10, 5, 5",
         ),
         (
-            (SEEK,),
+            (SEEK, FLOCK, SEEK),
             (15, 5),
-            "expected a swarm of 1 role (one per program), got roles = 15, 5 (2 roles)",
+            "expected a swarm of 3 roles (one per program), got roles = 15, 5 (2 roles)",
         ),
     ],
 )
@@ -121,6 +121,12 @@ def test_a_swarm_of_other_roles_than_the_controller_s_is_refused(tmp_path, sexpr
     ctl = write(tmp_path, "c", *sexprs)
     with pytest.raises(SimulationError, match=re.escape(message)):
         run_trials(ctl, load_map("baseline"), SimConfig(time=1.0, roles=roles), 0, 1)
+
+
+def test_a_controller_of_one_program_flies_every_role(tmp_path):
+    ctl, world = write(tmp_path, "one", SEEK), load_map("baseline")
+    plain = run_trials(ctl, world, SimConfig(time=5.0), 0, 2)
+    assert run_trials(ctl, world, SimConfig(time=5.0, roles=(15, 5)), 0, 2) == plain
 
 
 ROWS = "(('vAdd', 0, 'unitVector', 'doubleVector'),)"
@@ -160,3 +166,69 @@ def test_a_bad_count_of_roles_is_refused_on_loading(tmp_path, text, message):
     path.write_text(text + "\ndef control(s, role=0):\n    return s.unitVector\n")
     with pytest.raises(SimulationError, match=re.escape(message)):
         load_controller(path)
+
+
+# --- vehicles of different kinds by role
+
+KINDS = SimConfig(time=20.0, roles=(15, 5), role_max_speed=(2.0, 1.2))
+
+
+def test_a_role_flies_at_its_own_maximum_speed():
+    from simulator.render import Trace
+
+    trace = Trace()
+    run_trials(load_controller("handcoded-unit"), load_map("baseline"), KINDS, 3, 1, trace)
+    speed = np.linalg.norm(trace.arrays()["velocity"][:, 0], axis=-1)  # (records, vehicles)
+    assert speed[:, 15:].max() <= 1.2 + 1e-12 < speed[:, :15].max()
+
+
+def test_a_role_senses_within_its_own_radius(tmp_path):
+    """A role blind beyond 0.01 sees nobody, the other role with the model's sensor does:
+    the same hand-made module of two roles, asked for its neighbours' mean velocity."""
+    path = tmp_path / "count.py"
+    path.write_text(
+        "import numpy as np\nROLES = 2\nTERMINALS = ('getAvgVelocity', 'getTargetPosition')\n"
+        "SEEN = []\n"
+        "def control(s, role):\n"
+        "    SEEN.append((role, np.abs(s.getAvgVelocity).sum(axis=1) > 0))\n"
+        "    return s.getTargetPosition\n"
+    )
+    ctl = load_controller(path)
+    config = SimConfig(time=0.05, roles=(15, 5), role_sensor_radius=(8.0, 0.01))
+    run_trials(ctl, load_map("baseline"), config, 0, 1)
+    (_, seen), _ = ctl.module.SEEN  # role 0's call, then role 1's: the same senses
+    assert seen[:15].any() and not seen[15:].any()
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"role_max_speed": (2.0,)}, "role_max_speed: expected one value per role (0 roles)"),
+        (
+            {"roles": (15, 5), "role_max_speed": (2.0, 1.0, 1.0)},
+            "expected one value per role (2 roles), got 3",
+        ),
+        (
+            {"roles": (15, 5), "role_max_speed": (2.0, 0.5)},
+            "role_max_speed: expected at least min_speed 1.0, got 0.5",
+        ),
+        (
+            {"roles": (15, 5), "role_sensor_radius": (8.0, 0.0)},
+            "role_sensor_radius: expected positive numbers, one per role",
+        ),
+        (
+            {"roles": (15, 5), "role_sensor_radius": (8.0, float("inf"))},
+            "role_sensor_radius: expected positive",
+        ),
+    ],
+)
+def test_bad_kinds_of_vehicles_are_refused(changes, message):
+    with pytest.raises(SimulationError, match=re.escape(message)):
+        SimConfig(**changes)
+
+
+def test_the_kinds_default_to_the_model_s_vehicle():
+    config = SimConfig(roles=(15, 5), role_max_speed=(2.0, 1.0))
+    assert config.vehicle_values("max_speed").tolist() == [2.0] * 15 + [1.0] * 5
+    assert config.vehicle_values("sensor_radius").tolist() == [8.0] * 20
+    assert "role_sensor_radius" not in config.to_dict()

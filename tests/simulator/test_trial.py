@@ -72,6 +72,7 @@ def lockstep(controller, world, config, seed=3, trials=2):
 EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sense": "surface"}
 UNLIMITED = {"zeta": "eq15-velocity", "max_turn": np.pi, "max_accel": 8.0}  # tests 1–2's flight
 POINT_MASS = {"dynamics": "point-mass"}
+KINDS = {"roles": (14, 6), "role_max_speed": (2.0, 1.2), "role_sensor_radius": (4.0, 12.0)}
 CASES = [
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0)),
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0, **EARLIER)),
@@ -86,6 +87,10 @@ CASES = [
     ("handcoded", "baseline", SimConfig(time=12.0, ground="penetrable", **UNLIMITED)),
     ("handcoded-unit", "baseline", SimConfig(time=12.0, **POINT_MASS, wind_x=0.5, gust_sigma=0.5)),
     ("appendix_d", "obstacles", SimConfig(time=10.0, **POINT_MASS, max_thrust=11.0)),
+    # issue 22: vehicles of different kinds by role (a one-program controller flies them all)
+    ("appendix_d", "obstacles", SimConfig(time=10.0, **KINDS)),
+    ("handcoded-unit", "baseline", SimConfig(time=12.0, **KINDS, actuator_noise=0.1)),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, **KINDS, zeta="capped-acceleration")),
     (
         "handcoded",
         "baseline",

@@ -112,7 +112,6 @@ def test_roles_come_from_the_option_or_the_run_directory(tmp_path):
         (TWO, (), "2 trees, flown by a swarm of roles: expected --roles .*=N,N,... with 2 "
          "vehicle counts \\(one per tree\\), got none"),
         (TWO, (10, 5, 5), "with 2 vehicle counts \\(one per tree\\), got --roles 10,5,5"),
-        ("unitVector\n", (10, 10), "one tree; --roles is for controllers of several"),
     ],
 )  # fmt: skip
 def test_roles_that_do_not_fit_the_trees_are_refused(tmp_path, text, roles, message):
