@@ -128,7 +128,7 @@ def judge(study: Study, arm: Arm, index: int, run: Path) -> RunResult:
     evolved_under = tomllib.loads((run / "params.toml").read_text())["simulate_settings"]
     judged = {}
     for flight in study.flights:
-        if _same(flight.settings, evolved_under):
+        if _same(flight.settings, evolved_under) and not flight.map:
             judged[flight.name] = summary["validated_fitness"]
         else:
             judged[flight.name] = refly(run, summary, flight)
@@ -139,10 +139,14 @@ def refly(run: Path, summary: dict, flight: Flight) -> float:
     """The run's best on its validation trials, under the flight's settings."""
     cached = run / f"refly-{flight.name}.json"
     if not cached.is_file():
-        args = [str(run / "best.py"), "--map", summary["map"],
-                "--trials", str(summary["validation_trials"]),
+        where = ["--map", flight.map] if flight.map else ["--map", summary["map"], "--time",
+                                                          repr(summary["time"])]  # fmt: skip
+        args = [str(run / "best.py"), *where, "--trials", str(summary["validation_trials"]),
                 "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
-                "--time", repr(summary["time"]), "--json", "--out", str(cached)]  # fmt: skip
+                "--json", "--out", str(cached)]  # fmt: skip
+        roles = tomllib.loads((run / "params.toml").read_text()).get("roles", [])
+        if roles:  # a run of several trees: its roles (a flight's own, later, win)
+            args += ["--set", "roles=" + "/".join(map(str, roles))]
         for setting in split_settings(flight.settings):
             args += ["--set", setting]
         _run(["simulate", *args], quiet=True)

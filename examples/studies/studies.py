@@ -1,4 +1,4 @@
-"""The six studies of docs/experiments/: what each flies, arm by arm.
+"""The studies of docs/experiments/: what each flies, arm by arm.
 
 An arm is a ``gp multirun`` of RUNS runs (seeds 4357 … 4357 + RUNS − 1) with the study
 preset and the arm's own options; every study has the thesis's default as its first arm
@@ -39,6 +39,10 @@ NOISE = "sensor_noise=0.05, actuator_noise=0.05"  # docs/model.md §5's example 
 POINT_MASS = "dynamics=point-mass"
 LOW_THRUST = "max_thrust=11.772"  # 1.2 × m·g
 WIND = "wind_x=1.0, gust_sigma=0.5"
+# the heterogeneous study: roles 15/5, role 1 slower with a longer sensor (docs/model.md §9)
+ROLES = "roles=15/5"
+KINDS = "role_max_speed=2.0/1.0, role_sensor_radius=8.0/12.0"
+TWO_TREES = ("--set", "trees=2", "--set", "roles=15,5")
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,7 @@ class Flight:
 
     name: str
     settings: str = ""  # simulate --set NAME=VALUE, comma-separated; "" for the thesis's
+    map: str = ""  # the map flown, with its default time; "" for the runs' own
 
 
 @dataclass(frozen=True)
@@ -152,6 +157,33 @@ STUDIES = {
                 Flight("point-mass-low-thrust-wind", f"{POINT_MASS}, {LOW_THRUST}, {WIND}"),
             ),
             judged_on="point-mass-wind",
+        ),
+        Study(
+            "heterogeneous",
+            "Do individuals of two trees, one for each of two roles (15 and 5 vehicles), fly "
+            "better than one program for all, with the same vehicles and with role 1 slower "
+            "and of a longer sensor?",
+            (
+                DEFAULT,
+                Arm("two-trees", "2 trees, roles 15/5, the same vehicles", TWO_TREES),
+                Arm(
+                    "one-tree-kinds",
+                    f"1 tree flown by roles 15/5 of two kinds: {KINDS}",
+                    ("--set", "roles=15,5", "--set", f"simulate_settings={KINDS}"),
+                ),
+                Arm(
+                    "two-trees-kinds",
+                    f"2 trees, roles 15/5 of two kinds: {KINDS}",
+                    (*TWO_TREES, "--set", f"simulate_settings={KINDS}"),
+                ),
+            ),
+            (
+                Flight("baseline-20", ROLES),
+                Flight("baseline-20-kinds", f"{ROLES}, {KINDS}"),
+                Flight("map3-20", ROLES, "map3"),
+                Flight("map3-20-kinds", f"{ROLES}, {KINDS}", "map3"),
+            ),
+            judged_on="baseline-20-kinds",
         ),
         Study(
             "islands",
