@@ -14,6 +14,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from gp.simulate_command import settings_problems, split_settings
+from primitives import ROLE_TERMINALS, SETS
 from primitives.individual import MAX_TREES
 
 MAX_POPULATION = 1_000_000  # trees held in memory at once
@@ -70,6 +71,12 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     yield from _roles(p)
 
 
+def _role_terminals(name: object) -> list[str]:
+    if not isinstance(name, str) or name not in SETS:
+        return []
+    return [t for t in SETS[name].terminals if t in ROLE_TERMINALS]
+
+
 def _roles(p: dict[str, Any]) -> Iterator[str]:
     """Trees and roles agree: one role per tree, the roles' counts the swarm's vehicles."""
     yield from _integer(p, "trees", 1, MAX_TREES)
@@ -81,6 +88,11 @@ def _roles(p: dict[str, Any]) -> Iterator[str]:
                 "simulate_settings: roles is gp's own (it passes --set roles=… to every "
                 f"simulate): expected it as the parameter roles, got {setting!r}"
             )
+    if not roles and _role_terminals(p.get("primitive_set", "T0")):
+        yield (
+            f"primitive_set {p['primitive_set']}: its {_role_terminals(p['primitive_set'])[0]} "
+            "senses a swarm of roles: expected roles (e.g. --set roles=15,5), got none"
+        )
     if any(k < 1 for k in roles):
         yield f"roles: expected vehicle counts ≥ 1, one per tree, got [{shown}]"
     elif roles and sum(roles) != vehicles:

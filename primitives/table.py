@@ -43,6 +43,11 @@ TERMINALS: dict[str, Primitive] = {
         Primitive("getAwayVector", 0, "mean (own - other) over neighbours closer than r_crowded"),
         Primitive("getCloserVector", 0, "mean (other - own) over neighbours beyond r_isolated"),
         Primitive("getAvgHeading", 0, "mean unit velocity of the neighbourhood"),
+        Primitive(
+            "getClosestOtherRole",
+            0,
+            "nearest neighbour of another role minus own position (a swarm of roles)",
+        ),  # fmt: skip
         Primitive("unitVector", 0, "the constant (1, 1, 1)"),
         Primitive("doubleVector", 0, "the constant (2, 2, 2)"),
     )
@@ -53,6 +58,12 @@ FUNCTIONS: dict[str, Primitive] = {
 }
 
 PRIMITIVES: dict[str, Primitive] = {**TERMINALS, **FUNCTIONS}
+
+# Terminals that mean something only in a swarm of roles (simulate refuses them without)
+ROLE_TERMINALS = ("getClosestOtherRole",)
+# What a controller senses when it does not say (contract 1), and the set "all": every
+# terminal of a swarm of one role
+SWARM_TERMINALS = tuple(t for t in TERMINALS if t not in ROLE_TERMINALS)
 
 # Constant terminals: the simulator fills them without sensing anything.
 CONSTANTS: dict[str, tuple[float, float, float]] = {
@@ -101,8 +112,10 @@ SETS: dict[str, PrimitiveSet] = {
         PrimitiveSet("test1", (*_F, "vCross"), (*_T0, "myCurPosition")),
         # Test 5 with conditional control: F and ifLess, T0 (the thesis's §5.4.3 asks for it).
         PrimitiveSet("conditional", (*_F, "ifLess"), _T0),
-        # Everything this project implements.
-        PrimitiveSet("all", tuple(FUNCTIONS), tuple(TERMINALS)),
+        # Test 5 for a swarm of roles: T0 and the nearest vehicle of another role.
+        PrimitiveSet("roles", _F, (*_T0, "getClosestOtherRole")),
+        # Everything this project implements for a swarm of one role.
+        PrimitiveSet("all", tuple(FUNCTIONS), SWARM_TERMINALS),
     )
 }
 

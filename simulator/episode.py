@@ -28,7 +28,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from primitives import TERMINALS
+from primitives import SWARM_TERMINALS, TERMINALS
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
@@ -58,7 +58,7 @@ class Episode:
         self, world: WorldMap, config: SimConfig, terminals: tuple[str, ...] | None = None
     ) -> None:
         self.world, self.config = world, config
-        self.terminals = tuple(TERMINALS) if terminals is None else tuple(terminals)
+        self.terminals = SWARM_TERMINALS if terminals is None else tuple(terminals)
         unknown = [t for t in self.terminals if t not in TERMINALS]
         if unknown or not self.terminals or len(set(self.terminals)) < len(self.terminals):
             raise SimulationError(

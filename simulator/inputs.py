@@ -56,6 +56,7 @@ class Sensing(NamedTuple):
     center_sign: float  # centerVector is center_sign · mean(other − own): −1 as printed
     obstacle_position: bool  # getClosestObstacle: the solid's position, else its nearest point
     radii: np.ndarray  # (n,) each vehicle's sensor radius by its role; empty: all radius
+    roles: np.ndarray  # (n,) each vehicle's role (getClosestOtherRole); empty: no roles
 
 
 class Solids(NamedTuple):
@@ -176,6 +177,7 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         -1.0 if config.center_sign == "printed" else 1.0,
         config.obstacle_sense == "position",
         radii,
+        config.vehicle_roles() if config.roles else np.zeros(0, np.int64),
     )
     solids = build_solids(world, config.ground == "solid")
     scoring = Scoring(

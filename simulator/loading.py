@@ -23,7 +23,7 @@ from types import ModuleType
 
 import numpy as np
 
-from primitives import TERMINALS
+from primitives import SWARM_TERMINALS
 from primitives.individual import MAX_TREES as MAX_ROLES
 from simulator.errors import SimulationError
 from simulator.senses import KNOWN_SENSES
@@ -207,7 +207,7 @@ def _roles(module: ModuleType, label: str) -> int:
 def _terminals(module: ModuleType, label: str) -> tuple[str, ...]:
     names = getattr(module, "TERMINALS", None)
     if names is None:
-        return tuple(TERMINALS)  # contract 1: every GP terminal
+        return SWARM_TERMINALS  # contract 1: every GP terminal (of a swarm of one role)
     if not isinstance(names, tuple | list) or not all(isinstance(n, str) for n in names):
         raise SimulationError(
             f"controller {label}: TERMINALS: expected a tuple of names, got {names!r}"

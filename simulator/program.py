@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from primitives import CONSTANTS, FUNCTIONS, TERMINALS
+from primitives import CONSTANTS, FUNCTIONS, SWARM_TERMINALS, TERMINALS
 from primitives.operations import CODES
 from simulator.errors import SimulationError
 from simulator.kernels import SENSE_ROWS
@@ -62,7 +62,7 @@ def program_of(module: ModuleType, label: str) -> Program | None:
     parts = _parts(module, label)
     if parts is None:
         return None
-    terminals = set(getattr(module, "TERMINALS", TERMINALS))
+    terminals = set(getattr(module, "TERMINALS", SWARM_TERMINALS))
     sizes = [_registers(part) for part in parts]
     offsets = np.cumsum([0, *sizes])
     table = slots(int(offsets[-1]))

@@ -20,7 +20,7 @@ import numpy as np
 from primitives import CONSTANTS, TERMINALS
 from simulator.inputs import Noise, State
 from simulator.kernels import SENSE_ROWS
-from simulator.kernels.noise import POSITION, VELOCITY, perturb
+from simulator.kernels.noise import POSITION, SENSE_CHANNELS, VELOCITY, perturb
 
 EXTRA_SENSES = ("noise", "avoidVector", "centerVector")
 KNOWN_SENSES = (*TERMINALS, *EXTRA_SENSES)
@@ -40,7 +40,8 @@ class Senses:
         self.from_kernel = [(name, _KERNEL_ROW[name]) for name in names if name in _KERNEL_ROW]
         self.wants = np.array([name in names for name in SENSE_ROWS])  # the kernel's rows
         self.direct = [n for n in names if n not in self.constants and n not in _KERNEL_ROW]
-        channels = {**_KERNEL_ROW, "myCurVelocity": VELOCITY, "myCurPosition": POSITION}
+        sensed = {name: SENSE_CHANNELS[row] for name, row in _KERNEL_ROW.items()}
+        channels = {**sensed, "myCurVelocity": VELOCITY, "myCurPosition": POSITION}
         self.noisy = [(n, channels[n]) for n in names if n in channels]
 
     def table(self) -> np.ndarray:

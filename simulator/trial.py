@@ -12,6 +12,7 @@ from types import ModuleType, SimpleNamespace
 
 import numpy as np
 
+from primitives import ROLE_TERMINALS
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
@@ -55,7 +56,14 @@ def run_trials(
 
 def check_roles(controller: LoadedController, config: SimConfig) -> None:
     """A SimulationError unless the swarm has as many roles as the controller programs
-    (a controller of one program flies every role: the roles may still differ by kind)."""
+    (a controller of one program flies every role: the roles may still differ by kind),
+    and roles at all where it senses what only a swarm of roles gives."""
+    role_only = [t for t in controller.terminals if t in ROLE_TERMINALS]
+    if role_only and not config.roles:
+        raise SimulationError(
+            f"controller {controller.name}: senses {role_only[0]}, which only a swarm of "
+            "roles gives: expected roles (e.g. --set roles=15,5), got none"
+        )
     if controller.roles == config.role_count or controller.roles == 1:
         return
     if config.roles:

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from simulator.inputs import Inputs, State, Tally
-from simulator.kernels.noise import POSITION, VELOCITY, perturb
+from simulator.kernels.noise import POSITION, SENSE_CHANNELS, VELOCITY, perturb
 from simulator.kernels.program import (
     desired_velocities,
     layout,
@@ -80,6 +80,9 @@ def _sense_noise(
     senses, velocity, position = slots
     for row in range(_SENSES):
         if wants[row]:
-            perturb(values[senses + row], noise.keys, n, tick, row, noise.sensor, noise.relative)
+            channel = SENSE_CHANNELS[row]
+            perturb(
+                values[senses + row], noise.keys, n, tick, channel, noise.sensor, noise.relative
+            )
     for channel, slot in ((VELOCITY, velocity), (POSITION, position)):
         perturb(values[slot], noise.keys, n, tick, channel, noise.sensor, noise.relative)

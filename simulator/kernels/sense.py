@@ -27,6 +27,7 @@ SENSE_ROWS = (
     "centerVector",
     "getClosestObstacle",
     "getTargetPosition",
+    "getClosestOtherRole",
 )
 
 
@@ -49,6 +50,8 @@ def sense_all(
         _obstacle_offsets(pos, sensing, solids, out[8])
     if wants[9]:
         _target_offsets(pos, state.reached.reshape(-1), scoring.targets, out[9])
+    if wants[10]:
+        _other_role_offsets(pos, sensing, first, second, out[10])
     if not (wants[:8].any()):
         return
     rows, vel = pos.shape[0], state.vel.reshape(-1, 3)
@@ -64,6 +67,40 @@ def sense_all(
         pos, vel, headings, sensing, wants, flags, first, second, counts, sums, best, nearest
     )
     _finish(pos, wants, subsets, sensing.center_sign, counts, sums, nearest, out)
+
+
+@njit(cache=True, inline="always")
+def _other_role_offsets(
+    pos: Array, sensing: Sensing, first: Array, second: Array, table: Array
+) -> None:
+    """getClosestOtherRole: the nearest vehicle of another role that each sees (within its
+    own sensor radius), less own position; zero where there is none (or no roles)."""
+    roles, n = sensing.roles, sensing.roles.shape[0]
+    if n == 0:
+        return
+    r2 = sensing.radius**2  # the longest sensor's
+    radii, kinds = sensing.radii, sensing.radii.shape[0]
+    best, nearest = np.full(pos.shape[0], np.inf), np.full(pos.shape[0], -1)
+    for p in range(first.shape[0]):
+        a, b = first[p], second[p]
+        if roles[a % n] == roles[b % n]:
+            continue
+        dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 > r2:
+            continue
+        if (kinds == 0 or d2 <= radii[a % kinds] ** 2) and (
+            d2 < best[a] or (d2 == best[a] and b < nearest[a])
+        ):
+            best[a], nearest[a] = d2, b
+        if (kinds == 0 or d2 <= radii[b % kinds] ** 2) and (
+            d2 < best[b] or (d2 == best[b] and a < nearest[b])
+        ):
+            best[b], nearest[b] = d2, a
+    for m in range(pos.shape[0]):
+        if nearest[m] >= 0:
+            for c in range(3):
+                table[m, c] = pos[nearest[m], c] - pos[m, c]
 
 
 @njit(cache=True, inline="always")

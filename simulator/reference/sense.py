@@ -7,7 +7,7 @@ for d_min and d_comfort (centerVector's sign is sensing.center_sign); means are 
 empty set; the nearest neighbour among equals is the lowest index; getClosestObstacle is the
 nearest solid's position (or nearest point) less own, within the sensor radius (each
 vehicle's own, where the roles' sensors differ: a vehicle may then see one that does not
-see it).
+see it); getClosestOtherRole is the nearest among those of another role.
 """
 
 from __future__ import annotations
@@ -49,6 +49,7 @@ def sense_all(
         "getAvgHeading": _mean(mask, vel / speed)[0],
         "avoidVector": -_towards(mask & (d2 < sensing.d_min**2), pos),
         "centerVector": sensing.center_sign * _towards(mask & (d2 > sensing.d_comfort**2), pos),
+        "getClosestOtherRole": _closest(mask & _other_role(sensing, n), d2, diff),
     }
     flat = pos.reshape(-1, 3)
     near, dist, which = closest_static(flat, solids)
@@ -73,6 +74,13 @@ def _towards(mask: np.ndarray, pos: np.ndarray) -> np.ndarray:
     """Mean of (other − own) over the set, zero where it is empty."""
     mean, some = _mean(mask, pos)
     return np.where(some[..., None], mean - pos, 0.0)
+
+
+def _other_role(sensing: Sensing, n: int) -> np.ndarray:
+    """[i, j]: vehicles i and j are of different roles (none are, without roles)."""
+    if len(sensing.roles) == 0:
+        return np.zeros((n, n), bool)
+    return sensing.roles[:, None] != sensing.roles[None, :]
 
 
 def _closest(mask: np.ndarray, d2: np.ndarray, diff: np.ndarray) -> np.ndarray:

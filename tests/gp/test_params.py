@@ -178,6 +178,11 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name, roles):
         ({"trees": 2, "roles": [15.0, 5]}, "roles must be a list of int, got [15.0, 5]"),
         ({"trees": 2, "roles": [True, 19]}, "roles must be a list of int"),
         (
+            {"primitive_set": "roles"},
+            "primitive_set roles: its getClosestOtherRole senses a swarm of roles: expected "
+            "roles (e.g. --set roles=15,5), got none",
+        ),
+        (
             {"trees": 2, "roles": [15, 5], "simulate_settings": "roles=10"},
             "simulate_settings: roles is gp's own (it passes --set roles=… to every simulate): "
             "expected it as the parameter roles, got 'roles=10'",

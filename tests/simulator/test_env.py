@@ -11,7 +11,7 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 from pettingzoo.test import parallel_api_test, parallel_seed_test  # noqa: E402
 
 from converter import Node, render_module  # noqa: E402
-from primitives import TERMINALS  # noqa: E402
+from primitives import SWARM_TERMINALS  # noqa: E402
 from simulator.config import SimConfig  # noqa: E402
 from simulator.env import SwarmEnv, SwarmParallelEnv  # noqa: E402
 from simulator.errors import SimulationError  # noqa: E402
@@ -66,7 +66,7 @@ def fly_gym(controller, world, config, seed):
 def fly_parallel(controller, world, config, seed):
     env = SwarmParallelEnv(world, config)
     obs, _ = env.reset(seed=seed)
-    total, k = 0.0, 3 * len(TERMINALS)
+    total, k = 0.0, 3 * len(SWARM_TERMINALS)
     while env.agents:
         full = np.zeros((config.vehicles, k))  # a crashed vehicle's row: read by nobody
         for agent, row in obs.items():

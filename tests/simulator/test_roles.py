@@ -232,3 +232,26 @@ def test_the_kinds_default_to_the_model_s_vehicle():
     assert config.vehicle_values("max_speed").tolist() == [2.0] * 15 + [1.0] * 5
     assert config.vehicle_values("sensor_radius").tolist() == [8.0] * 20
     assert "role_sensor_radius" not in config.to_dict()
+
+
+# --- getClosestOtherRole
+
+OTHER = "(vAdd getTargetPosition (vMult getClosestOtherRole doubleVector))"
+
+
+def test_a_tree_sensing_another_role_flies_the_same_compiled_or_step_by_step(tmp_path):
+    ctl = write(tmp_path, "two", OTHER, SEEK)
+    config = SimConfig(time=20.0, roles=(15, 5), sensor_noise=0.05)
+    compiled = run_trials(ctl, load_map("baseline"), config, 4, 2)
+    stepwise = run_trials(ctl, load_map("baseline"), config, 4, 2, lambda step, state: None)
+    assert compiled == stepwise
+    alone = run_trials(write(tmp_path, "seek", SEEK), load_map("baseline"), config, 4, 2)
+    assert compiled != alone  # the sense did something
+
+
+def test_sensing_another_role_without_roles_is_refused(tmp_path):
+    ctl = write(tmp_path, "one", OTHER)
+    with pytest.raises(SimulationError, match=re.escape(
+        "senses getClosestOtherRole, which only a swarm of roles gives: expected roles"
+    )):  # fmt: skip
+        run_trials(ctl, load_map("baseline"), SimConfig(time=1.0), 0, 1)

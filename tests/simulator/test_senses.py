@@ -98,8 +98,24 @@ def test_closest_obstacle_is_the_nearest_solid_s_position(engine, where, positio
         np.testing.assert_allclose(got[0], np.subtract(point, where), atol=1e-12, err_msg=reading)
 
 
+# a swarm of roles: vehicles 0–1 of role 0, 2–4 of role 1 (4 is dead); the nearest of the
+# other role, less own: 0 sees 2 at 0.5, 1 sees 2 at 5.02, 2 sees 0; 3 (at 30) sees nobody
+ROLES_EXPECTED = {
+    "getClosestOtherRole": {0: (0, 0.5, 0), 1: (-5, 0.5, 0), 2: (0, -0.5, 0), 3: (0, 0, 0)},
+}
+
+
+@pytest.mark.parametrize(
+    ("name", "row", "value"),
+    [(name, row, value) for name, rows in ROLES_EXPECTED.items() for row, value in rows.items()],
+)
+def test_the_senses_of_a_swarm_of_roles_by_hand(name, row, value, engine):
+    got = getattr(sense([name], engine, config=SimConfig(vehicles=5, roles=(2, 3))), name)
+    np.testing.assert_allclose(got[row], value, atol=1e-12)
+
+
 def test_every_known_sense_is_tested_by_hand():
-    assert set(EXPECTED) | {"noise"} == set(KNOWN_SENSES)
+    assert set(EXPECTED) | set(ROLES_EXPECTED) | {"noise"} == set(KNOWN_SENSES)
 
 
 def test_closest_obstacle_out_of_range_is_zero(engine):

@@ -91,6 +91,8 @@ CASES = [
     ("appendix_d", "obstacles", SimConfig(time=10.0, **KINDS)),
     ("handcoded-unit", "baseline", SimConfig(time=12.0, **KINDS, actuator_noise=0.1)),
     ("appendix_d", "obstacles", SimConfig(time=10.0, **KINDS, zeta="capped-acceleration")),
+    ("other_role", "obstacles", SimConfig(time=10.0, **KINDS)),
+    ("other_role", "baseline", SimConfig(time=10.0, roles=(10, 10), sensor_noise=0.05)),
     (
         "handcoded",
         "baseline",
@@ -108,7 +110,7 @@ CASES = [
 
 @pytest.mark.parametrize(("controller", "world", "config"), CASES)
 def test_both_engines_make_the_same_step_from_the_same_state(controller, world, config):
-    path = controller_path(controller) if controller == "appendix_d" else controller
+    path = controller_path(controller) if controller in ("appendix_d", "other_role") else controller
     world = OBSTACLE_WORLD if world == "obstacles" else load_map(world)
     assert lockstep(load_controller(path), world, config) > 0  # the flights test contact
 
