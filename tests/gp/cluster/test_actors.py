@@ -30,11 +30,17 @@ def small(**more):
     return build("thesis-test5", options=SMALL | {"time": 10.0} | more)
 
 
-def test_a_runs_evaluations_all_go_to_the_actors_and_give_the_local_run(tmp_path, two_workers):
-    params = small(workers=2)
+@pytest.mark.parametrize(
+    "more",
+    [{}, pytest.param({"trees": 2, "roles": (15, 5)}, marks=pytest.mark.slow, id="two-trees")],
+)  # the second: individuals of two trees (issue 22), about 6 s more
+def test_a_runs_evaluations_all_go_to_the_actors_and_give_the_local_run(
+    tmp_path, two_workers, more
+):
+    params = small(workers=2, **more)
     local_dir, state = new_run(tmp_path / "local", params)
     execute(local_dir, params, state, show_progress=False)
-    params = small(workers=4)
+    params = small(workers=4, **more)
     run_dir, state = new_run(tmp_path / "cluster", params)
     actors = two_workers.actors(Evaluations)
     before = actors.fallbacks
@@ -43,6 +49,8 @@ def test_a_runs_evaluations_all_go_to_the_actors_and_give_the_local_run(tmp_path
     assert sorted(actors._actors) == sorted(two_workers.client.nthreads())  # one per worker
     assert rows_without_timing(run_dir.path) == rows_without_timing(local_dir.path)
     assert best_of(run_dir.path) == best_of(local_dir.path)
+    if more:
+        assert (run_dir.path / "best.sexpr").read_text().startswith("Tree 0:\n")
 
 
 @pytest.mark.slow  # a worker killed and restarted by its nanny: about 10 s
