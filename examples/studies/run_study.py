@@ -1,7 +1,8 @@
 """Regenerate one study of docs/experiments/ (or all): its runs, its flights, its report.
 
     .venv/bin/python examples/studies/run_study.py noise        # or conditional, bloat, nsga2,
-    .venv/bin/python examples/studies/run_study.py all          # islands; all: the five
+    .venv/bin/python examples/studies/run_study.py all          # islands, physics,
+                                                                # heterogeneous; all: them all
     .venv/bin/python examples/studies/run_study.py all --smoke  # tiny runs in runs/studies-smoke
                                                                 # and docs in its docs/, to try
                                                                 # the script (about 2 min)
