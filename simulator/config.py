@@ -33,7 +33,7 @@ INTEGERS = ("vehicles", "contact_substeps", "grid_from", "physics_substeps")
 MAY_BE_ZERO = ("sensor_noise", "actuator_noise", "gravity", "drag_linear", "drag_quadratic",
                "gust_sigma")  # off at zero  # fmt: skip
 ANY_SIGN = ("wind_x", "wind_y", "wind_z")  # finite, of either sign
-ROLE_KINDS = ("role_max_speed", "role_sensor_radius")  # per role: positive numbers
+ROLE_KINDS = ("role_max_speed", "role_sensor_radius", "role_cone_radius", "role_cone_height")
 TUPLES = ("roles", *ROLE_KINDS)
 
 
@@ -91,6 +91,8 @@ class SimConfig:
     # vehicles of different kinds, one value per role: () every role the model's vehicle
     role_max_speed: tuple[float, ...] = ()  # each role's max_speed
     role_sensor_radius: tuple[float, ...] = ()  # each role's sensor_radius
+    role_cone_radius: tuple[float, ...] = ()  # each role's cone_radius
+    role_cone_height: tuple[float, ...] = ()  # each role's cone_height
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -192,7 +194,10 @@ class SimConfig:
     @property
     def cone_offsets(self) -> tuple[float, float]:
         """Distances from a vehicle's position to its cone's tip and back to its base."""
-        h = self.cone_height
+        return self.offsets_of(self.cone_height)
+
+    def offsets_of(self, h: float) -> tuple[float, float]:
+        """:attr:`cone_offsets` of a cone of height ``h`` (a role's own, say)."""
         return (h / 2, h / 2) if self.cone_extent == "midpoint" else (h, h / 2)
 
     @property

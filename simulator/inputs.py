@@ -43,6 +43,10 @@ class Body(NamedTuple):
     bound: float  # radius of a sphere about the position holding the whole cone
     substeps: int  # contact tests per control step, evenly spaced, the last at its end
     both_crash: bool  # a touching pair crashes both vehicles, not only the lower index
+    # (n, 4) each vehicle's tip, base, radius and bound by its role (role_cone_radius,
+    # role_cone_height); empty (0, 4): every vehicle's the above, which are then the
+    # largest of the roles' (the bound finds the pairs that may touch)
+    kinds: np.ndarray
 
 
 class Sensing(NamedTuple):
@@ -145,16 +149,34 @@ def _by_role(config: SimConfig, name: str) -> np.ndarray:
     return np.ascontiguousarray(config.vehicle_values(name))
 
 
+def _cones(config: SimConfig) -> np.ndarray:
+    """Each vehicle's cone (tip, base, radius, bound) where the roles' differ, else empty."""
+    if not (config.role_cone_radius or config.role_cone_height):
+        return np.zeros((0, 4))
+    radius, height = config.vehicle_values("cone_radius"), config.vehicle_values("cone_height")
+    rows = []
+    for r, h in zip(radius, height, strict=True):
+        tip, base = config.offsets_of(float(h))
+        rows.append((tip, base, float(r), max(tip, math.hypot(base, float(r)))))
+    return np.ascontiguousarray(rows, dtype=float)
+
+
 def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     tip, base = config.cone_offsets
     bound = max(tip, math.hypot(base, config.cone_radius))
+    cones = _cones(config)
+    if cones.size:  # the largest: the pair search's and the step's reach
+        tip, base, radius, bound = (float(c) for c in cones.max(axis=0))
+    else:
+        radius = config.cone_radius
     body = Body(
         tip,
         base,
-        config.cone_radius,
+        radius,
         bound,
         config.contact_substeps,
         config.pair_crash == "both",
+        cones,
     )
     speeds, radii = _by_role(config, "max_speed"), _by_role(config, "sensor_radius")
     motion = Motion(

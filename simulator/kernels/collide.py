@@ -48,6 +48,7 @@ def static_contacts(
     for m in range(now.shape[0]):
         if not testing[m]:
             continue
+        cone = row_body(body, m)
         x, x0 = row3(now, m), row3(last, m)
         d_now = np.inf
         for s in range(box_min.shape[0]):
@@ -62,21 +63,21 @@ def static_contacts(
             if gap <= TOUCH:
                 cause[m] = GROUND if which == 0 and solids.ground else OBSTACLE
                 continue
-        if d_now > body.bound:
+        if d_now > cone.bound:
             continue
-        tip, base = cone_ends(x, row3(vel, m), body)
+        tip, base = cone_ends(x, row3(vel, m), cone)
         for s in range(box_min.shape[0]):
             lo, hi = row3(box_min, s), row3(box_max, s)
-            near = box_point(x, lo, hi)[3] <= body.bound
-            if near and cone_touches_box(tip, base, body.radius, lo, hi):
+            near = box_point(x, lo, hi)[3] <= cone.bound
+            if near and cone_touches_box(tip, base, cone.radius, lo, hi):
                 cause[m] = GROUND if s == 0 and solids.ground else OBSTACLE
                 break
         if cause[m] > 0:
             continue
         for s in range(sph_r.shape[0]):
             c = row3(sph_c, s)
-            near = ball_point(x, c, sph_r[s])[3] <= body.bound
-            if near and cone_touches_ball(tip, base, body.radius, c, sph_r[s]):
+            near = ball_point(x, c, sph_r[s])[3] <= cone.bound
+            if near and cone_touches_ball(tip, base, cone.radius, c, sph_r[s]):
                 cause[m] = OBSTACLE
                 break
 
@@ -105,12 +106,26 @@ def pair_contacts(
         gap2 += (now[b, 2] - now[a, 2]) ** 2
         if gap2 > reach2:
             continue
-        tip_a, base_a = cone_ends(row3(now, a), row3(vel, a), body)
-        tip_b, base_b = cone_ends(row3(now, b), row3(vel, b), body)
-        if cones_touch(tip_a, base_a, tip_b, base_b, body.radius):
+        cone_a, cone_b = row_body(body, a), row_body(body, b)
+        tip_a, base_a = cone_ends(row3(now, a), row3(vel, a), cone_a)
+        tip_b, base_b = cone_ends(row3(now, b), row3(vel, b), cone_b)
+        if cones_touch(tip_a, base_a, tip_b, base_b, cone_a.radius, cone_b.radius):
             cause[a] = VEHICLE
             if both:
                 cause[b] = VEHICLE
+
+
+@njit(cache=True, inline="always")
+def row_body(body: Body, m: int) -> Body:
+    """Row m's cone: its role's where the roles' cones differ (body.kinds), else body."""
+    kinds = body.kinds
+    if kinds.shape[0] == 0:
+        return body
+    k = m % kinds.shape[0]
+    return Body(
+        kinds[k, 0], kinds[k, 1], kinds[k, 2], kinds[k, 3], body.substeps, body.both_crash,
+        kinds,
+    )  # fmt: skip
 
 
 @njit(cache=True)

@@ -225,21 +225,25 @@ def cone_ends(x: Vec3, v: Vec3, body: Body) -> tuple[Vec3, Vec3]:
 
 
 @njit(cache=True)
-def cones_touch(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius: float) -> bool:
+def cones_touch(
+    tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius_a: float, radius_b: float
+) -> bool:
     """GJK's verdict, unless the cones' capsules already prove them apart (most pairs
-    within the bounding spheres' reach are: a cone is long and thin)."""
-    if _capsules_apart(tip_a, base_a, tip_b, base_b, radius):
+    within the bounding spheres' reach are: a cone is long and thin). Each cone has its
+    own base radius (vehicles of different kinds)."""
+    if _capsules_apart(tip_a, base_a, tip_b, base_b, radius_a + radius_b):
         return False
-    return distance(CONE, tip_a, base_a, radius, CONE, tip_b, base_b, radius, TOUCH) <= TOUCH
+    gap = distance(CONE, tip_a, base_a, radius_a, CONE, tip_b, base_b, radius_b, TOUCH)
+    return gap <= TOUCH
 
 
 @njit(inline="always")
-def _capsules_apart(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius: float) -> bool:
+def _capsules_apart(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, reach: float) -> bool:
     """True only when a plane proves the cones more than CAPSULE_MARGIN apart: every point
-    of a cone lies within ``radius`` of its axis, so a plane that keeps the two axes more
-    than 2·radius apart separates them. The plane is normal to the axes' nearest points
-    (Ericson 2005, 5.1.9); however those points round, the plane proves only what it
-    proves, so the verdict is GJK's whenever this returns False."""
+    of a cone lies within its radius of its axis, so a plane that keeps the two axes more
+    than ``reach`` (the two radii) apart separates them. The plane is normal to the axes'
+    nearest points (Ericson 2005, 5.1.9); however those points round, the plane proves
+    only what it proves, so the verdict is GJK's whenever this returns False."""
     d1, d2, r = _sub(base_a, tip_a), _sub(base_b, tip_b), _sub(tip_a, tip_b)
     a, e, f = _dot(d1, d1), _dot(d2, d2), _dot(d2, r)
     if not (a > 0 and e > 0):
@@ -256,7 +260,7 @@ def _capsules_apart(tip_a: Vec3, base_a: Vec3, tip_b: Vec3, base_b: Vec3, radius
     size = math.sqrt(_dot(n, n))
     low_a = min(_dot(n, tip_a), _dot(n, base_a))
     high_b = max(_dot(n, tip_b), _dot(n, base_b))
-    return size > 0 and low_a - high_b > (2 * radius + CAPSULE_MARGIN) * size
+    return size > 0 and low_a - high_b > (reach + CAPSULE_MARGIN) * size
 
 
 @njit(inline="always")

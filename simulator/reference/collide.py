@@ -15,9 +15,20 @@ from simulator.reference.geometry import closest_static, swept_solid
 GROUND, OBSTACLE, VEHICLE = 1, 2, 3
 
 
-def cone_ends(x: np.ndarray, v: np.ndarray, body: Body) -> tuple[np.ndarray, np.ndarray]:
+def cone_ends(
+    x: np.ndarray, v: np.ndarray, body: Body, rows: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The cones of ``rows`` (x and v theirs): tips ahead, base centres behind."""
     unit = v * (1.0 / np.linalg.norm(v, axis=-1, keepdims=True))
-    return x + unit * body.tip, x - unit * body.base
+    tip, base = _of(body, rows, 0, body.tip), _of(body, rows, 1, body.base)
+    return x + unit * tip[:, None], x - unit * base[:, None]
+
+
+def _of(body: Body, rows: np.ndarray, column: int, value: float) -> np.ndarray:
+    """Each row's cone measure (tip, base, radius, bound: body.kinds' columns), or value."""
+    if len(body.kinds) == 0:
+        return np.full(len(rows), value)
+    return body.kinds[rows % len(body.kinds), column]
 
 
 def static_contacts(
@@ -40,15 +51,15 @@ def static_contacts(
         gap, which = swept_solid(last[near], now[near], solids)
         crossed = gap <= contact.TOUCH
         cause[near[crossed]] = np.where((which[crossed] == 0) & solids.ground, GROUND, OBSTACLE)
-    candidates = rows[(d_now <= body.bound) & (cause[rows] == 0)]
+    candidates = rows[(d_now <= _of(body, rows, 3, body.bound)) & (cause[rows] == 0)]
     for s, shapes in enumerate(_solid_shapes(solids)):
         open_rows = candidates[cause[candidates] == 0]
         centre_gap = _centre_gap(now[open_rows], solids, s)
-        tested = open_rows[centre_gap <= body.bound]
+        tested = open_rows[centre_gap <= _of(body, open_rows, 3, body.bound)]
         if not len(tested):
             continue
-        tip, base = cone_ends(now[tested], vel[tested], body)
-        cones = contact.cones(tip, base, body.radius)
+        tip, base = cone_ends(now[tested], vel[tested], body, tested)
+        cones = contact.cones(tip, base, _of(body, tested, 2, body.radius))
         hit = contact.touching(cones, shapes(len(tested)))
         cause[tested[hit]] = GROUND if s == 0 and solids.ground else OBSTACLE
 
@@ -70,10 +81,11 @@ def pair_contacts(
     a, b = a[keep], b[keep]
     if not len(a):
         return
-    tip_a, base_a = cone_ends(now[a], vel[a], body)
-    tip_b, base_b = cone_ends(now[b], vel[b], body)
+    tip_a, base_a = cone_ends(now[a], vel[a], body, a)
+    tip_b, base_b = cone_ends(now[b], vel[b], body, b)
     hit = contact.touching(
-        contact.cones(tip_a, base_a, body.radius), contact.cones(tip_b, base_b, body.radius)
+        contact.cones(tip_a, base_a, _of(body, a, 2, body.radius)),
+        contact.cones(tip_b, base_b, _of(body, b, 2, body.radius)),
     )
     cause[a[hit]] = VEHICLE
     if both:

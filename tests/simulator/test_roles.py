@@ -255,3 +255,18 @@ def test_sensing_another_role_without_roles_is_refused(tmp_path):
         "senses getClosestOtherRole, which only a swarm of roles gives: expected roles"
     )):  # fmt: skip
         run_trials(ctl, load_map("baseline"), SimConfig(time=1.0), 0, 1)
+
+
+def test_a_role_of_larger_cones_touches_more():
+    ctl, world = load_controller("handcoded-unit"), load_map("baseline")
+    plain = SimConfig(time=20.0, roles=(10, 10))
+    larger = plain.replace(role_cone_radius=(0.1, 0.6), role_cone_height=(0.8, 2.4))
+    crashes = [
+        sum(r.crashes_vehicle for r in run_trials(ctl, world, c, 0, 4)) for c in (plain, larger)
+    ]
+    assert crashes[1] > crashes[0]
+    with pytest.raises(
+        SimulationError,
+        match=re.escape("role_cone_height: expected one value per role (2 roles), got 1"),
+    ):
+        plain.replace(role_cone_height=(0.8,))

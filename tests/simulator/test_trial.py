@@ -73,6 +73,7 @@ EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sen
 UNLIMITED = {"zeta": "eq15-velocity", "max_turn": np.pi, "max_accel": 8.0}  # tests 1–2's flight
 POINT_MASS = {"dynamics": "point-mass"}
 KINDS = {"roles": (14, 6), "role_max_speed": (2.0, 1.2), "role_sensor_radius": (4.0, 12.0)}
+CONES = {"role_cone_radius": (0.1, 0.4), "role_cone_height": (0.8, 1.5)}  # role 1 larger
 CASES = [
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0)),
     ("handcoded", "baseline", SimConfig(time=12.0, max_speed=1.0, **EARLIER)),
@@ -92,6 +93,8 @@ CASES = [
     ("handcoded-unit", "baseline", SimConfig(time=12.0, **KINDS, actuator_noise=0.1)),
     ("appendix_d", "obstacles", SimConfig(time=10.0, **KINDS, zeta="capped-acceleration")),
     ("other_role", "obstacles", SimConfig(time=10.0, **KINDS)),
+    ("appendix_d", "obstacles", SimConfig(time=10.0, **KINDS, **CONES)),
+    ("handcoded", "baseline", SimConfig(time=12.0, **KINDS, **CONES, cone_extent="breve")),
     ("other_role", "baseline", SimConfig(time=10.0, roles=(10, 10), sensor_noise=0.05)),
     (
         "handcoded",

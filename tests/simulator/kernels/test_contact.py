@@ -39,10 +39,24 @@ def test_cone_distances_equal_the_reference_in_random_poses():
     assert ((ours <= gjk.TOUCH) == (upper <= gjk.TOUCH)).all()
 
 
+@pytest.mark.parametrize(("radius_a", "radius_b"), [(0.05, 0.3), (0.3, 0.02)])
+def test_cones_of_two_radii_touch_as_the_reference_says(radius_a, radius_b):
+    """Vehicles of different kinds (issue 22): each cone its own base radius, in the
+    capsule proof and in GJK, against the reference's alternating projections."""
+    (tip_a, base_a), (tip_b, base_b) = random_cones(7, 400), random_cones(8, 400)
+    quick = [gjk.cones_touch(tuple(a), tuple(b), tuple(c), tuple(d), radius_a, radius_b)
+             for a, b, c, d in zip(tip_a, base_a, tip_b, base_b, strict=True)]  # fmt: skip
+    theirs = ref.touching(ref.cones(tip_a, base_a, radius_a), ref.cones(tip_b, base_b, radius_b))
+    np.testing.assert_array_equal(quick, theirs)
+    same = [gjk.cones_touch(tuple(a), tuple(b), tuple(c), tuple(d), R, R)
+            for a, b, c, d in zip(tip_a, base_a, tip_b, base_b, strict=True)]  # fmt: skip
+    assert quick != same and 0 < sum(quick) < len(quick)  # the radii mattered
+
+
 def test_cone_touch_test_stops_early_with_the_same_answer():
     (tip_a, base_a), (tip_b, base_b) = random_cones(3, 300), random_cones(4, 300)
     full = kernel_cone_gap(tip_a, base_a, tip_b, base_b) <= gjk.TOUCH
-    quick = [gjk.cones_touch(tuple(a), tuple(b), tuple(c), tuple(d), R)
+    quick = [gjk.cones_touch(tuple(a), tuple(b), tuple(c), tuple(d), R, R)
              for a, b, c, d in zip(tip_a, base_a, tip_b, base_b, strict=True)]  # fmt: skip
     np.testing.assert_array_equal(quick, full)
     np.testing.assert_array_equal(quick, ref.touching(ref.cones(tip_a, base_a, R),
@@ -75,8 +89,8 @@ def test_the_capsule_proof_leaves_every_verdict_to_gjk(case):
         (tip_a, base_a), (tip_b, base_b) = random_cones(5, 600, 0.6), random_cones(6, 600, 0.6)
     gaps = kernel_cone_gap(tip_a, base_a, tip_b, base_b)
     cases = [tuple(map(tuple, c)) for c in zip(tip_a, base_a, tip_b, base_b, strict=True)]
-    quick = np.array([gjk.cones_touch(*c, R) for c in cases])
-    proved = np.array([gjk._capsules_apart(*c, R) for c in cases])
+    quick = np.array([gjk.cones_touch(*c, R, R) for c in cases])
+    proved = np.array([gjk._capsules_apart(*c, 2 * R) for c in cases])
     np.testing.assert_array_equal(quick, gaps <= gjk.TOUCH)
     assert (gaps[proved] > gjk.CAPSULE_MARGIN).all()  # a proof is never wrong
     assert 0.3 < proved.sum() / (gaps > 0.01).sum() <= 1  # and it is often given
