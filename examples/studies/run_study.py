@@ -100,6 +100,8 @@ def run_study(study: Study, scale: Scale, workers: int, root: Path, docs: Path) 
         arm.runs = [judge(study, arm.arm, i, arm.path / f"run-{i:03d}") for i in range(scale.runs)]
     compare_dir = root / f"{study.name}-compare"
     compare_command, compare_seconds = compare(study, arms, workers, compare_dir, scale)
+    if study.pictures:
+        draw_bests(study, arms, docs / study.name)
     write_doc(study, arms, compare_dir, compare_command, docs, scale.preset)
     made = [f"{a.arm.name} {a.seconds / 60:.1f} min" + (" (reused)" if a.reused else "")
             for a in arms]  # fmt: skip
@@ -169,6 +171,24 @@ def compare(
     started = time.monotonic()
     _run(command)
     return command, time.monotonic() - started
+
+
+def draw_bests(study: Study, arms: list[ArmResult], folder: Path) -> None:
+    """Each arm's best run (as gp compare flies it) on the judged flight's trial from seed
+    0, drawn to folder/best-ARM.png (with the run's roles, where it has them)."""
+    flight = next(f for f in study.flights if f.name == study.judged_on)
+    folder.mkdir(parents=True, exist_ok=True)
+    for arm in arms:
+        best = min(arm.runs, key=lambda r: (r.judged[study.judged_on], r.index))
+        picture = folder / f"best-{arm.arm.name}.png"
+        args = [str(best.path / "best.py"), "--map", flight.map or best.summary["map"],
+                "--trials", "1", "--seed", "0", "--render", str(picture)]  # fmt: skip
+        roles = tomllib.loads((best.path / "params.toml").read_text()).get("roles", [])
+        if roles:
+            args += ["--set", "roles=" + "/".join(map(str, roles))]
+        for setting in split_settings(flight.settings):
+            args += ["--set", setting]
+        _run(["simulate", *args], quiet=True)
 
 
 def _run(command: list[str], quiet: bool = False) -> None:

@@ -72,6 +72,7 @@ class Study:
     arms: tuple[Arm, ...]
     flights: tuple[Flight, ...] = (Flight("baseline-20"),)
     judged_on: str = "baseline-20"  # the flight that ranks the runs' bests
+    pictures: bool = False  # each arm's best flight drawn (simulate --render) on judged_on
 
     @property
     def configs(self) -> Path:
@@ -184,6 +185,7 @@ STUDIES = {
                 Flight("map3-20-kinds", f"{ROLES}, {KINDS}", "map3"),
             ),
             judged_on="baseline-20-kinds",
+            pictures=True,
         ),
         Study(
             "islands",

@@ -151,6 +151,14 @@ def _compare_tables(study: Study, compare_dir: Path) -> str:
                          f"{_p(float(t['mw_p_holm']))} | {float(t['a12']):.2f} "
                          f"({t['a12_magnitude']}) | {t['verdict']} |")  # fmt: skip
         lines.append("")
+    if study.pictures:
+        lines += [
+            f"**Each arm's best on {study.judged_on}**, the trial from seed 0 (trails "
+            "coloured by role):",
+            "",
+        ]
+        lines += [f"![{arm.name}]({study.name}/best-{arm.name}.png)" for arm in study.arms]
+        lines += [""]
     lines += [f"![fitness]({study.name}/compare-fitness.png)",
               f"![crashes]({study.name}/compare-crashes.png)",
               f"![targets reached]({study.name}/compare-targets_reached.png)", "",
