@@ -210,6 +210,7 @@ def test_an_initial_test_s_model_options_reach_simulate_and_reproduce(tmp_path, 
     assert json.loads(again.stdout)["fitness"] == summary["best_fitness"]
 
 
+@pytest.mark.slow  # a real run and a reproduction: about 11 s
 def test_a_run_of_two_trees_flies_its_roles_and_its_best_reproduces(tmp_path):
     """Individuals of two trees: each file holds both, each flight the roles, and the
     reproduce line (which passes the roles) gives the recorded best."""
