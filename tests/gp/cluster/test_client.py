@@ -18,6 +18,7 @@ from gp.errors import GPError
 from gp.evaluation.individual import FileEvaluator
 from gp.run.runner import execute, new_run
 from tests.gp.dask_processes import DaskProcesses, free_port, rows, until
+from tests.gp.interrupt import as_at_a_terminal
 from tests.gp.run.test_resume import best_of, rows_without_timing
 from tests.gp.test_end_to_end import FAILING, failing_simulate
 
@@ -236,7 +237,12 @@ def test_ctrl_c_stops_a_local_cluster_run_at_once_and_resume_ends_as_uninterrupt
     out = tmp_path / "run"
     command = [str(BIN / "gp"), "evolve", *LONGER, "--cluster", "local:2", "--out", str(out)]
     run = subprocess.Popen(  # a session of its own: Ctrl-C goes to its whole group, as a tty's
-        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+        command,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        preexec_fn=as_at_a_terminal,
     )
     try:
         until(lambda: rows(out / "evolution.csv") >= 12, "12 rows")

@@ -16,6 +16,7 @@ from gp.errors import GPError
 from gp.evaluation.programs import Answer
 from gp.experiments.compare import Comparison, Configuration, Contender, parse_chunk, run_chunks
 from tests.gp.experiments.test_report import markdown_table, samples_from_trials_csv
+from tests.gp.interrupt import as_at_a_terminal
 
 HANDCODED = Contender("handcoded", "handcoded", "handcoded", max_speed=1.0)
 EVOLVED = Contender("evolved", "/x/evolved.py", "evolved.sexpr")
@@ -191,7 +192,8 @@ LONG = ["handcoded", "--config", "baseline:20:160", "--trials", "100", "--worker
 def interrupted(cwd):
     """A comparison stopped by Ctrl-C once it is flying (its controllers kept)."""
     process = subprocess.Popen([GP, "compare", *LONG, "--out", "out"], cwd=cwd, text=True,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               preexec_fn=as_at_a_terminal)  # fmt: skip
     deadline = time.monotonic() + 60
     while not (cwd / "out" / "controllers").is_dir() and time.monotonic() < deadline:
         time.sleep(0.05)

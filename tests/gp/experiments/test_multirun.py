@@ -21,6 +21,7 @@ from gp.experiments.multirun_children import Children
 from gp.experiments.multirun_plan import plan_runs, run_seeds
 from gp.params import Params, to_toml
 from gp.run.lock import DirectoryLock
+from tests.gp.interrupt import as_at_a_terminal
 from tests.processes import descendants, gone
 
 
@@ -207,7 +208,7 @@ def start_multirun(out):
     gp = Path(sys.executable).parent / "gp"
     process = subprocess.Popen(
         [str(gp), "multirun", "--runs", "2", *LONGER, "--workers", "2", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=as_at_a_terminal,
     )  # fmt: skip
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:  # until both runs have rows, so their servers run
