@@ -61,13 +61,12 @@ def small_params():
 
 
 # small_params() changes that switch on the options of issue 12: NSGA-II, islands, both;
-# and of issue 22: individuals of several trees, alone and with NSGA-II on islands
+# and of issue 22: individuals of several trees (with NSGA-II on islands: all at once)
 MODES = {
     "nsga2": {"selection": "nsga2"},
     "islands": {"islands": 2, "population": 10, "migration_interval": 7, "migrants": 2},
     "nsga2-islands": {"selection": "nsga2", "islands": 3, "population": 8, "migrants": 1,
                       "migration_interval": 5},
-    "trees": {"trees": 2, "roles": (15, 5)},
     "nsga2-islands-trees": {"selection": "nsga2", "islands": 2, "population": 10,
                             "migrants": 1, "migration_interval": 7, "trees": 3,
                             "roles": (10, 5, 5)},

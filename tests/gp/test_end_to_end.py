@@ -191,6 +191,7 @@ def test_every_individual_the_engine_makes_converts_and_evaluates(
             assert np.shape(velocities) == (5, 3)
 
 
+@pytest.mark.slow  # two real runs and their reproductions: about 8 s each
 @pytest.mark.parametrize(
     ("preset", "ground"), [("thesis-test1", "penetrable"), ("thesis-test3", "solid")]
 )

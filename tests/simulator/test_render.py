@@ -54,6 +54,7 @@ def test_the_png_has_a_legend_for_flying_and_crashed_vehicles(flight, monkeypatc
     assert Image.open(io.BytesIO(png)).size == (800, 720)
 
 
+@pytest.mark.slow  # a whole GIF drawn: about 9 s
 def test_the_gif_is_at_least_800_pixels_wide(flight):
     trace, world, config, obj = flight
     gif = Image.open(io.BytesIO(render.animate_gif(trace, world, config, render._title(obj))))
