@@ -18,7 +18,7 @@ from numba import njit
 from simulator.inputs import Body, Solids
 from simulator.kernels.contact import (
     TOUCH,
-    cone_ends,
+    cone_ends_at,
     cone_touches_ball,
     cone_touches_box,
     cones_touch,
@@ -48,7 +48,7 @@ def static_contacts(
     for m in range(now.shape[0]):
         if not testing[m]:
             continue
-        cone = row_body(body, m)
+        tip_at, base_at, radius, bound = row_cone(body, m)
         x, x0 = row3(now, m), row3(last, m)
         d_now = np.inf
         for s in range(box_min.shape[0]):
@@ -63,21 +63,21 @@ def static_contacts(
             if gap <= TOUCH:
                 cause[m] = GROUND if which == 0 and solids.ground else OBSTACLE
                 continue
-        if d_now > cone.bound:
+        if d_now > bound:
             continue
-        tip, base = cone_ends(x, row3(vel, m), cone)
+        tip, base = cone_ends_at(x, row3(vel, m), tip_at, base_at)
         for s in range(box_min.shape[0]):
             lo, hi = row3(box_min, s), row3(box_max, s)
-            near = box_point(x, lo, hi)[3] <= cone.bound
-            if near and cone_touches_box(tip, base, cone.radius, lo, hi):
+            near = box_point(x, lo, hi)[3] <= bound
+            if near and cone_touches_box(tip, base, radius, lo, hi):
                 cause[m] = GROUND if s == 0 and solids.ground else OBSTACLE
                 break
         if cause[m] > 0:
             continue
         for s in range(sph_r.shape[0]):
             c = row3(sph_c, s)
-            near = ball_point(x, c, sph_r[s])[3] <= cone.bound
-            if near and cone_touches_ball(tip, base, cone.radius, c, sph_r[s]):
+            near = ball_point(x, c, sph_r[s])[3] <= bound
+            if near and cone_touches_ball(tip, base, radius, c, sph_r[s]):
                 cause[m] = OBSTACLE
                 break
 
@@ -106,26 +106,25 @@ def pair_contacts(
         gap2 += (now[b, 2] - now[a, 2]) ** 2
         if gap2 > reach2:
             continue
-        cone_a, cone_b = row_body(body, a), row_body(body, b)
-        tip_a, base_a = cone_ends(row3(now, a), row3(vel, a), cone_a)
-        tip_b, base_b = cone_ends(row3(now, b), row3(vel, b), cone_b)
-        if cones_touch(tip_a, base_a, tip_b, base_b, cone_a.radius, cone_b.radius):
+        ahead_a, behind_a, radius_a, _ = row_cone(body, a)
+        ahead_b, behind_b, radius_b, _ = row_cone(body, b)
+        tip_a, base_a = cone_ends_at(row3(now, a), row3(vel, a), ahead_a, behind_a)
+        tip_b, base_b = cone_ends_at(row3(now, b), row3(vel, b), ahead_b, behind_b)
+        if cones_touch(tip_a, base_a, tip_b, base_b, radius_a, radius_b):
             cause[a] = VEHICLE
             if both:
                 cause[b] = VEHICLE
 
 
 @njit(cache=True, inline="always")
-def row_body(body: Body, m: int) -> Body:
-    """Row m's cone: its role's where the roles' cones differ (body.kinds), else body."""
+def row_cone(body: Body, m: int) -> tuple[float, float, float, float]:
+    """Row m's cone, (tip, base, radius, bound): its role's where the roles' cones differ
+    (body.kinds), else body's (scalars: no tuple holding an array is rebuilt per row)."""
     kinds = body.kinds
     if kinds.shape[0] == 0:
-        return body
+        return body.tip, body.base, body.radius, body.bound
     k = m % kinds.shape[0]
-    return Body(
-        kinds[k, 0], kinds[k, 1], kinds[k, 2], kinds[k, 3], body.substeps, body.both_crash,
-        kinds,
-    )  # fmt: skip
+    return kinds[k, 0], kinds[k, 1], kinds[k, 2], kinds[k, 3]
 
 
 @njit(cache=True)

@@ -219,9 +219,15 @@ def _scale_sq(p: Vec3, q: Vec3, s: Vec3) -> float:
 def cone_ends(x: Vec3, v: Vec3, body: Body) -> tuple[Vec3, Vec3]:
     """A vehicle's cone: its tip ahead of the position x along the velocity v, and its
     base centre behind it (the velocity is never zero: speed ≥ min_speed > 0)."""
+    return cone_ends_at(x, v, body.tip, body.base)
+
+
+@njit(cache=True)
+def cone_ends_at(x: Vec3, v: Vec3, tip: float, base: float) -> tuple[Vec3, Vec3]:
+    """:func:`cone_ends` of a cone ``tip`` ahead of its position and ``base`` behind."""
     speed = math.sqrt(_dot(v, v))
     unit = _scale(v, 1.0 / speed)
-    return _add(x, _scale(unit, body.tip)), _sub(x, _scale(unit, body.base))
+    return _add(x, _scale(unit, tip)), _sub(x, _scale(unit, base))
 
 
 @njit(cache=True)

@@ -32,51 +32,43 @@ CAPPED_ACCELERATION = ZETA_RULES.index("capped-acceleration")
 def constrain_all(vel: Array, desired: Array, motion: Motion, out: Array, live: Array) -> None:
     """out[m] = the velocity flown by row m where ``live`` (vel and desired are (rows, 3));
     other rows of out are left as they were."""
+    speeds = motion.speeds  # each vehicle's max speed where the roles' differ
+    kinds = speeds.shape[0]
     for m in range(vel.shape[0]):
         if not live[m]:
             continue
+        v_max = speeds[m % kinds] if kinds else motion.max_speed
         v0 = (vel[m, 0], vel[m, 1], vel[m, 2])
-        v = constrain_one(v0, (desired[m, 0], desired[m, 1], desired[m, 2]), row_motion(motion, m))
+        v = constrain_one(v0, (desired[m, 0], desired[m, 1], desired[m, 2]), motion, v_max)
         out[m, 0], out[m, 1], out[m, 2] = v
 
 
-@njit(cache=True, inline="always")
-def row_motion(motion: Motion, m: int) -> Motion:
-    """The limits row m flies under: its role's max speed where the roles' differ."""
-    speeds = motion.speeds
-    if speeds.shape[0] == 0:
-        return motion
-    return Motion(
-        motion.dt, motion.max_accel, motion.max_turn, motion.min_speed,
-        speeds[m % speeds.shape[0]], motion.cos_turn, motion.sin_turn, motion.zeta, speeds,
-    )  # fmt: skip
-
-
 @njit(cache=True)
-def constrain_one(v0: Vec3, v1: Vec3, motion: Motion) -> Vec3:
-    """One vehicle's velocity flown, as a 3-tuple."""
+def constrain_one(v0: Vec3, v1: Vec3, motion: Motion, v_max: float) -> Vec3:
+    """One vehicle's velocity flown, as a 3-tuple; ``v_max`` its maximum speed (its role's:
+    a scalar, so that no tuple holding an array is rebuilt per row)."""
     bad = not (math.isfinite(v1[0]) and math.isfinite(v1[1]) and math.isfinite(v1[2]))
     bad = bad or (v1[0] == 0 and v1[1] == 0 and v1[2] == 0)
     if motion.zeta == CAPPED_ACCELERATION:
-        return _capped_acceleration(v0, v0 if bad else v1, motion)
+        return _capped_acceleration(v0, v0 if bad else v1, motion, v_max)
     if bad:
         return v0
-    v2 = zeta(v0, v1, motion)
+    v2 = zeta(v0, v1, motion, v_max)
     if motion.zeta == EQ15_VELOCITY:
         return v2
     f = min(1.0, 2.0 * motion.dt)  # a = 2 (v2 − v0) over dt, never past v2
     v = (v0[0] + f * (v2[0] - v0[0]), v0[1] + f * (v2[1] - v0[1]), v0[2] + f * (v2[2] - v0[2]))
-    return _clamp_speed(v, v0, motion)
+    return _clamp_speed(v, v0, motion, v_max)
 
 
 @njit(cache=True)
-def zeta(v0: Vec3, v1: Vec3, motion: Motion) -> Vec3:
+def zeta(v0: Vec3, v1: Vec3, motion: Motion, v_max: float) -> Vec3:
     """Equation 15: v2 within the turn limit of v0, v_min ≤ ‖v2‖ ≤ v_max and
     2‖v2 − v0‖ ≤ a_max (v1 finite and non-zero)."""
     scale = max(abs(v1[0]), abs(v1[1]), abs(v1[2]))  # measured without overflow
     ux, uy, uz = v1[0] / scale, v1[1] / scale, v1[2] / scale
     un = math.sqrt(ux * ux + uy * uy + uz * uz)
-    length = min(max(scale * un, motion.min_speed), motion.max_speed)
+    length = min(max(scale * un, motion.min_speed), v_max)
     ux, uy, uz = ux / un, uy / un, uz / un
     n0 = math.sqrt(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2])
     ex, ey, ez = v0[0] / n0, v0[1] / n0, v0[2] / n0
@@ -89,22 +81,22 @@ def zeta(v0: Vec3, v1: Vec3, motion: Motion) -> Vec3:
     if change > limit:
         f = limit / change
         vx, vy, vz = v0[0] + f * cx, v0[1] + f * cy, v0[2] + f * cz
-    return _clamp_speed((vx, vy, vz), v0, motion)
+    return _clamp_speed((vx, vy, vz), v0, motion, v_max)
 
 
 @njit(cache=True, inline="always")
-def _clamp_speed(v: Vec3, v0: Vec3, motion: Motion) -> Vec3:
+def _clamp_speed(v: Vec3, v0: Vec3, motion: Motion, v_max: float) -> Vec3:
     """v with its length clamped into [v_min, v_max]; v0 where v is zero."""
     vx, vy, vz = v
     if vx == 0 and vy == 0 and vz == 0:
         vx, vy, vz = v0
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-    g = min(max(speed, motion.min_speed), motion.max_speed) / speed
+    g = min(max(speed, motion.min_speed), v_max) / speed
     return vx * g, vy * g, vz * g
 
 
 @njit(cache=True)
-def _capped_acceleration(v0: Vec3, v1: Vec3, motion: Motion) -> Vec3:
+def _capped_acceleration(v0: Vec3, v1: Vec3, motion: Motion, v_max: float) -> Vec3:
     v0x, v0y, v0z = v0
     cx, cy, cz = v1[0] - v0x, v1[1] - v0y, v1[2] - v0z
     ax, ay, az = 2.0 * cx, 2.0 * cy, 2.0 * cz
@@ -123,7 +115,7 @@ def _capped_acceleration(v0: Vec3, v1: Vec3, motion: Motion) -> Vec3:
     nv = math.sqrt(vx * vx + vy * vy + vz * vz)
     if v0x * vx + v0y * vy + v0z * vz < motion.cos_turn * n0 * nv:
         vx, vy, vz = _rotate_toward(v0x / n0, v0y / n0, v0z / n0, vx, vy, vz, nv, motion)
-    return _clamp_speed((vx, vy, vz), v0, motion)
+    return _clamp_speed((vx, vy, vz), v0, motion, v_max)
 
 
 @njit(cache=True)
