@@ -14,7 +14,7 @@ from converter.errors import ConvertError, line_and_column
 from converter.grammar import ArityError, build_parser
 from converter.tree import Node
 from primitives import PRIMITIVES, Primitive
-from primitives.individual import TreeHeaderError, tree_sections, tree_spans
+from primitives.individual import TreeHeaderError, blanked, tree_spans
 
 # How the grammar's token types read in a message, in the order they are listed.
 TOKEN_WORDS = {
@@ -47,10 +47,11 @@ def parse_trees(
     """Every tree of the individual in ``text``: a plain s-expression is one; ECJ's
     printed form has one after each line ``Tree i:`` (primitives.individual)."""
     try:
-        spans, sections = tree_spans(text), tree_sections(text)
+        spans = tree_spans(text)
     except TreeHeaderError as exc:
         line, column = line_and_column(text, exc.offset)
         raise ConvertError(str(exc), source, line, column, text) from None
+    sections = [blanked(text, start, end) for start, end in spans]
     if len(sections) == 1:
         return [_parse_one(sections[0], text, source, primitives, "")]
     return [  # an error is placed in the text up to the tree's end

@@ -66,7 +66,7 @@ def tree_spans(text: str) -> list[tuple[int, int]]:
 def tree_sections(text: str) -> list[str]:
     """Each tree's text with everything else blanked (newlines kept), so that a parser's
     line and column are those of the whole file (:func:`tree_spans`)."""
-    return [_blanked(text, start, end) for start, end in tree_spans(text)]
+    return [blanked(text, start, end) for start, end in tree_spans(text)]
 
 
 def parse_individual(text: str, error: type[Exception] = ValueError) -> tuple[Tree, ...]:
@@ -79,7 +79,7 @@ def parse_individual(text: str, error: type[Exception] = ValueError) -> tuple[Tr
     return tuple(parse(section, error) for section in sections)
 
 
-def _blanked(text: str, start: int, end: int) -> str:
+def blanked(text: str, start: int, end: int) -> str:
     """``text`` with every character outside [start, end) but the newlines a space."""
     keep = text[start:end]
     return re.sub(r"[^\n]", " ", text[:start]) + keep + re.sub(r"[^\n]", " ", text[end:])
