@@ -48,6 +48,11 @@ TERMINALS: dict[str, Primitive] = {
             0,
             "nearest neighbour of another role minus own position (a swarm of roles)",
         ),  # fmt: skip
+        Primitive(
+            "getNearestUnseen",
+            0,
+            "nearest recon cell the swarm has not seen minus own position (a recon mission)",
+        ),  # fmt: skip
         Primitive("unitVector", 0, "the constant (1, 1, 1)"),
         Primitive("doubleVector", 0, "the constant (2, 2, 2)"),
     )
@@ -61,9 +66,12 @@ PRIMITIVES: dict[str, Primitive] = {**TERMINALS, **FUNCTIONS}
 
 # Terminals that mean something only in a swarm of roles (simulate refuses them without)
 ROLE_TERMINALS = ("getClosestOtherRole",)
+# Terminals only a recon mission gives, and those it cannot (it has no targets)
+RECON_TERMINALS = ("getNearestUnseen",)
+TARGET_TERMINALS = ("getTargetPosition",)
 # What a controller senses when it does not say (contract 1), and the set "all": every
-# terminal of a swarm of one role
-SWARM_TERMINALS = tuple(t for t in TERMINALS if t not in ROLE_TERMINALS)
+# terminal of a swarm of one role on a mission of targets
+SWARM_TERMINALS = tuple(t for t in TERMINALS if t not in ROLE_TERMINALS + RECON_TERMINALS)
 
 # Constant terminals: the simulator fills them without sensing anything.
 CONSTANTS: dict[str, tuple[float, float, float]] = {
@@ -114,6 +122,10 @@ SETS: dict[str, PrimitiveSet] = {
         PrimitiveSet("conditional", (*_F, "ifLess"), _T0),
         # Test 5 for a swarm of roles: T0 and the nearest vehicle of another role.
         PrimitiveSet("roles", _F, (*_T0, "getClosestOtherRole")),
+        # Test 5 for a recon mission: T0 with the nearest unseen cell for the target.
+        PrimitiveSet(
+            "recon", _F, tuple("getNearestUnseen" if t == "getTargetPosition" else t for t in _T0)
+        ),
         # Everything this project implements for a swarm of one role.
         PrimitiveSet("all", tuple(FUNCTIONS), SWARM_TERMINALS),
     )

@@ -168,6 +168,8 @@ def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) ->
     rows, n = trials * config.vehicles, config.vehicles
     need = rows * BYTES_PER_VEHICLE + trials * n * (n - 1) // 2 * BYTES_PER_PAIR
     need += (steps + 1) * rows * BYTES_PER_TRACED if traced else 0
+    region = world.mission.region  # each trial's cells seen, and its coverage after each step
+    need += trials * (region.cells + 8 * steps) + 24 * region.cells if region else 0
     have = available_memory()
     if need > have:
         raise SimulationError(

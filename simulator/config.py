@@ -31,10 +31,11 @@ CHOICES = {
 }
 INTEGERS = ("vehicles", "contact_substeps", "grid_from", "physics_substeps")
 MAY_BE_ZERO = ("sensor_noise", "actuator_noise", "gravity", "drag_linear", "drag_quadratic",
-               "gust_sigma")  # off at zero  # fmt: skip
+               "gust_sigma", "fuel_weight", "time_weight")  # off at zero  # fmt: skip
 ANY_SIGN = ("wind_x", "wind_y", "wind_z")  # finite, of either sign
 ROLE_KINDS = ("role_max_speed", "role_sensor_radius", "role_cone_radius", "role_cone_height")
 TUPLES = ("roles", *ROLE_KINDS)
+FITNESS_TERMS = ("fuel_weight", "time_weight")  # off at zero, and then left out of records
 
 
 @dataclass(frozen=True)
@@ -85,6 +86,9 @@ class SimConfig:
     gust_sigma: float = 0.0  # m/s: σ of each gust component (0: no gusts)
     gust_period: float = 5.0  # s: the gusts' time scale (their terms' periods 0.3 … 2.4 of it)
     physics_substeps: int = 4  # integration steps of the point mass per control step
+    # optional fitness terms (docs/model.md §7): F + fuel_weight·fuel + time_weight·completion_time
+    fuel_weight: float = 0.0
+    time_weight: float = 0.0
     # a swarm of roles (a multi-tree controller's): how many vehicles run each program,
     # vehicles 0 … roles[0] − 1 the first; () one program for all
     roles: tuple[int, ...] = ()
@@ -208,10 +212,10 @@ class SimConfig:
         return self.pair_search == "grid"
 
     def to_dict(self) -> dict:
-        """Every parameter; ``roles`` only when set (a one-program swarm's records are
-        those written before roles existed)."""
+        """Every parameter; ``roles`` and the fitness terms only when set (records without
+        them are those written before they existed)."""
         values = {f.name: getattr(self, f.name) for f in fields(self)}
-        for name in TUPLES:
+        for name in (*TUPLES, *FITNESS_TERMS):
             if not values[name]:
                 del values[name]
         return values

@@ -32,7 +32,7 @@ from primitives import SWARM_TERMINALS, TERMINALS
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
-from simulator.inputs import BREVE_STEP, build_inputs
+from simulator.inputs import BREVE_STEP, Tally, build_inputs
 from simulator.maps import WorldMap
 from simulator.swarm import start_state
 from simulator.trial import Flight, flight_steps, seeded_inputs
@@ -80,7 +80,7 @@ class Episode:
         rngs = [np.random.default_rng(self.seed)]
         state = start_state(rngs, self.inputs, self.config)
         inputs = seeded_inputs(self.inputs, rngs, self.vehicles)
-        tally = new_tally(state.alive.shape)
+        tally = new_tally(state.alive.shape, self.inputs.scoring, self.steps)
         grid = self.config.uses_grid
         self._flight = Flight(None, inputs, state, rngs, tally, grid, terminals=self.terminals)
         return self._observe()
@@ -103,13 +103,13 @@ class Episode:
                 f"actions: expected an array of shape ({self.vehicles}, 3), got {desired.shape}"
             )
         tally, state = flight.tally, flight.state
-        before, c0, d0 = state.alive[0].copy(), tally.center[0], tally.target[0]
+        before, c0, d0 = state.alive[0].copy(), tally.center[0], _goal_term(tally)
         self.count += 1
         with np.errstate(all="ignore"):  # a policy's NaN or overflow is its own (§5 step 2)
             flight.fly(desired, self.count * self.config.dt)
         alive = state.alive[0].copy()
         live = int(np.count_nonzero(alive))
-        share = -((tally.center[0] - c0) + (tally.target[0] - d0)) / live if live else 0.0
+        share = -((tally.center[0] - c0) + (_goal_term(tally) - d0)) / live if live else 0.0
         reward = np.where(alive, share, 0.0)
         crashed = before ^ alive  # nobody comes back: the crashed of this step
         if live < np.count_nonzero(before):
@@ -135,3 +135,8 @@ class Episode:
     def _observe(self) -> np.ndarray:
         s = self.flight.sense((self.count + 1) * self.config.dt)
         return np.concatenate([getattr(s, name) for name in self.terminals], axis=1)
+
+
+def _goal_term(tally: Tally) -> float:
+    """D so far, or on a recon mission U (the other is 0)."""
+    return float(tally.target[0] + tally.unseen[0])

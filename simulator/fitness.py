@@ -2,7 +2,9 @@
 
 C = Σ steps w · mean‖p_i − centre‖, D = Σ steps w · mean‖p_i − target_i‖ (w = dt / 0.05),
 CP = β · L · Σ crashed (T − t_crash) / 0.05, R = (vehicle, target) pairs reached, and
-F = (C + D + CP) · (n·|G| − R) / (n·|G| + 1) (equations 25–26, ``fitness = "eq25"``), or
+F = (C + D + CP) · (n·|G| − R) / (n·|G| + 1) (equations 25–26, ``fitness = "eq25"``;
+without the factor on tracking, and with U for D on recon; plus the optional terms
+fuel_weight · fuel + time_weight · completion_time), or
 the initial tests' equation 31 (``"eq31"``): F = (C + D) · (n·|G| − R) / (n·|G| + 1) ·
 (crashes + 1), a crash counted whenever it happens. The crash penalty CP is reported under
 both.
@@ -15,7 +17,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from simulator.config import SimConfig
-from simulator.inputs import BREVE_STEP, State, Tally  # crash_cause 1, 2, 3: inputs.CAUSES
+from simulator.inputs import BREVE_STEP, MISSIONS, Scoring, State, Tally  # crash_cause: CAUSES
 from simulator.maps import WorldMap
 
 
@@ -32,9 +34,21 @@ class TrialResult:
     crashes_obstacle: int
     crashes_vehicle: int
     mean_crash_time: float | None  # None: no vehicle crashed
+    fuel: float = 0.0  # Σ ‖a‖·dt over the vehicles and steps
+    completion_time: float = 0.0  # when the mission was done, else T
+    # tracking: each vehicle's share of the steps it ended within the target radius
+    within_target: list[float] | None = None
+    unseen: float | None = None  # recon: U, the unseen term that takes D's place
+    coverage: float | None = None  # recon: the share of cells seen at the end
+    coverage_curve: list[float] | None = None  # recon: the share seen after each second
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """The record; a mission's own measures only on that mission."""
+        values = asdict(self)
+        return {k: v for k, v in values.items() if v is not None or k in _ALWAYS}
+
+
+_ALWAYS = ("mean_crash_time",)  # None there is a value (no crash)
 
 
 def fitness_value(
@@ -46,28 +60,47 @@ def fitness_value(
     n_targets: int,
     crashes: int = 0,
     rule: str = "eq25",
+    mission: str = "targets",
 ) -> float:
-    """F of one trial by ``rule`` (SimConfig.fitness): equation 25 or equation 31."""
+    """F of one trial by ``rule`` (SimConfig.fitness): equation 25 or equation 31. On a
+    tracking or recon mission (``d``: D, or recon's U) the factor of targets reached is
+    left out: a moving target reached once is not tracked, and recon has no targets."""
     pairs = n * n_targets
+    if mission != "targets":
+        return (c + d) * (crashes + 1) if rule == "eq31" else c + d + cp
     if rule == "eq31":
         return (c + d) * (pairs - reached) / (pairs + 1) * (crashes + 1)
     return (c + d + cp) * (pairs - reached) / (pairs + 1)
 
 
-def new_tally(shape: tuple[int, int]) -> Tally:
+def new_tally(shape: tuple[int, int], scoring: Scoring | None = None, steps: int = 0) -> Tally:
+    """A tally of zeros for (trials, vehicles); a recon mission's (``scoring``) records
+    its coverage after each of the ``steps`` steps."""
+    k = shape[0]
+    recon = scoring is not None and scoring.mission == MISSIONS.index("recon")
     return Tally(
-        np.zeros(shape[0]), np.zeros(shape[0]), np.full(shape, np.nan), np.zeros(shape, np.int64)
+        np.zeros(k),
+        np.zeros(k),
+        np.full(shape, np.nan),
+        np.zeros(shape, np.int64),
+        np.zeros(shape, np.int64),
+        np.zeros(shape, np.int64),
+        np.zeros(k),
+        np.full(k, np.nan),
+        np.zeros(k),
+        np.zeros(k, np.int64),
+        np.zeros((k, steps if recon else 0)),
     )
 
 
 def results(
     tally: Tally, state: State, seeds: list[int], world: WorldMap, config: SimConfig, end: float
 ) -> list[TrialResult]:
-    n, n_targets = state.alive.shape[1], len(world.targets)
+    n_targets = len(world.targets)
     lost = np.nan_to_num(end - tally.crash_time, nan=0.0).sum(axis=1) / BREVE_STEP
     penalty = config.beta * world.path_length * lost
     return [
-        _trial(k, seed, tally, state, penalty[k], n, n_targets, config.fitness)
+        _trial(k, seed, tally, penalty[k], n_targets, world, config, end)
         for k, seed in enumerate(seeds)
     ]
 
@@ -76,19 +109,27 @@ def _trial(
     k: int,
     seed: int,
     tally: Tally,
-    state: State,
     penalty: float,
-    n: int,
     n_targets: int,
-    rule: str,
+    world: WorldMap,
+    config: SimConfig,
+    end: float,
 ) -> TrialResult:
-    reached = int(state.reached[k].sum())
+    n, kind = tally.hits.shape[1], world.mission.kind
+    reached = int(tally.hits[k].sum())
     c, d, cp = float(tally.center[k]), float(tally.target[k]), float(penalty)
+    u = float(tally.unseen[k]) if kind == "recon" else None
     times = tally.crash_time[k][np.isfinite(tally.crash_time[k])]
     ground, obstacle, vehicle = (int((tally.crash_cause[k] == 1 + i).sum()) for i in range(3))
+    done = float(tally.done[k]) if np.isfinite(tally.done[k]) else end
+    fuel = float(tally.fuel[k])
+    rule = config.fitness
+    f = fitness_value(c, d if u is None else u, cp, reached, n, n_targets, len(times), rule, kind)
+    f += config.fuel_weight * fuel + config.time_weight * done
+    steps = round(end / config.dt)
     return TrialResult(
         seed=seed,
-        fitness=fitness_value(c, d, cp, reached, n, n_targets, len(times), rule),
+        fitness=f,
         targets_reached=reached,
         crashes=len(times),
         center_dist=c,
@@ -98,4 +139,20 @@ def _trial(
         crashes_obstacle=obstacle,
         crashes_vehicle=vehicle,
         mean_crash_time=float(times.mean()) if len(times) else None,
+        fuel=fuel,
+        completion_time=done,
+        within_target=(tally.within[k] / steps).tolist() if kind == "tracking" else None,
+        unseen=u,
+        coverage=_coverage(tally, k) if kind == "recon" else None,
+        coverage_curve=_curve(tally.coverage[k], config.dt) if kind == "recon" else None,
     )
+
+
+def _coverage(tally: Tally, k: int) -> float:
+    return float(tally.coverage[k, -1]) if tally.coverage.shape[1] else 0.0
+
+
+def _curve(coverage: np.ndarray, dt: float) -> list[float]:
+    """The share of cells seen after each whole time unit (1 s) of the flight."""
+    every = max(1, round(1.0 / dt))
+    return coverage[every - 1 :: every].tolist()

@@ -14,6 +14,7 @@ import numpy as np
 
 from simulator.config import SimConfig
 from simulator.maps import WorldMap
+from simulator.missions import SHAPES, Mission
 
 BREVE_STEP = 0.05  # the thesis's accumulation step: weights and penalties are per 0.05
 CAUSES = ("ground", "obstacle", "vehicle")  # crash_cause 1, 2, 3 (0: not crashed)
@@ -75,13 +76,52 @@ class Solids(NamedTuple):
     ground: bool  # box 0 is the ground (a crash on it is a ground crash)
 
 
-class Scoring(NamedTuple):
-    """docs/model.md §7: targets and how each step is weighted."""
+MISSIONS = ("targets", "tracking", "recon")  # Scoring.mission 0, 1, 2 (simulator.missions)
 
-    targets: np.ndarray  # (G, 3)
+
+class Targets(NamedTuple):
+    """The target sequences (docs/model.md §4): each target's shape, and the phases (the
+    first sequence, then each event's) as index ranges of them. kernels/mission.py says
+    where a target is at a time."""
+
+    point: np.ndarray  # (G, 3): a point target's position, a circle's or figure eight's centre
+    shape: np.ndarray  # (G,) int64: an index of missions.SHAPES
+    radius: np.ndarray  # (G,) a circle's or figure eight's
+    period: np.ndarray  # (G,)
+    speed: np.ndarray  # (G,) a path's
+    path_first: np.ndarray  # (G,) int64: a path's first row of waypoints, and its rows (a
+    path_rows: np.ndarray  # (G,) int64   closed one's last is its first waypoint again)
+    waypoints: np.ndarray  # (W, 3)
+    along: np.ndarray  # (W,) arc length from its path's first waypoint
+    closed: np.ndarray  # (G,) bool: a path that goes round and round, else stops at its end
+    phase_tick: np.ndarray  # (P,) int64: the step from whose end each phase holds
+    phase_first: np.ndarray  # (P,) int64: its first target
+    phase_last: np.ndarray  # (P,) int64: its last
+    moving: bool  # some target moves
+
+
+class Recon(NamedTuple):
+    """A recon mission's region of cells (cells 0 without one)."""
+
+    low: np.ndarray  # (3,) the region's lowest corner
+    side: float  # a cell's side
+    counts: (
+        np.ndarray
+    )  # (3,) int64: cells along x, y, z (cell (ix, iy, iz) is (ix·ny + iy)·nz + iz)
+    view_radius: float
+    unseen_weight: float
+    cells: int
+
+
+class Scoring(NamedTuple):
+    """docs/model.md §7: the mission and how each step is weighted."""
+
+    targets: Targets
     target_radius: float
     weight: float  # dt / 0.05
     over_all: bool  # C and D averaged over all n vehicles (the crashed adding 0), else the live
+    mission: int  # an index of MISSIONS
+    recon: Recon
 
 
 class State(NamedTuple):
@@ -90,7 +130,9 @@ class State(NamedTuple):
     pos: np.ndarray  # (K, n, 3)
     vel: np.ndarray  # (K, n, 3)
     alive: np.ndarray  # (K, n) bool
-    reached: np.ndarray  # (K, n) int64
+    reached: np.ndarray  # (K, n) int64: each vehicle's current target (Targets' index)
+    aim: np.ndarray  # (K, n, 3): where that target is now
+    seen: np.ndarray  # (K, cells) bool: the recon cells each trial's swarm has seen
 
 
 class Tally(NamedTuple):
@@ -100,6 +142,13 @@ class Tally(NamedTuple):
     target: np.ndarray  # (K,) D so far
     crash_time: np.ndarray  # (K, n), NaN while flying
     crash_cause: np.ndarray  # (K, n) int64: 0 flying, else 1 + index in CAUSES
+    hits: np.ndarray  # (K, n) int64: targets each vehicle has reached
+    within: np.ndarray  # (K, n) int64: steps each ended within the target radius of its target
+    fuel: np.ndarray  # (K,) Σ ‖a‖·dt over the vehicles and steps: the control effort applied
+    done: np.ndarray  # (K,) when the mission was done (NaN: not yet)
+    unseen: np.ndarray  # (K,) U so far: w · unseen_weight · the unseen share, summed (recon)
+    seen_count: np.ndarray  # (K,) int64: cells seen (recon)
+    coverage: np.ndarray  # (K, steps) the share of cells seen after each step (recon; else (K, 0))
 
 
 class Noise(NamedTuple):
@@ -203,10 +252,12 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
     )
     solids = build_solids(world, config.ground == "solid")
     scoring = Scoring(
-        np.ascontiguousarray(world.targets, dtype=float),
+        build_targets(world.mission, config.dt),
         config.target_radius,
         config.dt / BREVE_STEP,
         config.tally_over == "all",
+        MISSIONS.index(world.mission.kind),
+        build_recon(world.mission),
     )
     reach = 2 * bound + 2 * motion.max_speed * config.dt  # a pair that can touch this step
     pair_radius = max(sensing.radius, reach)
@@ -228,6 +279,52 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         touch_radius = pair_radius
     return Inputs(
         motion, body, sensing, solids, scoring, pair_radius, touch_radius, start, noise, physics
+    )
+
+
+def build_targets(mission: Mission, dt: float) -> Targets:
+    movers = mission.targets
+    rows: list[tuple[float, float, float]] = []
+    first, count, along = [], [], []
+    for t in movers:
+        first.append(len(rows))
+        path = list(t.waypoints) + (list(t.waypoints[:1]) if t.closed else [])
+        count.append(len(path))
+        rows += path
+        if path:
+            lengths = np.linalg.norm(np.diff(np.array(path), axis=0), axis=1)
+            along += [0.0, *np.cumsum(lengths).tolist()]
+    starts = [round(p.time / dt) for p in mission.phases]
+    sizes = np.cumsum([len(p.targets) for p in mission.phases])
+    return Targets(
+        np.array([t.point for t in movers], dtype=float).reshape(-1, 3),
+        np.array([SHAPES.index(t.shape) for t in movers], np.int64),
+        np.array([t.radius for t in movers], dtype=float),
+        np.array([t.period for t in movers], dtype=float),
+        np.array([t.speed for t in movers], dtype=float),
+        np.array(first, np.int64),
+        np.array(count, np.int64),
+        np.array(rows, dtype=float).reshape(-1, 3),
+        np.array(along, dtype=float),
+        np.array([t.closed for t in movers], bool),
+        np.array(starts, np.int64),
+        np.array([0, *sizes[:-1]], np.int64) if len(sizes) else np.zeros(0, np.int64),
+        np.array(sizes - 1, np.int64) if len(sizes) else np.zeros(0, np.int64),
+        mission.moving,
+    )
+
+
+def build_recon(mission: Mission) -> Recon:
+    region = mission.region
+    if region is None:
+        return Recon(np.zeros(3), 1.0, np.zeros(3, np.int64), 0.0, 0.0, 0)
+    return Recon(
+        np.array(region.low, dtype=float),
+        region.cell,
+        np.array(region.counts, np.int64),
+        region.view_radius,
+        region.unseen_weight,
+        region.cells,
     )
 
 

@@ -32,8 +32,12 @@ SHIPPED_DIR = Path(__file__).parent / "controllers"
 SHIPPED = {
     "handcoded": SHIPPED_DIR / "handcoded.py",
     "handcoded-unit": SHIPPED_DIR / "handcoded_unit.py",
+    "handcoded-recon": SHIPPED_DIR / "handcoded_recon.py",
+    "handcoded-unit-recon": SHIPPED_DIR / "handcoded_unit_recon.py",
 }
-ACCEPTED = f"a controller module (.py), a run directory (its best.py) or {' or '.join(SHIPPED)}"
+ACCEPTED = (
+    f"a controller module (.py), a run directory (its best.py) or one of {', '.join(SHIPPED)}"
+)
 _NUMERIC_KINDS = "biuf"  # numpy dtype kinds a velocity may have: bool, integers, floats
 _loaded = 0
 

@@ -13,6 +13,9 @@ A map file is TOML::
     [[spheres]]
     center = [0, 10, 0]
     radius = 2.0
+
+and optionally a ``[mission]`` with ``[[events]]`` (simulator.missions): moving targets,
+a region to reconnoitre, target sequences that change.
 """
 
 from __future__ import annotations
@@ -25,12 +28,24 @@ import numpy as np
 
 from primitives.config_files import load_toml, reject_unknown
 from simulator.errors import SimulationError
+from simulator.map_fields import checked_vector as _vector
+from simulator.missions import Mission, parse_mission
 
 MAP_DIR = Path(__file__).parent / "maps"
 MAP_NAMES = tuple(sorted(p.stem for p in MAP_DIR.glob("*.toml")))
 GROUND_MIN = [-100.0, -7.0, -100.0]
 GROUND_MAX = [100.0, -3.0, 100.0]
-_KNOWN_KEYS = ("name", "time", "start", "targets", "ground", "boxes", "spheres")
+_KNOWN_KEYS = (
+    "name",
+    "time",
+    "start",
+    "targets",
+    "ground",
+    "boxes",
+    "spheres",
+    "mission",
+    "events",
+)
 
 
 @dataclass(frozen=True)
@@ -38,15 +53,23 @@ class WorldMap:
     name: str
     time: float
     start: np.ndarray  # (3,)
-    targets: np.ndarray  # (G, 3)
+    targets: np.ndarray  # (G, 3): every target of every phase where it is at time 0
     box_min: np.ndarray  # (B, 3); row 0 is the ground
     box_max: np.ndarray  # (B, 3)
     sphere_center: np.ndarray  # (S, 3)
     sphere_radius: np.ndarray  # (S,)
+    mission: Mission = Mission()
 
     @property
     def path_length(self) -> float:
-        """L: the polyline from the start origin through the targets in order."""
+        """L: the polyline from the start origin through the targets in order (as at time
+        0); for recon, from the start to the nearest cell's centre and then one cell's side
+        for each other cell (a sweep through every cell)."""
+        region = self.mission.region
+        if region is not None:
+            centres = region.centres()
+            nearest = float(np.linalg.norm(centres - self.start, axis=1).min())
+            return nearest + (region.cells - 1) * region.cell
         points = np.vstack([self.start, self.targets])
         return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
 
@@ -58,6 +81,7 @@ class WorldMap:
             "path_length": self.path_length,
             "start": self.start.tolist(),
             "targets": self.targets.tolist(),
+            **({"mission": self.mission.kind} if self.mission.kind != "targets" else {}),
         }
 
 
@@ -81,15 +105,18 @@ def parse_map(data: dict, path: Path) -> WorldMap:
         _sphere(s, f"{where}: spheres[{i}]") for i, s in enumerate(_tables(data, "spheres", where))
     ]
     all_boxes = [ground, *boxes]
+    time = _positive(data.get("time"), f"{where}: field 'time'")
+    mission = parse_mission(data, where, time)
     return WorldMap(
         name=_name(data, path, where),
-        time=_positive(data.get("time"), f"{where}: field 'time'"),
+        time=time,
         start=_vector(data.get("start"), f"{where}: field 'start'"),
-        targets=_targets(data.get("targets"), where),
+        targets=np.array([t.start for t in mission.targets], dtype=float).reshape(-1, 3),
         box_min=np.array([b[0] for b in all_boxes]),
         box_max=np.array([b[1] for b in all_boxes]),
         sphere_center=np.array([s[0] for s in spheres]).reshape(-1, 3),
         sphere_radius=np.array([s[1] for s in spheres], dtype=float),
+        mission=mission,
     )
 
 
@@ -106,31 +133,6 @@ def _positive(value: object, where: str) -> float:
     if not (math.isfinite(value) and value > 0):
         raise SimulationError(f"{where}: expected a positive number, got {value!r}")
     return float(value)
-
-
-MAX_COORDINATE = 1e9  # beyond this a position's rounding (1e-7 at 1e9) swamps the contact tests
-
-
-def _vector(value: object, where: str) -> np.ndarray:
-    if not (isinstance(value, list) and len(value) == 3 and all(map(_finite_number, value))):
-        raise SimulationError(f"{where}: expected a list of 3 numbers, got {value!r}")
-    if max(abs(x) for x in value) > MAX_COORDINATE:
-        raise SimulationError(
-            f"{where}: expected coordinates within ±{MAX_COORDINATE:g} (a position's rounding "
-            f"grows with its size), got {value!r}"
-        )
-    return np.array(value, dtype=float)
-
-
-def _finite_number(x: object) -> bool:
-    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-
-
-def _targets(value: object, where: str) -> np.ndarray:
-    if not isinstance(value, list) or not value:
-        raise SimulationError(f"{where}: field 'targets': expected a non-empty list, got {value!r}")
-    rows = [_vector(t, f"{where}: field 'targets[{i}]'") for i, t in enumerate(value)]
-    return np.array(rows)
 
 
 def _tables(data: dict, key: str, where: str) -> list:

@@ -99,7 +99,7 @@ def view_box(world: WorldMap, start_side: float = 6.0) -> tuple[np.ndarray, np.n
     one that flies off to 200 does not squeeze the map into a few pixels."""
     half_start = start_side / 2
     points = [world.start - half_start, world.start + half_start, *world.targets]
-    points += [*world.box_min[1:], *world.box_max[1:]]
+    points += [*world.box_min[1:], *world.box_max[1:], *_mission_points(world)]
     for centre, radius in zip(world.sphere_center, world.sphere_radius, strict=True):
         points += [centre - radius, centre + radius]
     cloud = np.array(points)
@@ -109,6 +109,44 @@ def view_box(world: WorldMap, start_side: float = 6.0) -> tuple[np.ndarray, np.n
     lo, hi = lo - margin, hi + margin
     centre, half = (lo + hi) / 2, (hi - lo).max() / 2  # a cube: every axis the same scale
     return centre - half, centre + half
+
+
+def target_paths(world: WorldMap, samples: int = 400) -> list[np.ndarray]:
+    """Each moving target's positions over the map's time (samples, 3), by the kernel's rule."""
+    from simulator.inputs import build_targets
+    from simulator.kernels.mission import target_points
+
+    if not world.mission.moving:
+        return []
+    targets = build_targets(world.mission, 1.0)
+    times = np.linspace(0.0, world.time, samples)
+    path = np.array([target_points(targets, float(t)) for t in times])  # (samples, G, 3)
+    moving = [g for g, t in enumerate(world.mission.targets) if t.shape != "point"]
+    return [path[:, g] for g in moving]
+
+
+def _mission_points(world: WorldMap) -> list[np.ndarray]:
+    """What of the mission a picture must show: the moving targets' paths, the recon region."""
+    region = world.mission.region
+    points = [p for path in target_paths(world) for p in (path.min(axis=0), path.max(axis=0))]
+    if region is not None:
+        points += [np.array(region.low), np.array(region.high)]
+    return points
+
+
+def _mission(ax: Any, world: WorldMap) -> None:
+    """The moving targets' paths (dashed) and the recon region's cells at their height."""
+    for path in target_paths(world):
+        ax.plot(path[:, 0], path[:, 2], path[:, 1], "--", color=TARGET, linewidth=1.5)
+    region = world.mission.region
+    if region is None:
+        return
+    centres = region.centres()
+    ax.scatter(centres[:, 0], centres[:, 2], centres[:, 1], s=6, color="slateblue", alpha=0.5)
+    (x0, _, z0), (x1, _, z1) = region.low, region.high
+    y = float(centres[:, 1].min())
+    xs, zs = [x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0]
+    ax.plot(xs, zs, [y] * 5, color="slateblue", linewidth=1.0)
 
 
 def inside_view(pos: np.ndarray, box: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
@@ -129,6 +167,7 @@ def _axes(
     if lo[1] <= ground_top:
         ax.plot_surface(gx, gz, np.full_like(gx, ground_top), color="olivedrab", alpha=0.3)
     _obstacles(ax, world)
+    _mission(ax, world)
     for t in world.targets:
         ax.scatter(t[0], t[2], t[1], s=300, color=TARGET, alpha=0.5)
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[2], hi[2]), zlim=(lo[1], hi[1]))

@@ -17,7 +17,11 @@ def start_state(rngs: list[np.random.Generator], inputs: Inputs, config: SimConf
     pos = np.stack([p for p, _ in starts])
     vel = np.stack([v for _, v in starts])
     k, n = pos.shape[:2]
-    return State(pos, vel, np.ones((k, n), bool), np.zeros((k, n), np.int64))
+    cells = inputs.scoring.recon.cells
+    aim, seen = np.zeros((k, n, 3)), np.zeros((k, cells), bool)
+    state = State(pos, vel, np.ones((k, n), bool), np.zeros((k, n), np.int64), aim, seen)
+    kernels.start_aims(state, inputs.scoring)
+    return state
 
 
 def start_one(

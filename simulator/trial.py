@@ -12,7 +12,7 @@ from types import ModuleType, SimpleNamespace
 
 import numpy as np
 
-from primitives import ROLE_TERMINALS
+from primitives import RECON_TERMINALS, ROLE_TERMINALS, TARGET_TERMINALS
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
@@ -38,14 +38,14 @@ def run_trials(
 ) -> list[TrialResult]:
     """Trials seed, seed + 1, …, seed + trials − 1 on ``world``; ``watcher(step, state)``
     sees the state before the first step and after every step."""
-    check_roles(controller, config)
+    check_controller(controller, config, world)
     seeds = [seed + k for k in range(trials)]
     rngs = [np.random.default_rng(s) for s in seeds]
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
     inputs = seeded_inputs(inputs, rngs, config.vehicles)
     end, steps = flight_steps(config, world)
-    tally = new_tally(state.alive.shape)
+    tally = new_tally(state.alive.shape, inputs.scoring, steps)
     program = program_of(controller.module, controller.name)
     if program is not None and watcher is None:
         _fly_compiled(controller, program, inputs, state, tally, config, steps)
@@ -54,10 +54,28 @@ def run_trials(
     return results(tally, state, seeds, world, config, end)
 
 
-def check_roles(controller: LoadedController, config: SimConfig) -> None:
-    """A SimulationError unless the swarm has as many roles as the controller programs
-    (a controller of one program flies every role: the roles may still differ by kind),
-    and roles at all where it senses what only a swarm of roles gives."""
+def check_mission_terminals(controller: LoadedController, world: WorldMap) -> None:
+    """A SimulationError where the controller senses what the map's mission cannot give:
+    the nearest unseen cell without a recon region, a target on a recon mission."""
+    recon = world.mission.kind == "recon"
+    wrong = RECON_TERMINALS if not recon else TARGET_TERMINALS
+    for name in controller.terminals:
+        if name in wrong:
+            mission = f"the {world.mission.kind} mission of map {world.name}"
+            has = "cells to see, no targets" if recon else "targets, no cells to see"
+            instead = "handcoded-recon, or primitive_set recon" if recon else "its own terminals"
+            raise SimulationError(
+                f"controller {controller.name}: senses {name}, which {mission} cannot give "
+                f"(it has {has}): expected a controller of {instead}"
+            )
+
+
+def check_controller(controller: LoadedController, config: SimConfig, world: WorldMap) -> None:
+    """A SimulationError where it senses what the mission cannot give (above), or unless
+    the swarm has as many roles as the controller programs (a controller of one program
+    flies every role: the roles may still differ by kind), and roles at all where it senses
+    what only a swarm of roles gives."""
+    check_mission_terminals(controller, world)
     role_only = [t for t in controller.terminals if t in ROLE_TERMINALS]
     if role_only and not config.roles:
         raise SimulationError(

@@ -15,6 +15,11 @@ TERMINALS = ("myCurVelocity", "getTargetPosition", "avoidVector", "centerVector"
 
 
 def control(s: SimpleNamespace) -> np.ndarray:
-    accel = 5.0 * s.avoidVector + 1.0 * s.centerVector + 3.0 * s.getTargetPosition
+    return steer(s, s.getTargetPosition)
+
+
+def steer(s: SimpleNamespace, goal: np.ndarray) -> np.ndarray:
+    """Equation 27 with ``goal`` for v_target (handcoded_recon: the nearest unseen cell)."""
+    accel = 5.0 * s.avoidVector + 1.0 * s.centerVector + 3.0 * goal
     accel = accel + 2.0 * s.noise
     return s.myCurVelocity + accel / 2.0

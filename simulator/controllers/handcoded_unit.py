@@ -19,6 +19,12 @@ TERMINALS = ("myCurVelocity", "getTargetPosition", "avoidVector", "centerVector"
 
 
 def control(s: SimpleNamespace) -> np.ndarray:
+    return steer(s, s.getTargetPosition)
+
+
+def steer(s: SimpleNamespace, goal: np.ndarray) -> np.ndarray:
+    """The unit urges with ``goal`` for v_target (handcoded_unit_recon: the nearest unseen
+    cell)."""
     accel = 5.0 * normalize(s.avoidVector) + 1.0 * normalize(s.centerVector)
-    accel = accel + 3.0 * normalize(s.getTargetPosition) + 2.0 * normalize(s.noise)
+    accel = accel + 3.0 * normalize(goal) + 2.0 * normalize(s.noise)
     return s.myCurVelocity + accel / 2.0

@@ -38,6 +38,7 @@ from simulator.kernels.bind import bind  # noqa: E402
 from simulator.kernels.collide import touching_rows  # noqa: E402
 from simulator.kernels.flight import fly_program  # noqa: E402
 from simulator.kernels.geometry import static_distances  # noqa: E402
+from simulator.kernels.mission import start_aims  # noqa: E402
 from simulator.kernels.pairs import find_pairs  # noqa: E402
 from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
 from simulator.kernels.step import fly_step, sense_step  # noqa: E402
@@ -52,6 +53,7 @@ __all__ = [
     "fly_step",
     "sense_all",
     "sense_step",
+    "start_aims",
     "static_distances",
     "touching_rows",
 ]

@@ -85,14 +85,16 @@ def fly_point_masses(
     t0: float,
     out_pos: Array,
     out_vel: Array,
-) -> None:
+) -> Array:
     """Rows where ``live``: from pos and vel at t0, the step toward the velocity ``wanted``
     (rows, 3); their position and velocity at t0 + dt go to out_pos and out_vel (which may
-    be ``wanted`` itself). The wind is the one at t0, held over the step as the thrust is
-    (a gust changes over seconds, a step lasts 0.05 s)."""
+    be ``wanted`` itself); returns the thrust each row flew (rows, 3). The wind is the one
+    at t0, held over the step as the thrust is (a gust changes over seconds, a step lasts
+    0.05 s)."""
     wind = winds(live, physics, t0)
     thrust = autopilot(vel, wanted, live, physics, wind, dt)
     integrate(pos, vel, thrust, live, physics, wind, dt, out_pos, out_vel)
+    return thrust
 
 
 @njit(cache=True, inline="always")

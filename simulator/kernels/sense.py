@@ -13,6 +13,7 @@ from numba import njit
 
 from simulator.inputs import Scoring, Sensing, Solids, State
 from simulator.kernels.geometry import nearest_solid
+from simulator.kernels.mission import nearest_unseen
 from simulator.kernels.types import Array
 
 # Rows of the sense table, in this order; ``wants[row]`` asks for one.
@@ -28,6 +29,7 @@ SENSE_ROWS = (
     "getClosestObstacle",
     "getTargetPosition",
     "getClosestOtherRole",
+    "getNearestUnseen",
 )
 
 
@@ -49,9 +51,11 @@ def sense_all(
     if wants[8]:
         _obstacle_offsets(pos, sensing, solids, out[8])
     if wants[9]:
-        _target_offsets(pos, state.reached.reshape(-1), scoring.targets, out[9])
+        _target_offsets(pos, state.aim.reshape(-1, 3), out[9])
     if wants[10]:
         _other_role_offsets(pos, sensing, first, second, out[10])
+    if wants[11]:
+        nearest_unseen(state, scoring.recon, out[11])
     if not (wants[:8].any()):
         return
     rows, vel = pos.shape[0], state.vel.reshape(-1, 3)
@@ -225,12 +229,11 @@ def _finish(
 
 
 @njit(cache=True, inline="always")
-def _target_offsets(pos: Array, reached: Array, targets: Array, table: Array) -> None:
-    last = targets.shape[0] - 1
+def _target_offsets(pos: Array, aim: Array, table: Array) -> None:
+    """getTargetPosition: the current target, where it is now, less own position."""
     for m in range(pos.shape[0]):
-        g = min(reached[m], last)
         for c in range(3):
-            table[m, c] = targets[g, c] - pos[m, c]
+            table[m, c] = aim[m, c] - pos[m, c]
 
 
 @njit(cache=True, inline="always")

@@ -1,4 +1,5 @@
-"""Compiled docs/model.md §5 steps 3–7 for a whole batch: constrain, move, collide, reach, tally.
+"""Compiled docs/model.md §5 steps 3–7 for a whole batch: constrain, move, collide, and the
+mission's step (kernels/mission.py: targets, recon cells, tally).
 
 Within a control step every vehicle flies straight at its new velocity with its cone
 along it, so contact is tested at ``body.substeps`` evenly spaced points of that straight
@@ -19,11 +20,11 @@ from numba import njit
 from simulator.inputs import Inputs, State, Tally
 from simulator.kernels.collide import pair_contacts, static_contacts
 from simulator.kernels.dynamics import constrain_all
+from simulator.kernels.mission import mission_step
 from simulator.kernels.noise import ACTUATOR, clamp_speeds, perturb
 from simulator.kernels.pairs import find_pairs
 from simulator.kernels.physics import fly_point_masses
 from simulator.kernels.sense import sense_all
-from simulator.kernels.tally import accumulate, reach_targets
 from simulator.kernels.types import Array
 
 
@@ -84,9 +85,12 @@ def fly_step(
         clamp_speeds(new_vel, motion.min_speed, motion.max_speed, motion.speeds)
     point_mass = inputs.physics.point_mass
     end = pos.copy() if point_mass else pos  # where the point mass's forces take it
+    effort = np.empty(0)  # a point mass's ‖thrust‖/m · dt (kinematic: ‖v − v0‖, in _settle)
     if point_mass:  # new_vel: what ζ asked for, then what the forces gave
         t0 = time - motion.dt
-        fly_point_masses(pos, vel, new_vel, alive, inputs.physics, motion.dt, t0, end, new_vel)
+        physics = inputs.physics
+        thrust = fly_point_masses(pos, vel, new_vel, alive, physics, motion.dt, t0, end, new_vel)
+        effort = _efforts(thrust, physics.mass, motion.dt)
         first, second = _within(pos, first, second, _touch_radius(pos, end, alive, body.bound))
     cause = np.zeros(alive.shape[0], np.int64)
     testing = alive.copy()
@@ -107,9 +111,18 @@ def fly_step(
         pair_contacts(now, new_vel, testing, body, both, first, second, cause)
         at = time - motion.dt + along
         _retire(testing, cause, last, now, at, tally, alive.shape[0])
-    _settle(pos, vel, alive, last, new_vel, cause)
-    reach_targets(state, inputs.scoring)
-    accumulate(state, inputs.scoring, tally)
+    _settle(pos, vel, alive, last, new_vel, cause, effort, tally.fuel, state.alive.shape[1])
+    mission_step(state, inputs.scoring, tally, round(time / motion.dt), time)
+
+
+@njit(cache=True, inline="always")
+def _efforts(thrust: Array, mass: float, dt: float) -> Array:
+    """Each row's control effort over the step, ‖a‖·dt with a = thrust / mass."""
+    out = np.empty(thrust.shape[0])
+    for m in range(thrust.shape[0]):
+        size = math.sqrt(thrust[m, 0] ** 2 + thrust[m, 1] ** 2 + thrust[m, 2] ** 2)
+        out[m] = size / mass * dt
+    return out
 
 
 @njit(cache=True, inline="always")
@@ -144,8 +157,18 @@ def _retire(
 
 @njit(cache=True, inline="always")
 def _settle(
-    pos: Array, vel: Array, alive: Array, last: Array, new_vel: Array, cause: Array
+    pos: Array,
+    vel: Array,
+    alive: Array,
+    last: Array,
+    new_vel: Array,
+    cause: Array,
+    effort: Array,
+    fuel: Array,
+    n: int,
 ) -> None:
+    """The step's outcome: positions, velocities, the crashed out, and the fuel of those
+    that flew it (``effort`` each, or where it is empty ‖v − v0‖: the kinematic ‖a‖·dt)."""
     for m in range(alive.shape[0]):
         if not alive[m]:
             continue
@@ -153,6 +176,15 @@ def _settle(
             pos[m, c] = last[m, c]
         if cause[m] > 0:
             alive[m] = False
+            continue
+        if effort.shape[0]:
+            fuel[m // n] += effort[m]
         else:
-            for c in range(3):
-                vel[m, c] = new_vel[m, c]
+            dx, dy, dz = (
+                new_vel[m, 0] - vel[m, 0],
+                new_vel[m, 1] - vel[m, 1],
+                new_vel[m, 2] - vel[m, 2],
+            )
+            fuel[m // n] += math.sqrt(dx * dx + dy * dy + dz * dz)
+        for c in range(3):
+            vel[m, c] = new_vel[m, c]

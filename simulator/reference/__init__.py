@@ -1,7 +1,7 @@
 """The simulator's engine of reference, in plain numpy: the test oracle of simulator.kernels.
 
 Module for module and function for function it mirrors the kernels (pairs, geometry,
-contact, sense, dynamics, collide, tally, step), so a test can fly a whole trial with
+contact, sense, dynamics, collide, mission, step), so a test can fly a whole trial with
 either (``trial.Flight(..., engine=reference)``) and compare. Nothing in production uses
 it; its cone contact comes from an unrelated method (alternating projections), so it tests
 the kernels' GJK too.

@@ -41,7 +41,8 @@ def fly_point_masses(
     t0: float,
     out_pos: Array,
     out_vel: Array,
-) -> None:
+) -> Array:
+    """As the kernel's: the step of the live rows, and the thrust each flew (rows, 3)."""
     rows = np.flatnonzero(live)
     p, v, wind = pos[rows].copy(), vel[rows].copy(), winds(rows, physics, t0)
     weight = physics.mass * physics.gravity * _UP
@@ -53,3 +54,6 @@ def fly_point_masses(
         v = v + h * (thrust + drag(physics, v - wind) - weight) / physics.mass
         p = p + h * v
     out_pos[rows], out_vel[rows] = p, v
+    flown = np.zeros(pos.shape)
+    flown[rows] = thrust
+    return flown

@@ -7,7 +7,8 @@ for d_min and d_comfort (centerVector's sign is sensing.center_sign); means are 
 empty set; the nearest neighbour among equals is the lowest index; getClosestObstacle is the
 nearest solid's position (or nearest point) less own, within the sensor radius (each
 vehicle's own, where the roles' sensors differ: a vehicle may then see one that does not
-see it); getClosestOtherRole is the nearest among those of another role.
+see it); getClosestOtherRole is the nearest among those of another role; getTargetPosition
+is the aim less own position, getNearestUnseen reference/mission.py's.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import numpy as np
 from simulator.inputs import Scoring, Sensing, Solids, State
 from simulator.kernels.sense import SENSE_ROWS
 from simulator.reference.geometry import closest_static
+from simulator.reference.mission import nearest_unseen
 
 _ROW = {name: row for row, name in enumerate(SENSE_ROWS)}
 
@@ -57,8 +59,8 @@ def sense_all(
         near = solids.position[which]
     within = dist <= np.tile(radius, len(alive))
     values["getClosestObstacle"] = np.where(within[:, None], near - flat, 0.0)
-    aim = scoring.targets[np.minimum(state.reached, len(scoring.targets) - 1)]
-    values["getTargetPosition"] = aim - pos
+    values["getTargetPosition"] = state.aim - pos
+    values["getNearestUnseen"] = nearest_unseen(state, scoring.recon)
     for name, row in _ROW.items():
         if wants[row]:
             out[row] = values[name].reshape(-1, 3)

@@ -1,6 +1,6 @@
 """One control step of reference, in numpy (kernels/step.py's oracle): the same order of
-constrain, (the point mass's forces,) test points along the move, retire, settle, targets
-and tally."""
+constrain, (the point mass's forces,) test points along the move, retire, settle, fuel,
+and the mission's step."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ from simulator.kernels.noise import ACTUATOR, perturb
 from simulator.kernels.types import Array
 from simulator.reference.collide import pair_contacts, static_contacts
 from simulator.reference.dynamics import constrain_all, row_max_speeds
+from simulator.reference.mission import mission_step
 from simulator.reference.pairs import find_pairs
 from simulator.reference.physics import fly_point_masses
 from simulator.reference.sense import sense_all
-from simulator.reference.tally import accumulate, reach_targets
 
 
 def sense_step(
@@ -51,8 +51,11 @@ def fly_step(
     point_mass = inputs.physics.point_mass
     if point_mass:  # the forces move it (reference/physics.py)
         end = pos.copy()
-        t0 = time - motion.dt
-        fly_point_masses(pos, vel, new_vel, alive, inputs.physics, motion.dt, t0, end, new_vel)
+        t0, physics = time - motion.dt, inputs.physics
+        thrust = fly_point_masses(pos, vel, new_vel, alive, physics, motion.dt, t0, end, new_vel)
+        effort = np.linalg.norm(thrust, axis=1) / physics.mass * motion.dt
+    else:
+        effort = np.linalg.norm(new_vel - vel, axis=1)
     cause = np.zeros(len(alive), np.int64)
     testing = alive.copy()
     last = pos.copy()
@@ -75,5 +78,6 @@ def fly_step(
     flying = alive & (cause == 0)
     vel[flying] = new_vel[flying]
     alive &= cause == 0
-    reach_targets(state, inputs.scoring)
-    accumulate(state, inputs.scoring, tally)
+    n = state.alive.shape[1]
+    tally.fuel[...] += np.where(flying, effort, 0.0).reshape(-1, n).sum(axis=1)
+    mission_step(state, inputs.scoring, tally, round(time / motion.dt), time)

@@ -17,17 +17,33 @@ def controller_path(name: str) -> str:
     return str(CONTROLLERS / f"{name}.py")
 
 
-def swarm(pos, vel=None, alive=None, reached=None) -> State:
-    """A one-trial state from per-vehicle rows."""
+def swarm(pos, vel=None, alive=None, reached=None, world=None) -> State:
+    """A one-trial state from per-vehicle rows; aims at ``world``'s targets (else zero)."""
     pos = np.asarray(pos, float)[None]
     vel = np.ones_like(pos) if vel is None else np.asarray(vel, float)[None]
     alive = np.ones(pos.shape[:2], bool) if alive is None else np.asarray(alive)[None]
     reached = np.zeros(pos.shape[:2], np.int64) if reached is None else np.asarray(reached)[None]
-    return State(pos, vel, alive, reached)
+    return aimed(pos, vel, alive, reached, world)
+
+
+def aimed(pos, vel, alive, reached, world=None) -> State:
+    """The state of these arrays: each vehicle's aim its current target of ``world`` as at
+    time 0 (zero without a world), and no recon cell seen."""
+    aim = np.zeros(pos.shape)
+    cells = 0
+    if world is not None:
+        if len(world.targets):
+            aim = world.targets[np.minimum(reached, len(world.targets) - 1)].astype(float)
+        region = world.mission.region
+        cells = region.cells if region is not None else 0
+    seen = np.zeros((pos.shape[0], cells), bool)
+    return State(pos, vel, alive, reached, aim, seen)
 
 
 def make_map(targets, start=(0.0, 0.0, 0.0), time=10.0, **extra):
     data = {"time": time, "start": list(start), "targets": [list(t) for t in targets], **extra}
+    if not targets and "targets" not in extra:
+        del data["targets"]  # a recon map's
     return parse_map(data, Path("test-map.toml"))
 
 
@@ -46,7 +62,7 @@ def random_state(seed: int, k: int = 3, n: int = 15, side: float = 3.0) -> State
     vel = heading / np.linalg.norm(heading, axis=2, keepdims=True) * speed
     alive = rng.random((k, n)) > 0.15
     reached = rng.integers(0, 4, (k, n))
-    return State(pos, vel, alive, reached)
+    return aimed(pos, vel, alive, reached, OBSTACLE_WORLD)
 
 
 OBSTACLE_WORLD = make_map(

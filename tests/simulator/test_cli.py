@@ -86,12 +86,16 @@ def test_options_reach_the_simulation():
         (["handcoded", "--set", "dynamics=point-mass", "--set", "mass=0"], "config mass: expected"),
         (["handcoded", "--set", "wind_x=inf"], "config wind_x: expected a finite number, got inf"),
         (["handcoded", "--set", "beta"], "expected NAME=VALUE"),
+        (["handcoded", "--map", "recon-square"], "senses getTargetPosition, which the recon"),
+        (["handcoded-recon"], "senses getNearestUnseen, which the targets mission of map base"),
+        (["handcoded", "--set", "fuel_weight=-1"], "config fuel_weight: expected a number ≥ 0"),
         (["handcoded", "--gui"], "--gui: expected a display"),
         (["ind.sexpr"], "an s-expression, not a controller module; convert it first: "
                         "convert ind.sexpr -o ind.py"),
         (["RUN"], "a run directory flies its best.py, and it has none"),
         (["NOTES"], "expected a controller module (.py), a run directory (its best.py) or "
-                    "handcoded or handcoded-unit; not a .py file"),
+                    "one of handcoded, handcoded-unit, handcoded-recon, handcoded-unit-recon; "
+                    "not a .py file"),
         ([controller_path("exits")], "called sys.exit(0); a controller must return, not exit"),
         ([controller_path("exits_on_import")], "loading the module called sys.exit('bye')"),
         ([controller_path("ragged")], "returned row 1 [1.0, 1.0], expected 3 numbers"),

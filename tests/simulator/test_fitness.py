@@ -8,10 +8,10 @@ import pytest
 from simulator.config import SimConfig
 from simulator.fitness import fitness_value, new_tally, results
 from simulator.inputs import build_inputs
-from simulator.kernels import tally as compiled_tally
-from simulator.kernels.tally import accumulate
+from simulator.kernels import mission as compiled_mission
+from simulator.kernels.mission import accumulate
 from simulator.loading import load_controller
-from simulator.reference import tally as reference_tally
+from simulator.reference import mission as reference_mission
 from simulator.trial import run_trials
 from tests.simulator.conftest import controller_path, make_map, swarm
 
@@ -24,11 +24,12 @@ def test_fitness_of_a_hand_built_two_step_trajectory():
     scoring = build_inputs(config, WORLD).scoring
     tally = new_tally((1, 2))
     # step 1 ends at t = 0.05: vehicle 1 crashed on the ground, vehicle 0 alive at the origin
-    state = swarm([[0, 0, 0], [2, 0, 0]], alive=[True, False])
+    state = swarm([[0, 0, 0], [2, 0, 0]], alive=[True, False], world=WORLD)
     tally.crash_time[0, 1], tally.crash_cause[0, 1] = 0.05, 1
     accumulate(state, scoring, tally)
     # step 2: vehicle 0 reached target 1, now heads for (3, 4, 12), 12 away
-    state = swarm([[3, 4, 0], [2, 0, 0]], alive=[True, False], reached=[1, 0])
+    state = swarm([[3, 4, 0], [2, 0, 0]], alive=[True, False], reached=[1, 0], world=WORLD)
+    tally.hits[0, 0] = 1  # (what reaching it counts)
     accumulate(state, scoring, tally)
     (r,) = results(tally, state, [7], WORLD, config, 0.1)
     c, d = 0.0 + 0.0, 5.0 + 12.0  # a lone vehicle is its own centre
@@ -45,13 +46,15 @@ def test_fitness_of_a_hand_built_two_step_trajectory():
 def test_distances_average_over_the_live_and_weigh_by_the_step():
     tally = new_tally((1, 2))
     scoring = build_inputs(SimConfig(dt=0.1), WORLD).scoring  # w = 0.1 / 0.05 = 2
-    accumulate(swarm([[0, 0, 0], [6, 8, 0]]), scoring, tally)
+    accumulate(swarm([[0, 0, 0], [6, 8, 0]], world=WORLD), scoring, tally)
     # centre (3, 4, 0): both 5 away; targets (3, 4, 0): 5 and 5 away
     assert tally.center[0] == pytest.approx(2 * 5.0)
     assert tally.target[0] == pytest.approx(2 * 5.0)
 
 
-@pytest.mark.parametrize("rule", [compiled_tally, reference_tally], ids=["kernels", "reference"])
+@pytest.mark.parametrize(
+    "rule", [compiled_mission, reference_mission], ids=["kernels", "reference"]
+)
 @pytest.mark.parametrize(
     ("over", "expected_c", "expected_d"), [("live", 5.0, 9.0), ("all", 10 / 3, 6.0)]
 )
@@ -61,7 +64,7 @@ def test_tally_over_the_live_or_every_vehicle(rule, over, expected_c, expected_d
     tally = new_tally((1, 3))
     scoring = build_inputs(SimConfig(tally_over=over), WORLD).scoring
     pos, alive = [[0, 0, 0], [6, 8, 0], [50, 0, 0]], [True, True, False]
-    rule.accumulate(swarm(pos, alive=alive, reached=[0, 1, 0]), scoring, tally)
+    rule.accumulate(swarm(pos, alive=alive, reached=[0, 1, 0], world=WORLD), scoring, tally)
     # targets: (3, 4, 0) for the first, 5 away; (3, 4, 12) for the second, 13 away
     assert tally.center[0] == pytest.approx(expected_c)
     assert tally.target[0] == pytest.approx(expected_d)
@@ -140,3 +143,74 @@ def test_targets_are_reached_in_order_and_counted_once():
     result = flight(seed)
     assert result.targets_reached == 2
     assert result.crashes == 0
+
+
+# issue 21: the missions' fitness, fuel and time, and each mission's step by hand
+@pytest.mark.parametrize(
+    ("mission", "rule", "expected"),
+    [
+        ("tracking", "eq25", 10 + 20 + 30),  # no factor of targets reached
+        ("recon", "eq25", 10 + 20 + 30),  # d is U there
+        ("tracking", "eq31", (10 + 20) * 3),
+        ("targets", "eq25", 60 * 78 / 81),
+    ],
+)
+def test_fitness_of_each_mission(mission, rule, expected):
+    got = fitness_value(10, 20, 30, 2, 20, 4, crashes=2, rule=rule, mission=mission)
+    assert got == pytest.approx(expected)
+
+
+def test_fuel_and_completion_time_are_optional_fitness_terms():
+    tally = new_tally((1, 1))
+    tally.center[0], tally.target[0], tally.fuel[0], tally.done[0] = 3.0, 4.0, 50.0, 0.08
+    state = swarm([[0, 0, 0]], world=WORLD)
+    plain = results(tally, state, [0], WORLD, SimConfig(), 0.1)[0]
+    weighed = results(tally, state, [0], WORLD, SimConfig(fuel_weight=2, time_weight=10), 0.1)[0]
+    assert (plain.fuel, plain.completion_time) == (50.0, 0.08)
+    assert weighed.fitness == pytest.approx(plain.fitness + 2 * 50 + 10 * 0.08)
+    tally.done[0] = np.nan  # not done: the flight's end
+    assert results(tally, state, [0], WORLD, SimConfig(), 0.1)[0].completion_time == 0.1
+
+
+ENGINES = [compiled_mission, reference_mission]
+SWITCHING = make_map(
+    [(0, 0, 0), (9, 9, 9)], time=1.0, events=[{"time": 0.5, "targets": [[5, 0, 0], [6, 0, 0]]}]
+)
+
+
+@pytest.mark.parametrize("rule", ENGINES, ids=["kernels", "reference"])
+def test_an_event_makes_the_new_sequence_s_first_every_vehicle_s_target(rule):
+    config = SimConfig()
+    scoring = build_inputs(config, SWITCHING).scoring
+    tally = new_tally((1, 2), scoring, 20)
+    state = swarm([[0, 0, 0], [9, 9, 9]], reached=[0, 1], world=SWITCHING)  # at their targets
+    rule.mission_step(state, scoring, tally, 9, 0.45)  # before the event: on the first sequence
+    assert state.reached.tolist() == [[1, 2]] and np.isnan(tally.done[0])  # an event to come
+    rule.mission_step(state, scoring, tally, 10, 0.5)  # the event's step
+    assert state.reached.tolist() == [[2, 2]] and state.aim[0].tolist() == [[5, 0, 0]] * 2
+    state.pos[0] = [[6, 0, 0], [6, 0, 0]]  # both at the last target of the last sequence
+    state.reached[0] = [3, 3]
+    state.aim[0] = [[6, 0, 0]] * 2
+    rule.mission_step(state, scoring, tally, 11, 0.55)
+    assert state.reached.tolist() == [[4, 4]] and tally.done[0] == 0.55
+    assert tally.hits.tolist() == [[2, 2]]  # 0 at its target, 1 at its last; then both at 6
+
+
+@pytest.mark.parametrize("rule", ENGINES, ids=["kernels", "reference"])
+def test_cells_within_the_view_radius_of_a_live_vehicle_are_seen_once(rule):
+    world = make_map(
+        [], time=1.0,
+        mission={"kind": "recon", "region": {"min": [0, 0, 0], "max": [10, 2, 2]}, "cell": 2.0,
+                 "view_radius": 2.5, "unseen_weight": 4.0},
+    )  # fmt: skip
+    scoring = build_inputs(SimConfig(), world).scoring  # 5 cells, centres (1, 1, 1) … (9, 1, 1)
+    tally = new_tally((1, 2), scoring, 20)
+    state = swarm([[3, 1, 1], [9, 1, 1]], alive=[True, False], world=world)
+    rule.mission_step(state, scoring, tally, 1, 0.05)
+    assert state.seen.tolist() == [[True, True, True, False, False]]  # 1, 3, 5: within 2.5
+    assert tally.coverage[0, 0] == 0.6 and tally.unseen[0] == pytest.approx(4.0 * 0.4)
+    rule.mission_step(state, scoring, tally, 2, 0.1)
+    assert tally.seen_count[0] == 3 and np.isnan(tally.done[0])  # the dead see nothing
+    state.pos[0, 0] = [8, 1, 1]
+    rule.mission_step(state, scoring, tally, 3, 0.15)
+    assert tally.seen_count[0] == 5 and tally.done[0] == 0.15

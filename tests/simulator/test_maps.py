@@ -27,11 +27,52 @@ def test_shipped_maps(name, targets, time, start, length):
     ]
 
 
-def test_names_are_the_three_maps():
-    assert set(MAP_NAMES) == {"baseline", "map2", "map3"}
+def test_names_are_the_thesis_maps_and_the_missions():
+    missions = {"tracking-circle", "tracking-figure8", "recon-square", "shifting-goals"}
+    assert set(MAP_NAMES) == {"baseline", "map2", "map3", *missions}
+
+
+@pytest.mark.parametrize(
+    ("name", "kind", "targets", "phases", "cells"),
+    [
+        ("tracking-circle", "tracking", 1, 1, 0),
+        ("tracking-figure8", "tracking", 1, 1, 0),
+        ("recon-square", "recon", 0, 0, 64),
+        ("shifting-goals", "targets", 8, 3, 0),
+        ("baseline", "targets", 4, 1, 0),
+    ],
+)
+def test_shipped_missions(name, kind, targets, phases, cells):
+    world = load_map(name)
+    region = world.mission.region
+    assert (world.mission.kind, len(world.targets), len(world.mission.phases)) == (
+        kind,
+        targets,
+        phases,
+    )
+    assert (region.cells if region else 0) == cells
+
+
+def test_a_recon_path_length_sweeps_every_cell():
+    world = load_map("recon-square")  # nearest centre (±5, 5, ±5) from the origin, 63 × 10
+    assert world.path_length == pytest.approx(75**0.5 + 630)
+
+
+def test_a_circle_starts_at_angle_zero_and_a_path_at_its_first_waypoint(tmp_path):
+    path = tmp_path / "t.toml"
+    path.write_text(TRACK + 'shape = "circle"\ncenter = [1, 2, 3]\nradius = 4\nperiod = 9\n'
+                    + '[[targets]]\nshape = "path"\nwaypoints = [[5, 5, 5], [6, 5, 5]]\n'
+                    + "speed = 1\n")  # fmt: skip
+    assert load_map(path).targets.tolist() == [[5, 2, 3], [5, 5, 5]]
 
 
 GOOD = "time = 10\nstart = [0, 0, 0]\ntargets = [[1, 2, 3]]\n"
+TRACK = 'time = 10\nstart = [0, 0, 0]\n[mission]\nkind = "tracking"\n[[targets]]\n'
+RECON = (
+    'time = 10\nstart = [0, 0, 0]\n[mission]\nkind = "recon"\ncell = 10\nview_radius = 5\n'
+    "region = {min = [-40, 0, -40], max = [40, 10, 40]}\n"
+)
+EVENT = "[[events]]\ntime = {time}\ntargets = [[0, 5, 0]]\n"
 
 
 def test_a_users_map_with_obstacles(tmp_path):
@@ -58,6 +99,43 @@ def test_a_users_map_with_obstacles(tmp_path):
         (GOOD + "[[spheres]]\ncenter = [0, 0, 0]\nradius = 0\n", "spheres[0].radius"),
         (GOOD + "ground = {min = [0, 0, 0]}\n", "ground"),
         ("time = = 3\n", "not valid TOML"),
+        # issue 21: missions
+        (GOOD + '[mission]\nkind = "patrol"\n', "mission.kind"),
+        (GOOD + '[mission]\nkind = "targets"\nspeed = 1\n', "'speed'"),
+        (GOOD.replace("[[1, 2, 3]]", '[{shape = "circle"}]'), "needs mission.kind"),
+        (TRACK + 'shape = "spiral"\n', "targets[0].shape"),
+        (TRACK + 'shape = "path"\nwaypoints = [[1, 2, 3]]\nspeed = 1\n', "waypoints"),
+        (TRACK + 'shape = "path"\nwaypoints = [[1, 2, 3], [1, 2, 3]]\nspeed = 1\n', "length"),
+        (TRACK + 'shape = "path"\nwaypoints = [[1, 2, 3], [1, 2, 4]]\nspeed = 0\n', "speed"),
+        (TRACK + 'shape = "path"\nwaypoints = [[1, 2, 3], [1, 2, 4]]\nspeed = -2\n', "speed"),
+        (
+            TRACK + 'shape = "path"\nwaypoints = [[0, 0, 0], [1, 1, 1]]\nspeed = 1\nclosed = 1\n',
+            "closed",
+        ),
+        (TRACK + 'shape = "circle"\ncenter = [0, 0, 0]\nradius = 2\n', "period"),
+        (
+            TRACK + 'shape = "figure8"\ncenter = [0, 0, 0]\nradius = 2\nperiod = 5\nspeed = 1\n',
+            "'speed'",
+        ),
+        (RECON.replace("cell = 10", "cell = 0"), "mission.cell"),
+        (RECON.replace("cell = 10", "cell = -1"), "mission.cell"),
+        (RECON.replace("view_radius = 5", "view_radius = 0"), "view_radius"),
+        (RECON.replace("cell = 10", "cell = 0.01"), "at most 1,000,000 cells"),
+        (RECON.replace("max = [40, 10, 40]", "max = [-50, 10, 40]"), "min < max"),
+        (RECON + "targets = [[1, 2, 3]]\n", "'targets'"),
+        (
+            RECON.replace("[mission]", "[[events]]\ntime = 5\ntargets = [[0, 0, 0]]\n[mission]"),
+            "'events'",
+        ),
+        (GOOD + EVENT.format(time=5) + EVENT.format(time=3), "events[1].time"),
+        (GOOD + EVENT.format(time=5) + EVENT.format(time=5), "events[1].time"),
+        (GOOD + EVENT.format(time=10), "events[0].time"),
+        (GOOD + EVENT.format(time=12), "events[0].time"),
+        (GOOD + EVENT.format(time=0), "events[0].time"),
+        (GOOD + "[[events]]\ntime = 5\ntargets = []\n", "events[0].targets"),
+        (GOOD + "[[events]]\ntime = 5\ntargets = [[1, 2]]\n", "events[0].targets[0]"),
+        (GOOD + "[[events]]\ntime = 5\n", "events[0].targets"),
+        (GOOD + "[[events]]\ntime = 5\ntargets = [[1, 2, 3]]\ncolour = 1\n", "'colour'"),
     ],
 )
 def test_malformed_map_names_the_file_and_the_field(tmp_path, text, field):

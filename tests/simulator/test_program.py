@@ -91,6 +91,22 @@ def test_whole_trials_fly_the_same_compiled_or_step_by_step(program, tmp_path):
     assert sum(r.crashes for r in compiled) > 0 or sum(r.targets_reached for r in compiled) > 0
 
 
+# issue 21: each shipped mission, compiled or step by step (recon senses the nearest unseen)
+@pytest.mark.parametrize(
+    "world", ["tracking-circle", "tracking-figure8", "recon-square", "shifting-goals"]
+)
+def test_each_mission_flies_the_same_compiled_or_step_by_step(world, tmp_path):
+    goal = "getNearestUnseen" if world == "recon-square" else "getTargetPosition"
+    avoid = Node("vSub", (Node("myCurVelocity"), Node("myClosestNeighbor")))
+    path = tmp_path / "c.py"
+    path.write_text(render_module(Node("vAdd", (Node(goal), avoid))))
+    ctl, config = load_controller(path), SimConfig(time=60.0, dt=0.1)
+    compiled = run_trials(ctl, load_map(world), config, 5, 2)
+    stepwise = run_trials(ctl, load_map(world), config, 5, 2, watcher=lambda step, state: None)
+    assert compiled == stepwise
+    assert all(r.fuel > 0 for r in compiled)
+
+
 BAD = [
     ("PROGRAM = 5\nRESULT = 0", "expected a tuple of rows, got int"),
     ("PROGRAM = (('vAdd', 0),)\nRESULT = 0", "expected (function, register, operands...)"),

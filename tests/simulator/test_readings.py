@@ -11,14 +11,16 @@ so in the commit.
 """
 
 import hashlib
+from dataclasses import fields
 from pathlib import Path
 
 import pytest
 
 from converter import convert_text
 from simulator.config import SimConfig
+from simulator.fitness import TrialResult
 from simulator.loading import load_controller
-from simulator.maps import load_map
+from simulator.maps import load_map, parse_map
 from simulator.trial import run_trials
 from tests.simulator.conftest import OBSTACLE_WORLD
 
@@ -70,10 +72,21 @@ def controller(name, folder):
     return load_controller(path)
 
 
-def digest(ctl, world_name, config):
-    world = OBSTACLE_WORLD if world_name == "obstacles" else load_map(world_name)
+# a trial record's fields when these were pinned (issue 21 added fuel, completion_time and
+# the missions' own): the digest reads those, as repr wrote them then
+PINNED_FIELDS = [f.name for f in fields(TrialResult)][: fields(TrialResult).index(
+    next(f for f in fields(TrialResult) if f.name == "fuel")
+)]  # fmt: skip
+
+
+def digest(ctl, world_name, config, names=PINNED_FIELDS):
+    worlds = {"obstacles": OBSTACLE_WORLD, "path": PATH_WORLD}
+    world = worlds[world_name] if world_name in worlds else load_map(world_name)
     trials = run_trials(ctl, world, config, 11, 3)
-    return hashlib.sha256(repr(trials).encode()).hexdigest()[:16]
+    shown = [
+        "TrialResult(" + ", ".join(f"{k}={getattr(t, k)!r}" for k in names) + ")" for t in trials
+    ]
+    return hashlib.sha256(("[" + ", ".join(shown) + "]").encode()).hexdigest()[:16]
 
 
 @pytest.mark.parametrize(("name", "world", "config", "default", "earlier"), CASES)
@@ -83,3 +96,33 @@ def test_each_reading_flies_as_pinned(tmp_path, name, world, config, default, ea
         assert ctl.module.PROGRAM  # the compiled register machine flies it
     assert digest(ctl, world, config) == default
     assert digest(ctl, world, config.replace(**EARLIER)) == earlier
+
+
+# issue 21's missions and measures, pinned when they were made (every field of the record;
+# a target on a path, not a circle: no sine or cosine, whose last bit is the C library's)
+PATH_WORLD = parse_map(
+    {
+        "time": 30.0,
+        "start": [0, 0, 0],
+        "mission": {"kind": "tracking"},
+        "targets": [
+            {"shape": "path", "waypoints": [[10, 2, 0], [10, 6, 12], [-8, 4, 6]], "speed": 1.2,
+             "closed": True},
+            [0, 3, -10],
+        ],
+    },
+    Path("path.toml"),
+)  # fmt: skip
+MISSIONS = [
+    ("handcoded", "path", SimConfig(time=30.0), "a1535d52ada361a8"),
+    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "0468574abbbe11d1"),
+    ("handcoded-recon", "recon-square", SimConfig(time=30.0), "8765b1be334a9386"),
+    ("handcoded-unit", "shifting-goals", SimConfig(time=60.0, dt=0.1), "bf6ad77e957c29d5"),
+    ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "d5b9afeb34f3d265"),
+]
+
+
+@pytest.mark.parametrize(("name", "world", "config", "pinned"), MISSIONS)
+def test_each_mission_flies_as_pinned(tmp_path, name, world, config, pinned):
+    ctl = controller(name, tmp_path)
+    assert digest(ctl, world, config, [f.name for f in fields(TrialResult)]) == pinned

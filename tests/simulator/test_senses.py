@@ -19,9 +19,12 @@ TARGET = (3.0, 4.0, 0.0)
 DEFAULTS = SimConfig()
 
 
-def sense(names, engine=kernels, pos=POS, vel=VEL, alive=ALIVE, config=DEFAULTS):
-    inputs = build_inputs(config, make_map([TARGET]))
-    state = swarm(pos, vel, alive)
+def sense(names, engine=kernels, pos=POS, vel=VEL, alive=ALIVE, config=DEFAULTS, world=None):
+    world = world or make_map([TARGET])
+    inputs = build_inputs(config, world)
+    state = swarm(pos, vel, alive, world=world)
+    if world.mission.region is not None:  # cells 0–2 seen (of 5, at x = 1, 3, …, 9)
+        state.seen[0, :3] = True
     senses = Senses(tuple(names), len(pos))
     table = senses.table()
     engine.sense_step(state, inputs, False, senses.wants, table)
@@ -114,8 +117,30 @@ def test_the_senses_of_a_swarm_of_roles_by_hand(name, row, value, engine):
     np.testing.assert_allclose(got[row], value, atol=1e-12)
 
 
+# a recon region of 5 cells of side 2 along x, centres (1, 0, 0) … (9, 0, 0), the first
+# three seen: the nearest unseen is (7, 0, 0), or (9, 0, 0) from beyond it
+RECON_MAP = make_map(
+    [],
+    mission={"kind": "recon", "region": {"min": [0, -1, -1], "max": [10, 1, 1]}, "cell": 2.0,
+             "view_radius": 1.0},
+)  # fmt: skip
+RECON_EXPECTED = {
+    "getNearestUnseen": {0: (7, 0, 0), 1: (2, 0, 0), 2: (7, -0.5, 0), 3: (-21, 0, 0)},
+}
+
+
+@pytest.mark.parametrize(
+    ("name", "row", "value"),
+    [(name, row, value) for name, rows in RECON_EXPECTED.items() for row, value in rows.items()],
+)
+def test_the_nearest_unseen_cell_by_hand(name, row, value, engine):
+    got = getattr(sense([name], engine, world=RECON_MAP), name)
+    np.testing.assert_allclose(got[row], value, atol=1e-12)
+
+
 def test_every_known_sense_is_tested_by_hand():
-    assert set(EXPECTED) | set(ROLES_EXPECTED) | {"noise"} == set(KNOWN_SENSES)
+    by_hand = set(EXPECTED) | set(ROLES_EXPECTED) | set(RECON_EXPECTED) | {"noise"}
+    assert by_hand == set(KNOWN_SENSES)
 
 
 def test_closest_obstacle_out_of_range_is_zero(engine):

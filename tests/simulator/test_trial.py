@@ -9,6 +9,8 @@ arithmetic is a few hundred roundings on values below 10³, a few 1e-11 at most;
 a margin of a hundredfold, and a wrong rule moves a value by far more.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -17,7 +19,7 @@ from simulator.config import SimConfig
 from simulator.fitness import new_tally, results
 from simulator.inputs import build_inputs
 from simulator.loading import load_controller
-from simulator.maps import load_map
+from simulator.maps import load_map, parse_map
 from simulator.swarm import start_state
 from simulator.trial import Flight, run_trials, seeded_inputs
 from tests.simulator.conftest import OBSTACLE_WORLD, controller_path
@@ -30,7 +32,7 @@ def new_flight(engine, controller, world, config, seed, trials):
     inputs = build_inputs(config, world)
     state = start_state(rngs, inputs, config)
     inputs = seeded_inputs(inputs, rngs, config.vehicles)
-    tally = new_tally(state.alive.shape)
+    tally = new_tally(state.alive.shape, inputs.scoring, round(config.time / config.dt))
     return Flight(controller, inputs, state, rngs, tally, engine=engine)
 
 
@@ -65,8 +67,22 @@ def lockstep(controller, world, config, seed=3, trials=2):
         np.testing.assert_allclose(a.vel, b.vel, rtol=0, atol=TOLERANCE, err_msg=f"step {step}")
         for mine, other in zip(ours.tally[:2], theirs.tally[:2], strict=True):
             np.testing.assert_allclose(mine, other, rtol=TOLERANCE, err_msg=f"step {step}")
+        same_mission(ours, theirs, f"step {step}")
         crashes += before - a.alive.sum()
     return crashes
+
+
+def same_mission(ours, theirs, where):
+    """The missions' part of state and tally: counts exactly, sums and times to rounding."""
+    a, b, mine, other = ours.state, theirs.state, ours.tally, theirs.tally
+    np.testing.assert_allclose(a.aim, b.aim, rtol=0, atol=TOLERANCE, err_msg=where)
+    np.testing.assert_array_equal(a.seen, b.seen, err_msg=where)
+    for name in ("hits", "within", "seen_count"):
+        np.testing.assert_array_equal(getattr(mine, name), getattr(other, name), err_msg=name)
+    for name in ("fuel", "done", "unseen", "coverage"):
+        np.testing.assert_allclose(
+            getattr(mine, name), getattr(other, name), rtol=TOLERANCE, err_msg=f"{where} {name}"
+        )
 
 
 EARLIER = {"zeta": "capped-acceleration", "center_sign": "toward", "obstacle_sense": "surface"}
@@ -116,6 +132,51 @@ def test_both_engines_make_the_same_step_from_the_same_state(controller, world, 
     path = controller_path(controller) if controller in ("appendix_d", "other_role") else controller
     world = OBSTACLE_WORLD if world == "obstacles" else load_map(world)
     assert lockstep(load_controller(path), world, config) > 0  # the flights test contact
+
+
+# issue 21: every mission, in lockstep too (a closed path, a switch of sequence, recon)
+PATROL = parse_map(
+    {"time": 20.0, "start": [0, 0, 0], "mission": {"kind": "tracking"}, "targets": [
+        {"shape": "path", "waypoints": [[4, 2, 0], [4, 2, 8], [-4, 6, 8]], "speed": 1.5,
+         "closed": True},
+        [0.0, 0.0, 3.0],
+        {"shape": "circle", "center": [0, 3, 0], "radius": 5.0, "period": 12.0},
+    ],
+    "events": [{"time": 6.0, "targets": [[3.0, 2.0, -3.0], [-3.0, 4.0, 0.0]]},
+               {"time": 9.0, "targets": [{"shape": "figure8", "center": [0, 2, 0],
+                                          "radius": 6.0, "period": 10.0}]}]},
+    Path("patrol.toml"),
+)  # fmt: skip
+MISSION_CASES = [
+    ("handcoded", "tracking-circle", SimConfig(time=15.0)),
+    ("handcoded-unit", "tracking-figure8", SimConfig(time=15.0, tally_over="all")),
+    ("handcoded", "patrol", SimConfig(time=20.0, target_radius=4.0)),
+    ("handcoded-unit", "patrol", SimConfig(time=20.0, **POINT_MASS, target_radius=4.0)),
+    ("handcoded-recon", "recon-square", SimConfig(time=15.0)),
+    ("handcoded-unit-recon", "recon-square", SimConfig(time=15.0, sensor_noise=0.05)),
+    ("handcoded", "shifting-goals", SimConfig(time=60.0, dt=0.25, max_accel=8.0)),
+]
+
+
+@pytest.mark.parametrize(("controller", "world", "config"), MISSION_CASES)
+def test_both_engines_fly_each_mission_alike(controller, world, config):
+    world = PATROL if world == "patrol" else load_map(world)
+    ours = new_flight(kernels, load_controller(controller), world, config, 3, 2)
+    theirs = new_flight(reference, load_controller(controller), world, config, 3, 2)
+    for step in range(round(config.time / config.dt)):
+        copy_into(theirs, ours)
+        with np.errstate(all="ignore"):
+            for flight in (ours, theirs):
+                flight.advance((step + 1) * config.dt)
+        np.testing.assert_array_equal(ours.state.reached, theirs.state.reached)
+        np.testing.assert_allclose(ours.state.pos, theirs.state.pos, rtol=0, atol=TOLERANCE)
+        same_mission(ours, theirs, f"step {step}")
+    tally = ours.tally  # the flights test what they are for
+    assert tally.fuel.min() > 0
+    if world.mission.kind == "recon":
+        assert tally.seen_count.min() > 0 and (np.diff(tally.coverage, axis=1) >= 0).all()
+    else:
+        assert tally.hits.sum() > 0 and tally.within.sum() >= tally.hits.sum()
 
 
 def fly(engine, controller, world, config, seed, trials):

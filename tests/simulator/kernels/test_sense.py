@@ -6,7 +6,7 @@ import pytest
 from simulator import kernels, reference
 from simulator.config import SimConfig
 from simulator.inputs import build_inputs
-from tests.simulator.conftest import OBSTACLE_WORLD, random_state
+from tests.simulator.conftest import OBSTACLE_WORLD, make_map, random_state
 
 INPUTS = build_inputs(SimConfig(target_radius=1.5), OBSTACLE_WORLD)
 ROWS = kernels.SENSE_ROWS
@@ -21,7 +21,23 @@ ROLES = build_inputs(
     SimConfig(target_radius=1.5, vehicles=15, roles=(10, 5), role_sensor_radius=(8.0, 2.0)),
     OBSTACLE_WORLD,
 )
-WITHOUT_ROLES = [row for row in ROWS if row != "getClosestOtherRole"]
+# a recon region about the same swarm, its cells of side 1 seen at random (issue 21)
+RECON_WORLD = make_map(
+    [],
+    mission={"kind": "recon", "region": {"min": [-5, -3, -5], "max": [5, 3, 5]}, "cell": 1.0,
+             "view_radius": 1.0},
+    boxes=[{"min": [1, -3, -1], "max": [2, 1, 1]}],
+    spheres=[{"center": [-2, 0, -2], "radius": 1.0}],
+)  # fmt: skip
+RECON = build_inputs(SimConfig(target_radius=1.5), RECON_WORLD)
+OWN = {"getClosestOtherRole": "roles", "getNearestUnseen": "recon"}  # who alone has these
+
+
+def recon_state(seed, k=3, n=40, side=4.0, share=0.9):
+    """random_state with its swarms' cells seen at random, ``share`` of them."""
+    state = random_state(seed, k=k, n=n, side=side)
+    seen = np.random.default_rng(seed).random((k, RECON.scoring.recon.cells)) < share
+    return state._replace(seen=seen)
 
 
 def table(engine, state, wants, grid=False, inputs=INPUTS):
@@ -32,30 +48,33 @@ def table(engine, state, wants, grid=False, inputs=INPUTS):
 
 
 @pytest.mark.parametrize(
-    ("inputs", "n"), [(INPUTS, 40), (OTHER_READINGS, 40), (ROLES, 15)],
-    ids=["printed", "earlier", "roles"],
+    ("inputs", "n"), [(INPUTS, 40), (OTHER_READINGS, 40), (ROLES, 15), (RECON, 40)],
+    ids=["printed", "earlier", "roles", "recon"],
 )  # fmt: skip
 @pytest.mark.parametrize("grid", [False, True], ids=["all", "grid"])
 @pytest.mark.parametrize("seed", range(4))
 def test_every_sense_equals_the_reference(seed, grid, inputs, n):
-    state = random_state(seed, k=3, n=n, side=4.0 if n == 40 else 3.0)
+    side = 4.0 if n == 40 else 3.0
+    state = recon_state(seed, n=n, side=side) if inputs is RECON else random_state(seed, 3, n, side)
     wants = np.ones(len(ROWS), bool)
     ours = table(kernels, state, wants, grid, inputs)
     theirs = table(reference, state, wants, inputs=inputs)
     said = (np.abs(theirs) > 0).any(axis=(1, 2))  # every sense has something to say
-    assert all(said[ROWS.index(row)] for row in (ROWS if inputs is ROLES else WITHOUT_ROLES))
+    kind = {id(ROLES): "roles", id(RECON): "recon"}.get(id(inputs))
+    assert all(said[ROWS.index(row)] for row in ROWS if OWN.get(row, kind) == kind)
     for row, name in enumerate(ROWS):
         np.testing.assert_allclose(ours[row], theirs[row], atol=1e-12, err_msg=name)
 
 
 @pytest.mark.parametrize("name", ROWS)
 def test_a_sense_asked_alone_is_the_same(name):
-    state = random_state(11)
+    inputs = RECON if name == "getNearestUnseen" else ROLES
+    state = recon_state(11, n=15, side=3.0) if inputs is RECON else random_state(11)
     wants = np.array([row == name for row in ROWS])
     everything = np.ones(len(ROWS), bool)
     ours, every = (
-        table(kernels, state, wants, inputs=ROLES),
-        table(kernels, state, everything, inputs=ROLES),
+        table(kernels, state, wants, inputs=inputs),
+        table(kernels, state, everything, inputs=inputs),
     )
     row = ROWS.index(name)
     np.testing.assert_array_equal(ours[row], every[row])
@@ -89,3 +108,19 @@ def test_the_nearest_of_another_role_is_of_another_role_and_seen():
         assert roles[j] != roles[m] and alive[j] and j // 15 == m // 15  # its own trial
         assert np.linalg.norm(other[m]) <= radius[m]
     assert not table(kernels, state, wants)[ROWS.index("getClosestOtherRole")].any()  # no roles
+
+
+@pytest.mark.parametrize("engine", [kernels, reference], ids=["kernels", "reference"])
+def test_the_nearest_unseen_cell_is_unseen_and_nearest_and_zero_when_all_are_seen(engine):
+    state = recon_state(4, k=2, n=10, share=0.97)
+    wants = np.array([row == "getNearestUnseen" for row in ROWS])
+    got = table(engine, state, wants, inputs=RECON)[ROWS.index("getNearestUnseen")]
+    centres = reference.mission.cell_centres(RECON.scoring.recon)
+    pos = state.pos.reshape(-1, 3)
+    for m in range(pos.shape[0]):
+        unseen = centres[~state.seen[m // 10]]
+        distances = np.linalg.norm(unseen - pos[m], axis=1)
+        assert np.linalg.norm(got[m]) == pytest.approx(distances.min())
+        assert np.isclose(np.linalg.norm(unseen - (pos[m] + got[m]), axis=1), 0).any()
+    everything = state._replace(seen=np.ones_like(state.seen))
+    assert not table(engine, everything, wants, inputs=RECON).any()

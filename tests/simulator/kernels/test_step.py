@@ -8,8 +8,8 @@ import pytest
 from simulator import kernels, reference
 from simulator.config import SimConfig
 from simulator.fitness import new_tally
-from simulator.inputs import State, build_inputs
-from tests.simulator.conftest import OBSTACLE_WORLD, make_map, random_state
+from simulator.inputs import build_inputs
+from tests.simulator.conftest import OBSTACLE_WORLD, aimed, make_map, random_state
 
 VARIANTS = {
     "default": {},
@@ -103,7 +103,7 @@ def test_a_pair_just_out_of_reach_that_rounding_brings_together_still_crashes():
     pos = [[99999999.75936641, 30000008.916019853, -100000001.4683973],
            [100000000.00016667, 30000009.85396794, -99999999.7184634]]  # fmt: skip
     u = [0.12040012733430996, 0.4689740438319874, 0.8749669454040852]
-    state = State(
+    state = aimed(
         np.array([pos]), np.array([[u, [-x for x in u]]]), np.ones((1, 2), bool),
         np.zeros((1, 2), np.int64),
     )  # fmt: skip

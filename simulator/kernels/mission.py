@@ -1,0 +1,261 @@
+"""Compiled docs/model.md §4's missions for a whole batch: where each target is, the events
+that change the sequence, the recon cells seen, and when the mission is done.
+
+A step's end (fly_step, after the move): the phase of its tick (an event's first step sets
+every vehicle's current target to the new sequence's first), every aim where its target is
+now, the targets reached, the cells seen, the tally, and whether the mission is done.
+reference/mission.py is the same in numpy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from simulator.inputs import Recon, Scoring, State, Tally, Targets
+from simulator.kernels.types import Array, Vec3
+
+RECON = 2  # Scoring.mission of a recon mission (inputs.MISSIONS)
+
+
+@njit(cache=True, inline="always")
+def target_point(targets: Targets, g: int, t: float) -> Vec3:
+    """Where target g is at time t (missions.SHAPES: point, path, circle, figure eight)."""
+    x, y, z = targets.point[g, 0], targets.point[g, 1], targets.point[g, 2]
+    shape = targets.shape[g]
+    if shape == 0:
+        return x, y, z
+    if shape == 1:
+        return _along_path(targets, g, t)
+    angle = 2.0 * math.pi * t / targets.period[g]
+    r = targets.radius[g]
+    if shape == 2:
+        return x + r * math.cos(angle), y, z + r * math.sin(angle)
+    s = math.sin(angle)
+    return x + r * s, y, z + r * s * math.cos(angle)
+
+
+@njit(cache=True, inline="always")
+def _along_path(targets: Targets, g: int, t: float) -> Vec3:
+    """A path's point at arc length speed · t (closed: round and round; open: its end once
+    there)."""
+    first, last = targets.path_first[g], targets.path_first[g] + targets.path_rows[g] - 1
+    along, w = targets.along, targets.waypoints
+    total = along[last]
+    s = targets.speed[g] * t
+    s = np.fmod(s, total) if targets.closed[g] else min(s, total)
+    for j in range(first, last):
+        length = along[j + 1] - along[j]
+        if s <= along[j + 1] and length > 0:
+            f = (s - along[j]) / length
+            return (
+                w[j, 0] + f * (w[j + 1, 0] - w[j, 0]),
+                w[j, 1] + f * (w[j + 1, 1] - w[j, 1]),
+                w[j, 2] + f * (w[j + 1, 2] - w[j, 2]),
+            )
+    return w[last, 0], w[last, 1], w[last, 2]
+
+
+@njit(cache=True, inline="always")
+def target_points(targets: Targets, t: float) -> Array:
+    """Every target's position at t (G, 3): the points themselves where none moves."""
+    if not targets.moving:
+        return targets.point
+    out = np.empty((targets.point.shape[0], 3))
+    for g in range(out.shape[0]):
+        out[g, 0], out[g, 1], out[g, 2] = target_point(targets, g, t)
+    return out
+
+
+@njit(cache=True, inline="always")
+def phase_of(targets: Targets, tick: int) -> int:
+    """The phase (target sequence) that holds at the end of step ``tick``."""
+    phase = 0
+    for p in range(targets.phase_tick.shape[0]):
+        if targets.phase_tick[p] <= tick:
+            phase = p
+    return phase
+
+
+@njit(cache=True, inline="always")
+def aim_all(state: State, points: Array, last: int) -> None:
+    """Every vehicle's aim: its current target's position in ``points``."""
+    reached, aim = state.reached, state.aim
+    for k in range(reached.shape[0]):
+        for i in range(reached.shape[1]):
+            g = min(reached[k, i], last)
+            for c in range(3):
+                aim[k, i, c] = points[g, c]
+
+
+@njit(cache=True, inline="always")
+def start_aims(state: State, scoring: Scoring) -> None:
+    """The aims at time 0 (each vehicle's current target is the first)."""
+    if scoring.mission != RECON:
+        aim_all(state, target_points(scoring.targets, 0.0), scoring.targets.phase_last[0])
+
+
+@njit(cache=True, inline="always")
+def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: float) -> None:
+    """The end of the step ``tick`` (ending at ``time``): docs/model.md §5 steps 6–7."""
+    if scoring.mission == RECON:
+        see_cells(state, scoring.recon, tally)
+        accumulate(state, scoring, tally)
+        for k in range(state.alive.shape[0]):
+            share = tally.seen_count[k] / scoring.recon.cells
+            tally.coverage[k, tick - 1] = share
+            if math.isnan(tally.done[k]) and tally.seen_count[k] == scoring.recon.cells:
+                tally.done[k] = time
+        return
+    targets = scoring.targets
+    phase = phase_of(targets, tick)
+    last = targets.phase_last[phase]
+    points = target_points(targets, time)
+    if phase > 0 and targets.phase_tick[phase] == tick:  # an event: the new sequence's first
+        state.reached[:] = targets.phase_first[phase]
+        aim_all(state, points, last)
+    elif targets.moving:
+        aim_all(state, points, last)
+    reach_targets(state, scoring, tally, points, last)
+    accumulate(state, scoring, tally)
+    final = phase == targets.phase_tick.shape[0] - 1  # no event still to come
+    for k in range(state.alive.shape[0]):
+        if not (final and math.isnan(tally.done[k]) and state.alive[k].any()):
+            continue
+        done = True
+        for i in range(state.alive.shape[1]):
+            done = done and (not state.alive[k, i] or state.reached[k, i] > last)
+        if done:
+            tally.done[k] = time
+
+
+@njit(cache=True, inline="always")
+def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, last: int) -> None:
+    """A live vehicle within the target radius of its current target (where it is now)
+    moves on to the next; past the last, its current target stays the last."""
+    pos, alive, reached, aim = state.pos, state.alive, state.reached, state.aim
+    r2 = scoring.target_radius * scoring.target_radius
+    for k in range(alive.shape[0]):
+        for i in range(alive.shape[1]):
+            if not alive[k, i]:
+                continue
+            d2 = 0.0
+            for c in range(3):
+                d2 += (pos[k, i, c] - aim[k, i, c]) ** 2
+            if d2 > r2:
+                continue
+            tally.within[k, i] += 1
+            if reached[k, i] <= last:
+                reached[k, i] += 1
+                tally.hits[k, i] += 1
+                g = min(reached[k, i], last)
+                for c in range(3):
+                    aim[k, i, c] = points[g, c]
+
+
+@njit(cache=True, inline="always")
+def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
+    """C adds w · mean over live i of ‖p_i − centre‖; D adds w · mean ‖p_i − aim_i‖, or on a
+    recon mission U adds w · unseen_weight · the share of cells unseen (w = dt / 0.05; with
+    tally_over "all" the means are over all n vehicles, a crashed one adding 0; the
+    centre is the live vehicles' either way)."""
+    pos, alive, aim = state.pos, state.alive, state.aim
+    recon = scoring.mission == RECON
+    for k in range(alive.shape[0]):
+        count = alive[k].sum()
+        if count == 0:
+            continue
+        share = 1.0 / count
+        cx, cy, cz = 0.0, 0.0, 0.0
+        for i in range(alive.shape[1]):
+            if alive[k, i]:
+                cx += share * pos[k, i, 0]
+                cy += share * pos[k, i, 1]
+                cz += share * pos[k, i, 2]
+        c_sum, d_sum = 0.0, 0.0
+        part = 1.0 / alive.shape[1] if scoring.over_all else share  # a vehicle's part of a mean
+        for i in range(alive.shape[1]):
+            if alive[k, i]:
+                x, y, z = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
+                c_sum += part * math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
+                if not recon:
+                    tx, ty, tz = aim[k, i, 0], aim[k, i, 1], aim[k, i, 2]
+                    d_sum += part * math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+        tally.center[k] += scoring.weight * c_sum
+        if recon:
+            cells = scoring.recon.cells
+            unseen = (cells - tally.seen_count[k]) / cells
+            tally.unseen[k] += scoring.weight * scoring.recon.unseen_weight * unseen
+        else:
+            tally.target[k] += scoring.weight * d_sum
+
+
+@njit(cache=True, inline="always")
+def cell_centre(recon: Recon, ix: int, iy: int, iz: int) -> Vec3:
+    low, side = recon.low, recon.side
+    return low[0] + (ix + 0.5) * side, low[1] + (iy + 0.5) * side, low[2] + (iz + 0.5) * side
+
+
+@njit(cache=True, inline="always")
+def _cell_range(p: float, low: float, side: float, reach: float, count: int) -> tuple[int, int]:
+    """The cells along an axis whose centres may lie within ``reach`` of p (one more each
+    side than the rounding could need; the distance test decides)."""
+    first = math.floor((p - reach - low) / side - 0.5)
+    last = math.ceil((p + reach - low) / side - 0.5)
+    return max(0, min(first, count)), min(count - 1, max(last, -1))
+
+
+@njit(cache=True, inline="always")
+def see_cells(state: State, recon: Recon, tally: Tally) -> None:
+    """Each trial's swarm sees the cells whose centre is within view_radius of a live
+    vehicle's centre (and shares them: one set per trial)."""
+    pos, alive, seen = state.pos, state.alive, state.seen
+    nx, ny, nz = recon.counts[0], recon.counts[1], recon.counts[2]
+    r, r2 = recon.view_radius, recon.view_radius**2
+    for k in range(alive.shape[0]):
+        for i in range(alive.shape[1]):
+            if not alive[k, i]:
+                continue
+            px, py, pz = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
+            x0, x1 = _cell_range(px, recon.low[0], recon.side, r, nx)
+            y0, y1 = _cell_range(py, recon.low[1], recon.side, r, ny)
+            z0, z1 = _cell_range(pz, recon.low[2], recon.side, r, nz)
+            for ix in range(x0, x1 + 1):
+                for iy in range(y0, y1 + 1):
+                    for iz in range(z0, z1 + 1):
+                        cx, cy, cz = cell_centre(recon, ix, iy, iz)
+                        d2 = (cx - px) ** 2 + (cy - py) ** 2 + (cz - pz) ** 2
+                        c = (ix * ny + iy) * nz + iz
+                        if d2 <= r2 and not seen[k, c]:
+                            seen[k, c] = True
+                            tally.seen_count[k] += 1
+
+
+@njit(cache=True, inline="always")
+def nearest_unseen(state: State, recon: Recon, table: Array) -> None:
+    """getNearestUnseen: each row's vector to the nearest cell its swarm has not seen (the
+    lowest index among equals); zero when every cell is seen (rows left as zeroed)."""
+    pos, seen = state.pos.reshape(-1, 3), state.seen
+    n = state.alive.shape[1]
+    ny, nz = recon.counts[1], recon.counts[2]
+    unseen = np.empty((recon.cells, 3))
+    for k in range(seen.shape[0]):
+        count = 0
+        for c in range(recon.cells):
+            if not seen[k, c]:
+                ix, rest = c // (ny * nz), c % (ny * nz)
+                cx, cy, cz = cell_centre(recon, ix, rest // nz, rest % nz)
+                unseen[count, 0], unseen[count, 1], unseen[count, 2] = cx, cy, cz
+                count += 1
+        for m in range(k * n, (k + 1) * n):
+            best, at = np.inf, -1
+            for u in range(count):
+                d2 = (unseen[u, 0] - pos[m, 0]) ** 2 + (unseen[u, 1] - pos[m, 1]) ** 2
+                d2 += (unseen[u, 2] - pos[m, 2]) ** 2
+                if d2 < best:
+                    best, at = d2, u
+            if at >= 0:
+                for c in range(3):
+                    table[m, c] = unseen[at, c] - pos[m, c]
