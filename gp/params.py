@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from gp.errors import GPError
-from gp.params_check import problems
+from gp.params_check import DEFAULT_OBJECTIVES, problems
 from gp.simulate_command import map_path
 from primitives.config_files import load_toml, reject_unknown
 from primitives.settings import field_types
@@ -84,6 +84,12 @@ class Params:
     # "fitness": tournament on the fitness, uniform replacement (the thesis's); "nsga2":
     # steady-state NSGA-II over gp.engine.objectives.NAMES (gp.engine.nsga2)
     selection: str = "fitness"
+    # the objectives NSGA-II selects on and a run records (gp.engine.objectives.CATALOGUE,
+    # e.g. ["crashes", "fuel", "completion_time"]); []: gp.engine.objectives.NAMES
+    objectives: tuple[str, ...] = ()
+    # optional fitness terms (docs/model.md §7), "fuel=0.01, completion_time=5": each
+    # weight times the trial's fuel or completion time is added to its fitness
+    fitness_terms: str = ""
     # island model (gp.engine.islands): `islands` populations of `population` each, evaluations
     # counted over all of them; every migration_interval evaluations each island's best
     # `migrants` replace random members of the next island (a ring). 1: one population
@@ -107,6 +113,11 @@ class Params:
     def breeding(self) -> Breeding:
         names = {f.name for f in fields(Breeding)}
         return Breeding(**{name: getattr(self, name) for name in names})
+
+    @property
+    def objective_names(self) -> tuple[str, ...]:
+        """The run's objectives: those chosen, else gp.engine.objectives.NAMES."""
+        return self.objectives or DEFAULT_OBJECTIVES
 
     @property
     def total_population(self) -> int:

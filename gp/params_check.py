@@ -28,6 +28,20 @@ MAX_ISLANDS = 10_000
 SELECTIONS = ("fitness", "nsga2")
 PROBABILITIES = ("crossover_prob", "reproduction_prob", "mutation_prob")
 SUM_TOLERANCE = 1e-9
+# the objectives a simulate trial reports (gp.engine.objectives): +1 maximised, -1 minimised
+OBJECTIVE_WEIGHTS = {
+    "crashes": -1.0,
+    "center_dist": -1.0,
+    "target_dist": -1.0,
+    "targets_reached": 1.0,
+    "fuel": -1.0,
+    "completion_time": -1.0,
+    "unseen": -1.0,  # a recon mission's U
+    "coverage": 1.0,  # a recon mission's share of cells seen
+}
+DEFAULT_OBJECTIVES = ("crashes", "center_dist", "target_dist", "targets_reached")
+RECON_OBJECTIVES = ("unseen", "coverage")
+FITNESS_TERMS = {"fuel": "fuel_weight", "completion_time": "time_weight"}  # simulate's settings
 
 
 def problems(p: dict[str, Any]) -> Iterator[str]:
@@ -69,6 +83,56 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
         yield f"pipeline: expected 'serve' or 'process', got {p['pipeline']!r}"
     yield from settings_problems(p.get("simulate_settings", ""))
     yield from _roles(p)
+    yield from _objectives(p)
+    yield from _fitness_terms(p)
+
+
+def _objectives(p: dict[str, Any]) -> Iterator[str]:
+    names = p.get("objectives", ())
+    known = ", ".join(OBJECTIVE_WEIGHTS)
+    unknown = [n for n in names if n not in OBJECTIVE_WEIGHTS]
+    if unknown:
+        yield f"objectives: expected names among {known}, got {unknown[0]!r}"
+    elif names and (len(names) < 2 or len(set(names)) < len(names)):
+        yield (
+            f"objectives: expected two or more distinct names (or none: the default), got "
+            f"{list(names)}"
+        )
+
+
+def fitness_terms(text: str) -> dict[str, float]:
+    """``"fuel=0.01, completion_time=5"`` as simulate's settings and their weights
+    ({"fuel_weight": 0.01, "time_weight": 5.0}); ValueError for anything else."""
+    terms: dict[str, float] = {}
+    for item in split_settings(text):
+        name, equals, value = (part.strip() for part in item.partition("="))
+        if name not in FITNESS_TERMS or not equals:
+            expected = " or ".join(f"{n}=WEIGHT" for n in FITNESS_TERMS)
+            raise ValueError(f"expected {expected}, got {item!r}")
+        try:
+            weight = float(value)
+        except ValueError:
+            raise ValueError(f"{name}: expected a weight (a number ≥ 0), got {value!r}") from None
+        if not (math.isfinite(weight) and weight >= 0):
+            raise ValueError(f"{name}: expected a weight (a number ≥ 0), got {value!r}")
+        if FITNESS_TERMS[name] in terms:
+            raise ValueError(f"{name}: expected it once, got it twice")
+        terms[FITNESS_TERMS[name]] = weight
+    return terms
+
+
+def _fitness_terms(p: dict[str, Any]) -> Iterator[str]:
+    try:
+        fitness_terms(p.get("fitness_terms", ""))
+    except ValueError as exc:
+        yield f"fitness_terms: {exc}"
+    for setting in split_settings(p.get("simulate_settings", "")):
+        if setting.partition("=")[0].strip() in FITNESS_TERMS.values():
+            yield (
+                f"simulate_settings: {setting.partition('=')[0].strip()} is set by gp's "
+                f'fitness_terms (e.g. fitness_terms = "fuel=0.01"): expected it there, '
+                f"got {setting!r}"
+            )
 
 
 def _role_terminals(name: object) -> list[str]:

@@ -63,15 +63,19 @@ class WorldMap:
     @property
     def path_length(self) -> float:
         """L: the polyline from the start origin through the targets in order (as at time
-        0); for recon, from the start to the nearest cell's centre and then one cell's side
-        for each other cell (a sweep through every cell)."""
+        0), plus how far the moving ones go in the map's time; for recon, from the start to
+        the nearest cell's centre and then one cell's side for each other cell (a sweep
+        through every cell)."""
         region = self.mission.region
         if region is not None:
             centres = region.centres()
             nearest = float(np.linalg.norm(centres - self.start, axis=1).min())
             return nearest + (region.cells - 1) * region.cell
         points = np.vstack([self.start, self.targets])
-        return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+        length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+        if self.mission.moving:
+            length += sum(t.travel(self.time) for t in self.mission.targets)
+        return length
 
     def to_dict(self) -> dict:
         """Contract 2's ``map`` object: what a reader needs to score or normalise a result."""
@@ -81,8 +85,30 @@ class WorldMap:
             "path_length": self.path_length,
             "start": self.start.tolist(),
             "targets": self.targets.tolist(),
-            **({"mission": self.mission.kind} if self.mission.kind != "targets" else {}),
+            **(
+                self._mission_dict()
+                if self.mission.kind != "targets" or self.mission.moving
+                else {}
+            ),
         }
+
+    def _mission_dict(self) -> dict:
+        """What a reader of a mission's results needs besides: its kind, how far from the
+        start any target goes (at most), a recon region's unseen_weight."""
+        region = self.mission.region
+        extra = {"unseen_weight": region.unseen_weight} if region else {}
+        return {"mission": self.mission.kind, "target_reach": self.target_reach, **extra}
+
+    @property
+    def target_reach(self) -> float:
+        """The farthest from the start any target goes in the flight (a bound: a circle's or
+        figure eight's centre's distance plus its radius, a path's farthest waypoint)."""
+        reach = 0.0
+        for t in self.mission.targets:
+            points = np.array(t.waypoints or (t.point,), dtype=float)
+            far = float(np.linalg.norm(points - self.start, axis=1).max())
+            reach = max(reach, far + (t.radius if t.shape in ("circle", "figure8") else 0.0))
+        return reach
 
 
 def load_map(name_or_path: str | Path) -> WorldMap:
@@ -105,12 +131,14 @@ def parse_map(data: dict, path: Path) -> WorldMap:
         _sphere(s, f"{where}: spheres[{i}]") for i, s in enumerate(_tables(data, "spheres", where))
     ]
     all_boxes = [ground, *boxes]
+    name = _name(data, path, where)
     time = _positive(data.get("time"), f"{where}: field 'time'")
+    start = _vector(data.get("start"), f"{where}: field 'start'")
     mission = parse_mission(data, where, time)
     return WorldMap(
-        name=_name(data, path, where),
+        name=name,
         time=time,
-        start=_vector(data.get("start"), f"{where}: field 'start'"),
+        start=start,
         targets=np.array([t.start for t in mission.targets], dtype=float).reshape(-1, 3),
         box_min=np.array([b[0] for b in all_boxes]),
         box_max=np.array([b[1] for b in all_boxes]),

@@ -63,6 +63,23 @@ class Mover:
         x, y, z = self.point
         return (x + self.radius, y, z) if self.shape == "circle" else self.point
 
+    def travel(self, time: float) -> float:
+        """How far the target goes in ``time`` (a figure eight's length summed over 4,096
+        points a period)."""
+        if self.shape == "point":
+            return 0.0
+        if self.shape == "path":
+            if self.closed:
+                return self.speed * time
+            lengths = np.linalg.norm(np.diff(np.array(self.waypoints), axis=0), axis=1)
+            return min(self.speed * time, float(lengths.sum()))
+        if self.shape == "circle":
+            return 2 * math.pi * self.radius * time / self.period
+        angle = np.linspace(0.0, 2 * math.pi, 4097)
+        curve = np.stack([np.sin(angle), np.sin(angle) * np.cos(angle)], axis=1) * self.radius
+        lap = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())
+        return lap * time / self.period
+
 
 @dataclass(frozen=True)
 class Phase:

@@ -28,9 +28,14 @@ from deap.tools import emo
 
 from gp.engine.objectives import WEIGHTS
 
+_FITNESS: dict[tuple[float, ...], type[base.Fitness]] = {}
 
-class _Fitness(base.Fitness):
-    weights = WEIGHTS
+
+def _fitness_class(weights: tuple[float, ...]) -> type[base.Fitness]:
+    """DEAP's Fitness of these weights (a class attribute: one class per set of weights)."""
+    if weights not in _FITNESS:
+        _FITNESS[weights] = type("_Fitness", (base.Fitness,), {"weights": weights})
+    return _FITNESS[weights]
 
 
 class _Entry:
@@ -38,9 +43,11 @@ class _Entry:
 
     __slots__ = ("fitness", "index")
 
-    def __init__(self, index: int, objectives: Sequence[float]) -> None:
+    def __init__(
+        self, index: int, objectives: Sequence[float], weights: tuple[float, ...] = WEIGHTS
+    ) -> None:
         self.index = index
-        self.fitness = _Fitness(tuple(objectives))
+        self.fitness = _fitness_class(weights)(tuple(objectives))
 
 
 class _Point:
@@ -81,11 +88,12 @@ class Ranking:
         return sorted(range(len(self.front)), key=lambda i: (self.front[i], -self.crowding[i]))
 
 
-def rank(objectives: Sequence[Sequence[float]]) -> Ranking:
-    """The fronts and crowding distances of members with these objectives (in the order of
-    :data:`gp.engine.objectives.NAMES`). Each front's distances are computed with its members in
-    index order, so equal objectives always get the same distances."""
-    entries = [_Entry(i, values) for i, values in enumerate(objectives)]
+def rank(objectives: Sequence[Sequence[float]], weights: tuple[float, ...] = WEIGHTS) -> Ranking:
+    """The fronts and crowding distances of members with these objectives (of ``weights``,
+    DEAP's: +1 maximised, -1 minimised; by default those of
+    :data:`gp.engine.objectives.NAMES`). Each front's distances are computed with its
+    members in index order, so equal objectives always get the same distances."""
+    entries = [_Entry(i, values, weights) for i, values in enumerate(objectives)]
     fronts = emo.sortNondominated(entries, len(entries))
     front = [0] * len(entries)
     crowding = [0.0] * len(entries)
@@ -110,9 +118,11 @@ def _crowding(points: list[Sequence[float]]) -> list[float]:
     return [c.fitness.crowding_dist for c in crowded]
 
 
-def non_dominated(objectives: Sequence[Sequence[float]]) -> list[int]:
+def non_dominated(
+    objectives: Sequence[Sequence[float]], weights: tuple[float, ...] = WEIGHTS
+) -> list[int]:
     """Indices of the members no other member dominates (front 0), in index order."""
-    entries = [_Entry(i, values) for i, values in enumerate(objectives)]
+    entries = [_Entry(i, values, weights) for i, values in enumerate(objectives)]
     if not entries:
         return []
     (first,) = emo.sortNondominated(entries, len(entries), first_front_only=True)

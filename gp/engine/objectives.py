@@ -10,6 +10,9 @@ checkpoint, whatever the selection:
 - ``target_dist``: D, the summed distance to each vehicle's target (minimised);
 - ``targets_reached``: R, the (vehicle, target) pairs reached (maximised).
 
+A run may choose others (``objectives``, :data:`CATALOGUE`): the missions' ``fuel`` and
+``completion_time`` (docs/model.md §7), and a recon mission's ``unseen`` (U) and ``coverage``.
+
 >>> report = {"trials": [
 ...     {"crashes": 2, "center_dist": 10.0, "target_dist": 40.0, "targets_reached": 6},
 ...     {"crashes": 0, "center_dist": 20.0, "target_dist": 60.0, "targets_reached": 8}]}
@@ -25,24 +28,34 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-NAMES = ("crashes", "center_dist", "target_dist", "targets_reached")
-# +1 maximised, -1 minimised: DEAP's weights, in the order of NAMES
-WEIGHTS = (-1.0, -1.0, -1.0, 1.0)
+from gp.params_check import DEFAULT_OBJECTIVES, OBJECTIVE_WEIGHTS
+
+# every objective a simulate trial reports (+1 maximised, -1 minimised: DEAP's weights),
+# and a run's by default; the parameters' range, so declared with their checks
+CATALOGUE = OBJECTIVE_WEIGHTS
+NAMES = DEFAULT_OBJECTIVES
+
+
+def weights_of(names: Sequence[str]) -> tuple[float, ...]:
+    return tuple(CATALOGUE[name] for name in names)
+
+
+WEIGHTS = weights_of(NAMES)
 
 Objectives = tuple[float, ...]
 
 
-def from_report(report: dict[str, Any]) -> Objectives:
-    """The mean of each objective over a simulate report's trials; () for a report of a
-    fitness alone (no ``trials``), ValueError for trials that are empty, or a value that is
-    missing or not a finite number."""
+def from_report(report: dict[str, Any], names: Sequence[str] = NAMES) -> Objectives:
+    """The mean of each objective ``names`` over a simulate report's trials; () for a report
+    of a fitness alone (no ``trials``), ValueError for trials that are empty, or a value
+    that is missing or not a finite number."""
     if "trials" not in report:
         return ()
     trials = report["trials"]
     if not isinstance(trials, list) or not trials:
         raise ValueError(f"expected a non-empty list of trials, got {trials!r}")
     means = []
-    for name in NAMES:
+    for name in names:
         values = [float(trial[name]) for trial in trials]
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"trial {name}: expected finite numbers, got {values}")
@@ -50,18 +63,22 @@ def from_report(report: dict[str, Any]) -> Objectives:
     return tuple(means)
 
 
-def worst(vehicles: int, worst_fitness: float) -> Objectives:
+def worst(vehicles: int, worst_fitness: float, names: Sequence[str] = NAMES) -> Objectives:
     """The objectives of a failed evaluation, as its fitness is the worst: every vehicle
-    crashed, C and D at the worst fitness, no target reached (dominated by any flight)."""
-    return (float(vehicles), worst_fitness, worst_fitness, 0.0)
+    crashed, what is minimised at the worst fitness, what is maximised 0 (dominated by any
+    flight)."""
+    return tuple(
+        float(vehicles) if name == "crashes" else worst_fitness if CATALOGUE[name] < 0 else 0.0
+        for name in names
+    )
 
 
-def check(objectives: Sequence[float], where: str) -> Objectives:
+def check(objectives: Sequence[float], where: str, names: Sequence[str] = NAMES) -> Objectives:
     """``objectives`` as a tuple, or ValueError saying what was expected and what came."""
     values = tuple(float(v) for v in objectives)
-    if len(values) != len(NAMES) or not all(math.isfinite(v) for v in values):
+    if len(values) != len(names) or not all(math.isfinite(v) for v in values):
         raise ValueError(
-            f"{where}: expected {len(NAMES)} finite objectives ({', '.join(NAMES)}), got "
+            f"{where}: expected {len(names)} finite objectives ({', '.join(names)}), got "
             f"{list(objectives)!r}"
         )
     return values

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from gp.engine import nsga2
 from gp.engine.jobs import Job, Result
-from gp.engine.objectives import worst
+from gp.engine.objectives import weights_of, worst
 from gp.engine.operators import replacement
 from gp.engine.tree import trees_size
 from gp.errors import GPError
@@ -33,7 +33,7 @@ def chooser(
     tournament (:func:`gp.engine.operators.breed`'s own), else an NSGA-II tournament."""
     if params.selection == "fitness":
         return None
-    ranking = nsga2.rank([m.objectives for m in members])
+    ranking = nsga2.rank([m.objectives for m in members], _weights(params))
     sizes = [trees_size(m.trees) for m in members] if params.parsimony else None
     return lambda: nsga2.tournament(ranking, params.tournament_size, rng, sizes)
 
@@ -45,7 +45,7 @@ def replaced(
     that leaves (NSGA-II: it is the worst of the N + 1)."""
     if params.selection == "fitness":
         return replacement(len(members), rng)
-    ranking = nsga2.rank([m.objectives for m in members] + [child.objectives])
+    ranking = nsga2.rank([m.objectives for m in members] + [child.objectives], _weights(params))
     leaving = nsga2.worst(ranking, rng)
     return None if leaving == len(members) else leaving
 
@@ -53,7 +53,7 @@ def replaced(
 def best_first(members: Sequence[Member], params: Params) -> list[int]:
     """Indices of ``members``, the best first (ties: the lower index first)."""
     if params.selection == "nsga2":
-        return nsga2.rank([m.objectives for m in members]).order()
+        return nsga2.rank([m.objectives for m in members], _weights(params)).order()
     return sorted(range(len(members)), key=lambda i: (members[i].fitness, i))
 
 
@@ -61,10 +61,14 @@ def member_objectives(params: Params, job: Job, result: Result) -> tuple[float, 
     """The objectives a new member carries: the evaluation's, the worst for a failure, ()
     when an in-process evaluator gives none (refused when selection needs them)."""
     if not result.ok:
-        return worst(params.vehicles, params.worst_fitness)
+        return worst(params.vehicles, params.worst_fitness, params.objective_names)
     if not result.objectives and params.selection == "nsga2":
         raise GPError(
             f"selection nsga2: expected the objectives of evaluation {job.evaluation}, got "
             "none (the evaluator reports only a fitness)"
         )
     return tuple(result.objectives)
+
+
+def _weights(params: Params) -> tuple[float, ...]:
+    return weights_of(params.objective_names)

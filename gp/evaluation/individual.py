@@ -24,6 +24,7 @@ from gp.engine.objectives import from_report
 from gp.evaluation.pool import GRACE, close_all, make_pool
 from gp.evaluation.programs import Answer
 from gp.params import Params
+from gp.params_check import fitness_terms
 from gp.simulate_command import simulate_args, split_settings
 from primitives.atomic_write import write_atomically
 from primitives.individual import individual_text
@@ -107,7 +108,7 @@ def _read(report: Path, start: float, call_seconds: float, params: Params) -> Re
     try:
         data = json.loads(report.read_text())
         fitness = float(data["fitness"])
-        objectives = from_report(data)
+        objectives = from_report(data, params.objective_names)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         return _failure(f"simulate wrote no usable {report.name}: {exc}", start, params)
     if not math.isfinite(fitness):
@@ -125,9 +126,11 @@ def _failure(message: str, start: float, params: Params) -> Result:
 
 
 def simulate_settings(params: Params) -> tuple[str, ...]:
-    """The run's ``--set``s of simulate: its simulate_settings, and its roles if any."""
+    """The run's ``--set``s of simulate: its simulate_settings, its roles and its fitness
+    terms if any."""
     roles = (f"roles={','.join(map(str, params.roles))}",) if params.roles else ()
-    return split_settings(params.simulate_settings) + roles
+    terms = tuple(f"{k}={v!r}" for k, v in fitness_terms(params.fitness_terms).items())
+    return split_settings(params.simulate_settings) + roles + terms
 
 
 def evaluation_args(

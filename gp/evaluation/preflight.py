@@ -50,6 +50,17 @@ def check_simulation(params: Params, say: Callable[[str], None] | None = None) -
         say(COMPILE_NOTICE)
 
 
+def _terms_bound(config: dict[str, Any], vehicles: int, end: float) -> float:
+    """The optional fitness terms at most: fuel ≤ n · steps · the largest velocity change
+    of a step (2 · max_speed; a point mass's max_thrust / mass · dt), time ≤ T."""
+    steps = round(end / float(config["dt"]))
+    change = 2 * float(config["max_speed"])
+    if config.get("dynamics") == "point-mass":
+        change = float(config["max_thrust"]) / float(config["mass"]) * float(config["dt"])
+    fuel = vehicles * steps * change * float(config.get("fuel_weight", 0.0))
+    return fuel + end * float(config.get("time_weight", 0.0))
+
+
 def _described(text: str) -> dict[str, Any]:
     """simulate --describe's object, or {} if the answer is not one (say nothing of it)."""
     try:
@@ -63,8 +74,11 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
     """An upper bound of any trial's fitness F (and of its C and D) in the described
     simulation (docs/model.md §7): F ≤ C + D + CP, every vehicle within the start cube
     plus max_speed · T of the start, so within that reach of each other and of the
-    start's farthest target; CP at most every vehicle lost at t = 0. Under equation 31
-    (``fitness = "eq31"``) F ≤ (C + D) · (n + 1). None if the description lacks a field.
+    start's farthest target (a moving one's farthest, ``target_reach``); CP at most every
+    vehicle lost at t = 0; a recon mission's U at most unseen_weight a step; the fitness
+    terms at most their weights times every vehicle's largest velocity change each step
+    (or a point mass's thrust) and T. Under equation 31 (``fitness = "eq31"``)
+    F ≤ (C + D) · (n + 1). None if the description lacks a field.
 
     >>> described = {"map": {"start": [0, 0, 0], "targets": [[3, 4, 0]], "path_length": 5},
     ...     "config": {"time": 1.0, "dt": 0.5, "max_speed": 1.0, "vehicles": 2, "beta": 0.1,
@@ -78,11 +92,14 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
         end, dt = float(config["time"]), float(config["dt"])
         reach = math.sqrt(3) * float(config["start_side"]) / 2 + float(config["max_speed"]) * end
         weight = round(end / dt) * dt / BREVE_STEP  # the steps' weights, summed
-        target = float(np.linalg.norm(targets - start, axis=1).max()) + reach
+        far = float(np.linalg.norm(targets - start, axis=1).max()) if len(targets) else 0.0
+        target = max(far, float(world.get("target_reach", 0.0))) + reach
+        target += float(world.get("unseen_weight", 0.0))  # recon's U takes D's place
         lost = float(config["beta"]) * float(world["path_length"]) * end / BREVE_STEP
         vehicles = int(config["vehicles"])
+        terms = _terms_bound(config, vehicles, end)
         if config.get("fitness", "eq25") == "eq31":
-            return weight * (target + 2 * reach) * (vehicles + 1)
-        return weight * (target + 2 * reach) + lost * vehicles
+            return weight * (target + 2 * reach) * (vehicles + 1) + terms
+        return weight * (target + 2 * reach) + lost * vehicles + terms
     except (KeyError, TypeError, ValueError):
         return None

@@ -6,10 +6,11 @@ from itertools import combinations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from gp.engine.objectives import NAMES, WEIGHTS
+from gp.engine.objectives import CATALOGUE, NAMES
 from primitives.png import png_bytes
 
 if TYPE_CHECKING:
@@ -22,6 +23,10 @@ LABELS = {
     "center_dist": "C, distance to centre",
     "target_dist": "D, distance to target",
     "targets_reached": "targets reached",
+    "fuel": "fuel, Σ‖a‖·dt",
+    "completion_time": "completion time",
+    "unseen": "U, unseen share summed",
+    "coverage": "share of cells seen",
 }
 
 
@@ -32,6 +37,7 @@ def plot_front(
     failed: float,
     population: int | None = None,
     islands: int = 1,
+    names: tuple[str, ...] = NAMES,
 ) -> bytes:
     """PNG bytes: a panel per pair of objectives (mean per trial of an evaluation) of
     ``members``, the distinct members of a final population of ``population`` (default:
@@ -41,13 +47,17 @@ def plot_front(
     title = front_title(run.name, population or len(members), islands, len(members),
                         len(flown), len(front))  # fmt: skip
     members = flown
-    pairs = list(combinations(range(len(NAMES)), 2))
-    figure = Figure(figsize=(12, 7.5), dpi=80)
+    pairs = list(combinations(range(len(names)), 2))
+    across = min(3, len(pairs))
+    down = -(-len(pairs) // across)
+    figure = Figure(figsize=(4 * across, 3.75 * down), dpi=80)
     FigureCanvasAgg(figure)
-    grid = figure.subplots(2, 3)
+    grid = np.atleast_1d(figure.subplots(down, across))
     best = min(members, key=lambda m: (m.fitness, m.evaluation))
-    for axes, (x, y) in zip(grid.flat, pairs, strict=True):
-        _panel(axes, members, front, best, x, y)
+    for axes, (x, y) in zip(grid.flat, pairs, strict=False):
+        _panel(axes, members, front, best, x, y, names)
+    for axes in grid.flat[len(pairs) :]:
+        axes.set_visible(False)
     grid.flat[0].legend(fontsize="small", loc="best")
     figure.suptitle(title)
     figure.tight_layout()
@@ -75,15 +85,15 @@ def front_title(
 
 
 def _panel(axes: Axes, members: list[Member], front: list[Member], best: Member, x: int,
-           y: int) -> None:  # fmt: skip
+           y: int, names: tuple[str, ...]) -> None:  # fmt: skip
     chosen = {id(m) for m in front}
     others = [m for m in members if id(m) not in chosen]
     axes.scatter(*_xy(others, x, y), s=14, color="0.7", label="population")
     axes.scatter(*_xy(front, x, y), s=22, color="tab:red", label="front")
     axes.scatter(*_xy([best], x, y), s=120, marker="*", color="tab:blue",
                  label="best fitness")  # fmt: skip
-    axes.set_xlabel(_label(x))
-    axes.set_ylabel(_label(y))
+    axes.set_xlabel(_label(names[x]))
+    axes.set_ylabel(_label(names[y]))
     axes.grid(alpha=0.3)
 
 
@@ -91,6 +101,6 @@ def _xy(members: list[Member], x: int, y: int) -> tuple[list[float], list[float]
     return [m.objectives[x] for m in members], [m.objectives[y] for m in members]
 
 
-def _label(index: int) -> str:
-    better = "higher" if WEIGHTS[index] > 0 else "lower"
-    return f"{LABELS[NAMES[index]]} ({better} is better)"
+def _label(name: str) -> str:
+    better = "higher" if CATALOGUE[name] > 0 else "lower"
+    return f"{LABELS[name]} ({better} is better)"

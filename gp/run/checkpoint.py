@@ -41,7 +41,7 @@ class Checkpoint:
 
 # Parameters added after checkpoints existed, recorded only away from their default: a
 # run that does not use them has the checkpoint it had before (and resumes across the change)
-ADDED_LATER = ("trees", "roles")
+ADDED_LATER = ("trees", "roles", "objectives", "fitness_terms")
 
 
 def recorded(params: Params) -> dict[str, Any]:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from gp.engine.islands import island_of
 from gp.engine.nsga2 import non_dominated
-from gp.engine.objectives import NAMES
+from gp.engine.objectives import NAMES, weights_of
 from gp.engine.population import Member, State
 from gp.engine.tree import text_of, trees_depth, trees_size
 from gp.errors import naming_the_file
@@ -26,7 +26,13 @@ from primitives.atomic_write import write_atomically
 from primitives.csv_text import csv_text
 from primitives.individual import individual_text
 
-FIELDS = ("evaluation", "island", *NAMES, "fitness", "size", "depth", "sexpr")
+
+def front_fields(objectives: tuple[str, ...] = NAMES) -> tuple[str, ...]:
+    """front.csv's columns for a run of these objectives (Params.objective_names)."""
+    return ("evaluation", "island", *objectives, "fitness", "size", "depth", "sexpr")
+
+
+FIELDS = front_fields()  # a run's of the default objectives
 
 
 def final_members(state: State) -> list[Member]:
@@ -37,16 +43,17 @@ def final_members(state: State) -> list[Member]:
     return list(seen.values())
 
 
-def front_of(members: list[Member]) -> list[Member]:
+def front_of(members: list[Member], objectives: tuple[str, ...] = NAMES) -> list[Member]:
     """The non-dominated members, best fitness first (then evaluation)."""
-    chosen = [members[i] for i in non_dominated([m.objectives for m in members])]
+    weights = weights_of(objectives)
+    chosen = [members[i] for i in non_dominated([m.objectives for m in members], weights)]
     return sorted(chosen, key=lambda m: (m.fitness, m.evaluation))
 
 
 def write_front(run_dir: RunDir, state: State, params: Params) -> int:
     """front.csv, front/ and front.png; the number of members of the front."""
     members = final_members(state)
-    front = front_of(members)
+    front = front_of(members, params.objective_names)
     folder = run_dir.path / "front"
     with naming_the_file():
         folder.mkdir(exist_ok=True)
@@ -57,11 +64,15 @@ def write_front(run_dir: RunDir, state: State, params: Params) -> int:
         for member in front:
             write_atomically(individual_files(folder, member.evaluation)[0], _sexpr(member))
         rows = [_row(m, params) for m in front]
-        write_atomically(run_dir.path / "front.csv", csv_text(FIELDS, rows))
+        fields = front_fields(params.objective_names)
+        write_atomically(run_dir.path / "front.csv", csv_text(fields, rows))
         from gp.plots.front import plot_front  # matplotlib: only when drawing
 
         population, failed = len(state.population), params.worst_fitness
-        png = plot_front(members, front, run_dir.path, failed, population, params.islands)
+        png = plot_front(
+            members, front, run_dir.path, failed, population, params.islands,
+            params.objective_names,
+        )  # fmt: skip
         write_atomically(run_dir.path / "front.png", png)
     return len(front)
 
@@ -73,7 +84,7 @@ def _sexpr(member: Member) -> str:
 def _row(member: Member, params: Params) -> dict:
     row: dict[str, object] = {"evaluation": member.evaluation}
     row["island"] = island_of(member.evaluation, params)
-    row |= dict(zip(NAMES, member.objectives, strict=True))
+    row |= dict(zip(params.objective_names, member.objectives, strict=True))
     return row | {
         "fitness": member.fitness,
         "size": trees_size(member.trees),

@@ -19,6 +19,7 @@ a write that fails names its file.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import re
 from pathlib import Path
@@ -32,10 +33,19 @@ from gp.run.outdir import claim
 from primitives.atomic_write import remove_stale_temporaries, write_atomically
 from primitives.csv_text import csv_line
 
-COLUMNS = (
+_BEFORE = (
     "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",
-    "origin", "island", *OBJECTIVES, "seconds", "sim_seconds",
+    "origin", "island",
 )  # fmt: skip
+_AFTER = ("seconds", "sim_seconds")
+
+
+def columns(objectives: tuple[str, ...] = OBJECTIVES) -> tuple[str, ...]:
+    """evolution.csv's columns for a run of these objectives (Params.objective_names)."""
+    return (*_BEFORE, *objectives, *_AFTER)
+
+
+COLUMNS = columns()  # a run's of the default objectives
 TIMING_COLUMNS = ("seconds", "sim_seconds")  # wall-clock figures: the only columns a rerun changes
 
 
@@ -54,6 +64,8 @@ class RunDir:
         self.summary = path / "summary.json"
         self.lock = DirectoryLock(path, "run directory")
         self.map_sha256: str | None = None  # the map file's digest at the start, for checkpoints
+        # the run's objectives (Params.objective_names): evolution.csv's columns
+        self.objectives: tuple[str, ...] = OBJECTIVES
 
     @classmethod
     def create(cls, path: Path, params: Params, force: bool = False) -> RunDir:
@@ -61,11 +73,12 @@ class RunDir:
         and only if it is a run directory that no process is writing."""
         run = cls(path)
         run.lock = claim(path, "run directory", None, _is_run_directory, force, resumable=True)
+        run.objectives = params.objective_names
         try:
             with naming_the_file():
                 run.individuals.mkdir(exist_ok=True)
                 write_atomically(run.params_file, to_toml(params))
-                write_atomically(run.csv, csv_line(COLUMNS))
+                write_atomically(run.csv, csv_line(columns(run.objectives)))
         except BaseException:
             run.release()
             raise
@@ -80,6 +93,8 @@ class RunDir:
         run.lock.acquire()
         for folder in (run.path, run.individuals):  # what a killed run was writing
             remove_stale_temporaries(folder)
+        with contextlib.suppress(GPError):  # (a bad params.toml: reported where it is read)
+            run.objectives = run.params().objective_names
         return run
 
     def release(self) -> None:
@@ -111,7 +126,7 @@ class RunDir:
                     return
 
     def append(self, row: Row) -> None:
-        self._append(self.csv, csv_line(_cells(row)))
+        self._append(self.csv, csv_line(_cells(row, self.objectives)))
 
     def log_failure(self, row: Row, message: str) -> None:
         self._append(self.failures, f"evaluation {row.evaluation} (seed {row.seed}): {message}\n\n")
@@ -131,13 +146,12 @@ class RunDir:
             raise GPError(f"cannot write {path}: {exc.strerror}") from None
 
 
-def _cells(row: Row) -> list[object]:
-    """The row's cells in COLUMNS' order; objectives the evaluator did not give are empty."""
-    objectives: list[object] = list(row.objectives) or [""] * len(OBJECTIVES)
-    values: list[object] = [getattr(row, name) for name in COLUMNS if name not in OBJECTIVES]
-    at = COLUMNS.index(OBJECTIVES[0])
-    cells = values[:at] + objectives + values[at:]
-    return cells
+def _cells(row: Row, names: tuple[str, ...]) -> list[object]:
+    """The row's cells in columns(names)' order; objectives the evaluator did not give are
+    empty."""
+    objectives: list[object] = list(row.objectives) or [""] * len(names)
+    before = [getattr(row, name) for name in _BEFORE]
+    return before + objectives + [getattr(row, name) for name in _AFTER]
 
 
 def _is_run_directory(path: Path) -> bool:

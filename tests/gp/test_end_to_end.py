@@ -228,3 +228,35 @@ def test_a_run_of_two_trees_flies_its_roles_and_its_best_reproduces(tmp_path):
         [*shlex.split(summary["reproduce"]), "--json"], capture_output=True, text=True, check=True
     )
     assert json.loads(again.stdout)["fitness"] == summary["best_fitness"]
+
+
+@pytest.mark.slow  # a real run and a reproduction: about 7 s
+def test_a_mission_run_selects_on_fuel_and_time_and_its_best_reproduces(tmp_path):
+    """Issue 21: NSGA-II on crashes, fuel and completion time on a tracking mission with a
+    fuel term in the fitness; evolution.csv and front.csv carry those objectives, each row
+    the mean of what simulate wrote, and the reproduce line gives the recorded best."""
+    out = tmp_path / "run"
+    gp_evolve(
+        *SMALL, "--map", "tracking-circle", "--set", "selection=nsga2",
+        "--set", "objectives=crashes,fuel,completion_time",
+        "--set", "fitness_terms=fuel=0.5", "--out", str(out),
+    )  # fmt: skip
+    with open(out / "evolution.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert {"fuel", "completion_time"} <= set(rows[0]) and "target_dist" not in rows[0]
+    with open(out / "front.csv", newline="") as handle:
+        front = list(csv.DictReader(handle))
+    assert front and {"crashes", "fuel", "completion_time"} <= set(front[0])
+    row = rows[3]
+    flown = json.loads((out / "individuals" / f"ind-{int(row['evaluation']):06d}.json").read_text())
+    trials = flown["trials"]
+    assert float(row["fuel"]) == sum(t["fuel"] for t in trials) / len(trials)
+    assert flown["config"]["fuel_weight"] == 0.5 and flown["map"]["mission"] == "tracking"
+    for t in trials:  # the fuel term is in each trial's fitness: C + D + CP (no factor) + it
+        plain = t["center_dist"] + t["target_dist"] + t["crash_penalty"]
+        assert t["fitness"] == pytest.approx(plain + 0.5 * t["fuel"], rel=1e-12)
+    summary = json.loads((out / "summary.json").read_text())
+    again = subprocess.run(
+        [*shlex.split(summary["reproduce"]), "--json"], capture_output=True, text=True, check=True
+    )
+    assert json.loads(again.stdout)["fitness"] == summary["best_fitness"]

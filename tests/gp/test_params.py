@@ -187,6 +187,27 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name, roles):
             "simulate_settings: roles is gp's own (it passes --set roles=… to every simulate): "
             "expected it as the parameter roles, got 'roles=10'",
         ),
+        # issue 21: objectives and fitness terms
+        ({"objectives": ["crashes", "speed"]}, "objectives: expected names among crashes,"),
+        ({"objectives": ["fuel"]}, "objectives: expected two or more distinct names"),
+        ({"objectives": ["fuel", "fuel"]}, "objectives: expected two or more distinct names"),
+        ({"objectives": "fuel"}, "objectives must be a list of str, got 'fuel'"),
+        (
+            {"fitness_terms": "fuel"},
+            "fitness_terms: expected fuel=WEIGHT or completion_time=WEIGHT, got 'fuel'",
+        ),
+        (
+            {"fitness_terms": "altitude=3"},
+            "fitness_terms: expected fuel=WEIGHT or completion_time=WEIGHT, got 'altitude=3'",
+        ),
+        ({"fitness_terms": "fuel=-1"}, "fitness_terms: fuel: expected a weight (a number ≥ 0)"),
+        ({"fitness_terms": "fuel=x"}, "fitness_terms: fuel: expected a weight (a number ≥ 0)"),
+        ({"fitness_terms": "fuel=inf"}, "fitness_terms: fuel: expected a weight"),
+        ({"fitness_terms": "fuel=1, fuel=2"}, "fitness_terms: fuel: expected it once"),
+        (
+            {"simulate_settings": "time_weight=2"},
+            "simulate_settings: time_weight is set by gp's fitness_terms",
+        ),
     ],
 )
 def test_bad_parameters_say_what_is_wrong(changes, message):
@@ -277,3 +298,14 @@ def test_a_map_file_in_a_parameter_file_is_relative_to_that_file(tmp_path, monke
     (folder / "p.toml").write_text('map = "maps/mine.toml"\n')
     monkeypatch.chdir(tmp_path)
     assert build(params_file=folder / "p.toml").map == str(folder / "maps" / "mine.toml")
+
+
+def test_fitness_terms_and_objectives_reach_simulate_and_the_run():
+    from gp.evaluation.individual import simulate_settings
+
+    params = Params().replace(
+        fitness_terms="fuel=0.01, completion_time=5", objectives=["crashes", "fuel"]
+    )
+    assert simulate_settings(params)[-2:] == ("fuel_weight=0.01", "time_weight=5.0")
+    assert params.objective_names == ("crashes", "fuel")
+    assert Params().objective_names == ("crashes", "center_dist", "target_dist", "targets_reached")

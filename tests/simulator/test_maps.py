@@ -149,3 +149,19 @@ def test_malformed_map_names_the_file_and_the_field(tmp_path, text, field):
 def test_unknown_map_lists_the_shipped_ones():
     with pytest.raises(SimulationError, match="baseline, map2, map3"):
         load_map("atlantis")
+
+
+@pytest.mark.parametrize(
+    ("name", "length"),
+    [
+        # the start to the target's start, then 160 / 60 laps of 2π · 15
+        ("tracking-circle", 250.0**0.5 + 2 * 3.141592653589793 * 15 * 160 / 60),
+        ("shifting-goals", None),  # the polyline through all eight, as listed
+    ],
+)
+def test_a_mission_s_path_length_adds_how_far_its_targets_go(name, length):
+    world = load_map(name)
+    if length is None:
+        points = [world.start, *world.targets]
+        length = sum(float(((b - a) ** 2).sum() ** 0.5) for a, b in zip(points, points[1:]))
+    assert world.path_length == pytest.approx(length, rel=1e-12)

@@ -114,8 +114,8 @@ PATH_WORLD = parse_map(
     Path("path.toml"),
 )  # fmt: skip
 MISSIONS = [
-    ("handcoded", "path", SimConfig(time=30.0), "a1535d52ada361a8"),
-    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "0468574abbbe11d1"),
+    ("handcoded", "path", SimConfig(time=30.0), "c00a6574cad02bc7"),
+    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "85582a7367f706e8"),
     ("handcoded-recon", "recon-square", SimConfig(time=30.0), "8765b1be334a9386"),
     ("handcoded-unit", "shifting-goals", SimConfig(time=60.0, dt=0.1), "bf6ad77e957c29d5"),
     ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "d5b9afeb34f3d265"),
