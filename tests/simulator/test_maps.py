@@ -163,5 +163,6 @@ def test_a_mission_s_path_length_adds_how_far_its_targets_go(name, length):
     world = load_map(name)
     if length is None:
         points = [world.start, *world.targets]
-        length = sum(float(((b - a) ** 2).sum() ** 0.5) for a, b in zip(points, points[1:]))
+        pairs = zip(points[:-1], points[1:], strict=True)
+        length = sum(float(((b - a) ** 2).sum() ** 0.5) for a, b in pairs)
     assert world.path_length == pytest.approx(length, rel=1e-12)
