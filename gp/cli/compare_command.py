@@ -107,8 +107,8 @@ def compare(
     cluster: str | None,
 ) -> None:
     """Compare CONTROLLERS (s-expression files, controller modules .py, run directories, or
-    the names handcoded and handcoded-unit) on configurations of map, swarm size and
-    simulation time.
+    the names handcoded, handcoded-unit, handcoded-recon and handcoded-unit-recon) on
+    configurations of map, swarm size and simulation time.
 
     Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (Welch tests
     of every pair of controllers), report.md and a bar chart PNG per measure. Trial k of

@@ -17,13 +17,14 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from gp.experiments.compare import Comparison  # noqa: E402
-from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES  # noqa: E402
+from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES, measures_in  # noqa: E402
 from primitives.png import png_bytes  # noqa: E402
 
 
 def bar_charts(comparison: Comparison, descriptions: list[dict]) -> dict[str, bytes]:
     """Each measure's chart as PNG bytes, keyed by the measure."""
-    return {measure: bar_chart(comparison, descriptions, measure) for measure in MEASURES}
+    measures = measures_in(descriptions)
+    return {measure: bar_chart(comparison, descriptions, measure) for measure in measures}
 
 
 def bar_chart(comparison: Comparison, descriptions: list[dict], measure: str) -> bytes:

@@ -71,6 +71,8 @@ class Trial:
     crashes_obstacle: int
     crashes_vehicle: int
     mean_crash_time: float | None  # None: no vehicle crashed
+    fuel: float | None = None  # Σ ‖a‖·dt (None: trials recorded before simulate gave it)
+    completion_time: float | None = None  # when the mission was done, else T
 
 
 TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
@@ -154,6 +156,8 @@ def _trial(chunk: Chunk, seed: int, index: int, record: dict) -> Trial:
         crashes_obstacle=int(record["crashes_obstacle"]),
         crashes_vehicle=int(record["crashes_vehicle"]),
         mean_crash_time=_optional_float(record["mean_crash_time"]),
+        fuel=_optional_float(record.get("fuel")),
+        completion_time=_optional_float(record.get("completion_time")),
     )
 
 

@@ -30,7 +30,12 @@ from gp.params import load_file
 from primitives.atomic_write import write_atomically
 from primitives.individual import TreeHeaderError, tree_spans
 
-SHIPPED = ("handcoded", "handcoded-unit")  # simulate's own controllers, by name
+SHIPPED = (
+    "handcoded",
+    "handcoded-unit",
+    "handcoded-recon",
+    "handcoded-unit-recon",
+)  # simulate's, by name
 
 
 def resolve_controllers(

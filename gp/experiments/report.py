@@ -17,9 +17,11 @@ from gp.experiments import charts
 from gp.experiments.compare import TRIAL_FIELDS, Comparison, Trial
 from gp.experiments.stats import (
     DESCRIPTION_FIELDS,
-    MEASURES,
+    LATER_MEASURES,
     TTEST_FIELDS,
     description_rows,
+    measures_in,
+    measures_of,
     ttest_rows,
 )
 from primitives.atomic_write import write_atomically
@@ -32,7 +34,10 @@ def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None
     """Every table, the report and the charts of ``trials`` into the directory ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     descriptions, tests = description_rows(comparison, trials), ttest_rows(comparison, trials)
-    write_atomically(out / "trials.csv", csv_text(TRIAL_FIELDS, (asdict(t) for t in trials)))
+    measured = measures_of(trials)  # trials recorded before issue 21 lack its measures
+    names = [f for f in TRIAL_FIELDS if f not in LATER_MEASURES or f in measured]
+    rows = ({k: v for k, v in asdict(t).items() if k in names} for t in trials)
+    write_atomically(out / "trials.csv", csv_text(tuple(names), rows))
     write_atomically(out / "summary.csv", csv_text(DESCRIPTION_FIELDS, descriptions))
     write_atomically(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
     write_atomically(out / "report.md", markdown(comparison, descriptions, tests, trials))
@@ -146,7 +151,8 @@ def _table_12(c: Comparison, descriptions: list[dict]) -> list[str]:
     lines += ["available.", ""]
 
     def cell(row: dict) -> str:
-        return f"{num(row['mean'])} ({num(100 * row['share_of_available'], 1)} %)"
+        share = row["share_of_available"]  # None on a map without targets (recon)
+        return f"{num(row['mean'])} ({num(None if share is None else 100 * share, 1)} %)"
 
     return lines + _by_configuration(c, descriptions, "targets_reached", cell)
 
@@ -181,7 +187,7 @@ def _ttests(tests: list[dict]) -> list[str]:
     ]
     header: tuple[str, ...] = ("configuration", "A", "B", "mean A", "mean B", "t", "df", "p")
     header += ("verdict", "p Holm", "U p", "U p Holm", "A12")
-    for measure, title in MEASURES.items():
+    for measure, title in measures_in(tests).items():
         rows = [r for r in tests if r["measure"] == measure]
         lines += [f"### {title}", ""]
         lines += _table(
@@ -199,7 +205,7 @@ def _ttests(tests: list[dict]) -> list[str]:
 
 def _appendix_f(descriptions: list[dict]) -> list[str]:
     lines = ["## Descriptive statistics (the thesis's Appendix F)", ""]
-    for measure, title in MEASURES.items():
+    for measure, title in measures_in(descriptions).items():
         rows = [r for r in descriptions if r["measure"] == measure]
         lines += [f"### {title}", ""]
         lines += _table(

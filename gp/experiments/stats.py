@@ -31,7 +31,29 @@ MEASURES: dict[str, str] = {
     "crashes": "crashes",
     "target_dist": "target distance D",
     "center_dist": "centre distance C",
+    "fuel": "fuel Σ‖a‖·dt",
+    "completion_time": "completion time",
 }
+# the measures issue 21 added: a comparison reports them when every trial has them (trials
+# recorded before, such as a committed example's, do not)
+LATER_MEASURES = ("fuel", "completion_time")
+
+
+def measures_of(trials: Iterable[Trial]) -> list[str]:
+    """The measures every one of ``trials`` reports, in MEASURES' order."""
+    trials = list(trials)
+    return [
+        m
+        for m in MEASURES
+        if m not in LATER_MEASURES or all(getattr(t, m) is not None for t in trials)
+    ]
+
+
+def measures_in(rows: Iterable[dict]) -> dict[str, str]:
+    """The measures of a comparison's descriptive or test rows, with their titles."""
+    present = {r["measure"] for r in rows}
+    return {m: title for m, title in MEASURES.items() if m in present}
+
 
 HIGHER_IS_BETTER = {"targets_reached"}  # every other measure: lower is better
 
@@ -113,14 +135,22 @@ def _constant_samples(mean_a: float, mean_b: float) -> Welch:
     return Welch(t=math.copysign(math.inf, mean_a - mean_b), df=math.nan, p=0.0)
 
 
-def normalised_fitness(mean: float, vehicles: int, path_length: float, targets: int) -> float:
-    """docs/model.md §7: (20 / n) · (115.58 / L) · (4 / |G|) · mean fitness."""
+def normalised_fitness(
+    mean: float, vehicles: int, path_length: float, targets: int
+) -> float | None:
+    """docs/model.md §7: (20 / n) · (115.58 / L) · (4 / |G|) · mean fitness; None for a map
+    without targets (recon: the normalisation counts targets)."""
+    if targets == 0:
+        return None
     scale = (BASELINE_VEHICLES / vehicles) * (BASELINE_PATH_LENGTH / path_length)
     return scale * (BASELINE_TARGETS / targets) * mean
 
 
-def target_share(mean_reached: float, vehicles: int, targets: int) -> float:
-    """Mean targets reached as a share of the n · |G| (vehicle, target) pairs available."""
+def target_share(mean_reached: float, vehicles: int, targets: int) -> float | None:
+    """Mean targets reached as a share of the n · |G| (vehicle, target) pairs available
+    (None without targets)."""
+    if targets == 0:
+        return None
     return mean_reached / (vehicles * targets)
 
 
@@ -139,9 +169,11 @@ TTEST_FIELDS = (
 def samples(trials: Iterable[Trial]) -> dict[tuple[str, str], dict[str, list[float]]]:
     """Each (controller, configuration) cell's values of every measure, in trial order."""
     cells: dict[tuple[str, str], dict[str, list[float]]] = {}
-    for trial in sorted(trials, key=lambda t: (t.controller, t.configuration, t.trial)):
-        cell = cells.setdefault((trial.controller, trial.configuration), {m: [] for m in MEASURES})
-        for measure in MEASURES:
+    trials = sorted(trials, key=lambda t: (t.controller, t.configuration, t.trial))
+    measures = measures_of(trials)
+    for trial in trials:
+        cell = cells.setdefault((trial.controller, trial.configuration), {m: [] for m in measures})
+        for measure in measures:
             cell[measure].append(float(getattr(trial, measure)))
     return cells
 
@@ -153,7 +185,7 @@ def description_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[di
         _summary_row(cfg, ctl.label, measure, describe(cells[ctl.label, cfg.name][measure]))
         for cfg in comparison.configurations
         for ctl in comparison.controllers
-        for measure in MEASURES
+        for measure in cells[ctl.label, cfg.name]
     ]
 
 
@@ -176,8 +208,9 @@ def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str
     the configuration and measure (:mod:`gp.experiments.effects`)."""
     cells = samples(trials)
     rows = []
+    measures = next(iter(cells.values())).keys() if cells else ()
     for cfg in comparison.configurations:
-        for measure in MEASURES:
+        for measure in measures:
             family: list[dict[str, Any]] = []
             for a, b in combinations([c.label for c in comparison.controllers], 2):
                 x, y = cells[a, cfg.name][measure], cells[b, cfg.name][measure]

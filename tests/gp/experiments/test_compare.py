@@ -115,6 +115,25 @@ def test_a_controller_of_two_trees_flies_its_roles(tmp_path):
     assert "def control(s, role):" in (out / "controllers" / "two.py").read_text()
 
 
+@pytest.mark.slow  # two real comparisons: about 10 s
+def test_missions_are_compared_with_their_fuel_and_completion_time(tmp_path):
+    """Issue 21: a recon map (no targets: no normalised fitness, no share of targets) beside
+    a tracking map, the hand-coded controllers of each; the new measures are reported."""
+    out = tmp_path / "out"
+    args = ["handcoded-recon", "handcoded-unit-recon", "--config", "recon-square:6:10"]
+    result = run_cli([*args, "--trials", "2", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    report = (out / "report.md").read_text()
+    assert "### fuel Σ‖a‖·dt" in report and "### completion time" in report
+    assert "| handcoded-recon | — |" in report  # no targets to normalise by
+    with open(out / "trials.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert all(float(r["fuel"]) > 0 and float(r["completion_time"]) <= 10 for r in rows)
+    result = run_cli(["handcoded", "--config", "tracking-circle:6:10", "--trials", "2",
+                      "--out", str(tmp_path / "track")])  # fmt: skip
+    assert result.exit_code == 0, result.output
+
+
 def run_cli(args):
     from click.testing import CliRunner
 
