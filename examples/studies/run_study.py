@@ -8,6 +8,8 @@
                                                                 # the script (about 2 min)
     .venv/bin/python examples/studies/run_study.py initial-tests  # the thesis's tests 1–4
                                                                 # (initial_tests.py; not in all)
+    .venv/bin/python examples/studies/run_study.py missions     # issue 21's missions
+                                                                # (missions.py; not in all)
 
 1. Each arm is a ``gp multirun`` in runs/studies/ARM (studies.py says which); a finished
    arm is reused (runs are functions of their parameters and seeds: remaking one gives
@@ -37,6 +39,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import initial_tests  # noqa: E402
+import missions  # noqa: E402
 from studies import FULL, SMOKE, STUDIES, Arm, Flight, Scale, Study  # noqa: E402
 from study_report import write_doc  # noqa: E402
 
@@ -67,7 +70,7 @@ class ArmResult:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("study", choices=[*STUDIES, "all", initial_tests.NAME])
+    parser.add_argument("study", choices=[*STUDIES, "all", initial_tests.NAME, missions.NAME])
     parser.add_argument("--runs", type=int, help="runs per arm [default: 6, smoke 2]")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--root", type=Path, help="[default: runs/studies, runs/studies-smoke]")
@@ -84,6 +87,9 @@ def main() -> None:
     if args.study == initial_tests.NAME:  # the thesis's presets at their own size: no arms
         runs = args.runs or (2 if args.smoke else 3)
         initial_tests.run(runs, args.workers, root, docs, initial_tests.SMOKE if args.smoke else ())
+        return
+    if args.study == missions.NAME:  # a map each: its own comparison, no default arm
+        missions.run(scale.runs, args.workers, root, docs, FULL.preset, args.smoke)
         return
     for name in STUDIES if args.study == "all" else [args.study]:
         try:

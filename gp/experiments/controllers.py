@@ -46,13 +46,14 @@ def resolve_controllers(
     roles: dict[str, tuple[int, ...]] | None = None,
 ) -> tuple[Contender, ...]:
     """Each named controller as a module simulate can fly, labelled, with its max speed
-    and roles (``speeds`` and ``roles`` keyed by the controller as named in ``specs``)."""
+    (``speeds`` keyed by label: speeds_by_controller) and roles (``roles`` keyed by the
+    controller as named in ``specs``)."""
     names = controller_labels(specs, labels)
     roles = roles or {}
     _make(workdir)
     return tuple(
         Contender(
-            label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(spec),
+            label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label),
             _checked_roles(spec, roles.get(spec, run_roles(spec))),
         )
         for spec, label in zip(specs, names, strict=True)
@@ -151,13 +152,17 @@ def speeds_by_controller(
     from_file: dict[str, float],
     from_options: dict[str, float],
 ) -> dict[str, float]:
-    """Each controller's maximum speed, keyed by its name in ``specs``: the configurations
-    file's (keyed by name), then the options' (by name or label); unknown keys refused."""
+    """Each controller's maximum speed, keyed by its label: the configurations file's (keyed
+    by name: every controller of that name), then the options' (by name, or by label: that
+    one alone, so that one controller may fly at two speeds under two labels); unknown keys
+    refused."""
     known = ", ".join(specs)
     speeds: dict[str, float] = {}
     for key, speed in from_file.items():
         if key in specs:
-            speeds[key] = speed
+            speeds |= {
+                label: speed for spec, label in zip(specs, labels, strict=True) if spec == key
+            }
         elif key not in SHIPPED:
             raise GPError(
                 f"[max_speed]: {key!r} names no controller of this comparison ({known}) and "
@@ -169,7 +174,13 @@ def speeds_by_controller(
                 f"--max-speed {key}={speed:g}: {key!r} names no controller of this comparison; "
                 f"expected one of {known} or a label ({', '.join(labels)})"
             )
-        speeds[key if key in specs else specs[labels.index(key)]] = speed
+        if key in specs:
+            speeds |= {
+                label: speed for spec, label in zip(specs, labels, strict=True) if spec == key
+            }
+    for key, speed in from_options.items():
+        if key in labels:
+            speeds[key] = speed
     return speeds
 
 

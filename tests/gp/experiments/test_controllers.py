@@ -62,14 +62,22 @@ SHIPPED_SPEEDS = {"handcoded": 1.0, "handcoded-unit": 1.0}  # as thesis.toml giv
     ("labels", "options", "expected"),
     [
         (["handcoded", "x"], {}, {"handcoded": 1.0}),
-        (["hc", "x"], {}, {"handcoded": 1.0}),  # issue 9: relabelled, it flies at 1.0 still
-        (["hc", "x"], {"hc": 1.5}, {"handcoded": 1.5}),  # an option may use the label
-        (["hc", "x"], {"x.py": 0.5}, {"handcoded": 1.0, "x.py": 0.5}),
+        (["hc", "x"], {}, {"hc": 1.0}),  # issue 9: relabelled, it flies at 1.0 still
+        (["hc", "x"], {"hc": 1.5}, {"hc": 1.5}),  # an option may use the label
+        (["hc", "x"], {"x.py": 0.5}, {"hc": 1.0, "x": 0.5}),
     ],
 )
-def test_a_maximum_speed_is_keyed_to_the_controller_not_its_label(labels, options, expected):
+def test_a_maximum_speed_is_the_file_s_by_name_then_the_options(labels, options, expected):
     specs = ("handcoded", "x.py")
     assert speeds_by_controller(specs, labels, SHIPPED_SPEEDS, options) == expected
+
+
+def test_one_controller_may_fly_at_two_speeds_under_two_labels():
+    specs, labels = ("handcoded", "handcoded", "x.py"), ["slow", "fast", "x"]
+    got = speeds_by_controller(specs, labels, SHIPPED_SPEEDS, {"fast": 2.0})
+    assert got == {"slow": 1.0, "fast": 2.0}
+    got = speeds_by_controller(specs, labels, {}, {"handcoded": 1.5, "slow": 1.0})
+    assert got == {"slow": 1.0, "fast": 1.5}
 
 
 @pytest.mark.parametrize(
