@@ -19,7 +19,7 @@ from primitives.streams import private_stdout, reader_gone, stderr_is_a_terminal
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
-from simulator.loading import controller_output_to_stderr, load_controller
+from simulator.loading import LoadedController, controller_output_to_stderr, load_controller
 from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.output import checked_finite, report, summary, to_json
 from simulator.trial import flight_steps, run_trials
@@ -128,15 +128,22 @@ def _simulate(
         from simulator import render  # matplotlib: imported only when asked for
 
         if options["gui"]:
+            _check_gui(trials)
             render.check_display()
     trace = render.Trace() if pictures else None
     # a terminal first: a --serve request (a GP evaluation) never looks at the cache
     if stderr_is_a_terminal() and not kernels.compiled_before():
         click.echo(f"simulate: {kernels.COMPILE_NOTICE}", err=True)
+    steers: list[dict] = []
     with controller_output_to_stderr():
         controller = load_controller(name)
-        results = run_trials(controller, world, config, seed, trials, trace)
+        if options["gui"]:  # trial 0 live in the window, the user steering its targets
+            results, steers, world = _fly_in_window(controller, world, config, seed, trace)
+        else:
+            results = run_trials(controller, world, config, seed, trials, trace)
     obj = report(checked_finite(results), controller, world, config)
+    if options["gui"]:
+        obj["steering"] = steers
     files: list[tuple[str, str | bytes]] = (
         [(options["out"], to_json(obj))] if options["out"] else []
     )
@@ -147,8 +154,29 @@ def _simulate(
     _emit(out, to_json(obj) if options["as_json"] else summary(obj) + "\n")
     for path in written:
         click.echo(f"wrote {path}", err=True)
-    if options["gui"] and arrays is not None:
-        render.show_gui(arrays, world, config)
+
+
+def _check_gui(trials: int) -> None:
+    if trials != 1:
+        raise SimulationError(
+            f"--gui flies one trial live in pybullet's window: expected --trials 1, got {trials}"
+        )
+
+
+def _fly_in_window(
+    controller: LoadedController, world: WorldMap, config: SimConfig, seed: int, trace: Any
+) -> tuple[list, list[dict], WorldMap]:
+    """The trial flown in pybullet's window at its own pace, steered by its sliders."""
+    from simulator.steering import Sliders, fly_steered
+
+    window = Sliders(world, config, pace=config.dt)
+    try:
+        result, steers, flown = fly_steered(controller, world, config, seed, window, trace)
+    finally:
+        window.close()
+    if trace is not None:
+        trace.steering = [s.to_dict() for s in steers]
+    return [result], [s.to_dict() for s in steers], flown
 
 
 def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) -> None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import io
 import os
-import time
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +29,6 @@ from simulator.output import trace_bytes
 MAX_FRAMES = 60
 GIF_SIZE = (8.4, 7.2)  # inches at 100 dpi: 840 × 720 pixels
 FRAME_MS = 100
-GUI_STRIDE = 4  # the GUI shows every 4th step, at real time
 
 
 class Trace:
@@ -43,6 +41,7 @@ class Trace:
         self.vel: list[np.ndarray] = []
         self.alive: list[np.ndarray] = []
         self.reached: list[np.ndarray] = []
+        self.steering: list[dict] = []  # a steered flight's commands (simulator.steering)
 
     def __call__(self, step: int, state: State) -> None:
         self.steps.append(step)
@@ -58,7 +57,17 @@ class Trace:
             "velocity": np.array(self.vel),
             "alive": np.array(self.alive),  # (steps + 1, K, n)
             "reached": np.array(self.reached),  # targets reached so far
+            **({"steering": _steering_rows(self.steering)} if self.steering else {}),
         }
+
+
+def _steering_rows(steers: list[dict]) -> np.ndarray:
+    """(commands, 6): the step after which each took effect, 0 move or 1 append, the
+    target, and its point."""
+    actions = {"move": 0, "append": 1}
+    return np.array(
+        [[s["step"], actions[s["action"]], s["target"], *s["position"]] for s in steers], float
+    )
 
 
 def pictures(
@@ -335,18 +344,3 @@ def frame_title(title: str, step: int, dt: float) -> str:
 def check_display() -> None:
     if not os.environ.get("DISPLAY"):
         raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
-
-
-def show_gui(trace: dict, world: WorldMap, config: SimConfig) -> None:
-    check_display()
-    from simulator.scene import PybulletScene
-
-    scene = PybulletScene(world, config, gui=True, vehicles=trace["alive"].shape[2])
-    try:
-        for frame in range(0, len(trace["step"]), GUI_STRIDE):
-            scene.place_cones(
-                trace["position"][frame, 0], trace["velocity"][frame, 0], trace["alive"][frame, 0]
-            )
-            time.sleep(GUI_STRIDE * config.dt)
-    finally:
-        scene.close()

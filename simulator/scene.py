@@ -148,5 +148,15 @@ class PybulletScene:
                 body, where, heading_quaternion(v), physicsClientId=self.client
             )
 
+    def place_targets(self, points: np.ndarray) -> None:
+        """Every target where it is now (a target appended since: a new sphere)."""
+        radius = p.getVisualShapeData(self.targets[0], physicsClientId=self.client)[0][3][0]
+        while len(self.targets) < len(points):
+            self.targets.append(self._target(points[len(self.targets)], radius))
+        for body, where in zip(self.targets, points, strict=False):
+            p.resetBasePositionAndOrientation(
+                body, where.tolist(), [0, 0, 0, 1], physicsClientId=self.client
+            )
+
     def close(self) -> None:
         p.disconnect(physicsClientId=self.client)

@@ -300,3 +300,11 @@ def test_a_first_flight_says_the_kernels_are_being_compiled(monkeypatch, compile
 def test_describe_says_whether_the_kernels_are_compiled(monkeypatch):
     monkeypatch.setattr("simulator.kernels.compiled_before", lambda: False)
     assert json.loads(run("--describe").stdout)["kernels_compiled"] is False
+
+
+def test_gui_flies_one_trial():
+    result = run("handcoded", "--gui", "--trials", "2")
+    assert result.exit_code == 1
+    assert "--gui flies one trial live in pybullet's window: expected --trials 1, got 2" in (
+        result.stderr
+    )
