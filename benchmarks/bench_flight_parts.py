@@ -37,11 +37,11 @@ from simulator.fitness import new_tally  # noqa: E402
 from simulator.inputs import build_inputs, with_noise_keys  # noqa: E402
 from simulator.kernels.collide import pair_contacts, static_contacts  # noqa: E402
 from simulator.kernels.dynamics import constrain_all  # noqa: E402
+from simulator.kernels.mission import mission_step  # noqa: E402
 from simulator.kernels.pairs import find_pairs  # noqa: E402
 from simulator.kernels.program import layout, machine_values, run_program  # noqa: E402
 from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
 from simulator.kernels.step import _retire, _settle, _within  # noqa: E402
-from simulator.kernels.tally import accumulate, reach_targets  # noqa: E402
 from simulator.program import program_of  # noqa: E402
 from simulator.senses import Senses  # noqa: E402
 from simulator.swarm import start_state  # noqa: E402
@@ -135,11 +135,11 @@ def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, count
             counts[7] += t3 - t2
             counts[8] += t4 - t3
             t0 = t4
-        _settle(pos, vel, alive, last, new_vel, cause)
+        effort = np.empty(0)  # kinematic: the fuel is ‖v − v0‖
+        _settle(pos, vel, alive, last, new_vel, cause, effort, tally.fuel, state.alive.shape[1])
         marks[9] = _cycles()
         counts[8] += marks[9] - t0
-        reach_targets(state, inputs.scoring)
-        accumulate(state, inputs.scoring, tally)
+        mission_step(state, inputs.scoring, tally, round(now_time / motion.dt), now_time)
         marks[10] = _cycles()
         for part in (0, 1, 2, 3, 4, 9):
             counts[part] += marks[part + 1] - marks[part]
@@ -170,7 +170,7 @@ def count(chosen: list, config: SimConfig) -> np.ndarray:
         steps = flight_steps(config, world)[1]
         flown = []
         for fly in (kernels.fly_program, None):
-            st, tally = copy.deepcopy(state), new_tally(state.alive.shape)
+            st, tally = copy.deepcopy(state), new_tally(state.alive.shape, inputs.scoring)
             static = kernels.static_distances(st.pos.reshape(-1, 3), inputs.solids)
             if fly is None:
                 _fly_counted(st, inputs, wants, program, steps, static, tally, counts)
