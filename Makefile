@@ -41,6 +41,10 @@ bench: setup
 	$(BIN)/python benchmarks/bench_gp.py
 	$(BIN)/python benchmarks/bench_flight_parts.py
 	$(BIN)/python benchmarks/bench_cluster.py
+	$(BIN)/python benchmarks/bench_env.py
+	$(BIN)/python benchmarks/bench_physics.py
+	$(BIN)/python benchmarks/bench_roles.py
+	$(BIN)/python benchmarks/bench_missions.py
 
 fidelity: setup  # docs/fidelity.md: the hand-coded controllers against the thesis's figures
 	$(BIN)/python benchmarks/fidelity.py
