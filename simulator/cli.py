@@ -19,8 +19,10 @@ from primitives.streams import private_stdout, reader_gone, stderr_is_a_terminal
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
+from simulator.inputs import flight_end
 from simulator.loading import LoadedController, controller_output_to_stderr, load_controller
 from simulator.maps import MAP_NAMES, WorldMap, load_map
+from simulator.missions import check_flight
 from simulator.output import checked_finite, report, summary, to_json
 from simulator.trial import flight_steps, run_trials
 
@@ -86,6 +88,7 @@ def main(
         check_outputs(options)
         world, config = load_map(map_name), _config(options)
         check_targets(world, config)
+        check_flight(world.mission, config.dt, flight_end(config, world), world.name)
         check_size(config, world, trials, _wants_pictures(options))
         if describe:
             flown = config.replace(time=flight_steps(config, world)[0])  # the map's, if unset

@@ -14,7 +14,7 @@ import numpy as np
 
 from simulator.config import SimConfig
 from simulator.maps import WorldMap
-from simulator.missions import SHAPES, Mission
+from simulator.missions import SHAPES, Mission, check_flight
 
 BREVE_STEP = 0.05  # the thesis's accumulation step: weights and penalties are per 0.05
 CAUSES = ("ground", "obstacle", "vehicle")  # crash_cause 1, 2, 3 (0: not crashed)
@@ -211,6 +211,7 @@ def _cones(config: SimConfig) -> np.ndarray:
 
 
 def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
+    check_flight(world.mission, config.dt, flight_end(config, world), world.name)
     tip, base = config.cone_offsets
     bound = max(tip, math.hypot(base, config.cone_radius))
     cones = _cones(config)

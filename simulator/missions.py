@@ -25,12 +25,14 @@ import numpy as np
 
 from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
-from simulator.map_fields import checked_vector
+from simulator.map_fields import MAX_COORDINATE, checked_vector
 
 KINDS = ("targets", "tracking", "recon")
 SHAPES = ("point", "path", "circle", "figure8")  # Targets.shape 0, 1, 2, 3
 MAX_CELLS = 1_000_000  # a recon region's cells: each trial keeps a flag per cell
 MAX_WAYPOINTS = 10_000
+MAX_SPEED = 1e6  # a path's speed: far beyond any vehicle's, and its travel stays finite
+MAX_WEIGHT = 1e9  # recon's unseen_weight: its sum over 10⁷ steps stays finite
 _SHAPE_KEYS = {
     "path": ("shape", "waypoints", "speed", "closed"),
     "circle": ("shape", "center", "radius", "period"),
@@ -136,6 +138,39 @@ class Mission:
         return any(t.shape != "point" for t in self.targets)
 
 
+def check_flight(mission: Mission, dt: float, end: float, name: str) -> None:
+    """A SimulationError where the flight (control step ``dt``, end ``end``) cannot fly the
+    mission as written: an event at or after its end, in its first half step, or in the same
+    step as another; a circle or figure eight going round in under two steps (sampled once a
+    step, it would seem to stand still)."""
+    ticks = []
+    for i, phase in enumerate(mission.phases[1:]):
+        where = f"map {name}: events[{i}] at {phase.time:g}"
+        tick = round(phase.time / dt)
+        if phase.time >= end:
+            raise SimulationError(
+                f"{where}: expected events before the flight's end {end:g} (its targets would "
+                "count but never be given; a shorter --time than the map's?)"
+            )
+        if tick < 1:
+            raise SimulationError(
+                f"{where}: expected a time of at least half a step ({dt / 2:g}): the first "
+                "step's end is the first an event can take effect at"
+            )
+        if tick in ticks:
+            raise SimulationError(
+                f"{where}: expected one event a step (dt {dt:g}): the one before takes effect "
+                "in the same step, and would never be given"
+            )
+        ticks.append(tick)
+    for g, target in enumerate(mission.targets):
+        if target.shape in ("circle", "figure8") and target.period < 2 * dt:
+            raise SimulationError(
+                f"map {name}: target {g + 1}: expected a period of at least two steps "
+                f"({2 * dt:g}), got {target.period:g}"
+            )
+
+
 def parse_mission(data: dict, where: str, end: float) -> Mission:
     """The mission of a map file's ``data`` (its ``mission``, ``targets`` and ``events``);
     ``end``: the map's time, which events must come before."""
@@ -202,7 +237,7 @@ def _mover(table: dict, where: str, name: str) -> Mover:
         return f"{where}: field '{name}.{key}'"
 
     shape = table.get("shape")
-    if shape not in _SHAPE_KEYS:
+    if not isinstance(shape, str) or shape not in _SHAPE_KEYS:
         raise SimulationError(
             f"{field('shape')}: expected one of {', '.join(_SHAPE_KEYS)}, got {shape!r}"
         )
@@ -225,13 +260,20 @@ def _mover(table: dict, where: str, name: str) -> Mover:
                 f"{list(waypoints[0])}"
             )
         speed = _number(table.get("speed"), field("speed"), "a speed > 0")
+        if speed > MAX_SPEED:
+            raise SimulationError(
+                f"{field('speed')}: expected at most {MAX_SPEED:g}, got {speed:g}"
+            )
         return Mover("path", waypoints[0], speed=speed, closed=closed, waypoints=waypoints)
-    return Mover(
-        shape,
-        _point(table.get("center"), field("center")),
-        radius=_number(table.get("radius"), field("radius"), "a radius > 0"),
-        period=_number(table.get("period"), field("period"), "a period > 0"),
-    )
+    centre = _point(table.get("center"), field("center"))
+    radius = _number(table.get("radius"), field("radius"), "a radius > 0")
+    if max(map(abs, centre)) + radius > MAX_COORDINATE:
+        raise SimulationError(
+            f"{field('radius')}: expected the {shape} within ±{MAX_COORDINATE:g} (a position's "
+            f"rounding grows with its size), got centre {list(centre)} and radius {radius:g}"
+        )
+    period = _number(table.get("period"), field("period"), "a period > 0")
+    return Mover(shape, centre, radius=radius, period=period)
 
 
 def _region(table: dict, where: str) -> Region:
@@ -251,14 +293,23 @@ def _region(table: dict, where: str) -> Region:
     weight = _number(
         table.get("unseen_weight", 1.0), f"{where}: mission.unseen_weight", "a weight > 0"
     )
-    region = Region(low, high, cell, view, weight)
-    if region.cells > MAX_CELLS:
-        shown = " × ".join(map(str, region.counts))
+    sides = [h - lo for lo, h in zip(low, high, strict=True)]
+    if cell > max(sides):
         raise SimulationError(
-            f"{where}: mission.region: expected at most {MAX_CELLS:,} cells, got {shown} = "
-            f"{region.cells:,} (a larger cell)"
+            f"{where}: mission.cell: expected a side no larger than the region's largest "
+            f"({max(sides):g}), got {cell:g}"
         )
-    return region
+    if math.prod(side / cell for side in sides) > MAX_CELLS:  # (before counting: no overflow)
+        shown = " × ".join(f"{side / cell:.3g}" for side in sides)
+        raise SimulationError(
+            f"{where}: mission.region: expected at most {MAX_CELLS:,} cells, got {shown} "
+            "(a larger cell)"
+        )
+    if weight > MAX_WEIGHT:
+        raise SimulationError(
+            f"{where}: mission.unseen_weight: expected at most {MAX_WEIGHT:g}, got {weight:g}"
+        )
+    return Region(low, high, cell, view, weight)
 
 
 def _number(value: object, where: str, expected: str) -> float:

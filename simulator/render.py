@@ -342,5 +342,32 @@ def frame_title(title: str, step: int, dt: float) -> str:
 
 
 def check_display() -> None:
-    if not os.environ.get("DISPLAY"):
+    """A SimulationError unless DISPLAY names an X server that answers: pybullet's window
+    would otherwise end the process itself, with no message of ours."""
+    display = os.environ.get("DISPLAY")
+    if not display:
         raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
+    if not _x_server_answers(display):
+        raise SimulationError(
+            f"--gui: expected a display, but no X server answers at DISPLAY={display}; try --render"
+        )
+
+
+def _x_server_answers(display: str) -> bool:
+    """Whether the X server of ``display`` ("[host]:N[.S]") takes a connection."""
+    import socket
+
+    host, _, rest = display.rpartition(":")
+    number = rest.split(".")[0]
+    if not number.isdigit():
+        return True  # a form this check does not know: let pybullet try
+    try:
+        if host in ("", "unix"):
+            with socket.socket(socket.AF_UNIX) as sock:
+                sock.settimeout(2)
+                sock.connect(f"/tmp/.X11-unix/X{number}")
+        else:
+            socket.create_connection((host, 6000 + int(number)), timeout=2).close()
+    except OSError:
+        return False
+    return True

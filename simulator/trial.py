@@ -63,10 +63,16 @@ def check_mission_terminals(controller: LoadedController, world: WorldMap) -> No
         if name in wrong:
             mission = f"the {world.mission.kind} mission of map {world.name}"
             has = "cells to see, no targets" if recon else "targets, no cells to see"
-            instead = "handcoded-recon, or primitive_set recon" if recon else "its own terminals"
+            instead = (
+                "a recon controller (handcoded-recon, handcoded-unit-recon, or a program of "
+                "primitive_set recon)"
+                if recon
+                else "a controller of targets (handcoded, handcoded-unit, or a program of "
+                "primitive_set T0)"
+            )
             raise SimulationError(
                 f"controller {controller.name}: senses {name}, which {mission} cannot give "
-                f"(it has {has}): expected a controller of {instead}"
+                f"(it has {has}): expected {instead}"
             )
 
 

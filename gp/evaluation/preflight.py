@@ -19,6 +19,8 @@ from gp.errors import GPError
 from gp.evaluation.individual import evaluation_args
 from gp.evaluation.programs import ProcessPool
 from gp.params import Params
+from gp.params_check import RECON_OBJECTIVES
+from primitives import RECON_TERMINALS, SETS, TARGET_TERMINALS
 
 DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and answers
 BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
@@ -39,6 +41,7 @@ def check_simulation(params: Params, say: Callable[[str], None] | None = None) -
         message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
         raise GPError(f"simulate refuses the run's simulations: {message}")
     described = _described(answer.stdout)
+    _check_mission(params, described)
     bound = fitness_bound(described) if described else None
     if bound is not None and not params.worst_fitness > bound:
         raise GPError(
@@ -59,6 +62,31 @@ def _terms_bound(config: dict[str, Any], vehicles: int, end: float) -> float:
         change = float(config["max_thrust"]) / float(config["mass"]) * float(config["dt"])
     fuel = vehicles * steps * change * float(config.get("fuel_weight", 0.0))
     return fuel + end * float(config.get("time_weight", 0.0))
+
+
+def _check_mission(params: Params, described: dict[str, Any]) -> None:
+    """GPError where the run's terminals or objectives ask what its map's mission cannot
+    give: every program would fail, or every report lack the objective (docs/model.md §4)."""
+    world = described.get("map")
+    if not isinstance(world, dict):
+        return
+    kind = world.get("mission", "targets")
+    recon = kind == "recon"
+    wrong = TARGET_TERMINALS if recon else RECON_TERMINALS
+    senses = [t for t in SETS[params.primitive_set].terminals if t in wrong]
+    if senses:
+        instead = "recon" if recon else "T0 (or another of targets)"
+        raise GPError(
+            f"primitive_set {params.primitive_set}: its {senses[0]} is not given by the "
+            f"{kind} mission of map {world.get('name')}: expected primitive_set {instead}"
+        )
+    only_recon = [o for o in params.objective_names if o in RECON_OBJECTIVES]
+    if only_recon and not recon:
+        raise GPError(
+            f"objectives: {only_recon[0]} is a recon mission's, and map {world.get('name')} "
+            f"is of {kind}: expected objectives it reports (e.g. crashes, fuel, "
+            "completion_time)"
+        )
 
 
 def _described(text: str) -> dict[str, Any]:

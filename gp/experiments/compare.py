@@ -73,6 +73,9 @@ class Trial:
     mean_crash_time: float | None  # None: no vehicle crashed
     fuel: float | None = None  # Σ ‖a‖·dt (None: trials recorded before simulate gave it)
     completion_time: float | None = None  # when the mission was done, else T
+    within_target: float | None = None  # tracking: the vehicles' mean share within the radius
+    coverage: float | None = None  # recon: the share of cells seen at the end
+    unseen: float | None = None  # recon: U
 
 
 TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
@@ -158,7 +161,17 @@ def _trial(chunk: Chunk, seed: int, index: int, record: dict) -> Trial:
         mean_crash_time=_optional_float(record["mean_crash_time"]),
         fuel=_optional_float(record.get("fuel")),
         completion_time=_optional_float(record.get("completion_time")),
+        within_target=_mean_or_none(record.get("within_target")),
+        coverage=_optional_float(record.get("coverage")),
+        unseen=_optional_float(record.get("unseen")),
     )
+
+
+def _mean_or_none(values: object) -> float | None:
+    """The mean of a list of numbers (each vehicle's), None without one."""
+    if not isinstance(values, list) or not values:
+        return None
+    return sum(float(v) for v in values) / len(values)
 
 
 def _optional_float(value: object) -> float | None:

@@ -33,10 +33,13 @@ MEASURES: dict[str, str] = {
     "center_dist": "centre distance C",
     "fuel": "fuel Σ‖a‖·dt",
     "completion_time": "completion time",
+    "within_target": "share of the time within the target radius",
+    "coverage": "share of cells seen",
+    "unseen": "unseen U",
 }
 # the measures issue 21 added: a comparison reports them when every trial has them (trials
 # recorded before, such as a committed example's, do not)
-LATER_MEASURES = ("fuel", "completion_time")
+LATER_MEASURES = ("fuel", "completion_time", "within_target", "coverage", "unseen")
 
 
 def measures_of(trials: Iterable[Trial]) -> list[str]:
@@ -55,7 +58,7 @@ def measures_in(rows: Iterable[dict]) -> dict[str, str]:
     return {m: title for m, title in MEASURES.items() if m in present}
 
 
-HIGHER_IS_BETTER = {"targets_reached"}  # every other measure: lower is better
+HIGHER_IS_BETTER = {"targets_reached", "within_target", "coverage"}  # else lower is better
 
 # docs/model.md §7: mean fitness normalised to the baseline's 20 vehicles, path length and 4
 # targets.

@@ -97,6 +97,33 @@ def test_a_simulation_simulate_refuses_is_refused_before_the_run_starts(tmp_path
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        (["--map", "recon-square"], "primitive_set T0: its getTargetPosition is not given by the "
+         "recon mission of map recon-square: expected primitive_set recon"),
+        pytest.param(["--set", "primitive_set=recon"], "primitive_set recon: its "
+                     "getNearestUnseen is not given by the targets mission of map baseline",
+                     marks=pytest.mark.slow),  # each about 4 s
+        pytest.param(["--set", "objectives=crashes,coverage", "--set", "selection=nsga2"],
+                     "objectives: coverage is a recon mission's, and map baseline is of targets",
+                     marks=pytest.mark.slow),
+        pytest.param(["--map", "shifting-goals", "--set", "time=20"], "map shifting-goals: "
+                     "events[0] at 50: expected events before the flight's end 20",
+                     marks=pytest.mark.slow),
+    ],
+)  # fmt: skip
+def test_what_a_mission_cannot_give_is_refused_before_the_run_starts(tmp_path, settings, message):
+    out = tmp_path / "run"
+    done = subprocess.run(
+        [str(BIN / "gp"), "evolve", "--population", "3", "--evaluations", "5", *settings,
+         "--out", str(out)], capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert message in done.stderr
+    assert not out.exists()
+
+
 def failing_simulate(tmp_path, pattern):
     """A simulate that fails for controllers whose name matches ``pattern``."""
     script = tmp_path / "simulate"

@@ -308,3 +308,10 @@ def test_gui_flies_one_trial():
     assert "--gui flies one trial live in pybullet's window: expected --trials 1, got 2" in (
         result.stderr
     )
+
+
+def test_gui_with_a_display_nobody_answers_says_so(monkeypatch):
+    monkeypatch.setenv("DISPLAY", ":987")  # no X server of that number here
+    result = run("handcoded", "--gui")
+    assert result.exit_code == 1
+    assert "no X server answers at DISPLAY=:987; try --render" in result.stderr

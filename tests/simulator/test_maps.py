@@ -1,8 +1,12 @@
 """The shipped maps (docs/model.md §4, thesis Table 5) and the refusal of malformed map files."""
 
+import re
+
 import pytest
 
+from simulator.config import SimConfig
 from simulator.errors import SimulationError
+from simulator.inputs import build_inputs
 from simulator.maps import MAP_NAMES, load_map
 
 
@@ -136,6 +140,21 @@ def test_a_users_map_with_obstacles(tmp_path):
         (GOOD + "[[events]]\ntime = 5\ntargets = [[1, 2]]\n", "events[0].targets[0]"),
         (GOOD + "[[events]]\ntime = 5\n", "events[0].targets"),
         (GOOD + "[[events]]\ntime = 5\ntargets = [[1, 2, 3]]\ncolour = 1\n", "'colour'"),
+        # found by the adversarial tester of issue 21
+        (TRACK + 'shape = ["circle"]\ncenter = [0, 0, 0]\nradius = 2\nperiod = 5\n', "shape"),
+        (TRACK + "shape = {a = 1}\n", "targets[0].shape"),
+        (RECON.replace("cell = 10", "cell = 1e-300"), "at most 1,000,000 cells"),
+        (RECON.replace("cell = 10", "cell = 500"), "no larger than the region's largest"),
+        (RECON + "unseen_weight = 1e308\n", "unseen_weight: expected at most"),
+        (
+            TRACK + 'shape = "circle"\ncenter = [1e9, 5, 0]\nradius = 1e9\nperiod = 5\n',
+            "within ±1e+09",
+        ),
+        (
+            TRACK + 'shape = "path"\nwaypoints = [[0, 0, 0], [1, 1, 1]]\nspeed = 1e308\n'
+            "closed = true\n",
+            "speed': expected at most",
+        ),
     ],
 )
 def test_malformed_map_names_the_file_and_the_field(tmp_path, text, field):
@@ -166,3 +185,28 @@ def test_a_mission_s_path_length_adds_how_far_its_targets_go(name, length):
         pairs = zip(points[:-1], points[1:], strict=True)
         length = sum(float(((b - a) ** 2).sum() ** 0.5) for a, b in pairs)
     assert world.path_length == pytest.approx(length, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("events", "config", "message"),
+    [
+        ([10.0], SimConfig(time=5.0), "expected events before the flight's end 5"),
+        ([0.02], SimConfig(), "expected a time of at least half a step (0.025)"),
+        ([3.0, 3.01], SimConfig(), "expected one event a step (dt 0.05)"),
+        ([3.0, 3.1], SimConfig(dt=0.25), "expected one event a step (dt 0.25)"),
+    ],
+)
+def test_a_flight_that_cannot_give_an_event_is_refused(tmp_path, events, config, message):
+    path = tmp_path / "ev.toml"
+    path.write_text(GOOD.replace("time = 10", "time = 20") + "".join(
+        EVENT.format(time=t) for t in events))  # fmt: skip
+    with pytest.raises(SimulationError, match=re.escape(message)):
+        build_inputs(config, load_map(path))
+
+
+def test_a_target_going_round_in_under_two_steps_is_refused(tmp_path):
+    path = tmp_path / "fast.toml"
+    path.write_text(TRACK + 'shape = "figure8"\ncenter = [0, 5, 0]\nradius = 3\nperiod = 0.08\n')
+    with pytest.raises(SimulationError, match=re.escape("expected a period of at least two steps")):
+        build_inputs(SimConfig(), load_map(path))
+    build_inputs(SimConfig(dt=0.04), load_map(path))  # two steps of 0.04: accepted

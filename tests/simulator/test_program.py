@@ -100,7 +100,7 @@ def test_each_mission_flies_the_same_compiled_or_step_by_step(world, tmp_path):
     avoid = Node("vSub", (Node("myCurVelocity"), Node("myClosestNeighbor")))
     path = tmp_path / "c.py"
     path.write_text(render_module(Node("vAdd", (Node(goal), avoid))))
-    ctl, config = load_controller(path), SimConfig(time=60.0, dt=0.1)
+    ctl, config = load_controller(path), SimConfig(time=110.0, dt=0.1)
     compiled = run_trials(ctl, load_map(world), config, 5, 2)
     stepwise = run_trials(ctl, load_map(world), config, 5, 2, watcher=lambda step, state: None)
     assert compiled == stepwise

@@ -117,7 +117,7 @@ MISSIONS = [
     ("handcoded", "path", SimConfig(time=30.0), "c00a6574cad02bc7"),
     ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "85582a7367f706e8"),
     ("handcoded-recon", "recon-square", SimConfig(time=30.0), "8765b1be334a9386"),
-    ("handcoded-unit", "shifting-goals", SimConfig(time=60.0, dt=0.1), "bf6ad77e957c29d5"),
+    ("handcoded-unit", "shifting-goals", SimConfig(time=110.0, dt=0.1), "ed468c3c43767b74"),
     ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "d5b9afeb34f3d265"),
 ]
 

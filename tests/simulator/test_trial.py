@@ -154,7 +154,7 @@ MISSION_CASES = [
     ("handcoded-unit", "patrol", SimConfig(time=20.0, **POINT_MASS, target_radius=4.0)),
     ("handcoded-recon", "recon-square", SimConfig(time=15.0)),
     ("handcoded-unit-recon", "recon-square", SimConfig(time=15.0, sensor_noise=0.05)),
-    ("handcoded", "shifting-goals", SimConfig(time=60.0, dt=0.25, max_accel=8.0)),
+    ("handcoded", "shifting-goals", SimConfig(time=110.0, dt=0.25, max_accel=8.0)),
 ]
 
 

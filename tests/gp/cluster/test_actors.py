@@ -18,6 +18,14 @@ from tests.gp.dask_processes import until
 from tests.gp.run.test_resume import best_of, rows_without_timing
 
 SMALL = {"population": 6, "evaluations": 16, "trials": 2, "validation_trials": 0}
+# a recon mission, NSGA-II on its coverage, the crashes and the fuel, a time term (issue 21)
+MISSION = {
+    "map": "recon-square",
+    "primitive_set": "recon",
+    "selection": "nsga2",
+    "objectives": ("crashes", "coverage", "fuel"),
+    "fitness_terms": "completion_time=10",
+}
 
 
 @pytest.fixture(scope="module")
@@ -32,8 +40,12 @@ def small(**more):
 
 @pytest.mark.parametrize(
     "more",
-    [{}, pytest.param({"trees": 2, "roles": (15, 5)}, marks=pytest.mark.slow, id="two-trees")],
-)  # the second: individuals of two trees (issue 22), about 6 s more
+    [
+        {},
+        pytest.param({"trees": 2, "roles": (15, 5)}, marks=pytest.mark.slow, id="two-trees"),
+        pytest.param(MISSION, marks=pytest.mark.slow, id="mission"),
+    ],
+)  # individuals of two trees (issue 22), a mission's objectives (issue 21): 6 s more each
 def test_a_runs_evaluations_all_go_to_the_actors_and_give_the_local_run(
     tmp_path, two_workers, more
 ):
@@ -49,8 +61,11 @@ def test_a_runs_evaluations_all_go_to_the_actors_and_give_the_local_run(
     assert sorted(actors._actors) == sorted(two_workers.client.nthreads())  # one per worker
     assert rows_without_timing(run_dir.path) == rows_without_timing(local_dir.path)
     assert best_of(run_dir.path) == best_of(local_dir.path)
-    if more:
+    if "trees" in more:
         assert (run_dir.path / "best.sexpr").read_text().startswith("Tree 0:\n")
+    if "objectives" in more:
+        header = (run_dir.path / "evolution.csv").read_text().splitlines()[0]
+        assert ",crashes,coverage,fuel," in header
 
 
 @pytest.mark.slow  # a worker killed and restarted by its nanny: about 10 s

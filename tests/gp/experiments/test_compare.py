@@ -125,6 +125,7 @@ def test_missions_are_compared_with_their_fuel_and_completion_time(tmp_path):
     assert result.exit_code == 0, result.output
     report = (out / "report.md").read_text()
     assert "### fuel Σ‖a‖·dt" in report and "### completion time" in report
+    assert "### share of cells seen" in report and "### unseen U" in report
     assert "| handcoded-recon | — |" in report  # no targets to normalise by
     with open(out / "trials.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
@@ -132,6 +133,9 @@ def test_missions_are_compared_with_their_fuel_and_completion_time(tmp_path):
     result = run_cli(["handcoded", "--config", "tracking-circle:6:10", "--trials", "2",
                       "--out", str(tmp_path / "track")])  # fmt: skip
     assert result.exit_code == 0, result.output
+    report = (tmp_path / "track" / "report.md").read_text()
+    assert "### share of the time within the target radius" in report
+    assert "### share of cells seen" not in report
 
 
 def run_cli(args):
