@@ -136,10 +136,12 @@ def _fly_counted(state, inputs, wants, program, steps, static_dist, tally, count
             counts[8] += t4 - t3
             t0 = t4
         effort = np.empty(0)  # kinematic: the fuel is ‖v − v0‖
-        _settle(pos, vel, alive, last, new_vel, cause, effort, tally.fuel, state.alive.shape[1])
+        n = state.alive.shape[1]
+        crashed = _settle(pos, vel, alive, last, new_vel, cause, effort, tally.fuel, n)
         marks[9] = _cycles()
         counts[8] += marks[9] - t0
-        mission_step(state, inputs.scoring, tally, round(now_time / motion.dt), now_time)
+        tick = round(now_time / motion.dt)
+        mission_step(state, inputs.scoring, tally, tick, now_time, crashed)
         marks[10] = _cycles()
         for part in (0, 1, 2, 3, 4, 9):
             counts[part] += marks[part + 1] - marks[part]

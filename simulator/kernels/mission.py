@@ -98,8 +98,12 @@ def start_aims(state: State, scoring: Scoring) -> None:
 
 
 @njit(cache=True, inline="always")
-def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: float) -> None:
-    """The end of the step ``tick`` (ending at ``time``): docs/model.md §5 steps 6–7."""
+def mission_step(
+    state: State, scoring: Scoring, tally: Tally, tick: int, time: float, crashed: bool = True
+) -> None:
+    """The end of the step ``tick`` (ending at ``time``): docs/model.md §5 steps 6–7;
+    ``crashed``: whether a vehicle crashed in it (else the mission can be done in it only
+    if a vehicle passed its last target, or an event came)."""
     if scoring.mission == RECON:
         see_cells(state, scoring.recon, tally)
         accumulate(state, scoring, tally)
@@ -118,28 +122,46 @@ def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: 
         aim_all(state, points, last)
     elif targets.moving:
         aim_all(state, points, last)
-    reach_targets(state, scoring, tally, points, last)
+    finished = reach_targets(state, scoring, tally, points, last)
     accumulate(state, scoring, tally)
-    final = phase == targets.phase_tick.shape[0] - 1  # no event still to come
-    for k in range(state.alive.shape[0]):
-        if not (final and math.isnan(tally.done[k]) and state.alive[k].any()):
+    came = phase > 0 and targets.phase_tick[phase] == tick
+    if phase == targets.phase_tick.shape[0] - 1 and (finished or crashed or came):
+        _check_done(state, tally, last, time)  # (no event still to come)
+
+
+@njit(cache=True, inline="always")
+def _check_done(state: State, tally: Tally, last: int, time: float) -> None:
+    """Each trial not yet done is done if some vehicle lives and every live one is past
+    its last target (the loop stops at the first that is not: most steps, at once)."""
+    alive, reached = state.alive, state.reached
+    for k in range(alive.shape[0]):
+        if not math.isnan(tally.done[k]):
             continue
-        done = True
-        for i in range(state.alive.shape[1]):
-            done = done and (not state.alive[k, i] or state.reached[k, i] > last)
-        if done:
+        done, some = True, False
+        for i in range(alive.shape[1]):
+            if alive[k, i]:
+                some = True
+                if reached[k, i] <= last:
+                    done = False
+                    break
+        if done and some:
             tally.done[k] = time
 
 
 @njit(cache=True, inline="always")
-def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, last: int) -> None:
+def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, last: int) -> bool:
     """A live vehicle within the target radius of its current target (where it is now)
-    moves on to the next; past the last, its current target stays the last."""
+    moves on to the next; past the last, its current target stays the last. Whether one
+    passed its last."""
+    finished = False
     pos, alive, reached, aim = state.pos, state.alive, state.reached, state.aim
     r2 = scoring.target_radius * scoring.target_radius
+    # within_target is reported on a tracking mission: on targets, a vehicle past its last
+    # is not even measured (a fixed sequence's flight as fast as before missions)
+    counting = scoring.mission != 0
     for k in range(alive.shape[0]):
         for i in range(alive.shape[1]):
-            if not alive[k, i]:
+            if not alive[k, i] or (reached[k, i] > last and not counting):
                 continue
             d2 = 0.0
             for c in range(3):
@@ -150,9 +172,11 @@ def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, l
             if reached[k, i] <= last:
                 reached[k, i] += 1
                 tally.hits[k, i] += 1
+                finished = finished or reached[k, i] > last
                 g = min(reached[k, i], last)
                 for c in range(3):
                     aim[k, i, c] = points[g, c]
+    return finished
 
 
 @njit(cache=True, inline="always")

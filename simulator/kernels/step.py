@@ -111,8 +111,9 @@ def fly_step(
         pair_contacts(now, new_vel, testing, body, both, first, second, cause)
         at = time - motion.dt + along
         _retire(testing, cause, last, now, at, tally, alive.shape[0])
-    _settle(pos, vel, alive, last, new_vel, cause, effort, tally.fuel, state.alive.shape[1])
-    mission_step(state, inputs.scoring, tally, round(time / motion.dt), time)
+    n = state.alive.shape[1]
+    crashed = _settle(pos, vel, alive, last, new_vel, cause, effort, tally.fuel, n)
+    mission_step(state, inputs.scoring, tally, round(time / motion.dt), time, crashed)
 
 
 @njit(cache=True, inline="always")
@@ -166,25 +167,28 @@ def _settle(
     effort: Array,
     fuel: Array,
     n: int,
-) -> None:
-    """The step's outcome: positions, velocities, the crashed out, and the fuel of those
-    that flew it (``effort`` each, or where it is empty ‖v − v0‖: the kinematic ‖a‖·dt)."""
-    for m in range(alive.shape[0]):
-        if not alive[m]:
-            continue
-        for c in range(3):
-            pos[m, c] = last[m, c]
-        if cause[m] > 0:
-            alive[m] = False
-            continue
-        if effort.shape[0]:
-            fuel[m // n] += effort[m]
-        else:
-            dx, dy, dz = (
-                new_vel[m, 0] - vel[m, 0],
-                new_vel[m, 1] - vel[m, 1],
-                new_vel[m, 2] - vel[m, 2],
-            )
-            fuel[m // n] += math.sqrt(dx * dx + dy * dy + dz * dz)
-        for c in range(3):
-            vel[m, c] = new_vel[m, c]
+) -> bool:
+    """The step's outcome: positions, velocities, the crashed out (whether any did), and
+    the fuel of those that flew it (``effort`` each, or where it is empty ‖v − v0‖: the
+    kinematic ‖a‖·dt). Trial by trial, vehicle by vehicle: no division a row."""
+    crashed = False
+    for k in range(fuel.shape[0]):
+        spent = 0.0
+        for m in range(k * n, (k + 1) * n):
+            if not alive[m]:
+                continue
+            for c in range(3):
+                pos[m, c] = last[m, c]
+            if cause[m] > 0:
+                alive[m], crashed = False, True
+                continue
+            if effort.shape[0]:
+                spent += effort[m]
+            else:
+                dx, dy = new_vel[m, 0] - vel[m, 0], new_vel[m, 1] - vel[m, 1]
+                dz = new_vel[m, 2] - vel[m, 2]
+                spent += math.sqrt(dx * dx + dy * dy + dz * dz)
+            for c in range(3):
+                vel[m, c] = new_vel[m, c]
+        fuel[k] += spent
+    return crashed

@@ -62,7 +62,8 @@ def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: 
     state.aim[...] = points[np.minimum(state.reached, last)]
     gap = state.pos - state.aim
     inside = (np.einsum("knc,knc->kn", gap, gap) <= scoring.target_radius**2) & state.alive
-    tally.within[...] += inside
+    counted = inside if scoring.mission != 0 else inside & (state.reached <= last)
+    tally.within[...] += counted  # (reported on tracking only: on targets, until the last)
     moving_on = inside & (state.reached <= last)
     state.reached[...] += moving_on
     tally.hits[...] += moving_on

@@ -114,11 +114,11 @@ PATH_WORLD = parse_map(
     Path("path.toml"),
 )  # fmt: skip
 MISSIONS = [
-    ("handcoded", "path", SimConfig(time=30.0), "c00a6574cad02bc7"),
-    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "85582a7367f706e8"),
-    ("handcoded-recon", "recon-square", SimConfig(time=30.0), "8765b1be334a9386"),
-    ("handcoded-unit", "shifting-goals", SimConfig(time=110.0, dt=0.1), "ed468c3c43767b74"),
-    ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "d5b9afeb34f3d265"),
+    ("handcoded", "path", SimConfig(time=30.0), "cfeaa55c859b3cf9"),
+    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "0d844c8ec1510126"),
+    ("handcoded-recon", "recon-square", SimConfig(time=30.0), "1ae9d68f3e253089"),
+    ("handcoded-unit", "shifting-goals", SimConfig(time=110.0, dt=0.1), "03bdc778ac5f651e"),
+    ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "fbbddf3cd57de2e1"),
 ]
 
 
