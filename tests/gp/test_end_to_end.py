@@ -100,8 +100,9 @@ def test_a_simulation_simulate_refuses_is_refused_before_the_run_starts(tmp_path
 @pytest.mark.parametrize(
     ("settings", "message"),
     [
-        (["--map", "recon-square"], "primitive_set T0: its getTargetPosition is not given by the "
-         "recon mission of map recon-square: expected primitive_set recon"),
+        pytest.param(["--map", "recon-square"], "primitive_set T0: its getTargetPosition is not "
+                     "given by the recon mission of map recon-square: expected primitive_set "
+                     "recon", marks=pytest.mark.slow),
         pytest.param(["--set", "primitive_set=recon"], "primitive_set recon: its "
                      "getNearestUnseen is not given by the targets mission of map baseline",
                      marks=pytest.mark.slow),  # each about 4 s
