@@ -139,7 +139,7 @@ def parse_map(data: dict, path: Path) -> WorldMap:
         name=name,
         time=time,
         start=start,
-        targets=np.array([t.start for t in mission.targets], dtype=float).reshape(-1, 3),
+        targets=mission.starts(),
         box_min=np.array([b[0] for b in all_boxes]),
         box_max=np.array([b[1] for b in all_boxes]),
         sphere_center=np.array([s[0] for s in spheres]).reshape(-1, 3),

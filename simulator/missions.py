@@ -133,6 +133,10 @@ class Mission:
         """Every target of every phase, in order (what Targets holds)."""
         return tuple(t for phase in self.phases for t in phase.targets)
 
+    def starts(self) -> np.ndarray:
+        """Where every target is at time 0 (G, 3): a map's ``targets``."""
+        return np.array([t.start for t in self.targets], dtype=float).reshape(-1, 3)
+
     @property
     def moving(self) -> bool:
         return any(t.shape != "point" for t in self.targets)
@@ -299,8 +303,10 @@ def _region(table: dict, where: str) -> Region:
             f"{where}: mission.cell: expected a side no larger than the region's largest "
             f"({max(sides):g}), got {cell:g}"
         )
-    if math.prod(side / cell for side in sides) > MAX_CELLS:  # (before counting: no overflow)
-        shown = " × ".join(f"{side / cell:.3g}" for side in sides)
+    region = Region(low, high, cell, view, weight)
+    # an axis of more than MAX_CELLS is refused before counting (its count could overflow)
+    if max(side / cell for side in sides) > MAX_CELLS or region.cells > MAX_CELLS:
+        shown = " × ".join(f"{side / cell:.6g}" for side in sides)
         raise SimulationError(
             f"{where}: mission.region: expected at most {MAX_CELLS:,} cells, got {shown} "
             "(a larger cell)"
@@ -309,7 +315,7 @@ def _region(table: dict, where: str) -> Region:
         raise SimulationError(
             f"{where}: mission.unseen_weight: expected at most {MAX_WEIGHT:g}, got {weight:g}"
         )
-    return Region(low, high, cell, view, weight)
+    return region
 
 
 def _number(value: object, where: str, expected: str) -> float:

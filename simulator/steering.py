@@ -22,7 +22,7 @@ from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
-from simulator.inputs import Inputs, State, Targets, build_inputs
+from simulator.inputs import Inputs, State, Targets, build_inputs, build_targets
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
 from simulator.missions import Mover, Phase
@@ -112,9 +112,8 @@ def fly_steered(
             if not state.alive.any():
                 break
             for action, where in source.commands(step, state, flight.inputs):
-                steer = _apply(flight, action, where, step, config.dt)
+                steer, world = _apply(flight, world, action, where, step, config.dt)
                 applied.append(steer)
-                world = _steered_world(world, steer)
             flight.advance((step + 1) * config.dt)
             source.show(state, flight.inputs, (step + 1) * config.dt)
             if watcher:
@@ -122,7 +121,11 @@ def fly_steered(
     return results(tally, state, [seed], world, config, end)[0], applied, world
 
 
-def _apply(flight: Flight, action: str, where: np.ndarray, step: int, dt: float) -> Steer:
+def _apply(
+    flight: Flight, world: WorldMap, action: str, where: np.ndarray, step: int, dt: float
+) -> tuple[Steer, WorldMap]:
+    """The command applied after step ``step``: the map steered, and the flight's targets
+    rebuilt from it (inputs.build_targets: one rule for a map's targets and a steered one's)."""
     if action not in ACTIONS or where.shape != (3,) or not np.isfinite(where).all():
         raise SimulationError(f"steering: expected (move or append, a point), got {action!r}")
     inputs, state = flight.inputs, flight.state
@@ -130,44 +133,17 @@ def _apply(flight: Flight, action: str, where: np.ndarray, step: int, dt: float)
     phase = kernels.mission.phase_of(targets, step)
     if action == "move":
         g = current_target(state, targets, phase)
-        targets = _moved(targets, g, where)
     else:
         g = int(targets.phase_last[-1]) + 1
-        targets = _appended(targets, where)
         flight.tally.done[:] = np.nan  # a new last target: the mission is not done
+    steer = Steer(step, action, g, (float(where[0]), float(where[1]), float(where[2])))
+    world = _steered_world(world, steer)
+    targets = build_targets(world.mission, dt)
     flight.inputs = inputs._replace(scoring=inputs.scoring._replace(targets=targets))
     kernels.mission.aim_all(
         state, kernels.mission.target_points(targets, step * dt), targets.phase_last[phase]
     )
-    return Steer(step, action, g, (float(where[0]), float(where[1]), float(where[2])))
-
-
-def _moved(targets: Targets, g: int, where: np.ndarray) -> Targets:
-    point, shape = targets.point.copy(), targets.shape.copy()
-    point[g], shape[g] = where, 0  # a fixed point now
-    moving = bool((shape != 0).any())
-    return targets._replace(point=point, shape=shape, moving=moving)
-
-
-def _appended(targets: Targets, where: np.ndarray) -> Targets:
-    """A fixed point after the last target (of the last sequence: it is the last index)."""
-
-    def grow(a: np.ndarray, value: object) -> np.ndarray:
-        return np.concatenate([a, np.array([value], dtype=a.dtype)])
-
-    last = targets.phase_last.copy()
-    last[-1] += 1
-    return targets._replace(
-        point=np.vstack([targets.point, where[None]]),
-        shape=grow(targets.shape, 0),
-        radius=grow(targets.radius, 0.0),
-        period=grow(targets.period, 0.0),
-        speed=grow(targets.speed, 0.0),
-        path_first=grow(targets.path_first, 0),
-        path_rows=grow(targets.path_rows, 0),
-        closed=grow(targets.closed, False),
-        phase_last=last,
-    )
+    return steer, world
 
 
 def _steered_world(world: WorldMap, steer: Steer) -> WorldMap:
@@ -185,8 +161,7 @@ def _steered_world(world: WorldMap, steer: Steer) -> WorldMap:
         last = phases[-1]
         phases[-1] = Phase(last.time, (*last.targets, Mover("point", steer.position)))
     mission = dataclasses.replace(world.mission, phases=tuple(phases))
-    targets = np.array([t.start for t in mission.targets], dtype=float).reshape(-1, 3)
-    return dataclasses.replace(world, mission=mission, targets=targets)
+    return dataclasses.replace(world, mission=mission, targets=mission.starts())
 
 
 class Sliders:

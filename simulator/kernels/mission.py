@@ -14,10 +14,10 @@ import math
 import numpy as np
 from numba import njit
 
-from simulator.inputs import Recon, Scoring, State, Tally, Targets
+from simulator.inputs import MISSIONS, Recon, Scoring, State, Tally, Targets
 from simulator.kernels.types import Array, Vec3
 
-RECON = 2  # Scoring.mission of a recon mission (inputs.MISSIONS)
+TARGETS, RECON = MISSIONS.index("targets"), MISSIONS.index("recon")  # Scoring.mission
 
 
 @njit(cache=True, inline="always")
@@ -117,14 +117,13 @@ def mission_step(
     phase = phase_of(targets, tick)
     last = targets.phase_last[phase]
     points = target_points(targets, time)
-    if phase > 0 and targets.phase_tick[phase] == tick:  # an event: the new sequence's first
+    came = phase > 0 and targets.phase_tick[phase] == tick  # an event, in this step
+    if came:  # the new sequence's first is every vehicle's current target
         state.reached[:] = targets.phase_first[phase]
-        aim_all(state, points, last)
-    elif targets.moving:
+    if came or targets.moving:
         aim_all(state, points, last)
     finished = reach_targets(state, scoring, tally, points, last)
     accumulate(state, scoring, tally)
-    came = phase > 0 and targets.phase_tick[phase] == tick
     if phase == targets.phase_tick.shape[0] - 1 and (finished or crashed or came):
         _check_done(state, tally, last, time)  # (no event still to come)
 
@@ -158,7 +157,7 @@ def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, l
     r2 = scoring.target_radius * scoring.target_radius
     # within_target is reported on a tracking mission: on targets, a vehicle past its last
     # is not even measured (a fixed sequence's flight as fast as before missions)
-    counting = scoring.mission != 0
+    counting = scoring.mission != TARGETS
     for k in range(alive.shape[0]):
         for i in range(alive.shape[1]):
             if not alive[k, i] or (reached[k, i] > last and not counting):

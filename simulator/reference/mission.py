@@ -62,7 +62,8 @@ def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: 
     state.aim[...] = points[np.minimum(state.reached, last)]
     gap = state.pos - state.aim
     inside = (np.einsum("knc,knc->kn", gap, gap) <= scoring.target_radius**2) & state.alive
-    counted = inside if scoring.mission != 0 else inside & (state.reached <= last)
+    targets_only = scoring.mission == MISSIONS.index("targets")
+    counted = inside & (state.reached <= last) if targets_only else inside
     tally.within[...] += counted  # (reported on tracking only: on targets, until the last)
     moving_on = inside & (state.reached <= last)
     state.reached[...] += moving_on

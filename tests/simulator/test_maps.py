@@ -145,6 +145,13 @@ def test_a_users_map_with_obstacles(tmp_path):
         (TRACK + "shape = {a = 1}\n", "targets[0].shape"),
         (RECON.replace("cell = 10", "cell = 1e-300"), "at most 1,000,000 cells"),
         (RECON.replace("cell = 10", "cell = 500"), "no larger than the region's largest"),
+        (  # 1000.4 × 999.5 cells of side 1 round up to 1001 × 1000: over by the rounding
+            RECON.replace("cell = 10", "cell = 1").replace(
+                "min = [-40, 0, -40], max = [40, 10, 40]",
+                "min = [0, 0, 0], max = [1000.4, 1, 999.5]",
+            ),
+            "at most 1,000,000 cells",
+        ),
         (RECON + "unseen_weight = 1e308\n", "unseen_weight: expected at most"),
         (
             TRACK + 'shape = "circle"\ncenter = [1e9, 5, 0]\nradius = 1e9\nperiod = 5\n',
