@@ -13,6 +13,7 @@ from primitives.table import (
     Primitive,
     PrimitiveSet,
     primitive_set,
+    ungiven_terminals,
 )
 
 __all__ = [
@@ -28,4 +29,5 @@ __all__ = [
     "Primitive",
     "PrimitiveSet",
     "primitive_set",
+    "ungiven_terminals",
 ]

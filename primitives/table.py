@@ -69,6 +69,14 @@ ROLE_TERMINALS = ("getClosestOtherRole",)
 # Terminals only a recon mission gives, and those it cannot (it has no targets)
 RECON_TERMINALS = ("getNearestUnseen",)
 TARGET_TERMINALS = ("getTargetPosition",)
+
+
+def ungiven_terminals(mission_kind: str) -> tuple[str, ...]:
+    """The terminals a map's mission of this kind cannot give (simulate refuses a controller
+    that senses one, gp a primitive set that holds one)."""
+    return TARGET_TERMINALS if mission_kind == "recon" else RECON_TERMINALS
+
+
 # What a controller senses when it does not say (contract 1), and the set "all": every
 # terminal of a swarm of one role on a mission of targets
 SWARM_TERMINALS = tuple(t for t in TERMINALS if t not in ROLE_TERMINALS + RECON_TERMINALS)

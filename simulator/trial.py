@@ -12,7 +12,7 @@ from types import ModuleType, SimpleNamespace
 
 import numpy as np
 
-from primitives import RECON_TERMINALS, ROLE_TERMINALS, TARGET_TERMINALS
+from primitives import ROLE_TERMINALS, ungiven_terminals
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
@@ -58,9 +58,8 @@ def check_mission_terminals(controller: LoadedController, world: WorldMap) -> No
     """A SimulationError where the controller senses what the map's mission cannot give:
     the nearest unseen cell without a recon region, a target on a recon mission."""
     recon = world.mission.kind == "recon"
-    wrong = RECON_TERMINALS if not recon else TARGET_TERMINALS
     for name in controller.terminals:
-        if name in wrong:
+        if name in ungiven_terminals(world.mission.kind):
             mission = f"the {world.mission.kind} mission of map {world.name}"
             has = "cells to see, no targets" if recon else "targets, no cells to see"
             instead = (

@@ -20,7 +20,7 @@ from gp.evaluation.individual import evaluation_args
 from gp.evaluation.programs import ProcessPool
 from gp.params import Params
 from gp.params_check import RECON_OBJECTIVES
-from primitives import RECON_TERMINALS, SETS, TARGET_TERMINALS
+from primitives import SETS, ungiven_terminals
 
 DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and answers
 BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
@@ -72,8 +72,7 @@ def _check_mission(params: Params, described: dict[str, Any]) -> None:
         return
     kind = world.get("mission", "targets")
     recon = kind == "recon"
-    wrong = TARGET_TERMINALS if recon else RECON_TERMINALS
-    senses = [t for t in SETS[params.primitive_set].terminals if t in wrong]
+    senses = [t for t in SETS[params.primitive_set].terminals if t in ungiven_terminals(kind)]
     if senses:
         instead = "recon" if recon else "T0 (or another of targets)"
         raise GPError(
