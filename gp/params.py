@@ -84,6 +84,19 @@ class Params:
     # "fitness": tournament on the fitness, uniform replacement (the thesis's); "nsga2":
     # steady-state NSGA-II over gp.engine.objectives.NAMES (gp.engine.nsga2)
     selection: str = "fitness"
+    # the member a child replaces under selection "fitness": "uniform" (the thesis's, ECJ's
+    # steadystate.params) or "tournament-worst" (the worst of replacement_size drawn)
+    replacement: str = "uniform"
+    replacement_size: int = 7
+    # a copy (reproduction, or a child refused for its depth or size) keeps its parent's
+    # fitness and is not flown again (ECJ: docs/model.md §9); false: copies fly new trials
+    copy_fitness: bool = True
+    # a program's fitness the mean over every trial flown for it in the run, in every member
+    # holding it; memory_trials = M > 0: a program with M trials is not flown again
+    program_memory: bool = False
+    memory_trials: int = 0
+    # a child whose program is already in its population is bred again, up to this often
+    clone_retries: int = 0
     # the objectives NSGA-II selects on and a run records (gp.engine.objectives.CATALOGUE,
     # e.g. ["crashes", "fuel", "completion_time"]); []: gp.engine.objectives.NAMES
     objectives: tuple[str, ...] = ()
@@ -101,6 +114,10 @@ class Params:
     worst_fitness: float = WORST_FITNESS
     # the best of run re-flown at the end on this many fresh trials (0: not validated)
     validation_trials: int = 100
+    # the champion: the `champions` best distinct programs of the run (by in-run fitness)
+    # flown on champion_trials fresh trials; the best of them reported on the validation's
+    champions: int = 10
+    champion_trials: int = 50
     # speed only
     workers: int = 0  # 0: the number of cores
     timeout: float = 300.0  # seconds one convert or simulate call may take

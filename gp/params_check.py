@@ -26,6 +26,8 @@ MAX_VALIDATION_TRIALS = 10_000
 MAX_WORKERS = 1024  # each worker runs two servers: more would only overload the machine
 MAX_ISLANDS = 10_000
 SELECTIONS = ("fitness", "nsga2")
+REPLACEMENTS = ("uniform", "tournament-worst")
+MAX_CHAMPIONS = 1000
 PROBABILITIES = ("crossover_prob", "reproduction_prob", "mutation_prob")
 SUM_TOLERANCE = 1e-9
 # the objectives a simulate trial reports (gp.engine.objectives): +1 maximised, -1 minimised
@@ -72,11 +74,14 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     if p.get("selection", "fitness") not in SELECTIONS:
         expected = " or ".join(map(repr, SELECTIONS))
         yield f"selection: expected {expected}, got {p['selection']!r}"
+    yield from _search(p)
     yield from _integer(p, "migration_interval", 1, MAX_EVALUATIONS)
     yield from _integer(p, "migrants", 0, p.get("population", 2))
     yield from _integer(p, "breed_ahead", 1, MAX_SIZE)
     yield from _positive(p, "worst_fitness", " (above any fitness a simulation gives)")
     yield from _integer(p, "validation_trials", 0, MAX_VALIDATION_TRIALS)
+    yield from _integer(p, "champions", 1, MAX_CHAMPIONS)
+    yield from _integer(p, "champion_trials", 1, MAX_VALIDATION_TRIALS)
     yield from _integer(p, "workers", 0, MAX_WORKERS)
     yield from _positive(p, "timeout")  # finite: a time-out of inf waits for ever
     if p.get("pipeline", "serve") not in ("serve", "process"):
@@ -85,6 +90,27 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
     yield from _roles(p)
     yield from _objectives(p)
     yield from _fitness_terms(p)
+
+
+def _search(p: dict[str, Any]) -> Iterator[str]:
+    """Replacement, program memory and clone retries (docs/model.md §9)."""
+    replacement = p.get("replacement", "uniform")
+    if replacement not in REPLACEMENTS:
+        expected = " or ".join(map(repr, REPLACEMENTS))
+        yield f"replacement: expected {expected}, got {replacement!r}"
+    elif replacement != "uniform" and p.get("selection", "fitness") == "nsga2":
+        yield (
+            f"replacement: selection nsga2 removes the worst of the N + 1 itself: expected "
+            f"'uniform' with it, got {replacement!r}"
+        )
+    yield from _integer(p, "replacement_size", 1, MAX_SIZE)
+    yield from _integer(p, "memory_trials", 0, MAX_EVALUATIONS)
+    if p.get("memory_trials", 0) and not p.get("program_memory", False):
+        yield (
+            f"memory_trials: counts the trials of program_memory: expected program_memory = "
+            f"true with it, got memory_trials = {p['memory_trials']} without"
+        )
+    yield from _integer(p, "clone_retries", 0, MAX_SIZE)
 
 
 def _objectives(p: dict[str, Any]) -> Iterator[str]:

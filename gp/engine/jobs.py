@@ -26,13 +26,25 @@ def evaluation_seed(run_seed: int, evaluation: int) -> int:
 
 
 @dataclass(frozen=True)
+class Inherited:
+    """What a copy takes from its parent instead of flying (ECJ: docs/model.md §9)."""
+
+    fitness: float
+    seed: int  # the seed of the flight that gave that fitness
+    objectives: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
 class Job:
-    """One evaluation to do: its number in the run, the trees, the simulation seed."""
+    """One evaluation to do: its number in the run, the trees, the simulation seed; and
+    whether it flies (else it takes its parent's figures, or its program's mean)."""
 
     evaluation: int
     trees: Trees
     seed: int
     origin: str = "init"  # the operator that bred it
+    flies: bool = True
+    inherited: Inherited | None = None  # a copy's parent's figures (when it does not fly)
 
 
 @dataclass(frozen=True)

@@ -102,25 +102,50 @@ def breed(
     rules: Breeding,
     rng: random.Random,
     choose: Callable[[], int] | None = None,
-) -> tuple[Trees, str]:
-    """One child and the name of the operator that made it, parents by tournament on the
-    fitness, or each the index ``choose()`` draws (NSGA-II's tournament: gp.engine.selection)."""
+) -> tuple[Trees, str, int | None]:
+    """One child, the name of the operator that made it and, when the child is its parent
+    unchanged (reproduction, or a child refused for its depth or size), that parent's index;
+    parents by tournament on the fitness, or each the index ``choose()`` draws (NSGA-II's
+    tournament: gp.engine.selection)."""
     total = rules.crossover_prob + rules.reproduction_prob + rules.mutation_prob
     draw = rng.random() * total
     sizes = [trees_size(t) for t in individuals] if rules.parsimony and choose is None else None
 
-    def parent() -> Trees:
+    def parent() -> int:
         if choose is not None:
-            return individuals[choose()]
-        return individuals[tournament(fitnesses, rules.tournament_size, rng, sizes)]
+            return choose()
+        return tournament(fitnesses, rules.tournament_size, rng, sizes)
 
     if draw < rules.crossover_prob:
-        return crossover(parent(), parent(), rules, rng), "crossover"
+        mother = parent()
+        child = crossover(individuals[mother], individuals[parent()], rules, rng)
+        return child, "crossover", _copied(child, individuals, mother)
     if draw < rules.crossover_prob + rules.reproduction_prob:
-        return parent(), "reproduction"
-    return mutation(parent(), pset, rules, rng), "mutation"
+        chosen = parent()
+        return individuals[chosen], "reproduction", chosen
+    chosen = parent()
+    child = mutation(individuals[chosen], pset, rules, rng)
+    return child, "mutation", _copied(child, individuals, chosen)
+
+
+def _copied(child: Trees, individuals: Sequence[Trees], parent: int) -> int | None:
+    """``parent`` if the operator gave the parent itself back (a refused child), else None:
+    a child that merely equals its parent is new to ECJ and flies (docs/model.md §9)."""
+    return parent if child is individuals[parent] else None
 
 
 def replacement(population_size: int, rng: random.Random) -> int:
-    """The member a child replaces: uniform at random (ECJ's steady-state default)."""
+    """The member a child replaces: uniform at random (ECJ's steadystate.params)."""
     return rng.randrange(population_size)
+
+
+def worst_of(fitnesses: Sequence[float], size: int, rng: random.Random) -> int:
+    """The member a child replaces under ``replacement = "tournament-worst"``: the highest
+    fitness of ``size`` drawn with replacement (ECJ's TournamentSelection with pick-worst);
+    ties: the first drawn."""
+    worst = rng.randrange(len(fitnesses))
+    for _ in range(size - 1):
+        contender = rng.randrange(len(fitnesses))
+        if fitnesses[contender] > fitnesses[worst]:
+            worst = contender
+    return worst

@@ -10,7 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from gp.engine.jobs import Job
-from gp.engine.tree import Trees
+from gp.engine.memory import ProgramRecord
+from gp.engine.tree import Trees, program_id
 
 
 @dataclass
@@ -21,6 +22,11 @@ class Member:
     seed: int
     # gp.engine.objectives.NAMES; () if the evaluator gave none
     objectives: tuple[float, ...] = ()
+    program: str = ""  # gp.engine.tree.program_id of the trees, filled in when not given
+
+    def __post_init__(self) -> None:
+        if not self.program:
+            self.program = program_id(self.trees)
 
 
 @dataclass
@@ -37,6 +43,9 @@ class State:
     eval_seconds: float = 0.0
     failures: int = 0
     rng_state: tuple = field(default=())
+    # every program evaluated in the run, by gp.engine.tree.program_id (gp.engine.memory)
+    programs: dict[str, ProgramRecord] = field(default_factory=dict)
+    flights_saved: int = 0  # evaluations that took a fitness without flying
 
 
 @dataclass(frozen=True)
@@ -53,5 +62,9 @@ class Row:
     origin: str
     island: int
     objectives: tuple[float, ...]  # gp.engine.objectives.NAMES, or () if none were given
+    program: str  # gp.engine.tree.program_id
+    novel: bool  # the program's first evaluation in the run
+    distinct: int  # distinct programs in the population after the insertion
+    flew: bool  # flown for this evaluation (else its fitness was a copy's or the memory's)
     seconds: float
     sim_seconds: float

@@ -1,7 +1,8 @@
 """Parents, the member a child replaces and an island's best, by the run's ``selection``.
 
 - ``"fitness"`` (the thesis's): tournament on the fitness (:func:`gp.engine.operators.tournament`),
-  the child replaces a member drawn uniformly; best is lowest fitness.
+  the child replaces a member drawn uniformly (``replacement = "uniform"``) or the worst of
+  ``replacement_size`` drawn (``"tournament-worst"``); best is lowest fitness.
 - ``"nsga2"``: tournament on NSGA-II's crowded comparison, the child joins and the worst of
   the N + 1 leaves (:mod:`gp.engine.nsga2`); best is first by the crowded comparison.
 
@@ -17,7 +18,7 @@ from typing import TYPE_CHECKING
 from gp.engine import nsga2
 from gp.engine.jobs import Job, Result
 from gp.engine.objectives import weights_of, worst
-from gp.engine.operators import replacement
+from gp.engine.operators import replacement, worst_of
 from gp.engine.tree import trees_size
 from gp.errors import GPError
 from gp.params import Params
@@ -43,6 +44,8 @@ def replaced(
 ) -> int | None:
     """The index of the member ``child`` replaces; None when the child itself is the one
     that leaves (NSGA-II: it is the worst of the N + 1)."""
+    if params.selection == "fitness" and params.replacement == "tournament-worst":
+        return worst_of([m.fitness for m in members], params.replacement_size, rng)
     if params.selection == "fitness":
         return replacement(len(members), rng)
     ranking = nsga2.rank([m.objectives for m in members] + [child.objectives], _weights(params))

@@ -11,6 +11,7 @@ from the root: ``()`` is the root, ``(1, 0)`` the first child of the second.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterator
 
 from gp.errors import GPError
@@ -25,6 +26,7 @@ Trees = tuple[Tree, ...]
 
 __all__ = ["Path", "Tree", "Trees", "depth", "is_terminal", "parse", "parse_trees", "paths"]
 __all__ += ["replace", "size", "subtree", "text_of", "to_sexpr", "trees_depth", "trees_size"]
+__all__ += ["program_id"]
 
 
 def paths(tree: Tree, prefix: Path = ()) -> Iterator[tuple[Path, Tree]]:
@@ -77,3 +79,13 @@ def text_of(individual: Trees) -> str:
 def parse_trees(text: str) -> Trees:
     """:func:`text_of`'s text (or an individual's file) as the individual; a GPError."""
     return parse_individual(text, GPError)
+
+
+def program_id(individual: Trees) -> str:
+    """A stable name of the individual's program: the first 16 hex digits of the SHA-256 of
+    its canonical text (:func:`text_of`), the same on every machine and run.
+
+    >>> program_id((parse("(vSub getTargetPosition myClosestNeighbor)"),))
+    '15ebc8b488a82840'
+    """
+    return hashlib.sha256(text_of(individual).encode()).hexdigest()[:16]

@@ -2,8 +2,9 @@
 either the previous checkpoint or the new one, never a torn file.
 
 It holds the whole :class:`gp.engine.steady_state.State`: the population (every island's, with
-each member's objectives), the children bred but
-not yet inserted, the counters, the best of run and the Mersenne Twister's state. Trees are
+each member's objectives), the children bred but not yet inserted (whether each flies, and
+a copy's inherited figures), the archive of every program evaluated
+(:mod:`gp.engine.memory`), the counters, the best of run and the Mersenne Twister's state. Trees are
 stored as s-expressions. It also records the parameters the run was made with and their
 SHA-256 digest, so that ``--resume`` can tell a ``params.toml`` edited since
 (:mod:`gp.run.verify`), and, when the map is a file, that file's SHA-256 as it was when the run
@@ -20,7 +21,8 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from gp.engine.jobs import Job
+from gp.engine.jobs import Inherited, Job
+from gp.engine.memory import ProgramRecord
 from gp.engine.population import Member, State
 from gp.engine.tree import parse_trees, text_of
 from gp.errors import GPError
@@ -28,7 +30,9 @@ from gp.params import Params
 from gp.simulate_command import is_map_name
 from primitives.atomic_write import write_atomically
 
-VERSION = 3  # 2: the parameters and their digest are recorded; 3: members' objectives
+# 2: the parameters and their digest are recorded; 3: members' objectives; 4: the archive of
+# programs, and children that do not fly (copies keep their parent's fitness, as in ECJ)
+VERSION = 4
 SPEED_ONLY = ("workers", "timeout", "pipeline")  # parameters that change only the speed
 
 
@@ -108,12 +112,26 @@ def _member(m: Member) -> list:
     return [text_of(m.trees), m.fitness, m.evaluation, m.seed, list(m.objectives)]
 
 
+def _job(j: Job) -> list:
+    entry = [j.evaluation, text_of(j.trees), j.seed, j.origin, j.flies]
+    if j.inherited is not None:
+        entry += [j.inherited.fitness, j.inherited.seed, list(j.inherited.objectives)]
+    return entry
+
+
+def _record(name: str, r: ProgramRecord) -> list:
+    sums = r.objective_sums
+    return [name, r.first_evaluation, r.evaluations, r.flights, r.fitness_sum, sums, r.last_seed]
+
+
 def _to_dict(state: State) -> dict:
     version, internal, gauss = state.rng_state
     return {
         "version": VERSION,
         "population": [_member(m) for m in state.population],
-        "pending": [[j.evaluation, text_of(j.trees), j.seed, j.origin] for j in state.pending],
+        "pending": [_job(j) for j in state.pending],
+        "programs": [_record(name, r) for name, r in state.programs.items()],
+        "flights_saved": state.flights_saved,
         "next_evaluation": state.next_evaluation,
         "inserted": state.inserted,
         "best": _member(state.best) if state.best else None,
@@ -132,8 +150,21 @@ def _from_dict(data: dict) -> State:
         return Member(parse_trees(text), float(fitness), int(evaluation), int(seed), values)
 
     def job(entry: list) -> Job:
-        evaluation, text, seed, origin = entry
-        return Job(int(evaluation), parse_trees(text), int(seed), str(origin))
+        evaluation, text, seed, origin, flies, *copy = entry
+        inherited = None
+        if copy:
+            fitness, parent_seed, objectives = copy
+            values = tuple(float(v) for v in objectives)
+            inherited = Inherited(float(fitness), int(parent_seed), values)
+        trees = parse_trees(text)
+        return Job(int(evaluation), trees, int(seed), str(origin), bool(flies), inherited)
+
+    def record(entry: list) -> tuple[str, ProgramRecord]:
+        name, first, evaluations, flights, total, sums, last_seed = entry
+        values = [float(v) for v in sums]
+        kept = ProgramRecord(int(first), int(evaluations), int(flights), float(total), values)
+        kept.last_seed = int(last_seed)
+        return str(name), kept
 
     version, internal, gauss = data["rng_state"]
     return State(
@@ -147,4 +178,6 @@ def _from_dict(data: dict) -> State:
         eval_seconds=float(data["eval_seconds"]),
         failures=int(data["failures"]),
         rng_state=(int(version), tuple(int(x) for x in internal), gauss),
+        programs=dict(record(r) for r in data["programs"]),
+        flights_saved=int(data["flights_saved"]),
     )

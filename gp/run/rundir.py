@@ -1,8 +1,9 @@
 """The run directory ``runs/NAME/`` and everything written into it.
 
 - ``params.toml``: the parameters fully resolved, the seed included;
-- ``evolution.csv``: one row per evaluation (see :data:`COLUMNS`): its island and its
-  objectives (:mod:`gp.engine.objectives`) too;
+- ``evolution.csv``: one row per evaluation (see :data:`COLUMNS`): its island, its
+  objectives (:mod:`gp.engine.objectives`), its program, whether it is novel and flew, and
+  the population's distinct programs too;
 - ``best.sexpr``, ``best.py``: the best of run and its controller module;
 - ``summary.json``: the best's fitness, depth, size, evaluation and seed (Table 10's columns);
 - ``fitness.png``: best so far and population mean over evaluations (Figures 16–17);
@@ -37,12 +38,15 @@ _BEFORE = (
     "evaluation", "fitness", "best_so_far", "population_mean", "depth", "size", "seed",
     "origin", "island",
 )  # fmt: skip
+# the program (gp.engine.tree.program_id), whether it is new to the run, the distinct
+# programs of the population after the insertion, and whether it flew (docs/model.md §9)
+_DIVERSITY = ("program", "novel", "distinct", "flew")
 _AFTER = ("seconds", "sim_seconds")
 
 
 def columns(objectives: tuple[str, ...] = OBJECTIVES) -> tuple[str, ...]:
     """evolution.csv's columns for a run of these objectives (Params.objective_names)."""
-    return (*_BEFORE, *objectives, *_AFTER)
+    return (*_BEFORE, *objectives, *_DIVERSITY, *_AFTER)
 
 
 COLUMNS = columns()  # a run's of the default objectives
@@ -151,7 +155,8 @@ def _cells(row: Row, names: tuple[str, ...]) -> list[object]:
     empty."""
     objectives: list[object] = list(row.objectives) or [""] * len(names)
     before = [getattr(row, name) for name in _BEFORE]
-    return before + objectives + [getattr(row, name) for name in _AFTER]
+    diversity = [row.program, int(row.novel), row.distinct, int(row.flew)]
+    return before + objectives + diversity + [getattr(row, name) for name in _AFTER]
 
 
 def _is_run_directory(path: Path) -> bool:

@@ -34,8 +34,8 @@ def verify(run_dir: RunDir, params: Params, point: Checkpoint) -> None:
     _same_parameters(recorded(params), point.params, where)
     _same_map(params.map, point.map_sha256, where)
     _possible(point.state, params, f"{where}: the checkpoint")
-    _rows(run_dir.csv, point.state.inserted, where)
-    _individuals(run_dir.individuals, point.state.inserted, where)
+    flown = _rows(run_dir.csv, point.state.inserted, where)
+    _individuals(run_dir.individuals, flown, where)
 
 
 def _same_parameters(now: dict, then: dict, where: str) -> None:
@@ -91,7 +91,9 @@ def _possible(state: State, params: Params, where: str) -> None:
             )
 
 
-def _rows(path: Path, inserted: int, where: str) -> None:
+def _rows(path: Path, inserted: int, where: str) -> list[int]:
+    """Check the rows the checkpoint accounts for; the evaluations among them that flew (a
+    copy, or a program remembered, took its fitness without files)."""
     try:
         with open(path, newline="") as handle:
             rows = list(csv.reader(handle))
@@ -109,14 +111,17 @@ def _rows(path: Path, inserted: int, where: str) -> None:
                 f"{where}: {path.name} row {expected + 1} is evaluation {number!r}, expected "
                 f"{expected}"
             )
+    flew = rows[0].index("flew") if rows and "flew" in rows[0] else None
+    counted = rows[1 : inserted + 1]
+    return [e for e, row in enumerate(counted) if flew is None or row[flew] != "0"]
 
 
-def _individuals(folder: Path, inserted: int, where: str) -> None:
+def _individuals(folder: Path, flown: list[int], where: str) -> None:
     if not folder.is_dir():
         raise GPError(f"{where}: {folder} is missing: the run's individuals are gone")
     if not any(folder.iterdir()):
         return  # evaluated in-process (tests): no files were written
-    missing = [e for e in range(inserted) if not individual_files(folder, e)[0].is_file()]
+    missing = [e for e in flown if not individual_files(folder, e)[0].is_file()]
     if missing:
         more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
         name = individual_files(folder, missing[0])[0].name

@@ -67,9 +67,11 @@ def test_every_row_is_the_fitness_simulate_wrote_for_that_individual(real_run):
     with open(real_run / "evolution.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
     assert [int(r["evaluation"]) for r in rows] == list(range(16))
-    for row in rows:
-        report = real_run / "individuals" / f"ind-{int(row['evaluation']):06d}.json"
+    for row in rows:  # a copy flies nothing: its fitness and seed are its parent's
+        flown = row if row["flew"] == "1" else next(r for r in rows if r["seed"] == row["seed"])
+        report = real_run / "individuals" / f"ind-{int(flown['evaluation']):06d}.json"
         assert float(row["fitness"]) == json.loads(report.read_text())["fitness"]
+    assert rows[9]["flew"] == "1"
     row = rows[9]  # one bred child, flown again from its own files
     controller = real_run / "individuals" / "ind-000009.py"
     assert simulate_fitness(controller, int(row["seed"]), 2) == float(row["fitness"])
@@ -180,7 +182,7 @@ def engine_trees(seed, count=1):
     trees = initial_population(pset, 12, 2, 6, rng, trees=count)
     fitnesses = [rng.random() for _ in trees]
     for _ in range(40):
-        child, _ = breed(trees, fitnesses, pset, Breeding(mutation_prob=0.2), rng)
+        child, _, _ = breed(trees, fitnesses, pset, Breeding(mutation_prob=0.2), rng)
         index = replacement(len(trees), rng)
         trees[index], fitnesses[index] = child, rng.random()
     return trees

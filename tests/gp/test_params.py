@@ -100,6 +100,19 @@ def test_params_toml_round_trips_every_field(tmp_path, map_name, roles):
             {"evaluations": 10},
             "evaluations: expected an integer from the population (350) to",
         ),
+        # issue 33: replacement, program memory, clone retries and the champion
+        ({"replacement": "worst"}, "replacement: expected 'uniform' or 'tournament-worst', got"),
+        (
+            {"replacement": "tournament-worst", "selection": "nsga2"},
+            "replacement: selection nsga2 removes the worst of the N + 1 itself",
+        ),
+        ({"replacement_size": 0}, "replacement_size: expected an integer from 1 to"),
+        ({"clone_retries": -1}, "clone_retries: expected an integer from 0 to"),
+        ({"memory_trials": -5, "program_memory": True}, "memory_trials: expected an integer"),
+        ({"memory_trials": 25}, "memory_trials: counts the trials of program_memory"),
+        ({"champions": 0}, "champions: expected an integer from 1 to 1,000, got 0"),
+        ({"champion_trials": 0}, "champion_trials: expected an integer from 1 to"),
+        ({"copy_fitness": "yes"}, "copy_fitness must be bool"),
         # issue 12: selection and the island model
         ({"selection": "pareto"}, "selection: expected 'fitness' or 'nsga2', got 'pareto'"),
         ({"islands": 0}, "islands: expected an integer from 1 to 10,000, got 0"),

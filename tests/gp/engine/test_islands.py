@@ -98,7 +98,9 @@ class Recording(ObjectiveEvaluator):
 
 REPRODUCTION = Params(population=8, islands=3, evaluations=120, trials=1, workers=2,
                       crossover_prob=0.0, reproduction_prob=1.0, breed_ahead=1,
-                      migration_interval=10, migrants=2)  # fmt: skip
+                      migration_interval=10, migrants=2,
+                      copy_fitness=False)  # fmt: skip
+# (copy_fitness false: every child flies, so the evaluator sees each)
 
 
 @pytest.mark.parametrize("selection", ["fitness", "nsga2"])

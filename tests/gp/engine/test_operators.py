@@ -126,7 +126,7 @@ def test_many_generations_of_breeding_stay_within_17(seed):
     population = [(half_and_half(T0, 2, 6, rng),) for _ in range(20)]
     fitnesses = [rng.random() for _ in population]
     for _ in range(200):
-        child, _ = breed(population, fitnesses, T0, RULES, rng)
+        child, _, _ = breed(population, fitnesses, T0, RULES, rng)
         index = replacement(len(population), rng)
         population[index], fitnesses[index] = child, rng.random()
         assert depth(child[0]) <= 17

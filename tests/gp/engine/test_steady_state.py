@@ -49,7 +49,8 @@ def without_timing(rows):
 def test_population_is_constant_once_full_and_evaluations_are_counted_exactly(small):
     evaluator = CountingEvaluator()
     state, rows, sizes, _ = evolve(small, evaluator)
-    assert sorted(evaluator.calls) == list(range(small.evaluations))
+    assert sorted(evaluator.calls) == [r.evaluation for r in rows if r.flew]
+    assert state.flights_saved == sum(not r.flew for r in rows) > 0
     assert [r.evaluation for r in rows] == list(range(small.evaluations))
     assert sizes == [min(i + 1, small.population) for i in range(small.evaluations)]
     assert len(state.population) == small.population
@@ -97,22 +98,30 @@ def test_child_i_is_bred_once_children_up_to_i_minus_breed_ahead_are_in(small, b
             assert next_evaluation == min(small.evaluations, bred_before + breed_ahead)
 
 
-def test_breed_ahead_one_is_the_plain_steady_state_loop(small):
-    """An independent, sequential reference of docs/model.md §9's loop gives the same rows."""
-    params = small.replace(breed_ahead=1)
+@pytest.mark.parametrize("copy_fitness", [True, False])
+def test_breed_ahead_one_is_the_plain_steady_state_loop(small, copy_fitness):
+    """An independent, sequential reference of docs/model.md §9's loop gives the same rows:
+    with copy_fitness (ECJ) a copy takes its parent's fitness and seed instead of flying."""
+    params = small.replace(breed_ahead=1, copy_fitness=copy_fitness)
     _, rows, _, _ = evolve(params)
     rng = random.Random(params.seed)
     pset = primitive_set(params.primitive_set)
     trees = initial_population(pset, params.population, 2, 6, rng)
-    fitness = [toy_fitness(t, evaluation_seed(params.seed, i)) for i, t in enumerate(trees)]
-    expected = list(fitness)
+    seeds = [evaluation_seed(params.seed, i) for i in range(params.population)]
+    fitness = [toy_fitness(t, seed) for t, seed in zip(trees, seeds, strict=True)]
+    expected = list(zip(fitness, seeds, strict=True))
     for number in range(params.population, params.evaluations):
-        child, _ = breed(trees, fitness, pset, params.breeding, rng)
-        value = toy_fitness(child, evaluation_seed(params.seed, number))
+        child, _, copied = breed(trees, fitness, pset, params.breeding, rng)
+        seed = evaluation_seed(params.seed, number)
+        if copy_fitness and copied is not None:
+            value, seed = fitness[copied], seeds[copied]
+        else:
+            value = toy_fitness(child, seed)
         index = replacement(params.population, rng)
-        trees[index], fitness[index] = child, value
-        expected.append(value)
-    assert [r.fitness for r in rows] == expected
+        trees[index], fitness[index], seeds[index] = child, value, seed
+        expected.append((value, seed))
+    assert [(r.fitness, r.seed) for r in rows] == expected
+    assert any(not r.flew for r in rows) == copy_fitness
 
 
 def test_a_raising_evaluator_gives_the_worst_fitness_and_the_run_goes_on(small):
@@ -124,7 +133,7 @@ def test_a_raising_evaluator_gives_the_worst_fitness_and_the_run_goes_on(small):
 
 
 def test_each_evaluation_has_its_own_recorded_seed(small):
-    _, rows, _, _ = evolve(small)
+    _, rows, _, _ = evolve(small.replace(copy_fitness=False))
     assert [r.seed for r in rows] == [evaluation_seed(small.seed, r.evaluation) for r in rows]
     assert len({r.seed for r in rows}) == len(rows)
 
@@ -153,7 +162,8 @@ def fingerprint(params):
 
 @pytest.mark.parametrize(
     ("changes", "digest"),
-    [  # made with the engine before selection, objectives and islands were added
+    [  # made with the engine before selection, objectives and islands were added; since
+        # issue 33 (copies keep their parent's fitness, as in ECJ) with copy_fitness false
         ({}, "b605a3866fd4deb4"),
         ({"breed_ahead": 1}, "3384a7266b8b09e8"),
         ({"parsimony": True, "mutation_prob": 0.2, "crossover_prob": 0.7}, "cf393564752ba189"),
@@ -162,6 +172,18 @@ def fingerprint(params):
     ],
 )
 def test_the_default_selection_and_one_island_run_exactly_as_before(small, changes, digest):
+    assert fingerprint(small.replace(copy_fitness=False, **changes)) == digest
+
+
+@pytest.mark.parametrize(
+    ("changes", "digest"),
+    [  # pinned when copies began to keep their parent's fitness (issue 33, ECJ's way)
+        ({}, "4eb97d4582f5793a"),
+        ({"breed_ahead": 1}, "4c99a162eeb9aa39"),
+        ({"max_size": 15, "seed": 7}, "136b1b6bfc8443ea"),
+    ],
+)
+def test_the_ecj_copy_rule_runs_as_pinned(small, changes, digest):
     assert fingerprint(small.replace(**changes)) == digest
 
 

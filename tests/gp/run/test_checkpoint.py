@@ -61,11 +61,11 @@ def test_writes_leave_no_temporary_files(tmp_path):
     ("text", "message"),
     [
         ("{not json", "unreadable checkpoint"),
-        ('{"version": 99}', "version 99, expected 3"),
+        ('{"version": 99}', "version 99, expected 4"),
         ("[1, 2, 3]", "expected a JSON object, got list"),  # issue 8: was a traceback
-        ('{"version": 2}', "version 2, expected 3 \\(another version of gp wrote it"),
-        ('{"version": 3}', "unreadable checkpoint .*: 'params'"),
-        ('{"version": 3, "params": {}, "params_sha256": "0"}', "do not match their digest"),
+        ('{"version": 3}', "version 3, expected 4 \\(another version of gp wrote it"),
+        ('{"version": 4}', "unreadable checkpoint .*: 'params'"),
+        ('{"version": 4, "params": {}, "params_sha256": "0"}', "do not match their digest"),
     ],
 )
 def test_a_bad_checkpoint_is_a_gp_error(tmp_path, text, message):

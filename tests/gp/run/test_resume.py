@@ -98,6 +98,39 @@ def test_a_killed_nsga2_or_island_run_resumes_to_the_same_end(
         assert (run_dir.path / "front.csv").read_text() == (whole.path / "front.csv").read_text()
 
 
+SEARCH = {  # issue 33's options, each and all at once
+    "memory": {"program_memory": True, "memory_trials": 2, "reproduction_prob": 0.5,
+               "crossover_prob": 0.5},
+    "retries": {"clone_retries": 100, "reproduction_prob": 0.5, "crossover_prob": 0.5},
+    "tournament-worst": {"replacement": "tournament-worst", "mutation_prob": 0.1,
+                         "crossover_prob": 0.8},
+    "all": {"program_memory": True, "memory_trials": 1, "clone_retries": 5,
+            "replacement": "tournament-worst", "mutation_prob": 0.1, "crossover_prob": 0.8},
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("kill_at", [20, 45, 79])
+@pytest.mark.parametrize("search", SEARCH)
+def test_a_killed_run_of_the_search_options_resumes_to_the_same_end(
+    tmp_path, monkeypatch, search, kill_at
+):
+    params = small_params().replace(**SEARCH[search])
+    whole = uninterrupted(tmp_path, params)
+    monkeypatch.setattr(evolve_module, "CHECKPOINT_SECONDS", 0.0)
+    run_dir, state = new_run(tmp_path / "killed", params)
+    kill_after(run_dir, kill_at)
+    with pytest.raises(KilledError):
+        execute(run_dir, params, state, CountingEvaluator(jitter=0.002), show_progress=False)
+    run_dir, params_again, state = reopen_run(tmp_path / "killed", {"workers": 1})
+    execute(run_dir, params_again, state, CountingEvaluator(), show_progress=False)
+    rows = rows_without_timing(run_dir.path)
+    assert rows == rows_without_timing(whole)
+    assert best_of(run_dir.path) == best_of(whole)
+    # copies, or programs remembered, took their fitness without flying (with 100 retries a
+    # copy is all but always bred again: its program is its parent's, in the population)
+    assert any(row["flew"] == "0" for row in rows) == (search != "retries")
+
+
 def test_a_resumed_run_logs_each_failure_once(tmp_path, monkeypatch):
     params = small_params()
     whole, _ = new_run(tmp_path / "whole", params)
