@@ -20,7 +20,7 @@ from gp.errors import GPError, reported_on_the_command_line, terminate_as_interr
 from gp.evaluation.preflight import check_simulation
 from gp.params import Params, to_toml
 from gp.run.checkpoint import SPEED_ONLY
-from gp.run.finish import validation_line
+from gp.run.finish import champion_line, validation_line
 from gp.run.rundir import RunDir
 from gp.run.runner import EXTENSIBLE, execute, new_run, reopen_run
 from primitives.lifeline import watch_parent
@@ -93,12 +93,21 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
         f"best fitness {summary['best_fitness']:.6g} at evaluation {summary['best_evaluation']} "
         f"(depth {summary['best_depth']}, size {summary['best_size']}, "
         f"seed {summary['best_seed']}) in {run_dir.path}; {failed} of {total} evaluations "
-        "failed\n"
+        f"failed{_saved(summary)}\n"
     )
     if (validated := validation_line(summary)) is not None:
         write_stdout(validated + "\n")
     elif summary.get("validation_failure"):
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)
+    if (champion := champion_line(summary)) is not None:
+        write_stdout(champion + "\n")
+    elif summary.get("champion_failure"):
+        click.echo(f"champion not chosen: {summary['champion_failure']}", err=True)
+
+
+def _saved(summary: dict[str, Any]) -> str:
+    saved = summary.get("flights_saved", 0)
+    return f", {saved} took their fitness without flying (copies, or memory)" if saved else ""
 
 
 def _fresh_params(options: dict[str, Any], tell: bool = False) -> Params:

@@ -33,11 +33,25 @@ Simulate = Callable[[list[str], float], Answer]  # a command line and its timeou
 def validation_seed(run_seed: int, evaluations: int, trials: int, count: int) -> int:
     """The first seed S of ``count`` trials S .. S + count − 1 that meet no evaluation's
     trials (evaluations 0 .. ``evaluations`` − 1, ``trials`` each)."""
+    return fresh_seed(run_seed, evaluations, trials, count, VALIDATION_STREAM)
+
+
+def fresh_seed(
+    run_seed: int,
+    evaluations: int,
+    trials: int,
+    count: int,
+    stream: int,
+    avoid: tuple[tuple[int, int], ...] = (),
+) -> int:
+    """The first seed S drawn from ``SeedSequence([run_seed, stream, attempt])`` whose
+    ``count`` trials meet no evaluation's trials nor any ``(first, count)`` of ``avoid``."""
     used = sorted(evaluation_seed(run_seed, e) for e in range(evaluations))
+    taken = [(s, trials) for s in used] + list(avoid)
     for attempt in range(1000):
-        state = np.random.SeedSequence([run_seed, VALIDATION_STREAM, attempt]).generate_state(1)
+        state = np.random.SeedSequence([run_seed, stream, attempt]).generate_state(1)
         start = int(state[0]) % (SEED_RANGE - count)
-        if not any(s < start + count and start < s + trials for s in used):
+        if not any(s < start + count and start < s + n for s, n in taken):
             return start
     raise AssertionError("no fresh seeds in 1000 attempts")  # needs about 10**8 evaluations
 
@@ -53,19 +67,32 @@ def validate(
     count = params.validation_trials
     seed = validation_seed(params.seed, evaluations, params.trials, count)
     fields: dict[str, Any] = {"validation_trials": count, "validation_seed": seed}
-    chunks = _chunks(seed, count, params.worker_count if simulate else 1)
-    call = simulate or ProcessPool("simulate", 1, params.timeout).run
     try:
-        flown = _fly_all(best_py, params, call, chunks)
+        values = fly_trials(best_py, params, seed, count, simulate)
     except ValueError as exc:
         return fields | {"validated_fitness": None, "validation_failure": str(exc)}
-    values = [value for chunk in flown for value in chunk]
-    return fields | {
-        "validated_fitness": statistics.fmean(values),
-        "validated_std": statistics.stdev(values) if count > 1 else None,
-        "validated_min": min(values),
-        "validated_max": max(values),
+    return fields | {"validated_" + name: value for name, value in spread(values).items()}
+
+
+def spread(values: list[float]) -> dict[str, float | None]:
+    """Mean, sample standard deviation (None for one value), minimum and maximum."""
+    return {
+        "fitness": statistics.fmean(values),
+        "std": statistics.stdev(values) if len(values) > 1 else None,
+        "min": min(values),
+        "max": max(values),
     }
+
+
+def fly_trials(
+    module: Path, params: Params, seed: int, count: int, simulate: Simulate | None = None
+) -> list[float]:
+    """The fitnesses of ``module`` on trials seed .. seed + count − 1 under the run's
+    settings, in chunks as :func:`validate` says; a ValueError saying what failed."""
+    chunks = _chunks(seed, count, params.worker_count if simulate else 1)
+    call = simulate or ProcessPool("simulate", 1, params.timeout).run
+    flown = _fly_all(module, params, call, chunks)
+    return [value for chunk in flown for value in chunk]
 
 
 def _chunks(seed: int, count: int, parts: int) -> list[tuple[int, int]]:

@@ -20,6 +20,7 @@ from gp.engine.jobs import Evaluator, Result
 from gp.engine.population import Row, State
 from gp.engine.steady_state import run, start
 from gp.errors import GPError, naming_the_file
+from gp.evaluation.champion import Champion, choose
 from gp.evaluation.individual import ProgramEvaluator, individual_files
 from gp.params import Params
 from gp.run import checkpoint
@@ -121,12 +122,12 @@ def execute(
                 bookkeeper.close()
             state.elapsed = bookkeeper.elapsed()
             _save(run_dir, state, params)
-            validated = _validated(run_dir, params, state, validate, programs)
+            validated, champion = _validated(run_dir, params, state, validate, programs)
         except BaseException:
             evaluator.close(now=True)  # Ctrl-C in a long validation: kill, do not wait
             raise
         evaluator.close()
-        return finish(run_dir, state, params, validated)
+        return finish(run_dir, state, params, validated, champion)
     finally:
         run_dir.release()
 
@@ -137,18 +138,21 @@ def _validated(
     state: State,
     asked: bool | None,
     programs: ProgramEvaluator | None,
-) -> dict[str, Any] | None:
-    """The best's validation fields, flown where the run flew its evaluations (the real
-    programs' servers or its cluster's workers, each a share), else (a caller's own
-    evaluator) by a process. By default validated when the real programs evaluated."""
+) -> tuple[dict[str, Any] | None, Champion | None]:
+    """The best's validation fields and the champion (:mod:`gp.evaluation.champion`), flown
+    where the run flew its evaluations (the real programs' servers or its cluster's workers,
+    each a share), else (a caller's own evaluator) by a process. By default validated when
+    the real programs evaluated."""
     wanted = programs is not None if asked is None else asked
     best = state.best
     module = individual_files(run_dir.individuals, best.evaluation)[1] if best else None
     if not (wanted and params.validation_trials > 0 and module and module.is_file()):
-        return None
+        return None, None
     from gp.evaluation.validate import validate
 
-    return validate(module, params, state.inserted, programs.fly if programs else None)
+    fly = programs.fly if programs else None
+    validated = validate(module, params, state.inserted, fly)
+    return validated, choose(run_dir.individuals, state, params, validated, fly)
 
 
 class _Bookkeeper:

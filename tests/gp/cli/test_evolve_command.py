@@ -1,5 +1,6 @@
 """gp evolve on the command line: good and bad options, the run directory, refusals."""
 
+import csv
 import json
 import os
 import shlex
@@ -83,14 +84,19 @@ def finished(tmp_path_factory):
 
 def test_a_tiny_run_writes_the_run_directory(finished):
     for name in ("params.toml", "evolution.csv", "best.sexpr", "best.py", "summary.json",
-                 "fitness.png", "checkpoint.json"):  # fmt: skip
+                 "fitness.png", "checkpoint.json", "champion.sexpr", "champion.py",
+                 "champions.csv"):  # fmt: skip
         assert (finished / name).is_file(), name
     params = tomllib.loads((finished / "params.toml").read_text())
     assert (params["seed"], params["population"], params["time"]) == (11, 4, 5.0000001)
     summary = json.loads((finished / "summary.json").read_text())
     assert summary["evaluations"] == 8
-    assert len((finished / "evolution.csv").read_text().splitlines()) == 9
-    assert len(list((finished / "individuals").glob("ind-*.sexpr"))) == 8
+    with open(finished / "evolution.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 8
+    flown = {f"ind-{int(r['evaluation']):06d}.sexpr" for r in rows if r["flew"] == "1"}
+    assert {p.name for p in (finished / "individuals").glob("ind-*.sexpr")} == flown
+    assert len(flown) == 8 - summary["flights_saved"]  # a copy flies no trial, writes no file
 
 
 def test_an_existing_run_directory_is_kept_unless_forced(finished):
