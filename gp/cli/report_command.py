@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import click
 
 from gp.errors import GPError, reported_on_the_command_line
+from gp.plots import diversity
 from gp.run import checkpoint
 from gp.run.finish import validation_line
 from gp.run.rundir import FAILURE_ENTRY, RunDir
@@ -64,7 +66,7 @@ def state_lines(run: RunDir) -> list[str]:
         lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
     failed = _failures(run)
     lines.append(f"failures {failed} of {done}" + (f" (see {run.failures})" if failed else ""))
-    return lines + _validated(run)
+    return lines + _diversity(rows, population) + _validated(run)
 
 
 def _status(run: RunDir) -> str:
@@ -101,6 +103,40 @@ def _number(path: Path, row: int, values: dict[str, str], key: str) -> float:
         return float(values[key])
     except (TypeError, ValueError):
         raise GPError(f"{path} row {row}: {key} expected a number, got {values[key]!r}") from None
+
+
+def _diversity(rows: list[dict[str, str]], population: int) -> list[str]:
+    """Its distinct programs, novel children and flights, and whether it converged; nothing
+    for a run older than the diversity columns."""
+    seen = diversity.read(rows, population)
+    if seen is None:
+        return []
+    share = seen.novel_share()
+    novel = (
+        f"novel children {_percent(share[-1])} over the last "
+        f"{min(len(share), population)} evaluations"
+        if len(share)
+        else "no children bred yet"
+    )
+    lines = [
+        f"diversity: {seen.distinct[-1]} distinct programs in the population (of {population}), "
+        f"{novel}; {seen.flew.sum()} of {len(rows)} evaluations flew"
+    ]
+    point = seen.converged()
+    if point is None:
+        return lines + ["not converged"]
+    return lines + [
+        f"converged at evaluation {point.evaluation} (pseudo-generation "
+        f"{point.evaluation // population}): novel children below "
+        f"{_percent(diversity.THRESHOLD)} from there on, {point.distinct} distinct programs"
+    ]
+
+
+def _percent(share: float) -> str:
+    """``share`` in percent: whole above 10 %, else to a tenth rounded down, so that a share
+    below the threshold of convergence never reads as 5 %."""
+    value = round(100 * share) if share >= 0.1 else math.floor(1000 * share + 1e-9) / 10
+    return f"{value:g} %"
 
 
 def _failures(run: RunDir) -> int:

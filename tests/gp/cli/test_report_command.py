@@ -8,6 +8,7 @@ from click.testing import CliRunner
 from gp.cli import main
 from gp.run.runner import execute, new_run
 from tests.gp.fakes import CountingEvaluator, small_params
+from tests.gp.plots.handmade import rows, write
 from tests.gp.run.test_resume import KilledError, kill_after
 
 
@@ -101,3 +102,72 @@ def test_a_multirun_directory_is_told_apart_from_a_run(tmp_path):
     assert result.exit_code == 1
     assert "is a gp multirun directory: its report is" in result.stderr
     assert f"e.g. {tmp_path / 'run-000'}" in result.stderr
+
+
+def _hand_made(tmp_path, made, diversity=True):
+    """A run directory of small_params() (population 20) whose evolution.csv is ``made``:
+    no evolution ran, the checkpoint accounts for no row."""
+    run_dir, _ = new_run(tmp_path / "run", small_params())
+    run_dir.release()  # a stopped run
+    write(run_dir.csv, made, diversity)
+    return run_dir
+
+
+def _shrinking(rows):
+    """Distinct programs: 1 to 20 over the initial population, then one fewer every 3
+    evaluations, down to 4."""
+    return [i + 1 if i < 20 else max(20 - (i - 20) // 3, 4) for i in range(rows)]
+
+
+@pytest.mark.parametrize(
+    ("novel", "flew", "expected"),
+    [
+        ("1" * 20 + "1" * 5 + "0" * 45, None, [
+            "diversity: 4 distinct programs in the population (of 20), novel children 0 % over "
+            "the last 20 evaluations; 25 of 70 evaluations flew",
+            # row 24, the last novel child, is in every window of 20 up to row 43
+            "converged at evaluation 44 (pseudo-generation 2): novel children below 5 % from "
+            "there on, 12 distinct programs",
+        ]),
+        ("1" * 20 + "10" * 15, "1" * 50, [
+            "diversity: 11 distinct programs in the population (of 20), novel children 50 % "
+            "over the last 20 evaluations; 50 of 50 evaluations flew",
+            "not converged",
+        ]),
+        ("1" * 20 + "0" * 19 + "1", None, [  # one in 20 is 5 %, not below
+            "diversity: 14 distinct programs in the population (of 20), novel children 5 % "
+            "over the last 20 evaluations; 21 of 40 evaluations flew",
+            "not converged",
+        ]),
+        ("1" * 20 + "11000", None, [  # fewer children than a window
+            "diversity: 19 distinct programs in the population (of 20), novel children 40 % "
+            "over the last 5 evaluations; 22 of 25 evaluations flew",
+            "not converged",
+        ]),
+        ("1" * 19 + "0", None, [  # the initial population, one program twice
+            "diversity: 20 distinct programs in the population (of 20), no children bred yet; "
+            "19 of 20 evaluations flew",
+            "not converged",
+        ]),
+    ],
+    ids=["converged", "half-novel", "5-percent", "part-window", "initial-only"],
+)  # fmt: skip
+def test_the_diversity_and_where_the_run_converged(tmp_path, novel, flew, expected):
+    run_dir = _hand_made(tmp_path, rows(novel, _shrinking(len(novel)), flew))
+    result = report(run_dir.path)
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    after = lines.index(f"failures 0 of {len(novel)}") + 1
+    assert lines[after:-1] == expected
+    assert lines[-1] == f"redrew {run_dir.path / 'fitness.png'}"
+
+
+def test_a_run_older_than_the_diversity_columns_says_nothing_of_them(tmp_path):
+    run_dir = _hand_made(tmp_path, rows("1" * 25 + "0" * 45, diversity=False), diversity=False)
+    result = report(run_dir.path)
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert lines[lines.index("failures 0 of 70") + 1 :] == [
+        f"redrew {run_dir.path / 'fitness.png'}"
+    ]
+    assert (run_dir.path / "fitness.png").read_bytes()[:4] == b"\x89PNG"
