@@ -151,8 +151,16 @@ def _validated(
     from gp.evaluation.validate import validate
 
     fly = programs.fly if programs else None
+    started = time.monotonic()
     validated = validate(module, params, state.inserted, fly)
-    return validated, choose(run_dir.individuals, state, params, validated, fly)
+    chosen = time.monotonic()
+    champion = choose(run_dir.individuals, state, params, validated, fly)
+    # wall seconds of the end's flights (docs/performance.md): not a result, a speed
+    validated["end_seconds"] = {
+        "validation": chosen - started,
+        "champion": time.monotonic() - chosen,
+    }
+    return validated, champion
 
 
 class _Bookkeeper:
