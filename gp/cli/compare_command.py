@@ -18,6 +18,7 @@ from gp.experiments.compare import Comparison, run_chunks
 from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
 from gp.experiments.controllers import (
     controller_labels,
+    flown_lines,
     keep_controllers,
     resolve_controllers,
     roles_by_controller,
@@ -110,6 +111,10 @@ def compare(
     the names handcoded, handcoded-unit, handcoded-recon and handcoded-unit-recon) on
     configurations of map, swarm size and simulation time.
 
+    A run directory flies its champion (champion.py, else champion.sexpr) when it has one,
+    else its best of run (best.py, else best.sexpr); name RUN/best.py to fly the best of
+    run of a run with a champion. The report and the command line say which each flew.
+
     Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (Welch tests
     of every pair of controllers), report.md and a bar chart PNG per measure. Trial k of
     every configuration starts from seed SEED + k for every controller, so the same seed
@@ -127,6 +132,8 @@ def compare(
         with tempfile.TemporaryDirectory(prefix="gp-compare-") as staging:
             # converted before --out is claimed: a bad controller leaves no --out behind
             staged = resolve_controllers(controllers, labels, Path(staging), speeds, counts)
+            for line in flown_lines(staged):
+                click.echo(line, err=True)
             with claim(out, "comparison directory", MARKER, _is_comparison, force):
                 resolved = keep_controllers(staged, out / "controllers")
                 trials = trials or setup.trials

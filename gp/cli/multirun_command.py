@@ -20,6 +20,7 @@ from gp.cluster.client import cluster_option, open_cluster, parse_address
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation
 from gp.experiments.multirun import multirun as run_many
+from gp.experiments.multirun_aggregate import TITLES
 from gp.params import to_toml
 from gp.run.outdir import claim
 from primitives.lifeline import watch_parent
@@ -58,8 +59,11 @@ def multirun(
     `gp evolve --seed SEED` makes), up to --workers at once, each a run directory
     run-RRR/ of the multirun directory; then aggregate them: runs.csv, aggregate.json,
     report.md, progress.png (best so far against evaluations, every run and the mean) and
-    the best of all runs as best.sexpr and best.py. The runs stop with the multirun
-    (Ctrl-C, SIGTERM, or a kill); --resume goes on with them.
+    the best of all runs as best.sexpr and best.py. A run is judged by its champion's
+    fitness when every run has one, else by its best's validated fitness, else by its
+    in-run best; the report says which, and judged by champions the best of all is the
+    best run's champion. The runs stop with the multirun (Ctrl-C, SIGTERM, or a kill);
+    --resume goes on with them.
 
     \b
     Example:  gp multirun --runs 4 --preset quick --out runs/quick-x4
@@ -78,11 +82,11 @@ def multirun(
     except KeyboardInterrupt:
         where = f"; go on with: gp multirun --resume {multidir}" if multidir else ""
         raise click.ClickException(f"interrupted: the runs were stopped{where}") from None
-    spread = result["best_of_run_fitness"]
+    spread = result["judged_fitness"]
     write_stdout(
-        f"{result['runs']} runs: best-of-run fitness mean {spread['mean']:.6g}, "
-        f"best {spread['min']:.6g} (run {result['best_run']['run']}) in {multidir}; "
-        f"{result['failures']} of {result['evaluations']} evaluations failed\n"
+        f"{result['runs']} runs, judged by {TITLES[result['judged_by']]}: mean "
+        f"{spread['mean']:.6g}, best {spread['min']:.6g} (run {result['best_run']['run']}) in "
+        f"{multidir}; {result['failures']} of {result['evaluations']} evaluations failed\n"
     )
 
 

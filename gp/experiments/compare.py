@@ -33,6 +33,7 @@ class Contender:
     source: str  # what the user named: an s-expression, module, run directory or name
     max_speed: float | None = None  # None: the simulator's default
     roles: tuple[int, ...] = ()  # a controller of several programs: the vehicles of each
+    from_run: str = ""  # a run directory's program flown: "champion" or "best of run"
 
     @property
     def settings(self) -> tuple[str, ...]:

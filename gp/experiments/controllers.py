@@ -1,10 +1,16 @@
 """The controllers ``gp compare`` flies, each resolved to what simulate is given.
 
 A controller is named by an s-expression file (converted by the real ``convert`` program),
-a controller module (``.py``), a run directory (its ``best.py``, else ``best.sexpr``) or
-a controller simulate ships: ``handcoded`` or ``handcoded-unit`` (the thesis's hand-coded
-controller, literal or with unit urges; docs/model.md §8). Every module flown is kept in the
-output's ``controllers/`` directory as ``LABEL.py``, so a report holds what it judged.
+a controller module (``.py``), a run directory or a controller simulate ships:
+``handcoded`` or ``handcoded-unit`` (the thesis's hand-coded controller, literal or with
+unit urges; docs/model.md §8). Every module flown is kept in the output's ``controllers/``
+directory as ``LABEL.py``, so a report holds what it judged.
+
+A run directory flies its champion (:mod:`gp.evaluation.champion`: ``champion.py``, else
+``champion.sexpr``) when it has one, else its best of run (``best.py``, else
+``best.sexpr``; runs made before champions); the comparison says which (``from_run``).
+Its best of run is asked for by naming the file, ``RUN/best.py``: a program file of a run
+directory (one holding params.toml) is still known as the run's, its roles included.
 
 A controller's maximum speed is keyed to the controller, never to its label (relabelling
 the hand-coded controller must not change how fast it flies): a configurations file's
@@ -36,6 +42,14 @@ SHIPPED = (
     "handcoded-recon",
     "handcoded-unit-recon",
 )  # simulate's, by name
+CHAMPION, BEST_OF_RUN = "champion", "best of run"
+# what a run directory may fly, first choice first: a module over its s-expression
+RUN_PROGRAMS = {
+    "champion.py": CHAMPION,
+    "champion.sexpr": CHAMPION,
+    "best.py": BEST_OF_RUN,
+    "best.sexpr": BEST_OF_RUN,
+}
 
 
 def resolve_controllers(
@@ -54,18 +68,52 @@ def resolve_controllers(
     return tuple(
         Contender(
             label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label),
-            _checked_roles(spec, roles.get(spec, run_roles(spec))),
+            _checked_roles(spec, roles.get(spec, run_roles(spec))), run_program(spec)[1],
         )
         for spec, label in zip(specs, names, strict=True)
     )  # fmt: skip
 
 
+def run_program(spec: str) -> tuple[Path, str]:
+    """The file a controller named ``spec`` flies and, when it is a run's program, which
+    (CHAMPION or BEST_OF_RUN; else ""): a run directory's first of RUN_PROGRAMS, a file
+    itself. GPError for a run directory with none of them."""
+    path = Path(spec)
+    if path.is_dir():
+        for name, which in RUN_PROGRAMS.items():
+            if (path / name).is_file():
+                return path / name, which
+        raise GPError(
+            f"controller {spec}: a run directory needs champion.py, champion.sexpr, best.py "
+            "or best.sexpr; it has none of them"
+        )
+    return path, RUN_PROGRAMS.get(path.name, "") if _run_directory(path.parent) else ""
+
+
+def _run_directory(path: Path) -> bool:
+    return (path / "params.toml").is_file()
+
+
+def flown_lines(contenders: tuple[Contender, ...]) -> list[str]:
+    """What each controller of a run directory flies, for the command line to say; for a
+    champion, how to ask for the best of run instead."""
+    lines = []
+    for c in contenders:
+        if c.from_run:
+            run = Path(c.source) if Path(c.source).is_dir() else Path(c.source).parent
+            best = next((run / n for n in ("best.py", "best.sexpr") if (run / n).is_file()), None)
+            other = f" (its best of run: give {best})" if c.from_run == CHAMPION and best else ""
+            lines.append(f"{c.label} flies the {c.from_run} of the run {run}{other}")
+    return lines
+
+
 def _checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:
     """``roles``, refused unless one count per tree where the trees can be counted (an
-    s-expression file, a run directory's best.sexpr); modules are simulate's to check."""
+    s-expression file, the s-expression of the program a run directory flies); modules are
+    simulate's to check."""
     path = Path(spec)
-    source = path / "best.sexpr" if path.is_dir() else path
-    if path.suffix == ".py" or not source.is_file():
+    source = run_program(spec)[0].with_suffix(".sexpr") if path.is_dir() else path
+    if source.suffix == ".py" or not source.is_file():
         return roles
     try:
         trees = len(tree_spans(source.read_text(encoding="utf-8-sig")))
@@ -81,8 +129,11 @@ def _checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:
 
 
 def run_roles(spec: str) -> tuple[int, ...]:
-    """A run directory's roles (its params.toml's), () for anything else."""
-    params = Path(spec) / "params.toml"
+    """A run directory's roles (its params.toml's), also for a program file of one; () for
+    anything else."""
+    path = Path(spec)
+    run = path if path.is_dir() or not run_program(spec)[1] else path.parent
+    params = run / "params.toml"
     if not params.is_file():
         return ()
     roles = load_file(params).get("roles", [])
@@ -194,8 +245,7 @@ def _module(spec: str, module: Path) -> str:
     path = Path(spec)
     if spec in SHIPPED and not path.exists():
         return spec
-    if path.is_dir():
-        path = _best_of_run(path, spec)
+    path = run_program(spec)[0]
     if not path.is_file():
         raise GPError(
             f"controller {spec}: no such file or directory; expected an s-expression file, "
@@ -210,13 +260,6 @@ def _module(spec: str, module: Path) -> str:
     else:
         _convert(path, module)
     return str(module)
-
-
-def _best_of_run(run: Path, spec: str) -> Path:
-    for best in (run / "best.py", run / "best.sexpr"):
-        if best.is_file():
-            return best
-    raise GPError(f"controller {spec}: a run directory needs best.py or best.sexpr; it has neither")
 
 
 def _convert(source: Path, module: Path) -> None:

@@ -14,7 +14,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from gp.experiments import charts
-from gp.experiments.compare import TRIAL_FIELDS, Comparison, Trial
+from gp.experiments.compare import TRIAL_FIELDS, Comparison, Contender, Trial
 from gp.experiments.stats import (
     DESCRIPTION_FIELDS,
     LATER_MEASURES,
@@ -96,11 +96,13 @@ def _setup(c: Comparison) -> list[str]:
     lines += _table(
         ("controller", "source", "max speed") + (("roles",) if roles else ()),
         (
-            (ctl.label, f"`{ctl.source}`", speed[ctl.label])
+            (ctl.label, _source(ctl), speed[ctl.label])
             + (("/".join(map(str, ctl.roles)) or "—",) if roles else ())
             for ctl in c.controllers
         ),
     )
+    if any(ctl.from_run for ctl in c.controllers):
+        lines += [RUN_PROGRAMS_NOTE, ""]
     lines += ["## Configurations", ""]
     header = ("configuration", "map", "vehicles n", "time T", "targets \\|G\\|", "path length L")
     settings = any(g.settings for g in c.configurations)
@@ -112,6 +114,18 @@ def _setup(c: Comparison) -> list[str]:
             for g in c.configurations
         ),
     )
+
+
+RUN_PROGRAMS_NOTE = (
+    "A run directory flies its champion (champion.py: the best of the run's best programs on "
+    "fresh trials) when it has one, else its best of run (best.py); RUN/best.py names the "
+    "best of run."
+)
+
+
+def _source(ctl: Contender) -> str:
+    """Where a controller came from; for a run's program, which one it is."""
+    return f"`{ctl.source}`" + (f" ({ctl.from_run})" if ctl.from_run else "")
 
 
 def _cells(descriptions: list[dict], measure: str) -> dict[tuple[str, str], dict]:

@@ -5,6 +5,11 @@ Variances and standard deviations are *sample* statistics (ddof = 1, dividing by
 as in the thesis's Appendix F. Differences between two controllers are judged by the
 Smith–Satterthwaite (Welch) two-sample t-test, which does not assume equal variances.
 
+Two arms flown on the same trials (common random numbers: trial k of both starts from the
+same seed) are paired samples: :func:`wilcoxon_signed_rank` tests them, :func:`paired_a12`
+sizes the difference, and :func:`detectable_pairs` says how lopsided the pairs must be
+before a design of n pairs and m comparisons can call a difference significant.
+
 >>> describe([1.0, 2.0, 3.0]).variance
 1.0
 """
@@ -136,6 +141,97 @@ def _constant_samples(mean_a: float, mean_b: float) -> Welch:
     if mean_a == mean_b:
         return Welch(t=0.0, df=math.nan, p=1.0)
     return Welch(t=math.copysign(math.inf, mean_a - mean_b), df=math.nan, p=0.0)
+
+
+# Paired samples: a[i] and b[i] were flown on the same trial (the same seed).
+
+
+@dataclass(frozen=True)
+class Wilcoxon:
+    """A two-sided Wilcoxon signed-rank test of paired samples."""
+
+    statistic: float  # min(W+, W−): the smaller rank sum of one sign (scipy's two-sided)
+    p: float  # two-sided
+    pairs: int  # n, every pair given
+    differing: int  # the pairs whose difference is not 0: those ranked
+
+
+def wilcoxon_signed_rank(a: Sequence[float], b: Sequence[float]) -> Wilcoxon:
+    """The two-sided Wilcoxon signed-rank test of the differences a[i] − b[i] (scipy).
+
+    Pairs with no difference are dropped before ranking (Wilcoxon's own treatment); tied
+    |differences| share their mean rank. scipy's p: the exact null distribution for n ≤ 50
+    pairs without ties or zero differences, an exact permutation of the signs for n ≤ 13
+    with them, else the normal approximation (tie-corrected, no continuity correction).
+    No pair differing (e.g. no crashes for either arm) is no evidence of a difference:
+    statistic 0, p = 1.
+    """
+    x, y = _pairs("wilcoxon_signed_rank", a, b, least=2)
+    differing = int(np.count_nonzero(x != y))
+    if differing == 0:
+        return Wilcoxon(statistic=0.0, p=1.0, pairs=x.size, differing=0)
+    result = scipy_stats.wilcoxon(
+        x, y, zero_method="wilcox", correction=False, alternative="two-sided", method="auto"
+    )
+    return Wilcoxon(float(result.statistic), float(result.pvalue), x.size, differing)
+
+
+def paired_a12(a: Sequence[float], b: Sequence[float]) -> float:
+    """A12 on the pairs: the share of pairs with a[i] > b[i], ties counting half.
+
+    The paired counterpart of :func:`gp.experiments.effects.a12` (the same direction, so
+    its magnitudes read alike): 0.5 is no effect, 1 (or 0) every pair's a above (below)
+    its b. For fitness, lower is better: below 0.5, a wins most trials.
+    """
+    x, y = _pairs("paired_a12", a, b, least=1)
+    return float((np.count_nonzero(x > y) + 0.5 * np.count_nonzero(x == y)) / x.size)
+
+
+def _pairs(
+    name: str, a: Sequence[float], b: Sequence[float], least: int
+) -> tuple[np.ndarray, np.ndarray]:
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.size != y.size or x.size < least:
+        raise ValueError(
+            f"{name}: expected paired samples of one length, {least} pairs or more, got "
+            f"{x.size} and {y.size} values"
+        )
+    return x, y
+
+
+def sign_test_p(k: int, n: int) -> float:
+    """The two-sided exact sign test's p of k of n pairs favouring one arm (no ties):
+    2 · P(X ≥ max(k, n − k)) for X ~ Binomial(n, 1/2), capped at 1 (exact integers)."""
+    if not 0 <= k <= n or n < 1:
+        raise ValueError(f"sign_test_p: expected 0 ≤ k ≤ n and n ≥ 1, got k = {k}, n = {n}")
+    tail = sum(math.comb(n, i) for i in range(max(k, n - k), n + 1))
+    return min(1.0, 2 * tail / 2**n)
+
+
+def detectable_pairs(n: int, comparisons: int = 1, alpha: float = ALPHA) -> int | None:
+    """The fewest of n pairs that must favour one arm (none tied) for the two-sided exact
+    sign test to be significant after Holm's correction over ``comparisons`` tests,
+    whatever their p-values: the smallest k with ``sign_test_p(k, n)`` < alpha / m (Holm's
+    first, strictest step; when other tests are significant too, later steps allow more).
+    None when even k = n is not enough: 2 / 2ⁿ ≥ alpha / m, too few pairs.
+
+    k / n is then the smallest :func:`paired_a12` (or 1 − it) the design can detect. With
+    every pair on one side the sign test's p equals the exact Wilcoxon test's (every rank
+    on one side, 2 / 2ⁿ), so both need the same n before anything can be detected; the
+    Wilcoxon test may need fewer than k pairs when the larger differences favour the arm.
+    """
+    if n < 1 or comparisons < 1 or not 0 < alpha < 1:
+        raise ValueError(
+            f"detectable_pairs: expected n ≥ 1 pairs, m ≥ 1 comparisons and 0 < alpha < 1, "
+            f"got n = {n}, m = {comparisons}, alpha = {alpha}"
+        )
+    threshold, tail, found = alpha / comparisons, 0, None
+    for k in range(n, -1, -1):  # p grows as k falls: stop at the first k that fails
+        tail += math.comb(n, k)
+        if min(1.0, 2 * tail / 2**n) >= threshold:
+            break
+        found = k
+    return found
 
 
 def normalised_fitness(

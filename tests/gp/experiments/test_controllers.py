@@ -6,6 +6,7 @@ import pytest
 
 from gp.errors import GPError
 from gp.experiments.controllers import (
+    flown_lines,
     resolve_controllers,
     roles_by_controller,
     speeds_by_controller,
@@ -39,7 +40,12 @@ def test_controllers_resolve_from_every_kind_of_source(tmp_path):
     [
         ({}, ("missing.sexpr",), (), "missing.sexpr: no such file"),
         ({"bad.sexpr": "(vAdd unitVector"}, ("bad.sexpr",), (), "bad.sexpr: convert failed"),
-        ({"run/x": ""}, ("run",), (), "needs best.py or best.sexpr"),
+        (
+            {"run/x": ""},
+            ("run",),
+            (),
+            "needs champion.py, champion.sexpr, best.py or best.sexpr; it has none of them",
+        ),
         ({"a/b.py": "", "c/b.py": ""}, ("a/b.py", "c/b.py"), (), "labels must differ"),
         ({"b.py": ""}, ("b.py",), ("x", "y"), "one label for each of the 1 controllers"),
         ({"b.py": "", "c.py": ""}, ("b.py", "c.py"), ("x",), r"\(or none\), got 1"),
@@ -132,3 +138,77 @@ def test_roles_that_do_not_fit_the_trees_are_refused(tmp_path, text, roles, mess
 def test_roles_for_no_controller_are_refused():
     with pytest.raises(GPError, match="--roles x=15,5: 'x' names no controller"):
         roles_by_controller(("handcoded",), ["handcoded"], {"x": (15, 5)})
+
+
+# --- issue 33: a run directory flies its champion when it has one
+
+CHAMPION_PY, BEST_PY = "SEXPR = 'champion'\n", "SEXPR = 'best'\n"
+
+
+@pytest.mark.parametrize(
+    ("files", "spec", "from_run", "flown"),
+    [
+        ({"champion.py": CHAMPION_PY, "champion.sexpr": "unitVector\n", "best.py": BEST_PY},
+         "run", "champion", CHAMPION_PY),
+        ({"champion.sexpr": "(vAdd unitVector unitVector)\n", "best.py": BEST_PY}, "run",
+         "champion", "vAdd"),  # converted by the real convert
+        ({"best.py": BEST_PY, "best.sexpr": "unitVector\n"}, "run", "best of run", BEST_PY),
+        ({"best.sexpr": "(vAdd getTargetPosition unitVector)\n"}, "run", "best of run",
+         "getTargetPosition"),  # a run made before champions
+        ({"champion.py": CHAMPION_PY, "best.py": BEST_PY, "params.toml": ""}, "run/best.py",
+         "best of run", BEST_PY),  # the best of run asked for by name
+        ({"champion.py": CHAMPION_PY, "params.toml": ""}, "run/champion.py", "champion",
+         CHAMPION_PY),
+        ({"champion.py": CHAMPION_PY, "best.py": BEST_PY}, "run/best.py", "", BEST_PY),
+    ],
+)  # fmt: skip
+def test_a_run_directory_flies_its_champion_else_its_best_of_run(
+    tmp_path, monkeypatch, files, spec, from_run, flown
+):
+    (tmp_path / "run").mkdir()
+    for name, text in files.items():
+        (tmp_path / "run" / name).write_text(text)
+    monkeypatch.chdir(tmp_path)
+    (controller,) = resolve_controllers((spec,), ("c",), tmp_path / "work", {})
+    assert controller.from_run == from_run
+    assert Path(controller.path) == tmp_path / "work" / "c.py"
+    assert flown in Path(controller.path).read_text()
+
+
+def test_the_command_line_says_what_each_run_directory_flies(tmp_path, monkeypatch):
+    for run, names in (("new", ("champion.py", "best.py")), ("old", ("best.py",))):
+        (tmp_path / run).mkdir()
+        for name in (*names, "params.toml"):
+            (tmp_path / run / name).write_text("" if name == "params.toml" else BEST_PY)
+    monkeypatch.chdir(tmp_path)
+    specs = ("new", "old", "new/best.py", "handcoded")
+    controllers = resolve_controllers(specs, ("a", "b", "c", "d"), tmp_path / "work", {})
+    assert [c.from_run for c in controllers] == ["champion", "best of run", "best of run", ""]
+    assert flown_lines(controllers) == [
+        "a flies the champion of the run new (its best of run: give new/best.py)",
+        "b flies the best of run of the run old",
+        "c flies the best of run of the run new",
+    ]
+
+
+def test_a_run_directory_counts_the_trees_of_the_program_it_flies(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "champion.sexpr").write_text(TWO)
+    (run / "best.sexpr").write_text("unitVector\n")
+    with pytest.raises(GPError, match="controller .*run: 2 trees, flown by a swarm of roles"):
+        resolve_controllers((str(run),), (), tmp_path / "work", {})
+    (run / "params.toml").write_text("trees = 2\nroles = [12, 8]\n")
+    (controller,) = resolve_controllers((str(run),), (), tmp_path / "work", {})
+    assert (controller.roles, controller.from_run) == ((12, 8), "champion")
+
+
+def test_a_run_s_program_named_as_a_file_brings_the_run_s_roles(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "best.py").write_text(BEST_PY)
+    (run / "params.toml").write_text("trees = 2\nroles = [12, 8]\n")
+    (tmp_path / "other.py").write_text(BEST_PY)
+    specs = (str(run / "best.py"), str(tmp_path / "other.py"))
+    controllers = resolve_controllers(specs, ("best", "other"), tmp_path / "work", {})
+    assert [c.roles for c in controllers] == [(12, 8), ()]

@@ -160,6 +160,8 @@ def test_a_small_multirun_through_the_real_programs(tmp_path):
     assert (tmp_path / "best.sexpr").read_text().strip() == best["best_sexpr"]
     result = json.loads((tmp_path / "aggregate.json").read_text())
     assert result["best_of_run_fitness"]["min"] == best["best_fitness"]
+    assert result["judged_by"] == "best_fitness"  # validation_trials = 0: no champion either
+    assert done.stdout.startswith("2 runs, judged by best-of-run fitness: mean ")
 
 
 # issue 10: a multirun stopped after claiming --out left a directory --force refused

@@ -229,3 +229,23 @@ def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
     write_report(tmp_path, comparison, trials)
     for name in ("trials.csv", "summary.csv", "ttests.csv", "report.md"):
         assert (tmp_path / name).read_text() == (example / name).read_text(), name
+
+
+# issue 33: the report says which program of a run directory it flew
+@pytest.mark.parametrize(
+    ("from_run", "cell", "said"),
+    [
+        ("champion", "| run7 | `runs/run7` (champion) | default (2.0) |", True),
+        ("best of run", "| run7 | `runs/run7/best.py` (best of run) | default (2.0) |", True),
+        ("", "| run7 | `mod.py` | default (2.0) |", False),
+    ],
+)
+def test_the_report_names_the_program_each_run_flew(tmp_path, from_run, cell, said):
+    source = {"champion": "runs/run7", "best of run": "runs/run7/best.py", "": "mod.py"}
+    run7 = Contender("run7", "/tmp/run7.py", source[from_run], from_run=from_run)
+    comparison = Comparison((CONTROLLERS[0], run7), CONFIGURATIONS[:1], trials=3, seed=0)
+    write_report(tmp_path, comparison, make_trials(comparison, np.random.default_rng(1)))
+    report = (tmp_path / "report.md").read_text()
+    assert cell in report
+    assert "| handcoded | `handcoded` | 1.0 |" in report
+    assert ("A run directory flies its champion (champion.py" in report) == said
