@@ -152,6 +152,25 @@ def test_a_local_cluster_gives_the_local_pools_run(tmp_path, local_run, map_file
     assert report["map"]["name"] == "arena"  # the user's map, flown on the worker
 
 
+SEARCH = ["--set", "program_memory=true", "--set", "memory_trials=2", "--set", "clone_retries=2",
+          "--set", "replacement=tournament-worst", "--set", "mutation_prob=0.1", "--set",
+          "crossover_prob=0.8", "--set", "champions=3", "--set", "champion_trials=4"]  # fmt: skip
+
+
+@pytest.mark.slow  # a local cluster and a local run of the search options: about 25 s
+def test_a_local_cluster_gives_the_local_run_with_every_search_option(tmp_path):
+    local, cluster = tmp_path / "local", tmp_path / "cluster"
+    gp_evolve(*SMALL, "--evaluations", "24", *SEARCH, "--workers", "2", "--out", str(local))
+    gp_evolve(*SMALL, "--evaluations", "24", *SEARCH, "--cluster", "local:2", "--out",
+              str(cluster))  # fmt: skip
+    assert rows_without_timing(cluster) == rows_without_timing(local)
+    assert best_of(cluster) == best_of(local)
+    summaries = [json.loads((r / "summary.json").read_text()) for r in (cluster, local)]
+    chosen = [{k: v for k, v in s.items() if k.startswith("champion")} for s in summaries]
+    assert chosen[0] == chosen[1] and chosen[0]["champion_fitness"] is not None
+    assert (cluster / "champions.csv").read_text() == (local / "champions.csv").read_text()
+
+
 @pytest.mark.slow  # a local cluster and a local run, half their evaluations failing: about 15 s
 def test_an_evaluation_that_fails_on_a_worker_is_the_worst_fitness_and_logged(tmp_path):
     programs = ("convert", failing_simulate(tmp_path, "*[13579].py"))
