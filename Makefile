@@ -15,7 +15,7 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 run: setup  # a small GP run: 1 min 52 s the first time (setup, the kernels' compile), 12 s after; --force: make run twice replaces runs/quick
-	$(BIN)/gp evolve --preset quick --out runs/quick --force
+	$(BIN)/gp evolve --preset search-quick --out runs/search-quick --force
 
 test: setup  # about 5 min the first time (setup, compile), 3 min after; test-slow: 5 min more
 	$(BIN)/ruff check .
@@ -45,6 +45,7 @@ bench: setup
 	$(BIN)/python benchmarks/bench_physics.py
 	$(BIN)/python benchmarks/bench_roles.py
 	$(BIN)/python benchmarks/bench_missions.py
+	$(BIN)/python benchmarks/bench_search.py
 
 fidelity: setup  # docs/fidelity.md: the hand-coded controllers against the thesis's figures
 	$(BIN)/python benchmarks/fidelity.py
