@@ -1,6 +1,7 @@
 """Real runs through the real convert and simulate programs and real files."""
 
 import csv
+import hashlib
 import json
 import math
 import random
@@ -290,3 +291,42 @@ def test_a_mission_run_selects_on_fuel_and_time_and_its_best_reproduces(tmp_path
         [*shlex.split(summary["reproduce"]), "--json"], capture_output=True, text=True, check=True
     )
     assert json.loads(again.stdout)["fitness"] == summary["best_fitness"]
+
+
+# --- issue 33: the thesis presets with the real programs, pinned before and after ECJ's copies
+
+TINY_TEST5 = ["--preset", "thesis-test5", "--population", "8", "--evaluations", "24",
+              "--trials", "2", "--set", "time=20", "--seed", "5", "--set", "validation_trials=0",
+              "--workers", "2", "--quiet"]  # fmt: skip
+OLD_COLUMNS = ("evaluation", "fitness", "best_so_far", "population_mean", "depth", "size",
+               "seed", "origin", "island", "crashes", "center_dist", "target_dist",
+               "targets_reached")  # fmt: skip
+
+
+def run_digest(run: Path, columns) -> str:
+    with open(run / "evolution.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    names = columns or [c for c in rows[0] if c not in ("seconds", "sim_seconds")]
+    text = repr([[r[c] for c in names] for r in rows]) + (run / "best.sexpr").read_text()
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@pytest.mark.slow  # two tiny real runs of the thesis-test5 preset: about 10 s
+@pytest.mark.parametrize(
+    ("changes", "columns", "digest"),
+    [  # made with the code before issue 33 (083c6d8), over the columns it wrote
+        (["--set", "copy_fitness=false"], OLD_COLUMNS, "b3e255ae49a7845a"),
+        # pinned when copies began to keep their parent's fitness (ECJ), every column
+        ([], None, "67813292606199c0"),
+    ],
+)
+def test_the_thesis_preset_flies_as_pinned_before_and_after_ecjs_copies(
+    tmp_path, changes, columns, digest
+):
+    out = tmp_path / "run"
+    done = subprocess.run(
+        [str(Path(sys.executable).parent / "gp"), "evolve", *TINY_TEST5, *changes, "--out",
+         str(out)], capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert run_digest(out, columns) == digest
