@@ -117,7 +117,7 @@ class Params:
     # the champion: the `champions` best distinct programs of the run (by in-run fitness)
     # flown on champion_trials fresh trials; the best of them reported on the validation's
     champions: int = 10
-    champion_trials: int = 50
+    champion_trials: int = 20
     # speed only
     workers: int = 0  # 0: the number of cores
     timeout: float = 300.0  # seconds one convert or simulate call may take

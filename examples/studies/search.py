@@ -59,7 +59,8 @@ class Arm:
     judged_by: str = "champion"  # "champion", or "best" (the best of run)
 
 
-T5 = ("--preset", "thesis-test5")
+# every arm chooses its champion on 50 trials (the search preset's; the default is 20)
+T5 = ("--preset", "thesis-test5", "--set", "champion_trials=50")
 ARMS = (
     Arm("test5-best", "thesis-test5 as it is (best of run)", T5, 20, "best"),
     Arm("test5", "thesis-test5 + champion", T5, 20),
