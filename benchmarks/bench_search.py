@@ -8,8 +8,9 @@ bound of what the engine adds to a run).
     .venv/bin/python benchmarks/bench_search.py             # medians of 3 runs per option
     .venv/bin/python benchmarks/bench_search.py --repeats 5 --run runs/thesis-test5-4357
 
-The champion's cost is read from real runs instead: summary.json's end_seconds["champion"]
-against its wall_seconds (docs/performance.md quotes the search study's runs).
+With ``--run DIR``, the champion's cost too: the run's candidates (champions.csv) flown
+again on 20 and on 50 trials each, one process at a time, against the run's wall time
+(per worker); summary.json's end_seconds["champion"] is the same figure as the run spent it.
 """
 
 from __future__ import annotations
@@ -59,6 +60,28 @@ def wall_per_evaluation(run: Path) -> float:
     return summary["wall_seconds"] / summary["evaluations"]
 
 
+def champion_seconds(run: Path, trials: int) -> float:
+    """Wall seconds to fly the run's champion candidates (champions.csv) on ``trials``
+    trials each on one warm simulate server, as a one-worker run's end does."""
+    import csv
+
+    from gp.evaluation.pool import ServerPool
+
+    with open(run / "champions.csv", newline="") as handle:
+        evaluations = [int(row["evaluation"]) for row in csv.DictReader(handle)]
+    with ServerPool("simulate", workers=1, timeout=600) as pool:
+        warm = ["--describe", "--map", "baseline"]
+        pool.run(warm, 600)  # the server's start is not the champion's
+        began = time.perf_counter()
+        for evaluation in evaluations:
+            module = run / "individuals" / f"ind-{evaluation:06d}.py"
+            args = [str(module), "--map", "baseline", "--trials", str(trials), "--seed", "12345"]
+            answer = pool.run([*args, "--json"], 600)
+            if not answer.ok:
+                raise SystemExit(f"{module}: {answer.stderr}")
+        return time.perf_counter() - began
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
@@ -68,6 +91,14 @@ def main() -> None:
     real = wall_per_evaluation(args.run) if args.run else None
     if real is not None:
         print(f"{args.run}: {real * 1000:.1f} ms of wall time per evaluation")
+        summary = json.loads((args.run / "summary.json").read_text())
+        workers, wall = summary["workers"], summary["wall_seconds"]
+        for trials in (20, 50):
+            seconds = champion_seconds(args.run, trials) / workers
+            print(
+                f"the champion on {trials} trials: {seconds:.1f} s = {seconds / wall:.1%} of "
+                f"the run's {wall:.0f} s ({workers} workers)"
+            )
     base = build("thesis-test5", options={"workers": 1, "breed_ahead": 1})
     for name, changes in OPTIONS.items():
         params = build(changes, options={"workers": 1, "breed_ahead": 1}) if isinstance(
