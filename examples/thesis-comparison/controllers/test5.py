@@ -12,12 +12,14 @@ runs PROGRAM compiled; control(s) is its reference and gives the same bits.
 
 import numpy as np
 
-from primitives.vector import vSub
+from primitives.vector import vAdd, vDiv, vSub
 
-SEXPR = '(vSub getTargetPosition myClosestNeighbor)'
-TERMINALS = ('getTargetPosition', 'myClosestNeighbor')
+SEXPR = '(vAdd (vDiv unitVector getCenterNeighbors) (vSub getTargetPosition myClosestNeighbor))'
+TERMINALS = ('unitVector', 'getCenterNeighbors', 'getTargetPosition', 'myClosestNeighbor')
 PROGRAM = (
-    ('vSub', 0, 'getTargetPosition', 'myClosestNeighbor'),
+    ('vDiv', 0, 'unitVector', 'getCenterNeighbors'),
+    ('vSub', 1, 'getTargetPosition', 'myClosestNeighbor'),
+    ('vAdd', 0, 0, 1),
 )
 RESULT = 0
 
@@ -25,5 +27,7 @@ RESULT = 0
 def control(s):
     """Desired velocities, (n, 3), from the sensor arrays on s."""
     with np.errstate(all="ignore"):  # a bad number is the simulator's (docs/model.md §5)
-        tVar0 = vSub(s.getTargetPosition, s.myClosestNeighbor)
+        tVar0 = vDiv(s.unitVector, s.getCenterNeighbors)
+        tVar1 = vSub(s.getTargetPosition, s.myClosestNeighbor)
+        tVar0 = vAdd(tVar0, tVar1)
         return tVar0
