@@ -4,7 +4,8 @@
    1000 evaluations) on its map in ROOT/missions/MAP; recon-square's runs use primitive
    set recon (getNearestUnseen for getTargetPosition). A finished one is reused, an
    interrupted one resumed.
-2. Each run's best is judged on its 100 validation trials (summary.json).
+2. Each run is judged by its champion (its best of run, for runs made before champions)
+   on its 100 validation trials (summary.json).
 3. ``gp compare`` flies each mission's best with the hand-coded controllers of that
    mission (handcoded and handcoded-unit, or their -recon readings), at the thesis's
    maximum speed 1.0 and at the simulator's 2.0, 100 trials from seed 0.
@@ -26,6 +27,9 @@ import time
 from pathlib import Path
 
 from primitives.atomic_write import write_atomically
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from studies import judged_fitness, judged_module  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
@@ -61,14 +65,14 @@ def run(runs: int, workers: int, root: Path, docs: Path, scale: tuple[str, ...],
         _multirun(folder, runs, workers, options)
         bests = [json.loads((folder / f"run-{i:03d}" / "summary.json").read_text())
                  for i in range(runs)]  # fmt: skip
-        best = min(range(runs), key=lambda i: (bests[i]["validated_fitness"], i))
+        best = min(range(runs), key=lambda i: (judged_fitness(bests[i]), i))
         best_run = folder / f"run-{best:03d}"
         trials = 3 if smoke else TRIALS
         compared = _compare(mission, best_run, root / f"{NAME}-compare" / mission, workers, trials)
         flights = {label: _fly(path, mission, trials, root / NAME / f"{mission}-{label}.json")
-                   for label, path in (("evolved", best_run / "best.py"),
+                   for label, path in (("evolved", judged_module(best_run)),
                                        ("hand-coded", hand_coded(mission)[0]))}  # fmt: skip
-        _run(["simulate", str(best_run / "best.py"), "--map", mission, "--trials", "1",
+        _run(["simulate", str(judged_module(best_run)), "--map", mission, "--trials", "1",
               "--seed", "0", "--render", str(pictures / f"best-{mission}.png")],
              quiet=True)  # fmt: skip
         if mission.startswith("recon"):
@@ -161,9 +165,10 @@ def _section(mission: str, bests: list[dict], best: int, compared: dict, flights
              options: list[str]) -> list[str]:  # fmt: skip
     summary, tests = compared["summary"], compared["tests"]
     labels = list(dict.fromkeys(r["controller"] for r in summary))
-    validated = ", ".join(f"{b['validated_fitness']:,.0f}" for b in bests)
+    validated = ", ".join(f"{judged_fitness(b):,.0f}" for b in bests)
+    judged = "champion" if bests[0].get("champion_fitness") is not None else "best"
     lines = [f"## {mission}", ""]
-    lines += [f"`gp multirun {' '.join(options)}`; each run's best validated on its 100 "
+    lines += [f"`gp multirun {' '.join(options)}`; each run's {judged} validated on its 100 "
               f"fresh trials: {validated} (run {best}'s is compared).", ""]  # fmt: skip
     measures = ["fitness", "crashes", "targets_reached", "center_dist", "target_dist", "fuel",
                 "completion_time"]  # fmt: skip

@@ -14,9 +14,10 @@
 1. Each arm is a ``gp multirun`` in runs/studies/ARM (studies.py says which); a finished
    arm is reused (runs are functions of their parameters and seeds: remaking one gives
    the same files), an interrupted one resumed.
-2. Each run's best is judged on its validation trials (100, fresh): its summary.json's
-   validated fitness when the run was evolved under the flight's settings, else
-   ``simulate`` re-flies it on the same seeds under them.
+2. Each run is judged by its champion (its best of run, for runs made before champions)
+   on its validation trials (100, fresh): its summary.json's figure when the run was
+   evolved under the flight's settings, else ``simulate`` re-flies it on the same seeds
+   under them.
 3. ``gp compare`` flies each arm's best (by that figure) with ``handcoded`` and
    ``handcoded-unit`` (maximum speed 1.0) on the study's configurations, 100 trials.
 4. docs/experiments/OPTION.md's generated part is rewritten (the text outside the
@@ -40,7 +41,17 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import initial_tests  # noqa: E402
 import missions  # noqa: E402
-from studies import FULL, SMOKE, STUDIES, Arm, Flight, Scale, Study  # noqa: E402
+from studies import (  # noqa: E402
+    FULL,
+    SMOKE,
+    STUDIES,
+    Arm,
+    Flight,
+    Scale,
+    Study,
+    judged_fitness,
+    judged_module,
+)
 from study_report import write_doc  # noqa: E402
 
 from gp.simulate_command import split_settings  # noqa: E402
@@ -138,19 +149,20 @@ def judge(study: Study, arm: Arm, index: int, run: Path) -> RunResult:
     judged = {}
     for flight in study.flights:
         if _same(flight.settings, evolved_under) and not flight.map:
-            judged[flight.name] = summary["validated_fitness"]
+            judged[flight.name] = judged_fitness(summary)
         else:
             judged[flight.name] = refly(run, summary, flight)
     return RunResult(arm.name, index, run, summary, judged)
 
 
 def refly(run: Path, summary: dict, flight: Flight) -> float:
-    """The run's best on its validation trials, under the flight's settings."""
+    """The run's champion (else best) on its validation trials, under the flight's
+    settings."""
     cached = run / f"refly-{flight.name}.json"
     if not cached.is_file():
         where = ["--map", flight.map] if flight.map else ["--map", summary["map"], "--time",
                                                           repr(summary["time"])]  # fmt: skip
-        args = [str(run / "best.py"), *where, "--trials", str(summary["validation_trials"]),
+        args = [str(judged_module(run)), *where, "--trials", str(summary["validation_trials"]),
                 "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
                 "--json", "--out", str(cached)]  # fmt: skip
         roles = tomllib.loads((run / "params.toml").read_text()).get("roles", [])
@@ -187,7 +199,7 @@ def draw_bests(study: Study, arms: list[ArmResult], folder: Path) -> None:
     for arm in arms:
         best = min(arm.runs, key=lambda r: (r.judged[study.judged_on], r.index))
         picture = folder / f"best-{arm.arm.name}.png"
-        args = [str(best.path / "best.py"), "--map", flight.map or best.summary["map"],
+        args = [str(judged_module(best.path)), "--map", flight.map or best.summary["map"],
                 "--trials", "1", "--seed", "0", "--render", str(picture)]  # fmt: skip
         roles = tomllib.loads((best.path / "params.toml").read_text()).get("roles", [])
         if roles:

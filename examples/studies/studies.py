@@ -211,3 +211,17 @@ STUDIES = {
         ),  # fmt: skip
     )
 }
+
+
+def judged_module(run: Path) -> Path:
+    """What a study flies of a run: its champion (docs/model.md §9), else (a run made
+    before champions) its best of run."""
+    champion = run / "champion.py"
+    return champion if champion.is_file() else run / "best.py"
+
+
+def judged_fitness(summary: dict) -> float:
+    """A run's figure on its validation trials: its champion's, else its best of run's."""
+    if summary.get("champion_fitness") is not None:
+        return float(summary["champion_fitness"])
+    return float(summary["validated_fitness"])

@@ -81,8 +81,9 @@ def _runs_table(study: Study, arms: list[ArmResult]) -> str:
     trials, window = arms[0].runs[0].summary["trials"], _window(arms)
     lines += [f"Best-of-run fitness is on its {trials} evaluation trials (optimistic: it won "
               "on them); "
-              f"the validated figures fly it on {fresh} trials no evaluation used (summary.json's "
-              "validated fitness, or re-flown on the same seeds under the flight's settings). "
+              f"the validated figures fly the run's champion (its best of run, for runs made "
+              f"before champions) on {fresh} trials no evaluation used (summary.json's "
+              "figure, or re-flown on the same seeds under the flight's settings). "
               "Lower is better.", ""]  # fmt: skip
     header = ["arm", "run", f"best of run ({trials} trials)",
               *[f"validated, {f}" for f in flights], "size", "depth",
