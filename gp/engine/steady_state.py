@@ -21,6 +21,7 @@ All the loop's state is a :class:`State`; :mod:`gp.run.checkpoint` saves and res
 
 from __future__ import annotations
 
+import dataclasses
 import random
 import traceback
 from collections.abc import Callable
@@ -189,7 +190,9 @@ def insert(params: Params, rng: random.Random, state: State, job: Job, result: R
     if remembered and params.program_memory:
         _spread(state.population, program, fitness, objectives)
     if job.flies and (state.best is None or member.fitness < state.best.fitness):
-        state.best = member  # a member that flew: its files are the best's
+        # a member that flew (its files are the best's), as it was inserted: a copy, so that
+        # program memory's later means do not move the best of run (nor differ on resume)
+        state.best = dataclasses.replace(member)
     state.inserted += 1
     state.failures += not result.ok
     state.sim_seconds += result.sim_seconds

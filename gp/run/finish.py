@@ -60,6 +60,8 @@ def finish(
 
 def _write_champion(run_dir: RunDir, champion: Champion) -> dict[str, Any]:
     """champions.csv, and the champion's .sexpr and .py; its text, depth and size."""
+    if not champion.candidates and champion.evaluation is None:
+        return {}  # none was chosen (summary.json's champion_failure says why)
     table = csv_text(CANDIDATE_FIELDS, champion.candidates)
     write_atomically(run_dir.path / "champions.csv", table)
     if champion.evaluation is None:

@@ -245,3 +245,16 @@ def test_a_worst_fitness_a_simulation_could_beat_is_refused(worst):
     assert result.exit_code == 1
     assert f"worst_fitness {float(worst):g}: expected a fitness above any" in result.stderr
     assert "at most" in result.stderr and "Traceback" not in result.output
+
+
+def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(tmp_path, finished):
+    result = gp("evolve", "--resume", str(finished), "--workers", "1")
+    summary = json.loads((finished / "summary.json").read_text())
+    assert f"mean {summary['champion_fitness']:.6g} on the same 100 trials" in result.stdout
+    assert summary["champion_rank"] >= 1 and summary["champion_trials"] == 100
+    out = tmp_path / "unvalidated"
+    result = gp("evolve", *TINY, "--set", "validation_trials=0", "--out", str(out), "--quiet")
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["champion_fitness"] is None and not (out / "champion.py").exists()
+    assert "champion not chosen: validation_trials = 0" in result.stderr

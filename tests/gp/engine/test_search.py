@@ -160,3 +160,35 @@ def test_the_archive_ranks_programs_by_the_mean_of_their_flights(records, count,
         if not values:
             record.first_evaluation = first
     assert best_programs(programs, count) == expected
+
+
+MEMORY = {"program_memory": True, "memory_trials": 3, "replacement": "tournament-worst",
+          "crossover_prob": 0.8, "reproduction_prob": 0.1, "mutation_prob": 0.1,
+          "breed_ahead": 1}  # fmt: skip
+
+
+def test_under_program_memory_the_best_so_far_never_rises(small):
+    """The best of run is its member as inserted: later means of its program (every copy of
+    it flown again) do not move it (found by an adversarial test)."""
+    _, rows, _ = evolve(small.replace(**MEMORY, evaluations=200))
+    assert all(b.best_so_far <= a.best_so_far for a, b in zip(rows, rows[1:], strict=False))
+    assert any(r.flew and not r.novel for r in rows)  # programs were flown again
+
+
+@pytest.mark.parametrize("stop", range(21, 80, 2))
+def test_a_checkpoint_of_program_memory_resumes_to_the_same_rows(tmp_path, small, stop):
+    from gp.run import checkpoint
+
+    params = small.replace(**MEMORY, evaluations=80)
+    _, whole, _ = evolve(params)
+    rng = random.Random(params.seed)
+    state, rows = start(params, rng), []
+    keep = lambda row, result, s: rows.append(row)  # noqa: E731
+    run(params.replace(evaluations=stop), Recording(), rng, state, keep)
+    state.rng_state = rng.getstate()
+    checkpoint.save(tmp_path / "checkpoint.json", state, params)
+    state = checkpoint.load(tmp_path / "checkpoint.json").state
+    rng = random.Random()
+    rng.setstate(state.rng_state)
+    run(params, Recording(), rng, state, keep)
+    assert rows == whole
