@@ -14,7 +14,7 @@ $(VENV)/.installed: pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev,env]'
 	touch $@
 
-run: setup  # a small GP run: 1 min 52 s the first time (setup, the kernels' compile), 12 s after; --force: make run twice replaces runs/quick
+run: setup  # a small GP run of the search options: 29 s on a busy 2-core machine once set up (the first time also sets up and compiles the kernels); --force: make run twice replaces runs/search-quick
 	$(BIN)/gp evolve --preset search-quick --out runs/search-quick --force
 
 test: setup  # about 5 min the first time (setup, compile), 3 min after; test-slow: 5 min more

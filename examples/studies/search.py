@@ -337,10 +337,12 @@ def main() -> None:
     parser.add_argument("--page-only", action="store_true", help="make no run")
     args = parser.parse_args()
     results: dict[str, list[RunFigures]] = {}
-    for arm in ARMS:
-        if not args.page_only:
+    if not args.page_only:
+        for arm in ARMS:
             make(args.root, arm, args.workers)
-        runs = finished_runs(args.root, arm)
+    found: dict[Path, list[Path]] = {}  # each folder read once: arms of one folder agree
+    for arm in ARMS:
+        runs = found.setdefault(folder_of(args.root, arm), finished_runs(args.root, arm))
         results[arm.name] = [figures(r) for r in runs]
         print(f"{arm.name}: {len(runs)} runs judged", flush=True)
     hand_file = args.root / "handcoded.json"
