@@ -101,6 +101,8 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)
     if (champion := champion_line(summary)) is not None:
         write_stdout(champion + "\n")
+    elif summary.get("champion_skipped"):  # asked for: a result, not an error
+        write_stdout(f"no champion: {summary['champion_skipped']}\n")
     elif summary.get("champion_failure"):
         click.echo(f"champion not chosen: {summary['champion_failure']}", err=True)
 

@@ -148,7 +148,7 @@ def _validated(
     module = individual_files(run_dir.individuals, best.evaluation)[1] if best else None
     if wanted and params.validation_trials == 0:  # said, not silently left out
         why = "validation_trials = 0 (the champion is flown with the validation)"
-        return None, Champion({"champion_fitness": None, "champion_failure": why}, None, [])
+        return None, Champion({"champion_fitness": None, "champion_skipped": why}, None, [])
     if not (wanted and params.validation_trials > 0 and module and module.is_file()):
         return None, None
     from gp.evaluation.validate import validate

@@ -257,4 +257,4 @@ def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(t
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     assert summary["champion_fitness"] is None and not (out / "champion.py").exists()
-    assert "champion not chosen: validation_trials = 0" in result.stderr
+    assert "no champion: validation_trials = 0" in result.stdout
