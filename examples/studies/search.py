@@ -38,6 +38,7 @@ from matplotlib.figure import Figure
 from gp.experiments.effects import holm
 from gp.experiments.stats import detectable_pairs, paired_a12, welch, wilcoxon_signed_rank
 from primitives.atomic_write import write_atomically
+from primitives.csv_text import csv_text
 from primitives.png import png_bytes
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -281,8 +282,6 @@ def table(rows: list[dict], digits: dict[str, int] | None = None) -> str:
 
 def write_csv(path: Path, rows: list[dict]) -> None:
     if rows:
-        from primitives.csv_text import csv_text
-
         write_atomically(path, csv_text(list(rows[0]), rows))
 
 
@@ -342,7 +341,10 @@ def main() -> None:
             make(args.root, arm, args.workers)
     found: dict[Path, list[Path]] = {}  # each folder read once: arms of one folder agree
     for arm in ARMS:
-        runs = found.setdefault(folder_of(args.root, arm), finished_runs(args.root, arm))
+        folder = folder_of(args.root, arm)
+        if folder not in found:
+            found[folder] = finished_runs(args.root, arm)
+        runs = found[folder]
         results[arm.name] = [figures(r) for r in runs]
         print(f"{arm.name}: {len(runs)} runs judged", flush=True)
     hand_file = args.root / "handcoded.json"
