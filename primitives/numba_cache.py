@@ -2,14 +2,17 @@
 
 numba keys a cached kernel on its own file's time stamp only: a change to a function it
 calls from another file, or to a module-level constant it reads, goes unnoticed and the
-old machine code runs on (numba issue #1833). ``refresh(folder, sources)`` drops the
-folder's cached kernels whenever the digest of the given sources changes; call it before
-importing the kernels. A folder that cannot be written is left as it is.
+old machine code runs on (numba issue #1833). ``refresh(cache, sources)`` drops the
+cached kernels whenever the digest of the given sources changes; call it before
+importing the kernels. ``cache_folder(module)`` is where numba keeps them: its own choice
+(``NUMBA_CACHE_DIR``, else ``__pycache__`` beside the module, else the user's cache
+folder), so that the guard and the question "compiled yet?" look where numba writes.
 """
 
 from __future__ import annotations
 
 import hashlib
+import types
 from pathlib import Path
 
 from primitives.atomic_write import write_atomically
@@ -17,13 +20,27 @@ from primitives.atomic_write import write_atomically
 STAMP = "numba-sources.sha256"
 
 
-def refresh(folder: Path, sources: list[Path]) -> bool:
-    """Drop ``folder``'s cached kernels if ``sources`` changed since the last call; True if
-    it did."""
+def cache_folder(module: Path) -> Path | None:
+    """The folder numba caches the kernels of the module file ``module`` in, chosen by
+    numba's own locators; None if none can be written (numba then compiles in memory)."""
+    from numba.core.caching import FunctionCache
+
+    # a function whose source is ``module``: numba locates a cache by the function's file
+    code = compile("def probe():\n    pass\n", str(module), "exec").co_consts[0]
+    try:
+        return Path(FunctionCache(types.FunctionType(code, {}))._cache_path)
+    except (RuntimeError, OSError):
+        return None
+
+
+def refresh(cache: Path | None, sources: list[Path]) -> bool:
+    """Drop the cached kernels in ``cache`` if ``sources`` changed since the last call;
+    True if it did."""
+    if cache is None:
+        return False
     digest = hashlib.sha256()
     for path in sorted(sources):
         digest.update(path.name.encode() + b"\0" + path.read_bytes())
-    cache = folder / "__pycache__"
     stamp = cache / STAMP
     try:
         if stamp.read_text(encoding="ascii") == digest.hexdigest():
@@ -31,7 +48,7 @@ def refresh(folder: Path, sources: list[Path]) -> bool:
     except OSError:
         pass  # no stamp yet
     try:
-        cache.mkdir(exist_ok=True)
+        cache.mkdir(parents=True, exist_ok=True)
         for stale in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
             stale.unlink(missing_ok=True)
         write_atomically(stamp, digest.hexdigest())

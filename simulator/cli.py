@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -15,7 +16,7 @@ from primitives.lifeline import watch_parent
 from primitives.resources import available_memory, size
 from primitives.serve import serve_forever
 from primitives.settings import parse_settings
-from primitives.streams import private_stdout, reader_gone, stderr_is_a_terminal, write_stdout
+from primitives.streams import private_stdout, reader_gone, write_stdout
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
@@ -134,9 +135,10 @@ def _simulate(
             _check_gui(trials)
             render.check_display()
     trace = render.Trace() if pictures else None
-    # a terminal first: a --serve request (a GP evaluation) never looks at the cache
-    if stderr_is_a_terminal() and not kernels.compiled_before():
+    compiling = not kernels.compiled_before()  # said wherever stderr goes: logs too
+    if compiling:
         click.echo(f"simulate: {kernels.COMPILE_NOTICE}", err=True)
+    start = time.monotonic()
     steers: list[dict] = []
     with controller_output_to_stderr():
         controller = load_controller(name)
@@ -144,6 +146,9 @@ def _simulate(
             results, steers, world = _fly_in_window(controller, world, config, seed, trace)
         else:
             results = run_trials(controller, world, config, seed, trials, trace)
+    if compiling:
+        seconds = time.monotonic() - start
+        click.echo(f"simulate: kernels compiled, and flown, in {seconds:.0f} s", err=True)
     obj = report(checked_finite(results), controller, world, config)
     if options["gui"]:
         obj["steering"] = steers

@@ -14,7 +14,7 @@ operation each), some 250 a step, 16 % of a flight's time before they were inlin
 
 from pathlib import Path
 
-from primitives.numba_cache import refresh
+from primitives.numba_cache import cache_folder, refresh
 
 _HERE = Path(__file__).parent
 # the machine calls the generated operations: their sources count too (numba#1833)
@@ -22,16 +22,17 @@ _PRIMITIVES = Path(__file__).parents[2] / "primitives"
 _GENERATED_FROM = [_PRIMITIVES / "functions.py", _PRIMITIVES / "operations.py"]
 # and the kernels read simulator/inputs.py's constants (ZETA_RULES) besides its types
 _INPUTS = _HERE.parent / "inputs.py"
-refresh(_HERE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM, _INPUTS])  # before loading
+CACHE = cache_folder(Path(__file__))  # where numba keeps the kernels (NUMBA_CACHE_DIR too)
+refresh(CACHE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM, _INPUTS])  # before loading
 
 COMPILE_NOTICE = "compiling the simulator's kernels, once: about a minute, then cached"
+FLIGHT_KERNELS = ("step.fly_step", "flight.fly_program")  # a step by step, a whole flight
 
 
 def compiled_before() -> bool:
     """Whether the kernels a flight calls are in numba's cache (else the first flight
-    compiles them, for 20-60 s)."""
-    cache = _HERE / "__pycache__"
-    return any(cache.glob("step.fly_step-*.nbi")) and any(cache.glob("flight.fly_program-*.nbi"))
+    compiles them, for 1-2 minutes)."""
+    return CACHE is not None and all(any(CACHE.glob(f"{k}-*.nbi")) for k in FLIGHT_KERNELS)
 
 
 from simulator.kernels.bind import bind  # noqa: E402

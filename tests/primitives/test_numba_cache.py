@@ -1,6 +1,9 @@
-"""The numba cache guard drops a folder's cached kernels when any of its sources change."""
+"""The numba cache guard drops a folder's cached kernels when any of its sources change,
+in the folder numba itself caches them in."""
 
-from primitives.numba_cache import STAMP, refresh
+import numba.core.config
+
+from primitives.numba_cache import STAMP, cache_folder, refresh
 
 
 def test_a_changed_source_drops_the_cached_kernels_once(tmp_path):
@@ -8,14 +11,14 @@ def test_a_changed_source_drops_the_cached_kernels_once(tmp_path):
     a.write_text("X = 1\n")
     b.write_text("Y = 2\n")
     cache = tmp_path / "__pycache__"
-    assert refresh(tmp_path, [a, b])  # no stamp yet: start clean
+    assert refresh(cache, [a, b])  # no stamp yet: start clean
     (cache / "a.f-1.py311.nbi").write_text("index")
     (cache / "a.f-1.py311.1.nbc").write_text("code")
     (cache / "a.cpython-311.pyc").write_text("bytecode")
-    assert not refresh(tmp_path, [a, b])  # nothing changed: the cache stays
+    assert not refresh(cache, [a, b])  # nothing changed: the cache stays
     assert len(list(cache.glob("*.nb?"))) == 2
     b.write_text("Y = 3\n")  # only the file the kernel calls into changed
-    assert refresh(tmp_path, [a, b])
+    assert refresh(cache, [a, b])
     assert sorted(p.name for p in cache.iterdir()) == sorted([STAMP, "a.cpython-311.pyc"])
 
 
@@ -23,4 +26,16 @@ def test_an_unwritable_folder_is_left_alone(tmp_path):
     source = tmp_path / "a.py"
     source.write_text("X = 1\n")
     (tmp_path / "__pycache__").write_text("a file where the folder should be")
-    assert refresh(tmp_path, [source]) is False
+    assert refresh(tmp_path / "__pycache__", [source]) is False
+    assert refresh(None, [source]) is False  # no folder numba could write
+
+
+def test_the_cache_is_where_numba_keeps_it(tmp_path, monkeypatch):
+    module = tmp_path / "kernels" / "step.py"
+    module.parent.mkdir()
+    module.write_text("X = 1\n")
+    assert cache_folder(module) == module.parent / "__pycache__"  # numba's default
+    monkeypatch.setattr(numba.core.config, "CACHE_DIR", str(tmp_path / "elsewhere"))
+    chosen = cache_folder(module)  # NUMBA_CACHE_DIR: a folder of its own in there
+    assert chosen is not None and chosen.parent == tmp_path / "elsewhere"
+    assert chosen.name.startswith("kernels_") and chosen.is_dir()

@@ -2,6 +2,7 @@
 
 import io
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -288,13 +289,14 @@ def test_describe_refuses_an_unknown_map():
 
 @pytest.mark.parametrize(("compiled", "told"), [(False, True), (True, False)])
 def test_a_first_flight_says_the_kernels_are_being_compiled(monkeypatch, compiled, told):
-    # on a terminal only (a log or a test's capture stays as it was)
-    monkeypatch.setattr("simulator.cli.stderr_is_a_terminal", lambda: True)
+    # wherever stderr goes (a log, a capture), not only at a terminal
     monkeypatch.setattr("simulator.kernels.compiled_before", lambda: compiled)
     result = run("handcoded", "--time", "1")
     assert result.exit_code == 0, result.output
     notice = "simulate: compiling the simulator's kernels, once: about a minute, then cached"
     assert (notice in result.stderr) is told
+    ended = re.search(r"simulate: kernels compiled, and flown, in \d+ s", result.stderr)
+    assert bool(ended) is told
 
 
 def test_describe_says_whether_the_kernels_are_compiled(monkeypatch):
