@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -13,18 +14,21 @@ from gp.cli.options import (
     params_from_options,
     quiet_option,
     run_name,
+    stderr_lines,
 )
 from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.engine.population import State
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
-from gp.evaluation.preflight import check_simulation
+from gp.evaluation.preflight import check_simulation, kernels_compiled
+from gp.evaluation.warm_up import compile_kernels
 from gp.params import Params, to_toml
 from gp.run.checkpoint import SPEED_ONLY
 from gp.run.finish import champion_line, validation_line
+from gp.run.guide import closing_lines, luck_line
 from gp.run.rundir import RunDir
 from gp.run.runner import EXTENSIBLE, execute, new_run, reopen_run
 from primitives.lifeline import watch_parent
-from primitives.streams import stderr_is_a_terminal, write_stdout
+from primitives.streams import write_stdout
 
 CHANGEABLE = (*SPEED_ONLY, *EXTENSIBLE)  # options --resume takes
 
@@ -69,10 +73,12 @@ def evolve(
             if dry_run:
                 write_stdout(to_toml(_dry_run(resume, out, options)))
                 return
-            fresh = _fresh_params(options, tell=not quiet) if resume is None else None
+            fresh = _fresh_params(options, say=stderr_lines(quiet)) if resume is None else None
             with open_cluster(cluster, show=not quiet) as shared:
                 if resume is not None:
                     run_dir, params, state = _reopen(resume, out, options)
+                    if not kernels_compiled(params):
+                        compile_kernels(params, stderr_lines(quiet))
                     params = with_cluster_workers(params, shared)
                 else:
                     assert fresh is not None
@@ -82,6 +88,8 @@ def evolve(
                     )
                 summary = execute(run_dir, params, state, show_progress=not quiet, cluster=shared)
             _report(summary, run_dir)
+            for line in [] if quiet else closing_lines(run_dir.path, summary, params):
+                click.echo(line, err=True)
     except KeyboardInterrupt:
         where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
         raise click.ClickException(f"interrupted{where}") from None
@@ -97,6 +105,8 @@ def _report(summary: dict[str, Any], run_dir: RunDir) -> None:
     )
     if (validated := validation_line(summary)) is not None:
         write_stdout(validated + "\n")
+    if (luck := luck_line(summary)) is not None:
+        write_stdout(luck + "\n")
     elif summary.get("validation_failure"):
         click.echo(f"validation failed: {summary['validation_failure']}", err=True)
     if (champion := champion_line(summary)) is not None:
@@ -112,17 +122,13 @@ def _saved(summary: dict[str, Any]) -> str:
     return f", {saved} took their fitness without flying (copies, or memory)" if saved else ""
 
 
-def _fresh_params(options: dict[str, Any], tell: bool = False) -> Params:
-    """A new run's parameters, checked by simulate itself; ``tell``: say on stderr when the
-    first flights will wait for simulate to compile its kernels."""
+def _fresh_params(options: dict[str, Any], say: Callable[[str], None] | None = None) -> Params:
+    """A new run's parameters, checked by simulate itself; ``say``: have simulate compile
+    its kernels first if they are not cached (else a dry run), telling ``say``."""
     params = params_from_options(options)
-    check_simulation(params, _tell if tell else None)
+    if not check_simulation(params) and say is not None:
+        compile_kernels(params, say)
     return params
-
-
-def _tell(message: str) -> None:
-    if stderr_is_a_terminal():  # a person is watching (logs stay as they were)
-        click.echo(message, err=True)
 
 
 def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> Params:

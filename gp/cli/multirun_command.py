@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -15,13 +16,16 @@ from gp.cli.options import (
     params_from_options,
     quiet_option,
     run_name,
+    stderr_lines,
 )
 from gp.cluster.client import cluster_option, open_cluster, parse_address
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation
+from gp.evaluation.warm_up import compile_kernels
 from gp.experiments.multirun import multirun as run_many
 from gp.experiments.multirun_aggregate import TITLES
-from gp.params import to_toml
+from gp.params import Params, to_toml
+from gp.run.guide import multirun_lines
 from gp.run.outdir import claim
 from primitives.lifeline import watch_parent
 from primitives.streams import write_stdout
@@ -74,7 +78,7 @@ def multirun(
         with reported_on_the_command_line(), terminate_as_interrupt():
             if cluster is not None:
                 parse_address(cluster)  # a typo found before --out is made
-            multidir, params_toml, seed, count = _setup(runs, out, resume, options)
+            multidir, params_toml, seed, count = _setup(runs, out, resume, options, quiet)
             resuming = resume is not None
             mine = "multirun directory", MARKER, _is_multirun, force, resuming, True
             with claim(multidir, *mine):
@@ -88,6 +92,10 @@ def multirun(
         f"{spread['mean']:.6g}, best {spread['min']:.6g} (run {result['best_run']['run']}) in "
         f"{multidir}; {result['failures']} of {result['evaluations']} evaluations failed\n"
     )
+    world = tomllib.loads(params_toml)
+    where = f"{world.get('map', Params.map)}:{world.get('vehicles', Params.vehicles)}"
+    for line in [] if quiet else multirun_lines(multidir, result, where):
+        click.echo(line, err=True)
 
 
 def _run(
@@ -108,7 +116,7 @@ def _run(
 
 
 def _setup(
-    runs: int | None, out: Path | None, resume: Path | None, options: dict[str, Any]
+    runs: int | None, out: Path | None, resume: Path | None, options: dict[str, Any], quiet: bool
 ) -> tuple[Path, str, int, int]:
     if resume is not None:
         refused = [n for n in given_options(options) if n != "workers"]
@@ -118,7 +126,8 @@ def _setup(
     if runs is None:
         raise GPError("--runs is required (or --resume DIR)")
     params = params_from_options(options)
-    check_simulation(params)
+    if not check_simulation(params):  # once here, not in every run at once
+        compile_kernels(params, stderr_lines(quiet))
     multidir = out or Path("runs") / f"multi-{run_name(options)}-{params.seed}"
     return multidir, to_toml(params), params.seed, runs
 

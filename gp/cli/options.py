@@ -25,6 +25,11 @@ def quiet_option(command: Callable) -> Callable:
     )(command)
 
 
+def stderr_lines(quiet: bool) -> Callable[[str], None]:
+    """Lines on stderr wherever it goes (a terminal, a log), unless --quiet."""
+    return (lambda _: None) if quiet else (lambda line: click.echo(line, err=True))
+
+
 # Options that map one to one onto a Params field.
 _FIELD_OPTIONS = [
     click.option("--population", type=click.IntRange(min=2), help="Population size (default 350)."),

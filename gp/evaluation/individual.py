@@ -116,9 +116,18 @@ def _read(report: Path, start: float, call_seconds: float, params: Params) -> Re
     return Result(fitness, time.monotonic() - start, call_seconds, objectives=objectives)
 
 
+TIMED_OUT_CAUSE = (
+    "likely cause: a machine too busy, or a simulation too long, for timeout = {:g} s "
+    "(raise --timeout; the run's own compile of simulate's kernels never counts, but a "
+    "cluster worker's first flight on a new machine compiles them, 1-2 minutes)"
+)
+
+
 def _failed(program: str, answer: Answer, start: float, params: Params) -> Result:
     why = "timed out" if answer.timed_out else f"exit {answer.exit}"
-    return _failure(f"{program} failed ({why}):\n{answer.stderr.rstrip()}", start, params)
+    cause = "\n" + TIMED_OUT_CAUSE.format(params.timeout) if answer.timed_out else ""
+    message = f"{program} failed ({why}):\n{answer.stderr.rstrip()}{cause}"
+    return _failure(message, start, params)
 
 
 def _failure(message: str, start: float, params: Params) -> Result:

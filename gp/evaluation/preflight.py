@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -26,21 +25,10 @@ DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and 
 BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
 
 
-COMPILE_NOTICE = (
-    "gp: simulate compiles its kernels on its first flight, once: the first evaluations "
-    "wait about a minute (then they are cached)"
-)
-
-
-def check_simulation(params: Params, say: Callable[[str], None] | None = None) -> None:
-    """GPError with simulate's message if it refuses the run's simulations; ``say`` is
-    told when the first flights will wait for simulate to compile its kernels."""
-    described_flight = evaluation_args(None, params, params.seed, out=None)
-    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
-    if not answer.ok:
-        message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
-        raise GPError(f"simulate refuses the run's simulations: {message}")
-    described = _described(answer.stdout)
+def check_simulation(params: Params) -> bool:
+    """GPError with simulate's message if it refuses the run's simulations; whether
+    simulate's kernels are compiled (in numba's cache) yet."""
+    described = _describe(params)
     _check_mission(params, described)
     bound = fitness_bound(described) if described else None
     if bound is not None and not params.worst_fitness > bound:
@@ -49,8 +37,27 @@ def check_simulation(params: Params, say: Callable[[str], None] | None = None) -
             f"run's simulations can give (at most {bound:.4g}), so that a failed evaluation "
             "never beats a flown one"
         )
-    if say is not None and not described.get("kernels_compiled", True):
-        say(COMPILE_NOTICE)
+    return bool(described.get("kernels_compiled", True))
+
+
+def kernels_compiled(params: Params) -> bool:
+    """Whether simulate's kernels are cached, by its own account; True where simulate
+    refuses to say (a resumed run's evaluations then say why they fail)."""
+    try:
+        return bool(_describe(params).get("kernels_compiled", True))
+    except GPError:
+        return True
+
+
+def _describe(params: Params) -> dict[str, Any]:
+    """simulate --describe of the run's evaluations; GPError with simulate's message if it
+    refuses them."""
+    described_flight = evaluation_args(None, params, params.seed, out=None)
+    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
+    if not answer.ok:
+        message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
+        raise GPError(f"simulate refuses the run's simulations: {message}")
+    return _described(answer.stdout)
 
 
 def _terms_bound(config: dict[str, Any], vehicles: int, end: float) -> float:

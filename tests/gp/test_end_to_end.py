@@ -4,6 +4,7 @@ import csv
 import hashlib
 import json
 import math
+import os
 import random
 import shlex
 import subprocess
@@ -330,3 +331,21 @@ def test_the_thesis_preset_flies_as_pinned_before_and_after_ecjs_copies(
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert run_digest(out, columns) == digest
+
+
+@pytest.mark.slow  # simulate compiles its kernels from nothing: 1-2 minutes
+def test_a_first_run_on_a_cold_cache_is_the_run_a_warm_cache_gives(tmp_path):
+    # the compile is done before the first evaluation is timed: with a time-out far below
+    # a compile's, a run on an empty NUMBA_CACHE_DIR evolves as on a warm cache
+    args = [*SMALL, "--timeout", "20", "--set", "validation_trials=0"]
+    cold_env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    cold = subprocess.run(
+        [str(BIN / "gp"), "evolve", *args, "--out", str(tmp_path / "cold")],
+        capture_output=True, text=True, env=cold_env,
+    )  # fmt: skip
+    assert cold.returncode == 0, cold.stderr
+    assert "gp: simulate compiles its kernels, once, before the first evaluation" in cold.stderr
+    assert "gp: simulate's kernels compiled in" in cold.stderr  # said in a log too
+    gp_evolve(*args, "--out", str(tmp_path / "warm"))
+    assert rows_without_timing(tmp_path / "cold") == rows_without_timing(tmp_path / "warm")
+    assert json.loads((tmp_path / "cold" / "summary.json").read_text())["failures"] == 0

@@ -3,9 +3,11 @@
 import csv
 import json
 import os
+import re
 import shlex
 import stat
 import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -15,6 +17,7 @@ from click.testing import CliRunner
 from gp.cli import main
 from gp.cli.evolve_command import _default_out
 
+BIN = Path(sys.executable).parent
 TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5.0000001"]
 
 
@@ -221,14 +224,36 @@ def test_every_file_of_a_run_has_the_mode_the_umask_gives(finished):
     assert modes == dict.fromkeys(names, 0o666 & ~umask)
 
 
-@pytest.mark.parametrize(("terminal", "told"), [(True, True), (False, False)])
-def test_a_run_whose_simulate_must_compile_first_says_so(monkeypatch, terminal, told):
+@pytest.mark.parametrize(("quiet", "told"), [((), True), (("--quiet",), False)])
+def test_a_run_whose_simulate_must_compile_first_compiles_and_says_so(monkeypatch, quiet, told):
+    # wherever stderr goes (here a capture, as a log): a line as it starts, one as it ends
     monkeypatch.setattr(
         "gp.evaluation.preflight._described", lambda text: {"kernels_compiled": False}
     )
-    monkeypatch.setattr("gp.cli.evolve_command.stderr_is_a_terminal", lambda: terminal)
-    result = gp("evolve", *TINY, "--evaluations", "4", "--out", "/nonexistent/run")
-    assert ("simulate compiles its kernels on its first flight, once" in result.stderr) is told
+    result = gp("evolve", *TINY, *quiet, "--evaluations", "4", "--out", "/nonexistent/run")
+    assert ("gp: simulate compiles its kernels, once, before the first" in result.stderr) is told
+    assert bool(re.search(r"gp: simulate's kernels compiled in \d+ s", result.stderr)) is told
+
+
+def test_a_compile_that_fails_stops_the_run_before_it_starts(monkeypatch, tmp_path):
+    from gp.evaluation.programs import Answer
+
+    monkeypatch.setattr(
+        "gp.evaluation.preflight._described", lambda text: {"kernels_compiled": False}
+    )
+
+    class Refusing:  # the compile's programs only: simulate's description stays real
+        def __init__(self, *args):
+            pass
+
+        def run(self, args):
+            return Answer(1, "", "Error: boom\n")
+
+    monkeypatch.setattr("gp.evaluation.warm_up.ProcessPool", Refusing)
+    result = gp("evolve", *TINY, "--evaluations", "4", "--out", str(tmp_path / "run"))
+    assert result.exit_code == 1
+    assert "convert failed while simulate compiled its kernels: boom" in result.stderr
+    assert not (tmp_path / "run").exists()  # refused before the run directory is made
 
 
 def test_simulate_s_description_is_read_or_set_aside():
@@ -258,3 +283,30 @@ def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(t
     summary = json.loads((out / "summary.json").read_text())
     assert summary["champion_fitness"] is None and not (out / "champion.py").exists()
     assert "no champion: validation_trials = 0" in result.stdout
+
+
+def test_a_finished_run_names_its_files_and_the_commands_to_go_on_with(tmp_path):
+    out = tmp_path / "run"
+    result = gp("evolve", *TINY, "--set", "validation_trials=3", "--out", str(out))
+    assert result.exit_code == 0, result.output
+    luck = re.search(r"in the run the best flew \S+ on 1 trials, on 3 fresh trials", result.stdout)
+    assert luck, result.stdout  # why the two figures differ: a result, on stdout
+    lines = result.stderr.splitlines()
+    wrote = next(line for line in lines if line.startswith(f"wrote in {out}: "))
+    named = wrote.removeprefix(f"wrote in {out}: ").split(";")[0].split(", ")
+    assert {"evolution.csv", "best.sexpr", "summary.json"} <= set(named)
+    assert all((out / name).is_file() for name in named)
+    commands = lines[lines.index("next:") + 1 :]
+    firsts = [c.split()[:2] for c in commands]
+    assert firsts == [["gp", "report"], ["simulate", str(out / "champion.py")], ["gp", "compare"]]
+    picture = shlex.split(commands[1])  # the printed command runs as printed
+    done = subprocess.run([str(BIN / picture[0]), *picture[1:]], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (out / "champion.png").stat().st_size > 0
+
+
+def test_a_quiet_run_ends_with_its_results_only(tmp_path):
+    out = str(tmp_path / "run")
+    result = gp("evolve", *TINY, "--set", "validation_trials=0", "--quiet", "--out", out)
+    assert result.exit_code == 0 and result.stdout.startswith("best fitness ")
+    assert "next:" not in result.stderr and "wrote in" not in result.stderr

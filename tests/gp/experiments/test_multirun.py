@@ -150,8 +150,13 @@ def test_a_small_multirun_through_the_real_programs(tmp_path):
     )
     assert not (tmp_path / "old.txt").exists()
     assert done.stdout.rstrip().endswith("; 0 of 12 evaluations failed")
-    last = done.stderr.splitlines()[-1]  # progress on stderr, the result on stdout
-    assert last.startswith("multirun: 12/12 evaluations  2/2 runs finished  best "), done.stderr
+    lines = done.stderr.splitlines()  # progress on stderr, the result on stdout
+    progress = [line for line in lines if line.startswith("multirun: ")][-1]
+    assert progress.startswith("multirun: 12/12 evaluations  2/2 runs finished  best ")
+    assert f"wrote in {tmp_path}: runs.csv, aggregate.json, report.md, progress.png" in (
+        done.stderr
+    )  # then what to look at next
+    assert lines[-4:-2] == ["next:", f"  cat {tmp_path / 'report.md'}"], done.stderr
     summaries = [
         json.loads((tmp_path / d / "summary.json").read_text()) for d in ("run-000", "run-001")
     ]
