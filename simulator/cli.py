@@ -8,11 +8,9 @@ from pathlib import Path
 from typing import Any, TextIO
 
 import click
-import numpy as np
 
 from primitives.atomic_write import write_atomically
 from primitives.lifeline import watch_parent
-from primitives.resources import available_memory, size
 from primitives.serve import serve_forever
 from primitives.settings import parse_settings
 from primitives.streams import private_stdout, reader_gone, stderr_is_a_terminal, write_stdout
@@ -24,6 +22,7 @@ from simulator.loading import LoadedController, controller_output_to_stderr, loa
 from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.missions import check_flight
 from simulator.output import checked_finite, report, summary, to_json
+from simulator.preflight import check_size, check_targets
 from simulator.trial import flight_steps, run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
@@ -36,11 +35,6 @@ load only files you trust.
 --map takes a shipped map ({", ".join(MAP_NAMES)}) or a map file (TOML). Trial k uses
 seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2).
 """
-MAX_STEPS = 10_000_000  # about 7 minutes of 20 vehicles; a longer flight is a mistake
-MAX_CONTACT_TESTS = 10 * MAX_STEPS  # contact_substeps = 10 (Breve's) over the longest flight
-BYTES_PER_VEHICLE = 4096  # state, senses, the kernels' work arrays and the controller's
-BYTES_PER_PAIR = 16  # a pair of vehicles in sensor range, listed each step
-BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, flags
 
 
 @click.command(help=HELP)
@@ -180,60 +174,6 @@ def _fly_in_window(
     if trace is not None:
         trace.steering = [s.to_dict() for s in steers]
     return [result], [s.to_dict() for s in steers], flown
-
-
-def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) -> None:
-    """Refuse, before anything is allocated, a flight of no step, one too long to end, or
-    one larger than the memory available (the worst case: every pair in sensor range)."""
-    end, steps = flight_steps(config, world)
-    if steps < 1 or steps > MAX_STEPS:
-        raise SimulationError(
-            f"time {end:g} at dt {config.dt:g} is {steps:.4g} steps: expected a simulation "
-            f"of 1 to {MAX_STEPS:,} steps"
-        )
-    if steps * config.contact_substeps > MAX_CONTACT_TESTS:
-        raise SimulationError(
-            f"{steps:,} steps of {config.contact_substeps:,} contact tests each: expected at "
-            f"most {MAX_CONTACT_TESTS:,} tests in all (lower contact_substeps)"
-        )
-    rows, n = trials * config.vehicles, config.vehicles
-    need = rows * BYTES_PER_VEHICLE + trials * n * (n - 1) // 2 * BYTES_PER_PAIR
-    need += (steps + 1) * rows * BYTES_PER_TRACED if traced else 0
-    region = world.mission.region  # each trial's cells seen, and its coverage after each step
-    need += trials * (region.cells + 8 * steps) + 24 * region.cells if region else 0
-    have = available_memory()
-    if need > have:
-        raise SimulationError(
-            f"{trials} trial(s) of {n} vehicles over {steps:,} steps"
-            f"{' with pictures or a trace' if traced else ''} may need {size(need)}, more than "
-            f"the {size(have)} of memory available: expected fewer trials or vehicles"
-        )
-
-
-def check_targets(world: WorldMap, config: SimConfig) -> None:
-    """Refuse a target that no vehicle can reach without crashing: every point within the
-    target radius of its centre lies inside a solid (the ground, a box or a sphere)."""
-    for k, target in enumerate(world.targets):
-        for what, depth in _depths(world, target):
-            if depth >= config.target_radius:
-                raise SimulationError(
-                    f"map {world.name}: target {k + 1} at {target.tolist()} lies {depth:g} "
-                    f"inside {what}: expected a target a vehicle can reach without crashing "
-                    f"(within the target radius {config.target_radius:g} of a point outside)"
-                )
-
-
-def _depths(world: WorldMap, point: np.ndarray) -> list[tuple[str, float]]:
-    """How far inside each solid ``point`` lies (≤ 0 outside it)."""
-    depths = []
-    for s, (lo, hi) in enumerate(zip(world.box_min, world.box_max, strict=True)):
-        depth = float(np.minimum(point - lo, hi - point).min())
-        depths.append(("the ground" if s == 0 else f"box {s}", depth))
-    for s, (centre, radius) in enumerate(
-        zip(world.sphere_center, world.sphere_radius, strict=True)
-    ):
-        depths.append((f"sphere {s + 1}", float(radius - np.linalg.norm(point - centre))))
-    return depths
 
 
 # each output file's option and the endings its format takes (--out: the JSON object, any name)
