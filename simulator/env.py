@@ -137,8 +137,9 @@ class SwarmEnv(gymnasium.Env):
     def reset(
         self, *, seed: int | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
-        super().reset(seed=seed)
-        return self.core.reset(seed), {}
+        observation = self.core.reset(seed)  # the seed checked as the parallel one's
+        super().reset(seed=None if seed is None else self.core.episode.seed)
+        return observation, {}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         step = self.core.step(np.asarray(action, dtype=np.float64))

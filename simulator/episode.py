@@ -23,6 +23,7 @@ end): the last step's record (:meth:`Episode.record`) is simulate's, F included.
 
 from __future__ import annotations
 
+import reprlib
 from dataclasses import dataclass
 from types import SimpleNamespace
 
@@ -76,7 +77,7 @@ class Episode:
 
     def reset(self, seed: int) -> np.ndarray:
         """The start of simulate's trial of ``--seed seed``; its first observation."""
-        self.seed, self.count = int(seed), 0
+        self.seed, self.count = checked_seed(seed), 0
         rngs = [np.random.default_rng(self.seed)]
         state = start_state(rngs, self.inputs, self.config)
         inputs = seeded_inputs(self.inputs, rngs, self.vehicles)
@@ -135,6 +136,15 @@ class Episode:
     def _observe(self) -> np.ndarray:
         s = self.flight.sense((self.count + 1) * self.config.dt)
         return np.concatenate([getattr(s, name) for name in self.terminals], axis=1)
+
+
+def checked_seed(seed: object) -> int:
+    """``seed`` as simulate's ``--seed`` takes it, a whole number ≥ 0 (numpy's too), or a
+    SimulationError: numpy's generator would refuse a negative one in its own words, and
+    int() would fly 1.5 as seed 1."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise SimulationError(f"seed: expected a whole number ≥ 0, got {reprlib.repr(seed)}")
+    return int(seed)
 
 
 def _goal_term(tally: Tally) -> float:
