@@ -13,6 +13,7 @@ which says what an observation, an action and a reward are.
 from __future__ import annotations
 
 import io
+from collections.abc import Iterable, Mapping
 
 import gymnasium
 import numpy as np
@@ -20,7 +21,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from simulator.config import SimConfig
-from simulator.episode import Episode, Step
+from simulator.episode import Episode, Step, described, real_array
 from simulator.errors import SimulationError
 from simulator.maps import WorldMap, load_map
 from simulator.render import Trace, render_png
@@ -67,6 +68,11 @@ class SwarmParallelEnv(ParallelEnv):
         return {a: observation[i] for i, a in enumerate(self.agents)}, {a: {} for a in self.agents}
 
     def step(self, actions: dict[str, np.ndarray]) -> tuple[dict, dict, dict, dict, dict]:
+        if not isinstance(actions, Mapping):  # SwarmEnv's (n, 3) array, say
+            raise SimulationError(
+                "actions: expected a dict of each agent's desired velocity "
+                f"({{'uav_0': [x, y, z], …}}), got {described(actions)}"
+            )
         acting = self.agents
         rows = np.fromiter((self._index[a] for a in acting), np.int64, len(acting))
         step = self.core.step(self._desired(actions))
@@ -92,15 +98,11 @@ class SwarmParallelEnv(ParallelEnv):
             )
         desired = np.zeros((self.core.episode.vehicles, 3))
         if actions:
-            try:
-                given = np.asarray(list(actions.values()), dtype=np.float64)
-            except (TypeError, ValueError):  # ragged, or not numbers
-                given = np.empty(0)
-            if given.shape != (len(actions), 3):
-                shapes = sorted({np.shape(v) for v in actions.values()})
+            given = real_array(list(actions.values()))
+            if given is None or given.shape != (len(actions), 3):
                 raise SimulationError(
-                    "actions: expected a desired velocity of 3 numbers for each agent, "
-                    f"got shapes {', '.join(map(str, shapes))}"
+                    "actions: expected a desired velocity of 3 real numbers for each agent, "
+                    f"got {_what_came(actions.values())}"
                 )
             desired[[self._index[a] for a in actions]] = given
         return desired
@@ -110,6 +112,14 @@ class SwarmParallelEnv(ParallelEnv):
 
     def close(self) -> None:
         pass
+
+
+def _what_came(actions: Iterable[np.ndarray]) -> str:
+    """The agents' actions that are not arrays of real numbers, else their shapes."""
+    wrong = sorted({described(a) for a in actions if real_array(a) is None})
+    if wrong:
+        return ", ".join(wrong)
+    return f"shapes {', '.join(map(str, sorted({np.shape(a) for a in actions})))}"
 
 
 class SwarmEnv(gymnasium.Env):
@@ -142,7 +152,7 @@ class SwarmEnv(gymnasium.Env):
         return observation, {}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
-        step = self.core.step(np.asarray(action, dtype=np.float64))
+        step = self.core.step(action)
         terminated = not step.alive.any()
         over = terminated or step.truncated
         info = {"trial": self.core.episode.record().to_dict()} if over else {}

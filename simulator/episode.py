@@ -34,6 +34,7 @@ from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import BREVE_STEP, Tally, build_inputs
+from simulator.loading import NUMERIC_KINDS
 from simulator.maps import WorldMap
 from simulator.swarm import start_state
 from simulator.trial import Flight, flight_steps, seeded_inputs
@@ -98,16 +99,21 @@ class Episode:
         flight = self.flight
         if self.count >= self.steps or not flight.state.alive.any():
             raise SimulationError("the episode is over: call reset to start another")
-        desired = np.asarray(desired, dtype=np.float64)
-        if desired.shape != (self.vehicles, 3):
+        given = real_array(desired)
+        if given is None:
             raise SimulationError(
-                f"actions: expected an array of shape ({self.vehicles}, 3), got {desired.shape}"
+                f"actions: expected an array of real numbers of shape ({self.vehicles}, 3), "
+                f"got {described(desired)}"
+            )
+        if given.shape != (self.vehicles, 3):
+            raise SimulationError(
+                f"actions: expected an array of shape ({self.vehicles}, 3), got {given.shape}"
             )
         tally, state = flight.tally, flight.state
         before, c0, d0 = state.alive[0].copy(), tally.center[0], _goal_term(tally)
         self.count += 1
         with np.errstate(all="ignore"):  # a policy's NaN or overflow is its own (§5 step 2)
-            flight.fly(desired, self.count * self.config.dt)
+            flight.fly(given, self.count * self.config.dt)
         alive = state.alive[0].copy()
         live = int(np.count_nonzero(alive))
         share = -((tally.center[0] - c0) + (_goal_term(tally) - d0)) / live if live else 0.0
@@ -136,6 +142,24 @@ class Episode:
     def _observe(self) -> np.ndarray:
         s = self.flight.sense((self.count + 1) * self.config.dt)
         return np.concatenate([getattr(s, name) for name in self.terminals], axis=1)
+
+
+def real_array(value: object) -> np.ndarray | None:
+    """``value`` as an array of floats, or None unless it is an array of real numbers:
+    numpy would fly a complex number's real part, read text as numbers, and raise its
+    own words for a ragged list or an object."""
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError):  # ragged
+        return None
+    return np.asarray(array, np.float64) if array.dtype.kind in NUMERIC_KINDS else None
+
+
+def described(value: object) -> str:
+    """What came, for a message: an array's dtype and shape, else its type and value."""
+    if isinstance(value, np.ndarray):
+        return f"an array of {value.dtype}, shape {value.shape}"
+    return f"{type(value).__name__} {reprlib.repr(value)}"
 
 
 def checked_seed(seed: object) -> int:

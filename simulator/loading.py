@@ -38,7 +38,7 @@ SHIPPED = {
 ACCEPTED = (
     f"a controller module (.py), a run directory (its best.py) or one of {', '.join(SHIPPED)}"
 )
-_NUMERIC_KINDS = "biuf"  # numpy dtype kinds a velocity may have: bool, integers, floats
+NUMERIC_KINDS = "biuf"  # numpy dtype kinds a velocity may have: bool, integers, floats
 _loaded = 0
 
 
@@ -77,7 +77,7 @@ def velocities(out: object, rows: int, where: str) -> np.ndarray:
     if isinstance(out, np.ndarray):
         if out.shape != (rows, 3):
             raise SimulationError(f"{where}: returned shape {out.shape} expected ({rows}, 3)")
-        if out.dtype.kind not in _NUMERIC_KINDS:
+        if out.dtype.kind not in NUMERIC_KINDS:
             raise SimulationError(f"{where}: returned an array of {out.dtype}, expected numbers")
         return np.asarray(out, dtype=float)
     if not isinstance(out, list | tuple):
@@ -94,7 +94,7 @@ def velocities(out: object, rows: int, where: str) -> np.ndarray:
 
 def _three_numbers(row: object) -> bool:
     if isinstance(row, np.ndarray):
-        return row.shape == (3,) and row.dtype.kind in _NUMERIC_KINDS
+        return row.shape == (3,) and row.dtype.kind in NUMERIC_KINDS
     return (
         isinstance(row, list | tuple)
         and len(row) == 3

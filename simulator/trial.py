@@ -57,22 +57,38 @@ def run_trials(
 def check_mission_terminals(controller: LoadedController, world: WorldMap) -> None:
     """A SimulationError where the controller senses what the map's mission cannot give:
     the nearest unseen cell without a recon region, a target on a recon mission."""
-    recon = world.mission.kind == "recon"
-    for name in controller.terminals:
-        if name in ungiven_terminals(world.mission.kind):
-            mission = f"the {world.mission.kind} mission of map {world.name}"
-            has = "cells to see, no targets" if recon else "targets, no cells to see"
-            instead = (
-                "a recon controller (handcoded-recon, handcoded-unit-recon, or a program of "
-                "primitive_set recon)"
-                if recon
-                else "a controller of targets (handcoded, handcoded-unit, or a program of "
-                "primitive_set T0)"
+    ungiven = mission_cannot_give(controller.terminals, world)
+    if ungiven:
+        instead = (
+            "a recon controller (handcoded-recon, handcoded-unit-recon, or a program of "
+            "primitive_set recon)"
+            if world.mission.kind == "recon"
+            else "a controller of targets (handcoded, handcoded-unit, or a program of "
+            "primitive_set T0)"
+        )
+        raise SimulationError(f"controller {controller.name}: senses {ungiven}: expected {instead}")
+
+
+def mission_cannot_give(terminals: tuple[str, ...], world: WorldMap) -> str | None:
+    """The first of ``terminals`` the map's mission cannot give, with why (for a message:
+    simulate's of a controller, the environments' of their terminals), or None."""
+    kind = world.mission.kind
+    for name in terminals:
+        if name in ungiven_terminals(kind):
+            has = "cells to see, no targets" if kind == "recon" else "targets, no cells to see"
+            return (
+                f"{name}, which the {kind} mission of map {world.name} cannot give (it has {has})"
             )
-            raise SimulationError(
-                f"controller {controller.name}: senses {name}, which {mission} cannot give "
-                f"(it has {has}): expected {instead}"
-            )
+    return None
+
+
+def roles_needed(terminals: tuple[str, ...], config: SimConfig) -> str | None:
+    """The first of ``terminals`` only a swarm of roles gives, where ``config`` has none,
+    with why (for a message), or None."""
+    role_only = [t for t in terminals if t in ROLE_TERMINALS]
+    if not role_only or config.roles:
+        return None
+    return f"{role_only[0]}, which only a swarm of roles gives"
 
 
 def check_controller(controller: LoadedController, config: SimConfig, world: WorldMap) -> None:
@@ -81,11 +97,11 @@ def check_controller(controller: LoadedController, config: SimConfig, world: Wor
     flies every role: the roles may still differ by kind), and roles at all where it senses
     what only a swarm of roles gives."""
     check_mission_terminals(controller, world)
-    role_only = [t for t in controller.terminals if t in ROLE_TERMINALS]
-    if role_only and not config.roles:
+    role_only = roles_needed(controller.terminals, config)
+    if role_only:
         raise SimulationError(
-            f"controller {controller.name}: senses {role_only[0]}, which only a swarm of "
-            "roles gives: expected roles (e.g. --set roles=15,5), got none"
+            f"controller {controller.name}: senses {role_only}: expected roles (e.g. "
+            "--set roles=15,5), got none"
         )
     if controller.roles == config.role_count or controller.roles == 1:
         return

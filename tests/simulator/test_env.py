@@ -160,9 +160,9 @@ def test_bad_steps_are_refused():
     ("actions", "message"),
     [
         ({"uav_9": np.ones(3)}, "expected agents still flying .5 of them., got uav_9"),
-        ({"uav_0": np.ones(2)}, r"3 numbers for each agent, got shapes \(2,\)"),
+        ({"uav_0": np.ones(2)}, r"3 real numbers for each agent, got shapes \(2,\)"),
         ({"uav_0": np.ones(3), "uav_1": np.ones(4)}, r"got shapes \(3,\), \(4,\)"),
-        ({"uav_0": "fast"}, r"got shapes \(\)"),
+        ({"uav_0": 2.0}, r"got shapes \(\)"),
     ],
 )
 def test_bad_actions_of_the_parallel_environment_are_refused(actions, message):

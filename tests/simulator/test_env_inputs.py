@@ -47,3 +47,66 @@ def test_numpy_s_whole_numbers_are_seeds_as_python_s(make):
     if isinstance(first, dict):
         first, again = first["uav_0"], again["uav_0"]
     assert np.array_equal(first, again)
+
+
+class Opaque:
+    def __repr__(self):
+        return "<opaque>"
+
+
+@pytest.mark.parametrize(
+    ("action", "message"),
+    [
+        ("x", "got str 'x'"),
+        (Opaque(), "got Opaque <opaque>"),
+        ([[1, 2, 3], [1, 2]], r"got list \[\[1, 2, 3\], \[1, 2\]\]"),  # ragged
+        ({"uav_0": [1, 2, 3]}, "got dict"),  # the parallel environment's
+        (np.ones((5, 3)) * 1j, r"got an array of complex128, shape \(5, 3\)"),  # not its real part
+        (np.full((5, 3), "1"), r"got an array of <U1, shape \(5, 3\)"),  # not read as numbers
+    ],
+)
+def test_an_action_of_the_gymnasium_environment_that_is_not_real_numbers_is_refused(
+    action, message
+):
+    env = SwarmEnv("baseline", SMALL)
+    env.reset(seed=0)
+    expected = r"^actions: expected an array of real numbers of shape \(5, 3\), "
+    with pytest.raises(SimulationError, match=expected + message):
+        env.step(action)
+    assert env.core.episode.count == 0  # nothing flown
+
+
+@pytest.mark.parametrize(
+    ("actions", "message"),
+    [
+        (np.zeros((4, 3)), r"^actions: expected a dict of each agent's desired velocity "
+         r"\(\{'uav_0': \[x, y, z\], …\}\), got an array of float64, shape \(4, 3\)$"),
+        ([np.zeros(3)] * 5, "expected a dict .* got list"),
+        (None, "expected a dict .* got NoneType None"),
+        ({"uav_0": np.ones(3) * 1j},
+         r"3 real numbers for each agent, got an array of complex128, shape \(3,\)$"),
+        ({"uav_0": np.ones(3), "uav_1": "fast"}, "for each agent, got str 'fast'$"),
+        ({"uav_0": Opaque()}, "for each agent, got Opaque <opaque>$"),
+    ],
+)  # fmt: skip
+def test_actions_of_the_parallel_environment_that_are_not_a_dict_of_real_velocities_are_refused(
+    actions, message
+):
+    env = SwarmParallelEnv("baseline", SMALL)
+    env.reset(seed=0)
+    with pytest.raises(SimulationError, match=message):
+        env.step(actions)
+    assert env.core.episode.count == 0
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 0.0])
+def test_a_non_finite_or_zero_action_keeps_the_velocity_as_in_the_model(value):
+    # docs/model.md §5 step 2: "A non-finite or zero v1 means keep the current velocity"
+    env = SwarmEnv("baseline", SMALL)
+    env.reset(seed=0)
+    before = env.core.episode.flight.state.vel[0].copy()
+    action = np.ones((5, 3))
+    action[2] = value
+    env.step(action)
+    after = env.core.episode.flight.state.vel[0]
+    assert np.array_equal(after[2], before[2]) and not np.array_equal(after[0], before[0])
