@@ -13,6 +13,7 @@ from primitives.table import (
     Primitive,
     PrimitiveSet,
     primitive_set,
+    swarm_terminals,
     ungiven_terminals,
 )
 
@@ -29,5 +30,6 @@ __all__ = [
     "Primitive",
     "PrimitiveSet",
     "primitive_set",
+    "swarm_terminals",
     "ungiven_terminals",
 ]

@@ -77,9 +77,15 @@ def ungiven_terminals(mission_kind: str) -> tuple[str, ...]:
     return TARGET_TERMINALS if mission_kind == "recon" else RECON_TERMINALS
 
 
+def swarm_terminals(mission_kind: str) -> tuple[str, ...]:
+    """Every terminal a swarm of one role senses on a mission of this kind, in the table's
+    order (what the learning environments observe when not told)."""
+    return tuple(t for t in TERMINALS if t not in ROLE_TERMINALS + ungiven_terminals(mission_kind))
+
+
 # What a controller senses when it does not say (contract 1), and the set "all": every
 # terminal of a swarm of one role on a mission of targets
-SWARM_TERMINALS = tuple(t for t in TERMINALS if t not in ROLE_TERMINALS + RECON_TERMINALS)
+SWARM_TERMINALS = swarm_terminals("targets")
 
 # Constant terminals: the simulator fills them without sensing anything.
 CONSTANTS: dict[str, tuple[float, float, float]] = {

@@ -173,9 +173,9 @@ class _Core:
         render_mode: str | None,
     ) -> None:
         if render_mode not in (None, *RENDER_MODES):
-            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+            raise SimulationError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.world = world if isinstance(world, WorldMap) else load_map(world)
-        self.episode = Episode(self.world, config or SimConfig(), terminals)
+        self.episode = Episode(self.world, SimConfig() if config is None else config, terminals)
         self.render_mode = render_mode
         self.trace: Trace | None = None
 

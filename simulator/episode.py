@@ -29,7 +29,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from primitives import SWARM_TERMINALS, TERMINALS
+from primitives import TERMINALS, swarm_terminals
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
@@ -37,7 +37,13 @@ from simulator.inputs import BREVE_STEP, Tally, build_inputs
 from simulator.loading import NUMERIC_KINDS
 from simulator.maps import WorldMap
 from simulator.swarm import start_state
-from simulator.trial import Flight, flight_steps, seeded_inputs
+from simulator.trial import (
+    Flight,
+    flight_steps,
+    mission_cannot_give,
+    roles_needed,
+    seeded_inputs,
+)
 
 
 @dataclass(frozen=True)
@@ -59,14 +65,10 @@ class Episode:
     def __init__(
         self, world: WorldMap, config: SimConfig, terminals: tuple[str, ...] | None = None
     ) -> None:
+        if not isinstance(config, SimConfig):
+            raise SimulationError(f"config: expected a SimConfig, got {described(config)}")
         self.world, self.config = world, config
-        self.terminals = SWARM_TERMINALS if terminals is None else tuple(terminals)
-        unknown = [t for t in self.terminals if t not in TERMINALS]
-        if unknown or not self.terminals or len(set(self.terminals)) < len(self.terminals):
-            raise SimulationError(
-                f"terminals: expected distinct names of the primitive table "
-                f"({', '.join(TERMINALS)}), got {list(self.terminals)}"
-            )
+        self.terminals = observed_terminals(terminals, world, config)
         self.end, self.steps = flight_steps(config, world)
         if self.steps < 1:
             raise SimulationError(f"time {self.end:g}: expected at least one step of {config.dt:g}")
@@ -142,6 +144,43 @@ class Episode:
     def _observe(self) -> np.ndarray:
         s = self.flight.sense((self.count + 1) * self.config.dt)
         return np.concatenate([getattr(s, name) for name in self.terminals], axis=1)
+
+
+def observed_terminals(
+    terminals: tuple[str, ...] | None, world: WorldMap, config: SimConfig
+) -> tuple[str, ...]:
+    """The terminals observed: those chosen, or every one the mission gives a swarm of one
+    role; a SimulationError for any other, as simulate refuses a controller that senses
+    what the mission or the swarm cannot give (it would observe zeros)."""
+    if terminals is None:
+        return swarm_terminals(world.mission.kind)
+    names = _table_names(terminals)
+    ungiven = mission_cannot_give(names, world)
+    if ungiven:
+        raise SimulationError(
+            f"terminals: {ungiven}: expected those it gives (terminals=None: all of them)"
+        )
+    role_only = roles_needed(names, config)
+    if role_only:
+        raise SimulationError(
+            f"terminals: {role_only}: expected roles (e.g. SimConfig(roles=(15, 5))), got none"
+        )
+    return names
+
+
+def _table_names(terminals: object) -> tuple[str, ...]:
+    names = tuple(terminals) if isinstance(terminals, tuple | list) else ()
+    if (
+        not names
+        or not all(isinstance(t, str) and t in TERMINALS for t in names)
+        or len(set(names)) < len(names)
+    ):
+        got = list(names) if isinstance(terminals, tuple | list) else described(terminals)
+        raise SimulationError(
+            f"terminals: expected distinct names of the primitive table "
+            f"({', '.join(TERMINALS)}), got {got}"
+        )
+    return names
 
 
 def real_array(value: object) -> np.ndarray | None:

@@ -152,7 +152,7 @@ def test_bad_steps_are_refused():
     assert truncated
     with pytest.raises(SimulationError, match="the episode is over"):
         env.step(np.ones((5, 3)))
-    with pytest.raises(ValueError, match="render_mode"):
+    with pytest.raises(SimulationError, match="render_mode"):
         SwarmEnv("baseline", SMALL, render_mode="human")
 
 

@@ -110,3 +110,53 @@ def test_a_non_finite_or_zero_action_keeps_the_velocity_as_in_the_model(value):
     env.step(action)
     after = env.core.episode.flight.state.vel[0]
     assert np.array_equal(after[2], before[2]) and not np.array_equal(after[0], before[0])
+
+
+@ENVIRONMENTS
+@pytest.mark.parametrize(
+    ("world", "options", "message"),
+    [
+        ("baseline", {"config": "fast"}, "^config: expected a SimConfig, got str 'fast'$"),
+        ("baseline", {"config": 0}, "^config: expected a SimConfig, got int 0$"),  # not the default
+        ("baseline", {"config": {"vehicles": 4}}, "got dict {'vehicles': 4}"),
+        ("baseline", {"terminals": ("getNearestUnseen",)},
+         r"^terminals: getNearestUnseen, which the targets mission of map baseline cannot give "
+         r"\(it has targets, no cells to see\): expected those it gives \(terminals=None: all "
+         r"of them\)$"),
+        ("recon-square", {"terminals": ("myCurPosition", "getTargetPosition")},
+         "getTargetPosition, which the recon mission of map recon-square cannot give"),
+        ("baseline", {"terminals": ("getClosestOtherRole",)},
+         r"^terminals: getClosestOtherRole, which only a swarm of roles gives: expected roles "
+         r"\(e.g. SimConfig\(roles=\(15, 5\)\)\), got none$"),
+        ("baseline", {"terminals": "myCurPosition"}, "table .*, got str 'myCurPosition'$"),
+        ("baseline", {"terminals": 5}, "table .*, got int 5$"),
+        ("baseline", {"terminals": (["myCurPosition"],)}, r"got \[\['myCurPosition'\]\]$"),
+        ("baseline", {"terminals": ("unitVector", "unitVector")}, "got .'unitVector', 'unit"),
+        ("baseline", {"render_mode": "human"}, "^render_mode: expected None or 'rgb_array'"),
+    ],
+)  # fmt: skip
+def test_an_environment_of_bad_parts_is_refused(make, world, options, message):
+    with pytest.raises(SimulationError, match=message):
+        make(world, **({"config": SMALL} | options))
+
+
+@pytest.mark.parametrize(
+    ("world", "given", "not_given"),
+    [("baseline", "getTargetPosition", "getNearestUnseen"),
+     ("recon-square", "getNearestUnseen", "getTargetPosition")],
+)  # fmt: skip
+def test_by_default_every_terminal_the_mission_gives_is_observed(world, given, not_given):
+    terminals = SwarmEnv(world, SMALL).core.episode.terminals
+    assert len(terminals) == 12 and given in terminals and not_given not in terminals
+
+
+@ENVIRONMENTS
+@pytest.mark.parametrize(
+    ("world", "config", "terminal"),
+    [("recon-square", SMALL, "getNearestUnseen"),
+     ("baseline", SMALL.replace(roles=(3, 2)), "getClosestOtherRole")],
+)  # fmt: skip
+def test_a_terminal_the_mission_or_the_roles_give_is_observed(make, world, config, terminal):
+    observation, _ = make(world, config, (terminal,)).reset(seed=0)
+    rows = np.stack(list(observation.values())) if isinstance(observation, dict) else observation
+    assert rows.shape == (5, 3) and np.abs(rows).sum() > 0  # not the zeros of one ungiven
