@@ -175,7 +175,8 @@ class _Core:
         if render_mode not in (None, *RENDER_MODES):
             raise SimulationError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.world = world if isinstance(world, WorldMap) else load_map(world)
-        self.episode = Episode(self.world, SimConfig() if config is None else config, terminals)
+        config = SimConfig() if config is None else config
+        self.episode = Episode(self.world, config, terminals, traced=render_mode is not None)
         self.render_mode = render_mode
         self.trace: Trace | None = None
 

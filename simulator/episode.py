@@ -36,6 +36,7 @@ from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import BREVE_STEP, Tally, build_inputs
 from simulator.loading import NUMERIC_KINDS
 from simulator.maps import WorldMap
+from simulator.preflight import check_size, check_targets
 from simulator.swarm import start_state
 from simulator.trial import (
     Flight,
@@ -63,15 +64,20 @@ class Episode:
     vehicle has crashed or ``truncated``."""
 
     def __init__(
-        self, world: WorldMap, config: SimConfig, terminals: tuple[str, ...] | None = None
+        self,
+        world: WorldMap,
+        config: SimConfig,
+        terminals: tuple[str, ...] | None = None,
+        traced: bool = False,
     ) -> None:
+        """``traced``: every step's state is kept (for pictures), which the memory counts."""
         if not isinstance(config, SimConfig):
             raise SimulationError(f"config: expected a SimConfig, got {described(config)}")
         self.world, self.config = world, config
         self.terminals = observed_terminals(terminals, world, config)
+        check_size(config, world, 1, traced)  # simulate's refusals, before any allocation
+        check_targets(world, config)
         self.end, self.steps = flight_steps(config, world)
-        if self.steps < 1:
-            raise SimulationError(f"time {self.end:g}: expected at least one step of {config.dt:g}")
         self.inputs = build_inputs(config, world)
         self.vehicles = config.vehicles
         self.seed = 0

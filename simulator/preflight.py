@@ -43,7 +43,8 @@ def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) ->
         raise SimulationError(
             f"{trials} trial(s) of {n} vehicles over {steps:,} steps"
             f"{' with pictures or a trace' if traced else ''} may need {size(need)}, more than "
-            f"the {size(have)} of memory available: expected fewer trials or vehicles"
+            f"the {size(have)} of memory available: expected fewer "
+            f"{'vehicles' if trials == 1 else 'trials or vehicles'}"
         )
 
 

@@ -160,3 +160,34 @@ def test_a_terminal_the_mission_or_the_roles_give_is_observed(make, world, confi
     observation, _ = make(world, config, (terminal,)).reset(seed=0)
     rows = np.stack(list(observation.values())) if isinstance(observation, dict) else observation
     assert rows.shape == (5, 3) and np.abs(rows).sum() > 0  # not the zeros of one ungiven
+
+
+BURIED = (  # a target 7 inside the ground: only a crash reaches it (simulate refuses it)
+    "time = 10\nstart = [0, 0, 0]\ntargets = [[0, -10, 0]]\n"
+    "ground = { min = [-100, -20, -100], max = [100, -3, 100] }\n"
+)
+
+
+@ENVIRONMENTS
+@pytest.mark.parametrize(
+    ("world", "config", "render_mode", "message"),
+    [
+        ("baseline", SimConfig(vehicles=10**7), None,
+         r"^1 trial\(s\) of 10000000 vehicles over 3,200 steps may need 727.6 TiB, more than "
+         r"the .* of memory available: expected fewer vehicles$"),
+        ("baseline", SimConfig(vehicles=1000, time=1e5), "rgb_array",
+         "1000 vehicles over 2,000,000 steps with pictures or a trace may need"),
+        ("baseline", SimConfig(time=0.01), None,
+         "^time 0.01 at dt 0.05 is 0 steps: expected a simulation of 1 to 10,000,000 steps$"),
+        ("baseline", SimConfig(time=1e300), None, "is 2e.301 steps: expected a simulation of 1"),
+        ("baseline", SimConfig(contact_substeps=10**9), None, "contact tests each: expected at"),
+        ("BURIED", SMALL, None, r"target 1 at \[0.0, -10.0, 0.0\] lies 7 inside the ground"),
+    ],
+)  # fmt: skip
+def test_a_flight_simulate_refuses_is_refused_before_anything_is_allocated(
+    make, world, config, render_mode, message, tmp_path, monkeypatch
+):
+    (tmp_path / "BURIED").write_text(BURIED)
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SimulationError, match=message):
+        make(world, config, render_mode=render_mode)
