@@ -32,9 +32,10 @@ METADATA = {"render_modes": list(RENDER_MODES), "render_fps": 20}
 
 class SwarmParallelEnv(ParallelEnv):
     """One agent per vehicle (``uav_0`` … ``uav_{n−1}``): each observes its own sensor
-    terminals, a Box of 3·k numbers, and acts with its desired velocity, a Box of 3. An agent
-    is terminated when its vehicle crashes, and every agent still flying is truncated at T.
-    The last step's infos carry simulate's record of the trial (``"trial"``)."""
+    terminals, a Box of 3·k numbers, and acts with its desired velocity, a Box of 3 within
+    ±max_speed (its role's), which ζ constrains. An agent is terminated when its vehicle
+    crashes, and every agent still flying is truncated at T. The last step's infos carry
+    simulate's record of the trial (``"trial"``)."""
 
     metadata = {"name": "swarm_gp_v0", **METADATA}
 
@@ -50,15 +51,18 @@ class SwarmParallelEnv(ParallelEnv):
         self.possible_agents = [f"uav_{i}" for i in range(self.core.episode.vehicles)]
         self.agents: list[str] = []
         self._index = {agent: i for i, agent in enumerate(self.possible_agents)}
-        size = 3 * len(self.core.episode.terminals)
-        self._observation = spaces.Box(-np.inf, np.inf, (size,), np.float64)
-        self._action = spaces.Box(-np.inf, np.inf, (3,), np.float64)
+        self._observation = _observations((3 * len(self.core.episode.terminals),))
+        bounds = self.core.velocity_bounds()
+        self._actions = {
+            agent: spaces.Box(-bounds[i], bounds[i], dtype=np.float64)
+            for i, agent in enumerate(self.possible_agents)
+        }
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._observation
 
     def action_space(self, agent: str) -> spaces.Box:
-        return self._action
+        return self._actions[agent]
 
     def reset(
         self, seed: int | None = None, options: dict | None = None
@@ -125,9 +129,9 @@ def _what_came(actions: Iterable[np.ndarray]) -> str:
 class SwarmEnv(gymnasium.Env):
     """The whole swarm under one policy: the observation is every vehicle's, an (n, 3·k)
     array (a crashed vehicle's row as it last was), the action every vehicle's desired
-    velocity, (n, 3); the reward is the sum of the vehicles' (simulator.episode). The
-    episode terminates when every vehicle has crashed and is truncated at T; the last
-    step's info carries simulate's record (``"trial"``)."""
+    velocity, (n, 3) within ±max_speed; the reward is the sum of the vehicles'
+    (simulator.episode). The episode terminates when every vehicle has crashed and is
+    truncated at T; the last step's info carries simulate's record (``"trial"``)."""
 
     metadata = METADATA
 
@@ -141,8 +145,9 @@ class SwarmEnv(gymnasium.Env):
         self.core = _Core(world, config, terminals, render_mode)
         self.render_mode = render_mode
         n, size = self.core.episode.vehicles, 3 * len(self.core.episode.terminals)
-        self.observation_space = spaces.Box(-np.inf, np.inf, (n, size), np.float64)
-        self.action_space = spaces.Box(-np.inf, np.inf, (n, 3), np.float64)
+        self.observation_space = _observations((n, size))
+        bounds = self.core.velocity_bounds()
+        self.action_space = spaces.Box(-bounds, bounds, dtype=np.float64)
 
     def reset(
         self, *, seed: int | None = None, options: dict | None = None
@@ -162,6 +167,13 @@ class SwarmEnv(gymnasium.Env):
         return self.core.render()
 
 
+def _observations(shape: tuple[int, ...]) -> spaces.Box:
+    """An observation's Box, unbounded: no bound follows from the model. Positions grow
+    with the flight (without limit under the point mass, which no speed limit binds), the
+    vectors to targets and obstacles with them, and sensor noise is Gaussian."""
+    return spaces.Box(-np.inf, np.inf, shape, np.float64)
+
+
 class _Core:
     """What both environments share: the episode, an unseeded reset's seed, the pictures."""
 
@@ -179,6 +191,14 @@ class _Core:
         self.episode = Episode(self.world, config, terminals, traced=render_mode is not None)
         self.render_mode = render_mode
         self.trace: Trace | None = None
+
+    def velocity_bounds(self) -> np.ndarray:
+        """Each vehicle's action bound per component, (n, 3): its max speed. ζ clamps a
+        desired velocity's length to at most max_speed (docs/model.md §5 step 3), so the
+        Box holds every velocity ζ gives; a larger action is still taken, and constrained as
+        any other."""
+        speeds = self.episode.config.vehicle_values("max_speed")
+        return np.repeat(speeds[:, None], 3, axis=1)
 
     def reset(self, seed: int | None) -> np.ndarray:
         if seed is None:  # fresh entropy, as gymnasium does: never the global generator

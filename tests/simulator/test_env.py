@@ -31,9 +31,41 @@ def test_the_parallel_environment_passes_pettingzoo_s_seed_test():
     parallel_seed_test(lambda: SwarmParallelEnv("map2", SMALL), num_cycles=50)
 
 
-@pytest.mark.filterwarnings("ignore:.*Box.*:UserWarning")  # unbounded Boxes: by design
-def test_the_gymnasium_environment_passes_gymnasium_s_checker():
-    check_env(SwarmEnv("baseline", SMALL), skip_render_check=True)
+# the observations are unbounded by design (simulator.env._observations); the actions are
+# not, and an infinite action Box (the checker's warning) is an error
+@pytest.mark.filterwarnings("ignore:.*A Box observation space m..imum value is:UserWarning")
+@pytest.mark.filterwarnings("error:.*A Box action space:UserWarning")
+@pytest.mark.parametrize("config", [SMALL, SMALL.replace(roles=(3, 2), role_max_speed=(2, 3))])
+def test_the_gymnasium_environment_passes_gymnasium_s_checker(config):
+    check_env(SwarmEnv("baseline", config), skip_render_check=True)
+
+
+@pytest.mark.parametrize(
+    ("config", "speeds"),
+    [
+        (SMALL, [2.0] * 5),
+        (SMALL.replace(roles=(3, 2), role_max_speed=(1.5, 3.0)), [1.5] * 3 + [3.0] * 2),
+    ],
+)
+def test_an_action_is_bounded_by_each_vehicle_s_max_speed(config, speeds):
+    gym, parallel = SwarmEnv("baseline", config), SwarmParallelEnv("baseline", config)
+    high = np.repeat(np.array(speeds)[:, None], 3, axis=1)
+    assert np.array_equal(gym.action_space.high, high)
+    assert np.array_equal(gym.action_space.low, -high)
+    for i, agent in enumerate(parallel.possible_agents):
+        box = parallel.action_space(agent)
+        assert np.array_equal(box.high, high[i]) and np.array_equal(box.low, -high[i])
+
+
+def test_an_action_beyond_max_speed_flies_as_its_direction_at_max_speed():
+    # ζ (docs/model.md §5 step 3) clamps the length: the Box's bound loses no velocity
+    direction, flown = np.array([1.0, 2.0, -3.0]) / np.sqrt(14), []
+    for length in (2.0, 50.0, 1e6):
+        env = SwarmEnv("baseline", SMALL)
+        env.reset(seed=0)
+        env.step(np.tile(length * direction, (5, 1)))
+        flown.append(env.core.episode.flight.state.vel[0].copy())
+    np.testing.assert_allclose(flown[1:], [flown[0], flown[0]], rtol=1e-12)
 
 
 def seek_and_avoid(tmp_path):
