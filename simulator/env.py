@@ -13,6 +13,7 @@ which says what an observation, an action and a reward are.
 from __future__ import annotations
 
 import io
+from collections.abc import Iterable, Mapping
 
 import gymnasium
 import numpy as np
@@ -20,7 +21,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from simulator.config import SimConfig
-from simulator.episode import Episode, Step
+from simulator.episode import Episode, Step, described, real_array
 from simulator.errors import SimulationError
 from simulator.maps import WorldMap, load_map
 from simulator.render import Trace, render_png
@@ -31,9 +32,10 @@ METADATA = {"render_modes": list(RENDER_MODES), "render_fps": 20}
 
 class SwarmParallelEnv(ParallelEnv):
     """One agent per vehicle (``uav_0`` … ``uav_{n−1}``): each observes its own sensor
-    terminals, a Box of 3·k numbers, and acts with its desired velocity, a Box of 3. An agent
-    is terminated when its vehicle crashes, and every agent still flying is truncated at T.
-    The last step's infos carry simulate's record of the trial (``"trial"``)."""
+    terminals, a Box of 3·k numbers, and acts with its desired velocity, a Box of 3 within
+    ±max_speed (its role's), which ζ constrains. An agent is terminated when its vehicle
+    crashes, and every agent still flying is truncated at T. The last step's infos carry
+    simulate's record of the trial (``"trial"``)."""
 
     metadata = {"name": "swarm_gp_v0", **METADATA}
 
@@ -49,15 +51,18 @@ class SwarmParallelEnv(ParallelEnv):
         self.possible_agents = [f"uav_{i}" for i in range(self.core.episode.vehicles)]
         self.agents: list[str] = []
         self._index = {agent: i for i, agent in enumerate(self.possible_agents)}
-        size = 3 * len(self.core.episode.terminals)
-        self._observation = spaces.Box(-np.inf, np.inf, (size,), np.float64)
-        self._action = spaces.Box(-np.inf, np.inf, (3,), np.float64)
+        self._observation = _observations((3 * len(self.core.episode.terminals),))
+        bounds = self.core.velocity_bounds()
+        self._actions = {
+            agent: spaces.Box(-bounds[i], bounds[i], dtype=np.float64)
+            for i, agent in enumerate(self.possible_agents)
+        }
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._observation
 
     def action_space(self, agent: str) -> spaces.Box:
-        return self._action
+        return self._actions[agent]
 
     def reset(
         self, seed: int | None = None, options: dict | None = None
@@ -67,6 +72,11 @@ class SwarmParallelEnv(ParallelEnv):
         return {a: observation[i] for i, a in enumerate(self.agents)}, {a: {} for a in self.agents}
 
     def step(self, actions: dict[str, np.ndarray]) -> tuple[dict, dict, dict, dict, dict]:
+        if not isinstance(actions, Mapping):  # SwarmEnv's (n, 3) array, say
+            raise SimulationError(
+                "actions: expected a dict of each agent's desired velocity "
+                f"({{'uav_0': [x, y, z], …}}), got {described(actions)}"
+            )
         acting = self.agents
         rows = np.fromiter((self._index[a] for a in acting), np.int64, len(acting))
         step = self.core.step(self._desired(actions))
@@ -92,15 +102,11 @@ class SwarmParallelEnv(ParallelEnv):
             )
         desired = np.zeros((self.core.episode.vehicles, 3))
         if actions:
-            try:
-                given = np.asarray(list(actions.values()), dtype=np.float64)
-            except (TypeError, ValueError):  # ragged, or not numbers
-                given = np.empty(0)
-            if given.shape != (len(actions), 3):
-                shapes = sorted({np.shape(v) for v in actions.values()})
+            given = real_array(list(actions.values()))
+            if given is None or given.shape != (len(actions), 3):
                 raise SimulationError(
-                    "actions: expected a desired velocity of 3 numbers for each agent, "
-                    f"got shapes {', '.join(map(str, shapes))}"
+                    "actions: expected a desired velocity of 3 real numbers for each agent, "
+                    f"got {_what_came(actions.values())}"
                 )
             desired[[self._index[a] for a in actions]] = given
         return desired
@@ -112,12 +118,20 @@ class SwarmParallelEnv(ParallelEnv):
         pass
 
 
+def _what_came(actions: Iterable[np.ndarray]) -> str:
+    """The agents' actions that are not arrays of real numbers, else their shapes."""
+    wrong = sorted({described(a) for a in actions if real_array(a) is None})
+    if wrong:
+        return ", ".join(wrong)
+    return f"shapes {', '.join(map(str, sorted({np.shape(a) for a in actions})))}"
+
+
 class SwarmEnv(gymnasium.Env):
     """The whole swarm under one policy: the observation is every vehicle's, an (n, 3·k)
     array (a crashed vehicle's row as it last was), the action every vehicle's desired
-    velocity, (n, 3); the reward is the sum of the vehicles' (simulator.episode). The
-    episode terminates when every vehicle has crashed and is truncated at T; the last
-    step's info carries simulate's record (``"trial"``)."""
+    velocity, (n, 3) within ±max_speed; the reward is the sum of the vehicles'
+    (simulator.episode). The episode terminates when every vehicle has crashed and is
+    truncated at T; the last step's info carries simulate's record (``"trial"``)."""
 
     metadata = METADATA
 
@@ -131,17 +145,19 @@ class SwarmEnv(gymnasium.Env):
         self.core = _Core(world, config, terminals, render_mode)
         self.render_mode = render_mode
         n, size = self.core.episode.vehicles, 3 * len(self.core.episode.terminals)
-        self.observation_space = spaces.Box(-np.inf, np.inf, (n, size), np.float64)
-        self.action_space = spaces.Box(-np.inf, np.inf, (n, 3), np.float64)
+        self.observation_space = _observations((n, size))
+        bounds = self.core.velocity_bounds()
+        self.action_space = spaces.Box(-bounds, bounds, dtype=np.float64)
 
     def reset(
         self, *, seed: int | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
-        super().reset(seed=seed)
-        return self.core.reset(seed), {}
+        observation = self.core.reset(seed)  # the seed checked as the parallel one's
+        super().reset(seed=None if seed is None else self.core.episode.seed)
+        return observation, {}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
-        step = self.core.step(np.asarray(action, dtype=np.float64))
+        step = self.core.step(action)
         terminated = not step.alive.any()
         over = terminated or step.truncated
         info = {"trial": self.core.episode.record().to_dict()} if over else {}
@@ -149,6 +165,13 @@ class SwarmEnv(gymnasium.Env):
 
     def render(self) -> np.ndarray | None:
         return self.core.render()
+
+
+def _observations(shape: tuple[int, ...]) -> spaces.Box:
+    """An observation's Box, unbounded: no bound follows from the model. Positions grow
+    with the flight (without limit under the point mass, which no speed limit binds), the
+    vectors to targets and obstacles with them, and sensor noise is Gaussian."""
+    return spaces.Box(-np.inf, np.inf, shape, np.float64)
 
 
 class _Core:
@@ -162,11 +185,20 @@ class _Core:
         render_mode: str | None,
     ) -> None:
         if render_mode not in (None, *RENDER_MODES):
-            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+            raise SimulationError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.world = world if isinstance(world, WorldMap) else load_map(world)
-        self.episode = Episode(self.world, config or SimConfig(), terminals)
+        config = SimConfig() if config is None else config
+        self.episode = Episode(self.world, config, terminals, traced=render_mode is not None)
         self.render_mode = render_mode
         self.trace: Trace | None = None
+
+    def velocity_bounds(self) -> np.ndarray:
+        """Each vehicle's action bound per component, (n, 3): its max speed. ζ clamps a
+        desired velocity's length to at most max_speed (docs/model.md §5 step 3), so the
+        Box holds every velocity ζ gives; a larger action is still taken, and constrained as
+        any other."""
+        speeds = self.episode.config.vehicle_values("max_speed")
+        return np.repeat(speeds[:, None], 3, axis=1)
 
     def reset(self, seed: int | None) -> np.ndarray:
         if seed is None:  # fresh entropy, as gymnasium does: never the global generator

@@ -23,19 +23,28 @@ end): the last step's record (:meth:`Episode.record`) is simulate's, F included.
 
 from __future__ import annotations
 
+import reprlib
 from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
 
-from primitives import SWARM_TERMINALS, TERMINALS
+from primitives import TERMINALS, swarm_terminals
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.fitness import TrialResult, new_tally, results
 from simulator.inputs import BREVE_STEP, Tally, build_inputs
+from simulator.loading import NUMERIC_KINDS
 from simulator.maps import WorldMap
+from simulator.preflight import check_size, check_targets
 from simulator.swarm import start_state
-from simulator.trial import Flight, flight_steps, seeded_inputs
+from simulator.trial import (
+    Flight,
+    flight_steps,
+    mission_cannot_give,
+    roles_needed,
+    seeded_inputs,
+)
 
 
 @dataclass(frozen=True)
@@ -55,19 +64,20 @@ class Episode:
     vehicle has crashed or ``truncated``."""
 
     def __init__(
-        self, world: WorldMap, config: SimConfig, terminals: tuple[str, ...] | None = None
+        self,
+        world: WorldMap,
+        config: SimConfig,
+        terminals: tuple[str, ...] | None = None,
+        traced: bool = False,
     ) -> None:
+        """``traced``: every step's state is kept (for pictures), which the memory counts."""
+        if not isinstance(config, SimConfig):
+            raise SimulationError(f"config: expected a SimConfig, got {described(config)}")
         self.world, self.config = world, config
-        self.terminals = SWARM_TERMINALS if terminals is None else tuple(terminals)
-        unknown = [t for t in self.terminals if t not in TERMINALS]
-        if unknown or not self.terminals or len(set(self.terminals)) < len(self.terminals):
-            raise SimulationError(
-                f"terminals: expected distinct names of the primitive table "
-                f"({', '.join(TERMINALS)}), got {list(self.terminals)}"
-            )
+        self.terminals = observed_terminals(terminals, world, config)
+        check_size(config, world, 1, traced)  # simulate's refusals, before any allocation
+        check_targets(world, config)
         self.end, self.steps = flight_steps(config, world)
-        if self.steps < 1:
-            raise SimulationError(f"time {self.end:g}: expected at least one step of {config.dt:g}")
         self.inputs = build_inputs(config, world)
         self.vehicles = config.vehicles
         self.seed = 0
@@ -76,7 +86,7 @@ class Episode:
 
     def reset(self, seed: int) -> np.ndarray:
         """The start of simulate's trial of ``--seed seed``; its first observation."""
-        self.seed, self.count = int(seed), 0
+        self.seed, self.count = checked_seed(seed), 0
         rngs = [np.random.default_rng(self.seed)]
         state = start_state(rngs, self.inputs, self.config)
         inputs = seeded_inputs(self.inputs, rngs, self.vehicles)
@@ -97,16 +107,21 @@ class Episode:
         flight = self.flight
         if self.count >= self.steps or not flight.state.alive.any():
             raise SimulationError("the episode is over: call reset to start another")
-        desired = np.asarray(desired, dtype=np.float64)
-        if desired.shape != (self.vehicles, 3):
+        given = real_array(desired)
+        if given is None:
             raise SimulationError(
-                f"actions: expected an array of shape ({self.vehicles}, 3), got {desired.shape}"
+                f"actions: expected an array of real numbers of shape ({self.vehicles}, 3), "
+                f"got {described(desired)}"
+            )
+        if given.shape != (self.vehicles, 3):
+            raise SimulationError(
+                f"actions: expected an array of shape ({self.vehicles}, 3), got {given.shape}"
             )
         tally, state = flight.tally, flight.state
         before, c0, d0 = state.alive[0].copy(), tally.center[0], _goal_term(tally)
         self.count += 1
         with np.errstate(all="ignore"):  # a policy's NaN or overflow is its own (§5 step 2)
-            flight.fly(desired, self.count * self.config.dt)
+            flight.fly(given, self.count * self.config.dt)
         alive = state.alive[0].copy()
         live = int(np.count_nonzero(alive))
         share = -((tally.center[0] - c0) + (_goal_term(tally) - d0)) / live if live else 0.0
@@ -135,6 +150,70 @@ class Episode:
     def _observe(self) -> np.ndarray:
         s = self.flight.sense((self.count + 1) * self.config.dt)
         return np.concatenate([getattr(s, name) for name in self.terminals], axis=1)
+
+
+def observed_terminals(
+    terminals: tuple[str, ...] | None, world: WorldMap, config: SimConfig
+) -> tuple[str, ...]:
+    """The terminals observed: those chosen, or every one the mission gives a swarm of one
+    role; a SimulationError for any other, as simulate refuses a controller that senses
+    what the mission or the swarm cannot give (it would observe zeros)."""
+    if terminals is None:
+        return swarm_terminals(world.mission.kind)
+    names = _table_names(terminals)
+    ungiven = mission_cannot_give(names, world)
+    if ungiven:
+        raise SimulationError(
+            f"terminals: {ungiven}: expected those it gives (terminals=None: all of them)"
+        )
+    role_only = roles_needed(names, config)
+    if role_only:
+        raise SimulationError(
+            f"terminals: {role_only}: expected roles (e.g. SimConfig(roles=(15, 5))), got none"
+        )
+    return names
+
+
+def _table_names(terminals: object) -> tuple[str, ...]:
+    names = tuple(terminals) if isinstance(terminals, tuple | list) else ()
+    if (
+        not names
+        or not all(isinstance(t, str) and t in TERMINALS for t in names)
+        or len(set(names)) < len(names)
+    ):
+        got = list(names) if isinstance(terminals, tuple | list) else described(terminals)
+        raise SimulationError(
+            f"terminals: expected distinct names of the primitive table "
+            f"({', '.join(TERMINALS)}), got {got}"
+        )
+    return names
+
+
+def real_array(value: object) -> np.ndarray | None:
+    """``value`` as an array of floats, or None unless it is an array of real numbers:
+    numpy would fly a complex number's real part, read text as numbers, and raise its
+    own words for a ragged list or an object."""
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError):  # ragged
+        return None
+    return np.asarray(array, np.float64) if array.dtype.kind in NUMERIC_KINDS else None
+
+
+def described(value: object) -> str:
+    """What came, for a message: an array's dtype and shape, else its type and value."""
+    if isinstance(value, np.ndarray):
+        return f"an array of {value.dtype}, shape {value.shape}"
+    return f"{type(value).__name__} {reprlib.repr(value)}"
+
+
+def checked_seed(seed: object) -> int:
+    """``seed`` as simulate's ``--seed`` takes it, a whole number ≥ 0 (numpy's too), or a
+    SimulationError: numpy's generator would refuse a negative one in its own words, and
+    int() would fly 1.5 as seed 1."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise SimulationError(f"seed: expected a whole number ≥ 0, got {reprlib.repr(seed)}")
+    return int(seed)
 
 
 def _goal_term(tally: Tally) -> float:
