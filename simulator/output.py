@@ -5,6 +5,8 @@ from __future__ import annotations
 import io
 import json
 import math
+from collections.abc import Callable
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -30,29 +32,111 @@ def report(
 
 
 def summary(obj: dict) -> str:
-    """A readable table: one line per trial, then the mean."""
+    """A readable table: one line per trial, then the mean, in the columns that mean
+    something on the map's mission (recon: no targets, its coverage and U instead)."""
     cfg, world = obj["config"], obj["map"]
+    mission = world.get("mission", "targets")
     end = cfg["time"] if cfg["time"] is not None else world["time"]
     head = (
-        f"controller {obj['controller']} on map {world['name']}: {len(obj['trials'])} trial(s) "
-        f"of {cfg['vehicles']} vehicles, {end:g} time units, dt {cfg['dt']:g}"
+        f"controller {obj['controller']} on map {world['name']} ({mission}): "
+        f"{len(obj['trials'])} trial(s) of {cfg['vehicles']} vehicles, {end:g} time units, "
+        f"dt {cfg['dt']:g}"
     )
-    cols = f"{'seed':>6} {'fitness':>12} {'targets':>8} {'crashes':>8} {'g/o/v':>9} "
-    cols += f"{'t_crash':>8} {'center_dist':>12} {'target_dist':>12} {'crash_pen':>12}"
-    lines = [head, cols]
+    columns = [c for c in _COLUMNS if c.missions is None or mission in c.missions]
+    lines = [head, *_changed_line(cfg), " ".join(f"{c.title:>{c.width}}" for c in columns)]
     for t in obj["trials"]:
-        causes = f"{t['crashes_ground']}/{t['crashes_obstacle']}/{t['crashes_vehicle']}"
-        when = "-" if t["mean_crash_time"] is None else f"{t['mean_crash_time']:.1f}"
-        lines.append(
-            f"{t['seed']:>6} {t['fitness']:>12.2f} {t['targets_reached']:>8} {t['crashes']:>8} "
-            f"{causes:>9} {when:>8} {t['center_dist']:>12.2f} {t['target_dist']:>12.2f} "
-            f"{t['crash_penalty']:>12.2f}"
-        )
+        lines.append(" ".join(f"{c.cell(t):>{c.width}}" for c in columns))
     lines.append(f"mean fitness {obj['fitness']:.2f}")
-    lines.append(
-        "g/o/v: crashes on the ground, an obstacle, another vehicle; t_crash: their mean time"
-    )
-    return "\n".join(lines)
+    return "\n".join(lines + _packed([c.legend for c in columns if c.legend]))
+
+
+@dataclass(frozen=True)
+class _Column:
+    title: str
+    width: int
+    cell: Callable[[dict], str]  # a trial's record -> its text
+    legend: str = ""  # what the title means, if it does not say
+    missions: tuple[str, ...] | None = None  # where it means something (None: everywhere)
+
+
+def _number(key: str, digits: int = 1) -> Callable[[dict], str]:
+    return lambda t: f"{t[key]:.{digits}f}"
+
+
+def _share(key: str) -> Callable[[dict], str]:
+    """A share (0 … 1), or the mean of each vehicle's (a list), as a percentage."""
+
+    def cell(t: dict) -> str:
+        values = t[key] if isinstance(t[key], list) else [t[key]]
+        return f"{100 * sum(values) / max(len(values), 1):.1f}%"
+
+    return cell
+
+
+def _causes(t: dict) -> str:
+    return f"{t['crashes_ground']}/{t['crashes_obstacle']}/{t['crashes_vehicle']}"
+
+
+def _crash_time(t: dict) -> str:
+    return "-" if t["mean_crash_time"] is None else f"{t['mean_crash_time']:.1f}"
+
+
+_TARGETED = ("targets", "tracking")  # the missions with targets to reach
+_COLUMNS = (
+    _Column("seed", 6, lambda t: str(t["seed"])),
+    _Column("fitness", 11, _number("fitness", 2)),
+    _Column("targets", 7, lambda t: str(t["targets_reached"]), missions=_TARGETED),
+    _Column("crashes", 7, lambda t: str(t["crashes"])),
+    _Column("g/o/v", 7, _causes, "g/o/v: crashes on the ground, an obstacle, another vehicle"),
+    _Column("t_crash", 7, _crash_time, "t_crash: their mean time"),
+    _Column("center_dist", 11, _number("center_dist")),
+    _Column("target_dist", 11, _number("target_dist"), missions=_TARGETED),
+    _Column("unseen", 10, _number("unseen"), "unseen: U, in D's place", ("recon",)),
+    _Column("crash_pen", 10, _number("crash_penalty")),
+    _Column("fuel", 7, _number("fuel"), "fuel: Σ‖a‖·dt"),
+    _Column("t_done", 6, _number("completion_time"), "t_done: when the mission was done, else T"),
+    _Column(
+        "within",
+        6,
+        _share("within_target"),
+        "within: the vehicles' mean share of steps within the target radius",
+        ("tracking",),
+    ),
+    _Column("coverage", 8, _share("coverage"), "coverage: the share of cells seen", ("recon",)),
+)
+LEGEND_WIDTH = 92
+
+
+def _packed(entries: list[str]) -> list[str]:
+    """``entries`` joined by "; " into lines of at most LEGEND_WIDTH (an entry is not cut)."""
+    lines: list[str] = []
+    for entry in entries:
+        if lines and len(lines[-1]) + 2 + len(entry) <= LEGEND_WIDTH:
+            lines[-1] += "; " + entry
+        else:
+            lines.append(entry)
+    return lines
+
+
+_IN_THE_HEADER = ("vehicles", "time", "dt")  # the header states them itself
+
+
+def _changed_line(cfg: dict) -> list[str]:
+    """``set: NAME=VALUE, ...``: every parameter not at SimConfig's default (none: no line)."""
+    config, default = SimConfig.from_dict(cfg), SimConfig()
+    changed = [
+        f"{f.name}={_setting(getattr(config, f.name))}"
+        for f in fields(SimConfig)
+        if f.name not in _IN_THE_HEADER and getattr(config, f.name) != getattr(default, f.name)
+    ]
+    return [f"set: {', '.join(changed)}"] if changed else []
+
+
+def _setting(value: object) -> str:
+    """A value as --set takes it: 1.5 (repr: exactly the float), point-mass, 15/5."""
+    if isinstance(value, tuple):
+        return "/".join(map(_setting, value))
+    return repr(value) if isinstance(value, float) else str(value)
 
 
 def checked_finite(results: list[TrialResult]) -> list[TrialResult]:

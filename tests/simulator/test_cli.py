@@ -32,13 +32,59 @@ def run(*args):
     return CliRunner().invoke(main, list(args))
 
 
-def test_summary_table_has_a_row_per_trial_and_the_mean():
-    result = run("handcoded", *QUICK)
+def table(*args):
+    """simulate's table: its header, then {column: [each trial's cell]}, then the rest."""
+    result = run(*args)
     assert result.exit_code == 0, result.output
     lines = result.stdout.splitlines()
-    assert "handcoded" in lines[0] and "baseline" in lines[0]
-    assert [line.split()[0] for line in lines[2:4]] == ["3", "4"]
-    assert lines[-2].startswith("mean fitness") and lines[-1].startswith("g/o/v: crashes")
+    at = next(i for i, line in enumerate(lines) if line.split()[:1] == ["seed"])
+    end = next(i for i, line in enumerate(lines) if line.startswith("mean fitness"))
+    rows = [line.split() for line in lines[at + 1 : end]]
+    columns = {title: [row[k] for row in rows] for k, title in enumerate(lines[at].split())}
+    return lines[:at], columns, lines[end:]
+
+
+def test_summary_table_has_a_row_per_trial_and_the_mean():
+    head, columns, rest = table("handcoded", *QUICK)
+    assert head == ["controller handcoded on map baseline (targets): 2 trial(s) of 20 vehicles, "
+                    "2 time units, dt 0.05"]  # fmt: skip
+    assert columns["seed"] == ["3", "4"]
+    assert rest[0].startswith("mean fitness") and rest[1].startswith("g/o/v: crashes")
+
+
+def test_summary_shows_fuel_and_completion_time_on_every_map():
+    _, columns, rest = table("handcoded", *QUICK, "--seed", "0")
+    obj = json.loads(run("handcoded", *QUICK, "--seed", "0", "--json").stdout)
+    assert columns["fuel"] == [f"{t['fuel']:.1f}" for t in obj["trials"]]
+    assert columns["t_done"] == [f"{t['completion_time']:.1f}" for t in obj["trials"]]
+    assert "fuel: Σ‖a‖·dt" in "\n".join(rest)
+
+
+def test_summary_of_a_recon_map_shows_coverage_and_unseen_not_targets():
+    head, columns, rest = table("handcoded-recon", "--map", "recon-square", *QUICK)
+    obj = json.loads(run("handcoded-recon", "--map", "recon-square", *QUICK, "--json").stdout)
+    assert "(recon)" in head[0]
+    assert "targets" not in columns and "target_dist" not in columns
+    assert columns["coverage"] == [f"{100 * t['coverage']:.1f}%" for t in obj["trials"]]
+    assert columns["unseen"] == [f"{t['unseen']:.1f}" for t in obj["trials"]]
+    assert {"fuel", "t_done", "center_dist", "crash_pen"} <= set(columns)
+    assert "unseen: U, in D's place" in "\n".join(rest)
+
+
+def test_summary_of_a_tracking_map_shows_the_share_within_the_radius():
+    _, columns, _ = table("handcoded", "--map", "tracking-circle", *QUICK)
+    obj = json.loads(run("handcoded", "--map", "tracking-circle", *QUICK, "--json").stdout)
+    shares = [sum(t["within_target"]) / len(t["within_target"]) for t in obj["trials"]]
+    assert columns["within"] == [f"{100 * s:.1f}%" for s in shares]
+    assert {"targets", "target_dist"} <= set(columns) and "coverage" not in columns
+
+
+def test_summary_header_names_every_parameter_not_at_its_default():
+    head, _, _ = table("handcoded", *QUICK, "--max-speed", "1.5", "--set", "dynamics=point-mass",
+                       "--set", "roles=15/5", "--set", "beta=0.1")  # fmt: skip
+    assert head[1] == "set: max_speed=1.5, dynamics=point-mass, roles=15/5"  # beta: its default
+    head, _, _ = table("handcoded", *QUICK, "--vehicles", "7")
+    assert len(head) == 1 and "of 7 vehicles" in head[0]  # the header's own: no set line
 
 
 def test_json_is_contract_2(tmp_path):
