@@ -164,7 +164,8 @@ def to_json(obj: dict) -> str:
 
 def trace_bytes(path: str, trace: dict, config: SimConfig) -> bytes:
     """A --trace file: ``.csv`` gives one row per vehicle per step, anything else numpy's
-    .npz arrays (``time``, ``step``, ``position``, ``velocity``, ``alive``, ``reached``)."""
+    .npz arrays (``time``, ``step``, ``position``, ``velocity``, ``alive``, ``reached``;
+    on recon ``seen_step``, the step after which each trial saw each cell, -1 never)."""
     times = trace["step"] * config.dt
     if str(path).endswith(".csv"):
         return _csv(trace, times).encode()

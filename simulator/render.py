@@ -2,8 +2,9 @@
 
 Matplotlib draws with y up as in the simulator (its vertical axis shows the simulator's y),
 on equally scaled axes (a sphere looks round). Pictures show trial 0 of the call, titled
-with the controller, the map, the trial's seed and its fitness, with a legend; the GIF is
-840 px wide, its clock in time units. Every file is made in memory and written atomically
+with the controller, the map, the trial's seed and its fitness (on recon its coverage),
+with a legend of what is drawn and nothing else; the GIF is 840 px wide, its clock in time
+units. Every file is made in memory and written atomically
 by the caller.
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import io
 import os
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +44,9 @@ class Trace:
         self.alive: list[np.ndarray] = []
         self.reached: list[np.ndarray] = []
         self.steering: list[dict] = []  # a steered flight's commands (simulator.steering)
+        # recon: the step after which each trial saw each cell (-1: not yet), (K, cells);
+        # a step's picture needs what was seen by then, not only at the end
+        self.seen_step: np.ndarray | None = None
 
     def __call__(self, step: int, state: State) -> None:
         self.steps.append(step)
@@ -49,6 +54,10 @@ class Trace:
         self.vel.append(state.vel.copy())
         self.alive.append(state.alive.copy())
         self.reached.append(state.reached.copy())
+        if state.seen.shape[1]:
+            if self.seen_step is None:
+                self.seen_step = np.full(state.seen.shape, -1, np.int64)
+            self.seen_step[state.seen & (self.seen_step < 0)] = step
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {
@@ -58,6 +67,7 @@ class Trace:
             "alive": np.array(self.alive),  # (steps + 1, K, n)
             "reached": np.array(self.reached),  # targets reached so far
             **({"steering": _steering_rows(self.steering)} if self.steering else {}),
+            **({"seen_step": self.seen_step} if self.seen_step is not None else {}),
         }
 
 
@@ -87,14 +97,19 @@ def pictures(
 
 
 def _title(obj: dict) -> str:
-    """``controller on map: trial seed S, fitness F`` (a path shown by its last part)."""
+    """``controller on map: trial seed S, fitness F`` (a path shown by its last part), and
+    on a recon mission ``, coverage C%``: what the mission is about."""
     trial, name = obj["trials"][0], Path(obj["controller"]).name or obj["controller"]
     where = f"{name} on {obj['map']['name']}"
-    return f"{where}: trial seed {trial['seed']}, fitness {trial['fitness']:,.1f}"
+    title = f"{where}: trial seed {trial['seed']}, fitness {trial['fitness']:,.1f}"
+    if trial.get("coverage") is not None:
+        title += f", coverage {100 * trial['coverage']:.1f}%"
+    return title
 
 
 # One colour per meaning, in every picture: trails never take the markers' colours.
 TRAIL, FLYING, CRASHED, TARGET, OUTSIDE = "steelblue", "navy", "red", "orange", "purple"
+REGION = "slateblue"  # the recon region's outline and its cells: filled once seen, else hollow
 # A swarm of roles: role k's trails and flying markers (role 0 the one-program swarm's)
 ROLE_TRAILS = (TRAIL, "mediumseagreen", "goldenrod", "orchid", "sienna", "cadetblue")
 ROLE_FLYING = (FLYING, "darkgreen", "darkgoldenrod", "darkmagenta", "saddlebrown", "teal")
@@ -144,18 +159,40 @@ def _mission_points(world: WorldMap) -> list[np.ndarray]:
 
 
 def _mission(ax: Any, world: WorldMap) -> None:
-    """The moving targets' paths (dashed) and the recon region's cells at their height."""
+    """The moving targets' paths (dashed) and the recon region's outline at its cells'
+    lowest height (the cells: :class:`_Cells`)."""
     for path in target_paths(world):
         ax.plot(path[:, 0], path[:, 2], path[:, 1], "--", color=TARGET, linewidth=1.5)
     region = world.mission.region
     if region is None:
         return
-    centres = region.centres()
-    ax.scatter(centres[:, 0], centres[:, 2], centres[:, 1], s=6, color="slateblue", alpha=0.5)
     (x0, _, z0), (x1, _, z1) = region.low, region.high
-    y = float(centres[:, 1].min())
+    y = float(region.centres()[:, 1].min())
     xs, zs = [x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0]
-    ax.plot(xs, zs, [y] * 5, color="slateblue", linewidth=1.0)
+    ax.plot(xs, zs, [y] * 5, color=REGION, linewidth=1.0)
+
+
+class _Cells:
+    """A recon region's cells at their centres: seen filled, unseen hollow (``show``)."""
+
+    def __init__(self, ax: Any, world: WorldMap) -> None:
+        region = world.mission.region
+        self.centres = region.centres()[:, [0, 2, 1]] if region else np.zeros((0, 3))
+        self.seen = ax.scatter([], [], [], s=6, color=REGION, alpha=0.6)
+        self.unseen = ax.scatter([], [], [], s=6, facecolors="none", edgecolors=REGION)
+
+    def show(self, seen: np.ndarray) -> tuple[int, int]:
+        """Draw ``seen`` (cells,) bool; the numbers of cells seen and unseen."""
+        self.seen._offsets3d = tuple(self.centres[seen].T)
+        self.unseen._offsets3d = tuple(self.centres[~seen].T)
+        return int(seen.sum()), int((~seen).sum())
+
+
+def seen_by(trace: dict, record: int) -> np.ndarray:
+    """Trial 0's cells seen by the trace's ``record``-th state (none without a region)."""
+    if "seen_step" not in trace:
+        return np.zeros(0, bool)
+    return (trace["seen_step"][0] >= 0) & (trace["seen_step"][0] <= trace["step"][record])
 
 
 def inside_view(pos: np.ndarray, box: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
@@ -209,34 +246,54 @@ def _obstacles(ax: Any, world: WorldMap) -> None:
         ax.plot_surface(x, z, y, color="grey", alpha=0.35)
 
 
-def _legend(
-    ax: Any,
-    crashed: int,
-    flying: int | list[int],
-    flying_marker: str,
-    outside: int,
-) -> None:
-    """``flying``: the flying vehicles, or of a swarm of roles those of each role."""
-    counts = flying if isinstance(flying, list) else [flying]
-    names = ["flying"] if len(counts) == 1 else [f"role {k}, flying" for k in range(len(counts))]
-    handles = [
-        Line2D(
-            [],
-            [],
-            color=_role_colour(ROLE_FLYING, k),
-            marker=flying_marker,
-            linestyle="",
-            label=f"{name} ({count})",
-        )
-        for k, (name, count) in enumerate(zip(names, counts, strict=True))
-    ] + [
-        Line2D([], [], color=CRASHED, marker="x", linestyle="", label=f"crashed ({crashed})"),
-        Line2D([], [], color=TARGET, marker="o", alpha=0.5, linestyle="", label="target"),
-    ]
-    if outside:
-        label = f"outside the view, at its edge ({outside})"
-        handles.append(Line2D([], [], color=OUTSIDE, marker="s", linestyle="", label=label))
+@dataclass(frozen=True)
+class Counts:
+    """What a picture's legend counts: ``flying`` the flying vehicles (of a swarm of roles,
+    those of each role), and the recon cells seen and unseen."""
+
+    crashed: int
+    flying: int | list[int]
+    outside: int = 0
+    seen: int = 0
+    unseen: int = 0
+
+
+def _legend(ax: Any, world: WorldMap, counts: Counts, flying_marker: str) -> None:
+    handles = legend_handles(world, counts, flying_marker)
     ax.legend(handles=handles, loc="upper left", fontsize="small")
+
+
+def legend_handles(world: WorldMap, counts: Counts, flying_marker: str) -> list[Line2D]:
+    """An entry for each thing the picture draws, and only for those: the vehicles, and
+    what of the map is there (targets, their paths, a recon region and its cells)."""
+    flying = counts.flying if isinstance(counts.flying, list) else [counts.flying]
+    names = ["flying"] if len(flying) == 1 else [f"role {k}, flying" for k in range(len(flying))]
+    handles = [
+        _entry(f"{name} ({count})", color=_role_colour(ROLE_FLYING, k), marker=flying_marker)
+        for k, (name, count) in enumerate(zip(names, flying, strict=True))
+    ]
+    handles.append(_entry(f"crashed ({counts.crashed})", color=CRASHED, marker="x"))
+    if len(world.targets):
+        handles.append(_entry("target", color=TARGET, marker="o", alpha=0.5))
+    if target_paths(world):
+        handles.append(_entry("target's path", color=TARGET, linestyle="--"))
+    if world.mission.region is not None:
+        handles.append(_entry("recon region", color=REGION, linestyle="-"))
+    if counts.seen:
+        handles.append(_entry(f"cells seen ({counts.seen})", color=REGION, marker="o"))
+    if counts.unseen:
+        label = f"cells unseen ({counts.unseen})"
+        handles.append(_entry(label, color=REGION, marker="o", markerfacecolor="none"))
+    if counts.outside:
+        label = f"outside the view, at its edge ({counts.outside})"
+        handles.append(_entry(label, color=OUTSIDE, marker="s"))
+    return handles
+
+
+def _entry(label: str, **given: Any) -> Line2D:
+    """A legend entry: a marker alone, unless ``given`` has a linestyle."""
+    style: dict[str, Any] = {"linestyle": "", **given}
+    return Line2D([], [], label=label, **style)
 
 
 def _role_colour(palette: tuple[str, ...], role: int) -> str:
@@ -255,11 +312,18 @@ def _outside(pos: np.ndarray, shown: np.ndarray) -> np.ndarray:
 
 
 def render_png(trace: dict, world: WorldMap, title: str, roles: np.ndarray | None = None) -> bytes:
+    """:func:`png_figure` as a PNG file's bytes."""
+    return png_bytes(png_figure(trace, world, title, roles))  # whatever the name ends with
+
+
+def png_figure(trace: dict, world: WorldMap, title: str, roles: np.ndarray | None = None) -> Figure:
     """Every vehicle's trail, crash points as red ×, survivors as arrows along their heading;
-    a vehicle outside the view is drawn at its edge and counted. ``roles``: each vehicle's
-    role, its trail and arrow coloured by it (None: one program, one colour)."""
+    a vehicle outside the view is drawn at its edge and counted; a recon region's cells
+    seen by the end filled. ``roles``: each vehicle's role, its trail and arrow coloured by
+    it (None: one program, one colour)."""
     pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
     fig, ax = _axes(world, pos)
+    seen, unseen = _Cells(ax, world).show(seen_by(trace, -1))
     shown = inside_view(pos, view_box(world))
     role = np.zeros(pos.shape[1], int) if roles is None else roles
     for v in range(pos.shape[1]):
@@ -275,10 +339,11 @@ def render_png(trace: dict, world: WorldMap, title: str, roles: np.ndarray | Non
         colour = _role_colour(ROLE_FLYING, int(k))
         ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color=colour)
     ax.scatter(*end[away][:, [0, 2, 1]].T, marker="s", color=OUTSIDE, s=30)
-    _legend(ax, int(dead.sum()), _by_role(~dead, roles), ">", int(away.sum()))
+    counts = Counts(int(dead.sum()), _by_role(~dead, roles), int(away.sum()), seen, unseen)
+    _legend(ax, world, counts, ">")
     _target_labels(ax, world)
     ax.set_title(title, fontsize="medium")
-    return png_bytes(fig)  # whatever the name ends with
+    return fig
 
 
 def animate_gif(
@@ -292,6 +357,7 @@ def animate_gif(
     frames = np.unique(np.linspace(0, len(pos) - 1, MAX_FRAMES).astype(int))
     fig, ax = _axes(world, pos, GIF_SIZE)
     shown = inside_view(pos, view_box(world))
+    cells = _Cells(ax, world)  # below the vehicles
     dots = ax.scatter([], [], [], s=12, color=FLYING)
     crosses = ax.scatter([], [], [], marker="x", s=40, color=CRASHED)
     edges = ax.scatter([], [], [], marker="s", s=20, color=OUTSIDE)
@@ -309,8 +375,10 @@ def animate_gif(
         crosses._offsets3d = (gone[:, 0], gone[:, 2], gone[:, 1])
         edges._offsets3d = (out[:, 0], out[:, 2], out[:, 1])
         ax.set_title(frame_title(title, int(trace["step"][frame]), config.dt), fontsize="medium")
-        flying, crashed = _by_role(alive[frame], roles), int((~alive[frame]).sum())
-        _legend(ax, crashed, flying, "o", int(away.sum()))
+        seen, unseen = cells.show(seen_by(trace, frame))
+        counts = Counts(int((~alive[frame]).sum()), _by_role(alive[frame], roles),
+                        int(away.sum()), seen, unseen)  # fmt: skip
+        _legend(ax, world, counts, "o")
         fig.canvas.draw()
         rgba = fig.canvas.buffer_rgba()  # type: ignore[attr-defined]  # an Agg canvas
         images.append(Image.fromarray(np.asarray(rgba)[..., :3]))

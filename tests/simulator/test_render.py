@@ -43,15 +43,55 @@ def test_a_gif_frame_shows_the_time_in_time_units():
     assert render.frame_title("x", 40, 0.05) == "x\nt = 2.0"
 
 
-def test_the_png_has_a_legend_for_flying_and_crashed_vehicles(flight, monkeypatch):
+def legend_labels(figure):
+    return [text.get_text() for text in figure.axes[0].get_legend().get_texts()]
+
+
+def test_the_png_has_a_legend_for_flying_and_crashed_vehicles(flight):
     trace, world, _, obj = flight
-    legends = []
-    real = render._legend
-    monkeypatch.setattr(render, "_legend", lambda ax, *a: legends.append(a) or real(ax, *a))
-    png = render.render_png(trace, world, render._title(obj))
     crashed = int((~trace["alive"][-1, 0]).sum())
-    assert legends == [(crashed, 6 - crashed, ">", 0)]  # nobody outside the view
+    figure = render.png_figure(trace, world, render._title(obj))
+    # nobody outside the view; map3 has targets, none moving, no recon region
+    assert legend_labels(figure) == [f"flying ({6 - crashed})", f"crashed ({crashed})", "target"]
+    png = render.render_png(trace, world, render._title(obj))
     assert Image.open(io.BytesIO(png)).size == (800, 720)
+
+
+@pytest.fixture(scope="module")
+def recon_flight():
+    """A short flight of the recon hand-coded controller on recon-square, traced."""
+    world, config = load_map("recon-square"), SimConfig(time=6.0, vehicles=6)
+    controller, trace = load_controller("handcoded-recon"), render.Trace()
+    results = run_trials(controller, world, config, 0, 2, trace)
+    return trace.arrays(), world, config, report(results, controller, world, config)
+
+
+def test_a_recon_picture_shows_its_region_and_cells_and_no_target(recon_flight):
+    trace, world, _, obj = recon_flight
+    coverage = obj["trials"][0]["coverage"]
+    seen = round(coverage * world.mission.region.cells)
+    assert 0 < seen < world.mission.region.cells  # a flight too short to see every cell
+    figure = render.png_figure(trace, world, render._title(obj))
+    labels = legend_labels(figure)
+    assert "target" not in labels and "target's path" not in labels
+    assert labels[2:] == ["recon region", f"cells seen ({seen})",
+                          f"cells unseen ({world.mission.region.cells - seen})"]  # fmt: skip
+    assert figure.axes[0].get_title().endswith(f", coverage {100 * coverage:.1f}%")
+
+
+def test_the_cells_seen_by_a_step_are_those_seen_until_then(recon_flight):
+    trace, world, _, obj = recon_flight
+    first, last = render.seen_by(trace, 0), render.seen_by(trace, -1)
+    assert not first.any()  # nothing seen before the first step
+    assert last.mean() == pytest.approx(obj["trials"][0]["coverage"])
+    halfway = render.seen_by(trace, len(trace["step"]) // 2)
+    assert (halfway <= last).all() and halfway.sum() < last.sum()
+
+
+def test_a_moving_target_s_path_is_in_the_legend():
+    world = load_map("tracking-circle")
+    labels = [h.get_label() for h in render.legend_handles(world, render.Counts(0, 20), ">")]
+    assert labels == ["flying (20)", "crashed (0)", "target", "target's path"]
 
 
 @pytest.mark.slow  # a whole GIF drawn: about 9 s
@@ -82,20 +122,12 @@ def _flight_away():
     return trace.arrays(), world, config, report(results, controller, world, config)
 
 
-def test_a_vehicle_outside_the_view_is_counted_in_the_legend(monkeypatch):
+def test_a_vehicle_outside_the_view_is_counted_in_the_legend():
     trace, world, config, obj = _flight_away()
-    labels = []
-    real = render._legend
-
-    def spy(ax, crashed, flying, marker, outside):
-        labels.append(outside)
-        real(ax, crashed, flying, marker, outside)
-
-    monkeypatch.setattr(render, "_legend", spy)
-    render.render_png(trace, world, render._title(obj))
+    labels = legend_labels(render.png_figure(trace, world, render._title(obj)))
     pos = trace["position"][-1, 0]
     expected = int(render._outside(pos, render.inside_view(pos, render.view_box(world))).sum())
-    assert expected > 0 and labels == [expected]
+    assert expected > 0 and labels[-1] == f"outside the view, at its edge ({expected})"
 
 
 @pytest.mark.slow  # a whole GIF drawn: about 9 s
@@ -126,14 +158,13 @@ def roles_flight(tmp_path_factory):
     return trace.arrays(), world, config, report(results, controller, world, config)
 
 
-def test_a_swarm_of_roles_is_coloured_and_counted_by_role(roles_flight, monkeypatch):
+def test_a_swarm_of_roles_is_coloured_and_counted_by_role(roles_flight):
     trace, world, config, obj = roles_flight
-    legends = []
-    real = render._legend
-    monkeypatch.setattr(render, "_legend", lambda ax, *a: legends.append(a) or real(ax, *a))
     files = dict(render.pictures(trace, world, config, obj, {"png": "a.png"}))
     flying = trace["alive"][-1, 0]
-    assert legends[0][1] == [int(flying[:4].sum()), int(flying[4:].sum())]
+    labels = legend_labels(render.png_figure(trace, world, "", config.vehicle_roles()))
+    assert labels[:2] == [f"role 0, flying ({flying[:4].sum()})",
+                          f"role 1, flying ({flying[4:].sum()})"]  # fmt: skip
     pixels = np.asarray(Image.open(io.BytesIO(files["a.png"])).convert("RGB")).reshape(-1, 3)
     plain = render.render_png(trace, world, "one colour")  # the same flight, without roles
     before = np.asarray(Image.open(io.BytesIO(plain)).convert("RGB")).reshape(-1, 3)
