@@ -1,5 +1,5 @@
 """Progress of a long job on a stream (stderr): done/total, what the caller adds, the rate
-and the time left.
+(units per second of wall time) and the time left.
 
 On a terminal one line is redrawn, at most five times a second; anywhere else (a log file,
 CI) a line is written at every tenth of the job, so logs stay short, and once more at the
@@ -7,7 +7,7 @@ end if what it says changed (say, the last run of several finished after its las
 
 >>> import io
 >>> log = io.StringIO()
->>> progress = Progress(4, "chunks", log, prefix="compare: ")
+>>> progress = Progress(4, "trials", log, prefix="compare: ")
 >>> for done in range(1, 5):
 ...     progress.update(done)
 >>> len(log.getvalue().splitlines())
@@ -18,21 +18,32 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import TextIO
 
 REDRAW_SECONDS = 0.2  # a terminal's line is redrawn at most this often
+# Units done within this of the first were worked on beside it (parallel workers' results
+# arrive together) and count with it; a rate is measured over at least this long.
+MEASURABLE_SECONDS = 1.0
 
 
 class Progress:
     """The progress of ``total`` units of work, ``done`` of them done before it started."""
 
     def __init__(
-        self, total: int, unit: str, stream: TextIO, done: int = 0, prefix: str = ""
+        self,
+        total: int,
+        unit: str,
+        stream: TextIO,
+        done: int = 0,
+        prefix: str = "",
+        clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.stream, self.tty = stream, stream.isatty()
         self.total, self.unit, self.prefix = total, unit, prefix
-        self.first = done
-        self.warm: tuple[int, float] | None = None  # units done, and when, at the first update
+        self.first, self.clock = done, clock
+        self.first_done: float | None = None  # when the first unit was done
+        self.warm: tuple[int, float] | None = None  # units done, and when, the rate starts from
         self.last_draw = -math.inf
         self.last_tenth = self._tenth(done)
         self.last_written: tuple[int, str] | None = None
@@ -40,7 +51,7 @@ class Progress:
 
     def update(self, done: int, detail: str = "") -> None:
         """Show that ``done`` units are done; ``detail`` (e.g. the best fitness) follows."""
-        now = time.monotonic()
+        now = self.clock()
         if self.tty and (now - self.last_draw >= REDRAW_SECONDS or done >= self.total):
             self.stream.write("\r" + self.line(done, detail, now) + "\033[K")
             self.last_draw, self.drawn = now, True
@@ -50,21 +61,27 @@ class Progress:
         self.stream.flush()
 
     def line(self, done: int, detail: str = "", now: float | None = None) -> str:
-        """``3/10 chunks  DETAIL  0.50/s  left 0:14``, the rate since the first unit done
-        (the wait for the first, a compile or a start-up, would make the rest look slow)."""
-        now = time.monotonic() if now is None else now
-        if self.warm is None and done > self.first:
-            self.warm = (done, now)
-        if self.warm is None or done == self.warm[0]:
-            rate = math.nan  # not known before a second unit is done
-        else:
-            rate = (done - self.warm[0]) / max(now - self.warm[1], 1e-9)
+        """``30/100 trials  DETAIL  0.50 trials/s  left 2:20``."""
+        now = self.clock() if now is None else now
+        rate = self._rate(done, now)
         left = (self.total - done) / rate if rate > 0 else math.nan  # (NaN > 0 is False)
         left = 0.0 if done >= self.total else left
         shown = f"{self.prefix}{done}/{self.total} {self.unit}"
         shown += f"  {detail}" if detail else ""
-        shown_rate = f"{rate:.2f}/s" if math.isfinite(rate) else "?/s"
-        return shown + f"  {shown_rate}  left {duration(left)}"
+        shown_rate = f"{rate:.2f}" if math.isfinite(rate) else "?"
+        return shown + f"  {shown_rate} {self.unit}/s  left {duration(left)}"
+
+    def _rate(self, done: int, now: float) -> float:
+        """Units a second of wall time since the first was done, with those done beside it
+        (the wait for the first, a compile or a start-up, would make the rest look slow);
+        NaN until a unit is done after them, MEASURABLE_SECONDS or more on."""
+        if done > self.first and self.first_done is None:
+            self.first_done = now
+        if self.first_done is not None and now - self.first_done < MEASURABLE_SECONDS:
+            self.warm = (done, now)  # done beside the first: not a rate yet
+        if self.warm is None or done == self.warm[0] or now - self.warm[1] < MEASURABLE_SECONDS:
+            return math.nan
+        return (done - self.warm[0]) / (now - self.warm[1])
 
     def close(self) -> None:
         """End a terminal's redrawn line."""

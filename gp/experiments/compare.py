@@ -186,16 +186,18 @@ def run_chunks(
     workers: int,
     progress: TextIO | None = None,
 ) -> list[Trial]:
-    """Run every chunk through ``simulate`` on ``workers`` threads; trials in plan order."""
+    """Run every chunk through ``simulate`` on ``workers`` threads; trials in plan order.
+    Progress counts trials (what the user asked for), not the chunks they are flown in."""
     trials: list[Trial] = []
-    shown = Progress(len(chunks), "chunks", progress, prefix="compare: ") if progress else None
+    total = sum(chunk.count for chunk in chunks)
+    shown = Progress(total, "trials", progress, prefix="compare: ") if progress else None
     executor = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
         answers = executor.map(lambda chunk: simulate(chunk.args(seed)), chunks)
-        for done, (chunk, answer) in enumerate(zip(chunks, answers, strict=True), 1):
+        for chunk, answer in zip(chunks, answers, strict=True):
             trials += parse_chunk(chunk, seed, answer)
             if shown:
-                shown.update(done)
+                shown.update(len(trials))
     finally:
         executor.shutdown(wait=True, cancel_futures=True)  # a failure drops queued chunks
         if shown:

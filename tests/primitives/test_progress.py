@@ -48,14 +48,14 @@ def test_a_resumed_job_counts_from_where_it_was():
 
 def test_a_terminal_gets_one_redrawn_line_ended_on_close():
     terminal = Terminal()
-    progress = Progress(10, "chunks", terminal, prefix="compare: ")
+    progress = Progress(10, "trials", terminal, prefix="compare: ")
     progress.update(3)
     progress.update(4)  # within the redraw interval: not drawn
     progress.update(10)  # the end is always drawn
     progress.close()
     text = terminal.getvalue()
-    assert text.startswith("\rcompare: 3/10 chunks  ")
-    assert "4/10" not in text and "\rcompare: 10/10 chunks  " in text
+    assert text.startswith("\rcompare: 3/10 trials  ")
+    assert "4/10" not in text and "\rcompare: 10/10 trials  " in text
     assert text.endswith("\033[K\n")
 
 
@@ -67,19 +67,56 @@ def test_nothing_drawn_means_nothing_to_end():
 
 @pytest.mark.parametrize(
     ("done", "seconds", "shown"),
-    [(51, 60.0, "51/100 runs  0.83/s  left 0:59"), (1, 60.0, "1/100 runs  ?/s  left ?")],
+    [(51, 60.0, "51/100 runs  0.83 runs/s  left 0:59"), (1, 60.0, "1/100 runs  ? runs/s  left ?")],
 )
 def test_rate_and_time_left_follow_the_work_done_since_the_first_unit(done, seconds, shown):
     # the first unit took 100 s (a compile, say): the rate is measured from it on
     progress = Progress(100, "runs", io.StringIO())
-    assert progress.line(0, now=0.0).endswith("?/s  left ?")
-    assert progress.line(1, now=100.0) == "1/100 runs  ?/s  left ?"
+    assert progress.line(0, now=0.0).endswith("? runs/s  left ?")
+    assert progress.line(1, now=100.0) == "1/100 runs  ? runs/s  left ?"
     assert progress.line(done, now=100.0 + seconds) == shown
+
+
+class Clock:
+    """A fake time.monotonic: ``now`` seconds, set by the test."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_units_that_arrive_together_make_no_rate_of_an_instant():
+    # compare's two workers finish chunks 1 and 2 together after 10 s, 3 and 4 after 20 s;
+    # the units arrive a microsecond apart: 1e6 trials/s is the rate of nothing
+    clock, log = Clock(), io.StringIO()
+    progress = Progress(40, "trials", log, prefix="compare: ", clock=clock)
+    for when, done in ((10.0, 10), (10.000001, 20), (20.0, 30), (20.000001, 40)):
+        clock.now = when
+        progress.update(done)
+    shown = log.getvalue().splitlines()
+    assert shown[:2] == ["compare: 10/40 trials  ? trials/s  left ?",
+                         "compare: 20/40 trials  ? trials/s  left ?"]  # fmt: skip
+    assert shown[-1] == "compare: 40/40 trials  2.00 trials/s  left 0:00"  # 20 trials in 10 s
+
+
+def test_a_rate_is_measured_over_at_least_a_second():
+    clock = Clock()
+    progress = Progress(1000, "evaluations", io.StringIO(), clock=clock)
+    clock.now = 5.0
+    assert progress.line(1) == "1/1000 evaluations  ? evaluations/s  left ?"
+    clock.now = 5.5  # a unit half a second after the first: beside it, not yet a rate
+    assert "? evaluations/s" in progress.line(6)
+    clock.now = 6.0  # 0.5 s after the last unit beside the first
+    assert "? evaluations/s" in progress.line(7)
+    clock.now = 8.5  # 4 units in the 3 s since 5.5
+    assert progress.line(10) == "10/1000 evaluations  1.33 evaluations/s  left 12:23"
 
 
 def test_the_end_is_left_0_whatever_the_rate():
     progress = Progress(1, "runs", io.StringIO())
-    assert progress.line(1, now=5.0) == "1/1 runs  ?/s  left 0:00"
+    assert progress.line(1, now=5.0) == "1/1 runs  ? runs/s  left 0:00"
 
 
 @pytest.mark.parametrize(

@@ -83,7 +83,8 @@ def test_progress_goes_to_the_given_stream(capsys):
 
     comparison = Comparison((HANDCODED,), (BASELINE,), trials=20, seed=1)
     run_chunks(comparison.plan(), 1, fake_simulate, 2, sys.stderr)
-    assert "2/2 chunks" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "compare: 20/20 trials  ? trials/s  left 0:00" in err  # no rate from an instant
 
 
 @pytest.mark.parametrize(
