@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import typing
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -230,9 +231,15 @@ def _absolute_map(layer: dict[str, Any], base: Path) -> dict[str, Any]:
     return {**layer, "map": path}
 
 
-def to_toml(params: Params) -> str:
-    """Flat TOML, one ``key = value`` line per field, readable by :func:`load_file`."""
-    lines = [f"{f.name} = {_toml_value(getattr(params, f.name))}" for f in fields(Params)]
+def to_toml(params: Params, comments: Mapping[str, str] | None = None) -> str:
+    """Flat TOML, one ``key = value`` line per field, readable by :func:`load_file`;
+    ``comments`` follow their field's value (``# ...``)."""
+    notes = comments or {}
+    lines = [
+        f"{f.name} = {_toml_value(getattr(params, f.name))}"
+        + (f"  # {notes[f.name]}" if f.name in notes else "")
+        for f in fields(Params)
+    ]
     return "\n".join(lines) + "\n"
 
 

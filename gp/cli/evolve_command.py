@@ -17,7 +17,7 @@ from gp.cli.options import (
 from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.engine.population import State
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
-from gp.evaluation.preflight import check_simulation
+from gp.evaluation.preflight import check_simulation, describe
 from gp.params import Params, to_toml
 from gp.run.checkpoint import SPEED_ONLY
 from gp.run.finish import champion_line, validation_line
@@ -67,7 +67,7 @@ def evolve(
             if cluster is not None:
                 parse_address(cluster)  # a mistyped address is refused before any work
             if dry_run:
-                write_stdout(to_toml(_dry_run(resume, out, options)))
+                write_stdout(_dry_run(resume, out, options))
                 return
             fresh = _fresh_params(options, tell=not quiet) if resume is None else None
             with open_cluster(cluster, show=not quiet) as shared:
@@ -125,10 +125,28 @@ def _tell(message: str) -> None:
         click.echo(message, err=True)
 
 
-def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> Params:
+def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> str:
+    """The parameters the run would have, as params.toml, max_speed as it will be flown."""
     if resume is None:
-        return _fresh_params(options)
-    return RunDir(resume).params().replace(**_resume_changes(out, options))
+        params = params_from_options(options)
+        described = check_simulation(params)
+    else:  # reopening checks a resumed run, not its dry run (say, a map file gone)
+        params = RunDir(resume).params().replace(**_resume_changes(out, options))
+        described = describe(params)
+    return _flown_toml(params, described)
+
+
+def _flown_toml(params: Params, described: dict[str, Any]) -> str:
+    """``params`` as TOML, a max_speed of 0 (the simulator's default) shown as the speed
+    simulate --describe says it flies (gp does not import the simulator: it asks it);
+    left at 0 if simulate did not say."""
+    if params.max_speed != 0:
+        return to_toml(params)
+    speed = described.get("config", {}).get("max_speed")
+    if not isinstance(speed, int | float):
+        return to_toml(params, {"max_speed": "0: the simulator's default"})
+    flown = params.replace(max_speed=float(speed))
+    return to_toml(flown, {"max_speed": "the simulator's default; 0.0 in params.toml"})
 
 
 def _reopen(

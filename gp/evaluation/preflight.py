@@ -17,7 +17,7 @@ import numpy as np
 
 from gp.errors import GPError
 from gp.evaluation.individual import evaluation_args
-from gp.evaluation.programs import ProcessPool
+from gp.evaluation.programs import Answer, ProcessPool
 from gp.params import Params
 from gp.params_check import RECON_OBJECTIVES
 from primitives import SETS, ungiven_terminals
@@ -32,11 +32,11 @@ COMPILE_NOTICE = (
 )
 
 
-def check_simulation(params: Params, say: Callable[[str], None] | None = None) -> None:
-    """GPError with simulate's message if it refuses the run's simulations; ``say`` is
-    told when the first flights will wait for simulate to compile its kernels."""
-    described_flight = evaluation_args(None, params, params.seed, out=None)
-    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
+def check_simulation(params: Params, say: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """simulate's description of the run's simulations (``describe``); GPError with
+    simulate's message if it refuses them; ``say`` is told when the first flights will
+    wait for simulate to compile its kernels."""
+    answer = _describe(params)
     if not answer.ok:
         message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
         raise GPError(f"simulate refuses the run's simulations: {message}")
@@ -51,6 +51,19 @@ def check_simulation(params: Params, say: Callable[[str], None] | None = None) -
         )
     if say is not None and not described.get("kernels_compiled", True):
         say(COMPILE_NOTICE)
+    return described
+
+
+def describe(params: Params) -> dict[str, Any]:
+    """``simulate --describe`` of an evaluation of the run: the map and every simulation
+    parameter as simulate will fly them (its defaults filled in), or {} if it refuses."""
+    answer = _describe(params)
+    return _described(answer.stdout) if answer.ok else {}
+
+
+def _describe(params: Params) -> Answer:
+    described_flight = evaluation_args(None, params, params.seed, out=None)
+    return ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
 
 
 def _terms_bound(config: dict[str, Any], vehicles: int, end: float) -> float:

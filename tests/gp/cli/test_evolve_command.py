@@ -205,6 +205,37 @@ def test_dry_run_of_a_resume_shows_the_extension(finished):
     assert tomllib.loads(result.stdout)["evaluations"] == 12
 
 
+def max_speed_line(text):
+    return next(line for line in text.splitlines() if line.startswith("max_speed = "))
+
+
+def test_dry_run_shows_the_max_speed_simulate_flies_not_0(finished):
+    from simulator.config import SimConfig  # the default simulate takes, not one of gp's
+
+    fresh = gp("evolve", *TINY, "--dry-run")
+    assert fresh.exit_code == 0, fresh.output
+    assert max_speed_line(fresh.stdout) == (
+        f"max_speed = {SimConfig().max_speed!r}  # the simulator's default; 0.0 in params.toml"
+    )
+    assert tomllib.loads((finished / "params.toml").read_text())["max_speed"] == 0.0
+    resumed = gp("evolve", "--resume", str(finished), "--dry-run")
+    flown = json.loads((finished / "individuals" / "ind-000000.json").read_text())["config"]
+    assert tomllib.loads(resumed.stdout)["max_speed"] == flown["max_speed"]  # what it flew
+
+
+def test_dry_run_shows_a_given_max_speed_as_it_is():
+    result = gp("evolve", *TINY, "--set", "max_speed=1.5", "--dry-run")
+    assert max_speed_line(result.stdout) == "max_speed = 1.5"
+
+
+def test_dry_run_says_what_0_means_when_simulate_cannot_say():
+    from gp.cli.evolve_command import _flown_toml
+    from gp.params import Params
+
+    text = _flown_toml(Params(), {})  # simulate refused to describe (a resumed map gone, say)
+    assert max_speed_line(text) == "max_speed = 0.0  # 0: the simulator's default"
+
+
 def test_version():
     result = gp("--version")
     assert result.exit_code == 0 and "version" in result.stdout
