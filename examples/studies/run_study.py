@@ -160,35 +160,53 @@ def refly(run: Path, summary: dict, flight: Flight) -> float:
     settings."""
     cached = run / f"refly-{flight.name}.json"
     if not cached.is_file():
-        where = ["--map", flight.map] if flight.map else ["--map", summary["map"], "--time",
-                                                          repr(summary["time"])]  # fmt: skip
-        args = [str(judged_module(run)), *where, "--trials", str(summary["validation_trials"]),
-                "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
-                "--json", "--out", str(cached)]  # fmt: skip
-        roles = tomllib.loads((run / "params.toml").read_text()).get("roles", [])
-        if roles:  # a run of several trees: its roles (a flight's own, later, win)
-            args += ["--set", "roles=" + "/".join(map(str, roles))]
-        for setting in split_settings(flight.settings):
-            args += ["--set", setting]
-        _run(["simulate", *args], quiet=True)
+        _run(["simulate", *refly_args(run, summary, flight, cached)], quiet=True)
     return float(json.loads(cached.read_text())["fitness"])
+
+
+def refly_args(run: Path, summary: dict, flight: Flight, out: Path) -> list[str]:
+    """simulate's arguments for :func:`refly`, its JSON written to ``out``."""
+    where = ["--map", flight.map] if flight.map else ["--map", summary["map"], "--time",
+                                                      repr(summary["time"])]  # fmt: skip
+    return [str(judged_module(run)), *where, "--trials", str(summary["validation_trials"]),
+            "--seed", str(summary["validation_seed"]), "--vehicles", str(summary["vehicles"]),
+            "--json", "--out", str(out), *flight_settings(run, flight)]  # fmt: skip
+
+
+def flight_settings(run: Path, flight: Flight) -> list[str]:
+    """simulate's ``--set``s to fly ``run`` on ``flight``: the run's roles (a run of roles
+    brings its own), then the flight's settings; each parameter once, the flight's value
+    winning (a heterogeneous flight's roles=15/5 repeated the run's)."""
+    settings: dict[str, str] = {}
+    roles = tomllib.loads((run / "params.toml").read_text()).get("roles", [])
+    if roles:
+        settings["roles"] = "roles=" + "/".join(map(str, roles))
+    for setting in split_settings(flight.settings):
+        settings[setting.partition("=")[0].strip()] = setting
+    return [word for setting in settings.values() for word in ("--set", setting)]
 
 
 def compare(
     study: Study, arms: list[ArmResult], workers: int, out: Path, scale: Scale
 ) -> tuple[list[str], float]:
     """gp compare of each arm's best run (by the judged flight) and the hand-coded ones."""
+    command = compare_command(study, arms, workers, out, scale)
+    started = time.monotonic()
+    _run(command)
+    return command, time.monotonic() - started
+
+
+def compare_command(
+    study: Study, arms: list[ArmResult], workers: int, out: Path, scale: Scale
+) -> list[str]:
     bests = [min(a.runs, key=lambda r: (r.judged[study.judged_on], r.index)) for a in arms]
     controllers = [str(_shown(r.path)) for r in bests] + ["handcoded", "handcoded-unit"]
     labels = [a.arm.name for a in arms] + ["handcoded", "handcoded-unit"]
     command = ["gp", "compare", *controllers]
     for label in labels:
         command += ["--label", label]
-    command += ["--configs", str(_shown(study.configs)), *scale.compare, "--workers", str(workers),
-                "--out", str(_shown(out)), "--force"]  # fmt: skip
-    started = time.monotonic()
-    _run(command)
-    return command, time.monotonic() - started
+    return command + ["--configs", str(_shown(study.configs)), *scale.compare, "--workers",
+                      str(workers), "--out", str(_shown(out)), "--force"]  # fmt: skip
 
 
 def draw_bests(study: Study, arms: list[ArmResult], folder: Path) -> None:
@@ -199,14 +217,14 @@ def draw_bests(study: Study, arms: list[ArmResult], folder: Path) -> None:
     for arm in arms:
         best = min(arm.runs, key=lambda r: (r.judged[study.judged_on], r.index))
         picture = folder / f"best-{arm.arm.name}.png"
-        args = [str(judged_module(best.path)), "--map", flight.map or best.summary["map"],
-                "--trials", "1", "--seed", "0", "--render", str(picture)]  # fmt: skip
-        roles = tomllib.loads((best.path / "params.toml").read_text()).get("roles", [])
-        if roles:
-            args += ["--set", "roles=" + "/".join(map(str, roles))]
-        for setting in split_settings(flight.settings):
-            args += ["--set", setting]
-        _run(["simulate", *args], quiet=True)
+        _run(["simulate", *picture_args(best, flight, picture)], quiet=True)
+
+
+def picture_args(best: RunResult, flight: Flight, picture: Path) -> list[str]:
+    """simulate's arguments for :func:`draw_bests`' picture of ``best``."""
+    return [str(judged_module(best.path)), "--map", flight.map or best.summary["map"],
+            "--trials", "1", "--seed", "0", "--render", str(picture),
+            *flight_settings(best.path, flight)]  # fmt: skip
 
 
 def _run(command: list[str], quiet: bool = False) -> None:

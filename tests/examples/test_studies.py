@@ -1,5 +1,6 @@
 """examples/studies/run_study.py end to end on tiny runs (--smoke): the real gp multirun,
-simulate and gp compare, and the generated part of a study's page."""
+simulate and gp compare, and the generated part of a study's page; and the command lines
+it makes."""
 
 from __future__ import annotations
 
@@ -12,6 +13,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "examples" / "studies" / "run_study.py"
+sys.path.insert(0, str(SCRIPT.parent))
+import run_study  # noqa: E402
+from studies import FULL, SMOKE, STUDIES  # noqa: E402
 
 
 def _study(name: str, root: Path, docs: Path) -> subprocess.CompletedProcess[str]:
@@ -52,3 +56,52 @@ def test_a_failing_arm_is_a_message_not_a_traceback(tmp_path):
     done = _study("islands", root, tmp_path / "docs")
     assert done.returncode != 0
     assert "Traceback" not in done.stderr and "gp failed" in done.stderr
+
+
+def duplicated_sets(command: list[str]) -> list[str]:
+    """The parameters a command line gives --set for more than once."""
+    names = [command[i + 1].partition("=")[0].strip() for i, word in enumerate(command)
+             if word == "--set"]  # fmt: skip
+    return sorted({name for name in names if names.count(name) > 1})
+
+
+def made_up_run(folder: Path, study, roles: list[int]) -> run_study.RunResult:
+    """A run as a study reads it: its params.toml (with ``roles``, if any) and summary."""
+    folder.mkdir(parents=True)
+    shown = ", ".join(map(str, roles))
+    (folder / "params.toml").write_text(f'simulate_settings = ""\nroles = [{shown}]\n')
+    summary = {"map": "baseline", "time": 160.0, "validation_trials": 100,
+               "validation_seed": 1, "vehicles": 20}  # fmt: skip
+    judged = {flight.name: 1.0 for flight in study.flights}
+    return run_study.RunResult("arm", 0, folder, summary, judged)
+
+
+@pytest.mark.parametrize("name", sorted(STUDIES))
+def test_no_generated_command_line_gives_a_set_twice(name, tmp_path):
+    # the heterogeneous study flew runs of roles with --set roles=15/5 --set roles=15/5
+    study = STUDIES[name]
+    commands = [arm.command(2, 2, tmp_path / arm.name, scale.preset)
+                for arm in study.arms for scale in (FULL, SMOKE)]  # fmt: skip
+    arms = []
+    for arm in study.arms:
+        for roles in ([], [15, 5]):
+            run = made_up_run(tmp_path / f"{arm.name}-{len(roles)}", study, roles)
+            for flight in study.flights:
+                out = tmp_path / "refly.json"
+                commands.append(["simulate", *run_study.refly_args(run.path, run.summary,
+                                                                   flight, out)])  # fmt: skip
+                commands.append(["simulate", *run_study.picture_args(run, flight, out)])
+        arms.append(run_study.ArmResult(arm, tmp_path, 0.0, False, [], [run]))
+    for scale in (FULL, SMOKE):
+        commands.append(run_study.compare_command(study, arms, 2, tmp_path / "compare", scale))
+    for command in commands:
+        assert duplicated_sets(command) == [], " ".join(command)
+
+
+def test_a_flight_s_setting_wins_over_the_run_s_own(tmp_path):
+    study = STUDIES["heterogeneous"]
+    run = made_up_run(tmp_path / "run", study, [12, 8])
+    flight = run_study.Flight("f", "roles=15/5, role_max_speed=2.0/1.0")
+    assert run_study.flight_settings(run.path, flight) == [
+        "--set", "roles=15/5", "--set", "role_max_speed=2.0/1.0"]  # fmt: skip
+    assert run_study.flight_settings(run.path, run_study.Flight("g")) == ["--set", "roles=12/8"]
