@@ -20,7 +20,7 @@ from gp.cli.options import (
 )
 from gp.cluster.client import cluster_option, open_cluster, parse_address
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
-from gp.evaluation.preflight import check_simulation
+from gp.evaluation.preflight import check_simulation, kernels_cached
 from gp.evaluation.warm_up import compile_kernels
 from gp.experiments.multirun import multirun as run_many
 from gp.experiments.multirun_aggregate import TITLES
@@ -126,7 +126,7 @@ def _setup(
     if runs is None:
         raise GPError("--runs is required (or --resume DIR)")
     params = params_from_options(options)
-    if not check_simulation(params):  # once here, not in every run at once
+    if not kernels_cached(check_simulation(params)):  # once here, not in every run at once
         compile_kernels(params, stderr_lines(quiet))
     multidir = out or Path("runs") / f"multi-{run_name(options)}-{params.seed}"
     return multidir, to_toml(params), params.seed, runs

@@ -16,7 +16,7 @@ import numpy as np
 
 from gp.errors import GPError
 from gp.evaluation.individual import evaluation_args
-from gp.evaluation.programs import ProcessPool
+from gp.evaluation.programs import Answer, ProcessPool
 from gp.params import Params
 from gp.params_check import RECON_OBJECTIVES
 from primitives import SETS, ungiven_terminals
@@ -25,10 +25,14 @@ DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and 
 BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
 
 
-def check_simulation(params: Params) -> bool:
-    """GPError with simulate's message if it refuses the run's simulations; whether
-    simulate's kernels are compiled (in numba's cache) yet."""
-    described = _describe(params)
+def check_simulation(params: Params) -> dict[str, Any]:
+    """simulate's description of the run's simulations (:func:`describe`); GPError with
+    simulate's message if it refuses them."""
+    answer = _describe(params)
+    if not answer.ok:
+        message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
+        raise GPError(f"simulate refuses the run's simulations: {message}")
+    described = _described(answer.stdout)
     _check_mission(params, described)
     bound = fitness_bound(described) if described else None
     if bound is not None and not params.worst_fitness > bound:
@@ -37,27 +41,25 @@ def check_simulation(params: Params) -> bool:
             f"run's simulations can give (at most {bound:.4g}), so that a failed evaluation "
             "never beats a flown one"
         )
+    return described
+
+
+def describe(params: Params) -> dict[str, Any]:
+    """``simulate --describe`` of an evaluation of the run: the map and every simulation
+    parameter as simulate will fly them (its defaults filled in), or {} if it refuses."""
+    answer = _describe(params)
+    return _described(answer.stdout) if answer.ok else {}
+
+
+def kernels_cached(described: dict[str, Any]) -> bool:
+    """Whether simulate's kernels are compiled (in numba's cache), by its description;
+    True where it did not say (a refused description: the evaluations say why)."""
     return bool(described.get("kernels_compiled", True))
 
 
-def kernels_compiled(params: Params) -> bool:
-    """Whether simulate's kernels are cached, by its own account; True where simulate
-    refuses to say (a resumed run's evaluations then say why they fail)."""
-    try:
-        return bool(_describe(params).get("kernels_compiled", True))
-    except GPError:
-        return True
-
-
-def _describe(params: Params) -> dict[str, Any]:
-    """simulate --describe of the run's evaluations; GPError with simulate's message if it
-    refuses them."""
+def _describe(params: Params) -> Answer:
     described_flight = evaluation_args(None, params, params.seed, out=None)
-    answer = ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
-    if not answer.ok:
-        message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
-        raise GPError(f"simulate refuses the run's simulations: {message}")
-    return _described(answer.stdout)
+    return ProcessPool("simulate", 1, DESCRIBE_SECONDS).run(described_flight)
 
 
 def _terms_bound(config: dict[str, Any], vehicles: int, end: float) -> float:
