@@ -14,6 +14,7 @@ import numpy as np
 
 from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
+from simulator.map_fields import MAX_COORDINATE
 
 CHOICES = {
     "zeta": ("eq15", "eq15-velocity", "capped-acceleration"),
@@ -35,6 +36,10 @@ MAY_BE_ZERO = ("sensor_noise", "actuator_noise", "gravity", "drag_linear", "drag
 ANY_SIGN = ("wind_x", "wind_y", "wind_z")  # finite, of either sign
 ROLE_KINDS = ("role_max_speed", "role_sensor_radius", "role_cone_radius", "role_cone_height")
 TUPLES = ("roles", *ROLE_KINDS)
+# A cone's tip and rim are positions, held to a map's bound: the contact tests multiply
+# up to six lengths, which overflow to inf from about 5e51 (the cone then touches nothing),
+# and long before that the rounding of its points swamps the gap between two vehicles.
+CONE_SIZES = ("cone_radius", "cone_height", "role_cone_radius", "role_cone_height")
 FITNESS_TERMS = ("fuel_weight", "time_weight")  # off at zero, and then left out of records
 
 
@@ -132,6 +137,7 @@ class SimConfig:
                 "vehicles that cannot hover)"
             )
         self._check_roles()
+        self._check_cone_sizes()
         for name, allowed in CHOICES.items():
             value = getattr(self, name)
             if value not in allowed:
@@ -175,6 +181,18 @@ class SimConfig:
                 f"config role_max_speed: expected at least min_speed {self.min_speed}, got "
                 f"{slow[0]}"
             )
+
+    def _check_cone_sizes(self) -> None:
+        """Refuse a cone larger than a map's coordinates may be (CONE_SIZES)."""
+        for name in CONE_SIZES:
+            values = getattr(self, name)
+            for value in values if isinstance(values, tuple) else (values,):
+                if value > MAX_COORDINATE:
+                    raise SimulationError(
+                        f"config {name}: expected a cone size of at most {MAX_COORDINATE:g}, "
+                        f"as a map's coordinates (a position's rounding grows with its size), "
+                        f"got {value:g}"
+                    )
 
     @property
     def role_count(self) -> int:

@@ -89,6 +89,10 @@ def test_options_reach_the_simulation():
         (["handcoded", "--map", "recon-square"], "senses getTargetPosition, which the recon"),
         (["handcoded-recon"], "senses getNearestUnseen, which the targets mission of map base"),
         (["handcoded", "--set", "fuel_weight=-1"], "config fuel_weight: expected a number ≥ 0"),
+        # cones that touched nothing: their contact tests overflowed to inf
+        (["handcoded", "--set", "cone_height=1e308"], "cone_height: expected a cone size of at"),
+        (["handcoded", "--set", "roles=20", "--set", "role_cone_radius=1e308"],
+         "config role_cone_radius: expected a cone size of at most 1e+09"),
         (["handcoded", "--gui"], "--gui: expected a display"),
         (["ind.sexpr"], "an s-expression, not a controller module; convert it first: "
                         "convert ind.sexpr -o ind.py"),

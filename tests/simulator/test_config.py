@@ -108,6 +108,39 @@ def test_bad_values_are_refused(changes, message):
         SimConfig(**changes)
 
 
+CONE_REFUSED = "expected a cone size of at most 1e+09, as a map's coordinates (a position's"
+
+
+@pytest.mark.parametrize(
+    ("changes", "name", "got"),
+    [
+        # 1e200 and 1e308 touched nothing (the contact tests' products overflowed to inf)
+        # where 1e10 … 1e50 touched everything: one message for every size too large
+        ({"cone_height": 1e308}, "cone_height", "1e+308"),
+        ({"cone_height": 1e100}, "cone_height", "1e+100"),
+        ({"cone_radius": 1e200}, "cone_radius", "1e+200"),
+        ({"cone_radius": 1e100}, "cone_radius", "1e+100"),
+        ({"cone_radius": 1.1e9}, "cone_radius", "1.1e+09"),
+        ({"roles": (10, 10), "role_cone_height": (0.8, 1e308)}, "role_cone_height", "1e+308"),
+        ({"roles": (10, 10), "role_cone_radius": (1e308, 0.1)}, "role_cone_radius", "1e+308"),
+        ({"roles": (20,), "role_cone_radius": (1e100,)}, "role_cone_radius", "1e+100"),
+    ],
+)
+def test_cones_too_large_for_the_contact_arithmetic_are_refused(changes, name, got):
+    with pytest.raises(SimulationError) as caught:
+        SimConfig(**changes)
+    assert str(caught.value).startswith(f"config {name}: {CONE_REFUSED}")
+    assert str(caught.value).endswith(f"got {got}")
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [{"cone_height": 1e9}, {"cone_radius": 1e9}, {"roles": (20,), "role_cone_height": (1e9,)}],
+)
+def test_cones_up_to_the_bound_are_accepted(changes):
+    SimConfig(**changes)
+
+
 @pytest.mark.parametrize(
     ("key", "text", "expected"),
     [
