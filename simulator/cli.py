@@ -38,6 +38,10 @@ seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2)
 """
 MAX_STEPS = 10_000_000  # about 7 minutes of 20 vehicles; a longer flight is a mistake
 MAX_CONTACT_TESTS = 10 * MAX_STEPS  # contact_substeps = 10 (Breve's) over the longest flight
+# the point mass's integration steps (steps × physics_substeps): 20 vehicles take 0.3 µs
+# a step, so about 5 minutes, as long as the longest flight takes; 100,000,000 substeps
+# a step hung a flight of the map's 3,200 steps for hours
+MAX_PHYSICS_STEPS = 100 * MAX_STEPS
 BYTES_PER_VEHICLE = 4096  # state, senses, the kernels' work arrays and the controller's
 BYTES_PER_PAIR = 16  # a pair of vehicles in sensor range, listed each step
 BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, flags
@@ -191,11 +195,9 @@ def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) ->
             f"time {end:g} at dt {config.dt:g} is {steps:.4g} steps: expected a simulation "
             f"of 1 to {MAX_STEPS:,} steps"
         )
-    if steps * config.contact_substeps > MAX_CONTACT_TESTS:
-        raise SimulationError(
-            f"{steps:,} steps of {config.contact_substeps:,} contact tests each: expected at "
-            f"most {MAX_CONTACT_TESTS:,} tests in all (lower contact_substeps)"
-        )
+    _check_substeps(steps, config.contact_substeps, MAX_CONTACT_TESTS, "contact tests")
+    if config.dynamics == "point-mass":  # the kinematic model integrates nothing
+        _check_substeps(steps, config.physics_substeps, MAX_PHYSICS_STEPS, "integration steps")
     rows, n = trials * config.vehicles, config.vehicles
     need = rows * BYTES_PER_VEHICLE + trials * n * (n - 1) // 2 * BYTES_PER_PAIR
     need += (steps + 1) * rows * BYTES_PER_TRACED if traced else 0
@@ -207,6 +209,18 @@ def check_size(config: SimConfig, world: WorldMap, trials: int, traced: bool) ->
             f"{trials} trial(s) of {n} vehicles over {steps:,} steps"
             f"{' with pictures or a trace' if traced else ''} may need {size(need)}, more than "
             f"the {size(have)} of memory available: expected fewer trials or vehicles"
+        )
+
+
+_SUBSTEPS = {"contact tests": "contact_substeps", "integration steps": "physics_substeps"}
+
+
+def _check_substeps(steps: int, substeps: int, most: int, what: str) -> None:
+    """Refuse a flight of more than ``most`` of ``what`` in all, ``substeps`` each step."""
+    if steps * substeps > most:
+        raise SimulationError(
+            f"{steps:,} steps of {substeps:,} {what} each: expected at most {most:,} "
+            f"{what} in all (lower {_SUBSTEPS[what]})"
         )
 
 

@@ -150,6 +150,16 @@ def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
         (["--map", "ENDLESS"], "time 1e+300 at dt 0.05 is 2e+301 steps"),
         (["--vehicles", "100000"], "more than the"),
         (["--set", "contact_substeps=1000000000"], "contact tests each: expected at most"),
+        # 10⁸ integration steps in each of 3,200 steps hung: refused as contact tests are
+        (
+            ["--set", "dynamics=point-mass", "--set", "physics_substeps=100000000"],
+            "3,200 steps of 100,000,000 integration steps each: expected at most 1,000,000,000 "
+            "integration steps in all (lower physics_substeps)",
+        ),
+        (
+            ["--set", "dynamics=point-mass", "--set", f"physics_substeps={2**70}"],
+            "integration steps each: expected at most",
+        ),
         (["--trials", str(10**18)], "may need"),
         (["--vehicles", "1000", "--trace", "t.npz", "--time", "1e5"], "with pictures or a trace"),
         # one step of 3.0001 is not a flight of 2 (it flew one while reporting time 2)
@@ -178,6 +188,11 @@ def test_flights_of_no_step_or_beyond_the_machine_are_refused_before_flying(
     assert result.exit_code == 1, result.output
     assert result.stderr.startswith("Error: ") and message in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ENDLESS", "TINY"]  # no trace
+
+
+def test_the_kinematic_model_ignores_physics_substeps():
+    result = run("handcoded", "--time", "1", "--set", "physics_substeps=100000000")
+    assert result.exit_code == 0, result.output  # it integrates nothing: not refused, no wait
 
 
 def test_a_negative_seed_is_a_usage_error():

@@ -60,6 +60,13 @@ def test_evolve_help_lists_the_issues_options():
             1,
             "Error: simulate refuses the run's simulations: --set: unknown parameter 'sensor_nois'",
         ),
+        # it was accepted and hung every evaluation
+        (
+            ["--set", "simulate_settings=dynamics=point-mass, physics_substeps=100000000"],
+            1,
+            "Error: simulate refuses the run's simulations: 3,200 steps of 100,000,000 "
+            "integration steps each: expected at most 1,000,000,000",
+        ),
     ],
 )
 def test_bad_options_are_refused_before_anything_runs(tmp_path, args, exit_code, message):
