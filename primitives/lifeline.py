@@ -11,6 +11,9 @@ evolve`` does: it stops as after Ctrl-C) ends cleanly; the others end at once.
 
 Without the variable (a program started by hand) nothing is watched.
 
+:func:`start_owned` starts such a child as the leader of its own process group, and
+:func:`kill_tree` kills that group: the child and whatever it started.
+
 >>> env = child_environment()
 >>> int(env[PARENT_VARIABLE]) == os.getpid()
 True
@@ -18,10 +21,13 @@ True
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
+import subprocess
 import threading
 import time
+from typing import Any
 
 PARENT_VARIABLE = "SWARM_GP_PARENT"
 POLL_SECONDS = 0.25
@@ -66,3 +72,20 @@ def end_this_process_group() -> None:
         os.killpg(os.getpgrp(), signal.SIGTERM)
     else:
         os.kill(os.getpid(), signal.SIGTERM)
+
+
+def start_owned(command: list[str], **options: Any) -> subprocess.Popen[str]:
+    """Start ``command`` as the leader of its own process group, told to die with this
+    process (:mod:`primitives.lifeline`); text pipes for stdout and stderr unless given."""
+    options.setdefault("stdout", subprocess.PIPE)
+    options.setdefault("stderr", subprocess.PIPE)
+    return subprocess.Popen(command, text=True, process_group=0, env=child_environment(), **options)
+
+
+def kill_tree(process: subprocess.Popen[str], sig: int = signal.SIGKILL) -> None:
+    """Send ``sig`` to the whole process group that ``process`` leads (whatever it started
+    too), then reap it if it was a kill."""
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(process.pid, sig)
+    if sig == signal.SIGKILL:
+        process.wait()

@@ -34,7 +34,8 @@ import time
 from collections.abc import Sequence
 
 from gp.errors import GPError
-from gp.evaluation.programs import DIED, Answer, ProcessPool, kill_tree, program_path, start_owned
+from gp.evaluation.programs import DIED, Answer, ProcessPool, program_path
+from primitives.lifeline import kill_tree, start_owned
 from primitives.serve import parse_answer, request_line
 
 __all__ = ["ServerPool", "close_all", "make_pool"]

@@ -11,20 +11,16 @@ process group (:func:`start_owned`), and the whole group is killed (:func:`kill_
 
 from __future__ import annotations
 
-import contextlib
-import os
 import shutil
-import signal
 import subprocess
 import sys
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from gp.errors import GPError
-from primitives.lifeline import child_environment
+from primitives.lifeline import kill_tree, start_owned
 
 DIED = -1  # ``Answer.exit`` when the program died, timed out or did not answer properly
 
@@ -91,20 +87,3 @@ class ProcessPool:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def start_owned(command: list[str], **options: Any) -> subprocess.Popen[str]:
-    """Start ``command`` as the leader of its own process group, told to die with this
-    process (:mod:`primitives.lifeline`); text pipes for stdout and stderr unless given."""
-    options.setdefault("stdout", subprocess.PIPE)
-    options.setdefault("stderr", subprocess.PIPE)
-    return subprocess.Popen(command, text=True, process_group=0, env=child_environment(), **options)
-
-
-def kill_tree(process: subprocess.Popen[str], sig: int = signal.SIGKILL) -> None:
-    """Send ``sig`` to the whole process group that ``process`` leads (whatever it started
-    too), then reap it if it was a kill."""
-    with contextlib.suppress(ProcessLookupError, PermissionError):
-        os.killpg(process.pid, sig)
-    if sig == signal.SIGKILL:
-        process.wait()

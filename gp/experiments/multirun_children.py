@@ -16,7 +16,7 @@ import threading
 import time
 from pathlib import Path
 
-from gp.evaluation.programs import kill_tree, start_owned
+from primitives.lifeline import kill_tree, start_owned
 
 GRACE_SECONDS = 30.0  # a stopped run closes its servers; then its group is killed
 
