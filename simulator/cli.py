@@ -18,6 +18,7 @@ from primitives.settings import parse_settings
 from primitives.streams import private_stdout, reader_gone, stderr_is_a_terminal, write_stdout
 from simulator import kernels
 from simulator.config import SimConfig
+from simulator.deadline import OFF, fly_within
 from simulator.errors import SimulationError
 from simulator.inputs import flight_end
 from simulator.loading import LoadedController, controller_output_to_stderr, load_controller
@@ -47,7 +48,18 @@ BYTES_PER_PAIR = 16  # a pair of vehicles in sensor range, listed each step
 BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, flags
 
 
-@click.command(help=HELP)
+ARGS = "simulate.args"  # where the command keeps its raw arguments (Context.meta)
+
+
+class _Simulate(click.Command):
+    """The command, keeping its raw arguments: --timeout flies them again in a child."""
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        ctx.meta[ARGS] = list(args)
+        return super().parse_args(ctx, args)
+
+
+@click.command(cls=_Simulate, help=HELP)
 @click.argument("controller", required=False)
 @click.option("--map", "map_name", default="baseline", show_default=True, help="name or path")
 @click.option("--trials", type=click.IntRange(min=1), default=1, show_default=True)
@@ -69,6 +81,14 @@ BYTES_PER_TRACED = 57  # a vehicle's traced state per step: position, velocity, 
     "--trace", type=click.Path(dir_okay=False), help="every state of every step (.npz or .csv)"
 )
 @click.option("--gui", is_flag=True, help="replay trial 0 in pybullet's window")
+@click.option(
+    "--timeout",
+    type=click.FloatRange(min=0, max=1e6),
+    default=OFF,
+    metavar="SECONDS",
+    help="end with an error if no answer came within SECONDS, stopping the flight and "
+    "whatever it started [0: never; not for --serve, whose caller times each request]",
+)
 @click.option("--serve", "serving", is_flag=True, help="answer command lines on stdin (JSON)")
 @click.option(
     "--describe", is_flag=True, help="print the map and parameters as JSON, without flying"
@@ -79,15 +99,24 @@ def main(
     map_name: str,
     trials: int,
     seed: int,
+    timeout: float,
     serving: bool,
     describe: bool,
     **options: Any,
 ) -> None:
+    if timeout != OFF and (serving or sys.stdout is not sys.__stdout__):
+        raise click.UsageError(
+            "--timeout: expected a simulate of its own, got --serve or a request to one "
+            "(the server's caller times each request, as gp's --timeout does)"
+        )
     if serving:
         serve_forever(main)
         return
     watch_parent()  # started by gp: dies with it
     try:
+        if timeout != OFF:
+            ctx = click.get_current_context()
+            ctx.exit(fly_within(ctx.meta[ARGS], timeout))
         out = _output_stream()
         check_outputs(options)
         world, config = load_map(map_name), _config(options)
