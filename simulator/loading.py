@@ -4,7 +4,9 @@ shipped ones by name; and calling it so that foreign code cannot break the simul
 A controller module is Python code and is run as such: load only files you trust. What it
 prints goes to stderr (:func:`controller_output_to_stderr`), an exception, ``sys.exit`` or
 ``os._exit`` inside it is a :class:`SimulationError`, and what ``control(s)`` returns is checked for
-type and shape before numpy converts it.
+type and shape before numpy converts it. A process the controller forks is its own, not a
+simulator: its exits are real, and it ends wherever it comes back into simulate
+(:func:`_forks_end_here`).
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ ACCEPTED = (
 )
 _NUMERIC_KINDS = "biuf"  # numpy dtype kinds a velocity may have: bool, integers, floats
 _loaded = 0
+_real_exit = os._exit  # controller_output_to_stderr replaces os._exit while foreign code runs
 
 
 @dataclass(frozen=True)
@@ -64,7 +67,8 @@ class LoadedController:
 
     def _ask(self, s: object, rows: int, role: tuple[int, ...]) -> np.ndarray:
         try:
-            out = self.module.control(s, *role)  # run_trials ignores numpy's float warnings
+            with _forks_end_here(f"controller {self.name}"):
+                out = self.module.control(s, *role)  # run_trials ignores numpy's float warnings
         except (Exception, SystemExit) as exc:  # foreign code: report, never crash or exit
             raise SimulationError(f"controller {self.name}: {_raised(exc)}") from None
         which = f" role {role[0]}" if role else ""
@@ -124,11 +128,11 @@ def controller_output_to_stderr() -> Iterator[None]:
     """While foreign code runs, what it prints goes to stderr, never into the output, and
     an os._exit of the main thread is an exception: the process would end at once, with
     nothing written and exit 0 for os._exit(0). Other threads (the lifeline that ends a
-    server with its parent) exit as ever."""
-    real_exit, main = os._exit, threading.main_thread()
+    server with its parent) and processes the controller forked exit as ever."""
+    real_exit, main, simulator = os._exit, threading.main_thread(), os.getpid()
 
     def exit_of_main_thread(code: int) -> None:
-        if threading.current_thread() is main:
+        if threading.current_thread() is main and os.getpid() == simulator:
             raise _HardExit(code)
         real_exit(code)
 
@@ -138,6 +142,36 @@ def controller_output_to_stderr() -> Iterator[None]:
             yield
     finally:
         os._exit = real_exit
+
+
+@contextlib.contextmanager
+def _forks_end_here(label: str) -> Iterator[None]:
+    """Foreign code runs inside: a process it forked that comes back out (a return, an
+    exception, sys.exit) ends here at once, as os._exit does. Else it would fly on beside
+    the simulator, print its errors and results, and run the simulator's clean-up."""
+    simulator = os.getpid()
+    try:
+        yield
+    except BaseException as exc:
+        if os.getpid() != simulator:
+            _end_fork(label, exc)
+        raise
+    if os.getpid() != simulator:
+        _real_exit(0)
+
+
+def _end_fork(label: str, exc: BaseException) -> None:
+    """End a forked process that left the controller with ``exc``, as Python would have
+    ended it (sys.exit's code; an exception's one line, exit 1), but without clean-up."""
+    if isinstance(exc, SystemExit) and (exc.code is None or isinstance(exc.code, int)):
+        _real_exit(exc.code or 0)
+    what = f"exited: {exc.code}" if isinstance(exc, SystemExit) else _raised(exc)
+    stderr = sys.__stderr__  # the process's own: a capture (a --serve request's) is no one's
+    if stderr is not None:
+        with contextlib.suppress(OSError, ValueError):
+            stderr.write(f"{label}: a process it forked {what}\n")
+            stderr.flush()
+    _real_exit(1)
 
 
 def load_controller(name_or_path: str | Path) -> LoadedController:
@@ -183,7 +217,7 @@ def _import(path: Path, label: str) -> ModuleType:
         raise SimulationError(f"controller {label}: expected {ACCEPTED}; cannot load {path}")
     module = importlib.util.module_from_spec(spec)
     try:
-        with controller_output_to_stderr():
+        with controller_output_to_stderr(), _forks_end_here(f"controller {label}"):
             spec.loader.exec_module(module)
     except (Exception, SystemExit) as exc:
         raise SimulationError(f"controller {label}: loading the module {_raised(exc)}") from None
