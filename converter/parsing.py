@@ -14,7 +14,7 @@ from converter.errors import ConvertError, line_and_column
 from converter.grammar import ArityError, build_parser
 from converter.tree import Node
 from primitives import PRIMITIVES, Primitive
-from primitives.individual import TreeHeaderError, blanked, tree_spans
+from primitives.individual import TreeHeaderError, blanked, tree_spans, unix_lines
 
 # How the grammar's token types read in a message, in the order they are listed.
 TOKEN_WORDS = {
@@ -45,7 +45,10 @@ def parse_trees(
     text: str, source: str = "<string>", primitives: Mapping[str, Primitive] = PRIMITIVES
 ) -> list[Node]:
     """Every tree of the individual in ``text``: a plain s-expression is one; ECJ's
-    printed form has one after each line ``Tree i:`` (primitives.individual)."""
+    printed form has one after each line ``Tree i:`` (primitives.individual), whatever
+    ends its lines (``\\r\\n`` or ``\\r`` too: errors are placed in the text as unix_lines
+    gives it, the same lines and columns)."""
+    text = unix_lines(text)
     try:
         spans = tree_spans(text)
     except TreeHeaderError as exc:

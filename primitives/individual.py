@@ -41,6 +41,17 @@ class TreeHeaderError(ValueError):
         self.offset = offset
 
 
+def unix_lines(text: str) -> str:
+    """``text`` with every line ending in ``\\n``: a Windows editor's ``\\r\\n`` and an old
+    Mac's ``\\r`` too, so that a header is a line of its own whatever ends it (a file read
+    as text has them translated; standard input and a caller's string do not).
+
+    >>> unix_lines("Tree 0:\\r\\nunitVector\\rTree 1:")
+    'Tree 0:\\nunitVector\\nTree 1:'
+    """
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
 def tree_spans(text: str) -> list[tuple[int, int]]:
     """Where each tree's text starts and ends in ``text`` (after its header); the whole
     text for a bare s-expression. TreeHeaderError for headers out of order."""
@@ -73,7 +84,7 @@ def parse_individual(text: str, error: type[Exception] = ValueError) -> tuple[Tr
     """The trees of an individual's file (primitives.trees.parse for each); ``error``
     for anything else."""
     try:
-        sections = tree_sections(text)
+        sections = tree_sections(unix_lines(text))
     except TreeHeaderError as exc:
         raise error(str(exc)) from None
     return tuple(parse(section, error) for section in sections)

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from converter import convert_text
 from converter.cli import main
 
 GOLDEN = Path(__file__).parent / "golden"
@@ -204,3 +205,25 @@ def test_a_full_disk_keeps_the_old_module_and_names_the_file(tmp_path, monkeypat
 def test_version():
     result = run("--version")
     assert result.exit_code == 0 and "version" in result.stdout
+
+
+APPENDIX_D = (GOLDEN / "appendix-d.sexpr").read_text()
+ECJ_FORMS = {  # each with its lines ended in \n
+    "ECJ's form": f"Evaluated: T\nFitness: Standardized=12.5 Hits=3\nTree 0:\n{APPENDIX_D}",
+    "two trees": f"Tree 0:\n{APPENDIX_D}Tree 1:\n (vAdd unitVector\n   doubleVector)\n",
+    "bare": APPENDIX_D,
+}
+
+
+@pytest.mark.parametrize("ending", ["\r\n", "\r"])
+@pytest.mark.parametrize("form", list(ECJ_FORMS))
+def test_windows_and_old_mac_line_ends_convert_as_unix_ones(form, ending):
+    """Standard input keeps a file's \\r\\n (a file read as text has them translated):
+    ECJ's `Tree 0:\\r\\n` was refused where the bare s-expression was accepted."""
+    unix = ECJ_FORMS[form]
+    done = subprocess.run([CONVERT, "-"], input=unix.replace("\n", ending).encode(),
+                          capture_output=True, timeout=60)  # fmt: skip
+    assert done.returncode == 0, done.stderr.decode()
+    assert done.stdout.decode() == convert_text(unix)  # the golden module, byte for byte
+    golden = (GOLDEN / "appendix-d.tvar").read_text().splitlines()
+    assert all(line in done.stdout.decode() for line in golden)

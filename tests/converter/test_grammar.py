@@ -81,6 +81,22 @@ def test_bad_programs_are_refused_with_line_column_and_reason(text, line, column
     assert str(error).startswith(f"ind.sexpr:{line}:{column}: ")
 
 
+@pytest.mark.parametrize("ending", ["\r\n", "\r"])
+@pytest.mark.parametrize(
+    "text",
+    [text for text, *_ in BAD_PROGRAMS if "\n" in text]
+    + ["Tree 0:\n(vAdd unitVector\n  x)\nTree 1:\nunitVector\n", "Tree 1:\nunitVector\n"],
+)
+def test_other_line_ends_are_refused_at_the_same_line_and_column(text, ending):
+    """Lines that end in \\r\\n or \\r read as those that end in \\n: the same error, at the
+    same place, with the same line shown (ECJ's form with them was refused at its header)."""
+    with pytest.raises(ConvertError) as unix:
+        parse(text, "ind.sexpr")
+    with pytest.raises(ConvertError) as other:
+        parse(text.replace("\n", ending), "ind.sexpr")
+    assert str(other.value) == str(unix.value)
+
+
 @pytest.mark.parametrize(
     ("text", "context"),
     [
