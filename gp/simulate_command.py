@@ -119,15 +119,16 @@ def describe_args(
     time: float | None = None,
     trials: int = 1,
     settings: tuple[str, ...] = (),
+    max_speed: float | None = None,
 ) -> list[str]:
     """The arguments that make simulate print the map's JSON object without flying, after
-    checking a flight of ``trials`` trials of ``vehicles`` for ``time`` (None: defaults)
-    with ``settings`` (``--set NAME=VALUE`` each).
+    checking a flight of ``trials`` trials of ``vehicles`` for ``time`` at ``max_speed``
+    (None: defaults) with ``settings`` (``--set NAME=VALUE`` each).
 
     >>> describe_args("map3", 40, trials=10, settings=("sensor_noise=0.1",))[4:]
     ['10', '--vehicles', '40', '--set', 'sensor_noise=0.1']
     """
     return simulate_args(
         None, map_name=map_name, seed=None, trials=trials, vehicles=vehicles, time=time,
-        settings=settings,
+        max_speed=max_speed, settings=settings,
     )  # fmt: skip

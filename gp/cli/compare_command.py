@@ -15,7 +15,13 @@ from gp.cluster.client import cluster_option, parse_address
 from gp.cluster.simulate import simulator
 from gp.errors import GPError, reported_on_the_command_line
 from gp.experiments.compare import Comparison, run_chunks
-from gp.experiments.configurations import MAX_TRIALS, Setup, load_configurations, parse_inline
+from gp.experiments.configurations import (
+    MAX_TRIALS,
+    Setup,
+    check_flights,
+    load_configurations,
+    parse_inline,
+)
 from gp.experiments.controllers import (
     controller_labels,
     flown_lines,
@@ -132,6 +138,7 @@ def compare(
         with tempfile.TemporaryDirectory(prefix="gp-compare-") as staging:
             # converted before --out is claimed: a bad controller leaves no --out behind
             staged = resolve_controllers(controllers, labels, Path(staging), speeds, counts)
+            check_flights(staged, setup.configurations)
             for line in flown_lines(staged):
                 click.echo(line, err=True)
             with claim(out, "comparison directory", MARKER, _is_comparison, force):

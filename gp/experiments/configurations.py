@@ -15,15 +15,17 @@ from __future__ import annotations
 import json
 import math
 import subprocess
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TypeGuard
 
 from gp.errors import GPError
 from gp.evaluation.programs import program_path
-from gp.experiments.compare import CHUNK_TRIALS, Configuration
+from gp.experiments.compare import CHUNK_TRIALS, Configuration, Contender
 from gp.simulate_command import describe_args, is_map_name, settings_problems, split_settings
 from primitives.config_files import field_error, load_toml, reject_unknown
+from primitives.workers import worker_count
 
 PRESETS = Path(__file__).parent / "presets"  # configurations files, not gp evolve presets
 SHIPPED = {"thesis": PRESETS / "thesis.toml"}
@@ -170,16 +172,41 @@ def parse_inline(specs: tuple[str, ...]) -> Setup:
     return Setup(_unique(configurations))
 
 
+def check_flights(
+    contenders: tuple[Contender, ...], configurations: tuple[Configuration, ...]
+) -> None:
+    """Every configuration as each controller flies it, checked by ``simulate --describe``
+    before anything flies or is written: a controller's roles or max speed that simulate
+    refuses there (roles that do not sum to its vehicles) stopped the comparison mid-run.
+    A configuration flown as described when it was made is not asked again; the rest are
+    asked at once, each a process of its own."""
+    flights = {
+        (cfg.map, cfg.vehicles, cfg.time, cfg.settings + ctl.settings, ctl.max_speed): (
+            f"controller {ctl.label} on {cfg.name}"
+        )
+        for cfg in configurations
+        for ctl in contenders
+        if ctl.settings or ctl.max_speed is not None
+    }
+    with ThreadPoolExecutor(max_workers=worker_count()) as pool:
+        done = [pool.submit(describe_map, m, where, n, t, s, v)
+                for (m, n, t, s, v), where in flights.items()]  # fmt: skip
+    for future in done:
+        future.result()  # the first refusal, in the order of the configurations
+
+
 def describe_map(
     map_name: str,
     where: str,
     vehicles: int | None = None,
     time: float | None = None,
     settings: tuple[str, ...] = (),
+    max_speed: float | None = None,
 ) -> MapFacts:
     """The map's time, |G| and L as ``simulate --describe`` gives them; GPError with
-    simulate's own message if it refuses the map, the settings or a chunk's flight."""
-    flight = describe_args(map_name, vehicles, time, trials=CHUNK_TRIALS, settings=settings)
+    simulate's own message if it refuses the map, the settings or a chunk's flight (at
+    ``max_speed``: None, simulate's default)."""
+    flight = describe_args(map_name, vehicles, time, CHUNK_TRIALS, settings, max_speed)
     command = [program_path("simulate"), *flight]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:

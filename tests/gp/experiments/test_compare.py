@@ -234,6 +234,9 @@ def interrupted(cwd):
         ({"bad.sexpr": "(vAdd unitVector)"}, ["bad.sexpr", *SMALL], False),
         ({}, ["handcoded", "--cluster", "bogus", *SMALL], False),
         ({}, ["handcoded", "--config", "nomap", "--out", "out"], False),
+        # issue 36: simulate refused these at the first chunk, leaving a half-made --out
+        ({}, ["handcoded", "--roles", "handcoded=2,2", *SMALL], False),
+        ({}, ["handcoded", "--max-speed", "handcoded=0.5", *SMALL], False),
         # the two that fly before they fail: about 12 s each
         pytest.param(
             {"exits.py": "import sys\nsys.exit(3)\n"},

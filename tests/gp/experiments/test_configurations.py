@@ -219,3 +219,40 @@ def test_a_configurations_simulate_settings_reach_every_chunk_it_flies(tmp_path)
     assert args[args.index("--set") :][:4] == ["--set", "sensor_noise=0.1", "--set",
                                                "noise_scale=relative"]  # fmt: skip
     assert "--set" not in Comparison((contender,), (clean,), 2, 0).plan()[0].args(0)
+
+
+def contender(roles=(), max_speed=None) -> Contender:
+    return Contender("X", "handcoded", "handcoded", max_speed, roles)
+
+
+@pytest.mark.parametrize(
+    ("spec", "contenders", "message"),
+    [
+        # issue 36: refused only mid-run, with a half-made --out
+        ("baseline:4", [contender((3, 2))], "controller X on baseline-4: config roles: expected "
+         "counts that sum to the swarm's 4 vehicles, got 3, 2 (sum 5)"),
+        ("baseline:4", [contender(max_speed=0.5)],
+         "controller X on baseline-4: config max_speed: expected at least min_speed 1.0"),
+        ("baseline:5", [contender((3, 2)), contender((4, 2))], "got 4, 2 (sum 6)"),
+        ("baseline:5", [contender((3, 2)), contender(max_speed=1.0)], None),
+        ("baseline:5", [contender()], None),  # flies the configuration as described
+    ],
+)  # fmt: skip
+def test_each_controller_s_flight_of_each_configuration_is_checked_before_flying(
+    spec, contenders, message
+):
+    setup = parse_inline((spec,))
+    if message is None:
+        configurations.check_flights(tuple(contenders), setup.configurations)
+        return
+    with pytest.raises(GPError, match=re.escape(message)):
+        configurations.check_flights(tuple(contenders), setup.configurations)
+
+
+def test_a_controller_s_flight_is_described_once_and_only_where_it_differs(monkeypatch):
+    setup = parse_inline(("baseline:5", "map2:5"))
+    described = []
+    monkeypatch.setattr(configurations, "describe_map", lambda *args: described.append(args))
+    flights = [contender((3, 2)), contender((3, 2)), contender(), contender(max_speed=1.5)]
+    configurations.check_flights(tuple(flights), setup.configurations)
+    assert sorted(args[0] for args in described) == ["baseline", "baseline", "map2", "map2"]
