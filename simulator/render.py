@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import io
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -341,33 +342,44 @@ def frame_title(title: str, step: int, dt: float) -> str:
     return f"{title}\nt = {step * dt:.1f}"
 
 
+# DISPLAY as Xlib reads it: [protocol/][host]:N[.S]
+_DISPLAY = re.compile(r"(?P<host>.*):(?P<number>\d+)(?:\.\d+)?")
+
+
 def check_display() -> None:
     """A SimulationError unless DISPLAY names an X server that answers: pybullet's window
-    would otherwise end the process itself, with no message of ours."""
+    would otherwise end the process itself, with its banner and no message of ours."""
     display = os.environ.get("DISPLAY")
     if not display:
         raise SimulationError("--gui: expected a display (DISPLAY is not set); try --render")
-    if not _x_server_answers(display):
+    named = _DISPLAY.fullmatch(display)
+    if named is None:
         raise SimulationError(
-            f"--gui: expected a display, but no X server answers at DISPLAY={display}; try --render"
+            f"--gui: cannot open the display {display!r}: expected DISPLAY as "
+            "[host]:N[.S] (:0, localhost:10.0); try --render"
+        )
+    if not _x_server_answers(named["host"], int(named["number"])):
+        raise SimulationError(
+            f"--gui: cannot open the display {display!r}: expected an X server there, but "
+            "none answers; try --render"
         )
 
 
-def _x_server_answers(display: str) -> bool:
-    """Whether the X server of ``display`` ("[host]:N[.S]") takes a connection."""
+def _x_server_answers(host: str, number: int) -> bool:
+    """Whether the X server ``number`` of ``host`` (``unix``, ``tcp/name`` ...; empty for
+    this machine's socket) takes a connection."""
     import socket
 
-    host, _, rest = display.rpartition(":")
-    number = rest.split(".")[0]
-    if not number.isdigit():
-        return True  # a form this check does not know: let pybullet try
+    if host.startswith("/"):
+        return True  # a socket's path (XQuartz's launchd): let pybullet try it
+    protocol, _, name = host.rpartition("/")
     try:
-        if host in ("", "unix"):
+        if name in ("", "unix") or protocol == "unix":
             with socket.socket(socket.AF_UNIX) as sock:
                 sock.settimeout(2)
                 sock.connect(f"/tmp/.X11-unix/X{number}")
         else:
-            socket.create_connection((host, 6000 + int(number)), timeout=2).close()
-    except OSError:
+            socket.create_connection((name.strip("[]"), 6000 + number), timeout=2).close()
+    except (OSError, OverflowError):  # OverflowError: a number beyond the TCP ports
         return False
     return True

@@ -333,4 +333,7 @@ def test_gui_with_a_display_nobody_answers_says_so(monkeypatch):
     monkeypatch.setenv("DISPLAY", ":987")  # no X server of that number here
     result = run("handcoded", "--gui")
     assert result.exit_code == 1
-    assert "no X server answers at DISPLAY=:987; try --render" in result.stderr
+    assert (
+        "--gui: cannot open the display ':987': expected an X server there, but none answers; "
+        "try --render" in result.stderr
+    )

@@ -1,6 +1,10 @@
 """Pictures: equally scaled axes, titles that say what flew where, legends, a wide GIF."""
 
 import io
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -139,3 +143,30 @@ def test_a_swarm_of_roles_is_coloured_and_counted_by_role(roles_flight, monkeypa
     before = np.asarray(Image.open(io.BytesIO(plain)).convert("RGB")).reshape(-1, 3)
     has = lambda px, rgb: bool((px == rgb).all(axis=1).any())  # noqa: E731
     assert has(pixels, ROLE_1) and not has(before, ROLE_1)
+
+
+FORM = "expected DISPLAY as [host]:N[.S] (:0, localhost:10.0); try --render"
+SILENT = "expected an X server there, but none answers; try --render"
+
+
+@pytest.mark.parametrize(
+    ("display", "message"),
+    [
+        # pybullet ended the process itself, with its banner and no word of ours
+        ("!!garbage", f"cannot open the display '!!garbage': {FORM}"),
+        ("garbage", f"cannot open the display 'garbage': {FORM}"),
+        (":0.x", f"cannot open the display ':0.x': {FORM}"),
+        ("", "expected a display (DISPLAY is not set); try --render"),
+        (":987", f"cannot open the display ':987': {SILENT}"),  # no X server of that number
+        ("unix/:987", f"cannot open the display 'unix/:987': {SILENT}"),
+        ("localhost:70000", f"cannot open the display 'localhost:70000': {SILENT}"),  # no port
+    ],
+)
+def test_gui_without_a_display_it_can_open_says_so_in_one_line(display, message):
+    """The real program, as pybullet's window would end it: one line, exit 1."""
+    simulate = str(Path(sys.executable).parent / "simulate")
+    done = subprocess.run(
+        [simulate, "handcoded", "--gui", "--time", "1"], capture_output=True, text=True,
+        env={**os.environ, "DISPLAY": display}, timeout=120,
+    )  # fmt: skip
+    assert (done.returncode, done.stdout, done.stderr) == (1, "", f"Error: --gui: {message}\n")
