@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 from typing import Any, TextIO
@@ -84,6 +85,7 @@ class _Simulate(click.Command):
 @click.option(
     "--timeout",
     type=click.FloatRange(min=0, max=1e6),
+    callback=lambda _ctx, _param, seconds: _not_nan(seconds),
     default=OFF,
     metavar="SECONDS",
     help="end with an error if no answer came within SECONDS, stopping the flight and "
@@ -134,6 +136,12 @@ def main(
         _simulate(out, controller, world, config, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None
+
+
+def _not_nan(seconds: float) -> float:
+    if math.isnan(seconds):  # FloatRange lets it through: no comparison refuses it
+        raise click.BadParameter(f"expected seconds from 0 to 1e6, got {seconds}")
+    return seconds
 
 
 def _output_stream() -> TextIO:

@@ -68,6 +68,12 @@ def test_an_answer_in_time_is_the_answer_without_timeout(args, code, stderr):
     assert timed.returncode == code and stderr in timed.stderr
 
 
+@pytest.mark.parametrize("seconds", ["nan", "-1", "inf", "1e7"])
+def test_a_timeout_not_of_0_to_1e6_seconds_is_a_usage_error(seconds):
+    result = CliRunner().invoke(main, ["handcoded", "--timeout", seconds])
+    assert result.exit_code == 2 and "Invalid value for '--timeout'" in result.stderr
+
+
 @pytest.mark.parametrize("args", [["--serve", "--timeout", "5"], ["handcoded", "--timeout", "5"]])
 def test_a_server_and_its_requests_refuse_timeout(args):
     """A server's caller times its requests (gp's --timeout); a request is no process of
