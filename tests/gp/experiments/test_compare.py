@@ -184,10 +184,10 @@ def run_cli(args):
         ({"a.py": ""}, ["a.py", "--roles", "a=3;2"], "Error: --roles: expected CONTROLLER=N,N"),
         ({"a.py": ""}, ["a.py", "--roles", "a=3,0"], "Error: --roles: expected CONTROLLER=N,N"),
         ({"a.py": ""}, ["a.py", "--roles", "b=3,2"], "Error: --roles b=3,2: 'b' names no"),
-        (
+        (  # issue 36: found before flying, not by the first chunk's simulate
             {"two.sexpr": TWO_TREES},
             ["two.sexpr", "--roles", "two=3,3"],
-            "Error: simulate failed for two on baseline-5-5 .*config roles: expected counts "
+            "^Error: controller two on baseline-5-5: config roles: expected counts "
             "that sum to the swarm's 5 vehicles, got 3, 3",
         ),
     ],
