@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from pathlib import Path
@@ -17,6 +18,7 @@ from primitives.settings import parse_settings
 from primitives.streams import private_stdout, reader_gone, write_stdout
 from simulator import kernels
 from simulator.config import SimConfig
+from simulator.deadline import OFF, fly_within
 from simulator.errors import SimulationError
 from simulator.inputs import flight_end
 from simulator.loading import LoadedController, controller_output_to_stderr, load_controller
@@ -38,7 +40,18 @@ seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2)
 """
 
 
-@click.command(help=HELP)
+ARGS = "simulate.args"  # where the command keeps its raw arguments (Context.meta)
+
+
+class _Simulate(click.Command):
+    """The command, keeping its raw arguments: --timeout flies them again in a child."""
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        ctx.meta[ARGS] = list(args)
+        return super().parse_args(ctx, args)
+
+
+@click.command(cls=_Simulate, help=HELP)
 @click.argument("controller", required=False)
 @click.option("--map", "map_name", default="baseline", show_default=True, help="name or path")
 @click.option("--trials", type=click.IntRange(min=1), default=1, show_default=True)
@@ -60,6 +73,15 @@ seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2)
     "--trace", type=click.Path(dir_okay=False), help="every state of every step (.npz or .csv)"
 )
 @click.option("--gui", is_flag=True, help="replay trial 0 in pybullet's window")
+@click.option(
+    "--timeout",
+    type=click.FloatRange(min=0, max=1e6),
+    callback=lambda _ctx, _param, seconds: _not_nan(seconds),
+    default=OFF,
+    metavar="SECONDS",
+    help="end with an error if no answer came within SECONDS, stopping the flight and "
+    "whatever it started [0: never; not for --serve, whose caller times each request]",
+)
 @click.option("--serve", "serving", is_flag=True, help="answer command lines on stdin (JSON)")
 @click.option(
     "--describe", is_flag=True, help="print the map and parameters as JSON, without flying"
@@ -70,15 +92,24 @@ def main(
     map_name: str,
     trials: int,
     seed: int,
+    timeout: float,
     serving: bool,
     describe: bool,
     **options: Any,
 ) -> None:
+    if timeout != OFF and (serving or sys.stdout is not sys.__stdout__):
+        raise click.UsageError(
+            "--timeout: expected a simulate of its own, got --serve or a request to one "
+            "(the server's caller times each request, as gp's --timeout does)"
+        )
     if serving:
         serve_forever(main)
         return
     watch_parent()  # started by gp: dies with it
     try:
+        if timeout != OFF:
+            ctx = click.get_current_context()
+            ctx.exit(fly_within(ctx.meta[ARGS], timeout))
         out = _output_stream()
         check_outputs(options)
         world, config = load_map(map_name), _config(options)
@@ -96,6 +127,12 @@ def main(
         _simulate(out, controller, world, config, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None
+
+
+def _not_nan(seconds: float) -> float:
+    if math.isnan(seconds):  # FloatRange lets it through: no comparison refuses it
+        raise click.BadParameter(f"expected seconds from 0 to 1e6, got {seconds}")
+    return seconds
 
 
 def _output_stream() -> TextIO:

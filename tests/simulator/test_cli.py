@@ -136,6 +136,10 @@ def test_options_reach_the_simulation():
         (["handcoded", "--map", "recon-square"], "senses getTargetPosition, which the recon"),
         (["handcoded-recon"], "senses getNearestUnseen, which the targets mission of map base"),
         (["handcoded", "--set", "fuel_weight=-1"], "config fuel_weight: expected a number ≥ 0"),
+        # cones that touched nothing: their contact tests overflowed to inf
+        (["handcoded", "--set", "cone_height=1e308"], "cone_height: expected a cone size of at"),
+        (["handcoded", "--set", "roles=20", "--set", "role_cone_radius=1e308"],
+         "config role_cone_radius: expected a cone size of at most 1e+09"),
         (["handcoded", "--gui"], "--gui: expected a display"),
         (["ind.sexpr"], "an s-expression, not a controller module; convert it first: "
                         "convert ind.sexpr -o ind.py"),
@@ -193,6 +197,16 @@ def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
         (["--map", "ENDLESS"], "time 1e+300 at dt 0.05 is 2e+301 steps"),
         (["--vehicles", "100000"], "more than the"),
         (["--set", "contact_substeps=1000000000"], "contact tests each: expected at most"),
+        # 10⁸ integration steps in each of 3,200 steps hung: refused as contact tests are
+        (
+            ["--set", "dynamics=point-mass", "--set", "physics_substeps=100000000"],
+            "3,200 steps of 100,000,000 integration steps each: expected at most 1,000,000,000 "
+            "integration steps in all (lower physics_substeps)",
+        ),
+        (
+            ["--set", "dynamics=point-mass", "--set", f"physics_substeps={2**70}"],
+            "integration steps each: expected at most",
+        ),
         (["--trials", str(10**18)], "may need"),
         (["--vehicles", "1000", "--trace", "t.npz", "--time", "1e5"], "with pictures or a trace"),
         # one step of 3.0001 is not a flight of 2 (it flew one while reporting time 2)
@@ -221,6 +235,11 @@ def test_flights_of_no_step_or_beyond_the_machine_are_refused_before_flying(
     assert result.exit_code == 1, result.output
     assert result.stderr.startswith("Error: ") and message in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ENDLESS", "TINY"]  # no trace
+
+
+def test_the_kinematic_model_ignores_physics_substeps():
+    result = run("handcoded", "--time", "1", "--set", "physics_substeps=100000000")
+    assert result.exit_code == 0, result.output  # it integrates nothing: not refused, no wait
 
 
 def test_a_negative_seed_is_a_usage_error():
@@ -362,4 +381,7 @@ def test_gui_with_a_display_nobody_answers_says_so(monkeypatch):
     monkeypatch.setenv("DISPLAY", ":987")  # no X server of that number here
     result = run("handcoded", "--gui")
     assert result.exit_code == 1
-    assert "no X server answers at DISPLAY=:987; try --render" in result.stderr
+    assert (
+        "--gui: cannot open the display ':987': expected an X server there, but none answers; "
+        "try --render" in result.stderr
+    )

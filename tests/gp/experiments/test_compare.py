@@ -185,10 +185,10 @@ def run_cli(args):
         ({"a.py": ""}, ["a.py", "--roles", "a=3;2"], "Error: --roles: expected CONTROLLER=N,N"),
         ({"a.py": ""}, ["a.py", "--roles", "a=3,0"], "Error: --roles: expected CONTROLLER=N,N"),
         ({"a.py": ""}, ["a.py", "--roles", "b=3,2"], "Error: --roles b=3,2: 'b' names no"),
-        (
+        (  # issue 36: found before flying, not by the first chunk's simulate
             {"two.sexpr": TWO_TREES},
             ["two.sexpr", "--roles", "two=3,3"],
-            "Error: simulate failed for two on baseline-5-5 .*config roles: expected counts "
+            "^Error: controller two on baseline-5-5: config roles: expected counts "
             "that sum to the swarm's 5 vehicles, got 3, 3",
         ),
     ],
@@ -235,6 +235,9 @@ def interrupted(cwd):
         ({"bad.sexpr": "(vAdd unitVector)"}, ["bad.sexpr", *SMALL], False),
         ({}, ["handcoded", "--cluster", "bogus", *SMALL], False),
         ({}, ["handcoded", "--config", "nomap", "--out", "out"], False),
+        # issue 36: simulate refused these at the first chunk, leaving a half-made --out
+        ({}, ["handcoded", "--roles", "handcoded=2,2", *SMALL], False),
+        ({}, ["handcoded", "--max-speed", "handcoded=0.5", *SMALL], False),
         # the two that fly before they fail: about 12 s each
         pytest.param(
             {"exits.py": "import sys\nsys.exit(3)\n"},
