@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from pathlib import Path
@@ -12,6 +11,7 @@ from typing import Any, TextIO
 import click
 
 from primitives.atomic_write import write_atomically
+from primitives.click_types import Seconds
 from primitives.lifeline import watch_parent
 from primitives.serve import serve_forever
 from primitives.settings import parse_settings
@@ -75,8 +75,7 @@ class _Simulate(click.Command):
 @click.option("--gui", is_flag=True, help="replay trial 0 in pybullet's window")
 @click.option(
     "--timeout",
-    type=click.FloatRange(min=0, max=1e6),
-    callback=lambda _ctx, _param, seconds: _not_nan(seconds),
+    type=Seconds(min=0, max=1e6),
     default=OFF,
     metavar="SECONDS",
     help="end with an error if no answer came within SECONDS, stopping the flight and "
@@ -127,12 +126,6 @@ def main(
         _simulate(out, controller, world, config, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None
-
-
-def _not_nan(seconds: float) -> float:
-    if math.isnan(seconds):  # FloatRange lets it through: no comparison refuses it
-        raise click.BadParameter(f"expected seconds from 0 to 1e6, got {seconds}")
-    return seconds
 
 
 def _output_stream() -> TextIO:

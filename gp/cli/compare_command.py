@@ -34,6 +34,7 @@ from gp.experiments.report import write_report
 from gp.params_check import MAX_WORKERS
 from gp.run.outdir import claim
 from primitives.atomic_write import write_atomically
+from primitives.click_types import Seconds
 
 MARKER = ".comparison"  # written by claim as soon as --out is ours (gp.run.outdir)
 
@@ -87,7 +88,7 @@ MARKER = ".comparison"  # written by claim as soon as --out is ours (gp.run.outd
 @click.option(
     "--workers", type=click.IntRange(1, MAX_WORKERS), help="Simulators in parallel [cores]."
 )
-@click.option("--timeout", type=click.FloatRange(min=1, max=1e6), default=900.0, show_default=True,
+@click.option("--timeout", type=Seconds(min=1, max=1e6), default=900.0, show_default=True,
               help="Seconds one chunk of trials may take.")  # fmt: skip
 @click.option(
     "--out",

@@ -15,6 +15,7 @@ import click
 
 from gp.errors import GPError
 from gp.params import Params, build, preset_names
+from primitives.click_types import Seconds
 from primitives.settings import parse_settings
 
 
@@ -53,7 +54,7 @@ _FIELD_OPTIONS = [
     ),
     click.option(
         "--timeout",
-        type=click.FloatRange(min=0, min_open=True),
+        type=Seconds(min=0, min_open=True),
         help="Seconds one convert or simulate call may take (300).",
     ),
     click.option(
