@@ -35,8 +35,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from gp.experiments.effects import holm
-from gp.experiments.stats import detectable_pairs, paired_a12, welch, wilcoxon_signed_rank
+from gp.experiments.paired import paired_against
+from gp.experiments.stats import welch
 from primitives.atomic_write import write_atomically
 from primitives.csv_text import csv_text
 from primitives.png import png_bytes
@@ -204,23 +204,24 @@ def arm_rows(results: dict[str, list[RunFigures]], hand: dict[str, list[float]])
 def paired_rows(results: dict[str, list[RunFigures]]) -> list[dict]:
     """Every arm against thesis-test5's best of run, paired by seed, Holm over the arms."""
     reference = {r.seed: r.best for r in results.get(REFERENCE, [])}
-    others = [a for a in ARMS if a.name != REFERENCE and results.get(a.name)]
-    rows = []
-    for arm in others:
-        seeds = [r.seed for r in results[arm.name] if r.seed in reference]
-        mine = {r.seed: value(arm, r) for r in results[arm.name]}
-        a, b = [mine[s] for s in seeds], [reference[s] for s in seeds]
-        test = wilcoxon_signed_rank(a, b) if len(seeds) >= 2 else None
-        differences = [x - y for x, y in zip(a, b, strict=True)]
-        rows.append({
-            "arm": arm.name, "n pairs": len(seeds), "better in": sum(d < 0 for d in differences),
-            "median difference": statistics.median(differences) if differences else 0.0,
-            "paired A12": paired_a12(a, b), "Wilcoxon p": test.p if test else 1.0,
-            "detectable": detectable_pairs(len(seeds), len(others)) if seeds else None,
-        })  # fmt: skip
-    for row, adjusted in zip(rows, holm([r["Wilcoxon p"] for r in rows]), strict=True):
-        row["Holm p"] = adjusted
-    return rows
+    arms = {
+        a.name: {r.seed: value(a, r) for r in results[a.name]}
+        for a in ARMS
+        if a.name != REFERENCE and results.get(a.name)
+    }
+    return [
+        {
+            "arm": p.arm,
+            "n pairs": p.pairs,
+            "better in": p.better_in,
+            "median difference": p.median_difference,
+            "paired A12": p.a12,
+            "Wilcoxon p": p.p,
+            "detectable": p.detectable,
+            "Holm p": p.p_holm,
+        }  # fmt: skip
+        for p in paired_against(reference, arms)
+    ]
 
 
 def seed_rows(results: dict[str, list[RunFigures]]) -> list[dict]:
@@ -273,7 +274,9 @@ def table(rows: list[dict], digits: dict[str, int] | None = None) -> str:
         cells = []
         for name in names:
             cell = row[name]
-            if isinstance(cell, float):
+            if cell is None:
+                cell = "–"  # not tested, or not there
+            elif isinstance(cell, float):
                 cell = f"{cell:.3g}" if abs(cell) < 10 else fmt(cell, (digits or {}).get(name, 0))
             cells.append(str(cell))
         lines.append("| " + " | ".join(cells) + " |")
@@ -311,7 +314,8 @@ def page(results: dict[str, list[RunFigures]], hand: dict[str, list[float]], doc
         "same seeds): Wilcoxon signed-rank, two-sided, Holm over the arms below; paired A12 "
         "is the share of seeds where the arm's figure is the higher (below 0.5: the arm "
         "better); \"detectable\": the fewest of the n pairs that must favour one arm for "
-        "the exact test to reach p < 0.05 after Holm (its strictest step).",
+        "the exact test to reach p < 0.05 after Holm (its strictest step); an arm of fewer "
+        "than 6 seeds cannot reach it and is not tested (–), nor counted in Holm's family.",
         "",
         table(paired, {"median difference": 0}),
         "Every run: [runs.csv](search/runs.csv) (champion on set B is its own summary's "

@@ -13,8 +13,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from studies import Study
 
-from gp.experiments.effects import a12, holm, mann_whitney
-from gp.experiments.stats import welch
+from gp.experiments.paired import paired_against
 from gp.plots.fitness import trailing_mean
 from primitives.atomic_write import write_atomically
 from primitives.png import png_bytes
@@ -101,24 +100,30 @@ def _runs_table(study: Study, arms: list[ArmResult]) -> str:
 
 
 def _arms_table(study: Study, arms: list[ArmResult]) -> str:
-    lines = ["## The arms compared, runs as the unit", ""]
-    lines += ["Each arm's validated fitnesses (one per run) against the default arm's: Welch's "
-              "t-test, the Mann–Whitney U test (both p Holm-corrected over the study's option "
-              "arms) and A12 = P(a run of the arm beats a run of the default), 0.5 = no "
-              "difference. With so few runs only a large effect can show.", ""]  # fmt: skip
-    header = ["flight", "arm", "mean", "median", "std", "Welch p (Holm)", "MW p (Holm)", "A12"]
+    lines = ["## The arms compared, paired by seed", ""]
+    lines += ["Run r of every arm has seed SEED + r and starts from the same initial "
+              "population, so each arm's validated fitnesses are paired seed by seed with the "
+              "default arm's: the two-sided Wilcoxon signed-rank test (p Holm-corrected over "
+              "the study's option arms), the paired A12 (the share of seeds where the arm's "
+              "figure is the higher: below 0.5 the arm is better) and \"detectable\", the "
+              "fewest seeds of n that must favour one arm for any result to reach p < 0.05 "
+              "after Holm (–: too few seeds for any). A \"not shown\" below that is not "
+              "\"none\".", ""]  # fmt: skip
+    header = ["flight", "arm", "n", "mean", "median", "std", "better in", "median difference",
+              "paired A12", "Wilcoxon p (Holm)", "detectable"]  # fmt: skip
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for flight in (f.name for f in study.flights):
-        base = [r.judged[flight] for r in arms[0].runs]
-        others = [[r.judged[flight] for r in a.runs] for a in arms[1:]]
-        welch_p = holm([welch(v, base).p for v in others])
-        mw_p = holm([mann_whitney(v, base).p for v in others])
+        by_seed = [{r.summary["seed"]: r.judged[flight] for r in a.runs} for a in arms]
+        paired = paired_against(by_seed[0], dict(zip([a.arm.name for a in arms[1:]],
+                                                     by_seed[1:], strict=True)))  # fmt: skip
         for i, arm in enumerate(arms):
-            values = [r.judged[flight] for r in arm.runs]
-            tests = ["—", "—", "—"] if i == 0 else [
-                _p(welch_p[i - 1]), _p(mw_p[i - 1]), f"{a12(base, values):.2f}"]  # fmt: skip
+            values = list(by_seed[i].values())
+            p = paired[i - 1] if i else None
+            tests = ["—"] * 5 if p is None else [
+                str(p.better_in), _n(p.median_difference), f"{p.a12:.2f}", _p(p.p_holm),
+                str(p.detectable or "–")]  # fmt: skip
             spread = (statistics.fmean(values), statistics.median(values), statistics.stdev(values))
-            cells = [flight, arm.arm.name, *(_n(v) for v in spread), *tests]
+            cells = [flight, arm.arm.name, str(len(values)), *(_n(v) for v in spread), *tests]
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines + [""])
 
@@ -217,5 +222,7 @@ def _n(value: float) -> str:
     return f"{value:,.0f}" if abs(value) >= 100 else f"{value:.2f}"
 
 
-def _p(p: float) -> str:
+def _p(p: float | None) -> str:
+    if p is None:
+        return "–"  # too few pairs to test
     return "< 0.0001" if p < 0.0001 else f"{p:.4f}"

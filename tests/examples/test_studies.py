@@ -38,7 +38,7 @@ def test_a_study_writes_its_page_and_keeps_the_text_around_the_generated_part(tm
     text = page.read_text()
     assert "hand-written before" in text and "hand-written after" in text and "\nold\n" not in text
     for heading in ("## What was run", "## Each run's best on 3 fresh trials",
-                    "## The arms compared, runs as the unit", "## gp compare"):  # fmt: skip
+                    "## The arms compared, paired by seed", "## gp compare"):  # fmt: skip
         assert heading in text
     runs = [line for line in text.splitlines() if re.match(r"\| (default|islands) \| \d \|", line)]
     assert len(runs) == 4  # the runs table: two runs an arm (smoke)
@@ -105,3 +105,22 @@ def test_a_flight_s_setting_wins_over_the_run_s_own(tmp_path):
     assert run_study.flight_settings(run.path, flight) == [
         "--set", "roles=15/5", "--set", "role_max_speed=2.0/1.0"]  # fmt: skip
     assert run_study.flight_settings(run.path, run_study.Flight("g")) == ["--set", "roles=12/8"]
+
+
+def test_the_arms_are_compared_paired_by_seed():
+    from types import SimpleNamespace as Of
+
+    import study_report
+
+    def arm(name, figures):  # the runs of an arm: seed -> validated fitness
+        runs = [Of(summary={"seed": s}, judged={"baseline": f}) for s, f in figures.items()]
+        return Of(arm=Of(name=name), runs=runs)
+
+    default = {4357 + r: 100.0 + r for r in range(8)}
+    better = {s: f - 10 for s, f in default.items()}  # every seed better by 10
+    shuffled = dict(reversed(list(better.items())))  # the pairing is by seed, not by order
+    study = Of(flights=[Of(name="baseline")])
+    text = study_report._arms_table(study, [arm("default", default), arm("option", shuffled)])
+    row = next(line for line in text.splitlines() if line.startswith("| baseline | option |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[2:] == ["8", "93.50", "93.50", "2.45", "8", "-10.00", "0.00", "0.0078", "8"]
