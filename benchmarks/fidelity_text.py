@@ -166,8 +166,9 @@ literal controller scores {d_ours["baseline-20"] / d_straight["baseline-20"]:.2f
 {d_thesis["map2-20"] / d_straight["map2-20"]:.2f} times it, on both maps about the factor
 5/3 that accumulating every 0.03 time units instead of every 0.05 would give.
 
-That is an observation, not a choice of the model: the thesis says its objectives were
-accumulated once per Breve iteration, and the model does so. Slower vehicles are ruled out
+That is an observation, not a choice of the model's sums: the thesis gives no sampling
+interval; accumulating once per 0.05 time units (one Breve iteration at its default step)
+is our choice, and the factor is what a finer one would give. Slower vehicles are ruled out
 by the thesis's own targets reached: on map2 the third target lies at least about 105
 units of flight from the start, more than 0.6 × 160 = 96, yet the thesis reports 57.16 of
 80 pairs reached (at most 77), so its vehicles covered ground at its stated speed.
