@@ -83,6 +83,7 @@ ARMS = (
     ),  # fmt: skip
 )
 REFERENCE = "test5-best"  # what every arm is paired with: the thesis's result as it is
+OPTIONS_REFERENCE = "test5"  # and each option arm with: the thesis's engine + the champion
 
 
 def folder_of(root: Path, arm: Arm) -> Path:
@@ -201,13 +202,16 @@ def arm_rows(results: dict[str, list[RunFigures]], hand: dict[str, list[float]])
     return rows
 
 
-def paired_rows(results: dict[str, list[RunFigures]]) -> list[dict]:
-    """Every arm against thesis-test5's best of run, paired by seed, Holm over the arms."""
-    reference = {r.seed: r.best for r in results.get(REFERENCE, [])}
+def paired_rows(results: dict[str, list[RunFigures]], against: str = REFERENCE) -> list[dict]:
+    """Every arm against ``against`` (by default thesis-test5's best of run), paired by
+    seed, Holm over the arms; against an arm judged by its champion, only the arms judged
+    so (what the option adds beyond the champion)."""
+    base = next(a for a in ARMS if a.name == against)
+    reference = {r.seed: value(base, r) for r in results.get(against, [])}
     arms = {
         a.name: {r.seed: value(a, r) for r in results[a.name]}
         for a in ARMS
-        if a.name != REFERENCE and results.get(a.name)
+        if a.name not in (against, REFERENCE) and results.get(a.name)
     }
     return [
         {
@@ -292,7 +296,9 @@ def page(results: dict[str, list[RunFigures]], hand: dict[str, list[float]], doc
     folder = docs / NAME
     folder.mkdir(parents=True, exist_ok=True)
     arms, paired, seeds = arm_rows(results, hand), paired_rows(results), seed_rows(results)
-    for name, rows in (("arms", arms), ("paired", paired), ("runs", seeds)):
+    options = paired_rows(results, OPTIONS_REFERENCE)
+    tables = (("arms", arms), ("paired", paired), ("paired-options", options), ("runs", seeds))
+    for name, rows in tables:
         write_csv(folder / f"{name}.csv", rows)
     chart(results, folder / "median-runs.png")
     hand_line = ", ".join(
@@ -318,6 +324,11 @@ def page(results: dict[str, list[RunFigures]], hand: dict[str, list[float]], doc
         "than 6 seeds cannot reach it and is not tested (–), nor counted in Holm's family.",
         "",
         table(paired, {"median difference": 0}),
+        f"**Paired by seed with `{OPTIONS_REFERENCE}`** (thesis-test5's champion on set C): "
+        "what each option adds beyond the champion; the same test, Holm over these arms "
+        "([paired-options.csv](search/paired-options.csv)):",
+        "",
+        table(options, {"median difference": 0}),
         "Every run: [runs.csv](search/runs.csv) (champion on set B is its own summary's "
         "figure, on the best of run's validation trials). Each arm's median run:",
         "",

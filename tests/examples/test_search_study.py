@@ -55,3 +55,10 @@ def test_arm_rows_count_the_bad_runs_and_the_wins_over_the_hand_coded(results):
     assert rows["search"]["beat handcoded 1.0"] == 9 and rows["search"]["beat handcoded 2.0"] == 0
     assert rows["test5-best"]["judged by"] == "best"
     assert rows["test5-best"]["median"] == statistics.median(100_000 + i for i in range(10))
+
+
+def test_each_option_is_also_paired_with_the_champion_alone(results):
+    rows = {row["arm"]: row for row in search.paired_rows(results, search.OPTIONS_REFERENCE)}
+    assert set(rows) == {"search"}  # neither the reference nor the best of run's arm
+    assert rows["search"]["median difference"] == -40_000  # 50,000 + i against 90,000 + i
+    assert rows["search"]["Holm p"] == pytest.approx(2 / 2**10)  # a family of one
