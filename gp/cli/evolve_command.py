@@ -20,6 +20,7 @@ from gp.cluster.client import cluster_option, open_cluster, parse_address, with_
 from gp.engine.population import State
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation, describe, kernels_cached
+from gp.evaluation.programs import command_name
 from gp.evaluation.warm_up import compile_kernels
 from gp.params import Params, to_toml
 from gp.run.checkpoint import SPEED_ONLY
@@ -91,7 +92,9 @@ def evolve(
             for line in [] if quiet else closing_lines(run_dir.path, summary, params):
                 click.echo(line, err=True)
     except KeyboardInterrupt:
-        where = f"; go on with: gp evolve --resume {run_dir.path}" if run_dir else ""
+        where = (
+            f"; go on with: {command_name('gp')} evolve --resume {run_dir.path}" if run_dir else ""
+        )
         raise click.ClickException(f"interrupted{where}") from None
 
 

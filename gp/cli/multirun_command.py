@@ -21,6 +21,7 @@ from gp.cli.options import (
 from gp.cluster.client import cluster_option, open_cluster, parse_address
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation, kernels_cached
+from gp.evaluation.programs import command_name
 from gp.evaluation.warm_up import compile_kernels
 from gp.experiments.multirun import multirun as run_many
 from gp.experiments.multirun_aggregate import TITLES
@@ -84,7 +85,9 @@ def multirun(
             with claim(multidir, *mine):
                 result = _run(multidir, params_toml, seed, count, options, quiet, cluster)
     except KeyboardInterrupt:
-        where = f"; go on with: gp multirun --resume {multidir}" if multidir else ""
+        where = (
+            f"; go on with: {command_name('gp')} multirun --resume {multidir}" if multidir else ""
+        )
         raise click.ClickException(f"interrupted: the runs were stopped{where}") from None
     spread = result["judged_fitness"]
     write_stdout(

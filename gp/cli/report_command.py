@@ -15,6 +15,7 @@ from pathlib import Path
 import click
 
 from gp.errors import GPError, reported_on_the_command_line
+from gp.evaluation.programs import command_name
 from gp.plots import diversity
 from gp.run import checkpoint
 from gp.run.finish import validation_line
@@ -75,7 +76,7 @@ def _status(run: RunDir) -> str:
         return f"running (process {holder})"
     if run.summary.is_file():
         return "finished"
-    return f"stopped; go on with: gp evolve --resume {run.path}"
+    return f"stopped; go on with: {command_name('gp')} evolve --resume {run.path}"
 
 
 _COLUMNS = ("best_so_far", "population_mean")  # of evolution.csv, that the report reads

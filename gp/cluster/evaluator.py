@@ -32,7 +32,7 @@ from gp.cluster.worker import (
 from gp.engine.jobs import Job, Result
 from gp.errors import GPError
 from gp.evaluation.individual import FileEvaluator, ProgramEvaluator, individual_files
-from gp.evaluation.programs import Answer
+from gp.evaluation.programs import Answer, command_name
 from gp.params import Params
 from primitives.atomic_write import write_atomically
 
@@ -60,7 +60,8 @@ class ClusterEvaluator:
         except GPError as exc:
             raise GPError(
                 f"{exc}; the run stopped at its last checkpoint: go on with "
-                f"gp evolve --resume {self.directory.parent} (on a cluster or locally)"
+                f"{command_name('gp')} evolve --resume {self.directory.parent} (on a cluster "
+                "or locally)"
             ) from None
         return self.keep(job, done)
 

@@ -54,6 +54,20 @@ def program_path(program: str) -> str:
     return found
 
 
+def command_name(program: str) -> str:
+    """``program`` as a user types it to run this environment's: its bare name where PATH
+    finds this very program, else its path (``.venv/bin/gp`` in a clone whose virtual
+    environment is not activated), for the commands the programs print."""
+    beside = Path(sys.executable).parent / program
+    found = shutil.which(program)
+    if not beside.exists() or (found and Path(found).resolve() == beside.resolve()):
+        return program
+    here = Path.cwd()
+    if here == Path(here.anchor) or not beside.absolute().is_relative_to(here):
+        return str(beside.absolute())
+    return str(beside.absolute().relative_to(here))
+
+
 class ProcessPool:
     """The same API, one new process per call, at most ``workers`` at a time."""
 

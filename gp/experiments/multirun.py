@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import TextIO
 
 from gp.errors import GPError
-from gp.evaluation.programs import program_path
+from gp.evaluation.programs import command_name, program_path
 from gp.experiments.multirun_aggregate import aggregate
 from gp.experiments.multirun_children import Children
 from gp.experiments.multirun_plan import Run, plan_runs
@@ -167,7 +167,7 @@ def failure_message(failures: list[Failure], runs: int, finished: int, multidir:
     stopped = [f for f in failures if f.stopped]
     lost = {m.group(0) if (m := LOST_SCHEDULER.search(f.error)) else "" for f in stopped}
     kept = f"; the {finished} finished are aggregated" if finished else ""
-    go_on = f"; go on with: gp multirun --resume {multidir}" if stopped else ""
+    go_on = f"; go on with: {command_name('gp')} multirun --resume {multidir}" if stopped else ""
     if len(lost) == 1 and "" not in lost:
         others = "".join(f"; {f}" for f in failures if not f.stopped)
         where = f"see {failures[0].log.parent}"

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from gp.evaluation.individual import evaluation_args
+from gp.evaluation.programs import command_name
 from gp.params import Params
 
 RUN_FILES = (
@@ -46,12 +47,13 @@ def next_commands(path: Path, summary: dict[str, Any], params: Params) -> list[s
     its best) flying the run's simulation, and a comparison with the thesis's hand-coded
     controller."""
     flown = path / ("champion.py" if (path / "champion.py").is_file() else "best.py")
+    gp = command_name("gp")  # as the user types it (.venv/bin/gp, not activated)
     picture = [*evaluation_args(flown, params, params.seed, None), "--render"]
     where = f"{summary['map']}:{summary['vehicles']}"
     return [
-        shlex.join(["gp", "report", str(path)]),
-        shlex.join(["simulate", *picture, str(flown.with_suffix(".png"))]),
-        shlex.join(["gp", "compare", str(path), "handcoded", "--config", where, "--out",
+        shlex.join([gp, "report", str(path)]),
+        shlex.join([command_name("simulate"), *picture, str(flown.with_suffix(".png"))]),
+        shlex.join([gp, "compare", str(path), "handcoded", "--config", where, "--out",
                     f"{path}-vs-handcoded"]),
     ]  # fmt: skip
 
@@ -72,7 +74,11 @@ def multirun_lines(path: Path, result: dict[str, Any], where: str) -> list[str]:
         lines.append(f"the runs' in-run bests: mean {in_run:.6g} (each the luckiest of its run)")
     lines.append(files_line(path, MULTIRUN_FILES, "; run-RRR/ holds each run"))
     flown = path / ("champion.py" if (path / "champion.py").is_file() else "best.py")
-    compare = ["gp", "compare", str(flown), "handcoded", "--config", where, "--out",
+    compare = [command_name("gp"), "compare", str(flown), "handcoded", "--config", where, "--out",
                f"{path}-vs-handcoded"]  # fmt: skip
-    commands = [["cat", str(path / "report.md")], ["gp", "report", str(path / "run-000")], compare]
+    commands = [
+        ["cat", str(path / "report.md")],
+        [command_name("gp"), "report", str(path / "run-000")],
+        compare,
+    ]
     return [*lines, "next:", *(f"  {shlex.join(c)}" for c in commands)]

@@ -16,6 +16,7 @@ from click.testing import CliRunner
 
 from gp.cli import main
 from gp.cli.evolve_command import _default_out
+from gp.evaluation.programs import command_name
 
 BIN = Path(sys.executable).parent
 TINY = ["--population", "4", "--evaluations", "8", "--trials", "1", "--set", "time=5.0000001"]
@@ -335,10 +336,11 @@ def test_a_finished_run_names_its_files_and_the_commands_to_go_on_with(tmp_path)
     assert {"evolution.csv", "best.sexpr", "summary.json"} <= set(named)
     assert all((out / name).is_file() for name in named)
     commands = lines[lines.index("next:") + 1 :]
-    firsts = [c.split()[:2] for c in commands]
-    assert firsts == [["gp", "report"], ["simulate", str(out / "champion.py")], ["gp", "compare"]]
-    picture = shlex.split(commands[1])  # the printed command runs as printed
-    done = subprocess.run([str(BIN / picture[0]), *picture[1:]], capture_output=True, text=True)
+    firsts = [shlex.split(c)[:2] for c in commands]
+    gp_, simulate = command_name("gp"), command_name("simulate")
+    assert firsts == [[gp_, "report"], [simulate, str(out / "champion.py")], [gp_, "compare"]]
+    picture = shlex.split(commands[1])  # the printed command runs as printed, from here
+    done = subprocess.run(picture, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert (out / "champion.png").stat().st_size > 0
 

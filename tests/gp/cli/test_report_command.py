@@ -6,10 +6,13 @@ import pytest
 from click.testing import CliRunner
 
 from gp.cli import main
+from gp.evaluation.programs import command_name
 from gp.run.runner import execute, new_run
 from tests.gp.fakes import CountingEvaluator, small_params
 from tests.gp.plots.handmade import rows, write
 from tests.gp.run.test_resume import KilledError, kill_after
+
+GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
 
 def report(path):
@@ -50,7 +53,7 @@ def test_a_stopped_run_says_how_to_go_on(tmp_path):
         execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
     result = report(run_dir.path)
     assert result.stdout.splitlines()[0] == (
-        f"run {run_dir.path}: stopped; go on with: gp evolve --resume {run_dir.path}"
+        f"run {run_dir.path}: stopped; go on with: {GP} evolve --resume {run_dir.path}"
     )
     assert "evaluations 30 of 80 (pseudo-generation 1 of 4)" in result.stdout
 

@@ -16,11 +16,14 @@ from gp.cluster import client as cluster_module
 from gp.cluster.client import open_cluster, parse_address
 from gp.errors import GPError
 from gp.evaluation.individual import FileEvaluator
+from gp.evaluation.programs import command_name
 from gp.run.runner import execute, new_run
 from tests.gp.dask_processes import DaskProcesses, free_port, rows, until
 from tests.gp.interrupt import as_at_a_terminal
 from tests.gp.run.test_resume import best_of, rows_without_timing
 from tests.gp.test_end_to_end import FAILING, failing_simulate
+
+GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
 BIN = Path(sys.executable).parent
 SMALL = ["--population", "6", "--evaluations", "16", "--trials", "2", "--set", "time=10"]
@@ -273,7 +276,7 @@ def test_ctrl_c_stops_a_local_cluster_run_at_once_and_resume_ends_as_uninterrupt
     assert run.returncode == 1
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr
     last = stderr.strip().splitlines()[-1]
-    assert last == f"Error: interrupted; go on with: gp evolve --resume {out}"
+    assert last == f"Error: interrupted; go on with: {GP} evolve --resume {out}"
     gp_evolve("--resume", str(out), "--workers", "2")
     assert_same_run(out, longer_local_run)
 

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from gp.errors import GPError
-from gp.evaluation.programs import Answer, program_path
+from gp.evaluation.programs import Answer, command_name, program_path
 
 
 @pytest.mark.parametrize("program", ["convert", "simulate", "gp"])
@@ -23,6 +23,23 @@ def test_a_program_found_nowhere_is_a_gp_error(monkeypatch, tmp_path):
     monkeypatch.setenv("PATH", str(tmp_path))
     with pytest.raises(GPError, match="cannot find the program 'no-such-program' beside"):
         program_path("no-such-program")
+
+
+BIN = Path(sys.executable).parent
+
+
+@pytest.mark.parametrize(
+    ("path", "cwd", "typed"),
+    [
+        (str(BIN), "/", "gp"),  # the environment activated: its gp is the one found
+        ("/nowhere", str(BIN.parent.parent), str(Path(BIN.parent.name, BIN.name, "gp"))),
+        ("/nowhere", "/", str(BIN / "gp")),  # from elsewhere: the whole path
+    ],
+)
+def test_a_printed_command_names_the_program_as_it_can_be_typed(monkeypatch, path, cwd, typed):
+    monkeypatch.setenv("PATH", path)
+    monkeypatch.chdir(cwd)
+    assert command_name("gp") == typed
 
 
 @pytest.mark.parametrize(

@@ -12,11 +12,13 @@ import pytest
 
 from gp.errors import GPError
 from gp.evaluation.pool import ServerPool
-from gp.evaluation.programs import Answer
+from gp.evaluation.programs import Answer, command_name
 from gp.evaluation.validate import _chunks, validate
 from gp.params import Params
 from simulator.loading import SHIPPED
 from tests.processes import descendants, gone
+
+TYPED_GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
 
 @pytest.mark.parametrize(
@@ -109,6 +111,6 @@ def test_sigterm_during_the_validation_stops_the_run_at_once(tmp_path):
         stopped = time.monotonic() - asked
     finally:
         process.kill()
-    assert process.returncode == 1 and f"go on with: gp evolve --resume {run}" in stderr
+    assert process.returncode == 1 and f"go on with: {TYPED_GP} evolve --resume {run}" in stderr
     assert stopped < 10, f"the run took {stopped:.1f} s to stop"  # its validation: about 60 s
     assert len(servers) >= 2 and all(gone(pid) for pid in servers)

@@ -15,6 +15,7 @@ from click.testing import CliRunner
 
 from gp.cli import main
 from gp.errors import GPError
+from gp.evaluation.programs import command_name
 from gp.experiments import multirun as multirun_module
 from gp.experiments.multirun import evolve_args, share_workers
 from gp.experiments.multirun_children import Children
@@ -23,6 +24,8 @@ from gp.params import Params, to_toml
 from gp.run.lock import DirectoryLock
 from tests.gp.interrupt import as_at_a_terminal
 from tests.processes import descendants, gone
+
+GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
 
 def test_run_r_has_the_seed_base_plus_r():
@@ -234,7 +237,7 @@ def test_an_interrupted_multirun_stops_its_runs_and_says_how_to_go_on(tmp_path, 
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 1
     assert stderr.splitlines()[-1] == (
-        f"Error: interrupted: the runs were stopped; go on with: gp multirun --resume {tmp_path}"
+        f"Error: interrupted: the runs were stopped; go on with: {GP} multirun --resume {tmp_path}"
     )
     assert len(tree) >= 4 and all(gone(pid) for pid in tree)  # 2 runs, their servers
 
@@ -270,14 +273,14 @@ def failure(tmp_path, index, error, finished=False):
     [
         ([(0, LOST), (1, LOST)], 0,
          "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9; 2 of 3 runs "
-         "unfinished (see DIR/logs); go on with: gp multirun --resume DIR"),
+         f"unfinished (see DIR/logs); go on with: {GP} multirun --resume DIR"),
         ([(0, LOST), (1, LOST.replace("scheduler-connection-lost", "in <TCP (closed)>: reset"))],
          0, "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9; 2 of 3 runs"),
         ([(0, LOST)], 2, "1 of 3 runs unfinished (see DIR/logs); the 2 finished are aggregated"),
         ([(0, LOST), (1, "Error: every one of the 6 evaluations failed")], 0,
          "no run finished: run 0 (seed 100) stopped: lost the Dask scheduler"),
         ([(0, "")], 0, "no run finished: run 0 (seed 100) stopped with exit 1 (see DIR/logs/x); "
-                       "go on with: gp multirun --resume DIR"),
+                       f"go on with: {GP} multirun --resume DIR"),
         ([(0, "Error: every one of the 6 evaluations failed", True)], 2,
          "1 of 3 runs did not end well: run 0 (seed 100) failed: every one of the 6 evaluations "
          "failed (see DIR/logs/x); the 2 finished are aggregated"),
@@ -307,7 +310,7 @@ def test_runs_that_lose_their_scheduler_stop_the_multirun_and_their_logs_are_kep
         assert str(caught.value) == (
             "the runs stopped: lost the Dask scheduler at tcp://127.0.0.1:9; 2 of 2 runs "
             f"unfinished (see {tmp_path / 'logs'}); "
-            f"go on with: gp multirun --resume {tmp_path}"
+            f"go on with: {GP} multirun --resume {tmp_path}"
         )
     log = (tmp_path / "logs" / "run-001.log").read_text().splitlines()
     assert [line.startswith("--- ") for line in log] == [True, False, True, False]

@@ -7,10 +7,13 @@ from pathlib import Path
 
 import pytest
 
+from gp.evaluation.programs import command_name
 from gp.experiments.multirun import evolve_args, share_workers
 from gp.experiments.multirun_plan import plan_runs
 from tests.gp.cluster.test_client import SMALL, assert_same_run, gp_evolve
 from tests.gp.dask_processes import DaskProcesses
+
+GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
 BIN = Path(sys.executable).parent
 
@@ -62,7 +65,7 @@ def test_a_lost_scheduler_stops_the_multirun_saying_how_to_go_on(tmp_path):
     assert stderr.splitlines()[-1].startswith(
         f"Error: the runs stopped: lost the Dask scheduler at {dask.address}"
     ), stderr
-    assert stderr.rstrip().endswith(f"; go on with: gp multirun --resume {out}")
+    assert stderr.rstrip().endswith(f"; go on with: {GP} multirun --resume {out}")
     resumed = subprocess.run([str(BIN / "gp"), "multirun", "--resume", str(out), "--quiet"],
                              capture_output=True, text=True, timeout=300)  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr

@@ -16,12 +16,15 @@ from click.testing import CliRunner
 
 from gp.cli import main as gp_main
 from gp.errors import GPError
+from gp.evaluation.programs import command_name
 from gp.run import runner as evolve_module
 from gp.run.lock import DirectoryLock
 from gp.run.rundir import TIMING_COLUMNS, RunDir
 from gp.run.runner import execute, new_run, reopen_run
 from tests.gp.fakes import MODES, CountingEvaluator, ObjectiveEvaluator, small_params
 from tests.processes import descendants, gone
+
+TYPED_GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
 GP = str(Path(sys.executable).parent / "gp")
 
@@ -351,7 +354,8 @@ def test_a_real_run_refuses_a_second_writer_and_stops_cleanly_on_sigterm(tmp_pat
     assert second.returncode == 1, second.stderr
     assert f"run directory {run} is in use by process {first.pid}" in second.stderr
     assert forced.returncode == 1 and f"in use by process {first.pid}" in forced.stderr
-    assert first.returncode == 1 and f"interrupted; go on with: gp evolve --resume {run}" in stderr
+    assert first.returncode == 1
+    assert f"interrupted; go on with: {TYPED_GP} evolve --resume {run}" in stderr
     assert len(servers) >= 2 and all(gone(pid) for pid in servers)
     evaluations = [int(r["evaluation"]) for r in rows_without_timing(run)]
     assert evaluations == list(range(len(evaluations)))  # no row twice
