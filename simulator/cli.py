@@ -26,7 +26,7 @@ from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.missions import check_flight
 from simulator.output import checked_finite, report, summary, to_json
 from simulator.preflight import check_size, check_targets
-from simulator.trial import flight_steps, run_trials
+from simulator.trial import flight_steps, flown_compiled, run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
 
@@ -118,7 +118,8 @@ def main(
         if describe:
             flown = config.replace(time=flight_steps(config, world)[0])  # the map's, if unset
             described: dict[str, object] = {"map": world.to_dict(), "config": flown.to_dict()}
-            described["kernels_compiled"] = kernels.compiled_before()  # gp tells its user
+            # gp tells its user; its evaluations fly their PROGRAM compiled
+            described["kernels_compiled"] = kernels.compiled_before(kernels.COMPILED_FLIGHT)
             _emit(out, to_json(described))
             return
         if controller is None:
@@ -126,6 +127,18 @@ def main(
         _simulate(out, controller, world, config, trials, seed, options)
     except SimulationError as exc:
         raise click.ClickException(str(exc)) from None
+
+
+def _compiles(controller: LoadedController, watched: bool) -> bool:
+    """Whether this flight's kernels must be compiled first, said wherever stderr goes
+    (logs too): the whole-batch kernel for a PROGRAM, the step's for the others."""
+    path = (
+        kernels.COMPILED_FLIGHT if flown_compiled(controller, watched) else kernels.STEPWISE_FLIGHT
+    )
+    compiling = not kernels.compiled_before(path)
+    if compiling:
+        click.echo(f"simulate: {kernels.COMPILE_NOTICE}", err=True)
+    return compiling
 
 
 def _output_stream() -> TextIO:
@@ -159,13 +172,11 @@ def _simulate(
             _check_gui(trials)
             render.check_display()
     trace = render.Trace() if pictures else None
-    compiling = not kernels.compiled_before()  # said wherever stderr goes: logs too
-    if compiling:
-        click.echo(f"simulate: {kernels.COMPILE_NOTICE}", err=True)
-    start = time.monotonic()
     steers: list[dict] = []
     with controller_output_to_stderr():
         controller = load_controller(name)
+        compiling = _compiles(controller, pictures or options["gui"])
+        start = time.monotonic()
         if options["gui"]:  # trial 0 live in the window, the user steering its targets
             results, steers, world = _fly_in_window(controller, world, config, seed, trace)
         else:

@@ -54,6 +54,12 @@ def run_trials(
     return results(tally, state, seeds, world, config, end)
 
 
+def flown_compiled(controller: LoadedController, watched: bool) -> bool:
+    """Whether run_trials flies ``controller`` in compiled code, whole (its PROGRAM, no
+    watcher), rather than step by step."""
+    return not watched and program_of(controller.module, controller.name) is not None
+
+
 def check_mission_terminals(controller: LoadedController, world: WorldMap) -> None:
     """A SimulationError where the controller senses what the map's mission cannot give:
     the nearest unseen cell without a recon region, a target on a recon mission."""

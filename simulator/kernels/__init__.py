@@ -26,13 +26,15 @@ CACHE = cache_folder(Path(__file__))  # where numba keeps the kernels (NUMBA_CAC
 refresh(CACHE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM, _INPUTS])  # before loading
 
 COMPILE_NOTICE = "compiling the simulator's kernels, once: about a minute, then cached"
-FLIGHT_KERNELS = ("step.fly_step", "flight.fly_program")  # a step by step, a whole flight
+COMPILED_FLIGHT = ("flight.fly_program",)  # a controller's PROGRAM, the whole batch at once
+STEPWISE_FLIGHT = ("step.sense_step", "step.fly_step")  # control(s) each step, or pictures
 
 
-def compiled_before() -> bool:
-    """Whether the kernels a flight calls are in numba's cache (else the first flight
-    compiles them, for 1-2 minutes)."""
-    return CACHE is not None and all(any(CACHE.glob(f"{k}-*.nbi")) for k in FLIGHT_KERNELS)
+def compiled_before(names: tuple[str, ...] = COMPILED_FLIGHT + STEPWISE_FLIGHT) -> bool:
+    """Whether the kernels ``names`` (a flight's entry points: the kernels they call are
+    compiled with them) are in numba's cache; else the first flight compiles them, for
+    1-2 minutes."""
+    return CACHE is not None and all(any(CACHE.glob(f"{k}-*.nbi")) for k in names)
 
 
 from simulator.kernels.bind import bind  # noqa: E402
@@ -45,7 +47,9 @@ from simulator.kernels.sense import SENSE_ROWS, sense_all  # noqa: E402
 from simulator.kernels.step import fly_step, sense_step  # noqa: E402
 
 __all__ = [
+    "COMPILED_FLIGHT",
     "COMPILE_NOTICE",
+    "STEPWISE_FLIGHT",
     "SENSE_ROWS",
     "bind",
     "compiled_before",

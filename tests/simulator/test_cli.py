@@ -355,7 +355,7 @@ def test_describe_refuses_an_unknown_map():
 @pytest.mark.parametrize(("compiled", "told"), [(False, True), (True, False)])
 def test_a_first_flight_says_the_kernels_are_being_compiled(monkeypatch, compiled, told):
     # wherever stderr goes (a log, a capture), not only at a terminal
-    monkeypatch.setattr("simulator.kernels.compiled_before", lambda: compiled)
+    monkeypatch.setattr("simulator.kernels.compiled_before", lambda *names: compiled)
     result = run("handcoded", "--time", "1")
     assert result.exit_code == 0, result.output
     notice = "simulate: compiling the simulator's kernels, once: about a minute, then cached"
@@ -365,7 +365,7 @@ def test_a_first_flight_says_the_kernels_are_being_compiled(monkeypatch, compile
 
 
 def test_describe_says_whether_the_kernels_are_compiled(monkeypatch):
-    monkeypatch.setattr("simulator.kernels.compiled_before", lambda: False)
+    monkeypatch.setattr("simulator.kernels.compiled_before", lambda *names: False)
     assert json.loads(run("--describe").stdout)["kernels_compiled"] is False
 
 
@@ -385,3 +385,22 @@ def test_gui_with_a_display_nobody_answers_says_so(monkeypatch):
         "--gui: cannot open the display ':987': expected an X server there, but none answers; "
         "try --render" in result.stderr
     )
+
+
+@pytest.mark.parametrize(
+    ("cached", "compiled", "stepwise"),
+    [((), False, False), (("flight.fly_program",), True, False),
+     (("step.fly_step", "step.sense_step"), False, True),
+     (("flight.fly_program", "step.fly_step", "step.sense_step"), True, True)],
+)  # fmt: skip
+def test_a_flight_is_compiled_before_when_its_own_kernels_are_cached(
+    monkeypatch, tmp_path, cached, compiled, stepwise
+):
+    from simulator import kernels
+
+    for name in cached:  # numba's index files, as it names them
+        (tmp_path / f"{name}-12.py311.nbi").write_text("index")
+    monkeypatch.setattr(kernels, "CACHE", tmp_path)
+    assert kernels.compiled_before(kernels.COMPILED_FLIGHT) is compiled
+    assert kernels.compiled_before(kernels.STEPWISE_FLIGHT) is stepwise
+    assert kernels.compiled_before() is (compiled and stepwise)
