@@ -27,7 +27,7 @@ from gp.run.checkpoint import SPEED_ONLY
 from gp.run.finish import champion_line, validation_line
 from gp.run.guide import closing_lines, luck_line
 from gp.run.rundir import RunDir
-from gp.run.runner import EXTENSIBLE, execute, new_run, reopen_run
+from gp.run.runner import EXTENSIBLE, execute, new_run, reopen_run, resumed_params
 from primitives.lifeline import watch_parent
 from primitives.streams import write_stdout
 
@@ -140,7 +140,8 @@ def _dry_run(resume: Path | None, out: Path | None, options: dict[str, Any]) -> 
         params = params_from_options(options)
         described = check_simulation(params)
     else:  # reopening checks a resumed run, not its dry run (say, a map file gone)
-        params = RunDir(resume).params().replace(**_resume_changes(out, options))
+        changes = _resume_changes(out, options)
+        params = resumed_params(resume, RunDir(resume).params(), changes)
         described = describe(params)
     return _flown_toml(params, described)
 

@@ -56,12 +56,6 @@ def new_run(path: Path, params: Params, force: bool = False) -> tuple[RunDir, St
 def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[RunDir, Params, State]:
     """A run directory to go on with, verified against its checkpoint; only speed-only
     parameters may change, and ``evaluations`` may grow (extending the run)."""
-    refused = sorted(set(changes) - set(SPEED_ONLY) - set(EXTENSIBLE))
-    if refused:
-        raise GPError(
-            f"--resume goes on with {path}/params.toml; it cannot change {', '.join(refused)} "
-            f"(only {', '.join(SPEED_ONLY)}, and evaluations to extend the run)"
-        )
     run_dir = RunDir.open(path)
     try:
         stored = run_dir.params()
@@ -69,7 +63,7 @@ def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[RunDir, Params, Sta
         verify(run_dir, stored, point)
         # a checkpoint older than the map's digest has none: guard the map from now on
         run_dir.map_sha256 = point.map_sha256 or checkpoint.map_sha256(stored.map)
-        params = stored.replace(**changes)
+        params = resumed_params(path, stored, changes)
         if params.evaluations != stored.evaluations:
             _extend(run_dir, point.state, stored, params)
         run_dir.truncate_csv(point.state.inserted)  # rows after the checkpoint are redone
@@ -80,12 +74,25 @@ def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[RunDir, Params, Sta
     return run_dir, params, point.state
 
 
-def _extend(run_dir: RunDir, state: State, stored: Params, params: Params) -> None:
+def resumed_params(path: Path, stored: Params, changes: dict[str, Any]) -> Params:
+    """The parameters a resume of the run at ``path`` goes on with: ``stored`` with
+    ``changes``; GPError where the resume would refuse them (a dry run asks the same)."""
+    refused = sorted(set(changes) - set(SPEED_ONLY) - set(EXTENSIBLE))
+    if refused:
+        raise GPError(
+            f"--resume goes on with {path}/params.toml; it cannot change {', '.join(refused)} "
+            f"(only {', '.join(SPEED_ONLY)}, and evaluations to extend the run)"
+        )
+    params = stored.replace(**changes)
     if params.evaluations < stored.evaluations:
         raise GPError(
-            f"--resume {run_dir.path} --evaluations: expected at least the run's "
+            f"--resume {path} --evaluations: expected at least the run's "
             f"{stored.evaluations}, got {params.evaluations}: a run is extended, never cut"
         )
+    return params
+
+
+def _extend(run_dir: RunDir, state: State, stored: Params, params: Params) -> None:
     _save(run_dir, state, params)
     run_dir.write_params(params)
     run_dir.summary.unlink(missing_ok=True)  # no longer finished

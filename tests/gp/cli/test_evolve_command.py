@@ -216,6 +216,15 @@ def test_dry_run_of_a_resume_shows_the_extension(finished):
     assert tomllib.loads(result.stdout)["evaluations"] == 12
 
 
+def test_dry_run_of_a_resume_refuses_what_the_resume_refuses(finished):
+    # fewer evaluations than the run has: the resume refuses them, so its dry run does
+    run = gp("evolve", "--resume", str(finished), "--evaluations", "4")
+    dry = gp("evolve", "--resume", str(finished), "--evaluations", "4", "--dry-run")
+    assert run.exit_code == dry.exit_code == 1
+    assert "expected at least the run's 8, got 4: a run is extended, never cut" in dry.stderr
+    assert dry.stderr == run.stderr and dry.stdout == ""
+
+
 def max_speed_line(text):
     return next(line for line in text.splitlines() if line.startswith("max_speed = "))
 
