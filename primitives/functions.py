@@ -18,13 +18,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
+from primitives.numba_cache import ensure_a_cache
+
 EPS = 1e-12  # below this norm a vector counts as zero for the protected operations
 
 Vec3 = tuple[float, float, float]
+ensure_a_cache(Path(__file__))  # before the first kernel is declared
 _row = njit(cache=True, error_model="numpy", nogil=True, inline="always")
 
 

@@ -12,6 +12,8 @@ folder), so that the guard and the question "compiled yet?" look where numba wri
 from __future__ import annotations
 
 import hashlib
+import os
+import tempfile
 import types
 from pathlib import Path
 
@@ -31,6 +33,21 @@ def cache_folder(module: Path) -> Path | None:
         return Path(FunctionCache(types.FunctionType(code, {}))._cache_path)
     except (RuntimeError, OSError):
         return None
+
+
+def ensure_a_cache(module: Path) -> Path | None:
+    """Where numba can write no cache for ``module`` (a read-only install and no writable
+    home), its ``cache=True`` refuses to compile at all ("no locator available"): give it
+    a folder of this process's own, inherited by the programs it starts, so that they
+    compile once between them. The folder made, or None if numba had one."""
+    if cache_folder(module) is not None:
+        return None
+    import numba.core.config
+
+    folder = tempfile.mkdtemp(prefix="swarm-gp-numba-")
+    os.environ["NUMBA_CACHE_DIR"] = folder
+    numba.core.config.CACHE_DIR = folder  # type: ignore[attr-defined]  # read at each locate
+    return Path(folder)
 
 
 def refresh(cache: Path | None, sources: list[Path]) -> bool:

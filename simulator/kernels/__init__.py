@@ -14,7 +14,7 @@ operation each), some 250 a step, 16 % of a flight's time before they were inlin
 
 from pathlib import Path
 
-from primitives.numba_cache import cache_folder, refresh
+from primitives.numba_cache import cache_folder, ensure_a_cache, refresh
 
 _HERE = Path(__file__).parent
 # the machine calls the generated operations: their sources count too (numba#1833)
@@ -22,6 +22,7 @@ _PRIMITIVES = Path(__file__).parents[2] / "primitives"
 _GENERATED_FROM = [_PRIMITIVES / "functions.py", _PRIMITIVES / "operations.py"]
 # and the kernels read simulator/inputs.py's constants (ZETA_RULES) besides its types
 _INPUTS = _HERE.parent / "inputs.py"
+ensure_a_cache(Path(__file__))  # numba refuses cache=True kernels where it can write none
 CACHE = cache_folder(Path(__file__))  # where numba keeps the kernels (NUMBA_CACHE_DIR too)
 refresh(CACHE, [*sorted(_HERE.glob("*.py")), *_GENERATED_FROM, _INPUTS])  # before loading
 

@@ -39,3 +39,22 @@ def test_the_cache_is_where_numba_keeps_it(tmp_path, monkeypatch):
     chosen = cache_folder(module)  # NUMBA_CACHE_DIR: a folder of its own in there
     assert chosen is not None and chosen.parent == tmp_path / "elsewhere"
     assert chosen.name.startswith("kernels_") and chosen.is_dir()
+
+
+def test_where_numba_can_write_no_cache_it_is_given_one(tmp_path, monkeypatch):
+    # a read-only install and no writable home: numba's cache=True would refuse to compile
+    import primitives.numba_cache as numba_cache
+
+    module = tmp_path / "step.py"
+    module.write_text("X = 1\n")
+    monkeypatch.setattr(numba.core.config, "CACHE_DIR", "")
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    assert numba_cache.ensure_a_cache(module) is None  # numba has __pycache__ here
+    monkeypatch.setattr(numba_cache, "cache_folder", lambda module: None)
+    made = numba_cache.ensure_a_cache(module)
+    assert made is not None and made.is_dir()
+    assert str(made) == numba.core.config.CACHE_DIR  # for this process's kernels
+    import os
+
+    assert os.environ["NUMBA_CACHE_DIR"] == str(made)  # and the programs it starts
+    made.rmdir()
