@@ -14,10 +14,10 @@ $(VENV)/.installed: pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev,env]'
 	touch $@
 
-run: setup  # a small GP run of the search options: 29 s on a busy 2-core machine once set up (the first time also sets up and compiles the kernels); --force: make run twice replaces runs/search-quick
+run: setup  # a small GP run of the search options: about 15 s once set up (15.4 s, benchmarks/bench_first_run.py, load 4-5); the first time also sets up .venv (about 50 s) and compiles the kernels (about 105 s); --force: make run twice replaces runs/search-quick
 	$(BIN)/gp evolve --preset search-quick --out runs/search-quick --force
 
-test: setup  # about 5 min the first time (setup, compile), 3 min after; test-slow: 5 min more
+test: setup  # 8.5 min at the last CI on a busy 2-core machine (its budget: 3 min on a quiet one); the first time also sets up and compiles; test-slow: 13 min more
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy $(TYPED)
