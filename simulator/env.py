@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Iterable, Mapping
+from pathlib import PurePath
 
 import gymnasium
 import numpy as np
@@ -186,6 +187,11 @@ class _Core:
     ) -> None:
         if render_mode not in (None, *RENDER_MODES):
             raise SimulationError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        if not isinstance(world, WorldMap | str | PurePath):
+            raise SimulationError(
+                f"world: expected a map's name, a map file's path or a WorldMap, got "
+                f"{type(world).__name__} {world!r}"
+            )
         self.world = world if isinstance(world, WorldMap) else load_map(world)
         config = SimConfig() if config is None else config
         self.episode = Episode(self.world, config, terminals, traced=render_mode is not None)

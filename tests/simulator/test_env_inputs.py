@@ -133,6 +133,9 @@ def test_a_non_finite_or_zero_action_keeps_the_velocity_as_in_the_model(value):
         ("baseline", {"terminals": (["myCurPosition"],)}, r"got \[\['myCurPosition'\]\]$"),
         ("baseline", {"terminals": ("unitVector", "unitVector")}, "got .'unitVector', 'unit"),
         ("baseline", {"render_mode": "human"}, "^render_mode: expected None or 'rgb_array'"),
+        (None, {}, "^world: expected a map's name, a map file's path or a WorldMap, got "
+                   "NoneType None$"),
+        (123, {}, "got int 123$"),
     ],
 )  # fmt: skip
 def test_an_environment_of_bad_parts_is_refused(make, world, options, message):
