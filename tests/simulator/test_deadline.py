@@ -24,6 +24,16 @@ def simulate(*args: str, **options) -> subprocess.CompletedProcess:
     return subprocess.run([SIMULATE, *args], capture_output=True, text=True, **options)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def kernels_compiled():
+    """Both flights' kernels compiled before any deadline is timed: a compile inside one
+    (1-2 minutes) is not what these tests time, and its notice is not their stderr (in one
+    CI run the step's kernels were not yet cached when these tests began)."""
+    for controller in ("handcoded", controller_path("appendix_d")):
+        done = simulate(controller, "--time", "1")
+        assert done.returncode == 0, done.stderr
+
+
 @pytest.mark.parametrize(
     ("args", "seconds"),
     [
