@@ -13,7 +13,8 @@ trial's C + D + CP, so that an episode's return, summed over the vehicles, is
 −(C + D + CP) of simulate's record (to rounding):
 
 - C and D are the swarm's (each a mean over its vehicles), so what a step adds to them is
-  shared equally by the vehicles alive after it: each gets −(ΔC + ΔD) / live;
+  shared equally by the vehicles alive after it: each gets −(ΔC + ΔD) / live (with a
+  tracking mission's A, or recon's U in D's place, shared alike);
 - a vehicle that crashes in a step gets its own crash penalty, −β·L·(T − t_crash) / 0.05,
   and nothing of C and D from that step on.
 
@@ -217,5 +218,5 @@ def checked_seed(seed: object) -> int:
 
 
 def _goal_term(tally: Tally) -> float:
-    """D so far, or on a recon mission U (the other is 0)."""
-    return float(tally.target[0] + tally.unseen[0])
+    """D so far, with a mission's term (tracking's A, or recon's U in D's place: D is 0)."""
+    return float(tally.target[0] + tally.mission[0])

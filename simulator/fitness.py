@@ -3,7 +3,8 @@
 C = Σ steps w · mean‖p_i − centre‖, D = Σ steps w · mean‖p_i − target_i‖ (w = dt / 0.05),
 CP = β · L · Σ crashed (T − t_crash) / 0.05, R = (vehicle, target) pairs reached, and
 F = (C + D + CP) · (n·|G| − R) / (n·|G| + 1) (equations 25–26, ``fitness = "eq25"``;
-without the factor on tracking, and with U for D on recon; plus the optional terms
+without the factor on a mission, with tracking's A added and recon's U for D, each
+pricing a vehicle-equivalent not doing the mission as CP prices a lost one; plus the optional terms
 fuel_weight · fuel + time_weight · completion_time), or
 the initial tests' equation 31 (``"eq31"``): F = (C + D) · (n·|G| − R) / (n·|G| + 1) ·
 (crashes + 1), a crash counted whenever it happens. The crash penalty CP is reported under
@@ -39,6 +40,7 @@ class TrialResult:
     # tracking: each vehicle's share of the steps it ended within the target radius
     within_target: list[float] | None = None
     unseen: float | None = None  # recon: U, the unseen term that takes D's place
+    away: float | None = None  # tracking: A, the live vehicles' time off the target, priced
     coverage: float | None = None  # recon: the share of cells seen at the end
     coverage_curve: list[float] | None = None  # recon: the share seen after each second
 
@@ -63,8 +65,9 @@ def fitness_value(
     mission: str = "targets",
 ) -> float:
     """F of one trial by ``rule`` (SimConfig.fitness): equation 25 or equation 31. On a
-    tracking or recon mission (``d``: D, or recon's U) the factor of targets reached is
-    left out: a moving target reached once is not tracked, and recon has no targets."""
+    tracking or recon mission (``d``: D + tracking's A, or recon's U) the factor of targets
+    reached is left out: a moving target reached once is not tracked, and recon has no
+    targets."""
     pairs = n * n_targets
     if mission != "targets":
         return (c + d) * (crashes + 1) if rule == "eq31" else c + d + cp
@@ -118,13 +121,15 @@ def _trial(
     n, kind = tally.hits.shape[1], world.mission.kind
     reached = int(tally.hits[k].sum())
     c, d, cp = float(tally.center[k]), float(tally.target[k]), float(penalty)
-    u = float(tally.unseen[k]) if kind == "recon" else None
+    u = float(tally.mission[k]) if kind == "recon" else None
+    a = float(tally.mission[k]) if kind == "tracking" else None
     times = tally.crash_time[k][np.isfinite(tally.crash_time[k])]
     ground, obstacle, vehicle = (int((tally.crash_cause[k] == 1 + i).sum()) for i in range(3))
     done = float(tally.done[k]) if np.isfinite(tally.done[k]) else end
     fuel = float(tally.fuel[k])
     rule = config.fitness
-    f = fitness_value(c, d if u is None else u, cp, reached, n, n_targets, len(times), rule, kind)
+    goal = u if u is not None else d + (a or 0.0)  # the mission term with D, or in its place
+    f = fitness_value(c, goal, cp, reached, n, n_targets, len(times), rule, kind)
     f += config.fuel_weight * fuel + config.time_weight * done
     steps = round(end / config.dt)
     return TrialResult(
@@ -143,6 +148,7 @@ def _trial(
         completion_time=done,
         within_target=(tally.within[k] / steps).tolist() if kind == "tracking" else None,
         unseen=u,
+        away=a,
         coverage=_coverage(tally, k) if kind == "recon" else None,
         coverage_curve=_curve(tally.coverage[k], config.dt) if kind == "recon" else None,
     )

@@ -109,7 +109,6 @@ class Recon(NamedTuple):
         np.ndarray
     )  # (3,) int64: cells along x, y, z (cell (ix, iy, iz) is (ix·ny + iy)·nz + iz)
     view_radius: float
-    unseen_weight: float
     cells: int
 
 
@@ -122,6 +121,9 @@ class Scoring(NamedTuple):
     over_all: bool  # C and D averaged over all n vehicles (the crashed adding 0), else the live
     mission: int  # an index of MISSIONS
     recon: Recon
+    # the mission term's price of a vehicle-equivalent not doing the mission per 0.05 time
+    # units: mission_weight · β · L, what CP charges for a vehicle lost (§7)
+    worth: float
 
 
 class State(NamedTuple):
@@ -146,7 +148,7 @@ class Tally(NamedTuple):
     within: np.ndarray  # (K, n) int64: steps each ended within the target radius of its target
     fuel: np.ndarray  # (K,) Σ ‖a‖·dt over the vehicles and steps: the control effort applied
     done: np.ndarray  # (K,) when the mission was done (NaN: not yet)
-    unseen: np.ndarray  # (K,) U so far: w · unseen_weight · the unseen share, summed (recon)
+    mission: np.ndarray  # (K,) the mission term so far: U on recon, A on tracking (§7)
     seen_count: np.ndarray  # (K,) int64: cells seen (recon)
     coverage: np.ndarray  # (K, steps) the share of cells seen after each step (recon; else (K, 0))
 
@@ -259,6 +261,7 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.tally_over == "all",
         MISSIONS.index(world.mission.kind),
         build_recon(world.mission),
+        world.mission.weight * config.beta * world.path_length,
     )
     reach = 2 * bound + 2 * motion.max_speed * config.dt  # a pair that can touch this step
     pair_radius = max(sensing.radius, reach)
@@ -318,13 +321,12 @@ def build_targets(mission: Mission, dt: float) -> Targets:
 def build_recon(mission: Mission) -> Recon:
     region = mission.region
     if region is None:
-        return Recon(np.zeros(3), 1.0, np.zeros(3, np.int64), 0.0, 0.0, 0)
+        return Recon(np.zeros(3), 1.0, np.zeros(3, np.int64), 0.0, 0)
     return Recon(
         np.array(region.low, dtype=float),
         region.cell,
         np.array(region.counts, np.int64),
         region.view_radius,
-        region.unseen_weight,
         region.cells,
     )
 

@@ -94,10 +94,12 @@ class WorldMap:
 
     def _mission_dict(self) -> dict:
         """What a reader of a mission's results needs besides: its kind, how far from the
-        start any target goes (at most), a recon region's unseen_weight."""
-        region = self.mission.region
-        extra = {"unseen_weight": region.unseen_weight} if region else {}
-        return {"mission": self.mission.kind, "target_reach": self.target_reach, **extra}
+        start any target goes (at most), the mission term's weight (§7)."""
+        return {
+            "mission": self.mission.kind,
+            "target_reach": self.target_reach,
+            "mission_weight": self.mission.weight,
+        }
 
     @property
     def target_reach(self) -> float:

@@ -32,7 +32,7 @@ SHAPES = ("point", "path", "circle", "figure8")  # Targets.shape 0, 1, 2, 3
 MAX_CELLS = 1_000_000  # a recon region's cells: each trial keeps a flag per cell
 MAX_WAYPOINTS = 10_000
 MAX_SPEED = 1e6  # a path's speed: far beyond any vehicle's, and its travel stays finite
-MAX_WEIGHT = 1e9  # recon's unseen_weight: its sum over 10⁷ steps stays finite
+MAX_WEIGHT = 1e9  # mission_weight: its term's sum over 10⁷ steps stays finite
 _SHAPE_KEYS = {
     "path": ("shape", "waypoints", "speed", "closed"),
     "circle": ("shape", "center", "radius", "period"),
@@ -40,8 +40,8 @@ _SHAPE_KEYS = {
 }
 _MISSION_KEYS = {
     "targets": ("kind",),
-    "tracking": ("kind",),
-    "recon": ("kind", "region", "cell", "view_radius", "unseen_weight"),
+    "tracking": ("kind", "mission_weight"),
+    "recon": ("kind", "region", "cell", "view_radius", "mission_weight"),
 }
 
 
@@ -99,7 +99,6 @@ class Region:
     high: tuple[float, float, float]
     cell: float
     view_radius: float
-    unseen_weight: float
 
     @property
     def counts(self) -> tuple[int, int, int]:
@@ -127,6 +126,9 @@ class Mission:
     kind: str = "targets"
     phases: tuple[Phase, ...] = ()
     region: Region | None = None
+    # the mission term's price of a vehicle-equivalent not doing the mission, in lost
+    # vehicles (docs/model.md §7): 1 prices it as CP prices a vehicle lost
+    weight: float = 1.0
 
     @property
     def targets(self) -> tuple[Mover, ...]:
@@ -186,7 +188,14 @@ def parse_mission(data: dict, where: str, end: float) -> Mission:
         raise SimulationError(
             f"{where}: mission.kind: expected one of {', '.join(KINDS)}, got {kind!r}"
         )
+    if "unseen_weight" in table:
+        raise SimulationError(
+            f"{where}: mission.unseen_weight: no longer read: the recon term is priced as "
+            "the crash penalty prices a lost vehicle, scaled by mission_weight (default 1; "
+            "docs/model.md §7)"
+        )
     reject_unknown(table, _MISSION_KEYS[kind], f"{where}: mission ({kind})", SimulationError)
+    weight = _weight(table, where) if kind != "targets" else 1.0
     if kind == "recon":
         for key in ("targets", "events"):
             if key in data:
@@ -194,7 +203,7 @@ def parse_mission(data: dict, where: str, end: float) -> Mission:
                     f"{where}: field '{key}': a recon mission has no target sequence (its "
                     f"goal is the region's cells): expected no {key}"
                 )
-        return Mission("recon", (), _region(table, where))
+        return Mission("recon", (), _region(table, where), weight)
     first = Phase(0.0, _movers(data.get("targets"), where, "targets", kind))
     events = data.get("events", [])
     if not isinstance(events, list) or not all(isinstance(e, dict) for e in events):
@@ -215,7 +224,7 @@ def parse_mission(data: dict, where: str, end: float) -> Mission:
         phases.append(
             Phase(time, _movers(event.get("targets"), where, f"events[{i}].targets", kind))
         )
-    return Mission(kind, tuple(phases))
+    return Mission(kind, tuple(phases), weight=weight)
 
 
 def _movers(value: object, where: str, name: str, kind: str) -> tuple[Mover, ...]:
@@ -294,16 +303,13 @@ def _region(table: dict, where: str) -> Region:
         )
     cell = _number(table.get("cell"), f"{where}: mission.cell", "a cell side > 0")
     view = _number(table.get("view_radius"), f"{where}: mission.view_radius", "a radius > 0")
-    weight = _number(
-        table.get("unseen_weight", 1.0), f"{where}: mission.unseen_weight", "a weight > 0"
-    )
     sides = [h - lo for lo, h in zip(low, high, strict=True)]
     if cell > max(sides):
         raise SimulationError(
             f"{where}: mission.cell: expected a side no larger than the region's largest "
             f"({max(sides):g}), got {cell:g}"
         )
-    region = Region(low, high, cell, view, weight)
+    region = Region(low, high, cell, view)
     # an axis of more than MAX_CELLS is refused before counting (its count could overflow)
     if max(side / cell for side in sides) > MAX_CELLS or region.cells > MAX_CELLS:
         shown = " × ".join(f"{side / cell:.6g}" for side in sides)
@@ -311,11 +317,18 @@ def _region(table: dict, where: str) -> Region:
             f"{where}: mission.region: expected at most {MAX_CELLS:,} cells, got {shown} "
             "(a larger cell)"
         )
+    return region
+
+
+def _weight(table: dict, where: str) -> float:
+    weight = _number(
+        table.get("mission_weight", 1.0), f"{where}: mission.mission_weight", "a weight > 0"
+    )
     if weight > MAX_WEIGHT:
         raise SimulationError(
-            f"{where}: mission.unseen_weight: expected at most {MAX_WEIGHT:g}, got {weight:g}"
+            f"{where}: mission.mission_weight: expected at most {MAX_WEIGHT:g}, got {weight:g}"
         )
-    return region
+    return weight
 
 
 def _number(value: object, where: str, expected: str) -> float:

@@ -92,6 +92,7 @@ _COLUMNS = (
     _Column("center_dist", 11, _number("center_dist")),
     _Column("target_dist", 11, _number("target_dist"), missions=_TARGETED),
     _Column("unseen", 10, _number("unseen"), "unseen: U, in D's place", ("recon",)),
+    _Column("away", 10, _number("away"), "away: A, the time off the target", ("tracking",)),
     _Column("crash_pen", 10, _number("crash_penalty")),
     _Column("fuel", 7, _number("fuel"), "fuel: Σ‖a‖·dt"),
     _Column("t_done", 6, _number("completion_time"), "t_done: when the mission was done, else T"),

@@ -186,6 +186,16 @@ def flight_settings(run: Path, flight: Flight) -> list[str]:
     return [word for setting in settings.values() for word in ("--set", setting)]
 
 
+# (controller, label, maximum speed): the hand-coded at the thesis's speed and at the
+# evolved controllers' (issue 34: no comparison at unequal speeds alone)
+HAND_CODED = (
+    ("handcoded", "handcoded", 1.0),
+    ("handcoded-unit", "handcoded-unit", 1.0),
+    ("handcoded", "handcoded-2.0", 2.0),
+    ("handcoded-unit", "handcoded-unit-2.0", 2.0),
+)
+
+
 def compare(
     study: Study, arms: list[ArmResult], workers: int, out: Path, scale: Scale
 ) -> tuple[list[str], float]:
@@ -200,11 +210,13 @@ def compare_command(
     study: Study, arms: list[ArmResult], workers: int, out: Path, scale: Scale
 ) -> list[str]:
     bests = [min(a.runs, key=lambda r: (r.judged[study.judged_on], r.index)) for a in arms]
-    controllers = [str(_shown(r.path)) for r in bests] + ["handcoded", "handcoded-unit"]
-    labels = [a.arm.name for a in arms] + ["handcoded", "handcoded-unit"]
+    controllers = [str(_shown(r.path)) for r in bests] + [c for c, _, _ in HAND_CODED]
+    labels = [a.arm.name for a in arms] + [label for _, label, _ in HAND_CODED]
     command = ["gp", "compare", *controllers]
     for label in labels:
         command += ["--label", label]
+    for _, label, speed in HAND_CODED:  # the thesis's 1.0 beside the evolved's own 2.0
+        command += ["--max-speed", f"{label}={speed}"]
     return command + ["--configs", str(_shown(study.configs)), *scale.compare, "--workers",
                       str(workers), "--out", str(_shown(out)), "--force"]  # fmt: skip
 

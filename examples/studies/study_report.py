@@ -134,8 +134,9 @@ def _compare_tables(study: Study, compare_dir: Path) -> str:
     trials = int(summary[0]["n"])
     lines = ["## gp compare: each arm's best run with the hand-coded controllers", ""]
     lines += [f"Each arm's best run by its validated fitness on {study.judged_on}, flown with "
-              "`handcoded` and `handcoded-unit` (maximum speed 1.0, as the thesis flew them; "
-              f"the evolved at 2.0) on {trials} trials from seed 0, every controller on the same "
+              "`handcoded` and `handcoded-unit` at maximum speed 1.0, as the thesis flew them, "
+              "and (where the row says 2.0; runs compared before issue 34 lack them) at 2.0, the "
+              f"evolved's speed, on {trials} trials from seed 0, every controller on the same "
               "starts. Mean (sample std) per trial; A12 = P(a's fitness > b's), so below 0.5 "
               "a is better (unlike the table above, where it is the arm's chance to beat "
               "the default); the full report with every statistic: "

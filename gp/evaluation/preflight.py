@@ -111,7 +111,8 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
     simulation (docs/model.md §7): F ≤ C + D + CP, every vehicle within the start cube
     plus max_speed · T of the start, so within that reach of each other and of the
     start's farthest target (a moving one's farthest, ``target_reach``); CP at most every
-    vehicle lost at t = 0; a recon mission's U at most unseen_weight a step; the fitness
+    vehicle lost at t = 0; a mission's term (tracking's A, recon's U) at most
+    mission_weight · β · L · n a step; the fitness
     terms at most their weights times every vehicle's largest velocity change each step
     (or a point mass's thrust) and T. Under equation 31 (``fitness = "eq31"``)
     F ≤ (C + D) · (n + 1). None if the description lacks a field.
@@ -130,9 +131,11 @@ def fitness_bound(described: dict[str, Any]) -> float | None:
         weight = round(end / dt) * dt / BREVE_STEP  # the steps' weights, summed
         far = float(np.linalg.norm(targets - start, axis=1).max()) if len(targets) else 0.0
         target = max(far, float(world.get("target_reach", 0.0))) + reach
-        target += float(world.get("unseen_weight", 0.0))  # recon's U takes D's place
-        lost = float(config["beta"]) * float(world["path_length"]) * end / BREVE_STEP
         vehicles = int(config["vehicles"])
+        worth = float(config["beta"]) * float(world["path_length"])  # CP's a lost vehicle a step
+        # tracking's A (beside D) or recon's U (in its place): at most n vehicle-equivalents
+        target += float(world.get("mission_weight", 0.0)) * worth * vehicles
+        lost = worth * end / BREVE_STEP
         terms = _terms_bound(config, vehicles, end)
         if config.get("fitness", "eq25") == "eq31":
             return weight * (target + 2 * reach) * (vehicles + 1) + terms

@@ -77,6 +77,7 @@ class Trial:
     within_target: float | None = None  # tracking: the vehicles' mean share within the radius
     coverage: float | None = None  # recon: the share of cells seen at the end
     unseen: float | None = None  # recon: U
+    away: float | None = None  # tracking: A, the live vehicles' time off the target, priced
 
 
 TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
@@ -165,6 +166,7 @@ def _trial(chunk: Chunk, seed: int, index: int, record: dict) -> Trial:
         within_target=_mean_or_none(record.get("within_target")),
         coverage=_optional_float(record.get("coverage")),
         unseen=_optional_float(record.get("unseen")),
+        away=_optional_float(record.get("away")),
     )
 
 

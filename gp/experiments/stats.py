@@ -41,10 +41,11 @@ MEASURES: dict[str, str] = {
     "within_target": "share of the time within the target radius",
     "coverage": "share of cells seen",
     "unseen": "unseen U",
+    "away": "time off the target A",
 }
 # the measures issue 21 added: a comparison reports them when every trial has them (trials
 # recorded before, such as a committed example's, do not)
-LATER_MEASURES = ("fuel", "completion_time", "within_target", "coverage", "unseen")
+LATER_MEASURES = ("fuel", "completion_time", "within_target", "coverage", "unseen", "away")
 
 
 def measures_of(trials: Iterable[Trial]) -> list[str]:

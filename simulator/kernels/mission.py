@@ -158,7 +158,9 @@ def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, l
     # within_target is reported on a tracking mission: on targets, a vehicle past its last
     # is not even measured (a fixed sequence's flight as fast as before missions)
     counting = scoring.mission != TARGETS
+    price = scoring.weight * scoring.worth  # tracking's A: each live vehicle off its target
     for k in range(alive.shape[0]):
+        away = 0
         for i in range(alive.shape[1]):
             if not alive[k, i] or (reached[k, i] > last and not counting):
                 continue
@@ -166,6 +168,7 @@ def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, l
             for c in range(3):
                 d2 += (pos[k, i, c] - aim[k, i, c]) ** 2
             if d2 > r2:
+                away += 1
                 continue
             tally.within[k, i] += 1
             if reached[k, i] <= last:
@@ -175,13 +178,15 @@ def reach_targets(state: State, scoring: Scoring, tally: Tally, points: Array, l
                 g = min(reached[k, i], last)
                 for c in range(3):
                     aim[k, i, c] = points[g, c]
+        if counting:
+            tally.mission[k] += price * away
     return finished
 
 
 @njit(cache=True, inline="always")
 def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     """C adds w · mean over live i of ‖p_i − centre‖; D adds w · mean ‖p_i − aim_i‖, or on a
-    recon mission U adds w · unseen_weight · the share of cells unseen (w = dt / 0.05; with
+    recon mission U adds w · worth · n · the share of cells unseen (w = dt / 0.05; with
     tally_over "all" the means are over all n vehicles, a crashed one adding 0; the
     centre is the live vehicles' either way)."""
     pos, alive, aim = state.pos, state.alive, state.aim
@@ -210,7 +215,7 @@ def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
         if recon:
             cells = scoring.recon.cells
             unseen = (cells - tally.seen_count[k]) / cells
-            tally.unseen[k] += scoring.weight * scoring.recon.unseen_weight * unseen
+            tally.mission[k] += scoring.weight * scoring.worth * alive.shape[1] * unseen
         else:
             tally.target[k] += scoring.weight * d_sum
 

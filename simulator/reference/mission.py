@@ -65,6 +65,8 @@ def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: 
     targets_only = scoring.mission == MISSIONS.index("targets")
     counted = inside & (state.reached <= last) if targets_only else inside
     tally.within[...] += counted  # (reported on tracking only: on targets, until the last)
+    if not targets_only:  # tracking's A: each live vehicle off its target
+        tally.mission[...] += scoring.weight * scoring.worth * (state.alive & ~inside).sum(axis=1)
     moving_on = inside & (state.reached <= last)
     state.reached[...] += moving_on
     tally.hits[...] += moving_on
@@ -88,7 +90,8 @@ def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     )
     if scoring.mission == RECON:
         unseen = (scoring.recon.cells - tally.seen_count) / scoring.recon.cells
-        tally.unseen[some] += (scoring.weight * scoring.recon.unseen_weight * unseen)[some]
+        price = scoring.weight * scoring.worth * alive.shape[1]  # n vehicle-equivalents
+        tally.mission[some] += (price * unseen)[some]
         return
     tally.target[...] += scoring.weight * np.einsum("kn,kn->k", share, _norm(state.pos - state.aim))
 

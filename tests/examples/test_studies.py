@@ -98,6 +98,17 @@ def test_no_generated_command_line_gives_a_set_twice(name, tmp_path):
         assert duplicated_sets(command) == [], " ".join(command)
 
 
+def test_the_hand_coded_fly_at_the_thesis_s_speed_and_at_the_evolved_s(tmp_path):
+    study = STUDIES["bloat"]
+    run = made_up_run(tmp_path / "run", study, [])
+    arms = [run_study.ArmResult(study.arms[0], tmp_path, 0.0, False, [], [run])]
+    command = run_study.compare_command(study, arms, 2, tmp_path / "compare", FULL)
+    speeds = [command[i + 1] for i, word in enumerate(command) if word == "--max-speed"]
+    assert speeds == ["handcoded=1.0", "handcoded-unit=1.0", "handcoded-2.0=2.0",
+                      "handcoded-unit-2.0=2.0"]  # fmt: skip
+    assert command.count("handcoded") == 3  # the controller at each speed, and one label
+
+
 def test_a_flight_s_setting_wins_over_the_run_s_own(tmp_path):
     study = STUDIES["heterogeneous"]
     run = made_up_run(tmp_path / "run", study, [12, 8])

@@ -196,19 +196,65 @@ def test_an_event_makes_the_new_sequence_s_first_every_vehicle_s_target(rule):
     assert tally.hits.tolist() == [[2, 2]]  # 0 at its target, 1 at its last; then both at 6
 
 
+TRACKED = make_map(
+    [[0, 0, 0]],
+    start=(3.0, 4.0, 0.0),
+    time=1.0,
+    mission={"kind": "tracking", "mission_weight": 2.0},
+)
+
+
+@pytest.mark.parametrize("rule", ENGINES, ids=["kernels", "reference"])
+@pytest.mark.parametrize("dt", [0.05, 0.1])
+def test_tracking_prices_each_live_vehicle_off_its_target_as_a_lost_one(rule, dt):
+    config = SimConfig(dt=dt)
+    scoring = build_inputs(config, TRACKED).scoring
+    assert scoring.worth == pytest.approx(2.0 * 0.1 * 5.0)  # mission_weight · β · L, L = 5
+    tally = new_tally((1, 4), scoring, 20)
+    # vehicle 0 on the target, 1 just inside its radius, 2 off it, 3 off it but crashed
+    r = config.target_radius
+    pos = [[0, 0, 0], [0, r * 0.99, 0], [0, r * 1.5, 0], [9, 9, 9]]
+    state = swarm(pos, alive=[True, True, True, False], world=TRACKED)
+    rule.mission_step(state, scoring, tally, 1, dt)
+    assert tally.within.tolist() == [[1, 1, 0, 0]]
+    assert tally.mission[0] == pytest.approx(dt / 0.05 * scoring.worth * 1)  # vehicle 2 alone
+    state.alive[0, 0] = False  # a crash: the lost vehicle is CP's, not A's
+    state.pos[0, 1] = [0, r * 2, 0]
+    rule.mission_step(state, scoring, tally, 2, 2 * dt)
+    assert tally.mission[0] == pytest.approx(dt / 0.05 * scoring.worth * (1 + 2))
+
+
+def test_a_vehicle_off_the_target_costs_what_a_lost_one_costs():
+    """§7's balance: a live vehicle that never tracks pays A as a vehicle lost at t = 0
+    pays CP (both β · L per 0.05 time units; mission_weight 1)."""
+    world = make_map([[0, 0, 0]], start=(3.0, 4.0, 0.0), time=1.0, mission={"kind": "tracking"})
+    config = SimConfig()
+    tally = new_tally((1, 2))
+    tally.mission[0] = build_inputs(config, world).scoring.worth * 1.0 / 0.05  # one away
+    tally.crash_time[0, 1], tally.crash_cause[0, 1] = 0.0, 1  # one lost at t = 0
+    state = swarm([[0, 0, 9], [0, 0, 0]], alive=[True, False], world=world)
+    (r,) = results(tally, state, [0], world, config, 1.0)
+    assert r.away == pytest.approx(r.crash_penalty) and r.away > 0
+    assert r.fitness == pytest.approx(r.center_dist + r.target_dist + r.away + r.crash_penalty)
+
+
 @pytest.mark.parametrize("rule", ENGINES, ids=["kernels", "reference"])
 def test_cells_within_the_view_radius_of_a_live_vehicle_are_seen_once(rule):
     world = make_map(
         [], time=1.0,
         mission={"kind": "recon", "region": {"min": [0, 0, 0], "max": [10, 2, 2]}, "cell": 2.0,
-                 "view_radius": 2.5, "unseen_weight": 4.0},
+                 "view_radius": 2.5, "mission_weight": 4.0},
     )  # fmt: skip
     scoring = build_inputs(SimConfig(), world).scoring  # 5 cells, centres (1, 1, 1) … (9, 1, 1)
+    assert scoring.worth == pytest.approx(4.0 * 0.1 * world.path_length)  # weight · β · L
     tally = new_tally((1, 2), scoring, 20)
     state = swarm([[3, 1, 1], [9, 1, 1]], alive=[True, False], world=world)
     rule.mission_step(state, scoring, tally, 1, 0.05)
     assert state.seen.tolist() == [[True, True, True, False, False]]  # 1, 3, 5: within 2.5
-    assert tally.coverage[0, 0] == 0.6 and tally.unseen[0] == pytest.approx(4.0 * 0.4)
+    # U: the unseen share priced as the n = 2 vehicles' worth, the dead one's included
+    assert tally.coverage[0, 0] == 0.6 and tally.mission[0] == pytest.approx(
+        scoring.worth * 2 * 0.4
+    )
     rule.mission_step(state, scoring, tally, 2, 0.1)
     assert tally.seen_count[0] == 3 and np.isnan(tally.done[0])  # the dead see nothing
     state.pos[0, 0] = [8, 1, 1]

@@ -152,7 +152,14 @@ def test_a_users_map_with_obstacles(tmp_path):
             ),
             "at most 1,000,000 cells",
         ),
-        (RECON + "unseen_weight = 1e308\n", "unseen_weight: expected at most"),
+        (RECON + "mission_weight = 1e308\n", "mission_weight: expected at most"),
+        (RECON + "mission_weight = 0\n", "mission_weight: expected a weight > 0"),
+        (RECON + "unseen_weight = 40\n", "unseen_weight: no longer read"),
+        (
+            "time = 5\nstart = [0, 0, 0]\ntargets = [[1, 2, 3]]\n"
+            '[mission]\nkind = "targets"\nmission_weight = 2\n',
+            "'mission_weight'",
+        ),
         (
             TRACK + 'shape = "circle"\ncenter = [1e9, 5, 0]\nradius = 1e9\nperiod = 5\n',
             "within ±1e+09",

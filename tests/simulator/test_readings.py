@@ -99,7 +99,10 @@ def test_each_reading_flies_as_pinned(tmp_path, name, world, config, default, ea
 
 
 # issue 21's missions and measures, pinned when they were made (every field of the record;
-# a target on a path, not a circle: no sine or cosine, whose last bit is the C library's)
+# a target on a path, not a circle: no sine or cosine, whose last bit is the C library's);
+# pinned again when issue 34 priced the missions' terms: tracking's A and recon's U moved
+# the path's and recon's figures, and the record's new field (away) every digest, while the
+# shifting-goals and baseline flights kept their earlier digests over the earlier fields
 PATH_WORLD = parse_map(
     {
         "time": 30.0,
@@ -114,11 +117,11 @@ PATH_WORLD = parse_map(
     Path("path.toml"),
 )  # fmt: skip
 MISSIONS = [
-    ("handcoded", "path", SimConfig(time=30.0), "cfeaa55c859b3cf9"),
-    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "0d844c8ec1510126"),
-    ("handcoded-recon", "recon-square", SimConfig(time=30.0), "1ae9d68f3e253089"),
-    ("handcoded-unit", "shifting-goals", SimConfig(time=110.0, dt=0.1), "03bdc778ac5f651e"),
-    ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "fbbddf3cd57de2e1"),
+    ("handcoded", "path", SimConfig(time=30.0), "8a142551c8c0784f"),
+    ("test5", "path", SimConfig(time=30.0, max_speed=1.5), "676660fb3d768ad7"),
+    ("handcoded-recon", "recon-square", SimConfig(time=30.0), "8691c936f86765ce"),
+    ("handcoded-unit", "shifting-goals", SimConfig(time=110.0, dt=0.1), "ee8110edbe516e18"),
+    ("appendix-d", "baseline", SimConfig(time=30.0, dynamics="point-mass"), "1f8335d4dc431eb6"),
 ]
 
 

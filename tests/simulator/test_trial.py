@@ -79,7 +79,7 @@ def same_mission(ours, theirs, where):
     np.testing.assert_array_equal(a.seen, b.seen, err_msg=where)
     for name in ("hits", "within", "seen_count"):
         np.testing.assert_array_equal(getattr(mine, name), getattr(other, name), err_msg=name)
-    for name in ("fuel", "done", "unseen", "coverage"):
+    for name in ("fuel", "done", "mission", "coverage"):
         np.testing.assert_allclose(
             getattr(mine, name), getattr(other, name), rtol=TOLERANCE, err_msg=f"{where} {name}"
         )
@@ -208,3 +208,22 @@ def test_the_reference_sees_a_sliver_contact_of_a_cone_and_a_box():
     assert distance(CONE, tip, base, 0.1, BOX, lo, hi, 0.0, TOUCH) <= TOUCH
     cone = contact.cones(np.array([tip]), np.array([base]), 0.1)
     assert contact.touching(cone, contact.boxes(np.array([lo]), np.array([hi])))[0]
+
+
+# issue 34: a mission's term outweighs what a swarm saves by not doing the mission
+@pytest.mark.parametrize(
+    ("doer", "world", "term"),
+    [("handcoded-unit-recon", "recon-square", "unseen"), ("handcoded", "tracking-circle", "away")],
+)
+def test_doing_the_mission_is_worth_more_than_a_vehicle_lost_at_the_start(doer, world, term):
+    """Seeing every cell instead of what a straight flight sees (or tracking the target
+    instead of flying off) must be worth more than one vehicle lost at t = 0: under the
+    earlier recon weight (40 a step) it was worth half of one (docs/model.md §7)."""
+    world, config = load_map(world), SimConfig()
+    lost = config.beta * world.path_length * world.time / 0.05  # CP of a vehicle lost at 0
+    does = run_trials(load_controller(doer), world, config, 0, 5)
+    idles = run_trials(load_controller(controller_path("keep_velocity")), world, config, 0, 5)
+    gain = np.mean([getattr(t, term) for t in idles]) - np.mean([getattr(t, term) for t in does])
+    assert gain > lost
+    if term == "unseen":  # it did see more: the term measures the mission
+        assert min(t.coverage for t in does) > max(t.coverage for t in idles)
