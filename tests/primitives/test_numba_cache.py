@@ -48,7 +48,11 @@ def test_where_numba_can_write_no_cache_it_is_given_one(tmp_path, monkeypatch):
     module = tmp_path / "step.py"
     module.write_text("X = 1\n")
     monkeypatch.setattr(numba.core.config, "CACHE_DIR", "")
-    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    # set first, so that monkeypatch restores the environment ensure_a_cache changes below:
+    # a delenv of an unset name records nothing, and the worker's later programs inherited
+    # the removed folder as their cache, compiling (and saying so) in other tests' time
+    monkeypatch.setenv("NUMBA_CACHE_DIR", "")
+    monkeypatch.delenv("NUMBA_CACHE_DIR")
     assert numba_cache.ensure_a_cache(module) is None  # numba has __pycache__ here
     monkeypatch.setattr(numba_cache, "cache_folder", lambda module: None)
     made = numba_cache.ensure_a_cache(module)

@@ -27,8 +27,9 @@ def simulate(*args: str, **options) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module", autouse=True)
 def kernels_compiled():
     """Both flights' kernels compiled before any deadline is timed: a compile inside one
-    (1-2 minutes) is not what these tests time, and its notice is not their stderr (in one
-    CI run the step's kernels were not yet cached when these tests began)."""
+    (1-2 minutes) is not what these tests time, and its notice is not their stderr. (One CI
+    run found them uncached: test_numba_cache had left NUMBA_CACHE_DIR set to a removed
+    folder in its worker, since mended; this stays as the guard.)"""
     for controller in ("handcoded", controller_path("appendix_d")):
         done = simulate(controller, "--time", "1")
         assert done.returncode == 0, done.stderr
