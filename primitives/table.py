@@ -49,6 +49,11 @@ TERMINALS: dict[str, Primitive] = {
             "nearest neighbour of another role minus own position (a swarm of roles)",
         ),  # fmt: skip
         Primitive(
+            "getClosestEnemy",
+            0,
+            "nearest vehicle of the other team minus own position (a guard mission)",
+        ),  # fmt: skip
+        Primitive(
             "getNearestUnseen",
             0,
             "nearest recon cell the swarm has not seen minus own position (a recon mission)",
@@ -69,12 +74,15 @@ ROLE_TERMINALS = ("getClosestOtherRole",)
 # Terminals only a recon mission gives, and those it cannot (it has no targets)
 RECON_TERMINALS = ("getNearestUnseen",)
 TARGET_TERMINALS = ("getTargetPosition",)
+# Terminals only a guard mission (two teams) gives
+TEAM_TERMINALS = ("getClosestEnemy",)
 
 
 def ungiven_terminals(mission_kind: str) -> tuple[str, ...]:
     """The terminals a map's mission of this kind cannot give (simulate refuses a controller
     that senses one, gp a primitive set that holds one)."""
-    return TARGET_TERMINALS if mission_kind == "recon" else RECON_TERMINALS
+    ungiven = TARGET_TERMINALS if mission_kind == "recon" else RECON_TERMINALS
+    return ungiven if mission_kind == "guard" else ungiven + TEAM_TERMINALS
 
 
 def swarm_terminals(mission_kind: str) -> tuple[str, ...]:
@@ -140,6 +148,8 @@ SETS: dict[str, PrimitiveSet] = {
         PrimitiveSet(
             "recon", _F, tuple("getNearestUnseen" if t == "getTargetPosition" else t for t in _T0)
         ),
+        # Test 5 for either team of a guard mission: T0 and the nearest vehicle of the other.
+        PrimitiveSet("guard", _F, (*_T0, "getClosestEnemy")),
         # Everything this project implements for a swarm of one role.
         PrimitiveSet("all", tuple(FUNCTIONS), SWARM_TERMINALS),
     )

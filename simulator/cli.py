@@ -26,6 +26,7 @@ from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.missions import check_flight
 from simulator.output import checked_finite, report, summary, to_json
 from simulator.preflight import check_size, check_targets
+from simulator.teams import check_teams
 from simulator.trial import flight_steps, flown_compiled, run_trials
 
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
@@ -114,6 +115,7 @@ def main(
         world, config = load_map(map_name), _config(options)
         check_targets(world, config)
         check_flight(world.mission, config.dt, flight_end(config, world), world.name)
+        check_teams(config, world)
         check_size(config, world, trials, _wants_pictures(options))
         if describe:
             flown = config.replace(time=flight_steps(config, world)[0])  # the map's, if unset

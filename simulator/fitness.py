@@ -17,8 +17,10 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from simulator.config import SimConfig
+from simulator.guard_map import TEAMS
 from simulator.inputs import BREVE_STEP, MISSIONS, Scoring, State, Tally  # crash_cause: CAUSES
 from simulator.maps import WorldMap
+from simulator.team_fitness import team_records
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,9 @@ class TrialResult:
     unseen: float | None = None  # recon: U, the unseen term that takes D's place
     coverage: float | None = None  # recon: the share of cells seen at the end
     coverage_curve: list[float] | None = None  # recon: the share seen after each second
+    strikes: int | None = None  # guard: raiders that reached a target
+    interceptions: int | None = None  # guard: raiders a guard intercepted
+    teams: list[dict] | None = None  # guard: each team's fitness and parts (team_fitness)
 
     def to_dict(self) -> dict:
         """The record; a mission's own measures only on that mission."""
@@ -78,6 +83,8 @@ def new_tally(shape: tuple[int, int], scoring: Scoring | None = None, steps: int
     its coverage after each of the ``steps`` steps."""
     k = shape[0]
     recon = scoring is not None and scoring.mission == MISSIONS.index("recon")
+    guard = scoring is not None and scoring.mission == MISSIONS.index("guard")
+    teams, fates = (len(TEAMS), shape[1]) if guard else (0, 0)
     return Tally(
         np.zeros(k),
         np.zeros(k),
@@ -90,6 +97,10 @@ def new_tally(shape: tuple[int, int], scoring: Scoring | None = None, steps: int
         np.zeros(k),
         np.zeros(k, np.int64),
         np.zeros((k, steps if recon else 0)),
+        np.zeros((k, teams)),
+        np.zeros((k, teams)),
+        np.zeros((k, fates), np.int64),
+        np.full((k, fates), np.nan),
     )
 
 
@@ -127,6 +138,12 @@ def _trial(
     f = fitness_value(c, d if u is None else u, cp, reached, n, n_targets, len(times), rule, kind)
     f += config.fuel_weight * fuel + config.time_weight * done
     steps = round(end / config.dt)
+    guard = kind == "guard"
+    teams = team_records(tally, k, config.vehicle_roles(), world, config, end) if guard else None
+    if teams is not None:  # the record's own fitness and parts are the raiders' (team 0's)
+        raiders = teams[0]
+        f, c, d = raiders["fitness"], raiders["center_dist"], raiders["target_dist"]
+        cp, reached = raiders["crash_penalty"], raiders["scored"]
     return TrialResult(
         seed=seed,
         fitness=f,
@@ -145,6 +162,9 @@ def _trial(
         unseen=u,
         coverage=_coverage(tally, k) if kind == "recon" else None,
         coverage_curve=_curve(tally.coverage[k], config.dt) if kind == "recon" else None,
+        strikes=teams[0]["scored"] if teams else None,
+        interceptions=teams[1]["scored"] if teams else None,
+        teams=teams,
     )
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from simulator.config import SimConfig
 from simulator.maps import WorldMap
 from simulator.missions import SHAPES, Mission, check_flight
+from simulator.teams import Teams, build_teams
 
 BREVE_STEP = 0.05  # the thesis's accumulation step: weights and penalties are per 0.05
 CAUSES = ("ground", "obstacle", "vehicle")  # crash_cause 1, 2, 3 (0: not crashed)
@@ -62,6 +63,7 @@ class Sensing(NamedTuple):
     obstacle_position: bool  # getClosestObstacle: the solid's position, else its nearest point
     radii: np.ndarray  # (n,) each vehicle's sensor radius by its role; empty: all radius
     roles: np.ndarray  # (n,) each vehicle's role (getClosestOtherRole); empty: no roles
+    within_team: bool  # a guard mission: the neighbour senses see only the vehicle's own role
 
 
 class Solids(NamedTuple):
@@ -76,7 +78,8 @@ class Solids(NamedTuple):
     ground: bool  # box 0 is the ground (a crash on it is a ground crash)
 
 
-MISSIONS = ("targets", "tracking", "recon")  # Scoring.mission 0, 1, 2 (simulator.missions)
+# Scoring.mission 0, 1, 2, 3 (simulator.missions)
+MISSIONS = ("targets", "tracking", "recon", "guard")
 
 
 class Targets(NamedTuple):
@@ -122,6 +125,7 @@ class Scoring(NamedTuple):
     over_all: bool  # C and D averaged over all n vehicles (the crashed adding 0), else the live
     mission: int  # an index of MISSIONS
     recon: Recon
+    teams: Teams  # a guard mission's (simulator.teams)
 
 
 class State(NamedTuple):
@@ -149,6 +153,11 @@ class Tally(NamedTuple):
     unseen: np.ndarray  # (K,) U so far: w · unseen_weight · the unseen share, summed (recon)
     seen_count: np.ndarray  # (K,) int64: cells seen (recon)
     coverage: np.ndarray  # (K, steps) the share of cells seen after each step (recon; else (K, 0))
+    # a guard mission's (else (K, 0)): each team's C and D so far, and each vehicle's fate
+    team_center: np.ndarray  # (K, 2)
+    team_target: np.ndarray  # (K, 2)
+    fate: np.ndarray  # (K, n) int64: 0 flying or crashed, 1 struck a target, 2 intercepted
+    fate_time: np.ndarray  # (K, n): when (NaN: neither)
 
 
 class Noise(NamedTuple):
@@ -250,6 +259,7 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.obstacle_sense == "position",
         radii,
         config.vehicle_roles() if config.roles else np.zeros(0, np.int64),
+        world.mission.kind == "guard",
     )
     solids = build_solids(world, config.ground == "solid")
     scoring = Scoring(
@@ -259,13 +269,15 @@ def build_inputs(config: SimConfig, world: WorldMap) -> Inputs:
         config.tally_over == "all",
         MISSIONS.index(world.mission.kind),
         build_recon(world.mission),
+        build_teams(config, world),
     )
     reach = 2 * bound + 2 * motion.max_speed * config.dt  # a pair that can touch this step
     pair_radius = max(sensing.radius, reach)
     # with a margin for the rounding of positions as far out as a flight can go (a
     # position's last bit is 1.5e-8 at 1e8): a pair the rounded move brings within reach is
     # never dropped
-    farthest = float(np.abs(world.start).max()) + config.start_side
+    starts = np.vstack([world.start, scoring.teams.starts])  # a guard mission's two
+    farthest = float(np.abs(starts).max()) + config.start_side
     farthest += motion.max_speed * flight_end(config, world)
     touch_radius = reach * (1 + 1e-9) + 1e-14 * farthest
     noise = Noise(

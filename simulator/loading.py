@@ -36,6 +36,7 @@ SHIPPED = {
     "handcoded-unit": SHIPPED_DIR / "handcoded_unit.py",
     "handcoded-recon": SHIPPED_DIR / "handcoded_recon.py",
     "handcoded-unit-recon": SHIPPED_DIR / "handcoded_unit_recon.py",
+    "handcoded-guard": SHIPPED_DIR / "handcoded_guard.py",  # a guard mission's two teams
 }
 ACCEPTED = (
     f"a controller module (.py), a run directory (its best.py) or one of {', '.join(SHIPPED)}"

@@ -94,9 +94,12 @@ class WorldMap:
 
     def _mission_dict(self) -> dict:
         """What a reader of a mission's results needs besides: its kind, how far from the
-        start any target goes (at most), a recon region's unseen_weight."""
-        region = self.mission.region
+        start any target goes (at most), a recon region's unseen_weight, a guard mission's
+        guards' start and capture radius."""
+        region, zone = self.mission.region, self.mission.guard
         extra = {"unseen_weight": region.unseen_weight} if region else {}
+        if zone:
+            extra = {"guard_start": list(zone.guard_start), "capture_radius": zone.capture_radius}
         return {"mission": self.mission.kind, "target_reach": self.target_reach, **extra}
 
     @property

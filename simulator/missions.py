@@ -7,6 +7,8 @@ points visited in order, as they always were. The other kinds:
   a ``shape``: ``"path"`` (``waypoints``, a ``speed``, ``closed`` or not), ``"circle"`` or
   ``"figure8"`` (``center``, ``radius``, ``period``; in the horizontal x–z plane at the
   centre's height, starting at angle 0). A target is reached where it is at the time.
+- ``"guard"``: two teams (simulator.guard_map): raiders from ``start`` strike the
+  ``targets`` (fixed points), guards from ``mission.guard_start`` intercept them.
 - ``"recon"``: a ``region = {min, max}`` cut into cubic cells of side ``cell``; a cell is
   seen once a live vehicle's centre comes within ``view_radius`` of its centre, and the
   swarm shares what it has seen. There are no targets.
@@ -25,9 +27,10 @@ import numpy as np
 
 from primitives.config_files import reject_unknown
 from simulator.errors import SimulationError
+from simulator.guard_map import GUARD_KEYS, GuardZone, parse_guard
 from simulator.map_fields import MAX_COORDINATE, checked_vector
 
-KINDS = ("targets", "tracking", "recon")
+KINDS = ("targets", "tracking", "recon", "guard")
 SHAPES = ("point", "path", "circle", "figure8")  # Targets.shape 0, 1, 2, 3
 MAX_CELLS = 1_000_000  # a recon region's cells: each trial keeps a flag per cell
 MAX_WAYPOINTS = 10_000
@@ -42,6 +45,7 @@ _MISSION_KEYS = {
     "targets": ("kind",),
     "tracking": ("kind",),
     "recon": ("kind", "region", "cell", "view_radius", "unseen_weight"),
+    "guard": GUARD_KEYS,
 }
 
 
@@ -127,6 +131,7 @@ class Mission:
     kind: str = "targets"
     phases: tuple[Phase, ...] = ()
     region: Region | None = None
+    guard: GuardZone | None = None  # a guard mission's (simulator.guard_map)
 
     @property
     def targets(self) -> tuple[Mover, ...]:
@@ -195,6 +200,9 @@ def parse_mission(data: dict, where: str, end: float) -> Mission:
                     f"goal is the region's cells): expected no {key}"
                 )
         return Mission("recon", (), _region(table, where))
+    if kind == "guard":
+        guarded = Phase(0.0, _movers(data.get("targets"), where, "targets", kind))
+        return Mission("guard", (guarded,), guard=parse_guard(table, data, where))
     first = Phase(0.0, _movers(data.get("targets"), where, "targets", kind))
     events = data.get("events", [])
     if not isinstance(events, list) or not all(isinstance(e, dict) for e in events):

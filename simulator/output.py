@@ -46,8 +46,16 @@ def summary(obj: dict) -> str:
     lines = [head, *_changed_line(cfg), " ".join(f"{c.title:>{c.width}}" for c in columns)]
     for t in obj["trials"]:
         lines.append(" ".join(f"{c.cell(t):>{c.width}}" for c in columns))
-    lines.append(f"mean fitness {obj['fitness']:.2f}")
+    lines.append(f"mean fitness {obj['fitness']:.2f}" + _guards_mean(obj["trials"]))
     return "\n".join(lines + _packed([c.legend for c in columns if c.legend]))
+
+
+def _guards_mean(trials: list[dict]) -> str:
+    """On a guard mission, what the mean fitness is (the raiders') and the guards' mean."""
+    if not trials or trials[0].get("teams") is None:
+        return ""
+    mean = sum(t["teams"][1]["fitness"] for t in trials) / len(trials)
+    return f" (the raiders'); the guards' {mean:.2f}"
 
 
 @dataclass(frozen=True)
@@ -81,18 +89,31 @@ def _crash_time(t: dict) -> str:
     return "-" if t["mean_crash_time"] is None else f"{t['mean_crash_time']:.1f}"
 
 
+def _team(team: int, key: str) -> Callable[[dict], str]:
+    """A guard mission's team's figure (TrialResult.teams)."""
+    return lambda t: f"{t['teams'][team][key]:.2f}"
+
+
 _TARGETED = ("targets", "tracking")  # the missions with targets to reach
+_ONE_SWARM = ("targets", "tracking", "recon")  # one fitness (a guard mission: one a team)
+_GUARD = ("guard",)
 _COLUMNS = (
     _Column("seed", 6, lambda t: str(t["seed"])),
-    _Column("fitness", 11, _number("fitness", 2)),
+    _Column("fitness", 11, _number("fitness", 2), missions=_ONE_SWARM),
+    _Column("raiders_F", 11, _team(0, "fitness"), "raiders_F, guards_F: each team's F", _GUARD),
+    _Column("guards_F", 11, _team(1, "fitness"), missions=_GUARD),
+    _Column("strikes", 7, lambda t: str(t["strikes"]), missions=_GUARD),
+    _Column(
+        "caught", 6, lambda t: str(t["interceptions"]), "caught: raiders intercepted", _GUARD
+    ),  # fmt: skip
     _Column("targets", 7, lambda t: str(t["targets_reached"]), missions=_TARGETED),
     _Column("crashes", 7, lambda t: str(t["crashes"])),
     _Column("g/o/v", 7, _causes, "g/o/v: crashes on the ground, an obstacle, another vehicle"),
     _Column("t_crash", 7, _crash_time, "t_crash: their mean time"),
-    _Column("center_dist", 11, _number("center_dist")),
+    _Column("center_dist", 11, _number("center_dist"), missions=_ONE_SWARM),
     _Column("target_dist", 11, _number("target_dist"), missions=_TARGETED),
     _Column("unseen", 10, _number("unseen"), "unseen: U, in D's place", ("recon",)),
-    _Column("crash_pen", 10, _number("crash_penalty")),
+    _Column("crash_pen", 10, _number("crash_penalty"), missions=_ONE_SWARM),
     _Column("fuel", 7, _number("fuel"), "fuel: Σ‖a‖·dt"),
     _Column("t_done", 6, _number("completion_time"), "t_done: when the mission was done, else T"),
     _Column(
@@ -145,6 +166,8 @@ def checked_finite(results: list[TrialResult]) -> list[TrialResult]:
     for r in results:
         parts = {"fitness": r.fitness, "C": r.center_dist, "D": r.target_dist}
         parts["CP"] = r.crash_penalty
+        for team in r.teams or []:
+            parts[f"{team['team']}' fitness"] = team["fitness"]
         bad = [f"{name} {value}" for name, value in parts.items() if not math.isfinite(value)]
         if bad:
             raise SimulationError(

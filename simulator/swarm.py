@@ -27,10 +27,12 @@ def start_state(rngs: list[np.random.Generator], inputs: Inputs, config: SimConf
 def start_one(
     rng: np.random.Generator, inputs: Inputs, config: SimConfig
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Positions uniform in the start cube and headings uniform on the sphere, at minimum
-    speed; a vehicle whose cone touches a solid or a lower vehicle's cone is drawn again."""
+    """Positions uniform in the start cube (on a guard mission, each team's own) and
+    headings uniform on the sphere, at minimum speed; a vehicle whose cone touches a solid
+    or a lower vehicle's cone is drawn again."""
     n, half = config.vehicles, config.start_side / 2
-    start = inputs.start
+    teams = inputs.scoring.teams.starts  # a guard mission's: each team its own cube
+    start = teams if len(teams) else inputs.start
     pos = start + rng.uniform(-half, half, (n, 3))
     heading = _headings(rng, n)
     for _ in range(MAX_PLACEMENT_ROUNDS):
@@ -38,7 +40,7 @@ def start_one(
         if not bad.any():
             return pos, heading * config.min_speed
         count = int(bad.sum())
-        pos[bad] = start + rng.uniform(-half, half, (count, 3))
+        pos[bad] = (start[bad] if len(teams) else start) + rng.uniform(-half, half, (count, 3))
         heading[bad] = _headings(rng, count)
     raise SimulationError(
         f"start: expected room for {n} vehicles without contact in a start cube of side "

@@ -12,7 +12,7 @@ from types import ModuleType, SimpleNamespace
 
 import numpy as np
 
-from primitives import ROLE_TERMINALS, ungiven_terminals
+from primitives import ROLE_TERMINALS, TEAM_TERMINALS, ungiven_terminals
 from simulator import kernels
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
@@ -24,6 +24,7 @@ from simulator.maps import WorldMap
 from simulator.program import Program, program_of
 from simulator.senses import Senses
 from simulator.swarm import start_state
+from simulator.teams import check_teams
 
 StepWatcher = Callable[[int, State], None]
 
@@ -82,6 +83,8 @@ def mission_cannot_give(terminals: tuple[str, ...], world: WorldMap) -> str | No
     for name in terminals:
         if name in ungiven_terminals(kind):
             has = "cells to see, no targets" if kind == "recon" else "targets, no cells to see"
+            if name in TEAM_TERMINALS:
+                has = "one team, no enemy"
             return (
                 f"{name}, which the {kind} mission of map {world.name} cannot give (it has {has})"
             )
@@ -101,7 +104,8 @@ def check_controller(controller: LoadedController, config: SimConfig, world: Wor
     """A SimulationError where it senses what the mission cannot give (above), or unless
     the swarm has as many roles as the controller programs (a controller of one program
     flies every role: the roles may still differ by kind), and roles at all where it senses
-    what only a swarm of roles gives."""
+    what only a swarm of roles gives; on a guard map, its teams (simulator.teams)."""
+    check_teams(config, world)
     check_mission_terminals(controller, world)
     role_only = roles_needed(controller.terminals, config)
     if role_only:

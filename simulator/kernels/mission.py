@@ -15,9 +15,11 @@ import numpy as np
 from numba import njit
 
 from simulator.inputs import MISSIONS, Recon, Scoring, State, Tally, Targets
+from simulator.kernels.guard import guard_step, start_goals
 from simulator.kernels.types import Array, Vec3
 
 TARGETS, RECON = MISSIONS.index("targets"), MISSIONS.index("recon")  # Scoring.mission
+GUARD = MISSIONS.index("guard")
 
 
 @njit(cache=True, inline="always")
@@ -92,7 +94,10 @@ def aim_all(state: State, points: Array, last: int) -> None:
 
 @njit(cache=True, inline="always")
 def start_aims(state: State, scoring: Scoring) -> None:
-    """The aims at time 0 (each vehicle's current target is the first)."""
+    """The aims at time 0 (each vehicle's current target is the first; on a guard mission
+    its own, kernels/guard.py)."""
+    if scoring.mission == GUARD:
+        start_goals(state, scoring.teams)
     if scoring.mission != RECON:
         aim_all(state, target_points(scoring.targets, 0.0), scoring.targets.phase_last[0])
 
@@ -104,6 +109,9 @@ def mission_step(
     """The end of the step ``tick`` (ending at ``time``): docs/model.md §5 steps 6–7;
     ``crashed``: whether a vehicle crashed in it (else the mission can be done in it only
     if a vehicle passed its last target, or an event came)."""
+    if scoring.mission == GUARD:
+        guard_step(state, scoring, tally, time)
+        return
     if scoring.mission == RECON:
         see_cells(state, scoring.recon, tally)
         accumulate(state, scoring, tally)

@@ -18,10 +18,10 @@ from simulator.kernels.types import Array
 
 ACTUATOR = 12  # channels 0 … 9: the sense table's rows 0 … 9, 10 velocity, 11 position
 VELOCITY, POSITION = 10, 11
-# each sense row's channel: rows 0 … 9 their own, row 10 (getClosestOtherRole) 15 and row
-# 11 (getNearestUnseen) 16, after the actuator's and the gusts' (13, 14), so that every
-# channel stays what it was
-SENSE_CHANNELS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 15, 16)
+# each sense row's channel: rows 0 … 9 their own, row 10 (getClosestOtherRole) 15, row
+# 11 (getNearestUnseen) 16 and row 12 (getClosestEnemy) 17, after the actuator's and the
+# gusts' (13, 14), so that every channel stays what it was
+SENSE_CHANNELS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 15, 16, 17)
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _PRIMES = (np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB),
            np.uint64(0xD6E8FEB86659FD93), np.uint64(0xA0761D6478BD642F))  # fmt: skip

@@ -30,6 +30,7 @@ SENSE_ROWS = (
     "getTargetPosition",
     "getClosestOtherRole",
     "getNearestUnseen",
+    "getClosestEnemy",
 )
 
 
@@ -56,6 +57,8 @@ def sense_all(
         _other_role_offsets(pos, sensing, first, second, out[10])
     if wants[11]:
         nearest_unseen(state, scoring.recon, out[11])
+    if wants[12]:  # the other team, on a guard mission: the other role, as above
+        _other_role_offsets(pos, sensing, first, second, out[12])
     if not (wants[:8].any()):
         return
     rows, vel = pos.shape[0], state.vel.reshape(-1, 3)
@@ -77,8 +80,9 @@ def sense_all(
 def _other_role_offsets(
     pos: Array, sensing: Sensing, first: Array, second: Array, table: Array
 ) -> None:
-    """getClosestOtherRole: the nearest vehicle of another role that each sees (within its
-    own sensor radius), less own position; zero where there is none (or no roles)."""
+    """getClosestOtherRole (and getClosestEnemy, on a guard mission whose teams are the
+    roles): the nearest vehicle of another role that each sees (within its own sensor
+    radius), less own position; zero where there is none (or no roles)."""
     roles, n = sensing.roles, sensing.roles.shape[0]
     if n == 0:
         return
@@ -141,8 +145,12 @@ def _accumulate(
     crowded, isolated = sensing.r_crowded**2, sensing.r_isolated**2
     d_min, d_comfort = sensing.d_min**2, sensing.d_comfort**2
     centre, velocity, heading = wants[1], wants[0], wants[5]
+    # on a guard mission a vehicle's neighbours are its own team's (roles are the teams)
+    within, roles, n = sensing.within_team, sensing.roles, sensing.roles.shape[0]
     for p in range(first.shape[0]):
         a, b = first[p], second[p]
+        if within and roles[a % n] != roles[b % n]:
+            continue
         dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
         d2 = dx * dx + dy * dy + dz * dz
         if d2 > r2:

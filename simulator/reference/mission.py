@@ -9,8 +9,9 @@ import math
 import numpy as np
 
 from simulator.inputs import MISSIONS, Recon, Scoring, State, Tally, Targets
+from simulator.reference.guard import guard_step
 
-RECON = MISSIONS.index("recon")
+RECON, GUARD = MISSIONS.index("recon"), MISSIONS.index("guard")
 
 
 def target_points(targets: Targets, t: float) -> np.ndarray:
@@ -46,6 +47,9 @@ def phase_of(targets: Targets, tick: int) -> int:
 
 
 def mission_step(state: State, scoring: Scoring, tally: Tally, tick: int, time: float) -> None:
+    if scoring.mission == GUARD:
+        guard_step(state, scoring, tally, time)
+        return
     if scoring.mission == RECON:
         _see_cells(state, scoring.recon, tally)
         accumulate(state, scoring, tally)

@@ -7,8 +7,9 @@ for d_min and d_comfort (centerVector's sign is sensing.center_sign); means are 
 empty set; the nearest neighbour among equals is the lowest index; getClosestObstacle is the
 nearest solid's position (or nearest point) less own, within the sensor radius (each
 vehicle's own, where the roles' sensors differ: a vehicle may then see one that does not
-see it); getClosestOtherRole is the nearest among those of another role; getTargetPosition
-is the aim less own position, getNearestUnseen reference/mission.py's.
+see it); getClosestOtherRole is the nearest among those of another role, and so is
+getClosestEnemy on a guard mission, where the other senses see only the own role (team);
+getTargetPosition is the aim less own position, getNearestUnseen reference/mission.py's.
 """
 
 from __future__ import annotations
@@ -40,7 +41,9 @@ def sense_all(
     d2 = np.einsum("kijc,kijc->kij", diff, diff)
     live = alive[:, None, :] & alive[:, :, None] & ~np.eye(n, dtype=bool)
     radius = sensing.radii if len(sensing.radii) else np.full(n, sensing.radius)  # vehicle i's
-    mask = live & (d2 <= (radius**2)[None, :, None])  # [k, i, j]: i senses j
+    seen = live & (d2 <= (radius**2)[None, :, None])  # [k, i, j]: i senses j
+    other = _other_role(sensing, n)
+    mask = seen & ~other if sensing.within_team else seen  # a guard mission: its own team
     speed = np.linalg.norm(vel, axis=2, keepdims=True)
     values = {
         "getAvgVelocity": _mean(mask, vel)[0],
@@ -51,7 +54,8 @@ def sense_all(
         "getAvgHeading": _mean(mask, vel / speed)[0],
         "avoidVector": -_towards(mask & (d2 < sensing.d_min**2), pos),
         "centerVector": sensing.center_sign * _towards(mask & (d2 > sensing.d_comfort**2), pos),
-        "getClosestOtherRole": _closest(mask & _other_role(sensing, n), d2, diff),
+        "getClosestOtherRole": _closest(seen & other, d2, diff),
+        "getClosestEnemy": _closest(seen & other, d2, diff),  # the other team's: its role
     }
     flat = pos.reshape(-1, 3)
     near, dist, which = closest_static(flat, solids)

@@ -30,7 +30,16 @@ RECON_WORLD = make_map(
     spheres=[{"center": [-2, 0, -2], "radius": 1.0}],
 )  # fmt: skip
 RECON = build_inputs(SimConfig(target_radius=1.5), RECON_WORLD)
-OWN = {"getClosestOtherRole": "roles", "getNearestUnseen": "recon"}  # who alone has these
+# a guard mission's two teams about the same swarm (issue 35): senses within a team
+GUARD_WORLD = make_map(
+    [(0, 2, 0)], start=(-20, 0, 0), mission={"kind": "guard", "guard_start": [20, 0, 0]},
+    boxes=[{"min": [1, -3, -1], "max": [2, 1, 1]}],
+)  # fmt: skip
+GUARD = build_inputs(
+    SimConfig(target_radius=1.5, vehicles=20, roles=(12, 8), role_sensor_radius=(8.0, 2.0)),
+    GUARD_WORLD,
+)
+OWN = {"getClosestOtherRole": "roles", "getNearestUnseen": "recon", "getClosestEnemy": "guard"}
 
 
 def recon_state(seed, k=3, n=40, side=4.0, share=0.9):
@@ -48,8 +57,9 @@ def table(engine, state, wants, grid=False, inputs=INPUTS):
 
 
 @pytest.mark.parametrize(
-    ("inputs", "n"), [(INPUTS, 40), (OTHER_READINGS, 40), (ROLES, 15), (RECON, 40)],
-    ids=["printed", "earlier", "roles", "recon"],
+    ("inputs", "n"),
+    [(INPUTS, 40), (OTHER_READINGS, 40), (ROLES, 15), (RECON, 40), (GUARD, 20)],
+    ids=["printed", "earlier", "roles", "recon", "guard"],
 )  # fmt: skip
 @pytest.mark.parametrize("grid", [False, True], ids=["all", "grid"])
 @pytest.mark.parametrize("seed", range(4))
@@ -60,7 +70,7 @@ def test_every_sense_equals_the_reference(seed, grid, inputs, n):
     ours = table(kernels, state, wants, grid, inputs)
     theirs = table(reference, state, wants, inputs=inputs)
     said = (np.abs(theirs) > 0).any(axis=(1, 2))  # every sense has something to say
-    kind = {id(ROLES): "roles", id(RECON): "recon"}.get(id(inputs))
+    kind = {id(ROLES): "roles", id(RECON): "recon", id(GUARD): "guard"}.get(id(inputs))
     assert all(said[ROWS.index(row)] for row in ROWS if OWN.get(row, kind) == kind)
     for row, name in enumerate(ROWS):
         np.testing.assert_allclose(ours[row], theirs[row], atol=1e-12, err_msg=name)
