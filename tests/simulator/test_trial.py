@@ -21,7 +21,7 @@ from simulator.inputs import build_inputs
 from simulator.loading import load_controller
 from simulator.maps import load_map, parse_map
 from simulator.swarm import start_state
-from simulator.trial import Flight, run_trials, seeded_inputs
+from simulator.trial import Flight, row_roles, run_trials, seeded_inputs
 from tests.simulator.conftest import OBSTACLE_WORLD, controller_path
 
 TOLERANCE = 1e-9
@@ -33,7 +33,8 @@ def new_flight(engine, controller, world, config, seed, trials):
     state = start_state(rngs, inputs, config)
     inputs = seeded_inputs(inputs, rngs, config.vehicles)
     tally = new_tally(state.alive.shape, inputs.scoring, round(config.time / config.dt))
-    return Flight(controller, inputs, state, rngs, tally, engine=engine)
+    roles = row_roles(config, trials, controller.roles)  # a controller of roles: each row's
+    return Flight(controller, inputs, state, rngs, tally, engine=engine, row_role=roles)
 
 
 def copy_into(target, source):
@@ -77,9 +78,9 @@ def same_mission(ours, theirs, where):
     a, b, mine, other = ours.state, theirs.state, ours.tally, theirs.tally
     np.testing.assert_allclose(a.aim, b.aim, rtol=0, atol=TOLERANCE, err_msg=where)
     np.testing.assert_array_equal(a.seen, b.seen, err_msg=where)
-    for name in ("hits", "within", "seen_count"):
+    for name in ("hits", "within", "seen_count", "fate"):  # fate: a guard mission's
         np.testing.assert_array_equal(getattr(mine, name), getattr(other, name), err_msg=name)
-    for name in ("fuel", "done", "unseen", "coverage"):
+    for name in ("fuel", "done", "unseen", "coverage", "team_center", "team_target", "fate_time"):
         np.testing.assert_allclose(
             getattr(mine, name), getattr(other, name), rtol=TOLERANCE, err_msg=f"{where} {name}"
         )
