@@ -12,7 +12,7 @@ both.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -43,9 +43,6 @@ class TrialResult:
     unseen: float | None = None  # recon: U, the unseen term that takes D's place
     coverage: float | None = None  # recon: the share of cells seen at the end
     coverage_curve: list[float] | None = None  # recon: the share seen after each second
-    strikes: int | None = None  # guard: raiders that reached a target
-    interceptions: int | None = None  # guard: raiders a guard intercepted
-    teams: list[dict] | None = None  # guard: each team's fitness and parts (team_fitness)
 
     def to_dict(self) -> dict:
         """The record; a mission's own measures only on that mission."""
@@ -54,6 +51,16 @@ class TrialResult:
 
 
 _ALWAYS = ("mean_crash_time",)  # None there is a value (no crash)
+
+
+@dataclass(frozen=True)
+class GuardTrialResult(TrialResult):
+    """A guard mission's trial (its own class: a record of one swarm keeps its fields as
+    they were pinned): its fitness and parts the raiders', and each team's."""
+
+    strikes: int = 0  # raiders that reached a target
+    interceptions: int = 0  # raiders a guard intercepted
+    teams: list[dict] = field(default_factory=list)  # each team's record (team_fitness)
 
 
 def fitness_value(
@@ -144,7 +151,7 @@ def _trial(
         raiders = teams[0]
         f, c, d = raiders["fitness"], raiders["center_dist"], raiders["target_dist"]
         cp, reached = raiders["crash_penalty"], raiders["scored"]
-    return TrialResult(
+    record = TrialResult(
         seed=seed,
         fitness=f,
         targets_reached=reached,
@@ -162,10 +169,11 @@ def _trial(
         unseen=u,
         coverage=_coverage(tally, k) if kind == "recon" else None,
         coverage_curve=_curve(tally.coverage[k], config.dt) if kind == "recon" else None,
-        strikes=teams[0]["scored"] if teams else None,
-        interceptions=teams[1]["scored"] if teams else None,
-        teams=teams,
     )
+    if teams is None:
+        return record
+    scored = {"strikes": teams[0]["scored"], "interceptions": teams[1]["scored"]}
+    return GuardTrialResult(**asdict(record), **scored, teams=teams)
 
 
 def _coverage(tally: Tally, k: int) -> float:

@@ -97,7 +97,7 @@ class WorldMap:
         start any target goes (at most), a recon region's unseen_weight, a guard mission's
         guards' start and capture radius."""
         region, zone = self.mission.region, self.mission.guard
-        extra = {"unseen_weight": region.unseen_weight} if region else {}
+        extra: dict[str, object] = {"unseen_weight": region.unseen_weight} if region else {}
         if zone:
             extra = {"guard_start": list(zone.guard_start), "capture_radius": zone.capture_radius}
         return {"mission": self.mission.kind, "target_reach": self.target_reach, **extra}

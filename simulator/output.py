@@ -166,7 +166,7 @@ def checked_finite(results: list[TrialResult]) -> list[TrialResult]:
     for r in results:
         parts = {"fitness": r.fitness, "C": r.center_dist, "D": r.target_dist}
         parts["CP"] = r.crash_penalty
-        for team in r.teams or []:
+        for team in getattr(r, "teams", []):  # a guard mission's (GuardTrialResult)
             parts[f"{team['team']}' fitness"] = team["fitness"]
         bad = [f"{name} {value}" for name, value in parts.items() if not math.isfinite(value)]
         if bad:

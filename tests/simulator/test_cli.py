@@ -145,8 +145,8 @@ def test_options_reach_the_simulation():
                         "convert ind.sexpr -o ind.py"),
         (["RUN"], "a run directory flies its best.py, and it has none"),
         (["NOTES"], "expected a controller module (.py), a run directory (its best.py) or "
-                    "one of handcoded, handcoded-unit, handcoded-recon, handcoded-unit-recon; "
-                    "not a .py file"),
+                    "one of handcoded, handcoded-unit, handcoded-recon, handcoded-unit-recon, "
+                    "handcoded-guard; not a .py file"),
         ([controller_path("exits")], "called sys.exit(0); a controller must return, not exit"),
         ([controller_path("exits_on_import")], "loading the module called sys.exit('bye')"),
         ([controller_path("ragged")], "returned row 1 [1.0, 1.0], expected 3 numbers"),

@@ -177,7 +177,9 @@ def test_both_engines_fly_the_hand_coded_teams_alike():
 
 
 def test_the_shipped_guard_map_flies_and_scores_both_teams():
-    (result,) = run_trials(load_controller("handcoded-guard"), GUARD, TEAMS.replace(time=60.0), 0, 1)
+    (result,) = run_trials(
+        load_controller("handcoded-guard"), GUARD, TEAMS.replace(time=60.0), 0, 1
+    )
     assert result.strikes + result.interceptions > 0
     assert result.targets_reached == result.strikes
     raiders, guards = result.teams

@@ -32,7 +32,7 @@ def test_shipped_maps(name, targets, time, start, length):
 
 
 def test_names_are_the_thesis_maps_and_the_missions():
-    missions = {"tracking-circle", "tracking-figure8", "recon-square", "shifting-goals"}
+    missions = {"tracking-circle", "tracking-figure8", "recon-square", "shifting-goals", "guard"}
     assert set(MAP_NAMES) == {"baseline", "map2", "map3", *missions}
 
 
@@ -44,6 +44,7 @@ def test_names_are_the_thesis_maps_and_the_missions():
         ("recon-square", "recon", 0, 0, 64),
         ("shifting-goals", "targets", 8, 3, 0),
         ("baseline", "targets", 4, 1, 0),
+        ("guard", "guard", 1, 1, 0),
     ],
 )
 def test_shipped_missions(name, kind, targets, phases, cells):
@@ -173,7 +174,7 @@ def test_malformed_map_names_the_file_and_the_field(tmp_path, text, field):
 
 
 def test_unknown_map_lists_the_shipped_ones():
-    with pytest.raises(SimulationError, match="baseline, map2, map3"):
+    with pytest.raises(SimulationError, match="baseline, guard, map2, map3"):
         load_map("atlantis")
 
 

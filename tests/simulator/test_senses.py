@@ -139,7 +139,10 @@ def test_the_nearest_unseen_cell_by_hand(name, row, value, engine):
 
 
 def test_every_known_sense_is_tested_by_hand():
+    from tests.simulator.test_guard import EXPECTED as TEAMS_EXPECTED  # a guard mission's
+
     by_hand = set(EXPECTED) | set(ROLES_EXPECTED) | set(RECON_EXPECTED) | {"noise"}
+    by_hand |= {"getClosestEnemy"} & set(TEAMS_EXPECTED)
     assert by_hand == set(KNOWN_SENSES)
 
 
