@@ -73,6 +73,11 @@ class Episode:
         """``traced``: every step's state is kept (for pictures), which the memory counts."""
         if not isinstance(config, SimConfig):
             raise SimulationError(f"config: expected a SimConfig, got {described(config)}")
+        if world.mission.kind == "guard":  # its rewards would be one swarm's C + D + CP
+            raise SimulationError(
+                f"map {world.name}: expected a mission of one swarm, got a guard mission (its "
+                "two teams' fitness is not an environment's rewards yet)"
+            )
         self.world, self.config = world, config
         self.terminals = observed_terminals(terminals, world, config)
         check_size(config, world, 1, traced)  # simulate's refusals, before any allocation

@@ -123,3 +123,10 @@ def test_simulate_reports_each_team_per_trial():
         assert [t["team"] for t in trial["teams"]] == ["raiders", "guards"]
         assert trial["strikes"] == trial["teams"][0]["scored"]
         assert trial["interceptions"] == trial["teams"][1]["scored"]
+
+
+def test_the_learning_environments_refuse_a_guard_mission():
+    from simulator.episode import Episode
+
+    with pytest.raises(SimulationError, match="expected a mission of one swarm, got a guard"):
+        Episode(GUARD, TEAMS)
