@@ -13,13 +13,15 @@ both.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
 from simulator.config import SimConfig
+from simulator.guard_map import TEAMS
 from simulator.inputs import BREVE_STEP, MISSIONS, Scoring, State, Tally  # crash_cause: CAUSES
 from simulator.maps import WorldMap
+from simulator.team_fitness import team_records
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,16 @@ class TrialResult:
 _ALWAYS = ("mean_crash_time",)  # None there is a value (no crash)
 
 
+@dataclass(frozen=True)
+class GuardTrialResult(TrialResult):
+    """A guard mission's trial (its own class: a record of one swarm keeps its fields as
+    they were pinned): its fitness and parts the raiders', and each team's."""
+
+    strikes: int = 0  # raiders that reached a target
+    interceptions: int = 0  # raiders a guard intercepted
+    teams: list[dict] = field(default_factory=list)  # each team's record (team_fitness)
+
+
 def fitness_value(
     c: float,
     d: float,
@@ -81,6 +93,8 @@ def new_tally(shape: tuple[int, int], scoring: Scoring | None = None, steps: int
     its coverage after each of the ``steps`` steps."""
     k = shape[0]
     recon = scoring is not None and scoring.mission == MISSIONS.index("recon")
+    guard = scoring is not None and scoring.mission == MISSIONS.index("guard")
+    teams, fates = (len(TEAMS), shape[1]) if guard else (0, 0)
     return Tally(
         np.zeros(k),
         np.zeros(k),
@@ -93,6 +107,10 @@ def new_tally(shape: tuple[int, int], scoring: Scoring | None = None, steps: int
         np.zeros(k),
         np.zeros(k, np.int64),
         np.zeros((k, steps if recon else 0)),
+        np.zeros((k, teams)),
+        np.zeros((k, teams)),
+        np.zeros((k, fates), np.int64),
+        np.full((k, fates), np.nan),
     )
 
 
@@ -132,7 +150,13 @@ def _trial(
     f = fitness_value(c, goal, cp, reached, n, n_targets, len(times), rule, kind)
     f += config.fuel_weight * fuel + config.time_weight * done
     steps = round(end / config.dt)
-    return TrialResult(
+    guard = kind == "guard"
+    teams = team_records(tally, k, config.vehicle_roles(), world, config, end) if guard else None
+    if teams is not None:  # the record's own fitness and parts are the raiders' (team 0's)
+        raiders = teams[0]
+        f, c, d = raiders["fitness"], raiders["center_dist"], raiders["target_dist"]
+        cp, reached = raiders["crash_penalty"], raiders["scored"]
+    record = TrialResult(
         seed=seed,
         fitness=f,
         targets_reached=reached,
@@ -152,6 +176,10 @@ def _trial(
         coverage=_coverage(tally, k) if kind == "recon" else None,
         coverage_curve=_curve(tally.coverage[k], config.dt) if kind == "recon" else None,
     )
+    if teams is None:
+        return record
+    scored = {"strikes": teams[0]["scored"], "interceptions": teams[1]["scored"]}
+    return GuardTrialResult(**asdict(record), **scored, teams=teams)
 
 
 def _coverage(tally: Tally, k: int) -> float:

@@ -94,12 +94,13 @@ class WorldMap:
 
     def _mission_dict(self) -> dict:
         """What a reader of a mission's results needs besides: its kind, how far from the
-        start any target goes (at most), the mission term's weight (§7)."""
-        return {
-            "mission": self.mission.kind,
-            "target_reach": self.target_reach,
-            "mission_weight": self.mission.weight,
-        }
+        start any target goes (at most), the mission term's weight (§7), a guard mission's
+        guards' start and capture radius."""
+        zone = self.mission.guard
+        extra: dict[str, object] = {"mission_weight": self.mission.weight}
+        if zone:
+            extra = {"guard_start": list(zone.guard_start), "capture_radius": zone.capture_radius}
+        return {"mission": self.mission.kind, "target_reach": self.target_reach, **extra}
 
     @property
     def target_reach(self) -> float:
