@@ -36,8 +36,13 @@ cp runs/thesis-test6/best.sexpr "$OUT/test6.sexpr"
 cp runs/thesis-test6/summary.json "$OUT/test6-summary.json"
 # gp compare refuses to write into an existing directory (--force replaces one, and this
 # one holds the inputs and a README): compare into runs/, then copy the results beside them.
-"$BIN/gp" compare handcoded handcoded-unit "$OUT/test5.sexpr" "$OUT/test6.sexpr" \
-    --configs thesis --workers "$WORKERS" --out runs/thesis-comparison --force
+# the hand-coded at the thesis's maximum speed 1.0 (the configurations' own) and at the
+# evolved controllers' 2.0 beside it (issue 34: no comparison at unequal speeds alone)
+"$BIN/gp" compare handcoded handcoded-unit handcoded handcoded-unit "$OUT/test5.sexpr" \
+    "$OUT/test6.sexpr" --label handcoded --label handcoded-unit --label handcoded-2.0 \
+    --label handcoded-unit-2.0 --label test5 --label test6 --max-speed handcoded-2.0=2.0 \
+    --max-speed handcoded-unit-2.0=2.0 --configs thesis --workers "$WORKERS" \
+    --out runs/thesis-comparison --force
 rm -rf "$OUT/controllers"
 cp -r runs/thesis-comparison/. "$OUT/"
 rm -f "$OUT/.lock" "$OUT/.comparison"  # runs/thesis-comparison's own, not the example's

@@ -170,8 +170,9 @@ def _section(mission: str, bests: list[dict], best: int, compared: dict, flights
     lines = [f"## {mission}", ""]
     lines += [f"`gp multirun {' '.join(options)}`; each run's {judged} validated on its 100 "
               f"fresh trials: {validated} (run {best}'s is compared).", ""]  # fmt: skip
-    measures = ["fitness", "crashes", "targets_reached", "center_dist", "target_dist", "fuel",
-                "completion_time"]  # fmt: skip
+    term = {"recon": ["unseen"], "tracking": ["away"]}.get(mission.split("-")[0], [])
+    measures = ["fitness", "crashes", "targets_reached", "center_dist", "target_dist", *term,
+                "fuel", "completion_time"]  # fmt: skip
     lines += ["| controller | " + " | ".join(measures) + " |",
               "|---|" + "---|" * len(measures)]  # fmt: skip
     for label in labels:
@@ -179,19 +180,25 @@ def _section(mission: str, bests: list[dict], best: int, compared: dict, flights
                      + " |")  # fmt: skip
     lines += [
         "",
-        "The evolved best against each hand-coded reading (Welch's p, Holm-corrected "
-        "Mann–Whitney p, A12 = P(evolved > other): below 0.5 the evolved is lower):",
+        "The evolved best against each hand-coded reading, paired by trial (every controller "
+        "flies the same 100 starts): the Wilcoxon signed-rank test, Holm-corrected over the "
+        "comparison's pairs of controllers, its verdict, and the paired A12 (the share of "
+        "trials where the evolved's value is the higher: below 0.5 the evolved is lower in "
+        "most); beside them the unpaired Welch p (uncorrected) and A12 = P(evolved > other):",
         "",
     ]
     lines += [
-        "| measure | against | mean evolved | mean other | p | U p Holm | A12 |",
-        "|---|---|---|---|---|---|---|",
+        "| measure | against | mean evolved | mean other | W p Holm | paired A12 | verdict "
+        "| Welch p | A12 |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
+    shown = ("fitness", "crashes", *term, "fuel")
     for r in tests:
-        if r["controller_a"] == "evolved" and r["measure"] in ("fitness", "crashes", "fuel"):
+        if r["controller_a"] == "evolved" and r["measure"] in shown:
             lines.append(f"| {r['measure']} | {r['controller_b']} | {float(r['mean_a']):,.1f} | "
-                         f"{float(r['mean_b']):,.1f} | {float(r['p']):.3g} | "
-                         f"{float(r['mw_p_holm']):.3g} | {float(r['a12']):.2f} |")  # fmt: skip
+                         f"{float(r['mean_b']):,.1f} | {float(r['wx_p_holm']):.3g} | "
+                         f"{float(r['paired_a12']):.2f} | {r['paired_verdict']} | "
+                         f"{float(r['p']):.3g} | {float(r['a12']):.2f} |")  # fmt: skip
     lines.append("")
     if mission.startswith("tracking"):
         shares = {label: [s for t in f["trials"] for s in t["within_target"]]

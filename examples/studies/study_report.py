@@ -137,9 +137,12 @@ def _compare_tables(study: Study, compare_dir: Path) -> str:
               "`handcoded` and `handcoded-unit` at maximum speed 1.0, as the thesis flew them, "
               "and (where the row says 2.0; runs compared before issue 34 lack them) at 2.0, the "
               f"evolved's speed, on {trials} trials from seed 0, every controller on the same "
-              "starts. Mean (sample std) per trial; A12 = P(a's fitness > b's), so below 0.5 "
-              "a is better (unlike the table above, where it is the arm's chance to beat "
-              "the default); the full report with every statistic: "
+              "starts, so that the controllers are compared paired by trial (Wilcoxon signed-rank, "
+              "Holm over the pairs; paired A12 the share of trials where a's fitness is the "
+              "higher), the unpaired tests beside. Mean (sample std) per trial; A12 = "
+              "P(a's fitness > b's), so below 0.5 a is better (unlike the table above, where "
+              "it is the arm's chance to beat the default); the full report with every "
+              "statistic: "
               f"[compare-report.md]({study.name}/compare-report.md).", ""]  # fmt: skip
     for flight in (f.name for f in study.flights):
         lines += [f"**{flight}**", "", "| controller | " + " | ".join(MEASURES) + " |",
@@ -150,13 +153,18 @@ def _compare_tables(study: Study, compare_dir: Path) -> str:
         for controller in dict.fromkeys(r["controller"] for r in summary):
             row = [_mean_std(cells[controller, m]) for m in MEASURES]
             lines.append(f"| {controller} | " + " | ".join(row) + " |")
-        lines += ["", "| fitness: a vs b | mean a | mean b | Welch p (Holm) | MW p (Holm) | A12 "
-                  "| verdict (95 %) |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+        lines += ["", "| fitness: a vs b | mean a | mean b | Wilcoxon p by trial (Holm) | "
+                  "paired A12 | paired verdict (95 %) | Welch p (Holm) | MW p (Holm) | A12 |",
+                  "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
         for t in (t for t in tests if t["configuration"] == flight and t["measure"] == "fitness"):
+            paired = (  # a comparison made before the paired test has none: "–"
+                [_p(float(t["wx_p_holm"])), f"{float(t['paired_a12']):.2f}", t["paired_verdict"]]
+                if t.get("wx_p_holm") else ["–", "–", "–"]
+            )  # fmt: skip
             lines.append(f"| {t['controller_a']} vs {t['controller_b']} | {_n(float(t['mean_a']))} "
-                         f"| {_n(float(t['mean_b']))} | {_p(float(t['p_holm']))} | "
-                         f"{_p(float(t['mw_p_holm']))} | {float(t['a12']):.2f} "
-                         f"({t['a12_magnitude']}) | {t['verdict']} |")  # fmt: skip
+                         f"| {_n(float(t['mean_b']))} | {' | '.join(paired)} | "
+                         f"{_p(float(t['p_holm']))} | {_p(float(t['mw_p_holm']))} | "
+                         f"{float(t['a12']):.2f} ({t['a12_magnitude']}) |")  # fmt: skip
         lines.append("")
     if study.pictures:
         lines += [

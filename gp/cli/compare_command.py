@@ -122,10 +122,11 @@ def compare(
     else its best of run (best.py, else best.sexpr); name RUN/best.py to fly the best of
     run of a run with a champion. The report and the command line say which each flew.
 
-    Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (Welch tests
-    of every pair of controllers), report.md and a bar chart PNG per measure. Trial k of
-    every configuration starts from seed SEED + k for every controller, so the same seed
-    gives the same report. Controller modules are Python code and are run as such.
+    Writes to --out: trials.csv (one row per trial), summary.csv, ttests.csv (every pair
+    of controllers: the thesis's Welch test, Mann–Whitney, and, the trials being paired,
+    the Wilcoxon signed-rank test by trial), report.md and a bar chart PNG per measure.
+    Trial k of every configuration starts from seed SEED + k for every controller, so the
+    same seed gives the same report. Controller modules are Python code and are run as such.
     """
     with reported_on_the_command_line():
         if cluster is not None:

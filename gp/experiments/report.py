@@ -196,11 +196,17 @@ def _ttests(tests: list[dict]) -> list[str]:
         "Two-sided, at 95 % (p < 0.05); degrees of freedom by Welch–Satterthwaite; the verdict "
         "is the thesis's, on the Welch p. Beside it: the Mann–Whitney U test (no normality "
         "assumed), both p-values Holm-corrected across the pairs of a configuration (p Holm), "
-        "and the Vargha–Delaney effect size A12 = P(A > B) + P(A = B) / 2 (0.5: none).",
+        "and the Vargha–Delaney effect size A12 = P(A > B) + P(A = B) / 2 (0.5: none). These "
+        "treat the controllers' trials as independent; yet every controller flies the same "
+        "trials (trial k from the same seed), so the test that fits the design is the paired "
+        "one: the Wilcoxon signed-rank test of the trial-by-trial differences (W p Holm), "
+        "its verdict (paired verdict, by the side of the larger rank sum), and the paired A12 "
+        "(the share of trials where A's value is the higher, ties half).",
         "",
     ]
     header: tuple[str, ...] = ("configuration", "A", "B", "mean A", "mean B", "t", "df", "p")
-    header += ("verdict", "p Holm", "U p", "U p Holm", "A12")
+    header += ("verdict", "p Holm", "U p", "U p Holm", "A12", "W p Holm", "paired A12")
+    header += ("paired verdict",)
     for measure, title in measures_in(tests).items():
         rows = [r for r in tests if r["measure"] == measure]
         lines += [f"### {title}", ""]
@@ -211,6 +217,7 @@ def _ttests(tests: list[dict]) -> list[str]:
                 + (num(r["mean_b"]), num(r["t"], 3), num(r["df"], 1), _p_value(r["p"]))
                 + (r["verdict"], _p_value(r["p_holm"]), _p_value(r["mw_p"]))
                 + (_p_value(r["mw_p_holm"]), f"{num(r['a12'])} ({r['a12_magnitude']})")
+                + (_p_value(r["wx_p_holm"]), num(r["paired_a12"]), r["paired_verdict"])
                 for r in rows
             ),
         )

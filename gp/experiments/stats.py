@@ -177,6 +177,20 @@ def wilcoxon_signed_rank(a: Sequence[float], b: Sequence[float]) -> Wilcoxon:
     return Wilcoxon(float(result.statistic), float(result.pvalue), x.size, differing)
 
 
+def signed_rank_sums(a: Sequence[float], b: Sequence[float]) -> tuple[float, float]:
+    """W+ and W−: the rank sums of the positive and of the negative differences a[i] − b[i]
+    (zero differences dropped, ties at their mean rank), the signed-rank test's two sides:
+    the larger says which way a significant test points.
+
+    >>> signed_rank_sums([5.0, 1.0, 2.0], [1.0, 2.0, 2.0])  # differences 4, −1, 0
+    (2.0, 1.0)
+    """
+    x, y = _pairs("signed_rank_sums", a, b, least=1)
+    d = (x - y)[x != y]
+    ranks = scipy_stats.rankdata(np.abs(d))
+    return float(ranks[d > 0].sum()), float(ranks[d < 0].sum())
+
+
 def paired_a12(a: Sequence[float], b: Sequence[float]) -> float:
     """A12 on the pairs: the share of pairs with a[i] > b[i], ties counting half.
 
@@ -263,6 +277,7 @@ DESCRIPTION_FIELDS = (
 TTEST_FIELDS = (
     "configuration", "measure", "controller_a", "controller_b", "mean_a", "mean_b", "t", "df", "p",
     "significant", "verdict", "p_holm", "mw_u", "mw_p", "mw_p_holm", "a12", "a12_magnitude",
+    "wx_p", "wx_p_holm", "paired_a12", "paired_verdict",
 )  # fmt: skip
 
 
@@ -304,8 +319,10 @@ def _summary_row(cfg: Configuration, label: str, measure: str, d: Description) -
 
 def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str, object]]:
     """Every pair of controllers, for every configuration and measure: the Welch test, the
-    Mann–Whitney U test and A12; both p-values also Holm-corrected across the pairs of
-    the configuration and measure (:mod:`gp.experiments.effects`)."""
+    Mann–Whitney U test and A12 (the thesis's, unpaired), and, since every controller flies
+    the same trials (trial k from the same seed), the Wilcoxon signed-rank test by trial
+    and the paired A12 with its verdict; each p-value also Holm-corrected across the pairs
+    of the configuration and measure (:mod:`gp.experiments.effects`)."""
     cells = samples(trials)
     rows = []
     measures = next(iter(cells.values())).keys() if cells else ()
@@ -314,12 +331,33 @@ def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str
             family: list[dict[str, Any]] = []
             for a, b in combinations([c.label for c in comparison.controllers], 2):
                 x, y = cells[a, cfg.name][measure], cells[b, cfg.name][measure]
-                family.append(_ttest_row(cfg.name, measure, a, b, x, y) | _effects(x, y))
-            for key in ("p", "mw_p"):
+                family.append(
+                    _ttest_row(cfg.name, measure, a, b, x, y) | _effects(x, y) | _paired(x, y)
+                )
+            for key in ("p", "mw_p", "wx_p"):
                 for row, adjusted in zip(family, holm([r[key] for r in family]), strict=True):
                     row[f"{key}_holm"] = adjusted
+            for row in family:
+                row["paired_verdict"] = _paired_verdict(row, measure)
             rows += family
     return rows
+
+
+def _paired(x: list, y: list) -> dict[str, object]:
+    """The Wilcoxon signed-rank test of trial-by-trial differences, and the paired A12."""
+    plus, minus = signed_rank_sums(x, y)
+    return {"wx_p": wilcoxon_signed_rank(x, y).p, "paired_a12": paired_a12(x, y),
+            "_a_higher": plus > minus}  # fmt: skip
+
+
+def _paired_verdict(row: dict, measure: str) -> str:
+    """Which controller the paired test (Holm) favours, by the side of its larger rank sum,
+    or "not significant" (the row's working key ``_a_higher`` is removed)."""
+    a_higher = row.pop("_a_higher")
+    if not row["wx_p_holm"] < ALPHA:
+        return "not significant"
+    a_better = a_higher if measure in HIGHER_IS_BETTER else not a_higher
+    return f"{row['controller_a'] if a_better else row['controller_b']} better"
 
 
 def _effects(x: list, y: list) -> dict[str, object]:

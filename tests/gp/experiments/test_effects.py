@@ -99,3 +99,41 @@ def test_holm_is_applied_within_each_configuration_and_measure():
     assert len(fitness) == 3  # the three pairs form one family
     assert [r["p_holm"] for r in fitness] == pytest.approx(holm([r["p"] for r in fitness]))
     assert [r["mw_p_holm"] for r in fitness] == pytest.approx(holm([r["mw_p"] for r in fitness]))
+    assert [r["wx_p_holm"] for r in fitness] == pytest.approx(holm([r["wx_p"] for r in fitness]))
+
+
+def _trials(fitness: dict[str, list[float]]) -> list[Trial]:
+    return [
+        Trial(label, "one", k, k, f, 0, 0, 1.0, 2.0, 0.0, 0, 0, 0, None)
+        for label, values in fitness.items()
+        for k, f in enumerate(values)
+    ]
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "verdict", "paired"),
+    [
+        # trial k shares its start, so a large noise common to both: a is lower by 1 in
+        # every trial; unpaired tests see the noise, the paired one sees the difference
+        ([100.0 * k - 1 for k in range(12)], [100.0 * k for k in range(12)],
+         "not significant", "a better"),
+        ([100.0 * k + 1 for k in range(12)], [100.0 * k for k in range(12)],
+         "not significant", "b better"),
+        ([float(k) for k in range(12)], [float(k) for k in range(12)],
+         "not significant", "not significant"),
+        # the larger differences decide the side, not the count of trials: a is higher in
+        # 21 of 40 trials, by 1 to 21, and lower in 19, by 22 to 40 (W+ 231, W− 589)
+        ([1000.0 * k + (k + 1 if k < 21 else -(k + 1)) for k in range(40)],
+         [1000.0 * k for k in range(40)], "not significant", "a better"),
+    ],
+)  # fmt: skip
+def test_the_paired_verdict_reads_the_trials_as_pairs(a, b, verdict, paired):
+    controllers = (Contender("a", "a", "a"), Contender("b", "b", "b"))
+    configurations = (Configuration("one", "baseline", 20, 10.0, 4, 115.58),)
+    trials = _trials({"a": a, "b": b})
+    rows = ttest_rows(Comparison(controllers, configurations, len(a), 0), trials)
+    (row,) = [r for r in rows if r["measure"] == "fitness"]
+    assert (row["verdict"], row["paired_verdict"]) == (verdict, paired)
+    if paired == "a better" and len(a) == 40:
+        assert row["paired_a12"] > 0.5  # most trials favour b: the rank sums decide
+    assert "_a_higher" not in row  # the working key is not written out

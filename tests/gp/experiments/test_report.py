@@ -219,12 +219,14 @@ def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
         Trial(**{k: value(k, v) for k, v in r.items()}) for r in read_csv(example / "trials.csv")
     ]
     shipped = ("handcoded", "handcoded-unit")
-    labels = (*shipped, "test5", "test6")
-    sources = (*shipped, *(f"examples/thesis-comparison/{x}.sexpr" for x in labels[2:]))
-    controllers = tuple(
-        Contender(label, label, source, 1.0 if label in shipped else None)
-        for label, source in zip(labels, sources, strict=True)
-    )
+    evolved = tuple(f"examples/thesis-comparison/{x}.sexpr" for x in ("test5", "test6"))
+    # the hand-coded at the thesis's 1.0 and at the evolved controllers' 2.0 (issue 34)
+    contenders = [(name, name, name, 1.0) for name in shipped]
+    contenders += [(f"{name}-2.0", name, name, 2.0) for name in shipped]
+    contenders += [
+        (x, x, source, None) for x, source in zip(("test5", "test6"), evolved, strict=True)
+    ]
+    controllers = tuple(Contender(*contender) for contender in contenders)
     comparison = Comparison(controllers, load_configurations("thesis").configurations, 100, 0)
     write_report(tmp_path, comparison, trials)
     for name in ("trials.csv", "summary.csv", "ttests.csv", "report.md"):
