@@ -63,6 +63,9 @@ class GuardTrialResult(TrialResult):
     strikes: int = 0  # raiders that reached a target
     interceptions: int = 0  # raiders a guard intercepted
     teams: list[dict] = field(default_factory=list)  # each team's record (team_fitness)
+    # each vehicle's end, for pictures: "struck", "intercepted", "crashed" or "flying" (to
+    # the trial's end: a retired guard flew to it)
+    fates: list[str] = field(default_factory=list)
 
 
 def fitness_value(
@@ -179,7 +182,16 @@ def _trial(
     if teams is None:
         return record
     scored = {"strikes": teams[0]["scored"], "interceptions": teams[1]["scored"]}
-    return GuardTrialResult(**asdict(record), **scored, teams=teams)
+    return GuardTrialResult(**asdict(record), **scored, teams=teams, fates=_fates(tally, k))
+
+
+def _fates(tally: Tally, k: int) -> list[str]:
+    """Each vehicle's end on a guard mission (Tally.fate: 1 struck, 2 intercepted)."""
+    ends = {1: "struck", 2: "intercepted"}
+    return [
+        ends.get(int(fate), "crashed" if np.isfinite(crashed) else "flying")
+        for fate, crashed in zip(tally.fate[k], tally.crash_time[k], strict=True)
+    ]
 
 
 def _coverage(tally: Tally, k: int) -> float:

@@ -90,10 +90,11 @@ def pictures(
     if options.get("trace"):
         files.append((options["trace"], trace_bytes(options["trace"], trace, config)))
     roles = config.vehicle_roles() if config.roles else None
+    fates = obj["trials"][0].get("fates") if obj.get("trials") else None
     if options.get("png"):
-        files.append((options["png"], render_png(trace, world, title, roles)))
+        files.append((options["png"], render_png(trace, world, title, roles, fates)))
     if options.get("gif"):
-        files.append((options["gif"], animate_gif(trace, world, config, title, roles)))
+        files.append((options["gif"], animate_gif(trace, world, config, title, roles, fates)))
     return files
 
 
@@ -250,13 +251,42 @@ def _obstacles(ax: Any, world: WorldMap) -> None:
 @dataclass(frozen=True)
 class Counts:
     """What a picture's legend counts: ``flying`` the flying vehicles (of a swarm of roles,
-    those of each role), and the recon cells seen and unseen."""
+    those of each role), the recon cells seen and unseen, a guard mission's strikes and
+    interceptions."""
 
     crashed: int
     flying: int | list[int]
     outside: int = 0
     seen: int = 0
     unseen: int = 0
+    struck: int = 0
+    intercepted: int = 0
+
+
+# a guard mission's raiders that left the world (simulator.fitness's fates): marker, colour
+LEFT = {"struck": ("*", "darkorange"), "intercepted": ("D", "black")}
+TEAM_NAMES = ("raiders", "guards")  # a guard mission's roles 0 and 1
+
+
+@dataclass(frozen=True)
+class Ends:
+    """How each vehicle stands at a record: flying (a retired guard too: it flew to the
+    trial's end), crashed, or gone by a strike or an interception."""
+
+    flying: np.ndarray
+    crashed: np.ndarray
+    left: dict[str, np.ndarray]
+
+
+def ends_of(alive: np.ndarray, fates: list[str] | None) -> Ends:
+    """``alive`` (n,) at a record, read with the trial's ``fates`` (None: every vehicle not
+    flying crashed)."""
+    if fates is None:
+        return Ends(alive, ~alive, {})
+    fate = np.asarray(fates)
+    gone = ~alive
+    left = {kind: gone & (fate == kind) for kind in LEFT}
+    return Ends(alive | (gone & (fate == "flying")), gone & (fate == "crashed"), left)
 
 
 def _legend(ax: Any, world: WorldMap, counts: Counts, flying_marker: str) -> None:
@@ -269,11 +299,17 @@ def legend_handles(world: WorldMap, counts: Counts, flying_marker: str) -> list[
     what of the map is there (targets, their paths, a recon region and its cells)."""
     flying = counts.flying if isinstance(counts.flying, list) else [counts.flying]
     names = ["flying"] if len(flying) == 1 else [f"role {k}, flying" for k in range(len(flying))]
+    if world.mission.kind == "guard":
+        names = [f"{TEAM_NAMES[k]}, flying" for k in range(len(flying))]
     handles = [
         _entry(f"{name} ({count})", color=_role_colour(ROLE_FLYING, k), marker=flying_marker)
         for k, (name, count) in enumerate(zip(names, flying, strict=True))
     ]
     handles.append(_entry(f"crashed ({counts.crashed})", color=CRASHED, marker="x"))
+    for kind, count in (("struck", counts.struck), ("intercepted", counts.intercepted)):
+        if count:
+            marker, colour = LEFT[kind]
+            handles.append(_entry(f"{kind} ({count})", color=colour, marker=marker))
     if len(world.targets):
         handles.append(_entry("target", color=TARGET, marker="o", alpha=0.5))
     if target_paths(world):
@@ -312,16 +348,29 @@ def _outside(pos: np.ndarray, shown: np.ndarray) -> np.ndarray:
     return (pos != shown).any(axis=-1)
 
 
-def render_png(trace: dict, world: WorldMap, title: str, roles: np.ndarray | None = None) -> bytes:
+def render_png(
+    trace: dict,
+    world: WorldMap,
+    title: str,
+    roles: np.ndarray | None = None,
+    fates: list[str] | None = None,
+) -> bytes:
     """:func:`png_figure` as a PNG file's bytes."""
-    return png_bytes(png_figure(trace, world, title, roles))  # whatever the name ends with
+    return png_bytes(png_figure(trace, world, title, roles, fates))  # whatever the name ends with
 
 
-def png_figure(trace: dict, world: WorldMap, title: str, roles: np.ndarray | None = None) -> Figure:
+def png_figure(
+    trace: dict,
+    world: WorldMap,
+    title: str,
+    roles: np.ndarray | None = None,
+    fates: list[str] | None = None,
+) -> Figure:
     """Every vehicle's trail, crash points as red ×, survivors as arrows along their heading;
     a vehicle outside the view is drawn at its edge and counted; a recon region's cells
     seen by the end filled. ``roles``: each vehicle's role, its trail and arrow coloured by
-    it (None: one program, one colour)."""
+    it (None: one program, one colour); ``fates`` (a guard mission's): strikes and
+    interceptions marked where they happened, retired guards as survivors."""
     pos, alive, vel = trace["position"][:, 0], trace["alive"][:, 0], trace["velocity"][-1, 0]
     fig, ax = _axes(world, pos)
     seen, unseen = _Cells(ax, world).show(seen_by(trace, -1))
@@ -332,26 +381,41 @@ def png_figure(trace: dict, world: WorldMap, title: str, roles: np.ndarray | Non
         path = shown[: last + 1, v]
         colour = _role_colour(ROLE_TRAILS, int(role[v]))
         ax.plot(path[:, 0], path[:, 2], path[:, 1], lw=0.7, color=colour, alpha=0.6)
-    dead, end, away = ~alive[-1], shown[-1], _outside(pos[-1], shown[-1])
-    ax.scatter(*end[dead & ~away][:, [0, 2, 1]].T, marker="x", color=CRASHED, s=40)
+    ends, end, away = ends_of(alive[-1], fates), shown[-1], _outside(pos[-1], shown[-1])
+    ax.scatter(*end[ends.crashed & ~away][:, [0, 2, 1]].T, marker="x", color=CRASHED, s=40)
+    for kind, gone in ends.left.items():
+        marker, colour = LEFT[kind]
+        ax.scatter(*end[gone & ~away][:, [0, 2, 1]].T, marker=marker, color=colour, s=60)
     for k in np.unique(role):
-        live = ~dead & ~away & (role == k)
-        head = vel[live] / np.linalg.norm(vel[live], axis=1, keepdims=True)
+        live = ends.flying & ~away & (role == k)
+        length = np.linalg.norm(vel[live], axis=1, keepdims=True)
+        head = vel[live] / np.where(length > 0, length, 1.0)  # a retired guard may stand
         colour = _role_colour(ROLE_FLYING, int(k))
         ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color=colour)
     ax.scatter(*end[away][:, [0, 2, 1]].T, marker="s", color=OUTSIDE, s=30)
-    counts = Counts(int(dead.sum()), _by_role(~dead, roles), int(away.sum()), seen, unseen)
+    counts = Counts(int(ends.crashed.sum()), _by_role(ends.flying, roles), int(away.sum()),
+                    seen, unseen, *_left_counts(ends))  # fmt: skip
     _legend(ax, world, counts, ">")
     _target_labels(ax, world)
     ax.set_title(title, fontsize="medium")
     return fig
 
 
+def _left_counts(ends: Ends) -> tuple[int, int]:
+    return tuple(int(ends.left[k].sum()) if k in ends.left else 0 for k in LEFT)  # type: ignore[return-value]
+
+
 def animate_gif(
-    trace: dict, world: WorldMap, config: SimConfig, title: str, roles: np.ndarray | None = None
+    trace: dict,
+    world: WorldMap,
+    config: SimConfig,
+    title: str,
+    roles: np.ndarray | None = None,
+    fates: list[str] | None = None,
 ) -> bytes:
     """Up to MAX_FRAMES frames of the flight: flying vehicles as dots (coloured by their
-    role, ``roles``), crashes as red ×."""
+    role, ``roles``), crashes as red ×, a guard mission's strikes and interceptions
+    (``fates``) where they happened."""
     from PIL import Image  # matplotlib's own dependency
 
     pos, alive = trace["position"][:, 0], trace["alive"][:, 0]
@@ -362,29 +426,34 @@ def animate_gif(
     dots = ax.scatter([], [], [], s=12, color=FLYING)
     crosses = ax.scatter([], [], [], marker="x", s=40, color=CRASHED)
     edges = ax.scatter([], [], [], marker="s", s=20, color=OUTSIDE)
+    left = {kind: ax.scatter([], [], [], marker=m, s=50, color=c) for kind, (m, c) in LEFT.items()}
     _target_labels(ax, world)
     images = []
     for frame in frames:
-        away = _outside(pos[frame], shown[frame])
-        here = shown[frame][alive[frame] & ~away]
-        gone = shown[frame][~alive[frame] & ~away]
+        away, ends = _outside(pos[frame], shown[frame]), ends_of(alive[frame], fates)
+        here = shown[frame][ends.flying & ~away]
+        gone = shown[frame][ends.crashed & ~away]
         out = shown[frame][away]
         dots._offsets3d = (here[:, 0], here[:, 2], here[:, 1])
         if roles is not None:
-            flying_roles = roles[alive[frame] & ~away]
+            flying_roles = roles[ends.flying & ~away]
             dots.set_color([_role_colour(ROLE_FLYING, int(k)) for k in flying_roles])
         crosses._offsets3d = (gone[:, 0], gone[:, 2], gone[:, 1])
+        for kind, marks in left.items():
+            there = shown[frame][ends.left.get(kind, np.zeros_like(away)) & ~away]
+            marks._offsets3d = (there[:, 0], there[:, 2], there[:, 1])
         edges._offsets3d = (out[:, 0], out[:, 2], out[:, 1])
         ax.set_title(frame_title(title, int(trace["step"][frame]), config.dt), fontsize="medium")
         seen, unseen = cells.show(seen_by(trace, frame))
-        counts = Counts(int((~alive[frame]).sum()), _by_role(alive[frame], roles),
-                        int(away.sum()), seen, unseen)  # fmt: skip
+        counts = Counts(int(ends.crashed.sum()), _by_role(ends.flying, roles),
+                        int(away.sum()), seen, unseen, *_left_counts(ends))  # fmt: skip
         _legend(ax, world, counts, "o")
         fig.canvas.draw()
         rgba = fig.canvas.buffer_rgba()  # type: ignore[attr-defined]  # an Agg canvas
         images.append(Image.fromarray(np.asarray(rgba)[..., :3]))
     buffer = io.BytesIO()
-    extra = ROLE_FLYING[1:] if roles is not None else ()
+    extra: tuple[str, ...] = ROLE_FLYING[1:] if roles is not None else ()
+    extra += tuple(colour for _, colour in LEFT.values()) if fates is not None else ()
     first, *rest = [_paletted(image, extra) for image in images]
     first.save(buffer, format="GIF", save_all=True, append_images=rest, duration=FRAME_MS, loop=0)
     return buffer.getvalue()

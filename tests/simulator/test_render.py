@@ -176,6 +176,50 @@ def test_a_swarm_of_roles_is_coloured_and_counted_by_role(roles_flight):
     assert has(pixels, ROLE_1) and not has(before, ROLE_1)
 
 
+@pytest.mark.parametrize(
+    ("alive", "fates", "flying", "crashed", "struck", "intercepted"),
+    [
+        ([True, False], None, [True, False], [False, True], None, None),  # one swarm
+        ([True, False, False, False], ["flying", "struck", "intercepted", "crashed"],
+         [True, False, False, False], [False, False, False, True], [False, True, False, False],
+         [False, False, True, False]),
+        # the trial's end: the retired guard flew to it, and a strike before stays a strike
+        ([False, False], ["flying", "struck"], [True, False], [False, False], [False, True],
+         [False, False]),
+        # before its strike a raider is flying, whatever its fate
+        ([True, True], ["struck", "intercepted"], [True, True], [False, False],
+         [False, False], [False, False]),
+    ],
+)  # fmt: skip
+def test_how_each_vehicle_stands_at_a_record(alive, fates, flying, crashed, struck, intercepted):
+    ends = render.ends_of(np.array(alive), fates)
+    assert ends.flying.tolist() == flying and ends.crashed.tolist() == crashed
+    if fates is None:
+        assert ends.left == {}
+    else:
+        assert ends.left["struck"].tolist() == struck
+        assert ends.left["intercepted"].tolist() == intercepted
+
+
+def test_a_guard_picture_names_the_teams_and_marks_strikes_and_interceptions():
+    world = load_map("guard")
+    config = SimConfig(roles=(10, 10), role_max_speed=(2.5, 2.0), role_sensor_radius=(8.0, 12.0))
+    controller, trace = load_controller("handcoded-guard"), render.Trace()
+    results = run_trials(controller, world, config, 0, 1, trace)
+    obj = report(results, controller, world, config)
+    fates = obj["trials"][0]["fates"]
+    files = dict(render.pictures(trace.arrays(), world, config, obj, {"png": "a.png"}))
+    assert Image.open(io.BytesIO(files["a.png"])).size == (800, 720)
+    figure = render.png_figure(trace.arrays(), world, "", config.vehicle_roles(), fates)
+    labels = legend_labels(figure)
+    struck, caught = fates.count("struck"), fates.count("intercepted")
+    assert struck + caught == 10 and struck and caught  # every raider gone, both ways
+    assert labels[:2] == ["raiders, flying (0)", f"guards, flying ({fates.count('flying')})"]
+    assert f"struck ({struck})" in labels and f"intercepted ({caught})" in labels
+    assert f"crashed ({fates.count('crashed')})" in labels
+    assert (obj["trials"][0]["strikes"], obj["trials"][0]["interceptions"]) == (struck, caught)
+
+
 FORM = "expected DISPLAY as [host]:N[.S] (:0, localhost:10.0); try --render"
 SILENT = "expected an X server there, but none answers; try --render"
 
