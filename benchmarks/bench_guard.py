@@ -23,7 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_roles import APPENDIX_D, two_trees  # noqa: E402
+from benchmarks.bench_roles import APPENDIX_D, print_ratios, two_trees  # noqa: E402
 from benchmarks.yardstick import yardstick  # noqa: E402
 from converter import convert_text  # noqa: E402
 from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
@@ -77,15 +77,8 @@ def main() -> None:
                 cpu[label].append(time.process_time() - start)
                 flown[label] += flown_steps(controller, world, config, 5 * r)
         sticks.append(yardstick(3))
-    base_label = next(iter(flights))
-    base = statistics.median(cpu[base_label])
     print(f"5 trials of 20 vehicles, {guard.time:g} time units, median CPU of {args.repeats}:")
-    for label, times in cpu.items():
-        median = statistics.median(times)
-        per_step = (median / flown[label]) / (base / flown[base_label])
-        print(f"  {label}: {median * 1e3:.1f} ms, {median / base:.2f}× one team; "
-              f"{per_step:.2f}× a vehicle-step "
-              f"({flown[label] / args.repeats / 5:,.0f} vehicle-steps a trial)")  # fmt: skip
+    print_ratios(cpu, flown, args.repeats, "one team")
     print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
 
 

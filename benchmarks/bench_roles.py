@@ -63,16 +63,23 @@ def main() -> None:
                 cpu[label].append(time.process_time() - start)
                 flown[label] += vehicle_steps(results, config)
         sticks.append(yardstick(3))
-    base_label = next(iter(flights))
-    base = statistics.median(cpu[base_label])
     print(f"one evaluation (5 trials), median CPU of {args.repeats}:")
+    print_ratios(cpu, flown, args.repeats, "one tree")
+    print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
+
+
+def print_ratios(cpu: dict[str, list[float]], flown: dict[str, float], repeats: int,
+                 first: str) -> None:  # fmt: skip
+    """Each flight's median CPU, as a ratio to the first's (named ``first``) and per
+    vehicle-step flown (``flown``: summed over ``repeats`` evaluations of 5 trials)."""
+    base_label = next(iter(cpu))
+    base = statistics.median(cpu[base_label])
     for label, times in cpu.items():
         median = statistics.median(times)
         per_step = (median / flown[label]) / (base / flown[base_label])
-        print(f"  {label}: {median * 1e3:.1f} ms, {median / base:.2f}× one tree; "
+        print(f"  {label}: {median * 1e3:.1f} ms, {median / base:.2f}× {first}; "
               f"{per_step:.2f}× a vehicle-step "
-              f"({flown[label] / args.repeats / 5:,.0f} vehicle-steps a trial)")  # fmt: skip
-    print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
+              f"({flown[label] / repeats / 5:,.0f} vehicle-steps a trial)")  # fmt: skip
 
 
 if __name__ == "__main__":
