@@ -110,6 +110,12 @@ class Params:
     islands: int = 1
     migration_interval: int = 100
     migrants: int = 2
+    # competitive coevolution (gp coevolve, gp.coevolution): each evaluation of one team's
+    # child flies it against the other population's opponents of this scheme (ECJ's names),
+    # opponent_k of them drawn at random, and the other team's hall_of_fame latest champions
+    opponents: str = "elite+random"
+    opponent_k: int = 2
+    hall_of_fame: int = 5
     # child i is bred once children 0 .. i - breed_ahead have been inserted (1: pure steady state)
     breed_ahead: int = 4
     worst_fitness: float = WORST_FITNESS

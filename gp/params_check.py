@@ -26,6 +26,9 @@ MAX_VALIDATION_TRIALS = 10_000
 MAX_WORKERS = 1024  # each worker runs two servers: more would only overload the machine
 MAX_ISLANDS = 10_000
 SELECTIONS = ("fitness", "nsga2")
+# whom a coevolving child meets (gp.coevolution.opponents): the other population's current
+# best (ECJ's elite) and opponent_k drawn at random, only the elite, or only the k at random
+OPPONENT_SCHEMES = ("elite+random", "elite", "random")
 REPLACEMENTS = ("uniform", "tournament-worst")
 MAX_CHAMPIONS = 1000
 PROBABILITIES = ("crossover_prob", "reproduction_prob", "mutation_prob")
@@ -75,6 +78,7 @@ def problems(p: dict[str, Any]) -> Iterator[str]:
         expected = " or ".join(map(repr, SELECTIONS))
         yield f"selection: expected {expected}, got {p['selection']!r}"
     yield from _search(p)
+    yield from _coevolution(p)
     yield from _integer(p, "migration_interval", 1, MAX_EVALUATIONS)
     yield from _integer(p, "migrants", 0, p.get("population", 2))
     yield from _integer(p, "breed_ahead", 1, MAX_SIZE)
@@ -111,6 +115,43 @@ def _search(p: dict[str, Any]) -> Iterator[str]:
             f"true with it, got memory_trials = {p['memory_trials']} without"
         )
     yield from _integer(p, "clone_retries", 0, MAX_SIZE)
+
+
+def _coevolution(p: dict[str, Any]) -> Iterator[str]:
+    """The opponents of gp coevolve (docs/model.md §9, Coevolution)."""
+    scheme = p.get("opponents", OPPONENT_SCHEMES[0])
+    if scheme not in OPPONENT_SCHEMES:
+        expected = " or ".join(map(repr, OPPONENT_SCHEMES))
+        yield f"opponents: expected {expected}, got {scheme!r}"
+    low_k = 1 if scheme == "random" else 0  # at least one opponent
+    k, population = p.get("opponent_k", low_k), p.get("population", 2)
+    if not low_k <= k <= population:
+        yield (
+            f"opponent_k: expected an integer from {low_k} to the other population's size "
+            f"({population}), got {k!r}"
+        )
+    yield from _integer(p, "hall_of_fame", 0, MAX_SIZE)
+
+
+def coevolution_problems(p: dict[str, Any]) -> Iterator[str]:
+    """What ``gp coevolve`` cannot run of parameters otherwise good (docs/model.md §9,
+    Coevolution): two teams of one tree each, both populations founded, one child at a
+    time, the fitness tournament."""
+    roles, population = tuple(p.get("roles", ())), p.get("population", 2)
+    if len(roles) != 2:
+        shown = f"[{', '.join(map(str, roles))}]" if roles else "none"
+        yield f"roles: expected two teams' counts, raiders then guards (e.g. 10,10), got {shown}"
+    if p.get("trees", 1) != 1:
+        yield f"trees: expected 1 (each team's member is one tree), got {p['trees']}"
+    if p.get("evaluations", 0) < 2 * population:
+        yield (
+            f"evaluations: expected at least both initial populations (2 × {population} = "
+            f"{2 * population}), got {p.get('evaluations')}"
+        )
+    expected = {"islands": 1, "selection": "fitness", "program_memory": False, "breed_ahead": 1}
+    for name, value in expected.items():
+        if p.get(name, value) != value:
+            yield f"{name}: coevolution expects {value!r}, got {p[name]!r}"
 
 
 def _objectives(p: dict[str, Any]) -> Iterator[str]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from gp.cli.coevolve_command import coevolve
 from gp.cli.compare_command import compare
 from gp.cli.evolve_command import evolve
 from gp.cli.multirun_command import multirun
@@ -17,6 +18,7 @@ def main() -> None:
 
 
 main.add_command(evolve)
+main.add_command(coevolve)
 main.add_command(compare)
 main.add_command(multirun)
 main.add_command(report)

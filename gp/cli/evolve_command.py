@@ -10,15 +10,15 @@ import click
 
 from gp.cli.options import (
     evolve_options,
-    given_options,
     params_from_options,
     quiet_option,
+    resume_changes,
     run_name,
     stderr_lines,
 )
 from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.engine.population import State
-from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
+from gp.errors import reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation, describe, kernels_cached
 from gp.evaluation.programs import command_name
 from gp.evaluation.warm_up import compile_kernels
@@ -166,16 +166,7 @@ def _reopen(
 
 
 def _resume_changes(out: Path | None, options: dict[str, Any]) -> dict[str, Any]:
-    if out is not None:
-        raise GPError("--resume takes the run directory itself; do not give --out too")
-    given = given_options(options)
-    refused = [name for name in given if name not in CHANGEABLE]
-    if refused:
-        option = "--" + refused[0].removesuffix("_file").replace("_", "-")
-        raise GPError(
-            f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
-        )
-    return {name: options[name] for name in given}
+    return resume_changes(out, options, CHANGEABLE)
 
 
 def _default_out(options: dict[str, Any], seed: int) -> Path:

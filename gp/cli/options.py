@@ -110,3 +110,19 @@ def given_options(options: dict[str, Any]) -> list[str]:
     """Names of the parameter options actually given (for refusing them on --resume)."""
     names = [name for name in (*FIELDS, "preset", "params_file") if options.get(name) is not None]
     return names + (["set"] if options.get("settings") else [])
+
+
+def resume_changes(
+    out: Path | None, options: dict[str, Any], changeable: tuple[str, ...]
+) -> dict[str, Any]:
+    """The options a ``--resume`` goes on with: only those in ``changeable``, and no --out."""
+    if out is not None:
+        raise GPError("--resume takes the run directory itself; do not give --out too")
+    given = given_options(options)
+    refused = [name for name in given if name not in changeable]
+    if refused:
+        option = "--" + refused[0].removesuffix("_file").replace("_", "-")
+        raise GPError(
+            f"--resume keeps the run's parameters in params.toml; it cannot take {option}"
+        )
+    return {name: options[name] for name in given}

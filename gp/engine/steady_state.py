@@ -74,7 +74,7 @@ def run(
                 if job.flies:
                     result = _result(futures.pop(job.evaluation), params)
                 else:
-                    result = _unflown(job, state)
+                    result = unflown(job, state)
                 row = insert(params, rng, state, job, result)
                 state.rng_state = rng.getstate()
                 on_insert(row, result, state)
@@ -151,7 +151,7 @@ def _job(
     return Job(number, trees, seed, origin)
 
 
-def _unflown(job: Job, state: State) -> Result:
+def unflown(job: Job, state: State) -> Result:
     """The figures of a child that does not fly: its parent's, or its program's mean."""
     if job.inherited is not None:
         return Result(job.inherited.fitness, objectives=job.inherited.objectives)

@@ -45,7 +45,9 @@ class Checkpoint:
 
 # Parameters added after checkpoints existed, recorded only away from their default: a
 # run that does not use them has the checkpoint it had before (and resumes across the change)
-ADDED_LATER = ("trees", "roles", "objectives", "fitness_terms")
+ADDED_LATER = (
+    "trees", "roles", "objectives", "fitness_terms", "opponents", "opponent_k", "hall_of_fame",
+)  # fmt: skip
 
 
 def recorded(params: Params) -> dict[str, Any]:
@@ -78,7 +80,7 @@ def map_sha256(map_name: str) -> str | None:
 def save(path: Path, state: State, params: Params, map_digest: str | None = None) -> None:
     """Write the checkpoint; ``map_digest`` is the map file's digest taken when the run
     started (never the file's now: it may have been edited under the run)."""
-    data = _to_dict(state)
+    data = state_entry(state)
     data["params"] = recorded(params)
     data["params_sha256"] = digest(data["params"])
     data["map_sha256"] = map_digest
@@ -101,14 +103,15 @@ def load(path: Path) -> Checkpoint:
         map_digest = data.get("map_sha256")  # absent from checkpoints written before it
         if map_digest is not None and not isinstance(map_digest, str):
             raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
-        return Checkpoint(_from_dict(data), params, map_digest)
+        return Checkpoint(state_from(data), params, map_digest)
     except FileNotFoundError:
         raise GPError(f"no checkpoint at {path}: was the run started?") from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
         raise GPError(f"unreadable checkpoint {path}: {exc}") from None
 
 
-def _member(m: Member) -> list:
+def member_entry(m: Member) -> list:
+    """A member as the checkpoint stores it (:func:`member_from` reads it back)."""
     return [text_of(m.trees), m.fitness, m.evaluation, m.seed, list(m.objectives)]
 
 
@@ -124,17 +127,18 @@ def _record(name: str, r: ProgramRecord) -> list:
     return [name, r.first_evaluation, r.evaluations, r.flights, r.fitness_sum, sums, r.last_seed]
 
 
-def _to_dict(state: State) -> dict:
+def state_entry(state: State) -> dict:
+    """The loop's state as the checkpoint stores it (:func:`state_from` reads it back)."""
     version, internal, gauss = state.rng_state
     return {
         "version": VERSION,
-        "population": [_member(m) for m in state.population],
+        "population": [member_entry(m) for m in state.population],
         "pending": [_job(j) for j in state.pending],
         "programs": [_record(name, r) for name, r in state.programs.items()],
         "flights_saved": state.flights_saved,
         "next_evaluation": state.next_evaluation,
         "inserted": state.inserted,
-        "best": _member(state.best) if state.best else None,
+        "best": member_entry(state.best) if state.best else None,
         "elapsed": state.elapsed,
         "sim_seconds": state.sim_seconds,
         "eval_seconds": state.eval_seconds,
@@ -143,11 +147,14 @@ def _to_dict(state: State) -> dict:
     }
 
 
-def _from_dict(data: dict) -> State:
-    def member(entry: list) -> Member:
-        text, fitness, evaluation, seed, objectives = entry
-        values = tuple(float(v) for v in objectives)
-        return Member(parse_trees(text), float(fitness), int(evaluation), int(seed), values)
+def member_from(entry: list) -> Member:
+    text, fitness, evaluation, seed, objectives = entry
+    values = tuple(float(v) for v in objectives)
+    return Member(parse_trees(text), float(fitness), int(evaluation), int(seed), values)
+
+
+def state_from(data: dict) -> State:
+    member = member_from
 
     def job(entry: list) -> Job:
         evaluation, text, seed, origin, flies, *copy = entry

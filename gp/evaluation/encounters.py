@@ -1,0 +1,72 @@
+"""Flying an encounter through the real programs: a raider's tree and a guard's tree as one
+individual of two trees, ``convert`` to one module of two roles, ``simulate`` on the guard
+map; each team's fitness read from the report's ``teams`` (docs/model.md §7).
+
+The sequence is the single-swarm run's own (:func:`gp.evaluation.individual.evaluate_in`),
+in the encounter's folder; only the reading of both teams' figures is added.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from gp.engine.coevolution import Encounter, Flight
+from gp.engine.jobs import Job
+from gp.evaluation.individual import FileEvaluator, evaluate_in, individual_files
+from gp.params import Params
+
+
+class FileEncounters:
+    """The :class:`gp.engine.coevolution.EncounterEvaluator` of a local run: the run's
+    convert and simulate servers, files under the run's directory."""
+
+    def __init__(self, directory: Path, params: Params) -> None:
+        self.directory = directory.absolute()
+        self.params = params
+        self.programs = FileEvaluator(self.directory, params)
+        self.threads: int | None = self.programs.threads
+        self._by_trials: dict[int, Params] = {params.trials: params}
+
+    def fly(self, encounter: Encounter) -> Flight:
+        folder = self.directory / encounter.folder
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            return Flight((0.0, 0.0), failure=f"cannot make {folder}: {exc.strerror}")
+        params = self._params(encounter.trials)
+        job = Job(encounter.number, encounter.trees, encounter.seed)
+        convert, simulate = self.programs.convert.run, self.programs.simulate.run
+        result = evaluate_in(folder, job, params, convert, simulate)
+        if not result.ok:
+            return Flight((0.0, 0.0), result.seconds, result.sim_seconds, result.failure)
+        report = individual_files(folder, encounter.number)[2]
+        try:
+            teams = team_fitness(json.loads(report.read_text()))
+        except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
+            failure = f"simulate wrote no teams' fitness in {report.name}: {exc}"
+            return Flight((0.0, 0.0), result.seconds, result.sim_seconds, failure)
+        return Flight(teams, result.seconds, result.sim_seconds)
+
+    def _params(self, trials: int) -> Params:
+        """The run's parameters at ``trials`` (the master tournament flies its own)."""
+        if trials not in self._by_trials:
+            self._by_trials[trials] = self.params.replace(trials=trials)
+        return self._by_trials[trials]
+
+    def close(self, now: bool = False) -> None:
+        self.programs.close(now)
+
+
+def team_fitness(report: dict) -> tuple[float, float]:
+    """The raiders' and the guards' fitness in a guard mission's report: each the mean of
+    its team's figure over the trials. ValueError if one is not a finite number."""
+    trials = report["trials"]
+    means = []
+    for team in (0, 1):
+        mean = sum(float(trial["teams"][team]["fitness"]) for trial in trials) / len(trials)
+        if not math.isfinite(mean):
+            raise ValueError(f"team {team}'s fitness is {mean}")
+        means.append(mean)
+    return means[0], means[1]

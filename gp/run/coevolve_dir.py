@@ -1,0 +1,130 @@
+"""A coevolution run's directory (``gp coevolve``) and its checkpoint.
+
+- ``params.toml``: the parameters fully resolved; ``summary.json``; ``checkpoint.json``;
+- ``raiders/`` and ``guards/``: each side's ``evolution.csv`` (gp evolve's columns, its
+  evaluations numbered within the side), ``failures.log``, ``encounters/eNNNNNN/`` (each
+  encounter's files), ``champion.sexpr`` (the side's champion: :mod:`gp.run.master`);
+- ``champion.sexpr``: both champions as one individual of two trees (roles 0 and 1),
+  which ``convert`` makes a module that ``simulate --map guard --set roles=…`` flies;
+- ``master.csv``, ``master.png``, ``master/``: the master tournament.
+
+Each side's folder is a :class:`gp.run.rundir.RunDir` for its rows and failures, so the
+rows are written and truncated on a resume by the single-swarm run's own code; the lock
+is the top directory's. The checkpoint holds both sides' states as gp evolve's checkpoint
+stores one (:mod:`gp.run.checkpoint`), the generation champions and the random state.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from gp.engine.coevolution import CoState
+from gp.engine.opponents import SIDES
+from gp.errors import GPError, naming_the_file
+from gp.params import Params, load_file, resolve, to_toml
+from gp.run.checkpoint import (
+    digest,
+    member_entry,
+    member_from,
+    recorded,
+    state_entry,
+    state_from,
+)
+from gp.run.lock import DirectoryLock
+from gp.run.outdir import claim
+from gp.run.rundir import RunDir, columns
+from primitives.atomic_write import remove_stale_temporaries, write_atomically
+from primitives.csv_text import csv_line
+
+KIND = "coevolution"
+VERSION = 1
+
+
+class CoRunDir:
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.params_file = path / "params.toml"
+        self.checkpoint = path / "checkpoint.json"
+        self.summary = path / "summary.json"
+        self.sides = [RunDir(path / name) for name in SIDES]
+        self.lock = DirectoryLock(path, "coevolution run directory")
+
+    @classmethod
+    def create(cls, path: Path, params: Params, force: bool = False) -> CoRunDir:
+        """A new run directory, locked; an existing one replaced only with ``force``."""
+        run = cls(path)
+        what = "coevolution run directory"
+        run.lock = claim(path, what, None, _is_coevolution_run, force, resumable=True)
+        try:
+            with naming_the_file():
+                write_atomically(run.params_file, to_toml(params))
+                for side in run.sides:
+                    side.path.mkdir(exist_ok=True)
+                    side.objectives = params.objective_names
+                    write_atomically(side.csv, csv_line(columns(side.objectives)))
+        except BaseException:
+            run.release()
+            raise
+        return run
+
+    @classmethod
+    def open(cls, path: Path) -> CoRunDir:
+        """An existing run directory, locked."""
+        run = cls(path)
+        if not _is_coevolution_run(path):
+            raise GPError(f"{path} is not a coevolution run directory: expected params.toml "
+                          f"and {', '.join(SIDES)}/ in it")  # fmt: skip
+        run.lock.acquire()
+        for folder in (run.path, *(side.path for side in run.sides)):
+            remove_stale_temporaries(folder)
+        return run
+
+    def release(self) -> None:
+        self.lock.release()
+
+    def params(self) -> Params:
+        return resolve(Params(), load_file(self.params_file), str(self.params_file))
+
+    def save(self, state: CoState, params: Params) -> None:
+        """Write the checkpoint atomically: a kill leaves the previous one or this one."""
+        data: dict[str, Any] = {"kind": KIND, "version": VERSION}
+        data["params"] = recorded(params)
+        data["params_sha256"] = digest(data["params"])
+        data["sides"] = [state_entry(_with_rng(s, state.rng_state)) for s in state.sides]
+        data["champions"] = [[member_entry(m) for m in side] for side in state.champions]
+        data["elapsed"] = state.elapsed
+        with naming_the_file():
+            write_atomically(self.checkpoint, json.dumps(data))
+
+    def load(self, params: Params) -> CoState:
+        """The checkpoint's state; GPError if it is unreadable or was written with other
+        parameters than ``params`` (params.toml edited since)."""
+        try:
+            data = json.loads(self.checkpoint.read_text())
+            if data.get("kind") != KIND or data.get("version") != VERSION:
+                raise ValueError(f"expected a {KIND} checkpoint of version {VERSION}")
+            sides = [state_from(entry) for entry in data["sides"]]
+            champions = [[member_from(m) for m in side] for side in data["champions"]]
+            state = CoState(sides, champions, sides[0].rng_state, float(data["elapsed"]))
+        except FileNotFoundError:
+            raise GPError(f"no checkpoint at {self.checkpoint}: was the run started?") from None
+        except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
+            raise GPError(f"unreadable checkpoint {self.checkpoint}: {exc}") from None
+        if digest(recorded(params)) != data["params_sha256"]:
+            raise GPError(
+                f"--resume {self.path}: params.toml differs from the checkpoint's parameters "
+                "(edited since the run started?): put it back, or start a new run"
+            )
+        return state
+
+
+def _with_rng(side: Any, rng_state: tuple) -> Any:
+    """A side's state carrying the run's one random state (both sides draw from it)."""
+    side.rng_state = rng_state
+    return side
+
+
+def _is_coevolution_run(path: Path) -> bool:
+    return (path / "params.toml").exists() and all((path / name).is_dir() for name in SIDES)
