@@ -1,0 +1,133 @@
+"""gp coevolve on the command line: refusals before anything flies, and a real run."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from gp.cli import main
+from gp.run.master import COLUMNS
+from gp.run.rundir import TIMING_COLUMNS
+
+QUICK = ["--preset", "coevo-quick"]
+# a real run of seconds: populations of 4, 12 evaluations, short flights
+TINY = [*QUICK, "--set", "population=4", "--set", "evaluations=12", "--set", "opponent_k=1",
+        "--set", "hall_of_fame=1", "--set", "champion_trials=1", "--set", "time=5.0000001",
+        "--workers", "2"]  # fmt: skip
+
+
+def gp(*args):
+    return CliRunner().invoke(main, list(args))
+
+
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        (["opponents=round-robin"],
+         "opponents: expected 'elite+random' or 'elite' or 'random', got 'round-robin'"),
+        (["opponent_k=21"],
+         "opponent_k: expected an integer from 0 to the other population's size (20), got 21"),
+        (["opponent_k=-1"], "opponent_k: expected an integer from 0 to"),
+        (["opponents=random", "opponent_k=0"], "opponent_k: expected an integer from 1 to"),
+        (["hall_of_fame=-1"], "hall_of_fame: expected an integer from 0"),
+        (["roles=20,0"], "roles: expected vehicle counts ≥ 1, one per tree, got [20, 0]"),
+        (["roles=20"], "roles: expected two teams' counts, raiders then guards (e.g. 10,10), "
+                       "got [20]"),
+        (["evaluations=30"], "evaluations: expected at least both initial populations "
+                             "(2 × 20 = 40), got 30"),
+        (["breed_ahead=4"], "breed_ahead: coevolution expects 1"),
+        (["primitive_set=T0", "map=baseline"],
+         'map baseline: coevolution flies raiders against guards: expected a map of [mission] '
+         'kind = "guard" (e.g. --map guard), got one of targets'),
+    ],
+)  # fmt: skip
+def test_bad_settings_are_refused_before_anything_flies(tmp_path, settings, message):
+    out = tmp_path / "run"
+    sets = [arg for setting in settings for arg in ("--set", setting)]
+    result = gp("coevolve", *QUICK, *sets, "--out", str(out))
+    assert result.exit_code == 1, result.output
+    assert message in result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    out = tmp_path_factory.mktemp("coevolve") / "run"
+    result = gp("coevolve", *TINY, "--out", str(out), "--quiet")
+    assert result.exit_code == 0, result.output
+    return out, result.output
+
+
+def test_a_tiny_run_writes_both_populations_champions_and_the_master_tournament(finished):
+    out, output = finished
+    for name in ("params.toml", "summary.json", "checkpoint.json", "champion.sexpr",
+                 "master.csv", "master.png", "raiders/evolution.csv", "guards/evolution.csv",
+                 "raiders/champion.sexpr", "guards/champion.sexpr"):  # fmt: skip
+        assert (out / name).is_file(), name
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["sides"]["raiders"]["failures"] == 0
+    assert summary["sides"]["guards"]["evaluations"] == 6
+    assert summary["master_pairs"] == 4  # generations 0 and the end's, each side
+    assert "raiders: champion of generation" in output
+    assert "guards: champion of generation" in output
+
+
+def test_the_champions_fly_as_one_module_of_two_roles(finished, tmp_path):
+    out, _ = finished
+    with open(out / "master.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert tuple(rows[0]) == COLUMNS and all(row["failure"] == "no" for row in rows)
+    module = tmp_path / "champion.py"
+    bin_dir = Path(sys.executable).parent
+    subprocess.run([bin_dir / "convert", out / "champion.sexpr", "-o", module], check=True)
+    flown = subprocess.run(
+        [bin_dir / "simulate", module, "--map", "guard", "--set", "roles=10,10", "--trials",
+         "1", "--time", "5", "--json"], check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    assert len(json.loads(flown.stdout)["trials"][0]["teams"]) == 2
+
+
+def rows_of(path):
+    with open(path, newline="") as handle:
+        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS}
+                for row in csv.DictReader(handle)]  # fmt: skip
+
+
+def test_the_same_seed_gives_the_same_run(finished, tmp_path):
+    out, _ = finished
+    again = tmp_path / "again"
+    assert gp("coevolve", *TINY, "--out", str(again), "--quiet").exit_code == 0
+    for side in ("raiders", "guards"):
+        assert rows_of(again / side / "evolution.csv") == rows_of(out / side / "evolution.csv")
+    for name in ("champion.sexpr", "master.csv", "params.toml"):
+        assert (again / name).read_text() == (out / name).read_text()
+
+
+def test_a_resume_of_a_finished_run_ends_the_same(finished):
+    out, _ = finished
+    before = (out / "master.csv").read_text()
+    result = gp("coevolve", "--resume", str(out), "--quiet", "--workers", "1")
+    assert result.exit_code == 0, result.output
+    assert (out / "master.csv").read_text() == before
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--set", "opponent_k=2"], "--resume keeps the run's parameters in params.toml"),
+        (["--out", "elsewhere"], "do not give --out too"),
+    ],
+)
+def test_a_resume_refuses_what_would_change_the_run(finished, args, message):
+    out, _ = finished
+    result = gp("coevolve", "--resume", str(out), *args)
+    assert result.exit_code == 1 and message in result.output
+
+
+def test_the_group_lists_coevolve():
+    assert "coevolve" in gp("--help").output
