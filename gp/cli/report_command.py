@@ -14,12 +14,14 @@ from pathlib import Path
 
 import click
 
+from gp.cli.coevolution_report import coevolution_lines, is_coevolution_run
 from gp.errors import GPError, reported_on_the_command_line
 from gp.evaluation.programs import command_name
 from gp.plots import diversity
 from gp.run import checkpoint
+from gp.run.coevolve_dir import CoRunDir
 from gp.run.finish import validation_line
-from gp.run.rundir import FAILURE_ENTRY, RunDir
+from gp.run.rundir import RunDir
 from primitives.streams import write_stdout
 
 
@@ -35,6 +37,13 @@ def report(run_dir: Path) -> None:
                 f"{run_dir} is a gp multirun directory: its report is {run_dir / 'report.md'}; "
                 f"gp report takes one of its runs, e.g. {run_dir / 'run-000'}"
             )
+        if is_coevolution_run(run_dir):
+            coevolution = CoRunDir(run_dir)
+            for line in coevolution_lines(coevolution):
+                write_stdout(f"{line}\n")
+            coevolution.redraw_fitness(coevolution.params().population)
+            write_stdout(f"redrew {run_dir / 'fitness.png'}\n")
+            return
         if not run.params_file.is_file():
             raise GPError(f"{run_dir} is not a run directory: it has no params.toml")
         for line in state_lines(run):
@@ -65,7 +74,7 @@ def state_lines(run: RunDir) -> list[str]:
     if point.state.elapsed > 0:
         rate = point.state.inserted / point.state.elapsed
         lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
-    failed = _failures(run)
+    failed = run.failure_count()
     lines.append(f"failures {failed} of {done}" + (f" (see {run.failures})" if failed else ""))
     return lines + _diversity(rows, population) + _validated(run)
 
@@ -138,12 +147,6 @@ def _percent(share: float) -> str:
     below the threshold of convergence never reads as 5 %."""
     value = round(100 * share) if share >= 0.1 else math.floor(1000 * share + 1e-9) / 10
     return f"{value:g} %"
-
-
-def _failures(run: RunDir) -> int:
-    if not run.failures.is_file():
-        return 0
-    return len(FAILURE_ENTRY.findall(run.failures.read_text()))
 
 
 def _validated(run: RunDir) -> list[str]:

@@ -67,6 +67,24 @@ def fitness_figure(rows: list[dict], population: int, title: str = "") -> Figure
     return figure
 
 
+def plot_sides(sides: dict[str, Path], population: int, title: str = "") -> bytes:
+    """A coevolution run's two fitness curves (gp coevolve): a panel per side of the best
+    so far and the population mean against that side's evaluations, as PNG bytes."""
+    figure = Figure(figsize=(8, 3.2 * len(sides)), dpi=100)
+    FigureCanvasAgg(figure)
+    axes = np.atleast_1d(figure.subplots(len(sides), 1, sharex=True))
+    for panel, (name, path) in zip(axes, sides.items(), strict=True):
+        with open(path, newline="") as handle:
+            rows = list(csv.DictReader(handle))
+        _fitness(panel, np.array([int(r["evaluation"]) for r in rows]), rows)
+        _generations(panel, len(rows), population)
+        panel.set_title(f"{name}: {len(rows)} evaluations", fontsize="medium")
+    figure.suptitle(title)
+    axes[-1].set_xlabel("evaluation of the side (dotted: its generations)")
+    figure.tight_layout()
+    return png_bytes(figure)
+
+
 def _fitness(axes: Axes, x: np.ndarray, rows: list[dict]) -> None:
     where = " (all islands)" if any(r.get("island", "0") not in ("0", "") for r in rows) else ""
     for column, label in (("population_mean", "population mean"), ("best_so_far", "best so far")):

@@ -117,6 +117,7 @@ def finish(
         write_atomically(run_dir.path / "champion.sexpr", individual_text(both))
         write_atomically(run_dir.path / "master.csv", master.table(tournament, state.champions))
         write_atomically(run_dir.path / "master.png", plot_master(tournament.matrices, title))
+        run_dir.redraw_fitness(params.population)
         summary = _summary(params, state, tournament, chosen)
         write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")
     return summary

@@ -1,6 +1,7 @@
 """A coevolution run's directory (``gp coevolve``) and its checkpoint.
 
 - ``params.toml``: the parameters fully resolved; ``summary.json``; ``checkpoint.json``;
+  ``fitness.png``: both sides' best so far and population mean (``gp report`` redraws it);
 - ``raiders/`` and ``guards/``: each side's ``evolution.csv`` (gp evolve's columns, its
   evaluations numbered within the side), ``failures.log``, ``encounters/eNNNNNN/`` (each
   encounter's files), ``champion.sexpr`` (the side's champion: :mod:`gp.run.master`);
@@ -86,6 +87,16 @@ class CoRunDir:
 
     def params(self) -> Params:
         return resolve(Params(), load_file(self.params_file), str(self.params_file))
+
+    def redraw_fitness(self, population: int) -> None:
+        """Draw both sides' evolution.csv into fitness.png: the two fitness curves."""
+        from gp.plots.fitness import plot_sides  # matplotlib is slow to import: only to draw
+
+        csvs = {name: side.csv for name, side in zip(SIDES, self.sides, strict=True)}
+        with naming_the_file():
+            write_atomically(
+                self.path / "fitness.png", plot_sides(csvs, population, self.path.name)
+            )
 
     def save(self, state: CoState, params: Params) -> None:
         """Write the checkpoint atomically: a kill leaves the previous one or this one."""

@@ -129,6 +129,12 @@ class RunDir:
                     write_atomically(self.failures, text[: entry.start()])
                     return
 
+    def failure_count(self) -> int:
+        """The entries of failures.log: the failed evaluations written so far."""
+        if not self.failures.is_file():
+            return 0
+        return len(FAILURE_ENTRY.findall(self.failures.read_text()))
+
     def append(self, row: Row) -> None:
         self._append(self.csv, csv_line(_cells(row, self.objectives)))
 

@@ -65,7 +65,7 @@ def finished(tmp_path_factory):
 
 def test_a_tiny_run_writes_both_populations_champions_and_the_master_tournament(finished):
     out, output = finished
-    for name in ("params.toml", "summary.json", "checkpoint.json", "champion.sexpr",
+    for name in ("params.toml", "summary.json", "checkpoint.json", "champion.sexpr", "fitness.png",
                  "master.csv", "master.png", "raiders/evolution.csv", "guards/evolution.csv",
                  "raiders/champion.sexpr", "guards/champion.sexpr"):  # fmt: skip
         assert (out / name).is_file(), name
@@ -131,3 +131,16 @@ def test_a_resume_refuses_what_would_change_the_run(finished, args, message):
 
 def test_the_group_lists_coevolve():
     assert "coevolve" in gp("--help").output
+
+
+def test_report_of_a_coevolution_run_shows_both_sides_and_draws_their_curves(finished):
+    out, _ = finished
+    (out / "fitness.png").unlink()
+    result = gp("report", str(out))
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0] == f"coevolution run {out}: finished"
+    assert lines[1].startswith("raiders: evaluations 6 of 6 (generation 1), best ")
+    assert lines[2].startswith("guards: evaluations 6 of 6 (generation 1), best ")
+    assert "raiders' champion: generation" in result.output
+    assert (out / "fitness.png").is_file()
