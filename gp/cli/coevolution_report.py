@@ -9,8 +9,8 @@ from pathlib import Path
 
 from gp.engine.opponents import SIDES
 from gp.errors import GPError
-from gp.evaluation.programs import command_name
 from gp.run.coevolve_dir import CoRunDir
+from gp.run.guide import run_status
 
 
 def is_coevolution_run(path: Path) -> bool:
@@ -35,12 +35,7 @@ def coevolution_lines(run: CoRunDir) -> list[str]:
 
 
 def _status(run: CoRunDir) -> str:
-    holder = run.lock.holder()
-    if holder is not None:
-        return f"running (process {holder})"
-    if run.summary.is_file():
-        return "finished"
-    return f"stopped; go on with: {command_name('gp')} coevolve --resume {run.path}"
+    return run_status(run.lock, run.summary, "coevolve", run.path)
 
 
 def _rows(path: Path) -> list[dict[str, str]]:

@@ -4,6 +4,7 @@ Coevolution), new or resumed."""
 from __future__ import annotations
 
 import shlex
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -68,7 +69,7 @@ def coevolve(
         raise click.ClickException(f"interrupted{where}") from None
 
 
-def checked_params(params: Params, say: Any = None) -> Params:
+def checked_params(params: Params, say: Callable[[str], None] | None = None) -> Params:
     """``params`` if a coevolution can run them, refused before anything flies: the
     engine's own bounds, then coevolution's, then simulate's judgement of an encounter
     (which must be on a guard mission); simulate's kernels compiled first if needed."""

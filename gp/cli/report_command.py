@@ -16,11 +16,11 @@ import click
 
 from gp.cli.coevolution_report import coevolution_lines, is_coevolution_run
 from gp.errors import GPError, reported_on_the_command_line
-from gp.evaluation.programs import command_name
 from gp.plots import diversity
 from gp.run import checkpoint
 from gp.run.coevolve_dir import CoRunDir
 from gp.run.finish import validation_line
+from gp.run.guide import run_status
 from gp.run.rundir import RunDir
 from primitives.streams import write_stdout
 
@@ -80,12 +80,7 @@ def state_lines(run: RunDir) -> list[str]:
 
 
 def _status(run: RunDir) -> str:
-    holder = run.lock.holder()
-    if holder is not None:
-        return f"running (process {holder})"
-    if run.summary.is_file():
-        return "finished"
-    return f"stopped; go on with: {command_name('gp')} evolve --resume {run.path}"
+    return run_status(run.lock, run.summary, "evolve", run.path)
 
 
 _COLUMNS = ("best_so_far", "population_mean")  # of evolution.csv, that the report reads

@@ -10,6 +10,7 @@ from typing import Any
 from gp.evaluation.individual import evaluation_args
 from gp.evaluation.programs import command_name
 from gp.params import Params
+from gp.run.lock import DirectoryLock
 
 RUN_FILES = (
     "evolution.csv", "best.sexpr", "best.py", "champion.sexpr", "champion.py",
@@ -82,3 +83,13 @@ def multirun_lines(path: Path, result: dict[str, Any], where: str) -> list[str]:
         compare,
     ]
     return [*lines, "next:", *(f"  {shlex.join(c)}" for c in commands)]
+
+
+def run_status(lock: DirectoryLock, summary: Path, command: str, path: Path) -> str:
+    """Running (by whom), finished, or stopped and the ``gp COMMAND --resume`` that goes on."""
+    holder = lock.holder()
+    if holder is not None:
+        return f"running (process {holder})"
+    if summary.is_file():
+        return "finished"
+    return f"stopped; go on with: {command_name('gp')} {command} --resume {path}"
