@@ -75,13 +75,7 @@ def checked_params(params: Params, say: Callable[[str], None] | None = None) -> 
     (which must be on a guard mission); simulate's kernels compiled first if needed."""
     for problem in coevolution_problems(vars(params)):
         raise GPError(f"bad parameters for gp coevolve: {problem}")
-    described = check_simulation(params)
-    mission = described.get("map", {}).get("mission", "targets")
-    if mission != "guard":
-        raise GPError(
-            f"map {params.map}: coevolution flies raiders against guards: expected a map of "
-            f'[mission] kind = "guard" (e.g. --map guard), got one of {mission}'
-        )
+    described = check_simulation(params, coevolution=True)
     if say is not None and not kernels_cached(described):
         compile_kernels(params, say)
     return params

@@ -25,15 +25,18 @@ DESCRIBE_SECONDS = 120.0  # simulate starts (imports numpy and its kernels) and 
 BREVE_STEP = 0.05  # the step simulate weighs its sums and its crash penalty by (docs/model.md §7)
 
 
-def check_simulation(params: Params) -> dict[str, Any]:
+def check_simulation(params: Params, coevolution: bool = False) -> dict[str, Any]:
     """simulate's description of the run's simulations (:func:`describe`); GPError with
-    simulate's message if it refuses them."""
+    simulate's message if it refuses them, or where the map's teams do not fit the run: a
+    guard mission's two teams evolve against each other (``coevolution``), never as one
+    swarm."""
     answer = _describe(params)
     if not answer.ok:
         message = answer.stderr.strip().removeprefix("Error: ") or f"exit {answer.exit}"
         raise GPError(f"simulate refuses the run's simulations: {message}")
     described = _described(answer.stdout)
     _check_mission(params, described)
+    _check_teams(params, described, coevolution)
     bound = fitness_bound(described) if described else None
     if bound is not None and not params.worst_fitness > bound:
         raise GPError(
@@ -42,6 +45,21 @@ def check_simulation(params: Params) -> dict[str, Any]:
             "never beats a flown one"
         )
     return described
+
+
+def _check_teams(params: Params, described: dict[str, Any], coevolution: bool) -> None:
+    mission = described.get("map", {}).get("mission", "targets")
+    if coevolution and mission != "guard":
+        raise GPError(
+            f"map {params.map}: coevolution flies raiders against guards: expected a map of "
+            f'[mission] kind = "guard" (e.g. --map guard), got one of {mission}'
+        )
+    if not coevolution and mission == "guard":
+        raise GPError(
+            f"map {params.map}: a guard mission's raiders and guards evolve against each "
+            "other: expected gp coevolve (e.g. gp coevolve --preset coevo-quick), got a "
+            "run of one swarm, which the raiders' fitness alone would judge"
+        )
 
 
 def describe(params: Params) -> dict[str, Any]:

@@ -116,6 +116,10 @@ def test_a_simulation_simulate_refuses_is_refused_before_the_run_starts(tmp_path
         pytest.param(["--map", "shifting-goals", "--set", "time=20"], "map shifting-goals: "
                      "events[0] at 50: expected events before the flight's end 20",
                      marks=pytest.mark.slow),
+        # a guard mission's two teams as one swarm (issue 35): gp coevolve is the run
+        pytest.param(["--preset", "coevo-quick", "--population", "3", "--evaluations", "5"],
+                     "map guard: a guard mission's raiders and guards evolve against each "
+                     "other: expected gp coevolve"),
     ],
 )  # fmt: skip
 def test_what_a_mission_cannot_give_is_refused_before_the_run_starts(tmp_path, settings, message):
