@@ -98,6 +98,7 @@ def rows_of(path):
                 for row in csv.DictReader(handle)]  # fmt: skip
 
 
+@pytest.mark.slow  # a second real run, about 10 s
 def test_the_same_seed_gives_the_same_run(finished, tmp_path):
     out, _ = finished
     again = tmp_path / "again"
@@ -108,6 +109,7 @@ def test_the_same_seed_gives_the_same_run(finished, tmp_path):
         assert (again / name).read_text() == (out / name).read_text()
 
 
+@pytest.mark.slow  # a second real run, about 10 s
 def test_a_resume_of_a_finished_run_ends_the_same(finished):
     out, _ = finished
     before = (out / "master.csv").read_text()

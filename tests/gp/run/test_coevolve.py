@@ -60,14 +60,25 @@ def test_a_run_writes_both_populations_champions_and_the_master_tournament(tmp_p
     assert (path / "champion.sexpr").read_text().startswith("Tree 0:\n")
 
 
+@pytest.mark.slow  # the resume test above runs the same run twice too
 def test_the_same_seed_gives_the_same_files(tmp_path):
     params = coevo_params()
     first = contents(whole_run(tmp_path / "a", params))
     assert contents(whole_run(tmp_path / "b", params)) == first
 
 
+SLOW = pytest.mark.slow  # each a whole run twice, about 5 s: one in the default suite
+
+
 @pytest.mark.parametrize(  # initial, founded, bred, last; checkpoints at every row or none
-    ("kill_at", "checkpoint_seconds"), [(1, 0.0), (7, 1e9), (13, 0.0), (22, 1e9), (29, 0.0)]
+    ("kill_at", "checkpoint_seconds"),
+    [
+        pytest.param(1, 0.0, marks=SLOW),
+        pytest.param(7, 1e9, marks=SLOW),
+        (13, 0.0),
+        pytest.param(22, 1e9, marks=SLOW),
+        pytest.param(29, 0.0, marks=SLOW),
+    ],
 )
 def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, checkpoint_seconds):
     params = coevo_params()
