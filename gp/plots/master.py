@@ -35,3 +35,18 @@ def plot_master(matrices: tuple[np.ndarray, np.ndarray], title: str) -> bytes:
     figure.suptitle(title)
     figure.tight_layout()
     return png_bytes(figure, title)
+
+
+def plot_ciao(curves: tuple[np.ndarray, np.ndarray], title: str) -> bytes:
+    """PNG bytes: each side's CIAO curve (gp.run.master.ciao), generation by generation."""
+    figure = Figure(figsize=(6.4, 4.0), dpi=80)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot(1, 1, 1)
+    for team, curve in zip(TEAMS, curves, strict=True):
+        axes.plot(np.arange(len(curve)), curve, marker="o", label=team)
+    axes.set_xlabel("champion of generation")
+    axes.set_ylabel("mean fitness against the other's champions\nof that generation and before")
+    axes.legend()
+    figure.suptitle(title)
+    figure.tight_layout()
+    return png_bytes(figure, title)

@@ -104,7 +104,7 @@ def finish(
     run_dir: CoRunDir, params: Params, state: CoState, tournament: master.Tournament
 ) -> dict[str, Any]:
     """Write the champions, the master tournament and summary.json; the summary."""
-    from gp.plots.master import plot_master  # matplotlib is slow to import: only to draw
+    from gp.plots.master import plot_ciao, plot_master  # slow to import: only to draw
 
     chosen = [tournament.champion(side) for side in (0, 1)]
     champions = [state.champions[side][chosen[side]] for side in (0, 1)]
@@ -117,6 +117,10 @@ def finish(
         write_atomically(run_dir.path / "champion.sexpr", individual_text(both))
         write_atomically(run_dir.path / "master.csv", master.table(tournament, state.champions))
         write_atomically(run_dir.path / "master.png", plot_master(tournament.matrices, title))
+        curves = master.ciao(tournament)
+        write_atomically(run_dir.path / "ciao.csv", master.ciao_table(curves))
+        ciao_title = f"{run_dir.path.name}: current champions against ancestral opponents"
+        write_atomically(run_dir.path / "ciao.png", plot_ciao(curves, ciao_title))
         run_dir.redraw_fitness(params.population)
         summary = _summary(params, state, tournament, chosen)
         write_atomically(run_dir.summary, json.dumps(summary, indent=2) + "\n")

@@ -7,7 +7,8 @@
   encounter's files), ``champion.sexpr`` (the side's champion: :mod:`gp.run.master`);
 - ``champion.sexpr``: both champions as one individual of two trees (roles 0 and 1),
   which ``convert`` makes a module that ``simulate --map guard --set roles=…`` flies;
-- ``master.csv``, ``master.png``, ``master/``: the master tournament.
+- ``master.csv``, ``master.png``, ``master/``: the master tournament; ``ciao.csv``,
+  ``ciao.png``: its CIAO curves (gp.run.master.ciao).
 
 Each side's folder is a :class:`gp.run.rundir.RunDir` for its rows and failures, so the
 rows are written and truncated on a resume by the single-swarm run's own code; the lock

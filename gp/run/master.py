@@ -64,6 +64,35 @@ def fly(params: Params, evaluator: EncounterEvaluator, champions: list[list[Memb
     return Tournament(matrices, failures)
 
 
+def ciao(tournament: Tournament) -> tuple[np.ndarray, np.ndarray]:
+    """CIAO curves (Cliff & Miller's current individual against ancestral opponents), read
+    from the master matrix: for each side, generation g's champion's mean fitness against
+    the other side's champions of generations 0 … g (a failed pair counts as missing). A
+    side that progresses falls; one that cycles rises again against what it once beat."""
+    curves = []
+    for side, matrix in enumerate(tournament.matrices):
+        own = matrix if side == 0 else matrix.T  # [own generation, other's generation]
+        curve = np.full(own.shape[0], np.nan)
+        for g in range(own.shape[0]):
+            ancestors = own[g, : min(g, own.shape[1] - 1) + 1]
+            finite = ancestors[np.isfinite(ancestors)]
+            curve[g] = finite.mean() if finite.size else np.nan
+        curves.append(curve)
+    return curves[0], curves[1]
+
+
+CIAO_COLUMNS = ("generation", "raiders", "guards")
+
+
+def ciao_table(curves: tuple[np.ndarray, np.ndarray]) -> str:
+    """ciao.csv's text: a row a generation, each side's mean against its ancestors."""
+    rows = []
+    for g in range(max(len(c) for c in curves)):
+        cells = [float(c[g]) if g < len(c) and np.isfinite(c[g]) else None for c in curves]
+        rows.append({"generation": g, "raiders": cells[0], "guards": cells[1]})
+    return csv_text(CIAO_COLUMNS, rows)
+
+
 def _encounter(params: Params, raider: Member, guard: Member, seed: int, number: int) -> Encounter:
     trees = (raider.trees[0], guard.trees[0])
     return Encounter(trees, seed, params.champion_trials, "master", number)

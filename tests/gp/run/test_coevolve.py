@@ -12,8 +12,8 @@ from gp.run.coevolve import execute, new_run, reopen_run
 from gp.run.rundir import TIMING_COLUMNS
 from tests.gp.engine.test_coevolution import ToyEncounters, coevo_params
 
-FILES = ("champion.sexpr", "master.csv", "raiders/champion.sexpr", "guards/champion.sexpr",
-         "params.toml")  # fmt: skip
+FILES = ("champion.sexpr", "master.csv", "ciao.csv", "raiders/champion.sexpr",
+         "guards/champion.sexpr", "params.toml")  # fmt: skip
 
 
 class KilledError(Exception):
@@ -46,7 +46,7 @@ def whole_run(path, params):
 def test_a_run_writes_both_populations_champions_and_the_master_tournament(tmp_path):
     params = coevo_params()
     path = whole_run(tmp_path / "run", params)
-    written = ("summary.json", "checkpoint.json", "master.png", "raiders/evolution.csv",
+    written = ("summary.json", "checkpoint.json", "master.png", "ciao.png", "raiders/evolution.csv",
                "guards/evolution.csv", "raiders/fitness.png")  # fmt: skip
     for name in (*FILES, *written):
         assert (path / name).is_file(), name
