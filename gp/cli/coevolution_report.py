@@ -51,11 +51,14 @@ def _champions(run: CoRunDir) -> list[str]:
         return []
     try:
         sides = json.loads(run.summary.read_text())["sides"]
-        return [
+        lines = [
             f"{name}' champion: generation {sides[name]['champion_generation']}, mean "
             f"{sides[name]['champion_master_fitness']:.6g} over the master tournament "
             f"({run.path / 'master.png'})"
             for name in SIDES
         ]
+        if (run.path / "ciao.png").is_file():  # runs finished before the curves have none
+            lines.append(f"against ancestral opponents (CIAO): {run.path / 'ciao.png'}")
+        return lines
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise GPError(f"cannot read {run.summary}: {exc}") from None

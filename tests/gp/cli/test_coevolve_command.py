@@ -66,7 +66,8 @@ def finished(tmp_path_factory):
 def test_a_tiny_run_writes_both_populations_champions_and_the_master_tournament(finished):
     out, output = finished
     for name in ("params.toml", "summary.json", "checkpoint.json", "champion.sexpr", "fitness.png",
-                 "master.csv", "master.png", "raiders/evolution.csv", "guards/evolution.csv",
+                 "master.csv", "master.png", "ciao.csv", "ciao.png", "raiders/evolution.csv",
+                 "guards/evolution.csv",
                  "raiders/champion.sexpr", "guards/champion.sexpr"):  # fmt: skip
         assert (out / name).is_file(), name
     summary = json.loads((out / "summary.json").read_text())
@@ -145,4 +146,5 @@ def test_report_of_a_coevolution_run_shows_both_sides_and_draws_their_curves(fin
     assert lines[1].startswith("raiders: evaluations 6 of 6 (generation 1), best ")
     assert lines[2].startswith("guards: evaluations 6 of 6 (generation 1), best ")
     assert "raiders' champion: generation" in result.output
+    assert f"against ancestral opponents (CIAO): {out / 'ciao.png'}" in lines
     assert (out / "fitness.png").is_file()
