@@ -288,8 +288,8 @@ def test_a_mission_run_selects_on_fuel_and_time_and_its_best_reproduces(tmp_path
     trials = flown["trials"]
     assert float(row["fuel"]) == sum(t["fuel"] for t in trials) / len(trials)
     assert flown["config"]["fuel_weight"] == 0.5 and flown["map"]["mission"] == "tracking"
-    for t in trials:  # the fuel term is in each trial's fitness: C + D + CP (no factor) + it
-        plain = t["center_dist"] + t["target_dist"] + t["crash_penalty"]
+    for t in trials:  # the fuel term is in each trial's fitness: C + D + A + CP (no factor) + it
+        plain = t["center_dist"] + t["target_dist"] + t["away"] + t["crash_penalty"]
         assert t["fitness"] == pytest.approx(plain + 0.5 * t["fuel"], rel=1e-12)
     summary = json.loads((out / "summary.json").read_text())
     again = subprocess.run(
