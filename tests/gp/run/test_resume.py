@@ -80,7 +80,14 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, ch
     assert best_of(run_dir.path) == best_of(whole)
 
 
-@pytest.mark.parametrize(("kill_at", "checkpoint_seconds"), [(20, 0.0), (45, 1e9), (79, 0.0)])
+@pytest.mark.parametrize(
+    ("kill_at", "checkpoint_seconds"),
+    [  # the default suite keeps the middle kill point of each mode (its time budget)
+        pytest.param(20, 0.0, marks=pytest.mark.slow),
+        (45, 1e9),
+        pytest.param(79, 0.0, marks=pytest.mark.slow),
+    ],
+)
 @pytest.mark.parametrize("mode", MODES)
 def test_a_killed_nsga2_or_island_run_resumes_to_the_same_end(
     tmp_path, monkeypatch, mode, kill_at, checkpoint_seconds
