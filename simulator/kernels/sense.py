@@ -58,7 +58,10 @@ def sense_all(
     if wants[11]:
         nearest_unseen(state, scoring.recon, out[11])
     if wants[12]:  # the other team, on a guard mission: the other role, as above
-        _other_role_offsets(pos, sensing, first, second, out[12])
+        if wants[10]:
+            out[12][:] = out[10]
+        else:
+            _other_role_offsets(pos, sensing, first, second, out[12])
     if not (wants[:8].any()):
         return
     rows, vel = pos.shape[0], state.vel.reshape(-1, 3)

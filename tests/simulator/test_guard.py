@@ -159,6 +159,19 @@ def test_a_team_senses_its_own_as_neighbours_and_the_other_as_enemies(engine, na
         np.testing.assert_allclose(got[vehicle], value, atol=1e-12, err_msg=f"vehicle {vehicle}")
 
 
+def test_sensing_the_other_role_and_the_enemy_together_gives_each_as_alone(engine):
+    config = SimConfig(vehicles=5, roles=(3, 2), role_sensor_radius=(2.0, 8.0))
+    inputs = build_inputs(config, WORLD)
+    rows = ("getClosestOtherRole", "getClosestEnemy")
+    state = swarm(SENSED, vel=[RAIDER_VEL] * 3 + [GUARD_VEL] * 2, world=WORLD)
+    both = np.zeros((len(SENSE_ROWS), len(SENSED), 3))
+    engine.sense_step(state, inputs, False, np.array([r in rows for r in SENSE_ROWS]), both)
+    for name in rows:
+        i = SENSE_ROWS.index(name)
+        assert both[i].tolist() == sense(engine, WORLD, name).tolist(), name
+    assert both[SENSE_ROWS.index(rows[1])].any()
+
+
 def test_off_a_guard_map_the_neighbours_are_of_any_role(engine):
     roles_world = make_map([TARGET])
     assert sense(engine, roles_world, "myClosestNeighbor")[0].tolist() == [0.0, 1.0, 0.0]
