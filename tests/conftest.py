@@ -4,6 +4,8 @@ workers never compile and write the same cache files at once."""
 
 import os
 
+import pytest
+
 
 def pytest_configure(config):
     if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
@@ -30,3 +32,19 @@ def _fly_once() -> None:
             for search in ("all", "grid"):
                 config = SimConfig(time=0.05, pair_search=search)
                 run_trials(load_controller(name), world, config, 0, 1)
+
+
+# A table of cases marked ``@pytest.mark.default_cases(N)`` keeps its first N cases in the
+# default suite and leaves the rest to ``-m slow`` (CI runs both): a table of subprocess
+# cases costs seconds a row, and its first rows already fail where the rule breaks.
+@pytest.hookimpl(tryfirst=True)  # before -m 'not slow' deselects
+def pytest_collection_modifyitems(config, items):
+    seen: dict[tuple, int] = {}
+    for item in items:
+        mark = item.get_closest_marker("default_cases")
+        if mark is None:
+            continue
+        key = (item.path, item.cls, item.originalname)
+        seen[key] = seen.get(key, 0) + 1
+        if seen[key] > mark.args[0]:
+            item.add_marker(pytest.mark.slow)

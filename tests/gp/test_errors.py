@@ -42,6 +42,7 @@ def test_other_exceptions_are_not_hidden():
         ["multirun", "--runs", "1", "--out", "/dev/full"],
     ],
 )
+@pytest.mark.default_cases(1)
 def test_an_output_path_that_cannot_be_a_directory_is_refused(args):
     gp = Path(sys.executable).parent / "gp"
     done = subprocess.run([str(gp), *args], capture_output=True, text=True, timeout=120)

@@ -237,6 +237,7 @@ SILENT = "expected an X server there, but none answers; try --render"
         ("localhost:70000", f"cannot open the display 'localhost:70000': {SILENT}"),  # no port
     ],
 )
+@pytest.mark.default_cases(2)
 def test_gui_without_a_display_it_can_open_says_so_in_one_line(display, message):
     """The real program, as pybullet's window would end it: one line, exit 1."""
     simulate = str(Path(sys.executable).parent / "simulate")

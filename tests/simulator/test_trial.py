@@ -129,6 +129,7 @@ CASES = [
 
 
 @pytest.mark.parametrize(("controller", "world", "config"), CASES)
+@pytest.mark.default_cases(8)
 def test_both_engines_make_the_same_step_from_the_same_state(controller, world, config):
     path = controller_path(controller) if controller in ("appendix_d", "other_role") else controller
     world = OBSTACLE_WORLD if world == "obstacles" else load_map(world)
@@ -160,6 +161,7 @@ MISSION_CASES = [
 
 
 @pytest.mark.parametrize(("controller", "world", "config"), MISSION_CASES)
+@pytest.mark.default_cases(3)
 def test_both_engines_fly_each_mission_alike(controller, world, config):
     world = PATROL if world == "patrol" else load_map(world)
     ours = new_flight(kernels, load_controller(controller), world, config, 3, 2)

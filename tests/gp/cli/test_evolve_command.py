@@ -73,6 +73,7 @@ def test_evolve_help_lists_the_issues_options():
         ),
     ],
 )
+@pytest.mark.default_cases(6)
 def test_bad_options_are_refused_before_anything_runs(tmp_path, args, exit_code, message):
     result = gp("evolve", *args, "--out", str(tmp_path / "run"))
     assert result.exit_code == exit_code
@@ -136,6 +137,7 @@ def test_force_replaces_a_run_directory(tmp_path):
         ("folder/precious.txt", [], "--out {out} is not a directory: choose another --out"),
     ],
 )
+@pytest.mark.default_cases(2)
 def test_what_is_not_a_run_directory_is_refused_and_kept(tmp_path, target, force, message):
     (tmp_path / "folder").mkdir()
     (tmp_path / "folder" / "precious.txt").write_text("keep me")

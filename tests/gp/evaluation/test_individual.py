@@ -80,6 +80,7 @@ def programs(tmp_path_factory):
         ("hang", 1e12, "simulate failed (timed out):\nno answer within 3.5 s"),
     ],
 )
+@pytest.mark.default_cases(6)
 def test_each_outcome(tmp_path, programs, pipeline, word, fitness, failure):
     # a loaded machine may start programs slowly: a fresh convert took 1.5 s on a busy one
     timeout = 3.5 if word == "hang" else 30.0

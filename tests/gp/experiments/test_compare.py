@@ -193,6 +193,7 @@ def run_cli(args):
         ),
     ],
 )  # fmt: skip
+@pytest.mark.default_cases(5)
 def test_cli_refuses_bad_input_with_exit_1_and_a_message(
     tmp_path, monkeypatch, files, args, message
 ):
@@ -248,6 +249,7 @@ def interrupted(cwd):
         pytest.param({}, None, True, marks=pytest.mark.slow),  # Ctrl-C
     ],
 )
+@pytest.mark.default_cases(1)
 def test_a_failed_comparison_leaves_nothing_or_what_force_replaces(
     tmp_path, files, args, half_made
 ):

@@ -45,6 +45,7 @@ def polyline(points):
         (("map2:60:80", "baseline:5"), [("map2-60-80", 60, 80.0), ("baseline-5", 5, 160.0)]),
     ],
 )
+@pytest.mark.default_cases(1)
 def test_inline_configurations(specs, names):
     setup = parse_inline(specs)
     assert [(c.name, c.vehicles, c.time) for c in setup.configurations] == names
@@ -194,6 +195,7 @@ def test_each_flight_is_checked_by_simulate_once(monkeypatch):
         ("baseline:100000", "of memory available"),
     ],
 )
+@pytest.mark.default_cases(2)
 def test_a_configuration_simulate_cannot_fly_or_normalise_is_refused_before_flying(
     tmp_path, monkeypatch, spec, message
 ):
@@ -238,6 +240,7 @@ def contender(roles=(), max_speed=None) -> Contender:
         ("baseline:5", [contender()], None),  # flies the configuration as described
     ],
 )  # fmt: skip
+@pytest.mark.default_cases(1)
 def test_each_controller_s_flight_of_each_configuration_is_checked_before_flying(
     spec, contenders, message
 ):

@@ -63,8 +63,9 @@ def kill_after(run_dir, rows):
     run_dir.append = append_then_die
 
 
-@pytest.mark.parametrize("checkpoint_seconds", [0.0, 1e9])
 @pytest.mark.parametrize("kill_at", [1, 20, 21, 79])  # initial phase, its end, bred, last
+@pytest.mark.parametrize("checkpoint_seconds", [0.0, 1e9])
+@pytest.mark.default_cases(3)  # every kill point but the last, checkpointing at each step
 def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, checkpoint_seconds):
     params = small_params()
     whole = uninterrupted(tmp_path, params)
@@ -119,8 +120,9 @@ SEARCH = {  # issue 33's options, each and all at once
 }  # fmt: skip
 
 
-@pytest.mark.parametrize("kill_at", [20, 45, 79])
 @pytest.mark.parametrize("search", SEARCH)
+@pytest.mark.parametrize("kill_at", [20, 45, 79])
+@pytest.mark.default_cases(len(SEARCH))  # each option killed once, at the initial phase's end
 def test_a_killed_run_of_the_search_options_resumes_to_the_same_end(
     tmp_path, monkeypatch, search, kill_at
 ):
