@@ -119,7 +119,7 @@ def run_study(study: Study, scale: Scale, workers: int, root: Path, docs: Path) 
     compare_command, compare_seconds = compare(study, arms, workers, compare_dir, scale)
     if study.pictures:
         draw_bests(study, arms, docs / study.name)
-    write_doc(study, arms, compare_dir, compare_command, docs, scale.preset)
+    write_doc(study, arms, compare_dir, compare_command, docs, scale)
     made = [f"{a.arm.name} {a.seconds / 60:.1f} min" + (" (reused)" if a.reused else "")
             for a in arms]  # fmt: skip
     print(f"{study.name}: arms {', '.join(made)}; gp compare {compare_seconds / 60:.1f} min; "
@@ -129,7 +129,7 @@ def run_study(study: Study, scale: Scale, workers: int, root: Path, docs: Path) 
 
 def make_arm(arm: Arm, scale: Scale, workers: int, root: Path) -> ArmResult:
     path = root / arm.name
-    command = arm.command(scale.runs, workers, _shown(path), scale.preset)
+    command = arm.command(scale.runs, workers, _shown(path), scale)
     timing = path / "study-time.json"
     if timing.is_file():
         return ArmResult(arm, path, json.loads(timing.read_text())["seconds"], True, command, [])

@@ -23,16 +23,20 @@ class Scale:
     runs: int
     preset: tuple[str, ...]  # every arm's gp multirun options, before its own
     compare: tuple[str, ...] = ()  # gp compare options beside the configurations file's
+    last: tuple[str, ...] = ()  # every arm's gp multirun options after its own (they win)
 
 
-FULL = Scale(6, ("--preset", "quick", "--evaluations", "1000"))  # population 50, 3 trials
+# the thesis's size (issue 34): test 5's 350 × 2,100 evaluations × 5 trials on T0 and the
+# baseline, 10 seeds an arm, each run judged by its champion on 100 fresh trials
+FULL = Scale(10, ("--preset", "thesis-test5"))
 # run_study.py --smoke: a second or two a run, to try the script (its numbers mean nothing);
-# 60 evaluations: the islands arm's two islands of 25 must fit
+# after the arm's own options, so that an island arm's populations shrink too (4 × 6 ≤ 60)
 SMOKE = Scale(
     2,
-    ("--preset", "quick", "--population", "6", "--evaluations", "60", "--trials", "1",
-     "--set", "time=8", "--set", "validation_trials=3"),
+    ("--preset", "quick"),
     ("--trials", "3"),
+    ("--population", "6", "--evaluations", "60", "--trials", "1", "--set", "time=8",
+     "--set", "validation_trials=3"),
 )  # fmt: skip
 NOISE = "sensor_noise=0.05, actuator_noise=0.05"  # docs/model.md §5's example level
 # docs/model.md §5's point mass: thrust-to-weight 2 (the default) and 1.2, wind 1 m/s with gusts
@@ -51,9 +55,9 @@ class Arm:
     what: str
     options: tuple[str, ...] = ()  # gp multirun options beside PRESET
 
-    def command(self, runs: int, workers: int, out: Path, preset: tuple[str, ...]) -> list[str]:
-        return ["gp", "multirun", "--runs", str(runs), *preset, *self.options,
-                "--workers", str(workers), "--out", str(out)]  # fmt: skip
+    def command(self, runs: int, workers: int, out: Path, scale: Scale) -> list[str]:
+        return ["gp", "multirun", "--runs", str(runs), *scale.preset, *self.options,
+                *scale.last, "--workers", str(workers), "--out", str(out)]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -73,10 +77,22 @@ class Study:
     flights: tuple[Flight, ...] = (Flight("baseline-20"),)
     judged_on: str = "baseline-20"  # the flight that ranks the runs' bests
     pictures: bool = False  # each arm's best flight drawn (simulate --render) on judged_on
+    fronts: bool = False  # each run also judged by its final front's hypervolume (fronts.py)
 
     @property
     def configs(self) -> Path:
         return HERE / f"{self.name}.toml" if len(self.flights) > 1 else HERE / "baseline.toml"
+
+
+def _islands(islands: int, size: int, every: int) -> Arm:
+    """An island arm: ``islands`` of ``size`` (about 350 in all, as one population), each
+    island's best 2 to the next every ``every`` children (docs/model.md §9)."""
+    return Arm(
+        f"islands-{islands}x{size}-m{every}",
+        f"{islands} islands of {size}, 2 migrants every {every} children",
+        ("--population", str(size), "--set", f"islands={islands}",
+         "--set", f"migration_interval={every}", "--set", "migrants=2"),
+    )  # fmt: skip
 
 
 DEFAULT = Arm("default", "the thesis's defaults: T0, fitness tournament of 7, one population")
@@ -137,6 +153,7 @@ STUDIES = {
                     ("--set", "selection=nsga2"),
                 ),
             ),
+            fronts=True,
         ),
         Study(
             "physics",
@@ -189,23 +206,14 @@ STUDIES = {
         ),
         Study(
             "islands",
-            "Do two islands of 25 with ring migration do better than one population of 50 "
-            "(the same 1000 evaluations)?",
+            "Do islands (2 of 175 or 4 of 88, ring migration of 2 every 100 or 500 children) "
+            "do better than one population of 350 (the same 2,100 evaluations)?",
             (
                 DEFAULT,
-                Arm(
-                    "islands",
-                    "2 islands of 25, 2 migrants every 50 evaluations",
-                    (
-                        "--population",
-                        "25",
-                        "--set",
-                        "islands=2",
-                        "--set",
-                        "migration_interval=50",
-                        "--set",
-                        "migrants=2",
-                    ),
+                *(
+                    _islands(i, size, every)
+                    for i, size in ((2, 175), (4, 88))
+                    for every in (100, 500)
                 ),
             ),
         ),  # fmt: skip

@@ -9,9 +9,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from fronts import fronts_section
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from studies import Study
+from studies import Scale, Study
 
 from gp.experiments.paired import paired_against
 from gp.plots.fitness import trailing_mean
@@ -27,7 +28,7 @@ MEASURES = ("fitness", "targets_reached", "crashes", "target_dist", "center_dist
 
 
 def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_command: list[str],
-              docs: Path, preset: tuple[str, ...]) -> None:  # fmt: skip
+              docs: Path, scale: Scale) -> None:  # fmt: skip
     folder = docs / study.name
     folder.mkdir(parents=True, exist_ok=True)
     for chart in CHARTS:
@@ -35,9 +36,10 @@ def write_doc(study: Study, arms: list[ArmResult], compare_dir: Path, compare_co
     shutil.copyfile(compare_dir / "report.md", folder / "compare-report.md")
     write_atomically(folder / "runs.png", runs_chart(study, arms))
     sections = [
-        _what(study, arms, compare_command, preset),
+        _what(study, arms, compare_command, scale.preset),
         _runs_table(study, arms),
         _arms_table(study, arms),
+        *([fronts_section(arms)] if study.fronts else []),
         _compare_tables(study, compare_dir),
     ]
     block = "\n".join([BEGIN, "", *sections, END])

@@ -28,23 +28,25 @@ def _study(name: str, root: Path, docs: Path) -> subprocess.CompletedProcess[str
 def test_a_study_writes_its_page_and_keeps_the_text_around_the_generated_part(tmp_path):
     docs = tmp_path / "docs"
     docs.mkdir()
-    page = docs / "islands.md"
+    page = docs / "nsga2.md"
     page.write_text(
-        "# islands\n\nhand-written before\n\n<!-- begin generated: run_study.py -->\nold\n"
+        "# nsga2\n\nhand-written before\n\n<!-- begin generated: run_study.py -->\nold\n"
         "<!-- end generated -->\n\nhand-written after\n"
     )
-    done = _study("islands", tmp_path / "runs", docs)
+    done = _study("nsga2", tmp_path / "runs", docs)
     assert done.returncode == 0, done.stderr[-2000:]
     text = page.read_text()
     assert "hand-written before" in text and "hand-written after" in text and "\nold\n" not in text
     for heading in ("## What was run", "## Each run's best on 3 fresh trials",
-                    "## The arms compared, paired by seed", "## gp compare"):  # fmt: skip
+                    "## The arms compared, paired by seed", "## The arms' fronts",
+                    "## gp compare"):  # fmt: skip
         assert heading in text
-    runs = [line for line in text.splitlines() if re.match(r"\| (default|islands) \| \d \|", line)]
+    table = text.partition("## The arms compared")[0]
+    runs = [line for line in table.splitlines() if re.match(r"\| (default|nsga2) \| \d \|", line)]
     assert len(runs) == 4  # the runs table: two runs an arm (smoke)
     assert "on 3 trials from seed 0" in text  # the smoke's gp compare, as flown
-    assert {p.name for p in (docs / "islands").iterdir()} >= {"runs.png", "compare-report.md"}
-    again = _study("islands", tmp_path / "runs", docs)  # the arms are reused, not remade
+    assert {p.name for p in (docs / "nsga2").iterdir()} >= {"runs.png", "compare-report.md"}
+    again = _study("nsga2", tmp_path / "runs", docs)  # the arms are reused, not remade
     assert again.returncode == 0 and "(reused)" in again.stderr
     assert page.read_text() == text  # nothing of the machine's timing in the page
 
@@ -80,7 +82,7 @@ def made_up_run(folder: Path, study, roles: list[int]) -> run_study.RunResult:
 def test_no_generated_command_line_gives_a_set_twice(name, tmp_path):
     # the heterogeneous study flew runs of roles with --set roles=15/5 --set roles=15/5
     study = STUDIES[name]
-    commands = [arm.command(2, 2, tmp_path / arm.name, scale.preset)
+    commands = [arm.command(2, 2, tmp_path / arm.name, scale)
                 for arm in study.arms for scale in (FULL, SMOKE)]  # fmt: skip
     arms = []
     for arm in study.arms:
