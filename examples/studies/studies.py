@@ -27,8 +27,9 @@ class Scale:
 
 
 # the thesis's size (issue 34): test 5's 350 × 2,100 evaluations × 5 trials on T0 and the
-# baseline, 10 seeds an arm, each run judged by its champion on 100 fresh trials
-FULL = Scale(10, ("--preset", "thesis-test5"))
+# baseline, 10 seeds an arm, each run judged by its champion on 100 fresh trials, chosen on
+# 50 (as the search study's: its thesis-test5 runs are the default arm)
+FULL = Scale(10, ("--preset", "thesis-test5", "--set", "champion_trials=50"))
 # run_study.py --smoke: a second or two a run, to try the script (its numbers mean nothing);
 # after the arm's own options, so that an island arm's populations shrink too (4 × 6 ≤ 60)
 SMOKE = Scale(
