@@ -22,6 +22,7 @@ import math
 from numba import njit
 
 from simulator.inputs import Scoring, State, Tally
+from simulator.kernels.spread import spread_sums
 from simulator.teams import Teams
 
 STRUCK, INTERCEPTED = 1, 2  # Tally.fate
@@ -90,31 +91,16 @@ def _leave(state: State, tally: Tally, k: int, i: int, fate: int, time: float) -
 def _accumulate_team(state: State, scoring: Scoring, tally: Tally, team: int) -> None:
     """The team's C adds w · mean over its live i of ‖p_i − its centre‖, its D w · mean
     ‖p_i − aim_i‖ (tally_over "all": over all of the team's vehicles, the gone adding 0)."""
-    pos, alive, aim, which = state.pos, state.alive, state.aim, scoring.teams.team
+    which = scoring.teams.team
     size = 0
     for i in range(which.shape[0]):
         size += which[i] == team
-    for k in range(alive.shape[0]):
-        count = 0
-        for i in range(alive.shape[1]):
-            count += alive[k, i] and which[i] == team
+    for k in range(state.alive.shape[0]):
+        count, c_sum, d_sum = spread_sums(
+            state.pos, state.alive, state.aim, k, which, team, size, scoring.over_all, True
+        )
         if count == 0:
             continue
-        share = 1.0 / count
-        cx, cy, cz = 0.0, 0.0, 0.0
-        for i in range(alive.shape[1]):
-            if alive[k, i] and which[i] == team:
-                cx += share * pos[k, i, 0]
-                cy += share * pos[k, i, 1]
-                cz += share * pos[k, i, 2]
-        part = 1.0 / size if scoring.over_all else share
-        c_sum, d_sum = 0.0, 0.0
-        for i in range(alive.shape[1]):
-            if alive[k, i] and which[i] == team:
-                x, y, z = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
-                c_sum += part * math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
-                tx, ty, tz = aim[k, i, 0], aim[k, i, 1], aim[k, i, 2]
-                d_sum += part * math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
         tally.team_center[k, team] += scoring.weight * c_sum
         tally.team_target[k, team] += scoring.weight * d_sum
 

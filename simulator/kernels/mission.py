@@ -16,6 +16,7 @@ from numba import njit
 
 from simulator.inputs import MISSIONS, Recon, Scoring, State, Tally, Targets
 from simulator.kernels.guard import guard_step, start_goals
+from simulator.kernels.spread import spread_sums
 from simulator.kernels.types import Array, Vec3
 
 TARGETS, RECON = MISSIONS.index("targets"), MISSIONS.index("recon")  # Scoring.mission
@@ -197,33 +198,20 @@ def accumulate(state: State, scoring: Scoring, tally: Tally) -> None:
     recon mission U adds w · worth · n · the share of cells unseen (w = dt / 0.05; with
     tally_over "all" the means are over all n vehicles, a crashed one adding 0; the
     centre is the live vehicles' either way)."""
-    pos, alive, aim = state.pos, state.alive, state.aim
+    alive, n = state.alive, state.alive.shape[1]
     recon = scoring.mission == RECON
     for k in range(alive.shape[0]):
-        count = alive[k].sum()
+        count, c_sum, d_sum = spread_sums(
+            state.pos, alive, state.aim, k, scoring.teams.team, -1, n, scoring.over_all,
+            not recon,
+        )  # fmt: skip
         if count == 0:
             continue
-        share = 1.0 / count
-        cx, cy, cz = 0.0, 0.0, 0.0
-        for i in range(alive.shape[1]):
-            if alive[k, i]:
-                cx += share * pos[k, i, 0]
-                cy += share * pos[k, i, 1]
-                cz += share * pos[k, i, 2]
-        c_sum, d_sum = 0.0, 0.0
-        part = 1.0 / alive.shape[1] if scoring.over_all else share  # a vehicle's part of a mean
-        for i in range(alive.shape[1]):
-            if alive[k, i]:
-                x, y, z = pos[k, i, 0], pos[k, i, 1], pos[k, i, 2]
-                c_sum += part * math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
-                if not recon:
-                    tx, ty, tz = aim[k, i, 0], aim[k, i, 1], aim[k, i, 2]
-                    d_sum += part * math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
         tally.center[k] += scoring.weight * c_sum
         if recon:
             cells = scoring.recon.cells
             unseen = (cells - tally.seen_count[k]) / cells
-            tally.mission[k] += scoring.weight * scoring.worth * alive.shape[1] * unseen
+            tally.mission[k] += scoring.weight * scoring.worth * n * unseen
         else:
             tally.target[k] += scoring.weight * d_sum
 
