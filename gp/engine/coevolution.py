@@ -44,11 +44,14 @@ class Encounter:
     trials: int
     folder: str  # where its files go, under the run's directory
     number: int  # its files' number there (ind-NNNNNN)
+    judged: int | None = None  # the side it is flown for (only its figure read); None: both
 
 
 @dataclass(frozen=True)
 class Flight:
-    """Both teams' fitness in one encounter (the mean over its trials), or a failure."""
+    """The teams' fitness in one encounter (the mean over its trials), or a failure. Only
+    the judged side's figure is read (:attr:`Encounter.judged`): the other's is NaN, so an
+    evaluation of one side never carries, nor fails on, the other's figure."""
 
     fitness: tuple[float, float]
     seconds: float = 0.0
@@ -184,7 +187,7 @@ def encounters(
     for slot, opponent in enumerate(met):
         pair = (job.trees[0], opponent.trees[0])
         trees = pair if side == 0 else pair[::-1]
-        encounter = Encounter(trees, job.seed, params.trials, folder, slot)
+        encounter = Encounter(trees, job.seed, params.trials, folder, slot, judged=side)
         futures.append(executor.submit(evaluator.fly, encounter))
     flights = [flight_of(future) for future in futures]
     seconds = sum(f.seconds for f in flights)

@@ -1,9 +1,11 @@
 """Flying an encounter through the real programs: a raider's tree and a guard's tree as one
 individual of two trees, ``convert`` to one module of two roles, ``simulate`` on the guard
-map; each team's fitness read from the report's ``teams`` (docs/model.md §7).
+map; the judged team's fitness read from the report's ``teams`` (docs/model.md §7).
 
 The sequence is the single-swarm run's own (:func:`gp.evaluation.individual.evaluate_in`),
-in the encounter's folder; only the reading of both teams' figures is added.
+in the encounter's folder; only the reading of the teams' figures is added
+(:func:`fly_in`). A local run calls it in the run's directory (:class:`FileEncounters`), a
+cluster's worker in a folder of its own (:mod:`gp.cluster.worker`): one copy of the code.
 """
 
 from __future__ import annotations
@@ -14,18 +16,22 @@ from pathlib import Path
 
 from gp.engine.coevolution import Encounter, Flight
 from gp.engine.jobs import Job
-from gp.evaluation.individual import FileEvaluator, evaluate_in, individual_files
+from gp.evaluation.individual import Call, FileEvaluator, evaluate_in, individual_files
 from gp.params import Params
+
+TEAMS = (0, 1)  # raiders, guards: the guard mission's roles
 
 
 class FileEncounters:
     """The :class:`gp.engine.coevolution.EncounterEvaluator` of a local run: the run's
     convert and simulate servers, files under the run's directory."""
 
-    def __init__(self, directory: Path, params: Params) -> None:
+    def __init__(
+        self, directory: Path, params: Params, programs: tuple[str, str] = ("convert", "simulate")
+    ) -> None:
         self.directory = directory.absolute()
         self.params = params
-        self.programs = FileEvaluator(self.directory, params)
+        self.programs = FileEvaluator(self.directory, params, programs)
         self.threads: int | None = self.programs.threads
         self._by_trials: dict[int, Params] = {params.trials: params}
 
@@ -36,18 +42,8 @@ class FileEncounters:
         except OSError as exc:
             return Flight((0.0, 0.0), failure=f"cannot make {folder}: {exc.strerror}")
         params = self._params(encounter.trials)
-        job = Job(encounter.number, encounter.trees, encounter.seed)
-        convert, simulate = self.programs.convert.run, self.programs.simulate.run
-        result = evaluate_in(folder, job, params, convert, simulate)
-        if not result.ok:
-            return Flight((0.0, 0.0), result.seconds, result.sim_seconds, result.failure)
-        report = individual_files(folder, encounter.number)[2]
-        try:
-            teams = team_fitness(json.loads(report.read_text()))
-        except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
-            failure = f"simulate wrote no teams' fitness in {report.name}: {exc}"
-            return Flight((0.0, 0.0), result.seconds, result.sim_seconds, failure)
-        return Flight(teams, result.seconds, result.sim_seconds)
+        return fly_in(folder, encounter, params, self.programs.convert.run,
+                      self.programs.simulate.run)  # fmt: skip
 
     def _params(self, trials: int) -> Params:
         """The run's parameters at ``trials`` (the master tournament flies its own)."""
@@ -59,14 +55,33 @@ class FileEncounters:
         self.programs.close(now)
 
 
-def team_fitness(report: dict) -> tuple[float, float]:
+def fly_in(
+    folder: Path, encounter: Encounter, params: Params, convert: Call, simulate: Call
+) -> Flight:
+    """An encounter in ``folder`` (which exists), ``params`` at its trials: the trees
+    written, converted, simulated, the judged team's figure read. Never raises."""
+    job = Job(encounter.number, encounter.trees, encounter.seed)
+    result = evaluate_in(folder, job, params, convert, simulate)
+    if not result.ok:
+        return Flight((0.0, 0.0), result.seconds, result.sim_seconds, result.failure)
+    report = individual_files(folder, encounter.number)[2]
+    try:
+        teams = team_fitness(json.loads(report.read_text()), encounter.judged)
+    except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
+        failure = f"simulate wrote no teams' fitness in {report.name}: {exc}"
+        return Flight((0.0, 0.0), result.seconds, result.sim_seconds, failure)
+    return Flight(teams, result.seconds, result.sim_seconds)
+
+
+def team_fitness(report: dict, judged: int | None = None) -> tuple[float, float]:
     """The raiders' and the guards' fitness in a guard mission's report: each the mean of
-    its team's figure over the trials. ValueError if one is not a finite number."""
+    its team's figure over the trials; only team ``judged``'s (the other NaN, never read),
+    unless None. ValueError if a figure read is not a finite number."""
     trials = report["trials"]
-    means = []
-    for team in (0, 1):
+    means = [math.nan, math.nan]
+    for team in TEAMS if judged is None else (judged,):
         mean = sum(float(trial["teams"][team]["fitness"]) for trial in trials) / len(trials)
         if not math.isfinite(mean):
             raise ValueError(f"team {team}'s fitness is {mean}")
-        means.append(mean)
+        means[team] = mean
     return means[0], means[1]
