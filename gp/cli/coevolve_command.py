@@ -18,6 +18,7 @@ from gp.cli.options import (
     run_name,
     stderr_lines,
 )
+from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
 from gp.evaluation.preflight import check_simulation, kernels_cached
 from gp.evaluation.programs import command_name
@@ -42,10 +43,17 @@ from primitives.streams import write_stdout
 )
 @click.option("--force", is_flag=True, help="Replace an existing run directory.")
 @quiet_option
+@cluster_option
 def coevolve(
-    out: Path | None, resume: Path | None, force: bool, quiet: bool, **options: Any
+    out: Path | None,
+    resume: Path | None,
+    force: bool,
+    quiet: bool,
+    cluster: str | None,
+    **options: Any,
 ) -> None:
-    """Coevolve raiders and guards: two populations, each child flown against the other's.
+    """Coevolve raiders and guards: two populations, each child flown against the other's
+    (on a Dask cluster with --cluster, the same run).
 
     \b
     Example:  gp coevolve --preset coevo-quick --out runs/coevo-quick
@@ -54,14 +62,26 @@ def coevolve(
     run_dir: CoRunDir | None = None
     try:
         with reported_on_the_command_line(), terminate_as_interrupt():
-            if resume is not None:
+            if cluster is not None:
+                parse_address(cluster)  # a mistyped address is refused before any work
+            if resume is not None:  # its checks refuse before a cluster is started
                 changes = resume_changes(out, options, SPEED_ONLY)
                 run_dir, params, state = reopen_run(resume, changes)
             else:
                 params = checked_params(params_from_options(options), stderr_lines(quiet))
-                path = out or Path("runs") / f"{run_name(options)}-{params.seed}"
-                run_dir, state = new_run(path, params, force)
-            summary = execute(run_dir, params, state, show_progress=not quiet)
+            try:
+                with open_cluster(cluster, show=not quiet) as shared:
+                    params = with_cluster_workers(params, shared)
+                    if run_dir is None:
+                        path = out or Path("runs") / f"{run_name(options)}-{params.seed}"
+                        run_dir, state = new_run(path, params, force)
+                    summary = execute(
+                        run_dir, params, state, show_progress=not quiet, cluster=shared
+                    )
+            except BaseException:
+                if run_dir is not None:
+                    run_dir.release()  # a cluster that could not start: the lock too
+                raise
             write_stdout(result_lines(run_dir.path, summary, params))
     except KeyboardInterrupt:
         go_on = f"{command_name('gp')} coevolve --resume {run_dir.path}" if run_dir else ""

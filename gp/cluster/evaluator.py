@@ -12,6 +12,11 @@ own, so the files are the ones a local run writes.
 A failed evaluation (convert or simulate failing) is a result with the worst fitness, as
 locally; a cluster that cannot evaluate at all (its scheduler gone) is a GPError that stops
 the run, whose checkpoint ``gp evolve --resume`` goes on from, on the cluster or locally.
+
+A coevolution run's encounters (:class:`ClusterEncounters`, gp coevolve) go the same way:
+the actor's ``fly`` (or the task :func:`gp.cluster.worker.encounter_task`) flies one on a
+worker by the local run's code and sends back the judged side's fitness alone and the
+encounter's files, which this side writes into the encounter's folder of the run.
 """
 
 from __future__ import annotations
@@ -21,16 +26,22 @@ from pathlib import Path
 
 from gp.cluster.client import Cluster
 from gp.cluster.worker import (
+    Encountered,
+    EncounterTask,
     Evaluated,
     Evaluations,
     EvaluationTask,
+    Shipped,
+    encounter_task,
     evaluate_task,
     local_paths,
     localise,
     ship,
 )
+from gp.engine.coevolution import Encounter, EncounterEvaluator, Flight
 from gp.engine.jobs import Job, Result
 from gp.errors import GPError
+from gp.evaluation.encounters import FileEncounters
 from gp.evaluation.individual import FileEvaluator, ProgramEvaluator, individual_files
 from gp.evaluation.programs import Answer, command_name
 from gp.params import Params
@@ -58,22 +69,12 @@ class ClusterEvaluator:
                 "evaluate", task, lambda: self.cluster.run(evaluate_task, task, key, what)
             )
         except GPError as exc:
-            raise GPError(
-                f"{exc}; the run stopped at its last checkpoint: go on with "
-                f"{command_name('gp')} evolve --resume {self.directory.parent} (on a cluster "
-                "or locally)"
-            ) from None
+            raise stopped(exc, "evolve", self.directory.parent) from None
         return self.keep(job, done)
 
     def keep(self, job: Job, done: Evaluated) -> Result:
         """Write what a worker sent into ``individuals/``; the result, in local terms."""
-        pairs = local_paths(done.folder, [self.map_file], str(self.directory))
-        files = individual_files(self.directory, job.evaluation)
-        for path, text in zip(files, done.files, strict=True):
-            if text is None:
-                path.unlink(missing_ok=True)  # as locally: no stale file of a resumed run
-            else:
-                write_atomically(path, localise(text, pairs, as_json=path.suffix == ".json"))
+        pairs = keep_files(self.directory, job.evaluation, done.folder, done.files, self.map_file)
         return dataclasses.replace(done.result, failure=localise(done.result.failure, pairs))
 
     def fly(self, args: list[str], timeout: float) -> Answer:
@@ -84,6 +85,85 @@ class ClusterEvaluator:
 
     def close(self, now: bool = False) -> None:
         pass  # the cluster belongs to the command that opened it
+
+
+class ClusterEncounters:
+    """The :class:`gp.engine.coevolution.EncounterEvaluator` of a coevolution run whose
+    directory is ``directory``: each encounter flown on a worker, its files written into
+    the encounter's folder here (as :class:`gp.evaluation.encounters.FileEncounters`
+    writes them locally)."""
+
+    threads: int | None = None  # one encounter in flight per worker of the run's params
+
+    def __init__(self, cluster: Cluster, directory: Path, params: Params) -> None:
+        self.cluster = cluster
+        self.directory = directory.absolute()
+        self.params = params
+        self.map_file = ship(params.map)  # no shared file system: a map file goes along
+        self.actors = cluster.actors(Evaluations)
+        self._by_trials: dict[int, Params] = {params.trials: params}
+
+    def fly(self, encounter: Encounter) -> Flight:
+        if encounter.trials not in self._by_trials:  # the master tournament flies its own
+            self._by_trials[encounter.trials] = self.params.replace(trials=encounter.trials)
+        params = self._by_trials[encounter.trials]
+        task = EncounterTask(encounter, params, self.map_file)
+        where = f"{encounter.folder}/{encounter.number}"
+        what, key = f"encounter {where}", f"encounter-{where.replace('/', '-')}"
+        try:
+            done = self.actors.call(
+                "fly", task, lambda: self.cluster.run(encounter_task, task, key, what)
+            )
+        except GPError as exc:
+            raise stopped(exc, "coevolve", self.directory) from None
+        return self.keep(encounter, done)
+
+    def keep(self, encounter: Encounter, done: Encountered) -> Flight:
+        """Write what a worker sent into the encounter's folder; the flight, in local terms."""
+        folder = self.directory / encounter.folder
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            return Flight((0.0, 0.0), failure=f"cannot make {folder}: {exc.strerror}")
+        pairs = keep_files(folder, encounter.number, done.folder, done.files, self.map_file)
+        return dataclasses.replace(done.flight, failure=localise(done.flight.failure, pairs))
+
+    def close(self, now: bool = False) -> None:
+        pass  # the cluster belongs to the command that opened it
+
+
+def keep_files(
+    directory: Path,
+    number: int,
+    worker_folder: str,
+    texts: tuple[str | None, str | None, str | None],
+    map_file: Shipped | None,
+) -> list[tuple[str, str]]:
+    """Write the ``.sexpr``, ``.py`` and ``.json`` a worker made in ``worker_folder`` as
+    ``directory``'s files of ``number``, its paths made local; the (worker, local) pairs."""
+    pairs = local_paths(worker_folder, [map_file], str(directory))
+    for path, text in zip(individual_files(directory, number), texts, strict=True):
+        if text is None:
+            path.unlink(missing_ok=True)  # as locally: no stale file of a resumed run
+        else:
+            write_atomically(path, localise(text, pairs, as_json=path.suffix == ".json"))
+    return pairs
+
+
+def stopped(exc: GPError, command: str, run: Path) -> GPError:
+    """A cluster that cannot go on, said with the resume line of the run it stopped."""
+    return GPError(
+        f"{exc}; the run stopped at its last checkpoint: go on with "
+        f"{command_name('gp')} {command} --resume {run} (on a cluster or locally)"
+    )
+
+
+def encounters_for(directory: Path, params: Params, cluster: Cluster | None) -> EncounterEvaluator:
+    """The encounters' evaluator of a coevolution run in ``directory``: the local
+    programs' (:class:`gp.evaluation.encounters.FileEncounters`), or the cluster's."""
+    if cluster is None:
+        return FileEncounters(directory, params)
+    return ClusterEncounters(cluster, directory, params)
 
 
 def evaluator_for(directory: Path, params: Params, cluster: Cluster | None) -> ProgramEvaluator:

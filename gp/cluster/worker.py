@@ -9,11 +9,15 @@ and sends back the files' contents.
 - :func:`evaluate_task`: one GP evaluation, Figure 11 by
   :func:`gp.evaluation.individual.evaluate_in` (the same code as a local run), answered
   with the ``.sexpr``, ``.py`` and ``.json``;
+- :func:`encounter_task`: one encounter of a coevolution run (gp coevolve), by
+  :func:`gp.evaluation.encounters.fly_in` (the local run's code), answered with the judged
+  side's fitness alone and the encounter's ``.sexpr``, ``.py`` and ``.json``;
 - :func:`simulate_task`: one ``simulate`` command line (gp compare's chunks of trials).
 
-:class:`Evaluations` is the same evaluation as a Dask actor's method, which the GP process
-calls on the worker without the scheduler in between (:mod:`gp.cluster.actors`); its calls
-run in the plugin's threads, two per worker thread, as a local worker's do.
+:class:`Evaluations` is the same evaluation (and encounter) as a Dask actor's method, which
+the GP process calls on the worker without the scheduler in between
+(:mod:`gp.cluster.actors`); its calls run in the plugin's threads, two per worker thread,
+as a local worker's do.
 """
 
 from __future__ import annotations
@@ -34,7 +38,9 @@ from typing import Any
 
 from distributed import WorkerPlugin, get_worker
 
+from gp.engine.coevolution import Encounter, Flight
 from gp.engine.jobs import Job, Result
+from gp.evaluation.encounters import fly_in
 from gp.evaluation.individual import Call, evaluate_in, individual_files
 from gp.evaluation.pool import ServerPool, close_all
 from gp.evaluation.programs import Answer, ProcessPool
@@ -109,6 +115,23 @@ class Evaluated:
     file the evaluation did not make), and the worker's folder they were made in."""
 
     result: Result
+    files: tuple[str | None, str | None, str | None]
+    folder: str
+
+
+@dataclass(frozen=True)
+class EncounterTask:
+    encounter: Encounter
+    params: Params  # the run's, at the encounter's trials
+    map_file: Shipped | None = None  # params.map, when it is a map file
+
+
+@dataclass(frozen=True)
+class Encountered:
+    """An encounter flown on a worker: its flight (the judged side's figure alone, the
+    other NaN), its three files' contents (None for one not made) and the worker's folder."""
+
+    flight: Flight
     files: tuple[str | None, str | None, str | None]
     folder: str
 
@@ -192,6 +215,11 @@ class Evaluations:
         loop = asyncio.get_running_loop()
         return await loop.run_in_executor(self.programs.calls_pool, _evaluate, self.programs, task)
 
+    async def fly(self, task: EncounterTask) -> Encountered:
+        """The encounter in one of the plugin's threads (the worker's event loop goes on)."""
+        loop = asyncio.get_running_loop()
+        return await loop.run_in_executor(self.programs.calls_pool, _fly, self.programs, task)
+
 
 def evaluate_task(task: EvaluationTask) -> Evaluated:
     """One evaluation in a folder of this worker's; the folder is gone when it returns."""
@@ -208,6 +236,24 @@ def _evaluate(programs: ProgramsPlugin, task: EvaluationTask) -> Evaluated:
         sexpr, controller, report = individual_files(folder, task.job.evaluation)
         files = (_text(sexpr), _text(controller), _text(report))
     return Evaluated(result, files, name)
+
+
+def encounter_task(task: EncounterTask) -> Encountered:
+    """One encounter in a folder of this worker's; the folder is gone when it returns."""
+    return _fly(_programs(), task)
+
+
+def _fly(programs: ProgramsPlugin, task: EncounterTask) -> Encountered:
+    with tempfile.TemporaryDirectory(dir=programs.scratch) as name:
+        folder = Path(name)
+        params = task.params
+        if task.map_file is not None:
+            params = dataclasses.replace(params, map=str(task.map_file.place(folder)))
+        encounter = task.encounter
+        flight = fly_in(folder, encounter, params, *programs.calls(params))
+        sexpr, controller, report = individual_files(folder, encounter.number)
+        files = (_text(sexpr), _text(controller), _text(report))
+    return Encountered(flight, files, name)
 
 
 def simulate_task(task: SimulateTask) -> tuple[Answer, str]:

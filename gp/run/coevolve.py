@@ -4,7 +4,9 @@ with the master tournament (:mod:`gp.run.master`) and the champions.
 The directory is locked from :func:`new_run` or :func:`reopen_run` until :func:`execute`
 ends. Rows are appended as each side inserts; the checkpoint follows at most every
 :data:`CHECKPOINT_SECONDS`, and a resume truncates each side's rows to its checkpoint and
-redoes the rest, so a killed and resumed run writes what an uninterrupted one does.
+redoes the rest, so a killed and resumed run writes what an uninterrupted one does. The
+encounters fly on the local programs or, given a cluster, on its workers
+(:func:`gp.cluster.evaluator.encounters_for`), with the same files.
 """
 
 from __future__ import annotations
@@ -18,12 +20,13 @@ from typing import Any
 
 import numpy as np
 
+from gp.cluster.client import Cluster
+from gp.cluster.evaluator import encounters_for
 from gp.engine.coevolution import CoState, EncounterEvaluator, begin, run
 from gp.engine.jobs import Result
 from gp.engine.opponents import SIDES
 from gp.engine.population import Row
 from gp.errors import GPError, naming_the_file
-from gp.evaluation.encounters import FileEncounters
 from gp.params import Params
 from gp.run import master
 from gp.run.checkpoint import SPEED_ONLY
@@ -75,11 +78,13 @@ def execute(
     state: CoState,
     evaluator: EncounterEvaluator | None = None,
     show_progress: bool = True,
+    cluster: Cluster | None = None,
 ) -> dict[str, Any]:
     """Run ``state`` to the end, fly the master tournament; the finished run's summary.
-    ``evaluator`` None: the real programs, with files under the run's directory."""
+    ``evaluator`` None: the real programs (on ``cluster``'s workers, if given), with files
+    under the run's directory."""
     try:
-        evaluator = evaluator or FileEncounters(run_dir.path, params)
+        evaluator = evaluator or encounters_for(run_dir.path, params, cluster)
         try:
             rng = random.Random()
             rng.setstate(state.rng_state)

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -9,7 +10,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from gp.cli import main
+from gp.cli import coevolve_command, main
 from gp.run.master import COLUMNS
 from gp.run.rundir import TIMING_COLUMNS
 
@@ -148,3 +149,27 @@ def test_report_of_a_coevolution_run_shows_both_sides_and_draws_their_curves(fin
     assert "raiders' champion: generation" in result.output
     assert f"against ancestral opponents (CIAO): {out / 'ciao.png'}" in lines
     assert (out / "fitness.png").is_file()
+
+
+@pytest.mark.parametrize("address", ["tcp:/x", "local:0", "udp://h:1", "tcp://h:99999"])
+def test_a_mistyped_cluster_address_is_refused_before_any_work(
+    tmp_path, monkeypatch, finished, address
+):
+    def work(*args, **kwargs):
+        raise AssertionError("work began before the address was checked")
+
+    for name in ("checked_params", "reopen_run", "new_run"):
+        monkeypatch.setattr(coevolve_command, name, work)
+    out, _ = finished
+    before = (out / "checkpoint.json").read_bytes()
+    new = tmp_path / "run"
+    for args in (["coevolve", *TINY, "--out", str(new)], ["coevolve", "--resume", str(out)]):
+        result = gp(*args, "--cluster", address)
+        assert result.exit_code == 1, result.output
+        (line,) = result.output.splitlines()  # one line: no traceback, no progress
+        assert line == (
+            "Error: --cluster: expected tcp://HOST:PORT (a running Dask scheduler) or local[:N] "
+            f"(N from 1 to {4 * (os.cpu_count() or 1)} worker processes on this machine of "
+            f"{os.cpu_count() or 1} cores), got {address!r}"
+        )
+    assert not new.exists() and (out / "checkpoint.json").read_bytes() == before
