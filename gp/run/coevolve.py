@@ -3,10 +3,12 @@ with the master tournament (:mod:`gp.run.master`) and the champions.
 
 The directory is locked from :func:`new_run` or :func:`reopen_run` until :func:`execute`
 ends. Rows are appended as each side inserts; the checkpoint follows at most every
-:data:`CHECKPOINT_SECONDS`, and a resume truncates each side's rows to its checkpoint and
-redoes the rest, so a killed and resumed run writes what an uninterrupted one does. The
-encounters fly on the local programs or, given a cluster, on its workers
-(:func:`gp.cluster.evaluator.encounters_for`), with the same files.
+:data:`CHECKPOINT_SECONDS`, and a resume checks the directory against it
+(:func:`gp.run.verify.verify_coevolution`: parameters, map file, counters, rows), truncates
+each side's rows to its checkpoint and redoes the rest, so a killed and resumed run writes
+what an uninterrupted one does. The encounters fly on the local programs or, given a
+cluster, on its workers (:func:`gp.cluster.evaluator.encounters_for`), with the same
+files.
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ from gp.engine.population import Row
 from gp.errors import GPError, naming_the_file
 from gp.params import Params
 from gp.run import master
-from gp.run.checkpoint import SPEED_ONLY
+from gp.run.checkpoint import SPEED_ONLY, map_sha256
 from gp.run.coevolve_dir import CoRunDir
+from gp.run.verify import verify_coevolution
 from primitives.atomic_write import write_atomically
 from primitives.individual import individual_text
 from primitives.progress import Progress
@@ -40,7 +43,9 @@ CHECKPOINT_SECONDS = 1.0  # a kill loses at most about this much work (never cor
 
 def new_run(path: Path, params: Params, force: bool = False) -> tuple[CoRunDir, CoState]:
     """A fresh run directory with both initial populations and a first checkpoint."""
+    map_digest = map_sha256(params.map)  # an unreadable map: refused before writing
     run_dir = CoRunDir.create(path, params, force)
+    run_dir.map_sha256 = map_digest
     try:
         state = begin(params, random.Random(params.seed))
         run_dir.save(state, params)
@@ -51,7 +56,8 @@ def new_run(path: Path, params: Params, force: bool = False) -> tuple[CoRunDir, 
 
 
 def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[CoRunDir, Params, CoState]:
-    """A run to go on with; only speed-only parameters may change."""
+    """A run to go on with, verified against its checkpoint; only speed-only parameters
+    may change."""
     refused = sorted(set(changes) - set(SPEED_ONLY))
     if refused:
         raise GPError(
@@ -61,7 +67,11 @@ def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[CoRunDir, Params, C
     run_dir = CoRunDir.open(path)
     try:
         stored = run_dir.params()
-        state = run_dir.load(stored)
+        point = run_dir.load()
+        verify_coevolution(run_dir, stored, point)
+        # a checkpoint older than the map's digest has none: guard the map from now on
+        run_dir.map_sha256 = point.map_sha256 or map_sha256(stored.map)
+        state = point.state
         for side, own in zip(run_dir.sides, state.sides, strict=True):
             side.objectives = stored.objective_names
             side.truncate_csv(own.inserted)  # rows after the checkpoint are redone

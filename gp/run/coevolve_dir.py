@@ -13,12 +13,15 @@
 Each side's folder is a :class:`gp.run.rundir.RunDir` for its rows and failures, so the
 rows are written and truncated on a resume by the single-swarm run's own code; the lock
 is the top directory's. The checkpoint holds both sides' states as gp evolve's checkpoint
-stores one (:mod:`gp.run.checkpoint`), the generation champions and the random state.
+stores one (:mod:`gp.run.checkpoint`), the generation champions, the random state and the
+map file's SHA-256 taken when the run began (None for a shipped map), which
+:func:`gp.run.verify.verify_coevolution` checks before a resume goes on.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +47,13 @@ KIND = "coevolution"
 VERSION = 1
 
 
+@dataclass(frozen=True)
+class CoCheckpoint:
+    state: CoState
+    params: dict[str, Any]  # the result-affecting parameters the run was made with
+    map_sha256: str | None = None  # the map file's digest at the start; None: a shipped map
+
+
 class CoRunDir:
     def __init__(self, path: Path) -> None:
         self.path = path
@@ -52,6 +62,7 @@ class CoRunDir:
         self.summary = path / "summary.json"
         self.sides = [RunDir(path / name) for name in SIDES]
         self.lock = DirectoryLock(path, "coevolution run directory")
+        self.map_sha256: str | None = None  # the map file's digest when the run began
 
     @classmethod
     def create(cls, path: Path, params: Params, force: bool = False) -> CoRunDir:
@@ -79,9 +90,24 @@ class CoRunDir:
             raise GPError(f"{path} is not a coevolution run directory: expected params.toml "
                           f"and {', '.join(SIDES)}/ in it")  # fmt: skip
         run.lock.acquire()
-        for folder in (run.path, *(side.path for side in run.sides)):
-            remove_stale_temporaries(folder)
+        try:
+            run.remove_temporaries()
+        except BaseException:
+            run.release()
+            raise
         return run
+
+    def remove_temporaries(self) -> list[Path]:
+        """The temporary files a killed run left (a write cut before its rename), removed:
+        in the top folder, the sides', every encounter's folder and the master's."""
+        folders = [self.path, self.path / "master"]
+        for side in self.sides:
+            folders += [side.path, *sorted((side.path / "encounters").glob("e*"))]
+        removed = []
+        for folder in folders:
+            if folder.is_dir():
+                removed += remove_stale_temporaries(folder)
+        return removed
 
     def release(self) -> None:
         self.lock.release()
@@ -107,16 +133,25 @@ class CoRunDir:
         data["sides"] = [state_entry(_with_rng(s, state.rng_state)) for s in state.sides]
         data["champions"] = [[member_entry(m) for m in side] for side in state.champions]
         data["elapsed"] = state.elapsed
+        data["map_sha256"] = self.map_sha256
         with naming_the_file():
             write_atomically(self.checkpoint, json.dumps(data))
 
-    def load(self, params: Params) -> CoState:
-        """The checkpoint's state; GPError if it is unreadable or was written with other
-        parameters than ``params`` (params.toml edited since)."""
+    def load(self) -> CoCheckpoint:
+        """The checkpoint: its state, the parameters and map digest it records; GPError if
+        it is unreadable or its parameters do not match their digest."""
         try:
             data = json.loads(self.checkpoint.read_text())
+            if not isinstance(data, dict):
+                raise ValueError(f"expected a JSON object, got {type(data).__name__}")
             if data.get("kind") != KIND or data.get("version") != VERSION:
                 raise ValueError(f"expected a {KIND} checkpoint of version {VERSION}")
+            params = data["params"]
+            if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
+                raise ValueError("its parameters do not match their digest (edited by hand?)")
+            map_digest = data.get("map_sha256")  # absent from checkpoints written before it
+            if map_digest is not None and not isinstance(map_digest, str):
+                raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
             sides = [state_from(entry) for entry in data["sides"]]
             champions = [[member_from(m) for m in side] for side in data["champions"]]
             state = CoState(sides, champions, sides[0].rng_state, float(data["elapsed"]))
@@ -124,12 +159,7 @@ class CoRunDir:
             raise GPError(f"no checkpoint at {self.checkpoint}: was the run started?") from None
         except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
             raise GPError(f"unreadable checkpoint {self.checkpoint}: {exc}") from None
-        if digest(recorded(params)) != data["params_sha256"]:
-            raise GPError(
-                f"--resume {self.path}: params.toml differs from the checkpoint's parameters "
-                "(edited since the run started?): put it back, or start a new run"
-            )
-        return state
+        return CoCheckpoint(state, params, map_digest)
 
 
 def _with_rng(side: Any, rng_state: tuple) -> Any:

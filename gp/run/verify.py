@@ -10,6 +10,11 @@ with parameters edited since. Each check refuses with what differs:
 - ``evolution.csv`` has a row for every evaluation the checkpoint accounts for, in order;
 - ``individuals/`` exists and, for a run evaluated through files, holds the s-expression
   of every one of them.
+
+A coevolution run (:func:`verify_coevolution`) is checked the same way side by side (each
+side's counters against its share of the run, each side's ``evolution.csv`` against its
+state), and its generation champions counted against each side's insertions; its
+encounters' files are not the record of anything a resume reads, so they are not checked.
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ import csv
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from gp.engine.coevolution import side_params
+from gp.engine.opponents import SIDES, generation_end
 from gp.engine.population import State
 from gp.errors import GPError
 from gp.evaluation.individual import individual_files
@@ -25,6 +32,7 @@ from gp.params import Params
 from gp.run.checkpoint import Checkpoint, map_sha256, recorded
 
 if TYPE_CHECKING:
+    from gp.run.coevolve_dir import CoCheckpoint, CoRunDir
     from gp.run.rundir import RunDir
 
 
@@ -38,14 +46,52 @@ def verify(run_dir: RunDir, params: Params, point: Checkpoint) -> None:
     _individuals(run_dir.individuals, flown, where)
 
 
+def verify_coevolution(run_dir: CoRunDir, params: Params, point: CoCheckpoint) -> None:
+    """GPError unless the coevolution run ``run_dir`` (whose params.toml gave ``params``)
+    matches ``point``: its parameters, its map, each side's counters and rows."""
+    where = f"--resume {run_dir.path}"
+    _same_parameters(recorded(params), point.params, where)
+    _same_map(params.map, point.map_sha256, where)
+    state = point.state
+    if len(state.sides) != len(SIDES) or len(state.champions) != len(SIDES):
+        raise GPError(
+            f"{where}: the checkpoint has {len(state.sides)} sides and "
+            f"{len(state.champions)} lists of champions, expected {len(SIDES)} of each"
+        )
+    for side, (name, folder) in enumerate(zip(SIDES, run_dir.sides, strict=True)):
+        own, rules = state.sides[side], side_params(params, side)
+        _possible(own, rules, f"{where}: the checkpoint's {name}")
+        _champions(len(state.champions[side]), own.inserted, rules, f"{where}: the {name}")
+        _rows(folder.csv, own.inserted, f"{where}, {name}")
+
+
+def _champions(count: int, inserted: int, rules: Params, where: str) -> None:
+    """A side's champions: one at each generation's end and one at its last evaluation."""
+    last = inserted == rules.evaluations and not generation_end(inserted, rules.population)
+    expected = inserted // rules.population + int(last)
+    if count != expected:
+        raise GPError(
+            f"{where} have {count} generation champions in the checkpoint, expected "
+            f"{expected} for {inserted} evaluations of populations of {rules.population}"
+        )
+
+
 def _same_parameters(now: dict, then: dict, where: str) -> None:
     differ = [
-        f"{name} {now.get(name)!r} (the run was made with {then.get(name)!r})"
+        f"{name} {_value(now, name)} (the run was made with {_value(then, name)})"
         for name in sorted(set(now) | set(then))
         if now.get(name) != then.get(name)
     ]
     if differ:
         raise GPError(f"{where}: params.toml differs from the checkpoint: {'; '.join(differ)}")
+
+
+def _value(values: dict, name: str) -> str:
+    """A recorded parameter's value; one left out is at its default (checkpoint.ADDED_LATER)."""
+    if name in values:
+        return repr(values[name])
+    default = getattr(Params(), name, None)
+    return f"the default {list(default) if isinstance(default, tuple) else default!r}"
 
 
 def _same_map(map_file: str, then: str | None, where: str) -> None:
