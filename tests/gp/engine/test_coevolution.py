@@ -1,6 +1,7 @@
 """The coevolution loop and its rules of opponents (docs/model.md §9, Coevolution)."""
 
 import copy
+import math
 import random
 
 import numpy as np
@@ -144,6 +145,30 @@ def test_a_failed_encounter_fails_only_the_evaluated_side_s_member():
     assert row.fitness == params.worst_fitness
     assert state.sides[0].failures == 1
     assert state.sides[1] == guards_before  # the opponents' records are untouched
+
+
+class JudgedOnly(ToyEncounters):
+    """ToyEncounters answering as a cluster worker does: the judged side's figure alone."""
+
+    def fly(self, encounter):
+        flight = super().fly(encounter)
+        if encounter.judged is None:
+            return flight
+        figures = [math.nan, math.nan]
+        figures[encounter.judged] = flight.fitness[encounter.judged]
+        return Flight((figures[0], figures[1]), failure=flight.failure)
+
+
+def test_an_evaluation_reads_its_own_side_s_figure_only():
+    params = coevo_params()
+    judged = JudgedOnly()
+    _, rows = evolved(params, judged)
+    _, both = evolved(params)
+    assert [(s, r.evaluation, r.fitness, r.program) for s, r in rows] == [
+        (s, r.evaluation, r.fitness, r.program) for s, r in both
+    ]
+    assert {e.judged for e in judged.flown} == {0, 1}
+    assert all(e.judged == int(e.folder.startswith("guards/")) for e in judged.flown)
 
 
 def test_the_initial_populations_are_founded_raiders_first():
