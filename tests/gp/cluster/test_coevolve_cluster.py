@@ -112,7 +112,7 @@ FAILING = Params(primitive_set="guard", map="guard", time=5.0000001, vehicles=20
                  hall_of_fame=1, champion_trials=1, workers=2, pipeline="process")  # fmt: skip
 
 
-@pytest.mark.slow  # a local cluster and a local run, their hall-of-fame encounters failing: ~30 s
+@pytest.mark.slow  # a local cluster and a local run, hall encounters failing: 123 s at load 10
 def test_an_encounter_that_fails_on_a_worker_fails_its_own_individual_as_locally(tmp_path):
     programs = ("convert", failing_simulate(tmp_path, "*ind-000002.py"))  # every 3rd opponent
     local_dir, state = new_run(tmp_path / "local" / "run", FAILING)
