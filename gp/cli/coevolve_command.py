@@ -20,7 +20,7 @@ from gp.cli.options import (
 )
 from gp.cluster.client import cluster_option, open_cluster, parse_address, with_cluster_workers
 from gp.errors import GPError, reported_on_the_command_line, terminate_as_interrupt
-from gp.evaluation.preflight import check_simulation, kernels_cached
+from gp.evaluation.preflight import check_simulation, describe, kernels_cached
 from gp.evaluation.programs import command_name
 from gp.evaluation.warm_up import compile_kernels
 from gp.params import Params
@@ -67,6 +67,8 @@ def coevolve(
             if resume is not None:  # its checks refuse before a cluster is started
                 changes = resume_changes(out, options, SPEED_ONLY)
                 run_dir, params, state = reopen_run(resume, changes)
+                if not kernels_cached(describe(params)):  # as a new run does, untimed
+                    compile_kernels(params, stderr_lines(quiet))
             else:
                 params = checked_params(params_from_options(options), stderr_lines(quiet))
             try:

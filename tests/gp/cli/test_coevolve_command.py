@@ -120,6 +120,18 @@ def test_a_resume_of_a_finished_run_ends_the_same(finished):
     assert (out / "master.csv").read_text() == before
 
 
+def test_a_resume_compiles_simulate_s_kernels_first_where_they_are_not_cached(
+    finished, monkeypatch
+):
+    monkeypatch.setattr(
+        "gp.evaluation.preflight._described", lambda text: {"kernels_compiled": False}
+    )
+    out, _ = finished
+    result = gp("coevolve", "--resume", str(out), "--workers", "1")
+    assert result.exit_code == 0, result.output
+    assert "gp: simulate compiles its kernels, once, before the first" in result.stderr
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
