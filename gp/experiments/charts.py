@@ -17,7 +17,12 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from gp.experiments.compare import Comparison  # noqa: E402
-from gp.experiments.stats import HIGHER_IS_BETTER, MEASURES, measures_in  # noqa: E402
+from gp.experiments.stats import (  # noqa: E402
+    HIGHER_IS_BETTER,
+    MEASURES,
+    NEITHER_BETTER,
+    measures_in,
+)
 from primitives.png import png_bytes  # noqa: E402
 
 
@@ -37,9 +42,10 @@ def bar_chart(comparison: Comparison, descriptions: list[dict], measure: str) ->
     width = 0.8 / len(labels)
     x = np.arange(len(names))
     fig, ax = plt.subplots(figsize=(max(6.0, 1.6 * len(names) + 2), 4.5), dpi=100)
+    missing = {"mean": np.nan, "std": np.nan}  # a configuration without it (a guard measure)
     for i, label in enumerate(labels):
-        means = [rows[label, name]["mean"] for name in names]
-        stds = [np.nan_to_num(rows[label, name]["std"]) for name in names]
+        means = [rows.get((label, name), missing)["mean"] for name in names]
+        stds = [np.nan_to_num(rows.get((label, name), missing)["std"]) for name in names]
         offset = (i - (len(labels) - 1) / 2) * width
         ax.bar(x + offset, means, width, yerr=stds, capsize=4, label=label)
     _decorate(ax, names, measure, comparison.trials)
@@ -50,7 +56,8 @@ def bar_chart(comparison: Comparison, descriptions: list[dict], measure: str) ->
 def _decorate(ax: Axes, names: list[str], measure: str, trials: int) -> None:
     ax.set_xticks(np.arange(len(names)), names)
     better = "higher" if measure in HIGHER_IS_BETTER else "lower"
-    ax.set_ylabel(f"mean {MEASURES[measure]} ({better} is better)")
+    judged = "" if measure in NEITHER_BETTER else f" ({better} is better)"
+    ax.set_ylabel(f"mean {MEASURES[measure]}{judged}")
     ax.set_title(f"{MEASURES[measure].capitalize()} by configuration ({trials} trials, ±1 std)")
     ax.set_ylim(bottom=0)
     ax.grid(axis="y", alpha=0.3)

@@ -13,7 +13,7 @@ import json
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
-from typing import TextIO
+from typing import Any, TextIO
 
 from gp.errors import GPError
 from gp.evaluation.programs import Answer
@@ -52,6 +52,7 @@ class Configuration:
     targets: int  # |G|
     path_length: float  # L
     settings: tuple[str, ...] = ()  # simulate's --set NAME=VALUE (noise, say); () for none
+    mission: str = "targets"  # the map's mission kind (docs/model.md §4): guard, recon, ...
 
 
 @dataclass(frozen=True)
@@ -78,6 +79,10 @@ class Trial:
     coverage: float | None = None  # recon: the share of cells seen at the end
     unseen: float | None = None  # recon: U
     away: float | None = None  # tracking: A, the live vehicles' time off the target, priced
+    raiders_fitness: float | None = None  # guard: the raiders' team fitness F_A (§7)
+    guards_fitness: float | None = None  # guard: the guards' team fitness F_B
+    strikes: int | None = None  # guard: S, raiders that struck a target
+    interceptions: int | None = None  # guard: I, raiders intercepted
 
 
 TRIAL_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Trial))
@@ -167,7 +172,24 @@ def _trial(chunk: Chunk, seed: int, index: int, record: dict) -> Trial:
         coverage=_optional_float(record.get("coverage")),
         unseen=_optional_float(record.get("unseen")),
         away=_optional_float(record.get("away")),
+        **_teams(record),
     )
+
+
+def _teams(record: dict) -> dict[str, Any]:
+    """A guard trial's team measures (docs/model.md §7): each team's fitness by its name,
+    the strikes and the interceptions; none on another mission."""
+    if "teams" not in record:
+        return {}
+    teams = {str(team["team"]): float(team["fitness"]) for team in record["teams"]}
+    if set(teams) != {"raiders", "guards"}:
+        raise ValueError(f"teams {sorted(teams)}: expected raiders and guards")
+    return {
+        "raiders_fitness": teams["raiders"],
+        "guards_fitness": teams["guards"],
+        "strikes": int(record["strikes"]),
+        "interceptions": int(record["interceptions"]),
+    }
 
 
 def _mean_or_none(values: object) -> float | None:

@@ -18,6 +18,7 @@ from gp.experiments.compare import TRIAL_FIELDS, Comparison, Contender, Trial
 from gp.experiments.stats import (
     DESCRIPTION_FIELDS,
     LATER_MEASURES,
+    TEAM_MEASURES,
     TTEST_FIELDS,
     description_rows,
     measures_in,
@@ -34,7 +35,9 @@ def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None
     """Every table, the report and the charts of ``trials`` into the directory ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     descriptions, tests = description_rows(comparison, trials), ttest_rows(comparison, trials)
-    measured = measures_of(trials)  # trials recorded before issue 21 lack its measures
+    # trials recorded before issue 21 lack its measures; only a guard map's have teams
+    measured = {m for g in comparison.configurations for m in measures_of(
+        t for t in trials if t.configuration == g.name)}  # fmt: skip
     names = [f for f in TRIAL_FIELDS if f not in LATER_MEASURES or f in measured]
     rows = ({k: v for k, v in asdict(t).items() if k in names} for t in trials)
     write_atomically(out / "trials.csv", csv_text(tuple(names), rows))
@@ -72,7 +75,8 @@ def markdown(
         _table_11(comparison, descriptions),
         _table_12(comparison, descriptions),
     ]
-    sections += [_crash_causes(comparison, trials), _ttests(tests), _appendix_f(descriptions)]
+    sections += [_crash_causes(comparison, trials), _teams(comparison, descriptions)]
+    sections += [_ttests(tests), _appendix_f(descriptions)]
     return "\n".join(line for section in sections for line in section)
 
 
@@ -187,6 +191,31 @@ def _crash_causes(c: Comparison, trials: list[Trial]) -> list[str]:
             when = num(sum(times) / len(times), 1) if times else "–"
             rows.append((g.name, ctl.label, *(num(x) for x in causes), when))
     header = ("configuration", "controller", "ground", "obstacle", "vehicle", "mean crash time")
+    return lines + _table(header, rows)
+
+
+def _teams(c: Comparison, descriptions: list[dict]) -> list[str]:
+    """A guard configuration's teams: each one's mean fitness, the strikes and the
+    interceptions per trial (nothing without a guard configuration)."""
+    cells = {(r["controller"], r["configuration"], r["measure"]): r["mean"] for r in descriptions}
+    guarded = [g for g in c.configurations if (c.controllers[0].label, g.name, "strikes") in cells]
+    if not guarded:
+        return []
+    lines = ["## Teams (guard missions)", ""]
+    lines += [
+        "Mean per trial of each team's fitness (F_A the raiders', F_B the guards', docs/model.md "
+        "§7: lower is better for each team), the strikes S and the interceptions I. A row "
+        "judging one team against an opponent (gp compare --opponent) flies that team beside "
+        "the opponent's other team.",
+        "",
+    ]
+    rows = [
+        (g.name, ctl.label, *(num(cells[ctl.label, g.name, m]) for m in TEAM_MEASURES))
+        for g in guarded
+        for ctl in c.controllers
+    ]
+    header: tuple[str, ...] = ("configuration", "controller", "raiders F_A", "guards F_B")
+    header += ("strikes S", "interceptions I")
     return lines + _table(header, rows)
 
 

@@ -42,14 +42,24 @@ MEASURES: dict[str, str] = {
     "coverage": "share of cells seen",
     "unseen": "unseen U",
     "away": "time off the target A",
+    "raiders_fitness": "raiders' fitness F_A",
+    "guards_fitness": "guards' fitness F_B",
+    "strikes": "strikes S",
+    "interceptions": "interceptions I",
 }
-# the measures issue 21 added: a comparison reports them when every trial has them (trials
-# recorded before, such as a committed example's, do not)
-LATER_MEASURES = ("fuel", "completion_time", "within_target", "coverage", "unseen", "away")
+# a guard mission's (docs/model.md §7): each team's fitness, S and I
+TEAM_MEASURES = ("raiders_fitness", "guards_fitness", "strikes", "interceptions")
+# the measures issue 21 added, and the guard mission's: a configuration reports them when
+# every one of its trials has them (trials recorded before, such as a committed example's,
+# do not; a map of another mission has no teams)
+LATER_MEASURES = (
+    "fuel", "completion_time", "within_target", "coverage", "unseen", "away", *TEAM_MEASURES,
+)  # fmt: skip
 
 
 def measures_of(trials: Iterable[Trial]) -> list[str]:
-    """The measures every one of ``trials`` reports, in MEASURES' order."""
+    """The measures every one of ``trials`` reports, in MEASURES' order (give one
+    configuration's trials: a guard map's have measures no other map has)."""
     trials = list(trials)
     return [
         m
@@ -65,6 +75,8 @@ def measures_in(rows: Iterable[dict]) -> dict[str, str]:
 
 
 HIGHER_IS_BETTER = {"targets_reached", "within_target", "coverage"}  # else lower is better
+# good for one team and bad for the other: a verdict says which controller's is higher
+NEITHER_BETTER = {"strikes", "interceptions"}
 
 # docs/model.md §7: mean fitness normalised to the baseline's 20 vehicles, path length and 4
 # targets.
@@ -282,11 +294,16 @@ TTEST_FIELDS = (
 
 
 def samples(trials: Iterable[Trial]) -> dict[tuple[str, str], dict[str, list[float]]]:
-    """Each (controller, configuration) cell's values of every measure, in trial order."""
+    """Each (controller, configuration) cell's values of every measure its configuration's
+    trials all report, in trial order."""
     cells: dict[tuple[str, str], dict[str, list[float]]] = {}
     trials = sorted(trials, key=lambda t: (t.controller, t.configuration, t.trial))
-    measures = measures_of(trials)
+    by_configuration: dict[str, list[Trial]] = {}
     for trial in trials:
+        by_configuration.setdefault(trial.configuration, []).append(trial)
+    measured = {name: measures_of(group) for name, group in by_configuration.items()}
+    for trial in trials:
+        measures = measured[trial.configuration]
         cell = cells.setdefault((trial.controller, trial.configuration), {m: [] for m in measures})
         for measure in measures:
             cell[measure].append(float(getattr(trial, measure)))
@@ -325,9 +342,9 @@ def ttest_rows(comparison: Comparison, trials: Iterable[Trial]) -> list[dict[str
     of the configuration and measure (:mod:`gp.experiments.effects`)."""
     cells = samples(trials)
     rows = []
-    measures = next(iter(cells.values())).keys() if cells else ()
+    labels = [c.label for c in comparison.controllers]
     for cfg in comparison.configurations:
-        for measure in measures:
+        for measure in cells[labels[0], cfg.name] if labels else ():
             family: list[dict[str, Any]] = []
             for a, b in combinations([c.label for c in comparison.controllers], 2):
                 x, y = cells[a, cfg.name][measure], cells[b, cfg.name][measure]
@@ -356,6 +373,8 @@ def _paired_verdict(row: dict, measure: str) -> str:
     a_higher = row.pop("_a_higher")
     if not row["wx_p_holm"] < ALPHA:
         return "not significant"
+    if measure in NEITHER_BETTER:
+        return f"{row['controller_a'] if a_higher else row['controller_b']} higher"
     a_better = a_higher if measure in HIGHER_IS_BETTER else not a_higher
     return f"{row['controller_a'] if a_better else row['controller_b']} better"
 
@@ -370,6 +389,8 @@ def _ttest_row(config: str, measure: str, a: str, b: str, x: list, y: list) -> d
     mean_a, mean_b = float(np.mean(x)), float(np.mean(y))
     a_better = (mean_a > mean_b) if measure in HIGHER_IS_BETTER else (mean_a < mean_b)
     verdict = f"{a if a_better else b} better" if test.significant else "not significant"
+    if measure in NEITHER_BETTER and test.significant:
+        verdict = f"{a if mean_a > mean_b else b} higher"
     return {
         "configuration": config,
         "measure": measure,

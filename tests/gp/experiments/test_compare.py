@@ -102,6 +102,50 @@ def test_a_failed_chunk_is_an_error_naming_the_cell(answer, message):
         parse_chunk(chunk, 3, answer)
 
 
+GUARD = Configuration("guard-20", "guard", 20, 60.0, 1, 40.0, mission="guard")
+RAIDERS = {"team": "raiders", "fitness": 30000.5}
+GUARDS = {"team": "guards", "fitness": 1200.25}
+
+
+def guard_record(**extra):
+    record = json.loads(fake_simulate(["x", "--seed", "3", "--trials", "1", "--vehicles", "20"])
+                        .stdout)["trials"][0]  # fmt: skip
+    return {**record, **extra}
+
+
+@pytest.mark.parametrize(
+    ("extra", "teams"),
+    [
+        ({}, (None, None, None, None)),  # not a guard mission: no teams
+        ({"teams": [RAIDERS, GUARDS], "strikes": 2, "interceptions": 7},
+         (30000.5, 1200.25, 2, 7)),
+        ({"teams": [GUARDS, RAIDERS], "strikes": 0, "interceptions": 10},
+         (30000.5, 1200.25, 0, 10)),  # each team by its name, not its place
+    ],
+)  # fmt: skip
+def test_a_guard_trial_brings_each_team_s_fitness_its_strikes_and_interceptions(extra, teams):
+    chunk = Comparison((EVOLVED,), (GUARD,), trials=1, seed=3).plan()[0]
+    answer = Answer(0, json.dumps({"trials": [guard_record(**extra)]}), "")
+    trial = parse_chunk(chunk, 3, answer)[0]
+    assert (trial.raiders_fitness, trial.guards_fitness, trial.strikes, trial.interceptions) == (
+        teams
+    )
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        {"teams": [RAIDERS, {**GUARDS, "team": "hunters"}], "strikes": 1, "interceptions": 1},
+        {"teams": [RAIDERS, GUARDS], "interceptions": 1},  # no strikes
+    ],
+)
+def test_a_guard_trial_of_other_teams_is_unexpected_json(extra):
+    chunk = Comparison((EVOLVED,), (GUARD,), trials=1, seed=3).plan()[0]
+    answer = Answer(0, json.dumps({"trials": [guard_record(**extra)]}), "")
+    with pytest.raises(GPError, match="evolved on guard-20.*unexpected JSON"):
+        parse_chunk(chunk, 3, answer)
+
+
 TWO_TREES = "Tree 0:\ngetTargetPosition\nTree 1:\n(vSub getTargetPosition unitVector)\n"
 
 

@@ -1,6 +1,7 @@
 """The report's files against their own per-trial CSV, recomputed here independently."""
 
 import csv
+import dataclasses
 import math
 import statistics
 
@@ -251,3 +252,86 @@ def test_the_report_names_the_program_each_run_flew(tmp_path, from_run, cell, sa
     assert cell in report
     assert "| handcoded | `handcoded` | 1.0 |" in report
     assert ("A run directory flies its champion (champion.py" in report) == said
+
+
+GUARD = Configuration("guard-20", "guard", 20, 60.0, 1, 40.0, mission="guard")
+
+
+def guard_trials(comparison: Comparison) -> list[Trial]:
+    """A guard configuration's trials with teams, a baseline's without; controller b's
+    raiders strike more on every trial (a paired difference, one way)."""
+    rng = np.random.default_rng(5)
+    trials = make_trials(comparison, rng)
+    out = []
+    for t in trials:
+        if t.configuration != GUARD.name:
+            out.append(t)
+            continue
+        strikes = t.trial % 3 + (4 if t.controller == "b" else 0)
+        out.append(dataclasses.replace(
+            t, raiders_fitness=float(rng.uniform(1e4, 4e4)), guards_fitness=float(
+                rng.uniform(1e3, 4e4)), strikes=strikes, interceptions=10 - strikes,
+        ))  # fmt: skip
+    return out
+
+
+@pytest.fixture(scope="module")
+def guarded(tmp_path_factory):
+    controllers = (Contender("a", "a.py", "a"), Contender("b", "b.py", "b"))
+    comparison = Comparison(controllers, (GUARD, CONFIGURATIONS[0]), trials=12, seed=0)
+    trials = guard_trials(comparison)
+    out = tmp_path_factory.mktemp("guarded")
+    write_report(out, comparison, trials)
+    return out, trials
+
+
+def test_a_guard_configuration_reports_its_teams_and_no_other_does(guarded):
+    out, trials = guarded
+    tests = read_csv(out / "ttests.csv")
+    for measure in ("raiders_fitness", "guards_fitness", "strikes", "interceptions"):
+        assert {r["configuration"] for r in tests if r["measure"] == measure} == {"guard-20"}
+        described = [r for r in read_csv(out / "summary.csv") if r["measure"] == measure]
+        assert {(r["configuration"], r["controller"]) for r in described} == {
+            ("guard-20", "a"),
+            ("guard-20", "b"),
+        }
+    rows = read_csv(out / "trials.csv")
+    by_config = {
+        c: [r for r in rows if r["configuration"] == c] for c in ("guard-20", "baseline-20")
+    }
+    assert all(r["strikes"] == "" and r["raiders_fitness"] == "" for r in by_config["baseline-20"])
+    written = [float(r["raiders_fitness"]) for r in by_config["guard-20"]]
+    assert written == [t.raiders_fitness for t in trials if t.configuration == "guard-20"]
+
+
+def test_the_teams_are_paired_by_trial_and_strikes_favour_no_controller(guarded):
+    out, trials = guarded
+    tests = {
+        r["measure"]: r for r in read_csv(out / "ttests.csv") if r["configuration"] == "guard-20"
+    }
+    assert tests["strikes"]["paired_verdict"] == "b higher"  # b's raiders struck more on each
+    assert tests["interceptions"]["paired_verdict"] == "a higher"
+    assert tests["strikes"]["verdict"] == "b higher"
+    assert float(tests["strikes"]["paired_a12"]) == 0.0
+    a = [t.guards_fitness for t in trials if t.configuration == "guard-20" and t.controller == "a"]
+    b = [t.guards_fitness for t in trials if t.configuration == "guard-20" and t.controller == "b"]
+    assert float(tests["guards_fitness"]["paired_a12"]) == (
+        sum(x > y for x, y in zip(a, b, strict=True)) / len(a)
+    )
+
+
+def test_the_report_tables_each_team_of_a_guard_configuration(guarded):
+    out, trials = guarded
+    report = (out / "report.md").read_text()
+    rows = markdown_table(report, "## Teams (guard missions)")
+    assert [r[:2] for r in rows] == [["guard-20", "a"], ["guard-20", "b"]]
+    mine = [t for t in trials if t.configuration == "guard-20" and t.controller == "b"]
+    assert rows[1][2:] == [num(statistics.fmean(getattr(t, m) for t in mine)) for m in (
+        "raiders_fitness", "guards_fitness", "strikes", "interceptions")]  # fmt: skip
+    assert "### strikes S" in report and "### raiders' fitness F_A" in report
+
+
+def test_a_comparison_without_a_guard_map_has_no_teams(written):
+    out = written[1]
+    report = (out / "report.md").read_text()
+    assert "## Teams" not in report and "strikes" not in (out / "trials.csv").read_text()
