@@ -7,7 +7,10 @@
 2. Each run's two champions fly 100 trials from seed 0 on the guard map (roles 10/10, the
    preset's own settings): against each other, and each against the other team's
    hand-coded controller (``handcoded-guard``); ``handcoded-guard`` against itself too.
-   The flights are kept in ROOT/run-SEED/judged.json.
+   The flights are kept in ROOT/run-SEED/judged.json; the modules flown, in
+   ROOT/judged/run-SEED/ (the run directory is left as gp coevolve wrote it): the
+   champion converted, and each team beside the hand-coded other team, composed by
+   gp.experiments.teams as ``gp compare --opponent handcoded-guard`` composes them.
 3. Each team's figure is its mean fitness over the 100 trials (F_A for the raiders, F_B for
    the guards: docs/model.md §7). The hand-coded reading is one figure (the same trials in
    every run), so each evolved team is tested against it by the one-sample Wilcoxon
@@ -29,6 +32,7 @@ from pathlib import Path
 
 from gp.experiments.effects import holm
 from gp.experiments.stats import detectable_pairs, sign_test_p, wilcoxon_signed_rank
+from gp.experiments.teams import judged_against, write_teams
 from primitives.atomic_write import write_atomically
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -39,24 +43,6 @@ SEED, TRIALS = 4357, 100
 PRESET = "coevo-quick"
 SIDES = ("raiders", "guards")
 FLY = ["--map", "guard", "--set", "roles=10,10", "--trials", str(TRIALS), "--seed", "0"]
-# a module of two roles: one team the run's champion (role ROLE of EVOLVED), the other
-# the hand-coded team of handcoded-guard
-MIXED = '''"""{what} (examples/studies/coevolution.py): regenerate it rather than edit it."""
-import importlib.util
-
-from simulator.controllers import handcoded_guard as hand
-
-_spec = importlib.util.spec_from_file_location("evolved", {evolved!r})
-evolved = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(evolved)
-SEXPR = ""
-ROLES = 2
-TERMINALS = tuple(dict.fromkeys(evolved.TERMINALS + hand.TERMINALS))
-
-
-def control(s, role):
-    return evolved.control(s, role) if role == {role} else hand.control(s, role)
-'''
 
 
 def make(root: Path, seed: int) -> Path:
@@ -74,14 +60,16 @@ def judged(run: Path) -> dict[str, dict[str, float]]:
     cached = run / "judged.json"
     if cached.is_file():
         return json.loads(cached.read_text())
-    champion = run / "champion.py"
+    modules = run.parent / "judged" / run.name
+    modules.mkdir(parents=True, exist_ok=True)
+    champion = modules / "champion.py"
     subprocess.run([BIN / "convert", str(run / "champion.sexpr"), "-o", str(champion)],
                    check=True)  # fmt: skip
     pairings = {"evolved-vs-evolved": champion}
     for role, side in enumerate(SIDES):
-        module = run / f"evolved-{side}-vs-handcoded.py"
+        module = modules / f"evolved-{side}-vs-handcoded.py"
         what = f"{side}: {run.name}'s champion; the other team: handcoded-guard's"
-        module.write_text(MIXED.format(what=what, evolved=str(champion), role=role))
+        write_teams(module, judged_against(role, champion.name, "handcoded-guard"), what)
         pairings[f"evolved-{side}-vs-handcoded"] = module
     figures = {name: fly(str(module)) for name, module in pairings.items()}
     write_atomically(cached, json.dumps(figures, indent=2) + "\n")

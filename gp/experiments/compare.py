@@ -34,6 +34,7 @@ class Contender:
     max_speed: float | None = None  # None: the simulator's default
     roles: tuple[int, ...] = ()  # a controller of several programs: the vehicles of each
     from_run: str = ""  # a run directory's program flown: "champion" or "best of run"
+    parts: tuple[str, ...] = ()  # module files it loads from beside it (gp.experiments.teams)
 
     @property
     def settings(self) -> tuple[str, ...]:

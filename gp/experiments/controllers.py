@@ -36,12 +36,16 @@ from gp.params import load_file
 from primitives.atomic_write import write_atomically
 from primitives.individual import TreeHeaderError, tree_spans
 
-SHIPPED = (
-    "handcoded",
-    "handcoded-unit",
-    "handcoded-recon",
-    "handcoded-unit-recon",
-)  # simulate's, by name
+# simulate's, by name (simulator/loading.py's SHIPPED, which gp may not import), with the
+# roles each flies: only handcoded-guard's two teams (docs/model.md §8) are several
+SHIPPED_ROLES = {
+    "handcoded": 1,
+    "handcoded-unit": 1,
+    "handcoded-recon": 1,
+    "handcoded-unit-recon": 1,
+    "handcoded-guard": 2,
+}
+SHIPPED = tuple(SHIPPED_ROLES)
 CHAMPION, BEST_OF_RUN = "champion", "best of run"
 # what a run directory may fly, first choice first: a module over its s-expression
 RUN_PROGRAMS = {
@@ -67,8 +71,8 @@ def resolve_controllers(
     _make(workdir)
     return tuple(
         Contender(
-            label, _module(spec, workdir / f"{label}.py"), spec, speeds.get(label),
-            _checked_roles(spec, roles.get(spec, run_roles(spec))), run_program(spec)[1],
+            label, module_for(spec, workdir / f"{label}.py"), spec, speeds.get(label),
+            checked_roles(spec, roles.get(spec, run_roles(spec))), run_program(spec)[1],
         )
         for spec, label in zip(specs, names, strict=True)
     )  # fmt: skip
@@ -107,7 +111,7 @@ def flown_lines(contenders: tuple[Contender, ...]) -> list[str]:
     return lines
 
 
-def _checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:
+def checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:
     """``roles``, refused unless one count per tree where the trees can be counted (an
     s-expression file, the s-expression of the program a run directory flies); modules are
     simulate's to check."""
@@ -166,11 +170,15 @@ def keep_controllers(contenders: tuple[Contender, ...], workdir: Path) -> tuple[
 
 
 def _kept(contender: Contender, workdir: Path) -> Contender:
+    """``contender`` flown from ``workdir``, the module files it loads beside it too."""
     if contender.path == contender.source and contender.path in SHIPPED:
         return contender
-    module = workdir / Path(contender.path).name
-    write_atomically(module, Path(contender.path).read_bytes())
-    return dataclasses.replace(contender, path=str(module))
+    copies = {}
+    for path in (contender.path, *contender.parts):
+        copies[path] = workdir / Path(path).name
+        write_atomically(copies[path], Path(path).read_bytes())
+    parts = tuple(str(copies[path]) for path in contender.parts)
+    return dataclasses.replace(contender, path=str(copies[contender.path]), parts=parts)
 
 
 def _make(workdir: Path) -> None:
@@ -240,7 +248,7 @@ def _default_label(spec: str) -> str:
     return path.name if path.is_dir() else path.stem
 
 
-def _module(spec: str, module: Path) -> str:
+def module_for(spec: str, module: Path) -> str:
     """What simulate flies: a shipped name, or ``spec`` copied or converted to ``module``."""
     path = Path(spec)
     if spec in SHIPPED and not path.exists():

@@ -58,7 +58,7 @@ class CoRunDir:
         """A new run directory, locked; an existing one replaced only with ``force``."""
         run = cls(path)
         what = "coevolution run directory"
-        run.lock = claim(path, what, None, _is_coevolution_run, force, resumable=True)
+        run.lock = claim(path, what, None, is_coevolution_run, force, resumable=True)
         try:
             with naming_the_file():
                 write_atomically(run.params_file, to_toml(params))
@@ -75,7 +75,7 @@ class CoRunDir:
     def open(cls, path: Path) -> CoRunDir:
         """An existing run directory, locked."""
         run = cls(path)
-        if not _is_coevolution_run(path):
+        if not is_coevolution_run(path):
             raise GPError(f"{path} is not a coevolution run directory: expected params.toml "
                           f"and {', '.join(SIDES)}/ in it")  # fmt: skip
         run.lock.acquire()
@@ -138,5 +138,6 @@ def _with_rng(side: Any, rng_state: tuple) -> Any:
     return side
 
 
-def _is_coevolution_run(path: Path) -> bool:
+def is_coevolution_run(path: Path) -> bool:
+    """Whether ``path`` is a coevolution run directory: params.toml and both sides' folders."""
     return (path / "params.toml").exists() and all((path / name).is_dir() for name in SIDES)

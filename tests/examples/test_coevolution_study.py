@@ -1,5 +1,5 @@
 """examples/studies/coevolution.py's readings on hand-made runs: CIAO progress, the tests
-against the hand-coded teams, and the mixed module's two teams."""
+against the hand-coded teams, and the modules of two teams it flies."""
 
 import json
 import sys
@@ -54,25 +54,27 @@ def test_the_page_tests_each_evolved_team_against_the_hand_coded_one(tmp_path):
     assert "raiders 10 of 10 (sign test p 0.00195), guards 0 of 10" in text
 
 
-def test_a_mixed_module_flies_the_evolved_team_beside_the_hand_coded_one(tmp_path):
-    from types import SimpleNamespace
+def test_the_modules_flown_are_made_beside_the_runs_and_not_in_them(tmp_path, monkeypatch):
+    run = tmp_path / "run-1"
+    run.mkdir()
+    (run / "champion.sexpr").write_text("Tree 0:\ngetTargetPosition\nTree 1:\nunitVector\n")
+    before = sorted(p.name for p in run.iterdir())
+    flown = {}
 
-    import numpy as np
+    def fly(controller):
+        module = Path(controller)
+        flown[module.name] = module.read_text()
+        return {"raiders": 1.0, "guards": 2.0, "strikes": 0.0, "interceptions": 0.0}
 
-    evolved = tmp_path / "champion.py"
-    evolved.write_text(
-        "ROLES = 2\nTERMINALS = ('getTargetPosition',)\n"
-        "def control(s, role):\n    return s.getTargetPosition * (role + 10)\n"
-    )
-    module = tmp_path / "mixed.py"
-    module.write_text(coevolution.MIXED.format(what="x", evolved=str(evolved), role=0))
-    namespace: dict = {}
-    exec(compile(module.read_text(), str(module), "exec"), namespace)  # noqa: S102
-    senses = SimpleNamespace(
-        getTargetPosition=np.ones((2, 3)), myCurVelocity=np.zeros((2, 3)),
-        getClosestEnemy=np.zeros((2, 3)), avoidVector=np.zeros((2, 3)),
-    )  # fmt: skip
-    assert (namespace["control"](senses, 0) == 10).all()  # the evolved raiders' tree
-    hand = namespace["hand"].control(senses, 1)
-    assert (namespace["control"](senses, 1) == hand).all()  # the hand-coded guards
-    assert set(namespace["TERMINALS"]) >= {"getTargetPosition", "getClosestEnemy"}
+    monkeypatch.setattr(coevolution, "fly", fly)
+    figures = coevolution.judged(run)
+    assert sorted(figures) == sorted(["evolved-vs-evolved", *(
+        f"evolved-{side}-vs-handcoded" for side in coevolution.SIDES)])  # fmt: skip
+    assert sorted(p.name for p in run.iterdir()) == sorted([*before, "judged.json"])
+    made = tmp_path / "judged" / "run-1"
+    assert sorted(p.name for p in made.iterdir()) == sorted(flown)
+    # each team beside the hand-coded other team, composed as gp compare composes it
+    raiders = flown["evolved-raiders-vs-handcoded.py"]
+    assert "(('champion.py', 0), ('simulator.controllers.handcoded_guard', 1))" in raiders
+    guards = flown["evolved-guards-vs-handcoded.py"]
+    assert "(('simulator.controllers.handcoded_guard', 0), ('champion.py', 1))" in guards
