@@ -14,7 +14,7 @@ import click
 from gp.cluster.client import cluster_option, parse_address
 from gp.cluster.simulate import simulator
 from gp.errors import GPError, reported_on_the_command_line
-from gp.experiments.compare import Comparison, run_chunks
+from gp.experiments.compare import Comparison, Configuration, run_chunks
 from gp.experiments.configurations import (
     MAX_TRIALS,
     Setup,
@@ -28,9 +28,11 @@ from gp.experiments.controllers import (
     keep_controllers,
     resolve_controllers,
     roles_by_controller,
+    run_roles,
     speeds_by_controller,
 )
 from gp.experiments.report import write_report
+from gp.experiments.teams import TEAMS, check_teams, resolve_against, team_numbers
 from gp.params_check import MAX_WORKERS
 from gp.run.outdir import claim
 from primitives.atomic_write import write_atomically
@@ -86,6 +88,21 @@ MARKER = ".comparison"  # written by claim as soon as --out is ours (gp.run.outd
     "directory of several trees brings its own).",
 )
 @click.option(
+    "--opponent",
+    metavar="CONTROLLER",
+    help="A fixed opponent of a guard mission's two teams (e.g. handcoded-guard): each "
+    "CONTROLLER's team flies beside the opponent's other team, a row per team, and the "
+    "opponent flies itself, the reference row. Every configuration must be a guard map.",
+)
+@click.option(
+    "--team",
+    "teams",
+    multiple=True,
+    type=click.Choice([*TEAMS, "both"]),
+    help="With --opponent: the team of each CONTROLLER judged, raiders (against the "
+    "opponent's guards) or guards (against its raiders); repeatable [default: both].",
+)
+@click.option(
     "--workers", type=click.IntRange(1, MAX_WORKERS), help="Simulators in parallel [cores]."
 )
 @click.option("--timeout", type=Seconds(min=1, max=1e6), default=900.0, show_default=True,
@@ -108,6 +125,8 @@ def compare(
     seed: int | None,
     max_speeds: tuple[str, ...],
     roles: tuple[str, ...],
+    opponent: str | None,
+    teams: tuple[str, ...],
     workers: int | None,
     timeout: float,
     out: Path,
@@ -127,19 +146,40 @@ def compare(
     the Wilcoxon signed-rank test by trial), report.md and a bar chart PNG per measure.
     Trial k of every configuration starts from seed SEED + k for every controller, so the
     same seed gives the same report. Controller modules are Python code and are run as such.
+
+    With --opponent, each CONTROLLER (a coevolution run directory, or a controller of two
+    teams) is judged team by team against the opponent on fresh trials, e.g.
+    gp compare runs/coevo-quick --opponent handcoded-guard --config guard: rows
+    coevo-quick-raiders, coevo-quick-guards and handcoded-guard, paired by trial; the
+    modules that compose them are written to --out's controllers/.
     """
     with reported_on_the_command_line():
         if cluster is not None:
             parse_address(cluster)  # a typo found before --out is made
-        setup = _setup(configs, inline)
+        if teams and opponent is None:
+            raise GPError(f"--team {teams[0]}: expected --opponent CONTROLLER beside it (the "
+                          "opponent whose other team it flies against), got none")  # fmt: skip
+        if opponent is not None:
+            check_teams(controllers, opponent)  # before a guard map is described with them
+        named = controllers + ((opponent,) if opponent is not None else ())
+        given_roles = _parse_roles(roles)
+        setup = _setup(configs, inline, _teams(named, given_roles))
+        if opponent is not None:
+            _check_guard_maps(setup.configurations, opponent)
         names = controller_labels(controllers, labels)
-        speeds = speeds_by_controller(
-            controllers, names, setup.max_speed, _parse_speeds(max_speeds)
-        )
-        counts = roles_by_controller(controllers, names, _parse_roles(roles))
+        names += controller_labels(named[len(controllers) :], ())  # the opponent's own
+        speeds = speeds_by_controller(named, names, setup.max_speed, _parse_speeds(max_speeds))
+        counts = roles_by_controller(named, names, given_roles)
         with tempfile.TemporaryDirectory(prefix="gp-compare-") as staging:
             # converted before --out is claimed: a bad controller leaves no --out behind
-            staged = resolve_controllers(controllers, labels, Path(staging), speeds, counts)
+            staged = (
+                resolve_controllers(controllers, labels, Path(staging), speeds, counts)
+                if opponent is None
+                else resolve_against(
+                    controllers, labels, opponent, team_numbers(teams), Path(staging), speeds,
+                    counts,
+                )
+            )  # fmt: skip
             check_flights(staged, setup.configurations)
             for line in flown_lines(staged):
                 click.echo(line, err=True)
@@ -152,15 +192,38 @@ def compare(
                 _fly(comparison, workers, timeout, out, cluster)
 
 
+def _check_guard_maps(configurations: tuple[Configuration, ...], opponent: str) -> None:
+    """--opponent judges a guard mission's teams: every configuration must be one."""
+    for g in configurations:
+        if g.mission != "guard":
+            raise GPError(
+                f"--opponent {opponent}: judges the teams of a guard mission; expected every "
+                f"configuration on a guard map (e.g. --config guard), got {g.name} on map "
+                f"{g.map} (mission {g.mission})"
+            )
+
+
 def _is_comparison(directory: Path) -> bool:
     """A comparison directory written before claim's marker (MARKER) was."""
     return any((directory / name).exists() for name in ("report.md", "trials.csv", "timing.json"))
 
 
-def _setup(configs: str | None, inline: tuple[str, ...]) -> Setup:
+def _setup(configs: str | None, inline: tuple[str, ...], teams: tuple[str, ...]) -> Setup:
     if inline and configs:
         raise GPError("give a configurations file (--configs) or --config options, not both")
-    return parse_inline(inline) if inline else load_configurations(configs or "thesis")
+    return (
+        parse_inline(inline, teams) if inline else load_configurations(configs or "thesis", teams)
+    )
+
+
+def _teams(named: tuple[str, ...], given: dict[str, tuple[int, ...]]) -> tuple[str, ...]:
+    """The roles of the first controller of several (--roles, else a run's own), as the
+    setting that describes a guard map whose configuration gives none (configurations)."""
+    for spec in named:
+        counts = given.get(spec) or run_roles(spec)
+        if len(counts) > 1:
+            return (f"roles={','.join(map(str, counts))}",)
+    return ()
 
 
 def _or(value: int | None, default: int) -> int:

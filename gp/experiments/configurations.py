@@ -8,6 +8,11 @@ In a configurations file a ``map`` is a shipped map's name (a plain word: ``base
 the path of a map file, relative to the configurations file's folder; a configuration may
 also set any other simulator parameter for every controller it flies, as a run's
 ``simulate_settings`` does (``simulate_settings = "sensor_noise=0.05, actuator_noise=0.05"``).
+
+A guard map flies two teams (roles), which a configuration need not set: its controllers
+bring them (a coevolution run its params.toml's). A map that simulate will not describe
+without roles is described with ``teams``, the roles of the comparison's controllers
+(``roles=10,10``); each controller's own flight is checked by :func:`check_flights`.
 """
 
 from __future__ import annotations
@@ -54,25 +59,27 @@ class Setup:
 
 @dataclass(frozen=True)
 class MapFacts:
-    """What simulate says of a map: its default time, |G| and L."""
+    """What simulate says of a map: its default time, |G|, L and its mission's kind."""
 
     time: float
     targets: int
     path_length: float
+    mission: str = "targets"
 
 
-def load_configurations(name_or_path: str) -> Setup:
-    """A shipped configurations file by name (``thesis``) or one by path."""
+def load_configurations(name_or_path: str, teams: tuple[str, ...] = ()) -> Setup:
+    """A shipped configurations file by name (``thesis``) or one by path (``teams``: the
+    settings to describe a map that needs teams with, the module's docstring says)."""
     path = SHIPPED.get(name_or_path, Path(name_or_path))
     if not path.is_file():
         raise GPError(
             f"configurations {name_or_path!r}: expected {', '.join(SHIPPED)} or the path of "
             "a TOML file; there is no such file"
         )
-    return _setup(load_toml(path, "configurations file", GPError), path)
+    return _setup(load_toml(path, "configurations file", GPError), path, teams)
 
 
-def _setup(data: dict, path: Path) -> Setup:
+def _setup(data: dict, path: Path, teams: tuple[str, ...]) -> Setup:
     where = f"configurations file {path}"
     reject_unknown(data, _FILE_KEYS, where, GPError)
     tables = data.get("configuration")
@@ -80,7 +87,7 @@ def _setup(data: dict, path: Path) -> Setup:
         raise GPError(f"{where}: expected one or more [[configuration]] tables")
     facts: dict[str, MapFacts] = {}
     configurations = [
-        _configuration(t, f"{where}: configuration {i + 1}", path.parent, facts)
+        _configuration(t, f"{where}: configuration {i + 1}", path.parent, facts, teams)
         for i, t in enumerate(tables)
     ]
     speeds = data.get("max_speed", {})
@@ -97,7 +104,9 @@ def _setup(data: dict, path: Path) -> Setup:
     return Setup(_unique(configurations), trials, seed, {k: float(v) for k, v in speeds.items()})
 
 
-def _configuration(table: object, where: str, base: Path, facts: dict) -> Configuration:
+def _configuration(
+    table: object, where: str, base: Path, facts: dict, teams: tuple[str, ...]
+) -> Configuration:
     if not isinstance(table, dict):
         raise GPError(f"{where}: expected a table, got {table!r}")
     reject_unknown(table, _CONFIG_KEYS, where, GPError)
@@ -114,7 +123,7 @@ def _configuration(table: object, where: str, base: Path, facts: dict) -> Config
         raise GPError(f"{where}: {problem}")
     return configuration(
         map_name, vehicles, table.get("time"), table.get("name"), where, facts,
-        split_settings(settings),
+        split_settings(settings), teams,
     )  # fmt: skip
 
 
@@ -126,9 +135,12 @@ def configuration(
     where: str,
     facts: dict[str, MapFacts] | None = None,
     settings: tuple[str, ...] = (),
+    teams: tuple[str, ...] = (),
 ) -> Configuration:
     """A configuration, completed from simulate's description of its map (``facts`` caches
-    the descriptions by map); ``settings`` are simulate's ``--set NAME=VALUE`` for it."""
+    the descriptions by map); ``settings`` are simulate's ``--set NAME=VALUE`` for it, and
+    ``teams`` the settings to describe it with if simulate refuses it without (a guard map
+    without roles): its controllers bring them."""
     if not _integer(vehicles) or vehicles < 1:
         raise field_error(where, "vehicles", "an integer >= 1", vehicles, GPError)
     if time is not None and not _positive(time):
@@ -140,7 +152,7 @@ def configuration(
     facts = {} if facts is None else facts
     key = f"{map_name}:{vehicles}:{seconds}:{settings}"  # simulate checks the whole flight
     if key not in facts:
-        facts[key] = describe_map(map_name, where, vehicles, seconds, settings)
+        facts[key] = _described(map_name, where, vehicles, seconds, settings, teams)
     known = facts[key]
     if not known.path_length > 0:
         raise GPError(
@@ -149,12 +161,35 @@ def configuration(
         )
     seconds = known.time if seconds is None else seconds
     return Configuration(
-        name, map_name, vehicles, seconds, known.targets, known.path_length, settings
-    )
+        name, map_name, vehicles, seconds, known.targets, known.path_length, settings,
+        known.mission,
+    )  # fmt: skip
 
 
-def parse_inline(specs: tuple[str, ...]) -> Setup:
-    """Configurations from ``--config MAP[:VEHICLES[:TIME]]`` options."""
+def _described(
+    map_name: str,
+    where: str,
+    vehicles: int,
+    seconds: float | None,
+    settings: tuple[str, ...],
+    teams: tuple[str, ...],
+) -> MapFacts:
+    """The map's facts as described with ``settings``, else (refused) with ``teams`` too;
+    the first refusal when both are refused."""
+    try:
+        return describe_map(map_name, where, vehicles, seconds, settings)
+    except GPError as refused:
+        if not teams:
+            raise
+        try:
+            return describe_map(map_name, where, vehicles, seconds, settings + teams)
+        except GPError:
+            raise refused from None
+
+
+def parse_inline(specs: tuple[str, ...], teams: tuple[str, ...] = ()) -> Setup:
+    """Configurations from ``--config MAP[:VEHICLES[:TIME]]`` options (``teams``: as
+    :func:`load_configurations`)."""
     configurations: list[Configuration] = []
     facts: dict[str, MapFacts] = {}
     for spec in specs:
@@ -168,7 +203,9 @@ def parse_inline(specs: tuple[str, ...]) -> Setup:
             raise GPError(f"--config: expected MAP[:VEHICLES[:TIME]], got {spec!r}")
         name = spec.replace(":", "-") if len(parts) > 1 else f"{Path(parts[0]).stem}-20"
         where = f"--config {spec}"
-        configurations.append(configuration(parts[0], vehicles, time, name, where, facts))
+        configurations.append(
+            configuration(parts[0], vehicles, time, name, where, facts, (), teams)
+        )
     return Setup(_unique(configurations))
 
 
@@ -215,8 +252,9 @@ def describe_map(
     try:
         described = json.loads(done.stdout)["map"]
         return MapFacts(
-            float(described["time"]), len(described["targets"]), float(described["path_length"])
-        )
+            float(described["time"]), len(described["targets"]),
+            float(described["path_length"]), str(described.get("mission", "targets")),
+        )  # fmt: skip
     except (ValueError, KeyError, TypeError) as exc:
         raise GPError(f"{where}: simulate --describe gave unexpected JSON: {exc!r}") from None
 

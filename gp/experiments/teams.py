@@ -194,6 +194,14 @@ def resolve_against(
     return (*rows, reference)
 
 
+def check_teams(specs: tuple[str, ...], opponent: str) -> None:
+    """GPError unless ``opponent`` and every controller of ``specs`` fly the two teams
+    (nothing converted or flown: before anything else is asked of them)."""
+    _teams_of(opponent, "--opponent")
+    for spec in specs:
+        _teams_of(spec, "controller")
+
+
 def _teams_of(spec: str, role: str) -> Path | None:
     """The program file of ``spec`` (None: a shipped controller), refused unless it flies
     the two teams: a coevolution run directory, a two-role module or s-expression."""

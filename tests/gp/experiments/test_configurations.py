@@ -256,3 +256,25 @@ def test_a_controller_s_flight_is_described_once_and_only_where_it_differs(monke
     flights = [contender((3, 2)), contender((3, 2)), contender(), contender(max_speed=1.5)]
     configurations.check_flights(tuple(flights), setup.configurations)
     assert sorted(args[0] for args in described) == ["baseline", "baseline", "map2", "map2"]
+
+
+@pytest.mark.parametrize(
+    ("spec", "teams", "mission", "message"),
+    [
+        ("guard:20", ("roles=10,10",), "guard", None),  # described with the controllers' teams
+        ("baseline:20", ("roles=10,10",), "targets", None),  # needs none: described as it is
+        ("guard:20", (), None, r"--config guard:20: map guard \(guard\): expected two teams"),
+        ("guard:20", ("roles=5,5",), None,  # roles of another size: the first refusal said
+         r"--config guard:20: map guard \(guard\): expected two teams"),
+    ],
+)  # fmt: skip
+def test_a_guard_map_is_described_with_the_teams_its_controllers_bring(
+    spec, teams, mission, message
+):
+    if message:
+        with pytest.raises(GPError, match=message):
+            parse_inline((spec,), teams)
+        return
+    (configuration,) = parse_inline((spec,), teams).configurations
+    assert configuration.mission == mission
+    assert configuration.settings == ()  # the teams are the controllers', not the map's
