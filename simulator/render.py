@@ -23,6 +23,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from primitives.png import png_bytes
+from simulator.colours import ROLE_FLYING, ROLE_TRAILS, role_colour, vehicle_colours
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.inputs import State
@@ -109,12 +110,12 @@ def _title(obj: dict) -> str:
     return title
 
 
-# One colour per meaning, in every picture: trails never take the markers' colours.
-TRAIL, FLYING, CRASHED, TARGET, OUTSIDE = "steelblue", "navy", "red", "orange", "purple"
+# One colour per meaning, in every picture: trails never take the markers' colours. A
+# vehicle's, by its role (a guard mission's team), is simulator.colours' rule, which the
+# live window (simulator.scene) follows too.
+TRAIL, FLYING = ROLE_TRAILS[0], ROLE_FLYING[0]  # a swarm of one program: role 0's
+CRASHED, TARGET, OUTSIDE = "red", "orange", "purple"
 REGION = "slateblue"  # the recon region's outline and its cells: filled once seen, else hollow
-# A swarm of roles: role k's trails and flying markers (role 0 the one-program swarm's)
-ROLE_TRAILS = (TRAIL, "mediumseagreen", "goldenrod", "orchid", "sienna", "cadetblue")
-ROLE_FLYING = (FLYING, "darkgreen", "darkgoldenrod", "darkmagenta", "saddlebrown", "teal")
 MARGIN = 0.25  # of the map's extent, on each side, around the map (at least MIN_MARGIN)
 MIN_MARGIN = 5.0
 
@@ -302,7 +303,7 @@ def legend_handles(world: WorldMap, counts: Counts, flying_marker: str) -> list[
     if world.mission.kind == "guard":
         names = [f"{TEAM_NAMES[k]}, flying" for k in range(len(flying))]
     handles = [
-        _entry(f"{name} ({count})", color=_role_colour(ROLE_FLYING, k), marker=flying_marker)
+        _entry(f"{name} ({count})", color=role_colour(ROLE_FLYING, k), marker=flying_marker)
         for k, (name, count) in enumerate(zip(names, flying, strict=True))
     ]
     handles.append(_entry(f"crashed ({counts.crashed})", color=CRASHED, marker="x"))
@@ -331,10 +332,6 @@ def _entry(label: str, **given: Any) -> Line2D:
     """A legend entry: a marker alone, unless ``given`` has a linestyle."""
     style: dict[str, Any] = {"linestyle": "", **given}
     return Line2D([], [], label=label, **style)
-
-
-def _role_colour(palette: tuple[str, ...], role: int) -> str:
-    return palette[role % len(palette)]
 
 
 def _by_role(alive: np.ndarray, roles: np.ndarray | None) -> int | list[int]:
@@ -379,7 +376,7 @@ def png_figure(
     for v in range(pos.shape[1]):
         last = int(alive[:, v].sum())  # alive until this record, then frozen
         path = shown[: last + 1, v]
-        colour = _role_colour(ROLE_TRAILS, int(role[v]))
+        colour = role_colour(ROLE_TRAILS, int(role[v]))
         ax.plot(path[:, 0], path[:, 2], path[:, 1], lw=0.7, color=colour, alpha=0.6)
     ends, end, away = ends_of(alive[-1], fates), shown[-1], _outside(pos[-1], shown[-1])
     ax.scatter(*end[ends.crashed & ~away][:, [0, 2, 1]].T, marker="x", color=CRASHED, s=40)
@@ -390,7 +387,7 @@ def png_figure(
         live = ends.flying & ~away & (role == k)
         length = np.linalg.norm(vel[live], axis=1, keepdims=True)
         head = vel[live] / np.where(length > 0, length, 1.0)  # a retired guard may stand
-        colour = _role_colour(ROLE_FLYING, int(k))
+        colour = role_colour(ROLE_FLYING, int(k))
         ax.quiver(*end[live][:, [0, 2, 1]].T, *head[:, [0, 2, 1]].T, length=1.5, color=colour)
     ax.scatter(*end[away][:, [0, 2, 1]].T, marker="s", color=OUTSIDE, s=30)
     counts = Counts(int(ends.crashed.sum()), _by_role(ends.flying, roles), int(away.sum()),
@@ -437,7 +434,7 @@ def animate_gif(
         dots._offsets3d = (here[:, 0], here[:, 2], here[:, 1])
         if roles is not None:
             flying_roles = roles[ends.flying & ~away]
-            dots.set_color([_role_colour(ROLE_FLYING, int(k)) for k in flying_roles])
+            dots.set_color(vehicle_colours(flying_roles))
         crosses._offsets3d = (gone[:, 0], gone[:, 2], gone[:, 1])
         for kind, marks in left.items():
             there = shown[frame][ends.left.get(kind, np.zeros_like(away)) & ~away]
@@ -465,7 +462,7 @@ def _paletted(image: Any, extra: tuple[str, ...] = ()) -> Any:
     the few red pixels into the targets' orange)."""
     from PIL import Image, ImageColor
 
-    named = ("red", "navy", "orange", "purple", "white", "black", *extra)
+    named = ("red", FLYING, "orange", "purple", "white", "black", *extra)
     marks = [ImageColor.getrgb(c) for c in named]
     adaptive = image.convert("P", palette=Image.Palette.ADAPTIVE, colors=255 - len(marks))
     colours = [c for rgb in marks for c in rgb] + adaptive.getpalette()[: 3 * (255 - len(marks))]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
+from simulator.colours import rgba, vehicle_colours
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.maps import WorldMap
@@ -56,9 +57,18 @@ def heading_quaternion(direction: np.ndarray) -> tuple[float, float, float, floa
 
 
 class PybulletScene:
-    """One pybullet client holding the map; ``vehicles`` cone bodies for pictures."""
+    """One pybullet client holding the map; ``vehicles`` cone bodies for pictures, each
+    coloured as the PNG and the GIF colour it (simulator.colours: by its role, ``roles``,
+    a guard mission's team; None, a swarm of one program)."""
 
-    def __init__(self, world: WorldMap, config: SimConfig, gui: bool = False, vehicles: int = 0):
+    def __init__(
+        self,
+        world: WorldMap,
+        config: SimConfig,
+        gui: bool = False,
+        vehicles: int = 0,
+        roles: np.ndarray | None = None,
+    ):
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         if self.client < 0:
             raise SimulationError("pybullet: could not open a client (GUI needs a display)")
@@ -72,7 +82,7 @@ class PybulletScene:
             for c, r in zip(world.sphere_center, world.sphere_radius, strict=True)
         ]
         self.targets = [self._target(t, config.target_radius) for t in world.targets]
-        self.cones = [self._cone(config) for _ in range(vehicles)]
+        self.cones = [self._cone(config, rgba(c)) for c in vehicle_colours(roles, vehicles)]
         probe = p.createCollisionShape(
             p.GEOM_SPHERE, radius=PROBE_RADIUS, physicsClientId=self.client
         )
@@ -110,7 +120,7 @@ class PybulletScene:
         )
         return p.createMultiBody(0, -1, look, centre.tolist(), physicsClientId=self.client)
 
-    def _cone(self, config: SimConfig) -> int:
+    def _cone(self, config: SimConfig, colour: tuple[float, float, float, float]) -> int:
         verts = cone_vertices(config).tolist()
         shape = p.createCollisionShape(p.GEOM_MESH, vertices=verts, physicsClientId=self.client)
         look = p.createVisualShape(
@@ -118,10 +128,17 @@ class PybulletScene:
             vertices=verts,
             indices=cone_triangles(),
             meshScale=[GUI_CONE_SCALE] * 3,  # drawn larger than life to be seen at all
-            rgbaColor=[0.2, 0.3, 0.9, 1],
+            rgbaColor=list(colour),
             physicsClientId=self.client,
         )
         return p.createMultiBody(0, shape, look, [0, 0, 0], physicsClientId=self.client)
+
+    def cone_colours(self) -> list[tuple[float, ...]]:
+        """Each vehicle cone's colour as pybullet draws it (r, g, b, a)."""
+        return [
+            tuple(p.getVisualShapeData(body, physicsClientId=self.client)[0][7])
+            for body in self.cones
+        ]
 
     def closest_points(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest point of any solid to each point, and the distance (one query per point)."""

@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -28,6 +28,9 @@ from simulator.maps import WorldMap
 from simulator.missions import Mover, Phase
 from simulator.swarm import start_state
 from simulator.trial import Flight, check_controller, flight_steps, row_roles, seeded_inputs
+
+if TYPE_CHECKING:
+    from simulator.scene import PybulletScene  # pybullet: imported only for the window
 
 ACTIONS = ("move", "append")
 
@@ -164,6 +167,16 @@ def _steered_world(world: WorldMap, steer: Steer) -> WorldMap:
     return dataclasses.replace(world, mission=mission, targets=mission.starts())
 
 
+def window_scene(world: WorldMap, config: SimConfig, gui: bool = True) -> PybulletScene:
+    """The live window's scene: the map and a cone per vehicle, coloured by its role (a
+    guard mission's team) as the PNG and the GIF colour it; ``gui`` False: the same scene
+    without a window (pybullet DIRECT), as the tests build it."""
+    from simulator.scene import PybulletScene
+
+    roles = config.vehicle_roles() if config.roles else None
+    return PybulletScene(world, config, gui, config.vehicles, roles)
+
+
 class Sliders:
     """pybullet's window: the swarm drawn each step, three sliders placing the current
     target (x, y, z) and a button appending one at the sliders' point."""
@@ -171,10 +184,8 @@ class Sliders:
     def __init__(self, world: WorldMap, config: SimConfig, pace: float) -> None:
         import pybullet as p
 
-        from simulator.scene import PybulletScene
-
         self.p, self.pace = p, pace
-        self.scene = PybulletScene(world, config, gui=True, vehicles=config.vehicles)
+        self.scene = window_scene(world, config)
         client = self.scene.client
         p.configureDebugVisualizer(p.COV_ENABLE_GUI, 1, physicsClientId=client)
         first = world.targets[0] if len(world.targets) else world.start

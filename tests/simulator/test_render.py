@@ -245,3 +245,19 @@ def test_gui_without_a_display_it_can_open_says_so_in_one_line(display, message)
         env={**os.environ, "DISPLAY": display}, timeout=120,
     )  # fmt: skip
     assert (done.returncode, done.stdout, done.stderr) == (1, "", f"Error: --gui: {message}\n")
+
+
+@pytest.mark.slow  # a whole GIF drawn: about 9 s
+def test_the_gif_draws_the_two_teams_in_their_two_colours():
+    world = load_map("guard")
+    config = SimConfig(time=4.0, roles=(10, 10))
+    controller, trace = load_controller("handcoded-guard"), render.Trace()
+    results = run_trials(controller, world, config, 0, 1, trace)
+    obj = report(results, controller, world, config)
+    files = dict(render.pictures(trace.arrays(), world, config, obj, {"gif": "a.gif"}))
+    gif = Image.open(io.BytesIO(files["a.gif"]))
+    gif.seek(gif.n_frames - 1)  # 4 time units: every vehicle still flying
+    pixels = np.asarray(gif.convert("RGB")).reshape(-1, 3)
+    for colour in render.ROLE_FLYING[:2]:  # raiders, guards: the PNG's and the window's
+        rgb = tuple(int(colour[i : i + 2], 16) for i in (1, 3, 5))
+        assert ((pixels == rgb).all(axis=1)).any(), colour

@@ -91,3 +91,29 @@ def test_the_window_s_scene_shows_each_target_where_it_is_and_an_appended_one():
         assert np.allclose(where, points)
     finally:
         scene.close()
+
+
+@pytest.mark.parametrize(
+    ("map_name", "config", "roles"),
+    [
+        ("guard", SimConfig(vehicles=5, roles=(3, 2)), [0, 0, 0, 1, 1]),  # raiders, guards
+        ("baseline", SimConfig(vehicles=2), [0, 0]),  # one program: one colour
+    ],
+)
+def test_the_window_colours_each_vehicle_by_its_team_as_the_png_does(map_name, config, roles):
+    """The live window's scene (simulate --gui), built without its window (pybullet
+    DIRECT): each cone the colour the PNG gives its role (simulator.colours)."""
+    from matplotlib.colors import to_rgba
+
+    from simulator.colours import ROLE_FLYING, rgba
+    from simulator.steering import window_scene
+
+    scene = window_scene(load_map(map_name), config, gui=False)
+    try:
+        drawn = scene.cone_colours()
+    finally:
+        scene.close()
+    assert all(to_rgba(c) == rgba(c) for c in ROLE_FLYING)  # the PNG's reading of each
+    # pybullet keeps a colour as float32s
+    assert drawn == [tuple(np.float32(rgba(ROLE_FLYING[k])).tolist()) for k in roles]
+    assert (len({tuple(c) for c in drawn}) == 2) == (map_name == "guard")
