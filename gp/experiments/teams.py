@@ -162,10 +162,10 @@ def resolve_against(
     names = controller_labels(specs, labels)
     opponent_label = controller_labels((opponent,), ())[0]
     rows_named = [f"{label}-{TEAMS[team]}" for label in names for team in teams]
-    if opponent_label in rows_named or len(set(names)) < len(names):
+    if opponent_label in (*rows_named, *names):  # names: each one's module, LABEL.py
         raise GPError(
-            f"controller labels must differ, got {', '.join((*rows_named, opponent_label))}; "
-            "give --label"
+            f"controller labels must differ from the opponent's ({opponent_label}), got "
+            f"{', '.join(rows_named)} of {', '.join(names)}; give --label"
         )
     opponent_path = _teams_of(opponent, "--opponent")
     workdir.mkdir(parents=True, exist_ok=True)

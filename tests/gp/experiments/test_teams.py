@@ -198,7 +198,10 @@ def test_an_opponent_module_is_kept_beside_the_rows_that_fly_it(tmp_path):
          "controller one.sexpr: expected a controller of the guard mission's 2 teams"),
         ({}, "run", "nowhere.py", "controller nowhere.py: no such file or directory"),
         ({"run-raiders.py": "ROLES = 2\n"}, "run", "run-raiders.py",
-         "labels must differ, got run-raiders, run-guards, run-raiders; give --label"),
+         r"labels must differ from the opponent's \(run-raiders\), got run-raiders, "
+         "run-guards of run; give --label"),
+        ({"x/run.py": "ROLES = 2\n"}, "run", "x/run.py",
+         r"labels must differ from the opponent's \(run\)"),
     ],
 )  # fmt: skip
 def test_teams_that_cannot_be_judged_are_refused(
