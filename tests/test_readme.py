@@ -21,8 +21,10 @@ def option(args: list[str], name: str) -> str | None:
 
 
 def made_by(args: list[str]) -> str | None:
-    """The run directory an evolve or multirun command writes (None for the others)."""
-    if args[0] not in ("evolve", "multirun") or "--resume" in args or "--dry-run" in args:
+    """The run directory an evolve, coevolve or multirun command writes (None for the
+    others)."""
+    if args[0] not in ("evolve", "coevolve", "multirun") or "--resume" in args or (
+            "--dry-run" in args):  # fmt: skip
         return None
     preset, seed = option(args, "--preset"), option(args, "--seed") or str(Params().seed)
     prefix = "multi-" if args[0] == "multirun" else ""

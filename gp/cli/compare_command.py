@@ -134,8 +134,8 @@ def compare(
     cluster: str | None,
 ) -> None:
     """Compare CONTROLLERS (s-expression files, controller modules .py, run directories, or
-    the names handcoded, handcoded-unit, handcoded-recon and handcoded-unit-recon) on
-    configurations of map, swarm size and simulation time.
+    the names handcoded, handcoded-unit, handcoded-recon, handcoded-unit-recon and
+    handcoded-guard) on configurations of map, swarm size and simulation time.
 
     A run directory flies its champion (champion.py, else champion.sexpr) when it has one,
     else its best of run (best.py, else best.sexpr); name RUN/best.py to fly the best of
