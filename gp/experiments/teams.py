@@ -212,7 +212,7 @@ def _teams_of(spec: str, role: str) -> Path | None:
             "a directory without params.toml")  # fmt: skip
         raise GPError(
             f"{what}: a team is judged from a coevolution run directory (gp coevolve's: "
-            f"params.toml, {', '.join(TEAMS)}/ and champion.sexpr); got {got}"
+            f"params.toml, {', '.join(f'{t}/' for t in TEAMS)} and champion.sexpr); got {got}"
         )
     program = None if spec in SHIPPED and not path.exists() else run_program(spec)[0]
     if program is not None and not program.is_file():

@@ -75,7 +75,7 @@ def compare(cwd: Path, *args: str):
          "(ROLES = 2, or two trees: raiders, guards), got 1 role"),
         (["evolved", "--opponent", "handcoded-guard", "--config", "guard", "--team", "raiders"],
          "Error: controller evolved: a team is judged from a coevolution run directory (gp "
-         "coevolve's: params.toml, raiders, guards/ and champion.sexpr); got a run of one "
+         "coevolve's: params.toml, raiders/, guards/ and champion.sexpr); got a run of one "
          "swarm (gp evolve's)"),
         (["coevo", "--opponent", "handcoded-guard", "--config", "guard", "--team", "red"],
          "Invalid value for '--team': 'red' is not one of 'raiders', 'guards', 'both'"),

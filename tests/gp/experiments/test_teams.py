@@ -190,7 +190,7 @@ def test_an_opponent_module_is_kept_beside_the_rows_that_fly_it(tmp_path):
         ({"evolved/params.toml": "", "evolved/best.sexpr": "unitVector\n"}, "evolved",
          "handcoded-guard",
          r"controller evolved: a team is judged from a coevolution run directory \(gp "
-         r"coevolve's: params.toml, raiders, guards/ and champion.sexpr\); got a run of one "
+         r"coevolve's: params.toml, raiders/, guards/ and champion.sexpr\); got a run of one "
          r"swarm \(gp evolve's\)"),
         ({"loose/x.sexpr": TWO_TREES}, "loose", "handcoded-guard",
          "got a directory without params.toml"),
