@@ -51,6 +51,7 @@ def test_a_study_writes_its_page_and_keeps_the_text_around_the_generated_part(tm
     assert page.read_text() == text  # nothing of the machine's timing in the page
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_failing_arm_is_a_message_not_a_traceback(tmp_path):
     root = tmp_path / "runs"
     (root / "default").mkdir(parents=True)

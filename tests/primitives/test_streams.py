@@ -75,7 +75,7 @@ def run_dir(tmp_path_factory):
         ["convert", str(EXAMPLE)],
     ],
 )
-@pytest.mark.default_cases(2)
+@pytest.mark.default_cases(1)
 def test_a_reader_that_has_gone_ends_a_program_quietly(run_dir, command):
     """`gp report DIR | head`: no `Error: Broken pipe`, as a Unix tool (exit 1, click's)."""
     read, write = os.pipe()

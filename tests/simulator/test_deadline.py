@@ -72,7 +72,7 @@ def test_no_answer_in_time_is_one_error_line_and_nothing_left_running(args, seco
         (["handcoded", "--trials", "0"], 2, "Invalid value for '--trials'"),
     ],
 )
-@pytest.mark.default_cases(2)
+@pytest.mark.default_cases(1)
 def test_an_answer_in_time_is_the_answer_without_timeout(args, code, stderr):
     timed, plain = simulate("--timeout", "60", *args), simulate(*args)
     assert (timed.returncode, timed.stdout, timed.stderr) == (

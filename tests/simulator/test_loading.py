@@ -64,7 +64,7 @@ def straight() -> list[dict]:
         (FORKS_ON_IMPORT, "pass", ""),
     ],
 )
-@pytest.mark.default_cases(3)
+@pytest.mark.default_cases(1)
 def test_a_forked_process_ends_where_it_leaves_the_controller(
     module, child, stderr, straight, tmp_path
 ):

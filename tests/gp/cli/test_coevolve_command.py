@@ -120,6 +120,7 @@ def test_a_resume_of_a_finished_run_ends_the_same(finished):
     assert (out / "master.csv").read_text() == before
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_resume_compiles_simulate_s_kernels_first_where_they_are_not_cached(
     finished, monkeypatch
 ):

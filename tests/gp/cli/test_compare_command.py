@@ -149,6 +149,7 @@ def judged_by_team(
     return result.stderr
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_coevolved_champion_is_judged_team_by_team_against_the_hand_coded_one(
     tmp_path, monkeypatch
 ):

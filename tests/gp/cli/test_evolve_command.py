@@ -119,6 +119,7 @@ def test_an_existing_run_directory_is_kept_unless_forced(finished):
     assert (finished / "summary.json").is_file()
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_force_replaces_a_run_directory(tmp_path):
     out = tmp_path / "run"
     out.mkdir()
@@ -176,6 +177,7 @@ def test_resume_refuses_options_that_would_change_the_run(finished, args, messag
     assert message in result.output
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_resume_of_a_finished_run_is_allowed_with_other_workers(finished):
     result = gp("evolve", "--resume", str(finished), "--workers", "1", "--quiet")
     assert result.exit_code == 0, result.output
@@ -275,6 +277,7 @@ def test_every_file_of_a_run_has_the_mode_the_umask_gives(finished):
 
 
 @pytest.mark.parametrize(("quiet", "told"), [((), True), (("--quiet",), False)])
+@pytest.mark.default_cases(1)
 def test_a_run_whose_simulate_must_compile_first_compiles_and_says_so(monkeypatch, quiet, told):
     # wherever stderr goes (here a capture, as a log): a line as it starts, one as it ends
     monkeypatch.setattr(
@@ -322,6 +325,7 @@ def test_a_worst_fitness_a_simulation_could_beat_is_refused(worst):
     assert "at most" in result.stderr and "Traceback" not in result.output
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(tmp_path, finished):
     result = gp("evolve", "--resume", str(finished), "--workers", "1")
     summary = json.loads((finished / "summary.json").read_text())
@@ -335,6 +339,7 @@ def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(t
     assert "no champion: validation_trials = 0" in result.stdout
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_finished_run_names_its_files_and_the_commands_to_go_on_with(tmp_path):
     out = tmp_path / "run"
     result = gp("evolve", *TINY, "--set", "validation_trials=3", "--out", str(out))
@@ -356,6 +361,7 @@ def test_a_finished_run_names_its_files_and_the_commands_to_go_on_with(tmp_path)
     assert (out / "champion.png").stat().st_size > 0
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_quiet_run_ends_with_its_results_only(tmp_path):
     out = str(tmp_path / "run")
     result = gp("evolve", *TINY, "--set", "validation_trials=0", "--quiet", "--out", out)

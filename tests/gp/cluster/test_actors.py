@@ -46,6 +46,7 @@ def small(**more):
         pytest.param(MISSION, marks=pytest.mark.slow, id="mission"),
     ],
 )  # individuals of two trees (issue 22), a mission's objectives (issue 21): 6 s more each
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_runs_evaluations_all_go_to_the_actors_and_give_the_local_run(
     tmp_path, two_workers, more
 ):

@@ -85,7 +85,7 @@ def test_a_bad_address_on_the_command_line_is_one_line_and_no_run_directory(tmp_
 
 
 @pytest.mark.parametrize("text", ["foo", "local:0", "local:-1"])
-@pytest.mark.default_cases(1)
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_dry_run_refuses_a_bad_cluster_address_too(text):
     done = gp_evolve(*SMALL, "--dry-run", "--cluster", text, check=False)
     assert done.returncode == 1 and done.stdout == ""  # it exited 0 with the parameters

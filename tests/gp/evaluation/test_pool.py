@@ -86,6 +86,7 @@ def test_a_server_is_reused_between_calls(fake):
 
 
 @pytest.mark.parametrize("kind", [ServerPool, ProcessPool])
+@pytest.mark.default_cases(1)
 def test_a_hung_call_times_out_and_the_next_call_works(fake, kind):
     with kind(fake, workers=1, timeout=30) as pool:
         hung = pool.run(["hang"], timeout=1.5)
@@ -133,6 +134,7 @@ def test_calls_from_threads_use_at_most_workers_servers(fake):
 
 
 @pytest.mark.parametrize("kind", [ServerPool, ProcessPool])
+@pytest.mark.default_cases(1)
 def test_a_time_out_kills_what_the_call_started_too(fake, kind, tmp_path):
     pidfile = tmp_path / "grandchild.pid"
     with kind(fake, workers=1, timeout=30) as pool:

@@ -149,6 +149,7 @@ def test_a_guard_trial_of_other_teams_is_unexpected_json(extra):
 TWO_TREES = "Tree 0:\ngetTargetPosition\nTree 1:\n(vSub getTargetPosition unitVector)\n"
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_controller_of_two_trees_flies_its_roles(tmp_path):
     (tmp_path / "two.sexpr").write_text(TWO_TREES)
     out = tmp_path / "out"

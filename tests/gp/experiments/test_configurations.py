@@ -14,6 +14,7 @@ from gp.experiments.compare import Comparison, Contender
 from gp.experiments.configurations import is_map_name, load_configurations, parse_inline
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_the_thesis_configurations_use_each_maps_default_time():
     setup = load_configurations("thesis")
     shown = [(c.name, c.map, c.vehicles, c.time, c.targets) for c in setup.configurations]
@@ -271,6 +272,7 @@ def test_a_controller_s_flight_is_described_once_and_only_where_it_differs(monke
          r"--config guard:20: map guard \(guard\): expected two teams"),
     ],
 )  # fmt: skip
+@pytest.mark.default_cases(2)
 def test_a_guard_map_is_described_with_the_teams_its_controllers_bring(
     spec, teams, mission, message
 ):

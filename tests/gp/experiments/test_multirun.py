@@ -180,6 +180,7 @@ def test_a_small_multirun_through_the_real_programs(tmp_path):
         (None, [".lock", ".multirun", "logs/", "logs/run-001.log"]),  # before multirun.json
     ],
 )
+@pytest.mark.default_cases(1)
 def test_a_failed_multirun_leaves_nothing_or_what_force_replaces(tmp_path, args, left):
     out = tmp_path / "out"
     if args is not None:

@@ -199,6 +199,7 @@ def test_num_formats_table_cells(value, digits, shown):
     assert num(value, digits) == shown
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_the_committed_example_report_is_its_trials_csv_summarised(tmp_path):
     from pathlib import Path
 
@@ -285,6 +286,7 @@ def guarded(tmp_path_factory):
     return out, trials
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_guard_configuration_reports_its_teams_and_no_other_does(guarded):
     out, trials = guarded
     tests = read_csv(out / "ttests.csv")

@@ -240,6 +240,7 @@ def dead_pid():
     return gone.pid
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass has it
 def test_a_resume_removes_the_temporaries_a_killed_run_left_and_ends_the_same(tmp_path):
     params = coevo_params()
     whole = contents(whole_run(tmp_path / "whole", params))

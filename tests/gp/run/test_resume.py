@@ -397,6 +397,7 @@ def forget_map_digest(run):
         (lambda arena, run: arena.unlink(), "cannot read the map file {arena}: No such file"),
     ],
 )  # fmt: skip
+@pytest.mark.default_cases(1)
 def test_a_map_file_edited_before_resume_is_refused(tmp_path, change, message):
     arena = tmp_path / "arena.toml"
     shutil.copy(BASELINE, arena)
