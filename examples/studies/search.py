@@ -6,8 +6,10 @@
 
 1. Each arm is a ``gp multirun`` at the thesis's size (350 × 2,100 × 5 trials, T0,
    baseline) from seed 4357, in ROOT/ARM; a finished one is reused, an interrupted one
-   resumed (runs are functions of their parameters and seeds). ``--page-only`` makes no
-   run: an arm with fewer finished runs than planned is reported at the n it has.
+   resumed (runs are functions of their parameters and seeds), and one with fewer runs
+   than planned extended by a part of the next seeds (ROOT/ARM-b, ARM-c, …). ``--page-only``
+   makes no run: an arm with fewer finished runs than planned is reported at the n it
+   has.
 2. Each run's best of run (best.py) and champion (champion.py) fly the study's 100 trials
    (baseline, 20 vehicles, seeds 0–99: set C, which chose nothing), and so do the literal
    ``handcoded`` at maximum speed 1.0 (the thesis's protocol) and 2.0; the flights are
@@ -65,21 +67,21 @@ T5 = ("--preset", "thesis-test5", "--set", "champion_trials=50")
 ARMS = (
     Arm("test5-best", "thesis-test5 as it is (best of run)", T5, 20, "best"),
     Arm("test5", "thesis-test5 + champion", T5, 20),
-    Arm("memory", "+ program memory", (*T5, "--set", "program_memory=true"), 10),
-    Arm("retries", "+ clone retries 100", (*T5, "--set", "clone_retries=100"), 10),
+    Arm("memory", "+ program memory", (*T5, "--set", "program_memory=true"), 20),
+    Arm("retries", "+ clone retries 100", (*T5, "--set", "clone_retries=100"), 20),
     Arm(
         "mutation",
         "+ mutation 0.1",
         (*T5, "--set", "mutation_prob=0.1", "--set", "crossover_prob=0.8"),
-        10,
+        20,
     ),  # fmt: skip
-    Arm("tworst", "+ tournament-worst", (*T5, "--set", "replacement=tournament-worst"), 10),
+    Arm("tworst", "+ tournament-worst", (*T5, "--set", "replacement=tournament-worst"), 20),
     Arm("search", "the search preset", ("--preset", "search"), 20),
     Arm(
         "search10x",
         "search, 10× the evaluations",
         ("--preset", "search", "--evaluations", "21000"),
-        3,
+        10,
     ),  # fmt: skip
 )
 REFERENCE = "test5-best"  # what every arm is paired with: the thesis's result as it is
@@ -91,21 +93,40 @@ def folder_of(root: Path, arm: Arm) -> Path:
     return root / ("test5" if arm.name == "test5-best" else arm.name)
 
 
+def parts_of(root: Path, arm: Arm) -> list[Path]:
+    """The arm's multirun directories: its own, then the parts that extended it to more
+    seeds (``NAME-b``, ``NAME-c``, …, each a multirun of the next seeds)."""
+    first = folder_of(root, arm)
+    return [first, *sorted(p for p in root.glob(f"{first.name}-?") if p.is_dir())]
+
+
 def make(root: Path, arm: Arm, workers: int) -> None:
-    folder = folder_of(root, arm)
-    if (folder / "aggregate.json").is_file():
+    """The arm's runs made, resumed, or extended by a part of the seeds still missing."""
+    parts = parts_of(root, arm)
+    for part in parts:  # go on with what was stopped, then see what is still missing
+        if part.is_dir() and not (part / "aggregate.json").is_file():
+            _multirun(["--resume", str(part)], workers)
+    runs = finished_runs(root, arm)
+    if len(runs) >= arm.runs:
         return
-    how = (
-        ["--resume", str(folder)]
-        if folder.is_dir()
-        else [*arm.options, "--runs", str(arm.runs), "--seed", str(SEED), "--out", str(folder)]
-    )
+    folder = parts[0] if not parts[0].is_dir() else root / f"{parts[0].name}-{chr(97 + len(parts))}"
+    first = max((_seed(r) for r in runs), default=SEED - 1) + 1
+    _multirun([*arm.options, "--runs", str(arm.runs - len(runs)), "--seed", str(first), "--out",
+               str(folder)], workers)  # fmt: skip
+
+
+def _multirun(how: list[str], workers: int) -> None:
     subprocess.run([BIN / "gp", "multirun", *how, "--workers", str(workers)], check=True)
 
 
 def finished_runs(root: Path, arm: Arm) -> list[Path]:
-    runs = sorted(folder_of(root, arm).glob("run-*"))
-    return [r for r in runs if (r / "summary.json").is_file()][: arm.runs]
+    """The arm's finished runs over all its parts, by seed, at most its planned number."""
+    runs = [r for p in parts_of(root, arm) for r in p.glob("run-*")]
+    return sorted((r for r in runs if (r / "summary.json").is_file()), key=_seed)[: arm.runs]
+
+
+def _seed(run: Path) -> int:
+    return int(json.loads((run / "summary.json").read_text())["seed"])
 
 
 def fly(controller: str | Path, max_speed: float | None = None) -> list[float]:
@@ -359,7 +380,7 @@ def main() -> None:
         folder = folder_of(args.root, arm)
         if folder not in found:
             found[folder] = finished_runs(args.root, arm)
-        runs = found[folder]
+        runs = found[folder][: arm.runs]
         results[arm.name] = [figures(r) for r in runs]
         print(f"{arm.name}: {len(runs)} runs judged", flush=True)
     hand_file = args.root / "handcoded.json"

@@ -62,3 +62,43 @@ def test_each_option_is_also_paired_with_the_champion_alone(results):
     assert set(rows) == {"search"}  # neither the reference nor the best of run's arm
     assert rows["search"]["median difference"] == -40_000  # 50,000 + i against 90,000 + i
     assert rows["search"]["Holm p"] == pytest.approx(2 / 2**10)  # a family of one
+
+
+def made_runs(folder, seeds, finished=True):
+    for r, seed in enumerate(seeds):
+        run_dir = folder / f"run-{r:03d}"
+        run_dir.mkdir(parents=True)
+        if finished:
+            (run_dir / "summary.json").write_text(f'{{"seed": {seed}}}')
+
+
+def test_an_arm_s_runs_are_read_over_its_parts_by_seed(tmp_path):
+    arm = search.Arm("tworst", "t", (), 5)
+    made_runs(tmp_path / "tworst", [4357, 4358, 4359])
+    made_runs(tmp_path / "tworst-b", [4360, 4361, 4362])
+    made_runs(tmp_path / "tworst-c", [4363], finished=False)  # still flying: not yet read
+    made_runs(tmp_path / "tworst10x", [4357])  # another arm's
+    seeds = [search._seed(r) for r in search.finished_runs(tmp_path, arm)]
+    assert seeds == [4357, 4358, 4359, 4360, 4361]  # the planned 5, the first seeds
+
+
+def test_a_short_arm_is_extended_by_a_part_of_the_next_seeds(tmp_path, monkeypatch):
+    made = []
+    monkeypatch.setattr(search, "_multirun", lambda how, workers: made.append(how))
+    arm = search.Arm("memory", "m", ("--preset", "thesis-test5"), 5)
+    made_runs(tmp_path / "memory", [4357, 4358])
+    (tmp_path / "memory" / "aggregate.json").write_text("{}")
+    search.make(tmp_path, arm, 2)
+    assert made == [["--preset", "thesis-test5", "--runs", "3", "--seed", "4359", "--out",
+                     str(tmp_path / "memory-b")]]  # fmt: skip
+
+
+def test_a_stopped_part_is_resumed_before_anything_new_is_made(tmp_path, monkeypatch):
+    made = []
+    monkeypatch.setattr(search, "_multirun", lambda how, workers: made.append(how))
+    arm = search.Arm("search10x", "s", (), 3)
+    made_runs(tmp_path / "search10x", [4357])
+    (tmp_path / "search10x" / "aggregate.json").write_text("{}")
+    made_runs(tmp_path / "search10x-b", [4358, 4359])
+    search.make(tmp_path, arm, 2)
+    assert made == [["--resume", str(tmp_path / "search10x-b")]]  # its runs finished: no more
