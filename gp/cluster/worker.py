@@ -31,10 +31,11 @@ import shutil
 import signal
 import tempfile
 import threading
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from distributed import WorkerPlugin, get_worker
 
@@ -52,6 +53,7 @@ PLUGIN = "swarm-gp-programs"
 SERVER_TIMEOUT = 300.0  # a call's own timeout (the run's --timeout) is always given
 SCRATCH = "swarm-gp-"  # a worker's scratch folder: swarm-gp-PID-RANDOM
 CALLS_PER_THREAD = 2  # an actor's calls at once per worker thread: the next converts meanwhile
+_T = TypeVar("_T")  # what a flight in the scratch folder gives: a Result or a Flight
 
 
 @dataclass(frozen=True)
@@ -227,14 +229,11 @@ def evaluate_task(task: EvaluationTask) -> Evaluated:
 
 
 def _evaluate(programs: ProgramsPlugin, task: EvaluationTask) -> Evaluated:
-    with tempfile.TemporaryDirectory(dir=programs.scratch) as name:
-        folder = Path(name)
-        params = task.params
-        if task.map_file is not None:
-            params = dataclasses.replace(params, map=str(task.map_file.place(folder)))
-        result = evaluate_in(folder, task.job, params, *programs.calls(params))
-        sexpr, controller, report = individual_files(folder, task.job.evaluation)
-        files = (_text(sexpr), _text(controller), _text(report))
+    def flown(folder: Path, params: Params) -> Result:
+        return evaluate_in(folder, task.job, params, *programs.calls(params))
+
+    result, files, name = _in_scratch(programs, task.params, task.map_file, task.job.evaluation,
+                                      flown)  # fmt: skip
     return Evaluated(result, files, name)
 
 
@@ -244,16 +243,31 @@ def encounter_task(task: EncounterTask) -> Encountered:
 
 
 def _fly(programs: ProgramsPlugin, task: EncounterTask) -> Encountered:
+    def flown(folder: Path, params: Params) -> Flight:
+        return fly_in(folder, task.encounter, params, *programs.calls(params))
+
+    flight, files, name = _in_scratch(programs, task.params, task.map_file,
+                                      task.encounter.number, flown)  # fmt: skip
+    return Encountered(flight, files, name)
+
+
+def _in_scratch(
+    programs: ProgramsPlugin,
+    params: Params,
+    map_file: Shipped | None,
+    number: int,
+    flown: Callable[[Path, Params], _T],
+) -> tuple[_T, tuple[str | None, str | None, str | None], str]:
+    """``flown`` in a folder of this worker's (the map file placed there first), and the
+    three files it left for individual ``number``; the folder is gone when it returns."""
     with tempfile.TemporaryDirectory(dir=programs.scratch) as name:
         folder = Path(name)
-        params = task.params
-        if task.map_file is not None:
-            params = dataclasses.replace(params, map=str(task.map_file.place(folder)))
-        encounter = task.encounter
-        flight = fly_in(folder, encounter, params, *programs.calls(params))
-        sexpr, controller, report = individual_files(folder, encounter.number)
+        if map_file is not None:
+            params = dataclasses.replace(params, map=str(map_file.place(folder)))
+        outcome = flown(folder, params)
+        sexpr, controller, report = individual_files(folder, number)
         files = (_text(sexpr), _text(controller), _text(report))
-    return Encountered(flight, files, name)
+    return outcome, files, name
 
 
 def simulate_task(task: SimulateTask) -> tuple[Answer, str]:

@@ -97,17 +97,24 @@ def load(path: Path) -> Checkpoint:
                 f"version {data.get('version')!r}, expected {VERSION} (another version of "
                 "gp wrote it: this one cannot resume it)"
             )
-        params = data["params"]
-        if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
-            raise ValueError("its parameters do not match their digest (edited by hand?)")
-        map_digest = data.get("map_sha256")  # absent from checkpoints written before it
-        if map_digest is not None and not isinstance(map_digest, str):
-            raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
+        params, map_digest = params_and_map(data)
         return Checkpoint(state_from(data), params, map_digest)
     except FileNotFoundError:
         raise GPError(f"no checkpoint at {path}: was the run started?") from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
         raise GPError(f"unreadable checkpoint {path}: {exc}") from None
+
+
+def params_and_map(data: dict) -> tuple[dict[str, Any], str | None]:
+    """The parameters and the map's digest a checkpoint records (of a run or of a
+    coevolution); ValueError if the parameters do not match their digest."""
+    params = data["params"]
+    if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
+        raise ValueError("its parameters do not match their digest (edited by hand?)")
+    map_digest = data.get("map_sha256")  # absent from checkpoints written before it
+    if map_digest is not None and not isinstance(map_digest, str):
+        raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
+    return params, map_digest
 
 
 def member_entry(m: Member) -> list:

@@ -33,6 +33,7 @@ from gp.run.checkpoint import (
     digest,
     member_entry,
     member_from,
+    params_and_map,
     recorded,
     state_entry,
     state_from,
@@ -146,12 +147,7 @@ class CoRunDir:
                 raise ValueError(f"expected a JSON object, got {type(data).__name__}")
             if data.get("kind") != KIND or data.get("version") != VERSION:
                 raise ValueError(f"expected a {KIND} checkpoint of version {VERSION}")
-            params = data["params"]
-            if not isinstance(params, dict) or digest(params) != data["params_sha256"]:
-                raise ValueError("its parameters do not match their digest (edited by hand?)")
-            map_digest = data.get("map_sha256")  # absent from checkpoints written before it
-            if map_digest is not None and not isinstance(map_digest, str):
-                raise ValueError(f"map_sha256 {map_digest!r}: expected a hex digest or null")
+            params, map_digest = params_and_map(data)
             sides = [state_from(entry) for entry in data["sides"]]
             champions = [[member_from(m) for m in side] for side in data["champions"]]
             state = CoState(sides, champions, sides[0].rng_state, float(data["elapsed"]))
