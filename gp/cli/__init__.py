@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from gp.cli.arms_command import arms
 from gp.cli.coevolve_command import coevolve
 from gp.cli.compare_command import compare
 from gp.cli.evolve_command import evolve
@@ -22,3 +23,4 @@ main.add_command(coevolve)
 main.add_command(compare)
 main.add_command(multirun)
 main.add_command(report)
+main.add_command(arms)

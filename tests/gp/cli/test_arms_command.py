@@ -1,0 +1,39 @@
+import csv
+
+from click.testing import CliRunner
+
+from gp.cli import main
+from tests.gp.experiments.test_arms import SEEDS, multirun
+
+
+def gp(*args):
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def test_the_table_compares_each_arm_with_the_first_and_the_csv_holds_it(tmp_path):
+    a = multirun(tmp_path / "default", {s: 100.0 + s for s in SEEDS})
+    b = multirun(tmp_path / "tworst", {s: 90.0 + s for s in SEEDS})
+    result = gp("arms", a, b, "--label", "thesis", "--label", "tw", "--csv", tmp_path / "t.csv")
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0].startswith("| arm | runs | judged by | median |")
+    assert lines[2].startswith("| thesis | 10 | champion |") and "reference" in lines[2]
+    assert (
+        lines[3].startswith("| tw | 10 | champion |")
+        and "Wilcoxon signed-rank | 10 | 10 |" in lines[3]
+    )
+    with open(tmp_path / "t.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [r["arm"] for r in rows] == ["thesis", "tw"] and rows[1]["better_in"] == "10"
+
+
+def test_bad_requests_are_one_line_and_exit_1(tmp_path):
+    a = multirun(tmp_path / "a", {4357: 1.0})
+    for args, message in [
+        ((a, a, "--label", "x"), "expected one --label per directory (2), got 1"),
+        ((a, tmp_path / "nothing"), "expected a gp multirun directory"),
+        ((a,), "at least two multirun directories to compare, got 1"),
+    ]:
+        result = gp("arms", *args)
+        assert result.exit_code == 1 and message in result.output, result.output
+        assert "Traceback" not in result.output
