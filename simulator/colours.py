@@ -22,6 +22,11 @@ ROLE_FLYING = ("#000080", "#006400", "#b8860b", "#8b008b", "#8b4513", "#008080")
 ROLE_TRAILS = ("#4682b4", "#3cb371", "#daa520", "#da70d6", "#a0522d", "#5f9ea0")
 
 
+# a guard mission's raiders that left the world (simulator.fitness's fates): darkorange for
+# a strike, black for an interception, in the PNG, the GIF and the live window
+LEFT_COLOURS = {"struck": "#ff8c00", "intercepted": "#000000"}
+
+
 def role_colour(palette: tuple[str, ...], role: int) -> str:
     """Role ``role``'s colour of ``palette`` (ROLE_FLYING or ROLE_TRAILS)."""
     return palette[role % len(palette)]

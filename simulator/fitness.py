@@ -182,10 +182,10 @@ def _trial(
     if teams is None:
         return record
     scored = {"strikes": teams[0]["scored"], "interceptions": teams[1]["scored"]}
-    return GuardTrialResult(**asdict(record), **scored, teams=teams, fates=_fates(tally, k))
+    return GuardTrialResult(**asdict(record), **scored, teams=teams, fates=fates_of(tally, k))
 
 
-def _fates(tally: Tally, k: int) -> list[str]:
+def fates_of(tally: Tally, k: int) -> list[str]:
     """Each vehicle's end on a guard mission (Tally.fate: 1 struck, 2 intercepted)."""
     ends = {1: "struck", 2: "intercepted"}
     return [

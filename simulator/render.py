@@ -23,7 +23,13 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from primitives.png import png_bytes
-from simulator.colours import ROLE_FLYING, ROLE_TRAILS, role_colour, vehicle_colours
+from simulator.colours import (
+    LEFT_COLOURS,
+    ROLE_FLYING,
+    ROLE_TRAILS,
+    role_colour,
+    vehicle_colours,
+)
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.inputs import State
@@ -265,7 +271,9 @@ class Counts:
 
 
 # a guard mission's raiders that left the world (simulator.fitness's fates): marker, colour
-LEFT = {"struck": ("*", "darkorange"), "intercepted": ("D", "black")}
+LEFT = {
+    kind: (marker, LEFT_COLOURS[kind]) for kind, marker in (("struck", "*"), ("intercepted", "D"))
+}
 TEAM_NAMES = ("raiders", "guards")  # a guard mission's roles 0 and 1
 
 

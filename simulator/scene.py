@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
-from simulator.colours import rgba, vehicle_colours
+from simulator.colours import LEFT_COLOURS, rgba, vehicle_colours
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
 from simulator.maps import WorldMap
@@ -19,6 +19,7 @@ from simulator.maps import WorldMap
 CONE_SIDES = 12
 PROBE_RADIUS = 1e-3
 GUI_CONE_SCALE = 4.0  # the visual cone only; the collision shape has the true size
+MARK_RADIUS = 0.8  # where a raider left the window's world: seen among the scaled cones
 
 
 def cone_vertices(config: SimConfig, sides: int = CONE_SIDES) -> np.ndarray:
@@ -83,6 +84,7 @@ class PybulletScene:
         ]
         self.targets = [self._target(t, config.target_radius) for t in world.targets]
         self.cones = [self._cone(config, rgba(c)) for c in vehicle_colours(roles, vehicles)]
+        self.marks: list[int] = []  # mark_left's spheres
         probe = p.createCollisionShape(
             p.GEOM_SPHERE, radius=PROBE_RADIUS, physicsClientId=self.client
         )
@@ -132,6 +134,22 @@ class PybulletScene:
             physicsClientId=self.client,
         )
         return p.createMultiBody(0, shape, look, [0, 0, 0], physicsClientId=self.client)
+
+    def mark_left(self, where: np.ndarray, kind: str) -> None:
+        """A sphere where a raider left the world, coloured by how (LEFT_COLOURS: a strike,
+        an interception), kept to the end of the flight."""
+        look = p.createVisualShape(p.GEOM_SPHERE, radius=MARK_RADIUS,
+                                   rgbaColor=list(rgba(LEFT_COLOURS[kind])),
+                                   physicsClientId=self.client)  # fmt: skip
+        body = p.createMultiBody(0, -1, look, where.tolist(), physicsClientId=self.client)
+        self.marks.append(body)
+
+    def mark_colours(self) -> list[tuple[float, ...]]:
+        """Each mark's colour as pybullet draws it (r, g, b, a), in the order made."""
+        return [
+            tuple(p.getVisualShapeData(body, physicsClientId=self.client)[0][7])
+            for body in self.marks
+        ]
 
     def cone_colours(self) -> list[tuple[float, ...]]:
         """Each vehicle cone's colour as pybullet draws it (r, g, b, a)."""

@@ -19,9 +19,10 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from simulator import kernels
+from simulator.colours import LEFT_COLOURS
 from simulator.config import SimConfig
 from simulator.errors import SimulationError
-from simulator.fitness import TrialResult, new_tally, results
+from simulator.fitness import TrialResult, fates_of, new_tally, results
 from simulator.inputs import Inputs, State, Targets, build_inputs, build_targets
 from simulator.loading import LoadedController
 from simulator.maps import WorldMap
@@ -56,8 +57,9 @@ class Source(Protocol):
         """("move", position) or ("append", position) to apply before step ``step``."""
         ...
 
-    def show(self, state: State, inputs: Inputs, time: float) -> None:
-        """The swarm after the step ending at ``time``."""
+    def show(self, state: State, inputs: Inputs, time: float, fates: list[str] | None) -> None:
+        """The swarm after the step ending at ``time``; on a guard mission each vehicle's
+        fate so far (simulator.fitness.fates_of), else None."""
         ...
 
 
@@ -70,7 +72,7 @@ class Script:
     def commands(self, step: int, state: State, inputs: Inputs) -> list[tuple[str, np.ndarray]]:
         return [(action, np.asarray(where, float)) for action, where in self.plan.get(step, [])]
 
-    def show(self, state: State, inputs: Inputs, time: float) -> None:
+    def show(self, state: State, inputs: Inputs, time: float, fates: list[str] | None) -> None:
         pass
 
 
@@ -118,7 +120,8 @@ def fly_steered(
                 steer, world = _apply(flight, world, action, where, step, config.dt)
                 applied.append(steer)
             flight.advance((step + 1) * config.dt)
-            source.show(state, flight.inputs, (step + 1) * config.dt)
+            fates = fates_of(tally, 0) if tally.fate.shape[1] else None
+            source.show(state, flight.inputs, (step + 1) * config.dt, fates)
             if watcher:
                 watcher(step + 1, state)
     return results(tally, state, [seed], world, config, end)[0], applied, world
@@ -177,6 +180,19 @@ def window_scene(world: WorldMap, config: SimConfig, gui: bool = True) -> Pybull
     return PybulletScene(world, config, gui, config.vehicles, roles)
 
 
+def mark_new_leavers(
+    scene: PybulletScene, pos: np.ndarray, fates: list[str] | None, marked: set[int]
+) -> set[int]:
+    """A mark where each raider that struck or was intercepted since ``marked`` left (its
+    last position), coloured as the PNG marks it; the vehicles marked now."""
+    if fates is None:
+        return marked
+    new = {i for i, fate in enumerate(fates) if fate in LEFT_COLOURS and i not in marked}
+    for i in sorted(new):
+        scene.mark_left(pos[i], fates[i])
+    return marked | new
+
+
 class Sliders:
     """pybullet's window: the swarm drawn each step, three sliders placing the current
     target (x, y, z) and a button appending one at the sliders' point."""
@@ -196,6 +212,7 @@ class Sliders:
         self.button = p.addUserDebugParameter("append a target", 1, 0, 0, physicsClientId=client)
         self.last = np.array(first, float)
         self.pressed = 0.0
+        self.marked: set[int] = set()  # the vehicles whose leaving is marked
 
     def commands(self, step: int, state: State, inputs: Inputs) -> list[tuple[str, np.ndarray]]:
         p, client = self.p, self.scene.client
@@ -211,10 +228,11 @@ class Sliders:
         self.last = where
         return out
 
-    def show(self, state: State, inputs: Inputs, time: float) -> None:
+    def show(self, state: State, inputs: Inputs, time: float, fates: list[str] | None) -> None:
         import time as clock
 
         self.scene.place_cones(state.pos[0], state.vel[0], state.alive[0])
+        self.marked = mark_new_leavers(self.scene, state.pos[0], fates, self.marked)
         self.scene.place_targets(kernels.mission.target_points(inputs.scoring.targets, time))
         clock.sleep(self.pace)
 

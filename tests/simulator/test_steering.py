@@ -117,3 +117,42 @@ def test_the_window_colours_each_vehicle_by_its_team_as_the_png_does(map_name, c
     # pybullet keeps a colour as float32s
     assert drawn == [tuple(np.float32(rgba(ROLE_FLYING[k])).tolist()) for k in roles]
     assert (len({tuple(c) for c in drawn}) == 2) == (map_name == "guard")
+
+
+def test_the_window_marks_where_each_raider_struck_or_was_caught_once():
+    """simulate --gui's marks (built without the window, pybullet DIRECT): one sphere where
+    a raider left by a strike or an interception, the PNG's colour for each, never twice."""
+    from simulator.colours import LEFT_COLOURS, rgba
+    from simulator.steering import mark_new_leavers, window_scene
+
+    scene = window_scene(load_map("guard"), SimConfig(vehicles=4, roles=(2, 2)), gui=False)
+    pos = np.arange(12.0).reshape(4, 3)
+    try:
+        marked = mark_new_leavers(scene, pos, ["flying"] * 4, set())
+        assert marked == set() and scene.mark_colours() == []
+        fates = ["struck", "intercepted", "crashed", "flying"]
+        marked = mark_new_leavers(scene, pos, fates, marked)
+        again = mark_new_leavers(scene, pos + 1, fates, marked)  # the same leavers: no more
+        assert marked == again == {0, 1} and mark_new_leavers(scene, pos, None, again) == again
+        drawn = scene.mark_colours()
+    finally:
+        scene.close()
+    assert drawn == [tuple(np.float32(rgba(LEFT_COLOURS[k])).tolist())
+                     for k in ("struck", "intercepted")]  # fmt: skip
+
+
+def test_the_live_loop_tells_the_window_each_vehicle_s_fate_on_a_guard_mission():
+    class Fates(Script):
+        def show(self, state, inputs, time, fates):
+            self.last = fates
+
+    config = SimConfig(time=60.0, roles=(10, 10), role_max_speed=(2.5, 2.0),
+                       role_sensor_radius=(8.0, 12.0))  # fmt: skip
+    source = Fates({})
+    result, _, _ = fly_steered(
+        load_controller("handcoded-guard"), load_map("guard"), config, 0, source
+    )
+    assert source.last == result.fates and {"struck", "intercepted"} & set(result.fates)
+    baseline = Fates({})
+    fly_steered(load_controller("handcoded"), load_map("baseline"), CONFIG, 3, baseline)
+    assert baseline.last is None
