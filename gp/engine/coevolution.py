@@ -47,6 +47,12 @@ class Encounter:
     judged: int | None = None  # the side it is flown for (only its figure read); None: both
 
 
+# a side's objectives (its evolution.csv's columns, its members' in the checkpoint): its
+# team's crashes, C and D, and what it scored (strikes for the raiders, interceptions for
+# the guards), each the mean over its encounters of the means over their trials
+TEAM_OBJECTIVES = ("crashes", "center_dist", "target_dist", "scored")
+
+
 @dataclass(frozen=True)
 class Flight:
     """The teams' fitness in one encounter (the mean over its trials), or a failure. Only
@@ -57,6 +63,7 @@ class Flight:
     seconds: float = 0.0
     sim_seconds: float = 0.0
     failure: str = ""
+    objectives: tuple[float, ...] = ()  # the judged team's TEAM_OBJECTIVES; () if none is
 
     @property
     def ok(self) -> bool:
@@ -197,7 +204,10 @@ def encounters(
             why = f"encounter {slot} (against the {opponent.kind} {opponent.evaluation}): "
             return Result(params.worst_fitness, seconds, sim_seconds, why + flight.failure)
     mean = sum(f.fitness[side] for f in flights) / len(flights)
-    return Result(mean, seconds, sim_seconds)
+    given = all(len(f.objectives) == len(TEAM_OBJECTIVES) for f in flights)
+    objectives = tuple(sum(values) / len(flights) for values in zip(*(f.objectives
+                       for f in flights), strict=True)) if given else ()  # fmt: skip
+    return Result(mean, seconds, sim_seconds, objectives=objectives)
 
 
 def flight_of(future: Future) -> Flight:

@@ -14,7 +14,7 @@ import json
 import math
 from pathlib import Path
 
-from gp.engine.coevolution import Encounter, Flight
+from gp.engine.coevolution import TEAM_OBJECTIVES, Encounter, Flight
 from gp.engine.jobs import Job
 from gp.evaluation.individual import Call, FileEvaluator, evaluate_in, individual_files
 from gp.params import Params
@@ -66,11 +66,13 @@ def fly_in(
         return Flight((0.0, 0.0), result.seconds, result.sim_seconds, result.failure)
     report = individual_files(folder, encounter.number)[2]
     try:
-        teams = team_fitness(json.loads(report.read_text()), encounter.judged)
+        read = json.loads(report.read_text())
+        teams = team_fitness(read, encounter.judged)
+        objectives = () if encounter.judged is None else team_objectives(read, encounter.judged)
     except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
         failure = f"simulate wrote no teams' fitness in {report.name}: {exc}"
         return Flight((0.0, 0.0), result.seconds, result.sim_seconds, failure)
-    return Flight(teams, result.seconds, result.sim_seconds)
+    return Flight(teams, result.seconds, result.sim_seconds, objectives=objectives)
 
 
 def team_fitness(report: dict, judged: int | None = None) -> tuple[float, float]:
@@ -85,3 +87,16 @@ def team_fitness(report: dict, judged: int | None = None) -> tuple[float, float]
             raise ValueError(f"team {team}'s fitness is {mean}")
         means[team] = mean
     return means[0], means[1]
+
+
+def team_objectives(report: dict, team: int) -> tuple[float, ...]:
+    """Team ``team``'s TEAM_OBJECTIVES in a guard mission's report, each the mean over the
+    trials; ValueError if one is not a finite number."""
+    trials = report["trials"]
+    means = []
+    for name in TEAM_OBJECTIVES:
+        mean = sum(float(trial["teams"][team][name]) for trial in trials) / len(trials)
+        if not math.isfinite(mean):
+            raise ValueError(f"team {team}'s {name} is {mean}")
+        means.append(mean)
+    return tuple(means)

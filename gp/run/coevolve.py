@@ -24,7 +24,7 @@ import numpy as np
 
 from gp.cluster.client import Cluster
 from gp.cluster.evaluator import encounters_for
-from gp.engine.coevolution import CoState, EncounterEvaluator, begin, run
+from gp.engine.coevolution import TEAM_OBJECTIVES, CoState, EncounterEvaluator, begin, run
 from gp.engine.jobs import Result
 from gp.engine.opponents import SIDES
 from gp.engine.population import Row
@@ -73,7 +73,7 @@ def reopen_run(path: Path, changes: dict[str, Any]) -> tuple[CoRunDir, Params, C
         run_dir.map_sha256 = point.map_sha256 or map_sha256(stored.map)
         state = point.state
         for side, own in zip(run_dir.sides, state.sides, strict=True):
-            side.objectives = stored.objective_names
+            side.objectives = TEAM_OBJECTIVES
             side.truncate_csv(own.inserted)  # rows after the checkpoint are redone
             side.truncate_failures(own.inserted)
     except BaseException:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from gp.engine.coevolution import CoState
+from gp.engine.coevolution import TEAM_OBJECTIVES, CoState
 from gp.engine.opponents import SIDES
 from gp.errors import GPError, naming_the_file
 from gp.params import Params, load_file, resolve, to_toml
@@ -45,7 +45,7 @@ from primitives.atomic_write import remove_stale_temporaries, write_atomically
 from primitives.csv_text import csv_line
 
 KIND = "coevolution"
-VERSION = 1
+VERSION = 2  # 2: each side's members carry its team's objectives (TEAM_OBJECTIVES)
 
 
 @dataclass(frozen=True)
@@ -76,7 +76,7 @@ class CoRunDir:
                 write_atomically(run.params_file, to_toml(params))
                 for side in run.sides:
                     side.path.mkdir(exist_ok=True)
-                    side.objectives = params.objective_names
+                    side.objectives = TEAM_OBJECTIVES
                     write_atomically(side.csv, csv_line(columns(side.objectives)))
         except BaseException:
             run.release()

@@ -1,6 +1,7 @@
 """The coevolution loop and its rules of opponents (docs/model.md §9, Coevolution)."""
 
 import copy
+import dataclasses
 import math
 import random
 
@@ -8,7 +9,15 @@ import numpy as np
 import pytest
 
 from gp.engine import coevolution, opponents
-from gp.engine.coevolution import CoState, Flight, begin, next_side, run, side_params
+from gp.engine.coevolution import (
+    TEAM_OBJECTIVES,
+    CoState,
+    Flight,
+    begin,
+    next_side,
+    run,
+    side_params,
+)
 from gp.engine.opponents import Opponent, choose
 from gp.engine.tree import trees_size
 from gp.params import Params
@@ -176,3 +185,22 @@ def test_the_initial_populations_are_founded_raiders_first():
     assert isinstance(state, CoState)
     assert [len(s.pending) for s in state.sides] == [6, 6]
     assert state.sides[0].pending[0].seed != state.sides[1].pending[0].seed
+
+
+class WithObjectives(ToyEncounters):
+    """The toy's figures, and the judged team's objectives: its tree's size and the seed."""
+
+    def fly(self, encounter):
+        flight = super().fly(encounter)
+        size = trees_size((encounter.trees[encounter.judged or 0],))
+        return dataclasses.replace(flight, objectives=(size, encounter.seed % 5, 0.0, 1.0))
+
+
+def test_an_evaluation_s_objectives_are_the_means_over_its_encounters():
+    state, rows = evolved(coevo_params(), WithObjectives())
+    for side, row in rows:
+        assert len(row.objectives) == len(TEAM_OBJECTIVES), (side, row)
+        assert row.objectives[0] == row.size and row.objectives[3] == 1.0  # its own tree's
+    assert all(m.objectives for s in state.sides for m in s.population)
+    _, plain = evolved(coevo_params())  # flights without objectives: rows without them
+    assert {row.objectives for _, row in plain} == {()}

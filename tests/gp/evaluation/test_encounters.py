@@ -39,3 +39,19 @@ def test_only_the_judged_team_s_figure_is_read(raiders, guards, judged, expected
 def test_a_judged_figure_is_the_mean_over_the_trials():
     trials = report(1.0, 2.0)["trials"] + report(3.0, 6.0)["trials"]
     assert team_fitness({"trials": trials}, 1)[1] == 4.0
+
+
+def test_a_team_s_objectives_are_its_own_means_over_the_trials():
+    from gp.evaluation.encounters import team_objectives
+
+    def trial(crashes, scored):
+        raiders = {"crashes": crashes, "center_dist": 10.0, "target_dist": 20.0, "scored": scored}
+        guards = {"crashes": 9, "center_dist": 1.0, "target_dist": 2.0, "scored": 7}
+        return {"teams": [raiders, guards]}
+
+    read = {"trials": [trial(1, 2), trial(3, 0)]}
+    assert team_objectives(read, 0) == (2.0, 10.0, 20.0, 1.0)  # TEAM_OBJECTIVES' order
+    assert team_objectives(read, 1) == (9.0, 1.0, 2.0, 7.0)
+    read["trials"][1]["teams"][0]["center_dist"] = math.nan
+    with pytest.raises(ValueError, match="team 0's center_dist is nan"):
+        team_objectives(read, 0)
