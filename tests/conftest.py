@@ -44,6 +44,10 @@ def pytest_collection_modifyitems(config, items):
         mark = item.get_closest_marker("default_cases")
         if mark is None:
             continue
+        if len(mark.args) != 1 or type(mark.args[0]) is not int or mark.args[0] < 1:
+            raise pytest.UsageError(
+                f"{item.nodeid}: default_cases(N): expected one whole N >= 1, got {mark.args}"
+            )
         key = (item.path, item.cls, item.originalname)
         seen[key] = seen.get(key, 0) + 1
         if seen[key] > mark.args[0]:

@@ -3,9 +3,9 @@ issue 34): each run's final population reduced to its non-dominated members by t
 objectives (gp.run.front), and their hypervolume (gp.experiments.hypervolume) against one
 reference point, fixed for the study by its seeds before any arm evolved:
 
-- the reference: for each minimised objective (crashes, C, D) the worst any flown member of
-  the initial populations scored (run r of every arm starts from the same one, so every
-  arm's runs share it), and 0 targets reached;
+- the reference: every vehicle crashed (the worst there is), for C and D the worst any
+  flown member of the initial populations scored (run r of every arm starts from the same
+  one, so every arm's runs share it), and 0 targets reached;
 - the ideal: 0 for each minimised objective, and every vehicle at every target of the map
   for targets reached (vehicles × targets: no trial can reach more).
 
@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import csv
 import statistics
+import sys
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,16 +42,19 @@ class Corners:
 
 def corners_of(arms: list[ArmResult]) -> Corners:
     """The study's reference and ideal points (the module's docstring says which)."""
-    worst = [0.0] * len(NAMES)
+    worst = dict.fromkeys(NAMES, 0.0)
     summary = arms[0].runs[0].summary
+    vehicles = float(summary["vehicles"])
     for run in (r for a in arms for r in a.runs):
         params = tomllib.loads((run.path / "params.toml").read_text())
         for row in _initial_rows(run.path, float(params["worst_fitness"])):
-            worst = [max(w, row[name]) if weight < 0 else 0.0
-                     for w, name, weight in zip(worst, NAMES, WEIGHTS, strict=True)]  # fmt: skip
-    most = float(summary["vehicles"]) * len(load_map(summary["map"]).targets)
+            worst = {name: max(worst[name], row[name]) for name in NAMES}
+    if not worst["center_dist"] > 0 < worst["target_dist"]:
+        sys.exit("fronts: no flown member of the initial populations to fix the reference by")
+    worst |= {"crashes": vehicles, "targets_reached": 0.0}
+    most = vehicles * len(load_map(summary["map"]).targets)
     ideal = tuple(most if weight > 0 else 0.0 for weight in WEIGHTS)
-    return Corners(tuple(worst), ideal)
+    return Corners(tuple(worst[name] for name in NAMES), ideal)
 
 
 def front_hypervolume(run: Path, corners: Corners) -> tuple[float, int]:

@@ -37,7 +37,13 @@ def arms(folders: tuple[Path, ...], labels: tuple[str, ...], csv_path: Path | No
         if labels and len(labels) != len(folders):
             raise GPError(f"expected one --label per directory ({len(folders)}), got "
                           f"{len(labels)}")  # fmt: skip
-        names = labels or tuple(folder.name for folder in folders)
+        seen = [folder.resolve() for folder in folders]
+        if len(set(seen)) < len(seen):
+            raise GPError("expected each multirun directory once, got one twice: "
+                          f"{' '.join(map(str, folders))}")  # fmt: skip
+        names = labels or tuple(folder.resolve().name for folder in folders)
+        if any("|" in name for name in names):
+            raise GPError(f"labels: expected no '|' (a table's column mark), got {names}")
         rows = compare_arms([read_arm(f, n) for f, n in zip(folders, names, strict=True)])
         if csv_path is not None:
             rows_out = [{k: r.get(k, "") for k in FIELDS} for r in rows]

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import statistics
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +29,7 @@ from gp.experiments.stats import detectable_pairs
 
 # what must agree for two arms' figures to be comparable: the trials they are judged on
 JUDGED_ON = ("map", "vehicles", "time", "validation_trials")
+RUN_NAME = re.compile(r"run-\d+")  # gp multirun's run-RRR
 
 
 @dataclass(frozen=True)
@@ -46,12 +48,16 @@ def read_arm(folder: Path, label: str) -> Arm:
     figures: dict[int, float] = {}
     judged_on: set[tuple[Any, ...]] = set()
     kinds: set[str] = set()
-    for run in sorted(folder.glob("run-*")):
+    for run in sorted(r for r in folder.glob("run-*") if RUN_NAME.fullmatch(r.name)):
         summary = _summary(run)
         if summary is None:
             continue  # not finished: left out
         figure, kind = _figure(summary, run)
-        figures[int(summary["seed"])] = figure
+        seed = summary["seed"]
+        if seed in figures:
+            raise GPError(f"{run}: seed {seed} again (a run of {folder} has it already): "
+                          "expected one run a seed")  # fmt: skip
+        figures[seed] = figure
         judged_on.add(tuple(summary.get(key) for key in JUDGED_ON))
         kinds.add(kind)
     if not figures:
@@ -67,6 +73,9 @@ def compare_arms(arms: list[Arm]) -> list[dict[str, Any]]:
     against the first. GPError for fewer than two arms, or arms judged on other trials."""
     if len(arms) < 2:
         raise GPError(f"expected at least two multirun directories to compare, got {len(arms)}")
+    labels = [arm.label for arm in arms]
+    if len(set(labels)) < len(labels):
+        raise GPError(f"expected a label for each arm of its own, got {', '.join(labels)}")
     first = arms[0]
     for arm in arms[1:]:
         if arm.judged_on != first.judged_on:
@@ -137,17 +146,23 @@ def _summary(run: Path) -> dict[str, Any] | None:
         return None
     try:
         summary = json.loads(path.read_text())
-        int(summary["seed"])
-        return summary if isinstance(summary, dict) else None
+        seed = summary["seed"]
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise GPError(f"unreadable {path}: {exc}") from None
+    if type(seed) is not int:  # not a bool, nor a float that int() would cut
+        raise GPError(f"{path}: seed {seed!r}: expected a whole number")
+    return summary
 
 
 def _figure(summary: dict[str, Any], run: Path) -> tuple[float, str]:
+    """The champion's figure, else (a run without a champion) the best of run's."""
     for key, kind in (("champion_fitness", "champion"), ("validated_fitness", "best of run")):
         value = summary.get(key)
-        if isinstance(value, (int, float)) and math.isfinite(value):
-            return float(value), kind
+        if value is None:
+            continue
+        if type(value) not in (int, float) or not math.isfinite(value):
+            raise GPError(f"{run / 'summary.json'}: {key} {value!r}: expected a finite number")
+        return float(value), kind
     raise GPError(
         f"{run}: expected a figure on fresh trials (champion_fitness or validated_fitness "
         "in summary.json), found none: a run of validation_trials = 0 cannot be judged"

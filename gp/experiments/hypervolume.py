@@ -30,7 +30,8 @@ def hypervolume(
 ) -> float:
     """The share of the box between ``ideal`` and ``reference`` that ``points`` dominate;
     ValueError for points, weights or corners of other lengths, a weight other than ±1,
-    or an ideal that is not better than the reference in every objective."""
+    an ideal that is not better than the reference in every objective, or a point that is
+    not finite or is better than the ideal (which must bound every point)."""
     n = len(weights)
     if len(reference) != n or len(ideal) != n or any(len(p) != n for p in points):
         raise ValueError(
@@ -47,5 +48,15 @@ def hypervolume(
         )
     if not len(points):
         return 0.0
-    scaled = (np.asarray(points, float) - top) / (bottom - top)
+    values = np.asarray(points, float)
+    if not np.isfinite(values).all():
+        raise ValueError(
+            f"expected finite objectives, got {values[~np.isfinite(values).all(1)][0]}"
+        )
+    scaled = (values - top) / (bottom - top)
+    if (scaled < 0).any():  # beyond the ideal: the ideal is no bound, the share no share
+        raise ValueError(
+            f"expected points no better than the ideal {tuple(ideal)}, got "
+            f"{tuple(values[(scaled < 0).any(1)][0].tolist())}"
+        )
     return float(moocore.hypervolume(scaled, ref=np.ones(n)))

@@ -145,8 +145,13 @@ class CoRunDir:
             data = json.loads(self.checkpoint.read_text())
             if not isinstance(data, dict):
                 raise ValueError(f"expected a JSON object, got {type(data).__name__}")
-            if data.get("kind") != KIND or data.get("version") != VERSION:
-                raise ValueError(f"expected a {KIND} checkpoint of version {VERSION}")
+            if data.get("kind") != KIND:
+                raise ValueError(f"expected a {KIND} checkpoint, got kind {data.get('kind')!r}")
+            if data.get("version") != VERSION:
+                raise ValueError(
+                    f"version {data.get('version')!r}, expected {VERSION} (another version of "
+                    "gp wrote it: this one cannot resume it)"
+                )
             params, map_digest = params_and_map(data)
             sides = [state_from(entry) for entry in data["sides"]]
             champions = [[member_from(m) for m in side] for side in data["champions"]]

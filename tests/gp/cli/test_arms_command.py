@@ -33,6 +33,11 @@ def test_bad_requests_are_one_line_and_exit_1(tmp_path):
         ((a, a, "--label", "x"), "expected one --label per directory (2), got 1"),
         ((a, tmp_path / "nothing"), "expected a gp multirun directory"),
         ((a,), "at least two multirun directories to compare, got 1"),
+        ((a, tmp_path / "a" / ".." / "a"), "expected each multirun directory once, got one twice"),
+        (
+            (a, multirun(tmp_path / "b", {4357: 2.0}), "--label", "x|y", "--label", "z"),
+            "labels: expected no '|'",
+        ),
     ]:
         result = gp("arms", *args)
         assert result.exit_code == 1 and message in result.output, result.output

@@ -72,6 +72,14 @@ def test_a_run_without_a_champion_is_judged_by_its_best_and_says_so(tmp_path):
     assert arm.by == "best of run" and arm.figures == {4357: 5.0}
 
 
+def edited(folder, changes):
+    """Two runs, the second's summary.json given ``changes``."""
+    multirun(folder, {4357: 1.0, 4358: 2.0})
+    path = folder / "run-001" / "summary.json"
+    path.write_text(json.dumps(json.loads(path.read_text()) | changes))
+    return folder
+
+
 def two_kinds(folder):
     multirun(folder, {4357: 1.0, 4358: None})
     (folder / "run-001" / "summary.json").write_text(
@@ -88,6 +96,12 @@ def two_kinds(folder):
         (lambda p: multirun(p, {4357: 1.0}, key="best_fitness"),
          "expected a figure on fresh trials .*validation_trials = 0"),
         (lambda p: two_kinds(p), "judged on different trials"),
+        (lambda p: edited(p, {"seed": 4357}), "seed 4357 again .* expected one run a seed"),
+        (lambda p: edited(p, {"seed": 4358.7}), "seed 4358.7: expected a whole number"),
+        (lambda p: edited(p, {"seed": True}), "seed True: expected a whole number"),
+        (lambda p: edited(p, {"champion_fitness": float("nan")}),
+         "champion_fitness nan: expected a finite number"),  # not silently its best of run
+        (lambda p: edited(p, {"champion_fitness": True}), "champion_fitness True: expected a"),
     ],
 )  # fmt: skip
 def test_what_cannot_be_an_arm_is_refused(tmp_path, make, message):
@@ -102,3 +116,12 @@ def test_arms_judged_on_other_trials_or_alone_are_refused(tmp_path):
         compare_arms([a, b])
     with pytest.raises(GPError, match="at least two multirun directories to compare, got 1"):
         compare_arms([a])
+    with pytest.raises(GPError, match="a label for each arm of its own, got a, a"):
+        compare_arms([a, a])
+
+
+def test_only_gp_multirun_s_run_folders_are_read(tmp_path):
+    folder = multirun(tmp_path / "a", {4357: 1.0})
+    (folder / "run-notes").mkdir()
+    (folder / "run-notes" / "summary.json").write_text('{"seed": 1, "champion_fitness": 0}')
+    assert read_arm(folder, "a").figures == {4357: 1.0}

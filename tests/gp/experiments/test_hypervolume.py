@@ -34,6 +34,10 @@ def test_the_share_of_the_box_the_points_dominate(points, corners, expected):
         ([], (-1.0, 0.5), (1.0, 1.0), (0.0, 0.0), r"expected -1 \(minimised\) or \+1"),
         ([], (-1.0, 1.0), (1.0, 1.0), (0.0, 0.0), "an ideal .* better than the reference"),
         ([], (-1.0, -1.0), (0.0, 1.0), (0.0, 0.0), "an ideal .* better than the reference"),
+        ([(float("nan"), 0.5)], *MIN2, "expected finite objectives"),  # moocore would hang
+        ([(0.5, float("inf"))], *MIN2, "expected finite objectives"),
+        ([(-0.5, 0.5)], *MIN2, r"no better than the ideal \(0.0, 0.0\), got \(-0.5, 0.5\)"),
+        ([(5.0, 90.0)], (-1.0, 1.0), (20.0, 0.0), (0.0, 80.0), "no better than the ideal"),
     ],
 )
 def test_what_cannot_be_measured_is_refused(points, weights, reference, ideal, message):
