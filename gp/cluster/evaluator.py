@@ -41,18 +41,18 @@ from gp.cluster.worker import (
 from gp.engine.coevolution import Encounter, EncounterEvaluator, Flight
 from gp.engine.jobs import Job, Result
 from gp.errors import GPError
-from gp.evaluation.encounters import FileEncounters
+from gp.evaluation.encounters import AtTrials, FileEncounters
 from gp.evaluation.individual import FileEvaluator, ProgramEvaluator, individual_files
 from gp.evaluation.programs import Answer, command_name
 from gp.params import Params
 from primitives.atomic_write import write_atomically
 
 
-class ClusterEvaluator:
-    """The :class:`gp.engine.jobs.Evaluator` of a run whose ``individuals/`` is
-    ``directory``."""
+class _OnCluster:
+    """What a run's work on the cluster holds: the cluster, the run's directory and
+    parameters, its map file shipped along and the workers' actors."""
 
-    threads: int | None = None  # one evaluation in flight per worker of the run's params
+    threads: int | None = None  # one call in flight per worker of the run's params
 
     def __init__(self, cluster: Cluster, directory: Path, params: Params) -> None:
         self.cluster = cluster
@@ -60,6 +60,14 @@ class ClusterEvaluator:
         self.params = params
         self.map_file = ship(params.map)  # no shared file system: a map file goes along
         self.actors = cluster.actors(Evaluations)
+
+    def close(self, now: bool = False) -> None:
+        pass  # the cluster belongs to the command that opened it
+
+
+class ClusterEvaluator(_OnCluster):
+    """The :class:`gp.engine.jobs.Evaluator` of a run whose ``individuals/`` is
+    ``directory``."""
 
     def evaluate(self, job: Job) -> Result:
         task = EvaluationTask(job, self.params, self.map_file)
@@ -83,31 +91,19 @@ class ClusterEvaluator:
 
         return RemoteSimulate(self.cluster, timeout)(args)
 
-    def close(self, now: bool = False) -> None:
-        pass  # the cluster belongs to the command that opened it
 
-
-class ClusterEncounters:
+class ClusterEncounters(_OnCluster):
     """The :class:`gp.engine.coevolution.EncounterEvaluator` of a coevolution run whose
     directory is ``directory``: each encounter flown on a worker, its files written into
     the encounter's folder here (as :class:`gp.evaluation.encounters.FileEncounters`
     writes them locally)."""
 
-    threads: int | None = None  # one encounter in flight per worker of the run's params
-
     def __init__(self, cluster: Cluster, directory: Path, params: Params) -> None:
-        self.cluster = cluster
-        self.directory = directory.absolute()
-        self.params = params
-        self.map_file = ship(params.map)  # no shared file system: a map file goes along
-        self.actors = cluster.actors(Evaluations)
-        self._by_trials: dict[int, Params] = {params.trials: params}
+        super().__init__(cluster, directory, params)
+        self._params = AtTrials(params)
 
     def fly(self, encounter: Encounter) -> Flight:
-        if encounter.trials not in self._by_trials:  # the master tournament flies its own
-            self._by_trials[encounter.trials] = self.params.replace(trials=encounter.trials)
-        params = self._by_trials[encounter.trials]
-        task = EncounterTask(encounter, params, self.map_file)
+        task = EncounterTask(encounter, self._params(encounter.trials), self.map_file)
         where = f"{encounter.folder}/{encounter.number}"
         what, key = f"encounter {where}", f"encounter-{where.replace('/', '-')}"
         try:
@@ -127,9 +123,6 @@ class ClusterEncounters:
             return Flight((0.0, 0.0), failure=f"cannot make {folder}: {exc.strerror}")
         pairs = keep_files(folder, encounter.number, done.folder, done.files, self.map_file)
         return dataclasses.replace(done.flight, failure=localise(done.flight.failure, pairs))
-
-    def close(self, now: bool = False) -> None:
-        pass  # the cluster belongs to the command that opened it
 
 
 def keep_files(

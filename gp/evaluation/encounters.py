@@ -22,6 +22,20 @@ from gp.params import Params
 TEAMS = (0, 1)  # raiders, guards: the guard mission's roles
 
 
+class AtTrials:
+    """A run's parameters at an encounter's trials (the master tournament flies its own),
+    each made once."""
+
+    def __init__(self, params: Params) -> None:
+        self._by_trials: dict[int, Params] = {params.trials: params}
+        self.params = params
+
+    def __call__(self, trials: int) -> Params:
+        if trials not in self._by_trials:
+            self._by_trials[trials] = self.params.replace(trials=trials)
+        return self._by_trials[trials]
+
+
 class FileEncounters:
     """The :class:`gp.engine.coevolution.EncounterEvaluator` of a local run: the run's
     convert and simulate servers, files under the run's directory."""
@@ -33,7 +47,7 @@ class FileEncounters:
         self.params = params
         self.programs = FileEvaluator(self.directory, params, programs)
         self.threads: int | None = self.programs.threads
-        self._by_trials: dict[int, Params] = {params.trials: params}
+        self._params = AtTrials(params)
 
     def fly(self, encounter: Encounter) -> Flight:
         folder = self.directory / encounter.folder
@@ -44,12 +58,6 @@ class FileEncounters:
         params = self._params(encounter.trials)
         return fly_in(folder, encounter, params, self.programs.convert.run,
                       self.programs.simulate.run)  # fmt: skip
-
-    def _params(self, trials: int) -> Params:
-        """The run's parameters at ``trials`` (the master tournament flies its own)."""
-        if trials not in self._by_trials:
-            self._by_trials[trials] = self.params.replace(trials=trials)
-        return self._by_trials[trials]
 
     def close(self, now: bool = False) -> None:
         self.programs.close(now)
