@@ -17,13 +17,13 @@ import argparse
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_roles import APPENDIX_D, print_ratios, two_trees  # noqa: E402
+from benchmarks.alternated import alternated, print_ratios  # noqa: E402
+from benchmarks.bench_roles import APPENDIX_D, two_trees  # noqa: E402
 from benchmarks.yardstick import yardstick  # noqa: E402
 from converter import convert_text  # noqa: E402
 from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
@@ -65,17 +65,8 @@ def main() -> None:
             path = Path(folder) / f"c{k}.py"
             path.write_text(convert_text(text))
             flights[label] = (load_controller(path), world, config)
-        for controller, world, config in flights.values():  # warm: every kernel compiled
-            run_trials(controller, world, config, 0, 1)
         sticks = [yardstick(3)]
-        cpu: dict[str, list[float]] = {label: [] for label in flights}
-        flown = dict.fromkeys(flights, 0.0)
-        for r in range(args.repeats):
-            for label, (controller, world, config) in flights.items():
-                start = time.process_time()
-                run_trials(controller, world, config, 5 * r, 5)
-                cpu[label].append(time.process_time() - start)
-                flown[label] += flown_steps(controller, world, config, 5 * r)
+        cpu, flown = alternated(flights, args.repeats, lambda f, seed, _: flown_steps(*f, seed))
         sticks.append(yardstick(3))
     print(f"5 trials of 20 vehicles, {guard.time:g} time units, median CPU of {args.repeats}:")
     print_ratios(cpu, flown, args.repeats, "one team")

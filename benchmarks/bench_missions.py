@@ -15,16 +15,15 @@ import argparse
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_physics import vehicle_steps  # noqa: E402
+from benchmarks.alternated import alternated, print_ratios  # noqa: E402
 from benchmarks.yardstick import yardstick  # noqa: E402
 from converter import convert_text  # noqa: E402
-from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
+from simulator import SimConfig, load_controller, load_map  # noqa: E402
 
 TEST5 = (ROOT / "tests" / "simulator" / "programs" / "test5.sexpr").read_text()
 MAPS = ("baseline", "tracking-circle", "tracking-figure8", "shifting-goals", "recon-square")
@@ -43,27 +42,12 @@ def main() -> None:
             )
             path = Path(folder) / f"{name.replace('-', '_')}.py"
             path.write_text(convert_text(text))
-            flights[name] = (load_controller(path), load_map(name))
-        for controller, world in flights.values():  # warm: every kernel compiled or loaded
-            run_trials(controller, world, config, 0, 1)
+            flights[name] = (load_controller(path), load_map(name), config)
         sticks = [yardstick(3)]
-        cpu: dict[str, list[float]] = {name: [] for name in flights}
-        flown: dict[str, float] = dict.fromkeys(flights, 0.0)
-        for r in range(args.repeats):
-            for name, (controller, world) in flights.items():
-                start = time.process_time()
-                results = run_trials(controller, world, config, 5 * r, 5)
-                cpu[name].append(time.process_time() - start)
-                flown[name] += vehicle_steps(results, config)
+        cpu, flown = alternated(flights, args.repeats)
         sticks.append(yardstick(3))
-    base = statistics.median(cpu["baseline"])
     print(f"one evaluation (5 trials) of thesis-test5's best, median CPU of {args.repeats}:")
-    for name, times in cpu.items():
-        median = statistics.median(times)
-        per_step = (median / flown[name]) / (base / flown["baseline"])
-        print(f"  {name}: {median * 1e3:.1f} ms, {median / base:.2f}× the baseline; "
-              f"{per_step:.2f}× a vehicle-step "
-              f"({flown[name] / args.repeats / 5:,.0f} vehicle-steps a trial)")  # fmt: skip
+    print_ratios(cpu, flown, args.repeats, "the baseline")
     print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
 
 

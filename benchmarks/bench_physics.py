@@ -15,15 +15,15 @@ import argparse
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.alternated import alternated, print_ratios  # noqa: E402
 from benchmarks.bench_simulator import converted_appendix_d  # noqa: E402
 from benchmarks.yardstick import yardstick  # noqa: E402
-from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
+from simulator import SimConfig, load_controller, load_map  # noqa: E402
 
 WORLDS = {
     "kinematic": SimConfig(),
@@ -32,17 +32,6 @@ WORLDS = {
         dynamics="point-mass", wind_x=1.0, gust_sigma=0.5
     ),
 }
-
-
-def vehicle_steps(results: list, config: SimConfig) -> float:
-    """Vehicle-steps flown: each vehicle until it crashed, or all 3,200 steps."""
-    steps = round(160.0 / config.dt)
-    total = 0.0
-    for trial in results:
-        lost = trial.crashes
-        crashed_steps = (trial.mean_crash_time or 0.0) / config.dt * lost
-        total += (20 - lost) * steps + crashed_steps
-    return total
 
 
 def main() -> None:
@@ -59,27 +48,11 @@ def main() -> None:
         }
         sticks = [yardstick(3)]
         for name, controller in controllers.items():
-            cpu: dict[str, list[float]] = {w: [] for w in WORLDS}
-            flown: dict[str, float] = {}
-            for config in WORLDS.values():  # warm: every kernel compiled or loaded
-                run_trials(controller, world, config, 0, 1)
-            for r in range(args.repeats):
-                for label, config in WORLDS.items():
-                    start = time.process_time()
-                    results = run_trials(controller, world, config, 5 * r, 5)
-                    cpu[label].append(time.process_time() - start)
-                    flown[label] = flown.get(label, 0.0) + vehicle_steps(results, config)
+            flights = {label: (controller, world, config) for label, config in WORLDS.items()}
+            cpu, flown = alternated(flights, args.repeats)
             sticks.append(yardstick(3))
             print(f"{name} (5 trials, median CPU of {args.repeats}):")
-            base = statistics.median(cpu["kinematic"])
-            base_rate = base / flown["kinematic"]
-            for label, times in cpu.items():
-                median = statistics.median(times)
-                rate = median / flown[label]
-                per_trial = flown[label] / args.repeats / 5
-                print(f"  {label}: {median * 1e3:.1f} ms, {median / base:.2f}× kinematic; "
-                      f"{rate / base_rate:.2f}× a vehicle-step "
-                      f"({per_trial:,.0f} vehicle-steps a trial)")  # fmt: skip
+            print_ratios(cpu, flown, args.repeats, "kinematic")
     print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
 
 

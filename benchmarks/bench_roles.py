@@ -16,16 +16,15 @@ import argparse
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_physics import vehicle_steps  # noqa: E402
+from benchmarks.alternated import alternated, print_ratios  # noqa: E402
 from benchmarks.yardstick import yardstick  # noqa: E402
 from converter import convert_text  # noqa: E402
-from simulator import SimConfig, load_controller, load_map, run_trials  # noqa: E402
+from simulator import SimConfig, load_controller, load_map  # noqa: E402
 
 APPENDIX_D = (ROOT / "examples" / "appendix-d.sexpr").read_text()
 TEST5 = (ROOT / "tests" / "simulator" / "programs" / "test5.sexpr").read_text()
@@ -50,36 +49,13 @@ def main() -> None:
         for k, (label, (text, config)) in enumerate(sources.items()):
             path = Path(folder) / f"c{k}.py"
             path.write_text(convert_text(text))
-            flights[label] = (load_controller(path), config)
-        for controller, config in flights.values():  # warm: every kernel compiled or loaded
-            run_trials(controller, world, config, 0, 1)
+            flights[label] = (load_controller(path), world, config)
         sticks = [yardstick(3)]
-        cpu: dict[str, list[float]] = {label: [] for label in flights}
-        flown: dict[str, float] = dict.fromkeys(flights, 0.0)
-        for r in range(args.repeats):
-            for label, (controller, config) in flights.items():
-                start = time.process_time()
-                results = run_trials(controller, world, config, 5 * r, 5)
-                cpu[label].append(time.process_time() - start)
-                flown[label] += vehicle_steps(results, config)
+        cpu, flown = alternated(flights, args.repeats)
         sticks.append(yardstick(3))
     print(f"one evaluation (5 trials), median CPU of {args.repeats}:")
     print_ratios(cpu, flown, args.repeats, "one tree")
     print(f"yardstick {statistics.median(sticks) * 1e3:.2f} ms (median of {len(sticks)})")
-
-
-def print_ratios(cpu: dict[str, list[float]], flown: dict[str, float], repeats: int,
-                 first: str) -> None:  # fmt: skip
-    """Each flight's median CPU, as a ratio to the first's (named ``first``) and per
-    vehicle-step flown (``flown``: summed over ``repeats`` evaluations of 5 trials)."""
-    base_label = next(iter(cpu))
-    base = statistics.median(cpu[base_label])
-    for label, times in cpu.items():
-        median = statistics.median(times)
-        per_step = (median / flown[label]) / (base / flown[base_label])
-        print(f"  {label}: {median * 1e3:.1f} ms, {median / base:.2f}× {first}; "
-              f"{per_step:.2f}× a vehicle-step "
-              f"({flown[label] / repeats / 5:,.0f} vehicle-steps a trial)")  # fmt: skip
 
 
 if __name__ == "__main__":
