@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -88,21 +90,38 @@ def save(path: Path, state: State, params: Params, map_digest: str | None = None
 
 
 def load(path: Path) -> Checkpoint:
-    try:
-        data = json.loads(path.read_text())
-        if not isinstance(data, dict):
-            raise ValueError(f"expected a JSON object, got {type(data).__name__}")
-        if data.get("version") != VERSION:
-            raise ValueError(
-                f"version {data.get('version')!r}, expected {VERSION} (another version of "
-                "gp wrote it: this one cannot resume it)"
-            )
+    with reading(path):
+        data = checked_object(path, VERSION)
         params, map_digest = params_and_map(data)
         return Checkpoint(state_from(data), params, map_digest)
+
+
+@contextmanager
+def reading(path: Path) -> Iterator[None]:
+    """A checkpoint's reading, its failures GPError naming it (a missing one, or one that is
+    not what this gp writes)."""
+    try:
+        yield
     except FileNotFoundError:
         raise GPError(f"no checkpoint at {path}: was the run started?") from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
         raise GPError(f"unreadable checkpoint {path}: {exc}") from None
+
+
+def checked_object(path: Path, version: int, kind: str | None = None) -> dict[str, Any]:
+    """The checkpoint's JSON object; ValueError unless it is of this ``version`` (and
+    ``kind``, where given)."""
+    data = json.loads(path.read_text())
+    if not isinstance(data, dict):
+        raise ValueError(f"expected a JSON object, got {type(data).__name__}")
+    if kind is not None and data.get("kind") != kind:
+        raise ValueError(f"expected a {kind} checkpoint, got kind {data.get('kind')!r}")
+    if data.get("version") != version:
+        raise ValueError(
+            f"version {data.get('version')!r}, expected {version} (another version of "
+            "gp wrote it: this one cannot resume it)"
+        )
+    return data
 
 
 def params_and_map(data: dict) -> tuple[dict[str, Any], str | None]:

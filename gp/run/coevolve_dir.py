@@ -30,10 +30,12 @@ from gp.engine.opponents import SIDES
 from gp.errors import GPError, naming_the_file
 from gp.params import Params, load_file, resolve, to_toml
 from gp.run.checkpoint import (
+    checked_object,
     digest,
     member_entry,
     member_from,
     params_and_map,
+    reading,
     recorded,
     state_entry,
     state_from,
@@ -141,25 +143,12 @@ class CoRunDir:
     def load(self) -> CoCheckpoint:
         """The checkpoint: its state, the parameters and map digest it records; GPError if
         it is unreadable or its parameters do not match their digest."""
-        try:
-            data = json.loads(self.checkpoint.read_text())
-            if not isinstance(data, dict):
-                raise ValueError(f"expected a JSON object, got {type(data).__name__}")
-            if data.get("kind") != KIND:
-                raise ValueError(f"expected a {KIND} checkpoint, got kind {data.get('kind')!r}")
-            if data.get("version") != VERSION:
-                raise ValueError(
-                    f"version {data.get('version')!r}, expected {VERSION} (another version of "
-                    "gp wrote it: this one cannot resume it)"
-                )
+        with reading(self.checkpoint):
+            data = checked_object(self.checkpoint, VERSION, KIND)
             params, map_digest = params_and_map(data)
             sides = [state_from(entry) for entry in data["sides"]]
             champions = [[member_from(m) for m in side] for side in data["champions"]]
             state = CoState(sides, champions, sides[0].rng_state, float(data["elapsed"]))
-        except FileNotFoundError:
-            raise GPError(f"no checkpoint at {self.checkpoint}: was the run started?") from None
-        except (OSError, ValueError, KeyError, TypeError, AttributeError, GPError) as exc:
-            raise GPError(f"unreadable checkpoint {self.checkpoint}: {exc}") from None
         return CoCheckpoint(state, params, map_digest)
 
 
