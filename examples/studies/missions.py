@@ -26,6 +26,7 @@ import sys
 import time
 from pathlib import Path
 
+from gp.experiments.stats import welch
 from primitives.atomic_write import write_atomically
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -38,8 +39,9 @@ BEGIN, END = "<!-- begin generated: run_study.py missions -->", "<!-- end genera
 MISSIONS = ("tracking-circle", "tracking-figure8", "recon-square", "shifting-goals")
 TRIALS, SEED = 100, 0
 # --smoke: every run shrunk to seconds (its numbers mean nothing), to try the script
-SMOKE = ("--population", "6", "--evaluations", "12", "--trials", "1", "--set", "time=8",
-         "--set", "validation_trials=3")  # fmt: skip
+SMOKE = ("--population", "6", "--evaluations", "12", "--trials", "1", "--set",
+         "validation_trials=3", "--set", "champion_trials=3")  # fmt: skip
+SMOKE_TIME = {"shifting-goals": 101}  # past its last event (the map refuses a flight ending before)
 
 
 def hand_coded(mission: str) -> tuple[str, str]:
@@ -61,7 +63,7 @@ def run(runs: int, workers: int, root: Path, docs: Path, scale: tuple[str, ...],
         if mission.startswith("recon"):
             options += ["--set", "primitive_set=recon"]
         if smoke:
-            options += list(SMOKE)
+            options += [*SMOKE, "--set", f"time={SMOKE_TIME.get(mission, 8)}"]
         _multirun(folder, runs, workers, options)
         bests = [json.loads((folder / f"run-{i:03d}" / "summary.json").read_text())
                  for i in range(runs)]  # fmt: skip
@@ -69,6 +71,9 @@ def run(runs: int, workers: int, root: Path, docs: Path, scale: tuple[str, ...],
         best_run = folder / f"run-{best:03d}"
         trials = 3 if smoke else TRIALS
         compared = _compare(mission, best_run, root / f"{NAME}-compare" / mission, workers, trials)
+        every = [_fitness(_fly(judged_module(folder / f"run-{i:03d}"), mission, trials,
+                               root / NAME / f"{mission}-runs" / f"run-{i:03d}.json"))
+                 for i in range(runs)]  # fmt: skip
         flights = {label: _fly(path, mission, trials, root / NAME / f"{mission}-{label}.json")
                    for label, path in (("evolved", judged_module(best_run)),
                                        ("hand-coded", hand_coded(mission)[0]))}  # fmt: skip
@@ -78,6 +83,9 @@ def run(runs: int, workers: int, root: Path, docs: Path, scale: tuple[str, ...],
         if mission.startswith("recon"):
             _coverage_chart(flights, pictures / "recon-coverage.png")
         sections += _section(mission, bests, best, compared, flights, options)
+        sections += _every_run(
+            every, compared["trials"], bests[0].get("champion_fitness") is not None
+        )
     _write_page(docs / f"{NAME}.md", runs, scale, sections)
     print(
         f"{NAME}: this call {(time.monotonic() - started) / 60:.1f} min; {docs / NAME}.md",
@@ -115,14 +123,41 @@ def _compare(mission: str, best: Path, out: Path, workers: int, trials: int) -> 
     if not (out / "ttests.csv").is_file():
         _run(command)
     return {"summary": _rows(out / "summary.csv"), "tests": _rows(out / "ttests.csv"),
-            "command": command}  # fmt: skip
+            "trials": _rows(out / "trials.csv"), "command": command}  # fmt: skip
 
 
 def _fly(controller: Path | str, mission: str, trials: int, cached: Path) -> dict:
     if not cached.is_file():
+        cached.parent.mkdir(parents=True, exist_ok=True)
         _run(["simulate", str(controller), "--map", mission, "--trials", str(trials),
               "--seed", str(SEED), "--json", "--out", str(cached)], quiet=True)  # fmt: skip
     return json.loads(cached.read_text())
+
+
+def _fitness(record: dict) -> list[float]:
+    return [float(t["fitness"]) for t in record["trials"]]
+
+
+def _every_run(every: list[list[float]], compared: list[dict], champions: bool) -> list[str]:
+    """Every run judged, not only the best: each run's champion (or best) flown on the
+    comparison's trials, and how many of them beat each hand-coded reading there."""
+    judged = "champion" if champions else "best of run"
+    means = [statistics.fmean(trials) for trials in every]
+    lines = [f"Every run's {judged} on the same {len(every[0])} trials (seed {SEED}), as run "
+             f"0, 1, …: " + ", ".join(f"{m:,.0f}" for m in means)
+             + f"; median {statistics.median(means):,.0f}. Runs whose {judged} beats the "
+             "hand-coded reading there (a lower mean and Welch p < 0.05 over the trials):",
+             ""]  # fmt: skip
+    hand = {}
+    for row in compared:
+        if row["controller"].startswith("hand-coded"):
+            hand.setdefault(row["controller"], []).append(float(row["fitness"]))
+    beaten = []
+    for label, trials in hand.items():
+        wins = sum(statistics.fmean(e) < statistics.fmean(trials) and welch(e, trials).p < 0.05
+                   for e in every)  # fmt: skip
+        beaten.append(f"{label} ({statistics.fmean(trials):,.0f}): {wins} of {len(every)}")
+    return [*lines, "; ".join(beaten) + ".", ""]
 
 
 def _rows(path: Path) -> list[dict]:

@@ -95,19 +95,19 @@ def main() -> None:
     # one; nor may a smoke page replace a real one
     root = args.root or ROOT / "runs" / ("studies-smoke" if args.smoke else "studies")
     docs = args.docs or (root / "docs" if args.smoke else ROOT / "docs" / "experiments")
-    if args.study == initial_tests.NAME:  # the thesis's presets at their own size: no arms
-        runs = args.runs or (2 if args.smoke else 3)
-        initial_tests.run(runs, args.workers, root, docs, initial_tests.SMOKE if args.smoke else ())
-        return
-    if args.study == missions.NAME:  # a map each: its own comparison, no default arm
-        missions.run(scale.runs, args.workers, root, docs, FULL.preset, args.smoke)
-        return
-    for name in STUDIES if args.study == "all" else [args.study]:
-        try:
-            run_study(STUDIES[name], scale, args.workers, root, docs)
-        except subprocess.CalledProcessError as exc:  # the program has said why
-            sys.exit(f"{name}: {Path(exc.cmd[0]).name} failed (exit {exc.returncode}); "
-                     "run the study again to go on from what is made")  # fmt: skip
+    try:
+        if args.study == initial_tests.NAME:  # the thesis's presets at their own size: no arms
+            runs = args.runs or (2 if args.smoke else 3)
+            smoke = initial_tests.SMOKE if args.smoke else ()
+            initial_tests.run(runs, args.workers, root, docs, smoke)
+        elif args.study == missions.NAME:  # a map each: its own comparison, no default arm
+            missions.run(scale.runs, args.workers, root, docs, FULL.preset, args.smoke)
+        else:
+            for name in STUDIES if args.study == "all" else [args.study]:
+                run_study(STUDIES[name], scale, args.workers, root, docs)
+    except subprocess.CalledProcessError as exc:  # the program has said why
+        sys.exit(f"{args.study}: {Path(exc.cmd[0]).name} failed (exit {exc.returncode}); "
+                 "run the study again to go on from what is made")  # fmt: skip
 
 
 def run_study(study: Study, scale: Scale, workers: int, root: Path, docs: Path) -> None:
