@@ -23,7 +23,7 @@ import errno
 import io
 import os
 import sys
-from typing import TextIO
+from typing import BinaryIO, TextIO
 
 STDOUT = "standard output"
 
@@ -35,13 +35,31 @@ def write_stdout(text: str, stream: TextIO | None = None) -> None:
     if stream is None:
         raise OSError(errno.EBADF, "it is closed", STDOUT)
     try:
-        stream.write(text)
-        stream.flush()
+        binary = getattr(stream, "buffer", None)
+        if binary is None:  # a text stream only (a StringIO)
+            stream.write(text)
+            stream.flush()
+        else:
+            stream.flush()
+            _write_all(binary, text.encode(stream.encoding or "utf-8", stream.errors or "strict"))
     except OSError as exc:
         _discard_the_rest(stream)
         raise OSError(exc.errno, exc.strerror or str(exc), STDOUT) from None
     except ValueError:  # "I/O operation on closed file"
         raise OSError(errno.EBADF, "it is closed", STDOUT) from None
+
+
+def _write_all(binary: BinaryIO, data: bytes) -> None:
+    """Every byte of ``data``: a buffered write to a pipe whose reader goes away mid-write
+    returns short and silently (the next write would fail), so it is written on until
+    all is written or a write fails."""
+    view = memoryview(data)
+    while view:
+        written = binary.write(view)
+        if written is None:  # a non-blocking stream that could take nothing now
+            raise OSError(errno.EAGAIN, "it would block", STDOUT)
+        view = view[written:]
+    binary.flush()
 
 
 def reader_gone(exc: OSError) -> bool:

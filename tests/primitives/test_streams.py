@@ -52,6 +52,59 @@ def test_a_failed_write_names_standard_output(monkeypatch, stream, reason):
     assert (caught.value.filename, caught.value.strerror) == ("standard output", reason)
 
 
+class ShortWrites:
+    """A binary stream that takes at most ``most`` bytes a write (a pipe's short write),
+    then, once ``fail_after`` bytes are in, fails as a pipe whose reader has gone."""
+
+    def __init__(self, most, fail_after=None):
+        self.most, self.fail_after, self.taken = most, fail_after, bytearray()
+
+    def write(self, data):
+        if self.fail_after is not None and len(self.taken) >= self.fail_after:
+            raise BrokenPipeError(32, "Broken pipe")
+        chunk = bytes(data[: self.most])
+        self.taken += chunk
+        return len(chunk)
+
+    def flush(self):
+        pass
+
+
+class Text:
+    """A text stream on ``binary`` that, as Python's, drops what a short write left."""
+
+    encoding, errors = "utf-8", "strict"
+
+    def __init__(self, binary):
+        self.buffer = binary
+
+    def write(self, text):
+        self.buffer.write(text.encode())
+        return len(text)
+
+    def flush(self):
+        pass
+
+    def fileno(self):
+        raise OSError(9, "no descriptor")
+
+
+def test_a_short_write_is_written_on_to_the_end(monkeypatch):
+    binary = ShortWrites(most=7)
+    monkeypatch.setattr(sys, "stdout", Text(binary))
+    write_stdout("ä module of many lines\n" * 50)
+    assert binary.taken.decode() == "ä module of many lines\n" * 50
+
+
+def test_a_reader_gone_after_a_short_write_is_an_error_not_silence(monkeypatch):
+    """Python's buffered write to a pipe whose reader goes mid-write returns short and
+    says nothing: `convert big.sexpr | head -c 10` exited 0 with the module cut."""
+    monkeypatch.setattr(sys, "stdout", Text(ShortWrites(most=65536, fail_after=65536)))
+    with pytest.raises(OSError) as caught:
+        write_stdout("x" * 900_000)
+    assert (caught.value.errno, caught.value.filename) == (32, "standard output")
+
+
 BIN = Path(sys.executable).parent
 EXAMPLE = Path(__file__).parents[2] / "examples" / "appendix-d.sexpr"
 
