@@ -28,6 +28,7 @@ from gp.params_check import coevolution_problems
 from gp.run.checkpoint import SPEED_ONLY
 from gp.run.coevolve import execute, new_run, reopen_run
 from gp.run.coevolve_dir import CoRunDir
+from gp.run.guide import check_resumed_by
 from primitives.lifeline import watch_parent
 from primitives.streams import write_stdout
 
@@ -65,6 +66,7 @@ def coevolve(
             if cluster is not None:
                 parse_address(cluster)  # a mistyped address is refused before any work
             if resume is not None:  # its checks refuse before a cluster is started
+                check_resumed_by(resume, "coevolve")
                 changes = resume_changes(out, options, SPEED_ONLY)
                 run_dir, params, state = reopen_run(resume, changes)
                 if not kernels_cached(describe(params)):  # as a new run does, untimed

@@ -25,7 +25,7 @@ from gp.evaluation.warm_up import compile_kernels
 from gp.params import Params, to_toml
 from gp.run.checkpoint import SPEED_ONLY
 from gp.run.finish import champion_line, validation_line
-from gp.run.guide import closing_lines, luck_line
+from gp.run.guide import check_resumed_by, closing_lines, luck_line
 from gp.run.rundir import RunDir
 from gp.run.runner import EXTENSIBLE, execute, new_run, reopen_run, resumed_params
 from primitives.lifeline import watch_parent
@@ -71,6 +71,8 @@ def evolve(
         with reported_on_the_command_line(), terminate_as_interrupt():
             if cluster is not None:
                 parse_address(cluster)  # a mistyped address is refused before any work
+            if resume is not None:
+                check_resumed_by(resume, "evolve")
             if dry_run:
                 write_stdout(_dry_run(resume, out, options))
                 return

@@ -26,8 +26,9 @@ from gp.evaluation.warm_up import compile_kernels
 from gp.experiments.multirun import multirun as run_many
 from gp.experiments.multirun_aggregate import TITLES
 from gp.params import Params, to_toml
-from gp.run.guide import multirun_lines
+from gp.run.guide import check_resumed_by, multirun_lines
 from gp.run.outdir import claim
+from gp.run.rundir import MULTIRUN_PLAN, is_multirun
 from primitives.lifeline import watch_parent
 from primitives.streams import write_stdout
 from primitives.workers import worker_count
@@ -81,7 +82,7 @@ def multirun(
                 parse_address(cluster)  # a typo found before --out is made
             multidir, params_toml, seed, count = _setup(runs, out, resume, options, quiet)
             resuming = resume is not None
-            mine = "multirun directory", MARKER, _is_multirun, force, resuming, True
+            mine = "multirun directory", MARKER, is_multirun, force, resuming, True
             with claim(multidir, *mine):
                 result = _run(multidir, params_toml, seed, count, options, quiet, cluster)
     except KeyboardInterrupt:
@@ -135,14 +136,20 @@ def _setup(
     return multidir, to_toml(params), params.seed, runs
 
 
-def _is_multirun(directory: Path) -> bool:
-    """A multirun directory written before claim's marker (MARKER) was."""
-    return (directory / "multirun.json").is_file()
-
-
 def _reopen(multidir: Path) -> tuple[str, int, int]:
+    """The multirun's parameters, base seed and runs; GPError naming the command that goes
+    on with a directory of another kind."""
+    check_resumed_by(multidir, "multirun")
+    if not is_multirun(multidir):
+        raise GPError(
+            f"{multidir} is not a multirun directory: expected its plan {MULTIRUN_PLAN} in it "
+            "(gp multirun writes it when it starts), got none"
+        )
     try:
-        plan = json.loads((multidir / "multirun.json").read_text())
+        plan = json.loads((multidir / MULTIRUN_PLAN).read_text())
         return (multidir / "params.toml").read_text(), int(plan["base_seed"]), int(plan["runs"])
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise GPError(f"{multidir} is not a multirun directory: {exc}") from None
+    except OSError as exc:
+        raise GPError(f"cannot read {exc.filename}: {exc.strerror or exc}") from None
+    except (ValueError, KeyError, TypeError) as exc:
+        what = f"no field {exc}" if isinstance(exc, KeyError) else str(exc)
+        raise GPError(f"{multidir / MULTIRUN_PLAN}: unreadable plan: {what}") from None

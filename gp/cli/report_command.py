@@ -21,7 +21,7 @@ from gp.run import checkpoint
 from gp.run.coevolve_dir import CoRunDir
 from gp.run.finish import validation_line
 from gp.run.guide import run_status
-from gp.run.rundir import RunDir
+from gp.run.rundir import RunDir, is_multirun
 from primitives.streams import write_stdout
 
 
@@ -32,7 +32,7 @@ def report(run_dir: Path) -> None:
     failures; running, stopped or finished) and redraw its fitness.png."""
     with reported_on_the_command_line():
         run = RunDir(run_dir)
-        if (run_dir / "multirun.json").is_file():
+        if is_multirun(run_dir):
             raise GPError(
                 f"{run_dir} is a gp multirun directory: its report is {run_dir / 'report.md'}; "
                 f"gp report takes one of its runs, e.g. {run_dir / 'run-000'}"

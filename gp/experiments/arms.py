@@ -26,6 +26,7 @@ from gp.errors import GPError
 from gp.experiments.effects import a12, holm, mann_whitney
 from gp.experiments.paired import paired_against
 from gp.experiments.stats import detectable_pairs
+from gp.run.rundir import MULTIRUN_PLAN, is_multirun
 
 # what must agree for two arms' figures to be comparable: the trials they are judged on
 JUDGED_ON = ("map", "vehicles", "time", "validation_trials")
@@ -43,8 +44,8 @@ class Arm:
 def read_arm(folder: Path, label: str) -> Arm:
     """The finished runs of the multirun in ``folder``; GPError if it is none, or a run was
     judged on no fresh trials or on other trials than the others."""
-    if not (folder / "multirun.json").is_file():
-        raise GPError(f"{folder}: expected a gp multirun directory (with multirun.json)")
+    if not is_multirun(folder):
+        raise GPError(f"{folder}: expected a gp multirun directory (with {MULTIRUN_PLAN})")
     figures: dict[int, float] = {}
     judged_on: set[tuple[Any, ...]] = set()
     kinds: set[str] = set()

@@ -37,6 +37,7 @@ from gp.experiments.multirun_aggregate import aggregate
 from gp.experiments.multirun_children import Children
 from gp.experiments.multirun_plan import Run, plan_runs
 from gp.params import Params
+from gp.run.rundir import MULTIRUN_PLAN
 from primitives.atomic_write import write_atomically
 from primitives.progress import Progress
 
@@ -224,7 +225,7 @@ def multirun(
     refuse_held(all_runs)
     write_atomically(params_file, params_toml)
     plan = {"runs": runs, "base_seed": base_seed, "seeds": "run r has seed base_seed + r"}
-    write_atomically(multidir / "multirun.json", json.dumps(plan, indent=2) + "\n")
+    write_atomically(multidir / MULTIRUN_PLAN, json.dumps(plan, indent=2) + "\n")
     evaluations = tomllib.loads(params_toml).get("evaluations", Params().evaluations)
     failures = run_all(all_runs, params_file, workers, progress, evaluations, cluster)
     finished = [run for run in all_runs if run.finished]

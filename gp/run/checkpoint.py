@@ -109,13 +109,15 @@ def reading(path: Path) -> Iterator[None]:
 
 
 def checked_object(path: Path, version: int, kind: str | None = None) -> dict[str, Any]:
-    """The checkpoint's JSON object; ValueError unless it is of this ``version`` (and
-    ``kind``, where given)."""
+    """The checkpoint's JSON object; ValueError unless it is of this ``version`` and
+    ``kind`` (None: gp evolve's, which has no kind), so that another kind's checkpoint is
+    told as such, not as another version."""
     data = json.loads(path.read_text())
     if not isinstance(data, dict):
         raise ValueError(f"expected a JSON object, got {type(data).__name__}")
-    if kind is not None and data.get("kind") != kind:
-        raise ValueError(f"expected a {kind} checkpoint, got kind {data.get('kind')!r}")
+    if data.get("kind") != kind:
+        expected = f"a {kind} checkpoint" if kind is not None else "gp evolve's checkpoint"
+        raise ValueError(f"expected {expected}, got kind {data.get('kind')!r}")
     if data.get("version") != version:
         raise ValueError(
             f"version {data.get('version')!r}, expected {version} (another version of "

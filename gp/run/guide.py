@@ -1,5 +1,6 @@
 """What a finished run (or multirun) tells its user last: the files it wrote, the commands
-that look at them next, and why the best of run's figure is not what the program flies."""
+that look at them next, and why the best of run's figure is not what the program flies;
+and which command goes on with a directory given to another's ``--resume``."""
 
 from __future__ import annotations
 
@@ -7,10 +8,13 @@ import shlex
 from pathlib import Path
 from typing import Any
 
+from gp.errors import GPError
 from gp.evaluation.individual import evaluation_args
 from gp.evaluation.programs import command_name
 from gp.params import Params
+from gp.run.coevolve_dir import is_coevolution_run
 from gp.run.lock import DirectoryLock
+from gp.run.rundir import is_multirun
 
 RUN_FILES = (
     "evolution.csv", "best.sexpr", "best.py", "champion.sexpr", "champion.py",
@@ -93,3 +97,35 @@ def run_status(lock: DirectoryLock, summary: Path, command: str, path: Path) -> 
     if summary.is_file():
         return "finished"
     return f"stopped; go on with: {command_name('gp')} {command} --resume {path}"
+
+
+# the directories a `gp COMMAND --resume` goes on with, by COMMAND
+RESUMED = {
+    "evolve": "a gp evolve run",
+    "coevolve": "a coevolution run (gp coevolve's)",
+    "multirun": "a gp multirun directory",
+}
+
+
+def resumed_by(path: Path) -> str | None:
+    """The command of RESUMED whose ``--resume`` goes on with the directory ``path``, by
+    what is in it; None for a directory of none of them."""
+    if is_multirun(path):  # before the others: it has a params.toml too
+        return "multirun"
+    if is_coevolution_run(path):
+        return "coevolve"
+    if (path / "params.toml").is_file() and (path / "checkpoint.json").is_file():
+        return "evolve"
+    return None
+
+
+def check_resumed_by(path: Path, command: str) -> None:
+    """GPError if ``path`` is a directory that another command of RESUMED than ``command``
+    goes on with, naming that command (its own checks would tell of a missing or foreign
+    checkpoint)."""
+    kind = resumed_by(path)
+    if kind is not None and kind != command:
+        raise GPError(
+            f"{path} is {RESUMED[kind]}, not {RESUMED[command]}: go on with it with "
+            f"{command_name('gp')} {kind} --resume {path}"
+        )

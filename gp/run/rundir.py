@@ -167,3 +167,12 @@ def _cells(row: Row, names: tuple[str, ...]) -> list[object]:
 
 def _is_run_directory(path: Path) -> bool:
     return (path / "params.toml").exists()
+
+
+MULTIRUN_PLAN = "multirun.json"  # gp multirun's plan of its runs (gp.experiments.multirun)
+
+
+def is_multirun(path: Path) -> bool:
+    """Whether ``path`` is a gp multirun directory: it holds the multirun's plan (it has a
+    params.toml too, so it would pass for a run directory)."""
+    return (path / MULTIRUN_PLAN).is_file()

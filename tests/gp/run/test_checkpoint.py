@@ -64,6 +64,8 @@ def test_writes_leave_no_temporary_files(tmp_path):
         ('{"version": 99}', "version 99, expected 4"),
         ("[1, 2, 3]", "expected a JSON object, got list"),  # issue 8: was a traceback
         ('{"version": 3}', "version 3, expected 4 \\(another version of gp wrote it"),
+        # gp coevolve's: told as another kind, not as another version
+        ('{"kind": "coevolution", "version": 2}', "expected gp evolve's checkpoint, got kind"),
         ('{"version": 4}', "unreadable checkpoint .*: 'params'"),
         ('{"version": 4, "params": {}, "params_sha256": "0"}', "do not match their digest"),
     ],
