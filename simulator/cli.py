@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import sys
+import textwrap
 import time
 from pathlib import Path
 from typing import Any, TextIO
@@ -21,7 +22,13 @@ from simulator.config import SimConfig
 from simulator.deadline import OFF, fly_within
 from simulator.errors import SimulationError
 from simulator.inputs import flight_end
-from simulator.loading import LoadedController, controller_output_to_stderr, load_controller
+from simulator.loading import (
+    SHIPPED,
+    LoadedController,
+    controller_output_to_stderr,
+    load_controller,
+    run_note,
+)
 from simulator.maps import MAP_NAMES, WorldMap, load_map
 from simulator.missions import check_flight
 from simulator.output import checked_finite, report, summary, to_json
@@ -29,12 +36,20 @@ from simulator.preflight import check_size, check_targets
 from simulator.teams import check_teams
 from simulator.trial import flight_steps, flown_compiled, run_trials
 
+# the shipped controllers' names, wrapped here: click would break a name at its hyphens
+_SHIPPED_NAMES = "\n".join(textwrap.wrap(", ".join(SHIPPED), 76, break_on_hyphens=False))
 HELP = f"""Fly a swarm with CONTROLLER on a map and report its fitness (lower is better).
 
-CONTROLLER is a controller module (a .py file written by `convert`), a run directory
-(its best.py), `handcoded` or `handcoded-unit` (the thesis's hand-coded controller,
-literal or with unit urges). A controller module is Python code and is run as such:
-load only files you trust.
+CONTROLLER is a controller module (a .py file written by `convert`), a run directory of
+gp evolve (its champion.py, the run's result, when it has one, else its best.py; name
+RUN/best.py to fly its best of run), or a shipped controller by name (the thesis's
+hand-coded controller, literal or with unit urges, and its kin for the recon and guard
+missions):
+
+\b
+{_SHIPPED_NAMES}
+
+A controller module is Python code and is run as such: load only files you trust.
 
 --map takes a shipped map ({", ".join(MAP_NAMES)}) or a map file (TOML). Trial k uses
 seed S + k. Any parameter can be set with --set NAME=VALUE (e.g. --set beta=0.2).
@@ -177,6 +192,8 @@ def _simulate(
     steers: list[dict] = []
     with controller_output_to_stderr():
         controller = load_controller(name)
+        if (note := run_note(name)) is not None:
+            click.echo(note, err=True)
         compiling = _compiles(controller, pictures or options["gui"])
         start = time.monotonic()
         if options["gui"]:  # trial 0 live in the window, the user steering its targets

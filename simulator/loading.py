@@ -1,5 +1,6 @@
-"""Loading a controller (contract 1): a module by path, a run directory's best.py, or the
-shipped ones by name; and calling it so that foreign code cannot break the simulator.
+"""Loading a controller (contract 1): a module by path, a run directory's champion.py (else
+its best.py), or the shipped ones by name; and calling it so that foreign code cannot break
+the simulator.
 
 A controller module is Python code and is run as such: load only files you trust. What it
 prints goes to stderr (:func:`controller_output_to_stderr`), an exception, ``sys.exit`` or
@@ -18,6 +19,7 @@ import os
 import shlex
 import sys
 import threading
+import tomllib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +30,7 @@ import numpy as np
 from primitives import SWARM_TERMINALS
 from primitives.individual import MAX_TREES as MAX_ROLES
 from simulator.errors import SimulationError
+from simulator.guard_map import TEAMS
 from simulator.senses import KNOWN_SENSES
 
 SHIPPED_DIR = Path(__file__).parent / "controllers"
@@ -38,8 +41,12 @@ SHIPPED = {
     "handcoded-unit-recon": SHIPPED_DIR / "handcoded_unit_recon.py",
     "handcoded-guard": SHIPPED_DIR / "handcoded_guard.py",  # a guard mission's two teams
 }
+# what a gp evolve run directory flies, first first: its champion, the run's result (when
+# the run chose one), else its best of run
+RUN_MODULES = ("champion.py", "best.py")
 ACCEPTED = (
-    f"a controller module (.py), a run directory (its best.py) or one of {', '.join(SHIPPED)}"
+    "a controller module (.py), a run directory (its champion.py, else its best.py) or one "
+    f"of {', '.join(SHIPPED)}"
 )
 NUMERIC_KINDS = "biuf"  # numpy dtype kinds a velocity may have: bool, integers, floats
 _loaded = 0
@@ -176,8 +183,8 @@ def _end_fork(label: str, exc: BaseException) -> None:
 
 
 def load_controller(name_or_path: str | Path) -> LoadedController:
-    """A controller module by path, a run directory's ``best.py``, or ``handcoded`` /
-    ``handcoded-unit`` (docs/model.md §8)."""
+    """A controller module by path, a run directory's ``champion.py`` (else its
+    ``best.py``), or a shipped controller by name, one of SHIPPED (docs/model.md §8)."""
     text = str(name_or_path)
     path = module_path(text)
     module = _import(path, text)
@@ -198,16 +205,69 @@ def module_path(text: str) -> Path:
             f"convert {shlex.quote(text)} -o {module}"
         )
     if path.is_dir():
-        if (path / "best.py").is_file():
-            return path / "best.py"
-        raise SimulationError(
-            f"controller {text}: a run directory flies its best.py, and it has none "
-            "(a run writes it when it finishes)"
-        )
+        for name in RUN_MODULES:
+            if (path / name).is_file():
+                return path / name
+        raise SimulationError(f"controller {text}: {_no_run_module(path)}")
     if not path.is_file() or path.suffix != ".py":
         why = "no such file" if not path.exists() else "not a .py file"
         raise SimulationError(f"controller {text}: expected {ACCEPTED}; {why}")
     return path
+
+
+def run_note(text: str) -> str | None:
+    """A line for stderr when ``text`` is a run directory flown by its champion: which it
+    flies and how to ask for its best of run (the words of gp compare's); None otherwise."""
+    run = Path(text)
+    if text in SHIPPED or not run.is_dir() or module_path(text).name != RUN_MODULES[0]:
+        return None
+    best = run / RUN_MODULES[1]
+    other = (
+        f" (its best of run: give {best})"  # a multirun's best.py may be its champion itself
+        if best.is_file() and best.read_bytes() != (run / RUN_MODULES[0]).read_bytes()
+        else ""
+    )
+    return f"simulate flies the champion of the run {run}{other}"
+
+
+def _no_run_module(path: Path) -> str:
+    """Why the directory ``path`` has no module to fly, and what is expected: a
+    coevolution run never writes one, a gp evolve run writes them as it finishes."""
+    shown = shlex.quote(str(path))
+    if (path / "params.toml").is_file() and all((path / team).is_dir() for team in TEAMS):
+        map_name, roles = _coevolution_settings(path)
+        sexpr = shlex.quote(str(path / "champion.sexpr"))
+        module = shlex.quote(str(path / RUN_MODULES[0]))
+        chosen = ":" if (path / "champion.sexpr").is_file() else "; once it has finished,"
+        return (
+            f"a coevolution run (gp coevolve's) has no module to fly{chosen} judge its "
+            f"champions with gp compare {shown} --opponent handcoded-guard --config {map_name}, "
+            f"or fly both with convert {sexpr} -o {module}, then simulate {shown} --map "
+            f"{map_name} --set roles={roles}"
+        )
+    if (path / "params.toml").is_file():
+        return (
+            f"a run directory flies its {' or '.join(RUN_MODULES)}, and it has neither (a run "
+            "writes them when it finishes)"
+        )
+    return (
+        f"expected {ACCEPTED}; got a directory with no run in it (no params.toml, "
+        f"{' or '.join(RUN_MODULES)})"
+    )
+
+
+def _coevolution_settings(path: Path) -> tuple[str, str]:
+    """A coevolution run's map and roles, as its params.toml gives them, for a message
+    (MAP and R,G where it does not)."""
+    try:
+        values = tomllib.loads((path / "params.toml").read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        values = {}
+    map_name, roles = values.get("map"), values.get("roles")
+    shown_map = shlex.quote(map_name) if isinstance(map_name, str) else "MAP"
+    if not (isinstance(roles, list) and roles and all(type(k) is int for k in roles)):
+        return shown_map, "R,G"
+    return shown_map, ",".join(map(str, roles))
 
 
 def _import(path: Path, label: str) -> ModuleType:

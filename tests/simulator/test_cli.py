@@ -11,6 +11,7 @@ from click.testing import CliRunner
 
 from primitives.serve import serve
 from simulator.cli import main
+from simulator.loading import SHIPPED
 from tests.simulator.conftest import controller_path
 
 QUICK = ["--time", "2", "--trials", "2", "--seed", "3"]
@@ -143,10 +144,21 @@ def test_options_reach_the_simulation():
         (["handcoded", "--gui"], "--gui: expected a display"),
         (["ind.sexpr"], "an s-expression, not a controller module; convert it first: "
                         "convert ind.sexpr -o ind.py"),
-        (["RUN"], "a run directory flies its best.py, and it has none"),
-        (["NOTES"], "expected a controller module (.py), a run directory (its best.py) or "
-                    "one of handcoded, handcoded-unit, handcoded-recon, handcoded-unit-recon, "
-                    "handcoded-guard; not a .py file"),
+        # a directory: a gp evolve run not finished, a coevolution run, one of no run
+        (["RUN"], "controller RUN: a run directory flies its champion.py or best.py, and it has "
+                  "neither (a run writes them when it finishes)"),
+        (["COEVO"], "controller COEVO: a coevolution run (gp coevolve's) has no module to fly: "
+                    "judge its champions with gp compare COEVO --opponent handcoded-guard "
+                    "--config guard, or fly both with convert COEVO/champion.sexpr -o "
+                    "COEVO/champion.py, then simulate COEVO --map guard --set roles=12,8"),
+        (["COEVO/raiders"], "controller COEVO/raiders: expected a controller module (.py), a "
+                            "run directory (its champion.py, else its best.py) or one of "
+                            "handcoded, handcoded-unit, handcoded-recon, handcoded-unit-recon, "
+                            "handcoded-guard; got a directory with no run in it (no "
+                            "params.toml, champion.py or best.py)"),
+        (["NOTES"], "expected a controller module (.py), a run directory (its champion.py, else "
+                    "its best.py) or one of handcoded, handcoded-unit, handcoded-recon, "
+                    "handcoded-unit-recon, handcoded-guard; not a .py file"),
         ([controller_path("exits")], "called sys.exit(0); a controller must return, not exit"),
         ([controller_path("exits_on_import")], "loading the module called sys.exit('bye')"),
         ([controller_path("ragged")], "returned row 1 [1.0, 1.0], expected 3 numbers"),
@@ -167,6 +179,11 @@ def test_options_reach_the_simulation():
 def test_errors_are_one_line_and_exit_1(args, message, monkeypatch, tmp_path):
     monkeypatch.delenv("DISPLAY", raising=False)
     (tmp_path / "RUN").mkdir()
+    (tmp_path / "RUN" / "params.toml").write_text("population = 4\n")
+    for side in ("raiders", "guards"):  # as gp coevolve leaves its run
+        (tmp_path / "COEVO" / side).mkdir(parents=True)
+    (tmp_path / "COEVO" / "params.toml").write_text('map = "guard"\nroles = [12, 8]\n')
+    (tmp_path / "COEVO" / "champion.sexpr").write_text("Tree 0:\n unitVector\n")
     (tmp_path / "NOTES").write_text("not a module")
     (tmp_path / "FILE").write_text("a file, not a directory")
     (tmp_path / "FARAWAY").write_text("time = 10\nstart = [0, 0, 0]\ntargets = [[1e308, 0, 0]]\n")
@@ -247,12 +264,33 @@ def test_a_negative_seed_is_a_usage_error():
     assert result.exit_code == 2 and "Invalid value for '--seed'" in result.stderr
 
 
-def test_a_run_directory_flies_its_best_py(tmp_path):
-    (tmp_path / "best.py").write_text(Path(controller_path("keep_velocity")).read_text())
-    by_dir = run(str(tmp_path), "--time", "1", "--json")
-    by_file = run(str(tmp_path / "best.py"), "--time", "1", "--json")
+@pytest.mark.parametrize(
+    ("modules", "flown", "note"),
+    [
+        ({"best.py": "keep_velocity"}, "best.py", None),
+        # the champion, the run's result since issue 33, as gp compare flies it
+        ({"best.py": "keep_velocity", "champion.py": "dive"}, "champion.py",
+         "simulate flies the champion of the run RUN (its best of run: give RUN/best.py)"),
+        ({"champion.py": "dive"}, "champion.py", "simulate flies the champion of the run RUN"),
+        # a multirun's best.py is its champion when its runs are judged by champions
+        ({"best.py": "dive", "champion.py": "dive"}, "champion.py",
+         "simulate flies the champion of the run RUN"),
+    ],
+)  # fmt: skip
+def test_a_run_directory_flies_its_champion_else_its_best(
+    tmp_path, monkeypatch, modules, flown, note
+):
+    (tmp_path / "RUN").mkdir()
+    for name, controller in modules.items():
+        (tmp_path / "RUN" / name).write_text(Path(controller_path(controller)).read_text())
+    monkeypatch.chdir(tmp_path)
+    by_dir = run("RUN", "--time", "1", "--json")
+    by_file = run(f"RUN/{flown}", "--time", "1", "--json")
     assert by_dir.exit_code == 0, by_dir.output
     assert json.loads(by_dir.stdout)["trials"] == json.loads(by_file.stdout)["trials"]
+    told = [line for line in by_dir.stderr.splitlines() if "flies the" in line]
+    assert told == ([note] if note else [])
+    assert "flies the" not in by_file.stderr  # a module named: nothing to say
 
 
 def test_rows_of_numbers_are_velocities_too():
@@ -288,6 +326,12 @@ def test_odd_but_valid_controllers_fly(name):
 def test_help_says_a_controller_is_python_code():
     text = " ".join(run("--help").stdout.split())
     assert "Python code and is run as such" in text
+
+
+def test_help_names_every_shipped_controller_whole_and_the_champion_of_a_run():
+    words = run("--help").stdout.replace(",", " ").split()
+    assert all(name in words for name in SHIPPED)  # none broken at a hyphen
+    assert "champion.py" in words
 
 
 def test_pictures_and_trace(tmp_path):
