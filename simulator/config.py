@@ -170,6 +170,11 @@ class SimConfig:
                 raise SimulationError(
                     f"config {name}: expected positive numbers, one per role, got {values!r}"
                 )
+            if values and not roles:
+                raise SimulationError(
+                    f"config {name}: one value per role: expected roles set too (e.g. "
+                    f"roles=15,5), got {', '.join(map(str, values))} and no roles"
+                )
             if values and len(values) != len(roles):
                 raise SimulationError(
                     f"config {name}: expected one value per role ({len(roles)} roles), got "

@@ -203,7 +203,12 @@ def test_a_role_senses_within_its_own_radius(tmp_path):
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
-        ({"role_max_speed": (2.0,)}, "role_max_speed: expected one value per role (0 roles)"),
+        # roles not set: say so, not "0 roles"
+        (
+            {"role_max_speed": (2.0, 1.0)},
+            "config role_max_speed: one value per role: expected roles set too (e.g. "
+            "roles=15,5), got 2.0, 1.0 and no roles",
+        ),
         (
             {"roles": (15, 5), "role_max_speed": (2.0, 1.0, 1.0)},
             "expected one value per role (2 roles), got 3",
