@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -169,10 +169,15 @@ def _check(params: Params) -> None:
 
 def resolve(base: Params, changes: dict[str, Any], source: str = "options") -> Params:
     """``base`` with ``changes`` applied; unknown keys and wrong types are GPErrors."""
+    return dataclasses.replace(base, **_typed(changes, source))
+
+
+def _typed(changes: dict[str, Any], source: str) -> dict[str, Any]:
+    """``changes`` typed as the parameters are; unknown keys and wrong types are GPErrors
+    naming ``source``."""
     types = field_types(Params)
     reject_unknown(changes, types, source, GPError, noun="parameter")
-    checked = {key: _coerce(key, value, types[key], source) for key, value in changes.items()}
-    return dataclasses.replace(base, **checked)
+    return {key: _coerce(key, value, types[key], source) for key, value in changes.items()}
 
 
 def _coerce(key: str, value: Any, kind: Any, source: str) -> Any:
@@ -207,20 +212,30 @@ def build(
     preset: str | None = None,
     params_file: Path | None = None,
     options: dict[str, Any] | None = None,
+    first: Callable[[dict[str, Any]], Iterator[str]] | None = None,
+    what: str = "bad parameters",
 ) -> Params:
-    """Defaults, then the preset, then the file, then the options (None values skipped)."""
-    params = Params()
+    """Defaults, then the preset, then the file, then the options (None values skipped),
+    checked once all are applied (a layer may mend what an earlier one left out of
+    range); ``first`` finds the problems of a command's own (gp coevolve's) before the
+    general ones, each a GPError ``WHAT: problem``."""
+    changes: dict[str, Any] = {}
     if preset is not None:
         if preset not in preset_names():
             raise GPError(
                 f"unknown preset {preset!r}; expected one of: {', '.join(preset_names())}"
             )
-        params = resolve(params, load_file(PRESETS / f"{preset}.toml"), f"preset {preset}")
+        changes |= _typed(load_file(PRESETS / f"{preset}.toml"), f"preset {preset}")
     if params_file is not None:
         layer = _absolute_map(load_file(params_file), params_file.parent)
-        params = resolve(params, layer, str(params_file))
+        changes |= _typed(layer, str(params_file))
     given = {k: v for k, v in (options or {}).items() if v is not None}
-    return resolve(params, _absolute_map(given, Path.cwd()), "options")
+    changes |= _typed(_absolute_map(given, Path.cwd()), "options")
+    if first is not None:
+        defaults = {f.name: f.default for f in fields(Params)}
+        for problem in first(defaults | changes):
+            raise GPError(f"{what}: {problem}")
+    return Params(**changes)
 
 
 def _absolute_map(layer: dict[str, Any], base: Path) -> dict[str, Any]:

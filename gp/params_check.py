@@ -133,14 +133,25 @@ def _coevolution(p: dict[str, Any]) -> Iterator[str]:
     yield from _integer(p, "hall_of_fame", 0, MAX_SIZE)
 
 
+# the shipped presets (gp/presets) of gp coevolve, whose parameters coevolution_problems
+# accepts, on a guard map; every other preset is a run of one swarm (gp evolve's, multirun's)
+COEVOLUTION_PRESETS = ("coevo-quick",)
+
+
 def coevolution_problems(p: dict[str, Any]) -> Iterator[str]:
     """What ``gp coevolve`` cannot run of parameters otherwise good (docs/model.md §9,
     Coevolution): two teams of one tree each, both populations founded, one child at a
-    time, the fitness tournament."""
+    time, the fitness tournament. gp coevolve asks it before the general checks
+    (:func:`problems`), whose bounds, a run of one swarm's, are lower."""
     roles, population = tuple(p.get("roles", ())), p.get("population", 2)
     if len(roles) != 2:
         shown = f"[{', '.join(map(str, roles))}]" if roles else "none"
-        yield f"roles: expected two teams' counts, raiders then guards (e.g. 10,10), got {shown}"
+        presets = " or ".join(f"--preset {name}" for name in COEVOLUTION_PRESETS)
+        yield (
+            "roles: a coevolution flies a guard map's two teams, raiders against guards: "
+            f"expected two counts, raiders then guards (e.g. 10,10 on the map guard, as "
+            f"{presets} has), got {shown}"
+        )
     if p.get("trees", 1) != 1:
         yield f"trees: expected 1 (each team's member is one tree), got {p['trees']}"
     if p.get("evaluations", 0) < 2 * population:

@@ -72,7 +72,8 @@ def coevolve(
                 if not kernels_cached(describe(params)):  # as a new run does, untimed
                     compile_kernels(params, stderr_lines(quiet))
             else:
-                params = checked_params(params_from_options(options), stderr_lines(quiet))
+                chosen = params_from_options(options, coevolution=True)
+                params = checked_params(chosen, stderr_lines(quiet))
             try:
                 with open_cluster(cluster, show=not quiet) as shared:
                     params = with_cluster_workers(params, shared)

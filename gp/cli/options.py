@@ -15,6 +15,7 @@ import click
 
 from gp.errors import GPError
 from gp.params import Params, build, preset_names
+from gp.params_check import coevolution_problems
 from primitives.click_types import Seconds
 from primitives.settings import parse_settings
 
@@ -93,11 +94,16 @@ def evolve_options(command: Callable) -> Callable:
     return command
 
 
-def params_from_options(options: dict[str, Any]) -> Params:
-    """The Params the options give: defaults < --preset < --params < options < --set."""
+def params_from_options(options: dict[str, Any], coevolution: bool = False) -> Params:
+    """The Params the options give: defaults < --preset < --params < options < --set;
+    ``coevolution``: gp coevolve's checks first (its bounds are above a run of one swarm's)."""
     fields = {name: options.get(name) for name in FIELDS}
     fields.update(parse_settings(options.get("settings") or (), Params, GPError))
-    return build(options.get("preset"), options.get("params_file"), fields)
+    preset, params_file = options.get("preset"), options.get("params_file")
+    if not coevolution:
+        return build(preset, params_file, fields)
+    what = "bad parameters for gp coevolve"
+    return build(preset, params_file, fields, coevolution_problems, what)
 
 
 def run_name(options: dict[str, Any]) -> str:

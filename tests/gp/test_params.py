@@ -69,6 +69,20 @@ def test_presets_are_listed():
     assert {"thesis-test5", "thesis-test6", "thesis-table1", "quick"} <= set(preset_names())
 
 
+def test_the_layers_are_judged_once_all_are_applied(tmp_path):
+    file = tmp_path / "p.toml"
+    file.write_text("population = 500\n")  # above quick's 300 evaluations, until the option
+    assert build("quick", file, {"evaluations": 1000}).population == 500
+
+
+def test_a_commands_own_problems_come_before_the_general_ones():
+    def coevolution(values):
+        yield f"evaluations: expected at least {2 * values['population']}"
+
+    with pytest.raises(GPError, match="^mine: evaluations: expected at least 100$"):
+        build(options={"population": 50, "evaluations": 10}, first=coevolution, what="mine")
+
+
 def test_later_layers_win(tmp_path):
     file = tmp_path / "p.toml"
     file.write_text("population = 30\nevaluations = 90\ntrials = 3\n")

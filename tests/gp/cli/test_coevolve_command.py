@@ -36,10 +36,14 @@ def gp(*args):
         (["opponents=random", "opponent_k=0"], "opponent_k: expected an integer from 1 to"),
         (["hall_of_fame=-1"], "hall_of_fame: expected an integer from 0"),
         (["roles=20,0"], "roles: expected vehicle counts ≥ 1, one per tree, got [20, 0]"),
-        (["roles=20"], "roles: expected two teams' counts, raiders then guards (e.g. 10,10), "
-                       "got [20]"),
+        (["roles=20"], "roles: a coevolution flies a guard map's two teams, raiders against "
+                       "guards: expected two counts, raiders then guards (e.g. 10,10 on the map "
+                       "guard, as --preset coevo-quick has), got [20]"),
         (["evaluations=30"], "evaluations: expected at least both initial populations "
                              "(2 × 20 = 40), got 30"),
+        # below a run of one swarm's bound too: coevolution's is told, the real one
+        (["evaluations=10"], "Error: bad parameters for gp coevolve: evaluations: expected at "
+                             "least both initial populations (2 × 20 = 40), got 10"),
         (["breed_ahead=4"], "breed_ahead: coevolution expects 1"),
         (["primitive_set=T0", "map=baseline"],
          'map baseline: coevolution flies raiders against guards: expected a map of [mission] '
@@ -54,6 +58,34 @@ def test_bad_settings_are_refused_before_anything_flies(tmp_path, settings, mess
     assert message in result.output
     assert "Traceback" not in result.output
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "exit_code", "message"),
+    [
+        # no preset: a single swarm, no two teams
+        ([], 1, "Error: bad parameters for gp coevolve: roles: a coevolution flies a guard "
+                "map's two teams, raiders against guards: expected two counts, raiders then "
+                "guards (e.g. 10,10 on the map guard, as --preset coevo-quick has), got none"),
+        ([*QUICK, "--evaluations", "10"], 1, "evaluations: expected at least both initial "
+                                             "populations (2 × 20 = 40), got 10"),
+        # a parameter file's out of range value is judged once the options are applied
+        ([*QUICK, "--params", "P", "--evaluations", "40"], 0, ""),
+    ],
+)  # fmt: skip
+def test_options_are_judged_as_a_coevolution(tmp_path, monkeypatch, args, exit_code, message):
+    (tmp_path / "P").write_text("evaluations = 10\n")
+    monkeypatch.setattr(coevolve_command, "new_run", _stop)
+    monkeypatch.chdir(tmp_path)
+    result = gp("coevolve", *args, "--out", "run")
+    assert result.exit_code == exit_code, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "run").exists()
+
+
+def _stop(path, params, force):
+    """Instead of a run: the parameters were accepted."""
+    raise SystemExit(0)
 
 
 @pytest.fixture(scope="module")
