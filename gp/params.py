@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from gp.errors import GPError
-from gp.params_check import DEFAULT_OBJECTIVES, problems
+from gp.params_check import COEVOLUTION_PRESETS, DEFAULT_OBJECTIVES, problems
 from gp.simulate_command import map_path
 from primitives.config_files import load_toml, reject_unknown
 from primitives.settings import field_types
@@ -204,8 +204,14 @@ def load_file(path: Path) -> dict[str, Any]:
     return load_toml(path, "parameter file", GPError)
 
 
-def preset_names() -> list[str]:
-    return sorted(p.stem for p in PRESETS.glob("*.toml"))
+def preset_names(coevolution: bool | None = None) -> list[str]:
+    """The shipped presets: all of them, or only gp coevolve's (``coevolution`` True,
+    COEVOLUTION_PRESETS) or only those of a run of one swarm, gp evolve's and gp
+    multirun's (False)."""
+    names = sorted(p.stem for p in PRESETS.glob("*.toml"))
+    if coevolution is None:
+        return names
+    return [name for name in names if (name in COEVOLUTION_PRESETS) == coevolution]
 
 
 def build(

@@ -11,7 +11,7 @@ from typing import Any
 import click
 
 from gp.cli.options import (
-    evolve_options,
+    coevolve_options,
     params_from_options,
     quiet_option,
     resume_changes,
@@ -34,7 +34,7 @@ from primitives.streams import write_stdout
 
 
 @click.command()
-@evolve_options
+@coevolve_options
 @click.option("--out", type=click.Path(path_type=Path),
               help="Run directory [default: runs/NAME-SEED, NAME the preset or file].")  # fmt: skip
 @click.option(

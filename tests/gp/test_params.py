@@ -11,6 +11,7 @@ import pytest
 from gp.cli.options import params_from_options
 from gp.errors import GPError
 from gp.params import Params, build, load_file, preset_names, resolve, to_toml
+from gp.params_check import COEVOLUTION_PRESETS, coevolution_problems
 
 
 def test_defaults_are_spec_section_8():
@@ -67,6 +68,15 @@ def test_tests_1_and_2_fly_through_the_ground_under_equation_31(test):
 
 def test_presets_are_listed():
     assert {"thesis-test5", "thesis-test6", "thesis-table1", "quick"} <= set(preset_names())
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_a_preset_is_gp_coevolves_exactly_when_a_coevolution_takes_it(name):
+    params = build(name)
+    coevolution = name in COEVOLUTION_PRESETS
+    assert (not list(coevolution_problems(vars(params)))) == coevolution
+    assert (params.map == "guard") == coevolution  # a run of one swarm refuses a guard map
+    assert (name in preset_names(coevolution)) and name not in preset_names(not coevolution)
 
 
 def test_the_layers_are_judged_once_all_are_applied(tmp_path):

@@ -11,6 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from gp.cli import coevolve_command, main
+from gp.params import preset_names
 from gp.run.master import COLUMNS
 from gp.run.rundir import TIMING_COLUMNS
 
@@ -63,7 +64,9 @@ def test_bad_settings_are_refused_before_anything_flies(tmp_path, settings, mess
 @pytest.mark.parametrize(
     ("args", "exit_code", "message"),
     [
-        # no preset: a single swarm, no two teams
+        # a run of one swarm's preset, or none: its single swarm has no two teams
+        (["--preset", "quick"], 2, "Invalid value for '--preset': 'quick' is a preset of gp "
+                                   "evolve and gp multirun: expected one of coevo-quick"),
         ([], 1, "Error: bad parameters for gp coevolve: roles: a coevolution flies a guard "
                 "map's two teams, raiders against guards: expected two counts, raiders then "
                 "guards (e.g. 10,10 on the map guard, as --preset coevo-quick has), got none"),
@@ -86,6 +89,18 @@ def test_options_are_judged_as_a_coevolution(tmp_path, monkeypatch, args, exit_c
 def _stop(path, params, force):
     """Instead of a run: the parameters were accepted."""
     raise SystemExit(0)
+
+
+@pytest.mark.parametrize(
+    ("command", "coevolution"), [("coevolve", True), ("evolve", False), ("multirun", False)]
+)
+def test_each_command_offers_only_the_presets_it_takes(command, coevolution):
+    (preset,) = [p for p in main.commands[command].params if p.name == "preset"]
+    assert list(preset.type.choices) == preset_names(coevolution)
+    assert ("coevo-quick" in preset.type.choices) == coevolution
+    assert ("quick" in preset.type.choices) != coevolution
+    text = " ".join(gp(command, "--help").output.split())
+    assert ("Each side's population size" in text) == coevolution  # its help, not evolve's
 
 
 @pytest.fixture(scope="module")

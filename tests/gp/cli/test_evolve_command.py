@@ -43,6 +43,7 @@ def test_evolve_help_lists_the_issues_options():
     ("args", "exit_code", "message"),
     [
         (["--preset", "nope"], 2, "Invalid value for '--preset'"),
+        (["--preset", "coevo-quick"], 2, "'coevo-quick' is a preset of gp coevolve: expected"),
         (["--population", "1"], 2, "Invalid value for '--population'"),
         (["--workers", "-1"], 2, "Invalid value for '--workers'"),
         (["--params", "missing.toml"], 2, "does not exist"),
