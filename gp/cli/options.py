@@ -48,7 +48,9 @@ _FIELD_OPTIONS: list[tuple[str, Any, str, str | None]] = [
      "A guard map's name or path, passed to simulate (e.g. guard; the default, baseline, "
      "is none)."),
     ("--seed", click.IntRange(min=0), "Run seed (default 4357).", None),
-    ("--workers", click.IntRange(min=0), "Parallel evaluations [default: cores].", None),
+    ("--workers", click.IntRange(min=0),
+     "Parallel evaluations (0, the default: one per core; with --cluster, the cluster's "
+     "evaluations in flight).", None),
     ("--breed-ahead", click.IntRange(min=1),
      "Children bred before earlier ones return (4; 1: pure steady state).",
      "Children bred before earlier ones return: a coevolution takes only 1, one child at "

@@ -39,6 +39,12 @@ def test_evolve_help_lists_the_issues_options():
         assert option in result.output
 
 
+@pytest.mark.parametrize("command", ["evolve", "multirun", "coevolve"])
+def test_help_says_what_workers_0_means(command):
+    text = " ".join(gp(command, "--help").output.split())
+    assert "--workers INTEGER RANGE Parallel evaluations (0, the default: one per core;" in text
+
+
 @pytest.mark.parametrize(
     ("args", "exit_code", "message"),
     [
