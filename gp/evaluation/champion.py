@@ -112,7 +112,11 @@ def _reported(
     simulate: Simulate | None,
 ) -> dict[str, Any]:
     """The champion's figures on set B: the best of run's, when it is the same program."""
-    fields: dict[str, Any] = {"champion_trials": params.validation_trials, "champion_seed": b_seed}
+    # the trials of its reported figure (set B's); params' champion_trials is set A's count
+    fields: dict[str, Any] = {
+        "champion_fitness_trials": params.validation_trials,
+        "champion_seed": b_seed,
+    }
     same = state.best is not None and state.best.program == best["program"]
     if same and validated and validated.get("validated_fitness") is not None:
         names = ("fitness", "std", "min", "max")

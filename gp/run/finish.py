@@ -132,12 +132,29 @@ def validation_line(summary: dict[str, Any]) -> str | None:
 def champion_line(summary: dict[str, Any]) -> str | None:
     """A finished run's champion: which of its best programs, and its figure on the
     validation trials (those that chose it were others)."""
+    summary = summary_fields(summary)
     if summary.get("champion_fitness") is None:
         return None
     return (
         f"champion (program {summary['champion_rank']} of the run's "
         f"{summary['champion_candidates']} best, size {summary['champion_size']}, chosen on "
         f"{summary['champion_selection_trials']} fresh trials): mean "
-        f"{summary['champion_fitness']:.6g} on the same {summary['champion_trials']} "
+        f"{summary['champion_fitness']:.6g} on the same {summary['champion_fitness_trials']} "
         "trials; champion.sexpr, champion.py"
     )
+
+
+# summary.json's fields renamed since runs were written, old name: new name.
+# champion_trials was the trials of the champion's figure, while params.toml's
+# champion_trials is the trials that chose it: one name, two meanings
+RENAMED = {"champion_trials": "champion_fitness_trials"}
+
+
+def summary_fields(summary: dict[str, Any]) -> dict[str, Any]:
+    """A run's summary.json by today's names: a run written before a field was renamed
+    (RENAMED) is read as if written now; every reader of those fields reads through here."""
+    fields = dict(summary)
+    for old, new in RENAMED.items():
+        if old in fields and new not in fields:
+            fields[new] = fields.pop(old)
+    return fields

@@ -337,7 +337,7 @@ def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(t
     result = gp("evolve", "--resume", str(finished), "--workers", "1")
     summary = json.loads((finished / "summary.json").read_text())
     assert f"mean {summary['champion_fitness']:.6g} on the same 100 trials" in result.stdout
-    assert summary["champion_rank"] >= 1 and summary["champion_trials"] == 100
+    assert summary["champion_rank"] >= 1 and summary["champion_fitness_trials"] == 100
     out = tmp_path / "unvalidated"
     result = gp("evolve", *TINY, "--set", "validation_trials=0", "--out", str(out), "--quiet")
     assert result.exit_code == 0, result.output

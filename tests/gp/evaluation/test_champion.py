@@ -70,6 +70,9 @@ def test_the_champion_is_the_best_of_the_candidates_on_set_a(tmp_path, in_run, t
     assert (chosen.evaluation, fields["champion_rank"]) == (champion, rank)
     assert [row["evaluation"] for row in chosen.candidates] == sorted(in_run)[:3]
     a_seed, b_seed = fields["champion_selection_seed"], fields["champion_seed"]
+    # the trials that chose it (params' champion_trials), and those of its figure
+    assert (fields["champion_selection_trials"], fields["champion_fitness_trials"]) == (4, 6)
+    assert "champion_trials" not in fields  # params.toml's name, of another meaning
     assert b_seed == validation_seed(PARAMS.seed, EVALUATIONS, PARAMS.trials, 6)
     assert not set(range(a_seed, a_seed + 4)) & set(range(b_seed, b_seed + 6))
     on_a = {}  # each module's trials of set A (flown in workers' chunks)
