@@ -19,7 +19,7 @@ from gp.errors import GPError, reported_on_the_command_line
 from gp.plots import diversity
 from gp.run import checkpoint
 from gp.run.coevolve_dir import CoRunDir
-from gp.run.finish import validation_line
+from gp.run.finish import champion_line, validation_line
 from gp.run.guide import run_status
 from gp.run.rundir import RunDir, is_multirun
 from primitives.streams import write_stdout
@@ -76,7 +76,7 @@ def state_lines(run: RunDir) -> list[str]:
         lines.append(f"rate {rate:.2f} evaluations/s over {point.state.elapsed:.0f} s")
     failed = run.failure_count()
     lines.append(f"failures {failed} of {done}" + (f" (see {run.failures})" if failed else ""))
-    return lines + _diversity(rows, population) + _validated(run)
+    return lines + _diversity(rows, population) + _results(run)
 
 
 def _status(run: RunDir) -> str:
@@ -144,7 +144,9 @@ def _percent(share: float) -> str:
     return f"{value:g} %"
 
 
-def _validated(run: RunDir) -> list[str]:
+def _results(run: RunDir) -> list[str]:
+    """A finished run's figures on fresh trials, as gp evolve printed them at its end: its
+    best of run validated, and its champion (the run's result)."""
     if not run.summary.is_file():
         return []
     try:
@@ -153,5 +155,5 @@ def _validated(run: RunDir) -> list[str]:
         raise GPError(f"cannot read {run.summary}: {exc}") from None
     if not isinstance(summary, dict):
         raise GPError(f"{run.summary}: expected a JSON object, got {type(summary).__name__}")
-    line = validation_line(summary)
-    return [] if line is None else [line]
+    lines = (validation_line(summary), champion_line(summary))
+    return [line for line in lines if line is not None]

@@ -1,5 +1,6 @@
 """gp report RUN_DIR: a run's state, running, stopped or finished, and its plot redrawn."""
 
+import json
 import os
 
 import pytest
@@ -69,6 +70,35 @@ def _finished(tmp_path):
     run_dir, state = new_run(tmp_path / "run", params)
     execute(run_dir, params, state, CountingEvaluator(), show_progress=False)
     return run_dir
+
+
+VALIDATED = {"validated_fitness": 30.0, "validated_std": 2.0, "validation_trials": 100}
+CHAMPION = {"champion_fitness": 25.0, "champion_rank": 3, "champion_candidates": 10,
+            "champion_size": 9, "champion_selection_trials": 20}  # fmt: skip
+VALIDATED_LINE = "validated on 100 fresh trials: mean 30, std 2"
+CHAMPION_LINE = ("champion (program 3 of the run's 10 best, size 9, chosen on 20 fresh trials): "
+                 "mean 25 on the same 100 trials; champion.sexpr, champion.py")  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("fields", "expected"),
+    [
+        ({}, []),
+        (VALIDATED, [VALIDATED_LINE]),
+        (VALIDATED | CHAMPION | {"champion_fitness_trials": 100}, [VALIDATED_LINE, CHAMPION_LINE]),
+        # a run written before summary.json's champion_trials was renamed
+        (VALIDATED | CHAMPION | {"champion_trials": 100}, [VALIDATED_LINE, CHAMPION_LINE]),
+        (VALIDATED | {"champion_fitness": None, "champion_failure": "x"}, [VALIDATED_LINE]),
+    ],
+)
+def test_a_finished_run_ends_with_its_validated_best_and_its_champion(tmp_path, fields, expected):
+    run = _finished(tmp_path)
+    run.summary.write_text(json.dumps(json.loads(run.summary.read_text()) | fields))
+    result = report(run.path)
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert lines[-1 - len(expected) : -1] == expected
+    assert not lines[-2 - len(expected)].startswith(("validated", "champion"))
 
 
 def _drop_column(run):
