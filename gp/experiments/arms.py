@@ -24,8 +24,8 @@ from typing import Any
 
 from gp.errors import GPError
 from gp.experiments.effects import a12, holm, mann_whitney
-from gp.experiments.paired import paired_against
-from gp.experiments.stats import detectable_pairs
+from gp.experiments.paired import FEWEST_PAIRS, paired_against
+from gp.experiments.stats import ALPHA, detectable_pairs
 from gp.run.rundir import MULTIRUN_PLAN, is_multirun
 
 # what must agree for two arms' figures to be comparable: the trials they are judged on
@@ -138,7 +138,21 @@ def arms_table(rows: list[dict[str, Any]]) -> str:
         else:
             cells += ["—"] * 7
         lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    note = _untested(rows[1:])
+    return "\n".join(lines) + "\n" + (f"\n{note}\n" if note else "")
+
+
+def _untested(rows: list[dict[str, Any]]) -> str:
+    """Why an arm's p, Holm p and detectable are – : one line, or "" when every arm was
+    tested."""
+    why = []
+    if any(r["p"] is None and r["test"] == "Wilcoxon signed-rank" for r in rows):
+        why.append(f"an arm of fewer than {FEWEST_PAIRS} pairs with the first is not tested "
+                   f"(no result could be significant at {ALPHA * 100:g} %)")  # fmt: skip
+    if any(r["p"] is None and r["test"] != "Wilcoxon signed-rank" for r in rows):
+        why.append("an arm that shares no seed with the first is tested only with 2 runs or "
+                   "more in each")  # fmt: skip
+    return f"p, Holm p and detectable –: {'; '.join(why)}" if why else ""
 
 
 def _summary(run: Path) -> dict[str, Any] | None:

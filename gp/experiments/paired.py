@@ -14,10 +14,13 @@ shown" is read beside what the design could have shown.
 (8, 8, -1.0, 0.0, 0.0078, 8)
 >>> paired_against(reference, {"c": {0: 5.0, 1: 0.0}})[0].p is None  # 2 pairs: untestable
 True
+>>> FEWEST_PAIRS  # the pairs below which an arm is not tested, at 5 %
+6
 """
 
 from __future__ import annotations
 
+import itertools
 import statistics
 from dataclasses import dataclass
 
@@ -41,8 +44,8 @@ class Paired:
 
 def paired_against(reference: dict[int, float], arms: dict[str, dict[int, float]]) -> list[Paired]:
     """Each arm (its figure by seed) against ``reference`` (by seed), paired by seed. An
-    arm with too few pairs for any result to be significant (fewer than 6 at 5 %) is
-    described but not tested, and does not count in Holm's family."""
+    arm with too few pairs for any result to be significant (fewer than FEWEST_PAIRS, 6
+    at 5 %) is described but not tested, and does not count in Holm's family."""
     pairs = {name: sorted(s for s in figures if s in reference) for name, figures in arms.items()}
     tested = [name for name, seeds in pairs.items() if _testable(len(seeds))]
     p = {name: wilcoxon_signed_rank(*_paired(arms[name], reference, pairs[name])).p
@@ -63,6 +66,11 @@ def paired_against(reference: dict[int, float], arms: dict[str, dict[int, float]
 
 def _testable(n: int) -> bool:
     return n >= 1 and detectable_pairs(n) is not None
+
+
+# the fewest pairs an arm is tested with: below, even every pair favouring one arm would
+# not be significant (2 / 2ⁿ ≥ 5 %)
+FEWEST_PAIRS = next(n for n in itertools.count(1) if _testable(n))
 
 
 def _paired(

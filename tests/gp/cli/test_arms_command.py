@@ -1,5 +1,6 @@
 import csv
 
+import pytest
 from click.testing import CliRunner
 
 from gp.cli import main
@@ -42,3 +43,26 @@ def test_bad_requests_are_one_line_and_exit_1(tmp_path):
         result = gp("arms", *args)
         assert result.exit_code == 1 and message in result.output, result.output
         assert "Traceback" not in result.output
+
+
+TOO_FEW = "an arm of fewer than 6 pairs with the first is not tested (no result could be "
+UNPAIRED = "an arm that shares no seed with the first is tested only with 2 runs or more in each"
+
+
+@pytest.mark.parametrize(
+    ("arms", "note"),
+    [
+        ([SEEDS, SEEDS], None),  # every arm tested: nothing to say
+        ([range(2), range(2)], f"p, Holm p and detectable –: {TOO_FEW}significant at 5 %)"),
+        ([range(2), [100]], f"p, Holm p and detectable –: {UNPAIRED}"),
+        ([range(2), range(2), [100]],
+         f"p, Holm p and detectable –: {TOO_FEW}significant at 5 %); {UNPAIRED}"),
+    ],
+)  # fmt: skip
+def test_an_arm_not_tested_is_told_why_in_one_line(tmp_path, arms, note):
+    folders = [multirun(tmp_path / f"arm{i}", {s: float(s + i) for s in seeds})
+               for i, seeds in enumerate(arms)]  # fmt: skip
+    result = gp("arms", *folders)
+    assert result.exit_code == 0, result.output
+    after = result.output.split("\n\n")[1:]  # what follows the table
+    assert after == ([f"{note}\n"] if note else [])
