@@ -7,7 +7,7 @@ import re
 from collections.abc import Mapping
 from typing import cast
 
-from lark import Token
+from lark import Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from converter.errors import ConvertError, line_and_column
@@ -95,12 +95,35 @@ def _describe(
         return exc.line, exc.column, what + _suggestion(word, primitives)
     assert isinstance(exc, UnexpectedToken)
     # `accepts` (lark's, which runs the pending reductions) is exact where `expected` is not.
-    expected = f"expected {_expected(exc.accepts or exc.expected)}"
+    accepts = _within_arity(exc, exc.accepts or exc.expected, primitives)
+    expected = f"expected {_expected(accepts)}"
     token = exc.token
     if token.type == "$END":
         line, column = line_and_column(text, len(text.rstrip()))
         return line, column, f"{expected}, got end of input"
     return token.line, token.column, f"{expected}, got {_got(token, primitives)}"
+
+
+def _within_arity(
+    exc: UnexpectedToken, accepts: set[str], primitives: Mapping[str, Primitive]
+) -> set[str]:
+    """What may come next, knowing the arity of the call the error is in: the grammar takes
+    any number of arguments (TreeBuilder checks the count), so inside ``(vAdd a b`` it
+    accepts another one, though only ')' can come. The call is read off the parser's
+    stack: its function's token, then its arguments so far."""
+    parser = getattr(exc, "interactive_parser", None)
+    stack = list(parser.parser_state.value_stack) if parser is not None else []
+    arguments = 0
+    for item in reversed(stack):
+        if isinstance(item, Token) and item.type == "FUNCTION":
+            arity = primitives[str(item)].arity if str(item) in primitives else None
+            if arity is None or "RPAR" not in accepts:
+                return accepts
+            return {"RPAR"} if arguments >= arity else accepts - {"RPAR"}
+        if isinstance(item, Token) and item.type != "TERMINAL":
+            return accepts  # a parenthesis: the innermost open call has not begun
+        arguments += len(item.children) if isinstance(item, Tree) else 1  # expression+ so far
+    return accepts
 
 
 def _got(token: Token, primitives: Mapping[str, Primitive]) -> str:

@@ -39,7 +39,8 @@ def test_good_input_from_stdin_gives_a_module_on_stdout(text, body_line):
     ("text", "message"),
     [
         ("", "Error: <stdin>:1:1: expected '(' or a terminal name, got end of input"),
-        ("(vAdd unitVector", "Error: <stdin>:1:17: expected '(', ')' or a terminal name"),
+        ("(vAdd unitVector", "Error: <stdin>:1:17: expected '(' or a terminal name, got end"),
+        ("(vAdd unitVector doubleVector", "Error: <stdin>:1:30: expected ')', got end of input"),
         ("(vAdd unitVector unitVector))", "Error: <stdin>:1:29: expected end of input, got ')'"),
         ("(vAdd __import__ os)", "Error: <stdin>:1:7: expected '(' or a terminal name, got '__"),
         ("(os.system x)", "Error: <stdin>:1:2: expected '(', a function name or a terminal"),
