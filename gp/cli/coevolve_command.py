@@ -11,7 +11,7 @@ from typing import Any
 import click
 
 from gp.cli.options import (
-    evolve_options,
+    coevolve_options,
     params_from_options,
     quiet_option,
     resume_changes,
@@ -28,12 +28,13 @@ from gp.params_check import coevolution_problems
 from gp.run.checkpoint import SPEED_ONLY
 from gp.run.coevolve import execute, new_run, reopen_run
 from gp.run.coevolve_dir import CoRunDir
+from gp.run.guide import check_resumed_by
 from primitives.lifeline import watch_parent
 from primitives.streams import write_stdout
 
 
 @click.command()
-@evolve_options
+@coevolve_options
 @click.option("--out", type=click.Path(path_type=Path),
               help="Run directory [default: runs/NAME-SEED, NAME the preset or file].")  # fmt: skip
 @click.option(
@@ -65,12 +66,14 @@ def coevolve(
             if cluster is not None:
                 parse_address(cluster)  # a mistyped address is refused before any work
             if resume is not None:  # its checks refuse before a cluster is started
+                check_resumed_by(resume, "coevolve")
                 changes = resume_changes(out, options, SPEED_ONLY)
                 run_dir, params, state = reopen_run(resume, changes)
                 if not kernels_cached(describe(params)):  # as a new run does, untimed
                     compile_kernels(params, stderr_lines(quiet))
             else:
-                params = checked_params(params_from_options(options), stderr_lines(quiet))
+                chosen = params_from_options(options, coevolution=True)
+                params = checked_params(chosen, stderr_lines(quiet))
             try:
                 with open_cluster(cluster, show=not quiet) as shared:
                     params = with_cluster_workers(params, shared)

@@ -11,6 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from gp.cli import coevolve_command, main
+from gp.params import preset_names
 from gp.run.master import COLUMNS
 from gp.run.rundir import TIMING_COLUMNS
 
@@ -36,10 +37,14 @@ def gp(*args):
         (["opponents=random", "opponent_k=0"], "opponent_k: expected an integer from 1 to"),
         (["hall_of_fame=-1"], "hall_of_fame: expected an integer from 0"),
         (["roles=20,0"], "roles: expected vehicle counts ≥ 1, one per tree, got [20, 0]"),
-        (["roles=20"], "roles: expected two teams' counts, raiders then guards (e.g. 10,10), "
-                       "got [20]"),
+        (["roles=20"], "roles: a coevolution flies a guard map's two teams, raiders against "
+                       "guards: expected two counts, raiders then guards (e.g. 10,10 on the map "
+                       "guard, as --preset coevo-quick has), got [20]"),
         (["evaluations=30"], "evaluations: expected at least both initial populations "
                              "(2 × 20 = 40), got 30"),
+        # below a run of one swarm's bound too: coevolution's is told, the real one
+        (["evaluations=10"], "Error: bad parameters for gp coevolve: evaluations: expected at "
+                             "least both initial populations (2 × 20 = 40), got 10"),
         (["breed_ahead=4"], "breed_ahead: coevolution expects 1"),
         (["primitive_set=T0", "map=baseline"],
          'map baseline: coevolution flies raiders against guards: expected a map of [mission] '
@@ -54,6 +59,48 @@ def test_bad_settings_are_refused_before_anything_flies(tmp_path, settings, mess
     assert message in result.output
     assert "Traceback" not in result.output
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "exit_code", "message"),
+    [
+        # a run of one swarm's preset, or none: its single swarm has no two teams
+        (["--preset", "quick"], 2, "Invalid value for '--preset': 'quick' is a preset of gp "
+                                   "evolve and gp multirun: expected one of coevo-quick"),
+        ([], 1, "Error: bad parameters for gp coevolve: roles: a coevolution flies a guard "
+                "map's two teams, raiders against guards: expected two counts, raiders then "
+                "guards (e.g. 10,10 on the map guard, as --preset coevo-quick has), got none"),
+        ([*QUICK, "--evaluations", "10"], 1, "evaluations: expected at least both initial "
+                                             "populations (2 × 20 = 40), got 10"),
+        # a parameter file's out of range value is judged once the options are applied
+        ([*QUICK, "--params", "P", "--evaluations", "40"], 0, ""),
+    ],
+)  # fmt: skip
+def test_options_are_judged_as_a_coevolution(tmp_path, monkeypatch, args, exit_code, message):
+    (tmp_path / "P").write_text("evaluations = 10\n")
+    monkeypatch.setattr(coevolve_command, "new_run", _stop)
+    monkeypatch.chdir(tmp_path)
+    result = gp("coevolve", *args, "--out", "run")
+    assert result.exit_code == exit_code, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "run").exists()
+
+
+def _stop(path, params, force):
+    """Instead of a run: the parameters were accepted."""
+    raise SystemExit(0)
+
+
+@pytest.mark.parametrize(
+    ("command", "coevolution"), [("coevolve", True), ("evolve", False), ("multirun", False)]
+)
+def test_each_command_offers_only_the_presets_it_takes(command, coevolution):
+    (preset,) = [p for p in main.commands[command].params if p.name == "preset"]
+    assert list(preset.type.choices) == preset_names(coevolution)
+    assert ("coevo-quick" in preset.type.choices) == coevolution
+    assert ("quick" in preset.type.choices) != coevolution
+    text = " ".join(gp(command, "--help").output.split())
+    assert ("Each side's population size" in text) == coevolution  # its help, not evolve's
 
 
 @pytest.fixture(scope="module")

@@ -39,10 +39,17 @@ def test_evolve_help_lists_the_issues_options():
         assert option in result.output
 
 
+@pytest.mark.parametrize("command", ["evolve", "multirun", "coevolve"])
+def test_help_says_what_workers_0_means(command):
+    text = " ".join(gp(command, "--help").output.split())
+    assert "--workers INTEGER RANGE Parallel evaluations (0, the default: one per core;" in text
+
+
 @pytest.mark.parametrize(
     ("args", "exit_code", "message"),
     [
         (["--preset", "nope"], 2, "Invalid value for '--preset'"),
+        (["--preset", "coevo-quick"], 2, "'coevo-quick' is a preset of gp coevolve: expected"),
         (["--population", "1"], 2, "Invalid value for '--population'"),
         (["--workers", "-1"], 2, "Invalid value for '--workers'"),
         (["--params", "missing.toml"], 2, "does not exist"),
@@ -330,7 +337,7 @@ def test_the_champion_is_reported_and_none_is_said_when_there_is_no_validation(t
     result = gp("evolve", "--resume", str(finished), "--workers", "1")
     summary = json.loads((finished / "summary.json").read_text())
     assert f"mean {summary['champion_fitness']:.6g} on the same 100 trials" in result.stdout
-    assert summary["champion_rank"] >= 1 and summary["champion_trials"] == 100
+    assert summary["champion_rank"] >= 1 and summary["champion_fitness_trials"] == 100
     out = tmp_path / "unvalidated"
     result = gp("evolve", *TINY, "--set", "validation_trials=0", "--out", str(out), "--quiet")
     assert result.exit_code == 0, result.output
