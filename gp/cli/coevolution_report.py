@@ -13,10 +13,6 @@ from gp.run.coevolve_dir import CoRunDir
 from gp.run.guide import run_status
 
 
-def is_coevolution_run(path: Path) -> bool:
-    return all((path / name).is_dir() for name in SIDES) and (path / "params.toml").is_file()
-
-
 def coevolution_lines(run: CoRunDir) -> list[str]:
     """The report's lines; fitness.png (both sides' curves) is redrawn by the caller."""
     params = run.params()

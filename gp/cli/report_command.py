@@ -14,11 +14,11 @@ from pathlib import Path
 
 import click
 
-from gp.cli.coevolution_report import coevolution_lines, is_coevolution_run
+from gp.cli.coevolution_report import coevolution_lines
 from gp.errors import GPError, reported_on_the_command_line
 from gp.plots import diversity
 from gp.run import checkpoint
-from gp.run.coevolve_dir import CoRunDir
+from gp.run.coevolve_dir import CoRunDir, is_coevolution_run
 from gp.run.finish import champion_line, validation_line
 from gp.run.guide import run_status
 from gp.run.rundir import RunDir, is_multirun

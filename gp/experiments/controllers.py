@@ -106,9 +106,19 @@ def flown_lines(contenders: tuple[Contender, ...]) -> list[str]:
         if c.from_run:
             run = Path(c.source) if Path(c.source).is_dir() else Path(c.source).parent
             best = next((run / n for n in ("best.py", "best.sexpr") if (run / n).is_file()), None)
-            other = f" (its best of run: give {best})" if c.from_run == CHAMPION and best else ""
+            other = ""
+            if (
+                c.from_run == CHAMPION
+                and best
+                and not _same_bytes(best, run / f"champion{best.suffix}")
+            ):
+                other = f" (its best of run: give {best})"  # a multirun's best is its champion
             lines.append(f"{c.label} flies the {c.from_run} of the run {run}{other}")
     return lines
+
+
+def _same_bytes(a: Path, b: Path) -> bool:
+    return b.is_file() and a.read_bytes() == b.read_bytes()
 
 
 def checked_roles(spec: str, roles: tuple[int, ...]) -> tuple[int, ...]:

@@ -160,4 +160,4 @@ def _with_rng(side: Any, rng_state: tuple) -> Any:
 
 def is_coevolution_run(path: Path) -> bool:
     """Whether ``path`` is a coevolution run directory: params.toml and both sides' folders."""
-    return (path / "params.toml").exists() and all((path / name).is_dir() for name in SIDES)
+    return (path / "params.toml").is_file() and all((path / name).is_dir() for name in SIDES)

@@ -10,7 +10,7 @@ from gp.cli import main
 from gp.evaluation.programs import command_name
 from gp.params import Params, to_toml
 
-GP = command_name("gp")  # as the messages print it
+GP = "GP"  # the command as the messages print it, from where the test runs
 
 
 def made(kind, path):
@@ -57,7 +57,7 @@ def test_resume_of_another_commands_directory_names_that_command(
     monkeypatch.chdir(tmp_path)
     result = CliRunner().invoke(main, [command, "--resume", "D"])
     assert result.exit_code == 1, result.output
-    assert result.stderr == f"Error: {message}\n"
+    assert result.stderr == f"Error: {message.replace(GP, command_name('gp'))}\n"
     assert sorted(p.name for p in (tmp_path / "D").iterdir()) == sorted(
         p.name for p in made(kind, tmp_path / "again").iterdir()
     )  # nothing written (no lock left, no temporaries removed)

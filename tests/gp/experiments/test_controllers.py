@@ -176,18 +176,32 @@ def test_a_run_directory_flies_its_champion_else_its_best_of_run(
 
 
 def test_the_command_line_says_what_each_run_directory_flies(tmp_path, monkeypatch):
-    for run, names in (("new", ("champion.py", "best.py")), ("old", ("best.py",))):
+    champion = BEST_PY + "# the champion\n"
+    runs = {
+        "new": {"champion.py": champion, "best.py": BEST_PY},
+        "old": {"best.py": BEST_PY},
+        "multi": {"champion.py": BEST_PY, "best.py": BEST_PY},  # its best is its champion
+    }
+    for run, files in runs.items():
         (tmp_path / run).mkdir()
-        for name in (*names, "params.toml"):
-            (tmp_path / run / name).write_text("" if name == "params.toml" else BEST_PY)
+        (tmp_path / run / "params.toml").write_text("")
+        for name, text in files.items():
+            (tmp_path / run / name).write_text(text)
     monkeypatch.chdir(tmp_path)
-    specs = ("new", "old", "new/best.py", "handcoded")
-    controllers = resolve_controllers(specs, ("a", "b", "c", "d"), tmp_path / "work", {})
-    assert [c.from_run for c in controllers] == ["champion", "best of run", "best of run", ""]
+    specs = ("new", "old", "new/best.py", "multi", "handcoded")
+    controllers = resolve_controllers(specs, ("a", "b", "c", "m", "d"), tmp_path / "work", {})
+    assert [c.from_run for c in controllers] == [
+        "champion",
+        "best of run",
+        "best of run",
+        "champion",
+        "",
+    ]
     assert flown_lines(controllers) == [
         "a flies the champion of the run new (its best of run: give new/best.py)",
         "b flies the best of run of the run old",
         "c flies the best of run of the run new",
+        "m flies the champion of the run multi",
     ]
 
 
