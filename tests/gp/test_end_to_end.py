@@ -117,7 +117,8 @@ def test_a_simulation_simulate_refuses_is_refused_before_the_run_starts(tmp_path
                      "events[0] at 50: expected events before the flight's end 20",
                      marks=pytest.mark.slow),
         # a guard mission's two teams as one swarm (issue 35): gp coevolve is the run
-        pytest.param(["--preset", "coevo-quick", "--population", "3", "--evaluations", "5"],
+        pytest.param(["--map", "guard", "--set", "primitive_set=guard", "--set", "time=60",
+                      "--set", "roles=10,10", "--set", "trees=2"],
                      "map guard: a guard mission's raiders and guards evolve against each "
                      "other: expected gp coevolve"),
     ],
