@@ -26,7 +26,7 @@ import sys
 import time
 from pathlib import Path
 
-from gp.experiments.stats import welch
+from gp.experiments.stats import beats
 from primitives.atomic_write import write_atomically
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -154,8 +154,7 @@ def _every_run(every: list[list[float]], compared: list[dict], champions: bool) 
             hand.setdefault(row["controller"], []).append(float(row["fitness"]))
     beaten = []
     for label, trials in hand.items():
-        wins = sum(statistics.fmean(e) < statistics.fmean(trials) and welch(e, trials).p < 0.05
-                   for e in every)  # fmt: skip
+        wins = sum(beats(e, trials) for e in every)
         beaten.append(f"{label} ({statistics.fmean(trials):,.0f}): {wins} of {len(every)}")
     return [*lines, "; ".join(beaten) + ".", ""]
 

@@ -38,7 +38,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from gp.experiments.paired import paired_against
-from gp.experiments.stats import welch
+from gp.experiments.stats import beats
 from primitives.atomic_write import write_atomically
 from primitives.csv_text import csv_text
 from primitives.png import png_bytes
@@ -198,14 +198,7 @@ def arm_rows(results: dict[str, list[RunFigures]], hand: dict[str, list[float]])
         if not runs:
             continue
         values = [value(arm, r) for r in runs]
-        beats = {
-            speed: sum(
-                statistics.fmean(trials_of(arm, r)) < statistics.fmean(hand[speed])
-                and welch(trials_of(arm, r), hand[speed]).p < 0.05
-                for r in runs
-            )
-            for speed in hand
-        }
+        wins = {speed: sum(beats(trials_of(arm, r), hand[speed]) for r in runs) for speed in hand}
         sizes = [r.summary["champion_size" if arm.judged_by == "champion" else "best_size"]
                  for r in runs]  # fmt: skip
         rows.append({
@@ -213,7 +206,7 @@ def arm_rows(results: dict[str, list[RunFigures]], hand: dict[str, list[float]])
             "median": statistics.median(values), "mean": statistics.fmean(values),
             "best": min(values), "worst": max(values),
             f"worse than {WORSE_THAN:,.0f}": sum(v > WORSE_THAN for v in values),
-            "beat handcoded 1.0": beats["1.0"], "beat handcoded 2.0": beats["2.0"],
+            "beat handcoded 1.0": wins["1.0"], "beat handcoded 2.0": wins["2.0"],
             "median size": statistics.median(sizes),
             "median final distinct": statistics.median(r.distinct[-1] for r in runs),
             "median flights saved": statistics.median(

@@ -17,6 +17,7 @@ before a design of n pairs and m comparisons can call a difference significant.
 from __future__ import annotations
 
 import math
+import statistics
 import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -148,6 +149,12 @@ def welch(a: Sequence[float], b: Sequence[float]) -> Welch:
         warnings.simplefilter("ignore", RuntimeWarning)
         result = scipy_stats.ttest_ind(x, y, equal_var=False)
     return Welch(t=float(result.statistic), df=float(result.df), p=float(result.pvalue))
+
+
+def beats(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Whether fitness ``a`` (lower is better) beats ``b`` as the studies count it: a lower
+    mean, and Welch's test shows the difference (p < ALPHA)."""
+    return statistics.fmean(a) < statistics.fmean(b) and welch(a, b).significant
 
 
 def _constant_samples(mean_a: float, mean_b: float) -> Welch:

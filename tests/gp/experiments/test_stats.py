@@ -9,6 +9,7 @@ from scipy import stats as scipy_stats
 
 from gp.experiments.effects import holm
 from gp.experiments.stats import (
+    beats,
     describe,
     detectable_pairs,
     normalised_fitness,
@@ -318,3 +319,17 @@ def test_detectable_pairs_refuses_an_impossible_design(args, message):
 def test_sign_test_p_refuses_counts_out_of_range(k, n):
     with pytest.raises(ValueError, match=f"0 ≤ k ≤ n and n ≥ 1, got k = {k}, n = {n}"):
         sign_test_p(k, n)
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "beaten"),
+    [
+        ([1.0, 2.0, 3.0], [10.0, 11.0, 12.0], True),  # lower and shown
+        ([10.0, 11.0, 12.0], [1.0, 2.0, 3.0], False),  # shown, but higher
+        ([1.0, 9.0, 2.0], [3.0, 8.0, 4.0], False),  # lower, not shown
+        ([5.0, 5.0], [5.0, 5.0], False),  # the same
+        ([4.0, 4.0], [5.0, 5.0], True),  # constant samples apart: p = 0
+    ],
+)
+def test_a_fitness_beats_another_when_lower_and_shown_by_welch(a, b, beaten):
+    assert beats(a, b) is beaten
