@@ -20,7 +20,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats as scipy_stats
 
 # Vargha and Delaney's thresholds on |A12 − 0.5|: negligible, small, medium, large.
 MAGNITUDES = ((0.06, "negligible"), (0.14, "small"), (0.21, "medium"), (math.inf, "large"))
@@ -39,6 +38,8 @@ def mann_whitney(a: Sequence[float], b: Sequence[float]) -> MannWhitney:
     x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if np.ptp(np.concatenate([x, y])) == 0:
         return MannWhitney(u=x.size * y.size / 2, p=1.0)
+    from scipy import stats as scipy_stats  # 0.6 s to import: only to test
+
     result = scipy_stats.mannwhitneyu(x, y, alternative="two-sided")
     return MannWhitney(u=float(result.statistic), p=float(result.pvalue))
 
@@ -48,6 +49,8 @@ def a12(a: Sequence[float], b: Sequence[float]) -> float:
     x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if x.size == 0 or y.size == 0:
         raise ValueError(f"a12: expected two non-empty samples, got {x.size} and {y.size}")
+    from scipy import stats as scipy_stats  # 0.6 s to import: only to test
+
     ranks = scipy_stats.rankdata(np.concatenate([x, y]))
     rank_sum = float(ranks[: x.size].sum())
     return (rank_sum / x.size - (x.size + 1) / 2) / y.size

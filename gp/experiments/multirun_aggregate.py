@@ -22,7 +22,6 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from gp.experiments import charts
 from gp.experiments.report import num
 from gp.experiments.stats import describe
 from primitives.atomic_write import write_atomically
@@ -92,6 +91,8 @@ def aggregate(multidir: Path, runs: list[Run]) -> dict:
     write_atomically(multidir / "aggregate.json", json.dumps(result, indent=2) + "\n")
     write_atomically(multidir / "report.md", _markdown(result, rows, summaries))
     curves = {run.index: best_so_far(run) for run in runs}
+    from gp.experiments import charts  # matplotlib is slow to import: only to draw
+
     write_atomically(multidir / "progress.png", charts.runs_chart(curves))
     _copy_best(next(run for run in runs if run.index == best["run"]), multidir, judge)
     return result

@@ -13,7 +13,6 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
-from gp.experiments import charts
 from gp.experiments.compare import TRIAL_FIELDS, Comparison, Contender, Trial
 from gp.experiments.stats import (
     DESCRIPTION_FIELDS,
@@ -44,6 +43,8 @@ def write_report(out: Path, comparison: Comparison, trials: list[Trial]) -> None
     write_atomically(out / "summary.csv", csv_text(DESCRIPTION_FIELDS, descriptions))
     write_atomically(out / "ttests.csv", csv_text(TTEST_FIELDS, tests))
     write_atomically(out / "report.md", markdown(comparison, descriptions, tests, trials))
+    from gp.experiments import charts  # matplotlib is slow to import: only to draw
+
     for measure, png in charts.bar_charts(comparison, descriptions).items():
         write_atomically(out / f"{measure}.png", png)
 

@@ -25,7 +25,6 @@ from itertools import combinations
 from typing import Any
 
 import numpy as np
-from scipy import stats as scipy_stats
 
 from gp.experiments.compare import Comparison, Configuration, Trial
 from gp.experiments.effects import a12, holm, magnitude, mann_whitney
@@ -147,6 +146,8 @@ def welch(a: Sequence[float], b: Sequence[float]) -> Welch:
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         # Nearly constant samples make scipy warn of precision loss; the result stands.
         warnings.simplefilter("ignore", RuntimeWarning)
+        from scipy import stats as scipy_stats  # 0.6 s to import: only to test
+
         result = scipy_stats.ttest_ind(x, y, equal_var=False)
     return Welch(t=float(result.statistic), df=float(result.df), p=float(result.pvalue))
 
@@ -190,6 +191,8 @@ def wilcoxon_signed_rank(a: Sequence[float], b: Sequence[float]) -> Wilcoxon:
     differing = int(np.count_nonzero(x != y))
     if differing == 0:
         return Wilcoxon(statistic=0.0, p=1.0, pairs=x.size, differing=0)
+    from scipy import stats as scipy_stats  # 0.6 s to import: only to test
+
     result = scipy_stats.wilcoxon(
         x, y, zero_method="wilcox", correction=False, alternative="two-sided", method="auto"
     )
@@ -206,6 +209,8 @@ def signed_rank_sums(a: Sequence[float], b: Sequence[float]) -> tuple[float, flo
     """
     x, y = _pairs("signed_rank_sums", a, b, least=1)
     d = (x - y)[x != y]
+    from scipy import stats as scipy_stats  # 0.6 s to import: only to test
+
     ranks = scipy_stats.rankdata(np.abs(d))
     return float(ranks[d > 0].sum()), float(ranks[d < 0].sum())
 

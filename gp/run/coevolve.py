@@ -23,7 +23,6 @@ from typing import Any
 import numpy as np
 
 from gp.cluster.client import Cluster
-from gp.cluster.evaluator import encounters_for
 from gp.engine.coevolution import TEAM_OBJECTIVES, CoState, EncounterEvaluator, begin, run
 from gp.engine.jobs import Result
 from gp.engine.opponents import SIDES
@@ -94,6 +93,8 @@ def execute(
     ``evaluator`` None: the real programs (on ``cluster``'s workers, if given), with files
     under the run's directory."""
     try:
+        from gp.cluster.evaluator import encounters_for  # dask's distributed: 0.5 s
+
         evaluator = evaluator or encounters_for(run_dir.path, params, cluster)
         try:
             rng = random.Random()

@@ -15,7 +15,6 @@ from typing import Any
 import click
 
 from gp.cluster.client import Cluster
-from gp.cluster.evaluator import evaluator_for
 from gp.engine.jobs import Evaluator, Result
 from gp.engine.population import Row, State
 from gp.engine.steady_state import run, start
@@ -120,6 +119,8 @@ def execute(
         rng.setstate(state.rng_state)
         programs: ProgramEvaluator | None = None
         if evaluator is None:  # the real programs': they fly the validation too
+            from gp.cluster.evaluator import evaluator_for  # dask's distributed: 0.5 s
+
             evaluator = programs = evaluator_for(run_dir.individuals, params, cluster)
         bookkeeper = _Bookkeeper(run_dir, params, state, show_progress)
         try:

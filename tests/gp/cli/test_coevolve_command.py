@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import click
 import pytest
 from click.testing import CliRunner
 
@@ -95,7 +96,8 @@ def _stop(path, params, force):
     ("command", "coevolution"), [("coevolve", True), ("evolve", False), ("multirun", False)]
 )
 def test_each_command_offers_only_the_presets_it_takes(command, coevolution):
-    (preset,) = [p for p in main.commands[command].params if p.name == "preset"]
+    found = main.get_command(click.Context(main), command)
+    (preset,) = [p for p in found.params if p.name == "preset"]
     assert list(preset.type.choices) == preset_names(coevolution)
     assert ("coevo-quick" in preset.type.choices) == coevolution
     assert ("quick" in preset.type.choices) != coevolution
@@ -126,6 +128,7 @@ def test_a_tiny_run_writes_both_populations_champions_and_the_master_tournament(
     assert "guards: champion of generation" in output
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_the_champions_fly_as_one_module_of_two_roles(finished, tmp_path):
     out, _ = finished
     with open(out / "master.csv", newline="") as handle:
