@@ -13,6 +13,7 @@ pytest.importorskip("pettingzoo")
 SCRIPT = Path(__file__).resolve().parents[2] / "examples" / "env" / "fly_policies.py"
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_the_example_flies_both_policies_and_matches_simulate():
     done = subprocess.run(
         [sys.executable, str(SCRIPT), "--seed", "2"], capture_output=True, text=True, check=True

@@ -89,6 +89,7 @@ def test_one_worker_two_workers_and_the_process_pipeline_give_the_same_run(
     assert best_of(tmp_path / "other") == best_of(real_run)
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_simulation_simulate_refuses_is_refused_before_the_run_starts(tmp_path):
     out = tmp_path / "run"
     done = subprocess.run(
@@ -162,6 +163,7 @@ def test_failing_simulations_get_the_worst_fitness_are_logged_and_the_run_goes_o
     assert summary["failures"] == 4
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_run_whose_initial_population_all_fails_stops_with_an_error(tmp_path):
     run_dir, state = new_run(tmp_path / "run", FAILING)
     evaluator = FileEvaluator(run_dir.individuals, FAILING, ("convert", failing_simulate(

@@ -141,6 +141,7 @@ def test_a_reader_that_has_gone_ends_a_program_quietly(run_dir, command):
     assert (done.returncode, done.stderr) == (1, "")
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_full_disk_is_still_an_error_for_gp(run_dir):
     with open("/dev/full", "w") as full:
         done = subprocess.run([str(BIN / "gp"), "report", str(run_dir)], stdout=full,

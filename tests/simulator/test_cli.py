@@ -334,6 +334,7 @@ def test_help_names_every_shipped_controller_whole_and_the_champion_of_a_run():
     assert "champion.py" in words
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_pictures_and_trace(tmp_path):
     png, gif, trace = tmp_path / "a.png", tmp_path / "a.gif", tmp_path / "t.npz"
     args = ["handcoded", "--time", "1", "--vehicles", "5", "--trials", "2"]

@@ -23,6 +23,7 @@ def make_run(path: Path, champion: bool) -> None:
         shutil.copy(APPENDIX_D, path / "champion.sexpr")
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_run_directories_fly_their_champion_else_their_best_and_say_which(tmp_path, monkeypatch):
     make_run(tmp_path / "new", champion=True)
     make_run(tmp_path / "old", champion=False)

@@ -77,6 +77,7 @@ def test_a_bad_cluster_address_is_refused_with_what_was_expected(text):
         parse_address(text)
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_bad_address_on_the_command_line_is_one_line_and_no_run_directory(tmp_path):
     done = gp_evolve(*SMALL, "--out", str(tmp_path / "run"), "--cluster", "tcp:/x", check=False)
     assert done.returncode == 1

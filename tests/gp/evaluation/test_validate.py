@@ -37,6 +37,7 @@ def test_chunks_cover_the_seeds_in_order(seed, count, parts, chunks):
 PARAMS = Params(trials=2, validation_trials=6, workers=2, time=4.0, vehicles=6)
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_chunked_on_servers_and_at_once_in_a_process_give_the_same_fields():
     module = SHIPPED["handcoded-unit"]
     alone = validate(module, PARAMS, evaluations=10)
@@ -52,6 +53,7 @@ def test_chunked_on_servers_and_at_once_in_a_process_give_the_same_fields():
     assert chunked == alone and len(calls) == 2
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_chunk_that_fails_is_the_validation_failure(tmp_path):
     broken = tmp_path / "broken.py"
     broken.write_text("def control(s):\n    raise RuntimeError('nope')\n")

@@ -172,6 +172,7 @@ def test_a_describe_answer_that_is_not_contract_2_is_an_error(
         parse_inline(("baseline",))
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_each_flight_is_checked_by_simulate_once(monkeypatch):
     described = []
     real = configurations.describe_map

@@ -104,6 +104,7 @@ def test_a_maximum_speed_for_no_controller_is_refused(from_file, options, messag
 TWO = "Tree 0:\ngetTargetPosition\nTree 1:\n(vAdd getTargetPosition unitVector)\n"
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_roles_come_from_the_option_or_the_run_directory(tmp_path):
     (tmp_path / "two.sexpr").write_text(TWO)
     run = tmp_path / "run"

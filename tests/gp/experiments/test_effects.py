@@ -91,9 +91,9 @@ def test_holm_is_applied_within_each_configuration_and_measure():
             None,
         )  # fmt: skip
         for i, x in enumerate(labels)
-        for k in range(12)
+        for k in range(14)  # above 13 tied trials scipy's Wilcoxon is asymptotic, not 2^n
     ]
-    rows = ttest_rows(Comparison(controllers, configurations, 12, 0), trials)
+    rows = ttest_rows(Comparison(controllers, configurations, 14, 0), trials)
     assert set(TTEST_FIELDS) == set(rows[0])
     fitness = [r for r in rows if r["measure"] == "fitness"]
     assert len(fitness) == 3  # the three pairs form one family

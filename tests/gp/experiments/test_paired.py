@@ -27,14 +27,14 @@ def test_an_arm_too_small_to_show_anything_is_not_tested(seeds, tested):
 
 
 def test_holm_counts_only_the_arms_tested():
-    better = {s: REFERENCE[s] - 1 for s in range(10)}
+    better = {s: REFERENCE[s] - 1 - s / 64 for s in range(10)}  # no ties: the exact test
     alone = paired_against(REFERENCE, {"a": better})[0]
     beside_a_small_arm = paired_against(REFERENCE, {"a": better, "b": {0: 1.0, 1: 2.0}})
     assert beside_a_small_arm[0].p_holm == alone.p_holm == alone.p  # family of one
     two = paired_against(REFERENCE, {"a": better, "c": dict(better)})
     assert two[0].p_holm == pytest.approx(2 * alone.p)  # two equal p: both times two
     twelve = {s: float(s) for s in range(12)}
-    fewer = {s: s - 1.0 for s in range(12)}
+    fewer = {s: s - 1.0 - s / 64 for s in range(12)}  # (ties: a permutation test, 1 s)
     one, both = (paired_against(twelve, {"a": fewer, "c": fewer} if m == 2 else {"a": fewer})
                  for m in (1, 2))  # fmt: skip
     assert (one[0].detectable, both[0].detectable) == (10, 11)  # m = 2 asks more seeds

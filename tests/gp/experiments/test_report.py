@@ -179,6 +179,7 @@ def test_zero_variance_crashes_are_reported_without_nan_verdicts(written):
     assert all(float(r["std"]) == 0.0 for r in evolved)
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_the_same_trials_give_identical_files(written, tmp_path):
     comparison, out = written
     write_report(tmp_path, comparison, make_trials(comparison, np.random.default_rng(3)))

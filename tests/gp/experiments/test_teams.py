@@ -216,6 +216,7 @@ def test_teams_that_cannot_be_judged_are_refused(
         resolve_against((spec,), (), opponent, (0, 1), tmp_path / "work", {}, {})
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_runs_of_other_teams_need_roles_for_the_opponent_s_own_row(tmp_path):
     runs = (coevolution_run(tmp_path / "a"), coevolution_run(tmp_path / "b", "[5, 15]"))
     specs = tuple(map(str, runs))

@@ -114,6 +114,7 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, ch
     assert contents(tmp_path / "killed") == whole
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_resume_refuses_other_parameters_and_an_edited_params_toml(tmp_path):
     params = coevo_params()
     path = whole_run(tmp_path / "run", params)
@@ -125,6 +126,7 @@ def test_a_resume_refuses_other_parameters_and_an_edited_params_toml(tmp_path):
         reopen_run(path, {})
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_failed_side_logs_its_own_failures_only(tmp_path):
     params = coevo_params()
     run_dir, state = new_run(tmp_path / "run", params)
@@ -213,6 +215,7 @@ def test_a_resume_refuses_a_directory_that_disagrees_with_its_checkpoint(
     assert {p: p.read_bytes() for p in run.rglob("*") if p.is_file()} == before  # nothing cut
 
 
+@pytest.mark.slow  # seconds of real programs; CI's slow pass runs it
 def test_a_changed_map_says_what_was_expected_and_what_came(tmp_path, monkeypatch):
     run, params = map_run(tmp_path, monkeypatch)
     arena = Path(params.map)
