@@ -26,6 +26,8 @@ from tests.processes import descendants, gone
 
 TYPED_GP = command_name("gp")  # as the programs print it (.venv/bin/gp, not activated)
 
+SLOW = pytest.mark.slow
+
 GP = str(Path(sys.executable).parent / "gp")
 
 
@@ -89,7 +91,10 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path, monkeypatch, kill_at, ch
         pytest.param(79, 0.0, marks=pytest.mark.slow),
     ],
 )
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize(  # the default suite: islands alone, and all three together
+    "mode", [m if m in ("islands", "nsga2-islands-trees") else pytest.param(m, marks=SLOW)
+             for m in MODES],
+)  # fmt: skip
 def test_a_killed_nsga2_or_island_run_resumes_to_the_same_end(
     tmp_path, monkeypatch, mode, kill_at, checkpoint_seconds
 ):
