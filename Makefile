@@ -17,7 +17,7 @@ $(VENV)/.installed: pyproject.toml
 run: setup  # a small GP run of the search options: about 15 s once set up (15.4 s, benchmarks/bench_first_run.py, load 4-5); the first time also sets up .venv (about 50 s) and compiles the kernels (about 105 s); --force: make run twice replaces runs/search-quick
 	$(BIN)/gp evolve --preset search-quick --out runs/search-quick --force
 
-test: setup  # the suite about 3 min (173 s on 2 cores, nothing else running; its budget 3 min); the first time also sets up and compiles; test-slow: about 14 min more (847 s in CI)
+test: setup  # the suite about 3 min (178 s in CI's fresh clone, 157 s warm, nothing else running; its budget 3 min); the first time also sets up and compiles; test-slow: about 13 min more (766 s in CI)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy $(TYPED)
