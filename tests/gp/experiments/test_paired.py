@@ -34,7 +34,7 @@ def test_holm_counts_only_the_arms_tested():
     two = paired_against(REFERENCE, {"a": better, "c": dict(better)})
     assert two[0].p_holm == pytest.approx(2 * alone.p)  # two equal p: both times two
     twelve = {s: float(s) for s in range(12)}
-    fewer = {s: s - 1.0 - s / 64 for s in range(12)}  # (ties: a permutation test, 1 s)
+    fewer = {s: s - 1.0 - s / 64 for s in range(12)}  # no ties: with them, 1 s of permutations
     one, both = (paired_against(twelve, {"a": fewer, "c": fewer} if m == 2 else {"a": fewer})
                  for m in (1, 2))  # fmt: skip
     assert (one[0].detectable, both[0].detectable) == (10, 11)  # m = 2 asks more seeds
